@@ -1,0 +1,23 @@
+//! Geometry and statics of cable-driven parallel robots, with no IO and no clock.
+//!
+//! A [`Robot`] holds anchor points, platform attachment points, the platform's mass and
+//! centre of mass, per-cable tension limits, gravity and an optional external wrench. A
+//! [`Pose`] places the platform. [`wrench_matrix`] builds W(p, Q) of Birglen & Gouttefarde,
+//! Eqs. (2)–(5), with moments about the platform reference point P, and
+//! [`required_wrench`] the wrench the cables must produce, so that `W f = w`.
+//!
+//! Units are the caller's: the paper works in kilogram-force with gravity `[0, 0, -1]`.
+
+mod error;
+mod pose;
+pub mod presets;
+mod robot;
+mod statics;
+
+pub use error::ModelError;
+pub use pose::Pose;
+pub use robot::{Robot, RobotSpec};
+pub use statics::{cable_lengths, required_wrench, wrench_matrix, WrenchMatrix};
+
+/// Re-exported so that downstream crates name the same vector types.
+pub use nalgebra::{UnitQuaternion, Vector3, Vector6};

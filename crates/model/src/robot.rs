@@ -1,0 +1,151 @@
+//! The robot description and its validation.
+
+use crate::ModelError;
+use nalgebra::{Vector3, Vector6};
+
+/// Everything needed to build a [`Robot`]; validated by [`Robot::new`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotSpec {
+    /// Human-readable name.
+    pub name: String,
+    /// Cable exit points G_i in the world frame, one per cable.
+    pub anchors: Vec<Vector3<f64>>,
+    /// Attachment points M_i⁰ in the platform frame, one per cable.
+    pub attachments: Vec<Vector3<f64>>,
+    /// Platform (plus payload) mass.
+    pub mass: f64,
+    /// Centre of mass in the platform frame, relative to P.
+    pub center_of_mass: Vector3<f64>,
+    /// Per-cable lower tension limits.
+    pub tension_min: Vec<f64>,
+    /// Per-cable upper tension limits.
+    pub tension_max: Vec<f64>,
+    /// Gravity acceleration vector in the world frame (`[0, 0, -1]` for kilogram-force units).
+    pub gravity: Vector3<f64>,
+    /// Additional external wrench applied at P (force; moment), world frame.
+    pub external_wrench: Vector6<f64>,
+}
+
+/// A validated cable-driven parallel robot. Construct with [`Robot::new`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    spec: RobotSpec,
+}
+
+fn check_finite(what: impl FnOnce() -> String, value: f64) -> Result<(), ModelError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ModelError::NotFinite {
+            what: what(),
+            value,
+        })
+    }
+}
+
+impl Robot {
+    /// Validates `spec`: equal list lengths, finite numbers, `f_min ≤ f_max`, mass ≥ 0.
+    pub fn new(spec: RobotSpec) -> Result<Robot, ModelError> {
+        let n = spec.anchors.len();
+        if n == 0 {
+            return Err(ModelError::NoCables);
+        }
+        for (what, got) in [
+            ("attachments", spec.attachments.len()),
+            ("tension_min", spec.tension_min.len()),
+            ("tension_max", spec.tension_max.len()),
+        ] {
+            if got != n {
+                return Err(ModelError::LengthMismatch {
+                    what,
+                    got,
+                    expected: n,
+                });
+            }
+        }
+        const AXES: [char; 3] = ['x', 'y', 'z'];
+        for (list, name) in [(&spec.anchors, "anchors"), (&spec.attachments, "attachments")] {
+            for (i, point) in list.iter().enumerate() {
+                for (k, value) in point.iter().enumerate() {
+                    check_finite(|| format!("{name}[{}].{}", i + 1, AXES[k]), *value)?;
+                }
+            }
+        }
+        for i in 0..n {
+            let (lo, hi) = (spec.tension_min[i], spec.tension_max[i]);
+            check_finite(|| format!("tension_min[{}]", i + 1), lo)?;
+            check_finite(|| format!("tension_max[{}]", i + 1), hi)?;
+            if lo > hi {
+                return Err(ModelError::InvertedLimits {
+                    cable: i + 1,
+                    min: lo,
+                    max: hi,
+                });
+            }
+        }
+        check_finite(|| "mass".into(), spec.mass)?;
+        if spec.mass < 0.0 {
+            return Err(ModelError::NegativeMass(spec.mass));
+        }
+        for k in 0..3 {
+            check_finite(|| format!("center_of_mass.{}", AXES[k]), spec.center_of_mass[k])?;
+            check_finite(|| format!("gravity.{}", AXES[k]), spec.gravity[k])?;
+        }
+        for k in 0..6 {
+            check_finite(|| format!("external_wrench[{k}]"), spec.external_wrench[k])?;
+        }
+        Ok(Robot { spec })
+    }
+
+    /// The validated description.
+    pub fn spec(&self) -> &RobotSpec {
+        &self.spec
+    }
+
+    /// Name of the robot.
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+
+    /// Number of cables n.
+    pub fn cable_count(&self) -> usize {
+        self.spec.anchors.len()
+    }
+
+    /// Degree of redundancy n − 6.
+    pub fn redundancy(&self) -> isize {
+        self.cable_count() as isize - 6
+    }
+
+    /// Lower tension limits.
+    pub fn tension_min(&self) -> &[f64] {
+        &self.spec.tension_min
+    }
+
+    /// Upper tension limits.
+    pub fn tension_max(&self) -> &[f64] {
+        &self.spec.tension_max
+    }
+
+    /// A copy with different tension limits (validated again).
+    pub fn with_tension_limits(&self, min: Vec<f64>, max: Vec<f64>) -> Result<Robot, ModelError> {
+        let mut spec = self.spec.clone();
+        spec.tension_min = min;
+        spec.tension_max = max;
+        Robot::new(spec)
+    }
+
+    /// A copy with a different mass (validated again).
+    pub fn with_mass(&self, mass: f64) -> Result<Robot, ModelError> {
+        let mut spec = self.spec.clone();
+        spec.mass = mass;
+        Robot::new(spec)
+    }
+
+    /// A copy with a different external wrench (validated again).
+    pub fn with_external_wrench(&self, wrench: Vector6<f64>) -> Result<Robot, ModelError> {
+        let mut spec = self.spec.clone();
+        spec.external_wrench = wrench;
+        Robot::new(spec)
+    }
+}

@@ -1,0 +1,173 @@
+//! The wrench matrix W(p, Q), the required wrench and cable lengths (paper Eqs. 2–6).
+
+use crate::{ModelError, Pose, Robot};
+use nalgebra::{Matrix6xX, Vector3, Vector6};
+
+/// The 6 × n wrench matrix: column i is `[e_i; (Q M_i⁰) × e_i]`.
+pub type WrenchMatrix = Matrix6xX<f64>;
+
+/// Cables shorter than this (in the robot's length unit) have no defined direction.
+const MIN_CABLE_LENGTH: f64 = 1e-12;
+
+/// Builds W(p, Q) with moments about P (paper Eqs. 2–5).
+///
+/// `e_i = (G_i − M_i)/‖G_i − M_i‖` points from the platform to the anchor, so a positive
+/// tension pulls the platform towards the anchor. Fails on a non-finite pose or a cable of
+/// zero length; never panics.
+pub fn wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelError> {
+    check_pose(pose)?;
+    let spec = robot.spec();
+    let rotation = pose.orientation.to_rotation_matrix();
+    let n = robot.cable_count();
+    let mut w = WrenchMatrix::zeros(n);
+    for i in 0..n {
+        let arm = rotation * spec.attachments[i];
+        let cable = spec.anchors[i] - (pose.position + arm);
+        let length = cable.norm();
+        if !(length > MIN_CABLE_LENGTH) {
+            return Err(ModelError::DegenerateCable { cable: i + 1 });
+        }
+        let e = cable / length;
+        let m = arm.cross(&e);
+        w.fixed_view_mut::<3, 1>(0, i).copy_from(&e);
+        w.fixed_view_mut::<3, 1>(3, i).copy_from(&m);
+    }
+    Ok(w)
+}
+
+/// The wrench w the cables must produce at P so that `W f = w` balances gravity acting at the
+/// centre of mass and the external wrench: `w = −(m g; (Q c) × m g) − w_ext`.
+pub fn required_wrench(robot: &Robot, pose: &Pose) -> Vector6<f64> {
+    let spec = robot.spec();
+    let weight = spec.gravity * spec.mass;
+    let com = pose.orientation * spec.center_of_mass;
+    let moment = com.cross(&weight);
+    let mut w = Vector6::zeros();
+    w.fixed_rows_mut::<3>(0).copy_from(&(-weight));
+    w.fixed_rows_mut::<3>(3).copy_from(&(-moment));
+    w - spec.external_wrench
+}
+
+/// Cable lengths `l_i = ‖p + Q M_i⁰ − G_i‖` (paper Eq. 6).
+pub fn cable_lengths(robot: &Robot, pose: &Pose) -> Result<Vec<f64>, ModelError> {
+    check_pose(pose)?;
+    let spec = robot.spec();
+    Ok((0..robot.cable_count())
+        .map(|i| {
+            let m: Vector3<f64> = pose.position + pose.orientation * spec.attachments[i];
+            (m - spec.anchors[i]).norm()
+        })
+        .collect())
+}
+
+fn check_pose(pose: &Pose) -> Result<(), ModelError> {
+    if !pose.position.iter().all(|v| v.is_finite()) {
+        return Err(ModelError::NonFinitePose { what: "position" });
+    }
+    if !pose.orientation.coords.iter().all(|v| v.is_finite()) {
+        return Err(ModelError::NonFinitePose {
+            what: "orientation",
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets::scaled_cogiro;
+    use nalgebra::UnitQuaternion;
+
+    #[test]
+    fn columns_are_unit_forces_with_moments_about_p() {
+        let robot = scaled_cogiro();
+        let pose = Pose::from_rpy(Vector3::new(0.3, -0.2, 1.1), 0.1, -0.2, 0.3);
+        let w = wrench_matrix(&robot, &pose).unwrap();
+        for i in 0..robot.cable_count() {
+            let e = w.fixed_view::<3, 1>(0, i).into_owned();
+            assert!((e.norm() - 1.0).abs() < 1e-14);
+            // Independent check: the moment about P of a unit force along e applied at M_i.
+            let arm = pose.orientation * robot.spec().attachments[i];
+            let m = w.fixed_view::<3, 1>(3, i).into_owned();
+            assert!((m - arm.cross(&e)).norm() < 1e-14);
+            // e points from M_i to G_i.
+            let to_anchor = robot.spec().anchors[i] - (pose.position + arm);
+            assert!(to_anchor.dot(&e) > 0.0);
+        }
+    }
+
+    #[test]
+    fn paper_required_wrench_is_forty_up() {
+        let robot = scaled_cogiro();
+        let w = required_wrench(&robot, &Pose::at(Vector3::new(1.0, 0.5, 1.0)));
+        assert_eq!(w, Vector6::new(0.0, 0.0, 40.0, 0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn offset_centre_of_mass_adds_the_gravity_moment() {
+        let mut spec = scaled_cogiro().spec().clone();
+        spec.center_of_mass = Vector3::new(0.1, 0.0, 0.0);
+        let robot = Robot::new(spec).unwrap();
+        let w = required_wrench(&robot, &Pose::at(Vector3::zeros()));
+        // Weight 40 down at x = 0.1: moment about P is (0.1,0,0) × (0,0,-40) = (0, 4, 0);
+        // the cables must supply the opposite.
+        assert!((w - Vector6::new(0.0, 0.0, 40.0, 0.0, -4.0, 0.0)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn cable_lengths_match_eq_6() {
+        let robot = scaled_cogiro();
+        let pose = Pose::at(Vector3::new(0.0, 0.0, 0.0));
+        let l = cable_lengths(&robot, &pose).unwrap();
+        // Cable 1: G = (-4.2,-1.8,3), M = (0.25,-0.25,0).
+        let expected = ((4.45f64).powi(2) + (1.55f64).powi(2) + 9.0).sqrt();
+        assert!((l[0] - expected).abs() < 1e-12);
+    }
+
+    #[test]
+    fn degenerate_inputs_are_errors_not_panics() {
+        let robot = scaled_cogiro();
+        let g = robot.spec().anchors[2];
+        let m = robot.spec().attachments[2];
+        let on_anchor = Pose::at(g - m);
+        assert_eq!(
+            wrench_matrix(&robot, &on_anchor),
+            Err(ModelError::DegenerateCable { cable: 3 })
+        );
+        let nan = Pose::at(Vector3::new(f64::NAN, 0.0, 0.0));
+        assert!(matches!(
+            wrench_matrix(&robot, &nan),
+            Err(ModelError::NonFinitePose { .. })
+        ));
+        let bad_q = Pose {
+            position: Vector3::zeros(),
+            orientation: UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+                f64::NAN,
+                0.0,
+                0.0,
+                0.0,
+            )),
+        };
+        assert!(wrench_matrix(&robot, &bad_q).is_err());
+    }
+
+    #[test]
+    fn invalid_robots_are_rejected() {
+        let spec = scaled_cogiro().spec().clone();
+        let mut s = spec.clone();
+        s.tension_min[4] = 300.0;
+        assert!(matches!(
+            Robot::new(s),
+            Err(ModelError::InvertedLimits { cable: 5, .. })
+        ));
+        let mut s = spec.clone();
+        s.anchors[1].y = f64::NAN;
+        assert!(matches!(Robot::new(s), Err(ModelError::NotFinite { .. })));
+        let mut s = spec.clone();
+        s.attachments.pop();
+        assert!(matches!(
+            Robot::new(s),
+            Err(ModelError::LengthMismatch { .. })
+        ));
+    }
+}

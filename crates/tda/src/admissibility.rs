@@ -1,0 +1,37 @@
+//! Admissibility of a tension vector and the force-distribution value μ (paper Eq. 14).
+
+use crate::{Problem, Solution};
+use nalgebra::DVector;
+
+/// Default admissibility tolerance, in the tension unit (1e-6 kg for the paper).
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+
+/// Euclidean equilibrium residual ‖W f − w‖.
+pub fn residual(problem: &Problem, f: &DVector<f64>) -> f64 {
+    let wf = &problem.w * f;
+    (0..6)
+        .map(|k| (wf[k] - problem.wrench[k]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Admissible: the status carries tensions, `f_min − tol ≤ f ≤ f_max + tol` and
+/// `‖W f − w‖ ≤ tol`, with `tol = problem.tolerance`.
+pub fn is_admissible(problem: &Problem, solution: &Solution) -> bool {
+    let f = &solution.tensions;
+    let tol = problem.tolerance;
+    solution.status.has_tensions()
+        && f.len() == problem.cable_count()
+        && f.iter()
+            .zip(problem.f_min.iter().zip(problem.f_max.iter()))
+            .all(|(&fi, (&lo, &hi))| fi >= lo - tol && fi <= hi + tol)
+        && residual(problem, f) <= tol
+}
+
+/// μ = ‖f − f_mid‖_∞, the integrand of Eq. (14).
+pub fn force_distribution(problem: &Problem, f: &DVector<f64>) -> f64 {
+    f.iter()
+        .zip(problem.f_min.iter().zip(problem.f_max.iter()))
+        .map(|(&fi, (&lo, &hi))| (fi - 0.5 * (lo + hi)).abs())
+        .fold(0.0, f64::max)
+}

@@ -1,0 +1,26 @@
+//! Tension-distribution (redundancy-resolution) methods for cable-driven parallel robots.
+//!
+//! A [`Problem`] is one pose: the wrench matrix W, the required wrench w and the tension
+//! limits, with the factorization of W computed once and shared by every method. A method
+//! implements [`TensionDistribution`] and is built from YAML-style parameters by a
+//! [`MethodFamily`] listed in the explicit [`registry::REGISTRY`]. [`static_workspace`] decides
+//! whether any admissible tension exists (paper Eq. 9).
+//!
+//! Numerical outcomes are statuses ([`Status`]), never errors and never panics.
+
+pub mod admissibility;
+pub mod method;
+pub mod methods;
+pub mod problem;
+pub mod registry;
+pub mod solvers;
+pub mod static_workspace;
+
+pub use admissibility::{force_distribution, is_admissible, residual, DEFAULT_TOLERANCE};
+pub use method::{
+    Constraint, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue,
+    Reference, TensionDistribution,
+};
+pub use problem::{Nullspace, Problem, ProblemError, Solution, Status};
+pub use registry::{build_method, family, REGISTRY};
+pub use static_workspace::{static_workspace, FeasibilityPath, FeasibilityResult};

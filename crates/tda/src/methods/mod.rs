@@ -1,0 +1,4 @@
+//! One file per method family. Register a new family in [`crate::registry::REGISTRY`].
+
+pub mod barycenter;
+pub mod pnorm;

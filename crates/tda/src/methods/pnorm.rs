@@ -1,0 +1,292 @@
+//! p-norm tension minimization: `min ‖f − c‖_p s.t. W f = w` with optional limits.
+//!
+//! Covers all variants of Birglen & Gouttefarde (Tables 3–7): p ∈ [1, ∞], c = 0 ("absolute")
+//! or c = f_mid ("relative", Gosselin & Grenier 2011), unconstrained, `f ≥ f_min`
+//! ("sign-constrained") or `f_min ≤ f ≤ f_max`.
+//!
+//! `solver: auto` picks an exact path per variant: the pseudo-inverse (Eq. 10) for p = 2
+//! unconstrained; Cadzow's algorithm for p = ∞ unconstrained (relative included: the shift
+//! `x = f − c` turns it into a plain minimum-effort problem for `w − W c`); Newton in the
+//! nullspace for 2 ≤ p < ∞ (with limits when the redundancy is 2); the exact simplex in the
+//! nullspace for p = 1 and p = ∞ with limits. Anything else, and any rank-deficient pose,
+//! falls back to the general Clarabel path, which `solver: general` forces.
+
+use crate::method::{word_param, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue};
+use crate::solvers::nullspace::{self, Limits};
+use crate::solvers::{cadzow, general};
+use crate::{Constraint, Problem, Reference, Solution, Status, TensionDistribution};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+
+/// Above this p, Newton starts from the ∞-norm solution instead of the 2-norm one.
+const LARGE_P: f64 = 20.0;
+
+/// The `pnorm` family.
+pub struct PNormFamily;
+
+const PARAMS: &[ParamInfo] = &[
+    ParamInfo {
+        name: "p",
+        summary: "norm order, a number >= 1 or `inf`",
+        choices: &[],
+        default: None,
+    },
+    ParamInfo {
+        name: "constraint",
+        summary: "limits the answer must satisfy: none (paper: unconstrained), lower (f >= f_min, paper: sign-constrained), box (f_min <= f <= f_max)",
+        choices: &["none", "lower", "box"],
+        default: Some("none"),
+    },
+    ParamInfo {
+        name: "reference",
+        summary: "zero minimizes ||f||_p (absolute); mid minimizes ||f - f_mid||_p (relative)",
+        choices: &["zero", "mid"],
+        default: Some("zero"),
+    },
+    ParamInfo {
+        name: "solver",
+        summary: "auto uses exact fast paths where they apply; general always uses Clarabel",
+        choices: &["auto", "general"],
+        default: Some("auto"),
+    },
+];
+
+impl MethodFamily for PNormFamily {
+    fn name(&self) -> &'static str {
+        "pnorm"
+    }
+
+    fn summary(&self) -> &'static str {
+        "minimize ||f - c||_p subject to W f = w (c = 0 or f_mid), optionally f >= f_min or f_min <= f <= f_max"
+    }
+
+    fn params(&self) -> &'static [ParamInfo] {
+        PARAMS
+    }
+
+    fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
+        let family = "pnorm";
+        let p = match crate::method::param_or_default(family, PARAMS, params, "p")? {
+            None => return Err(ParamError::Missing { family, name: "p" }),
+            Some(ParamValue::Number(v)) => v,
+            Some(ParamValue::Text(t)) if matches!(t.as_str(), "inf" | "infinity" | "∞") => f64::INFINITY,
+            Some(ParamValue::Text(t)) => {
+                return Err(ParamError::BadValue {
+                    family,
+                    name: "p",
+                    message: format!("`{t}` is not a number >= 1 or `inf`"),
+                })
+            }
+        };
+        if !(p >= 1.0) {
+            return Err(ParamError::BadValue {
+                family,
+                name: "p",
+                message: format!("{p} is not a norm order: p must be >= 1 (or `inf`)"),
+            });
+        }
+        let constraint = Constraint::parse(&word_param(family, PARAMS, params, "constraint")?)
+            .expect("word_param checked the choices");
+        let reference = Reference::parse(&word_param(family, PARAMS, params, "reference")?)
+            .expect("word_param checked the choices");
+        let general = word_param(family, PARAMS, params, "solver")? == "general";
+        Ok(Box::new(PNorm::new(p, constraint, reference, general)))
+    }
+
+    fn conformance_variants(&self) -> Vec<ParamMap> {
+        let mut out = Vec::new();
+        let ps: [ParamValue; 13] = [
+            ParamValue::Number(1.0),
+            ParamValue::Number(1.5),
+            ParamValue::Number(2.0),
+            ParamValue::Number(3.0),
+            ParamValue::Number(4.0),
+            ParamValue::Number(5.0),
+            ParamValue::Number(6.0),
+            ParamValue::Number(7.0),
+            ParamValue::Number(8.0),
+            ParamValue::Number(9.0),
+            ParamValue::Number(10.0),
+            ParamValue::Number(1000.0),
+            ParamValue::Text("inf".into()),
+        ];
+        for p in &ps {
+            for constraint in ["none", "lower", "box"] {
+                for reference in ["zero", "mid"] {
+                    for solver in ["auto", "general"] {
+                        let mut m = ParamMap::new();
+                        m.insert("p".into(), p.clone());
+                        m.insert("constraint".into(), ParamValue::Text(constraint.into()));
+                        m.insert("reference".into(), ParamValue::Text(reference.into()));
+                        m.insert("solver".into(), ParamValue::Text(solver.into()));
+                        out.push(m);
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// One p-norm variant.
+#[derive(Debug, Clone)]
+pub struct PNorm {
+    id: String,
+    p: f64,
+    constraint: Constraint,
+    reference: Reference,
+    general: bool,
+}
+
+/// `3`, `2.5` or `inf`, as used in method ids.
+pub fn format_p(p: f64) -> String {
+    if p.is_infinite() {
+        "inf".into()
+    } else if p.fract() == 0.0 && p < 1e15 {
+        format!("{}", p as i64)
+    } else {
+        format!("{p}")
+    }
+}
+
+impl PNorm {
+    /// A variant; `general` forces the Clarabel path.
+    pub fn new(p: f64, constraint: Constraint, reference: Reference, general: bool) -> PNorm {
+        let id = format!(
+            "pnorm-p{}-{}-{}{}",
+            format_p(p),
+            constraint.as_str(),
+            reference.as_str(),
+            if general { "-general" } else { "" }
+        );
+        PNorm { id, p, constraint, reference, general }
+    }
+
+    fn limits(&self, problem: &Problem, ns: &crate::Nullspace) -> Limits {
+        let mut limits = Limits::default();
+        if self.constraint != Constraint::None {
+            limits.push_lower(&ns.particular, &ns.basis, &problem.f_min, 0.0);
+        }
+        if self.constraint == Constraint::Box {
+            limits.push_upper(&ns.particular, &ns.basis, &problem.f_max, 0.0);
+        }
+        limits
+    }
+
+    fn solve_fast(&self, problem: &Problem, ns: &crate::Nullspace, c: &DVector<f64>) -> Option<Solution> {
+        let (p, r) = (self.p, ns.redundancy());
+        let n = problem.cable_count();
+        if self.constraint == Constraint::None && p == 2.0 {
+            return Some(pseudo_inverse(problem, c));
+        }
+        if self.constraint == Constraint::None && p.is_infinite() {
+            let b = DVector::from_column_slice((problem.wrench - &problem.w * c).as_slice());
+            let a = DMatrix::from_column_slice(6, n, problem.w.as_slice());
+            return Some(match cadzow::minimum_effort(&a, &b) {
+                cadzow::CadzowOutcome::Optimal { x, steps } => Solution::solved(c + x, steps),
+                cadzow::CadzowOutcome::StepLimit => Solution::failed(n, Status::MaxIterations, 0),
+                cadzow::CadzowOutcome::RankDeficient => Solution::failed(n, Status::RankDeficient, 0),
+            });
+        }
+        let a = &ns.particular - c;
+        let limits = self.limits(problem, ns);
+        let outcome = if p.is_infinite() {
+            nullspace::inf_norm(&a, &ns.basis, &limits)
+        } else if p == 1.0 {
+            nullspace::one_norm(&a, &ns.basis, &limits)
+        } else if p >= 2.0 && (limits.is_empty() || r == 2) {
+            let start = if p > LARGE_P {
+                let inf = nullspace::inf_norm(&a, &ns.basis, &Limits::default());
+                if inf.status != Status::Solved {
+                    return None;
+                }
+                inf.lambda
+            } else {
+                // The 2-norm minimizer, as the paper's initial estimate.
+                -ns.basis.tr_mul(&a)
+            };
+            if limits.is_empty() {
+                nullspace::pnorm_unconstrained(&a, &ns.basis, p, &start)
+            } else {
+                nullspace::pnorm_polygon(&a, &ns.basis, p, &limits, &start)
+            }
+        } else {
+            return None;
+        };
+        Some(if outcome.status == Status::Solved {
+            Solution::solved(ns.tensions(&outcome.lambda), outcome.iterations)
+        } else {
+            Solution::failed(n, outcome.status, outcome.iterations)
+        })
+    }
+}
+
+/// Eq. (10) relative to c: `f = c + Wᵀ (W Wᵀ)⁻¹ (w − W c)`, via a Cholesky factorization of
+/// the 6 × 6 Gram matrix (independent of the QR used by the nullspace paths).
+pub fn pseudo_inverse(problem: &Problem, c: &DVector<f64>) -> Solution {
+    let n = problem.cable_count();
+    let gram: Matrix6<f64> = &problem.w * problem.w.transpose();
+    let Some(chol) = gram.cholesky() else {
+        return Solution::failed(n, Status::RankDeficient, 0);
+    };
+    let rhs: Vector6<f64> = problem.wrench - &problem.w * c;
+    let mu = chol.solve(&rhs);
+    let f = c + problem.w.tr_mul(&mu);
+    Solution::solved(f, 0)
+}
+
+impl TensionDistribution for PNorm {
+    fn id(&self) -> &str {
+        &self.id
+    }
+
+    fn describe(&self) -> String {
+        let target = match self.reference {
+            Reference::Zero => "f",
+            Reference::Mid => "f - f_mid",
+        };
+        let limits = match self.constraint {
+            Constraint::None => "",
+            Constraint::Lower => ", f >= f_min",
+            Constraint::Box => ", f_min <= f <= f_max",
+        };
+        format!(
+            "minimize ||{target}||_{} subject to W f = w{limits} ({} solver)",
+            format_p(self.p),
+            if self.general { "general Clarabel" } else { "auto" }
+        )
+    }
+
+    fn columns(&self) -> MethodColumns {
+        MethodColumns {
+            objective: "pnorm",
+            p: self.p,
+            constraint: self.constraint,
+            reference: self.reference,
+            solver: if self.general { "general" } else { "auto" },
+        }
+    }
+
+    fn supports(&self, cables: usize) -> Result<(), String> {
+        if cables < 6 {
+            Err(format!("{cables} cables cannot balance a 6-D wrench: at least 6 are needed"))
+        } else {
+            Ok(())
+        }
+    }
+
+    fn solve(&self, problem: &Problem) -> Solution {
+        let c = self.reference.vector(problem);
+        if !self.general {
+            if let Some(ns) = problem.nullspace() {
+                if let Some(solution) = self.solve_fast(problem, ns, &c) {
+                    return solution;
+                }
+            }
+        }
+        general::pnorm(problem, self.p, self.constraint, &c)
+    }
+
+    fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
+        Some(nullspace::pnorm(&(f - self.reference.vector(problem)), self.p))
+    }
+}

@@ -1,0 +1,225 @@
+//! One pose's tension-distribution problem, its shared factorization and a method's answer.
+
+use cablebench_model::{Vector6, WrenchMatrix};
+use nalgebra::{DMatrix, DVector};
+use thiserror::Error;
+
+/// Relative threshold on the diagonal of R (QR of Wᵀ) below which W is taken as rank-deficient.
+const RANK_TOLERANCE: f64 = 1e-10;
+
+/// Inputs that cannot form a problem at all (as opposed to a problem a solver fails on).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ProblemError {
+    /// Tension limit vectors must have one entry per column of W.
+    #[error("tension limits have {got} entries but W has {expected} columns")]
+    LimitLength {
+        /// Entries given.
+        got: usize,
+        /// Columns of W.
+        expected: usize,
+    },
+    /// W, w or a limit holds a NaN or an infinity.
+    #[error("{0} contains a non-finite value")]
+    NotFinite(&'static str),
+    /// The admissibility tolerance must be finite and non-negative.
+    #[error("tolerance {0} must be finite and >= 0")]
+    BadTolerance(f64),
+}
+
+/// The solution manifold `f = f_p + N λ` of `W f = w`, from one QR factorization of Wᵀ.
+#[derive(Debug, Clone)]
+pub struct Nullspace {
+    /// The minimum-norm particular solution W⁺ w.
+    pub particular: DVector<f64>,
+    /// An orthonormal basis of ker W, n × (n − 6).
+    pub basis: DMatrix<f64>,
+    /// Orthonormal basis of the row space of W (n × 6): `Q₁` in `Wᵀ = Q₁ R`.
+    pub range: DMatrix<f64>,
+}
+
+impl Nullspace {
+    /// Redundancy r = n − 6.
+    pub fn redundancy(&self) -> usize {
+        self.basis.ncols()
+    }
+
+    /// `f_p + N λ`.
+    pub fn tensions(&self, lambda: &DVector<f64>) -> DVector<f64> {
+        &self.particular + &self.basis * lambda
+    }
+}
+
+/// One pose: `W f = w` with `f_min ≤ f ≤ f_max` as limits (which ones a method enforces is its
+/// own declaration). Build once per pose; every method reads the same factorization.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The 6 × n wrench matrix.
+    pub w: WrenchMatrix,
+    /// The required wrench.
+    pub wrench: Vector6<f64>,
+    /// Lower tension limits.
+    pub f_min: DVector<f64>,
+    /// Upper tension limits.
+    pub f_max: DVector<f64>,
+    /// Admissibility tolerance (same unit as the tensions).
+    pub tolerance: f64,
+    nullspace: Option<Nullspace>,
+}
+
+impl Problem {
+    /// Validates the inputs and factorizes W once. A rank-deficient W is a valid problem
+    /// without a [`Nullspace`]; methods then report [`Status::RankDeficient`].
+    pub fn new(
+        w: WrenchMatrix,
+        wrench: Vector6<f64>,
+        f_min: &[f64],
+        f_max: &[f64],
+        tolerance: f64,
+    ) -> Result<Problem, ProblemError> {
+        let n = w.ncols();
+        for len in [f_min.len(), f_max.len()] {
+            if len != n {
+                return Err(ProblemError::LimitLength {
+                    got: len,
+                    expected: n,
+                });
+            }
+        }
+        if !w.iter().all(|v| v.is_finite()) {
+            return Err(ProblemError::NotFinite("the wrench matrix"));
+        }
+        if !wrench.iter().all(|v| v.is_finite()) {
+            return Err(ProblemError::NotFinite("the required wrench"));
+        }
+        if !f_min.iter().chain(f_max).all(|v| v.is_finite()) {
+            return Err(ProblemError::NotFinite("the tension limits"));
+        }
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
+            return Err(ProblemError::BadTolerance(tolerance));
+        }
+        let nullspace = factorize(&w, &wrench);
+        Ok(Problem {
+            w,
+            wrench,
+            f_min: DVector::from_column_slice(f_min),
+            f_max: DVector::from_column_slice(f_max),
+            tolerance,
+            nullspace,
+        })
+    }
+
+    /// Number of cables n.
+    pub fn cable_count(&self) -> usize {
+        self.w.ncols()
+    }
+
+    /// The shared factorization, `None` when W does not have rank 6.
+    pub fn nullspace(&self) -> Option<&Nullspace> {
+        self.nullspace.as_ref()
+    }
+
+    /// Mid-range tensions `(f_min + f_max) / 2`.
+    pub fn f_mid(&self) -> DVector<f64> {
+        (&self.f_min + &self.f_max) * 0.5
+    }
+}
+
+fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
+    let n = w.ncols();
+    if n < 6 {
+        return None;
+    }
+    let wt = DMatrix::from_iterator(n, 6, w.transpose().iter().copied());
+    let qr = wt.qr();
+    let r = qr.r();
+    let scale = (0..6).map(|k| r[(k, k)].abs()).fold(0.0, f64::max);
+    if !(scale > 0.0) || (0..6).any(|k| r[(k, k)].abs() <= RANK_TOLERANCE * scale) {
+        return None;
+    }
+    // Full Q from Householder reflectors: Qᵀ I gives every column, range first, kernel after.
+    let mut qt = DMatrix::<f64>::identity(n, n);
+    qr.q_tr_mul(&mut qt);
+    let q = qt.transpose();
+    let range = q.columns(0, 6).into_owned();
+    let basis = q.columns(6, n - 6).into_owned();
+    // W f = w with W = Rᵀ Q₁ᵀ: f_p = Q₁ R⁻ᵀ w.
+    let rt = r.transpose();
+    let z = rt.solve_lower_triangular(&DVector::from_column_slice(wrench.as_slice()))?;
+    let particular = &range * z;
+    Some(Nullspace {
+        particular,
+        basis,
+        range,
+    })
+}
+
+/// How a solve ended. Only [`Status::Solved`] and [`Status::AlmostSolved`] carry tensions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Status {
+    /// Converged to the method's answer within its stated accuracy.
+    Solved,
+    /// The general solver stopped at reduced accuracy; tensions are present but less precise.
+    AlmostSolved,
+    /// The method's constraints cannot be met at this pose.
+    Infeasible,
+    /// The iteration limit was reached.
+    MaxIterations,
+    /// The solver failed numerically.
+    NumericalError,
+    /// W does not have rank 6 at this pose.
+    RankDeficient,
+    /// The method does not apply to this robot (e.g. needs redundancy 2).
+    Unsupported,
+}
+
+impl Status {
+    /// Stable lower-case name used in result files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Solved => "solved",
+            Status::AlmostSolved => "almost-solved",
+            Status::Infeasible => "infeasible",
+            Status::MaxIterations => "max-iterations",
+            Status::NumericalError => "numerical-error",
+            Status::RankDeficient => "rank-deficient",
+            Status::Unsupported => "unsupported",
+        }
+    }
+
+    /// Whether the solution carries usable tensions.
+    pub fn has_tensions(self) -> bool {
+        matches!(self, Status::Solved | Status::AlmostSolved)
+    }
+}
+
+/// What a method returns: tensions (NaN when the status has none), a status and an iteration
+/// count (0 for closed forms).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Cable tensions, one per cable.
+    pub tensions: DVector<f64>,
+    /// How the solve ended.
+    pub status: Status,
+    /// Iterations (Newton steps, simplex pivots, interior-point iterations...).
+    pub iterations: u32,
+}
+
+impl Solution {
+    /// A solved answer.
+    pub fn solved(tensions: DVector<f64>, iterations: u32) -> Solution {
+        Solution {
+            tensions,
+            status: Status::Solved,
+            iterations,
+        }
+    }
+
+    /// A failed answer with NaN tensions.
+    pub fn failed(n: usize, status: Status, iterations: u32) -> Solution {
+        Solution {
+            tensions: DVector::from_element(n, f64::NAN),
+            status,
+            iterations,
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! Numerical building blocks shared by the methods: exact small LPs, half-plane polygons,
+//! Newton in the nullspace, the Cadzow minimum-effort algorithm, and the Clarabel general path.
+
+pub mod cadzow;
+pub mod general;
+pub mod lp;
+pub mod nullspace;
+pub mod polygon;

@@ -1,0 +1,54 @@
+//! The static-workspace test (paper Eq. 9): does some f with `f_min ≤ f ≤ f_max` and
+//! `W f = w` exist?
+//!
+//! The limits are relaxed by the problem's tolerance, matching the admissibility test of
+//! [`crate::is_admissible`], so that "admissible with some method" implies "inside W_S".
+//! The fast path clips the 2-D polygon of the nullspace (redundancy 2) or runs the exact
+//! simplex (other redundancy); the general path is a Clarabel LP.
+
+use crate::solvers::{general, nullspace};
+use crate::{Problem, Status};
+
+/// Which implementation decides feasibility.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FeasibilityPath {
+    /// Nullspace polygon or simplex when W has rank 6, Clarabel otherwise.
+    Auto,
+    /// Always the Clarabel LP.
+    General,
+}
+
+/// Outcome of the static-workspace test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FeasibilityResult {
+    /// `Solved` (feasible), `Infeasible`, or a failure status.
+    pub status: Status,
+    /// Half-planes clipped, pivots or interior-point iterations.
+    pub iterations: u32,
+}
+
+impl FeasibilityResult {
+    /// Whether the pose is in the static workspace.
+    pub fn feasible(&self) -> bool {
+        self.status.has_tensions()
+    }
+}
+
+/// Decides whether the pose of `problem` is in the static workspace.
+pub fn static_workspace(problem: &Problem, path: FeasibilityPath) -> FeasibilityResult {
+    let tol = problem.tolerance;
+    if path == FeasibilityPath::Auto {
+        if let Some(ns) = problem.nullspace() {
+            let mut limits = nullspace::Limits::default();
+            limits.push_lower(&ns.particular, &ns.basis, &problem.f_min, tol);
+            limits.push_upper(&ns.particular, &ns.basis, &problem.f_max, tol);
+            let (feasible, iterations) = nullspace::feasible(&limits, ns.redundancy());
+            return FeasibilityResult {
+                status: if feasible { Status::Solved } else { Status::Infeasible },
+                iterations,
+            };
+        }
+    }
+    let (status, iterations) = general::feasibility(problem, tol);
+    FeasibilityResult { status, iterations }
+}
