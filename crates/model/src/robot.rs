@@ -64,7 +64,10 @@ impl Robot {
             }
         }
         const AXES: [char; 3] = ['x', 'y', 'z'];
-        for (list, name) in [(&spec.anchors, "anchors"), (&spec.attachments, "attachments")] {
+        for (list, name) in [
+            (&spec.anchors, "anchors"),
+            (&spec.attachments, "attachments"),
+        ] {
             for (i, point) in list.iter().enumerate() {
                 for (k, value) in point.iter().enumerate() {
                     check_finite(|| format!("{name}[{}].{}", i + 1, AXES[k]), *value)?;
@@ -88,7 +91,10 @@ impl Robot {
             return Err(ModelError::NegativeMass(spec.mass));
         }
         for k in 0..3 {
-            check_finite(|| format!("center_of_mass.{}", AXES[k]), spec.center_of_mass[k])?;
+            check_finite(
+                || format!("center_of_mass.{}", AXES[k]),
+                spec.center_of_mass[k],
+            )?;
             check_finite(|| format!("gravity.{}", AXES[k]), spec.gravity[k])?;
         }
         for k in 0..6 {

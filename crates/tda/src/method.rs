@@ -201,10 +201,10 @@ pub trait MethodFamily: Sync {
 
 /// Checks that `params` only names parameters of `info`, and returns the value of `name` or
 /// its default.
-pub fn param_or_default<'a>(
+pub fn param_or_default(
     family: &'static str,
     info: &'static [ParamInfo],
-    params: &'a ParamMap,
+    params: &ParamMap,
     name: &'static str,
 ) -> Result<Option<ParamValue>, ParamError> {
     for key in params.keys() {

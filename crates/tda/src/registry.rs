@@ -15,12 +15,19 @@ pub fn family(name: &str) -> Result<&'static dyn MethodFamily, ParamError> {
         .find(|f| f.name() == name)
         .ok_or_else(|| ParamError::UnknownFamily {
             name: name.to_string(),
-            valid: REGISTRY.iter().map(|f| f.name()).collect::<Vec<_>>().join(", "),
+            valid: REGISTRY
+                .iter()
+                .map(|f| f.name())
+                .collect::<Vec<_>>()
+                .join(", "),
         })
 }
 
 /// Builds one method variant from a family name and scalar parameters.
-pub fn build_method(name: &str, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
+pub fn build_method(
+    name: &str,
+    params: &ParamMap,
+) -> Result<Box<dyn TensionDistribution>, ParamError> {
     family(name)?.build(params)
 }
 
@@ -47,7 +54,9 @@ mod tests {
 
     #[test]
     fn unknown_names_list_the_valid_choices() {
-        let err = build_method("pnrom", &ParamMap::new()).unwrap_err().to_string();
+        let err = build_method("pnrom", &ParamMap::new())
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("pnorm") && err.contains("barycenter"), "{err}");
         let mut params = ParamMap::new();
         params.insert("p".into(), crate::ParamValue::Number(3.0));

@@ -44,7 +44,11 @@ pub fn static_workspace(problem: &Problem, path: FeasibilityPath) -> Feasibility
             limits.push_upper(&ns.particular, &ns.basis, &problem.f_max, tol);
             let (feasible, iterations) = nullspace::feasible(&limits, ns.redundancy());
             return FeasibilityResult {
-                status: if feasible { Status::Solved } else { Status::Infeasible },
+                status: if feasible {
+                    Status::Solved
+                } else {
+                    Status::Infeasible
+                },
                 iterations,
             };
         }

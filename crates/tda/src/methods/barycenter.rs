@@ -71,7 +71,9 @@ impl TensionDistribution for Barycenter {
         if cables == 8 {
             Ok(())
         } else {
-            Err(format!("the barycenter needs redundancy 2 (8 cables), this robot has {cables}"))
+            Err(format!(
+                "the barycenter needs redundancy 2 (8 cables), this robot has {cables}"
+            ))
         }
     }
 

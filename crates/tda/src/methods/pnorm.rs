@@ -11,7 +11,9 @@
 //! nullspace for p = 1 and p = ∞ with limits. Anything else, and any rank-deficient pose,
 //! falls back to the general Clarabel path, which `solver: general` forces.
 
-use crate::method::{word_param, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue};
+use crate::method::{
+    word_param, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue,
+};
 use crate::solvers::nullspace::{self, Limits};
 use crate::solvers::{cadzow, general};
 use crate::{Constraint, Problem, Reference, Solution, Status, TensionDistribution};
@@ -68,7 +70,9 @@ impl MethodFamily for PNormFamily {
         let p = match crate::method::param_or_default(family, PARAMS, params, "p")? {
             None => return Err(ParamError::Missing { family, name: "p" }),
             Some(ParamValue::Number(v)) => v,
-            Some(ParamValue::Text(t)) if matches!(t.as_str(), "inf" | "infinity" | "∞") => f64::INFINITY,
+            Some(ParamValue::Text(t)) if matches!(t.as_str(), "inf" | "infinity" | "∞") => {
+                f64::INFINITY
+            }
             Some(ParamValue::Text(t)) => {
                 return Err(ParamError::BadValue {
                     family,
@@ -158,7 +162,13 @@ impl PNorm {
             reference.as_str(),
             if general { "-general" } else { "" }
         );
-        PNorm { id, p, constraint, reference, general }
+        PNorm {
+            id,
+            p,
+            constraint,
+            reference,
+            general,
+        }
     }
 
     fn limits(&self, problem: &Problem, ns: &crate::Nullspace) -> Limits {
@@ -172,7 +182,12 @@ impl PNorm {
         limits
     }
 
-    fn solve_fast(&self, problem: &Problem, ns: &crate::Nullspace, c: &DVector<f64>) -> Option<Solution> {
+    fn solve_fast(
+        &self,
+        problem: &Problem,
+        ns: &crate::Nullspace,
+        c: &DVector<f64>,
+    ) -> Option<Solution> {
         let (p, r) = (self.p, ns.redundancy());
         let n = problem.cable_count();
         if self.constraint == Constraint::None && p == 2.0 {
@@ -184,7 +199,9 @@ impl PNorm {
             return Some(match cadzow::minimum_effort(&a, &b) {
                 cadzow::CadzowOutcome::Optimal { x, steps } => Solution::solved(c + x, steps),
                 cadzow::CadzowOutcome::StepLimit => Solution::failed(n, Status::MaxIterations, 0),
-                cadzow::CadzowOutcome::RankDeficient => Solution::failed(n, Status::RankDeficient, 0),
+                cadzow::CadzowOutcome::RankDeficient => {
+                    Solution::failed(n, Status::RankDeficient, 0)
+                }
             });
         }
         let a = &ns.particular - c;
@@ -252,7 +269,11 @@ impl TensionDistribution for PNorm {
         format!(
             "minimize ||{target}||_{} subject to W f = w{limits} ({} solver)",
             format_p(self.p),
-            if self.general { "general Clarabel" } else { "auto" }
+            if self.general {
+                "general Clarabel"
+            } else {
+                "auto"
+            }
         )
     }
 
@@ -268,7 +289,9 @@ impl TensionDistribution for PNorm {
 
     fn supports(&self, cables: usize) -> Result<(), String> {
         if cables < 6 {
-            Err(format!("{cables} cables cannot balance a 6-D wrench: at least 6 are needed"))
+            Err(format!(
+                "{cables} cables cannot balance a 6-D wrench: at least 6 are needed"
+            ))
         } else {
             Ok(())
         }
@@ -287,6 +310,9 @@ impl TensionDistribution for PNorm {
     }
 
     fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
-        Some(nullspace::pnorm(&(f - self.reference.vector(problem)), self.p))
+        Some(nullspace::pnorm(
+            &(f - self.reference.vector(problem)),
+            self.p,
+        ))
     }
 }

@@ -72,7 +72,11 @@ pub fn minimum_effort(a: &DMatrix<f64>, b: &DVector<f64>) -> CadzowOutcome {
             for (pos, _) in zero_set.iter().enumerate() {
                 let edge = inverse.column(pos + 1).into_owned();
                 let sigma = edge_slope(a, &s, &zero_set, &edge);
-                if sigma.abs() > 1.0 + 1e-12 && best.as_ref().is_none_or(|(_, bs, _)| sigma.abs() > bs.abs()) {
+                if sigma.abs() > 1.0 + 1e-12
+                    && best
+                        .as_ref()
+                        .is_none_or(|(_, bs, _)| sigma.abs() > bs.abs())
+                {
                     best = Some((pos, sigma, edge));
                 }
             }
@@ -189,7 +193,13 @@ fn recover_primal(
 ) -> DVector<f64> {
     let n = a.ncols();
     let g: f64 = s.iter().map(|v| v.abs()).sum();
-    let mut theta = DVector::from_fn(n, |i, _| if zero_set.contains(&i) { 0.0 } else { s[i].signum() });
+    let mut theta = DVector::from_fn(n, |i, _| {
+        if zero_set.contains(&i) {
+            0.0
+        } else {
+            s[i].signum()
+        }
+    });
     for (pos, &k) in zero_set.iter().enumerate() {
         let edge = inverse.column(pos + 1).into_owned();
         theta[k] = -edge_slope(a, s, zero_set, &edge);
@@ -199,7 +209,7 @@ fn recover_primal(
     let r = b - a * &x;
     if !zero_set.is_empty() {
         let az = DMatrix::from_fn(a.nrows(), zero_set.len(), |i, j| a[(i, zero_set[j])]);
-        if let Some(dx) = az.clone().svd(true, true).solve(&r, 1e-14).ok() {
+        if let Ok(dx) = az.svd(true, true).solve(&r, 1e-14) {
             for (j, &k) in zero_set.iter().enumerate() {
                 x[k] += dx[j];
             }

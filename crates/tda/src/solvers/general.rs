@@ -25,7 +25,13 @@ struct Rows {
 
 impl Rows {
     fn new() -> Self {
-        Rows { i: vec![], j: vec![], v: vec![], b: vec![], cones: vec![] }
+        Rows {
+            i: vec![],
+            j: vec![],
+            v: vec![],
+            b: vec![],
+            cones: vec![],
+        }
     }
     /// Adds one row `Σ coeffs · x + s = rhs`.
     fn row(&mut self, coeffs: &[(usize, f64)], rhs: f64) {
@@ -52,7 +58,13 @@ fn scale_of(problem: &Problem) -> f64 {
 }
 
 /// Equality rows `W f̃ = w̃` followed by the declared limit rows (each relaxed by `slack`, scaled).
-fn equilibrium_and_limits(rows: &mut Rows, problem: &Problem, s: f64, constraint: Constraint, slack: f64) {
+fn equilibrium_and_limits(
+    rows: &mut Rows,
+    problem: &Problem,
+    s: f64,
+    constraint: Constraint,
+    slack: f64,
+) {
     let n = problem.cable_count();
     for k in 0..6 {
         let coeffs: Vec<(usize, f64)> = (0..n).map(|j| (j, problem.w[(k, j)])).collect();
@@ -77,6 +89,11 @@ fn settings() -> DefaultSettings<f64> {
     DefaultSettings {
         verbose: false,
         max_iter: 200,
+        // Tighter than Clarabel's 1e-8 defaults: p-norm optima are flat, and tensions are
+        // only as accurate as the square root of the gap would suggest.
+        tol_gap_abs: 1e-11,
+        tol_gap_rel: 1e-11,
+        tol_feas: 1e-11,
         ..DefaultSettings::default()
     }
 }
@@ -91,15 +108,15 @@ struct ConicOutcome {
 fn solve_conic(nvars: usize, p_diag: Option<usize>, q: Vec<f64>, rows: Rows) -> ConicOutcome {
     let p = match p_diag {
         Some(k) => {
-            let (i, j, v): (Vec<usize>, Vec<usize>, Vec<f64>) = (0..k).map(|d| (d, d, 1.0)).fold(
-                (vec![], vec![], vec![]),
-                |mut acc, (a, b, c)| {
-                    acc.0.push(a);
-                    acc.1.push(b);
-                    acc.2.push(c);
-                    acc
-                },
-            );
+            let (i, j, v): (Vec<usize>, Vec<usize>, Vec<f64>) =
+                (0..k)
+                    .map(|d| (d, d, 1.0))
+                    .fold((vec![], vec![], vec![]), |mut acc, (a, b, c)| {
+                        acc.0.push(a);
+                        acc.1.push(b);
+                        acc.2.push(c);
+                        acc
+                    });
             CscMatrix::new_from_triplets(nvars, nvars, i, j, v)
         }
         None => CscMatrix::zeros((nvars, nvars)),
@@ -107,7 +124,11 @@ fn solve_conic(nvars: usize, p_diag: Option<usize>, q: Vec<f64>, rows: Rows) -> 
     let m = rows.b.len();
     let a = CscMatrix::new_from_triplets(m, nvars, rows.i, rows.j, rows.v);
     let Ok(mut solver) = DefaultSolver::new(&p, &q, &a, &rows.b, &rows.cones, settings()) else {
-        return ConicOutcome { x: vec![f64::NAN; nvars], status: Status::NumericalError, iterations: 0 };
+        return ConicOutcome {
+            x: vec![f64::NAN; nvars],
+            status: Status::NumericalError,
+            iterations: 0,
+        };
     };
     solver.solve();
     let status = match solver.solution.status {
@@ -117,7 +138,11 @@ fn solve_conic(nvars: usize, p_diag: Option<usize>, q: Vec<f64>, rows: Rows) -> 
         SolverStatus::MaxIterations | SolverStatus::MaxTime => Status::MaxIterations,
         _ => Status::NumericalError,
     };
-    ConicOutcome { x: solver.solution.x.clone(), status, iterations: solver.solution.iterations }
+    ConicOutcome {
+        x: solver.solution.x.clone(),
+        status,
+        iterations: solver.solution.iterations,
+    }
 }
 
 /// `min ‖f − c‖_p s.t. W f = w` and the declared limits, for any p ≥ 1 (including ∞).
@@ -168,7 +193,19 @@ pub fn pnorm(problem: &Problem, p: f64, constraint: Constraint, c: &DVector<f64>
         q[t] = 1.0;
         (2 * n + 1, None, q)
     };
-    let out = solve_conic(nvars, p_diag, q, rows);
+    let mut out = solve_conic(nvars, p_diag, q, rows);
+    if constraint != Constraint::None
+        && matches!(out.status, Status::NumericalError | Status::MaxIterations)
+    {
+        // Interior-point methods can stall on infeasible conic problems; an LP on the same
+        // limits is the reliable infeasibility certificate.
+        let mut rows = Rows::new();
+        equilibrium_and_limits(&mut rows, problem, s, constraint, 0.0);
+        let lp = solve_conic(n, None, vec![0.0; n], rows);
+        if lp.status == Status::Infeasible {
+            out.status = Status::Infeasible;
+        }
+    }
     finish(out, n, s)
 }
 
@@ -190,7 +227,11 @@ fn finish(out: ConicOutcome, n: usize, s: f64) -> Solution {
             iterations: out.iterations,
         }
     } else {
-        let status = if out.status.has_tensions() { Status::NumericalError } else { out.status };
+        let status = if out.status.has_tensions() {
+            Status::NumericalError
+        } else {
+            out.status
+        };
         Solution::failed(n, status, out.iterations)
     }
 }

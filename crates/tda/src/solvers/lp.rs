@@ -64,7 +64,16 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
         }
         z[rhs] -= t[k * cols + rhs];
     }
-    match run(&mut t, &mut z, &mut basis, d, cols, m, &mut pivots, max_pivots) {
+    match run(
+        &mut t,
+        &mut z,
+        &mut basis,
+        d,
+        cols,
+        m,
+        &mut pivots,
+        max_pivots,
+    ) {
         Run::Optimal => {}
         Run::Unbounded => return LpOutcome::Numerical,
         Run::Limit => return LpOutcome::IterationLimit,
@@ -85,9 +94,7 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
     }
     // Phase 2: minimize bᵀu (scaled).
     let mut z = vec![0.0; cols];
-    for j in 0..m {
-        z[j] = cost_b[j];
-    }
+    z[..m].copy_from_slice(&cost_b);
     for k in 0..d {
         let cb = if basis[k] < m { cost_b[basis[k]] } else { 0.0 };
         if cb != 0.0 {
@@ -96,7 +103,16 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
             }
         }
     }
-    match run(&mut t, &mut z, &mut basis, d, cols, m, &mut pivots, max_pivots) {
+    match run(
+        &mut t,
+        &mut z,
+        &mut basis,
+        d,
+        cols,
+        m,
+        &mut pivots,
+        max_pivots,
+    ) {
         Run::Optimal => {}
         Run::Unbounded => return LpOutcome::Infeasible { pivots },
         Run::Limit => return LpOutcome::IterationLimit,
@@ -247,7 +263,9 @@ mod tests {
         // Random bounded 2-D LPs against enumerating all constraint-pair intersections.
         let mut seed = 7u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
         };
         for _ in 0..200 {

@@ -15,7 +15,9 @@ use crate::Status;
 use nalgebra::{DMatrix, DVector};
 
 /// Newton stops when the squared Newton decrement falls below this fraction of the objective.
-const NEWTON_DECREMENT_TOL: f64 = 1e-22;
+const NEWTON_DECREMENT_TOL: f64 = 1e-24;
+/// Below this squared decrement (relative), Newton takes full steps without a line search.
+const QUADRATIC_REGION: f64 = 1e-8;
 /// Newton iteration limit (p = 1000 from a good start needs a few dozen).
 const NEWTON_MAX_ITER: u32 = 400;
 
@@ -40,7 +42,13 @@ impl Limits {
     }
 
     /// Appends `f_p + N λ ≥ lo` (as `−N_i λ ≤ f_p,i − lo_i`) for every cable, relaxed by `slack`.
-    pub fn push_lower(&mut self, particular: &DVector<f64>, basis: &DMatrix<f64>, lo: &DVector<f64>, slack: f64) {
+    pub fn push_lower(
+        &mut self,
+        particular: &DVector<f64>,
+        basis: &DMatrix<f64>,
+        lo: &DVector<f64>,
+        slack: f64,
+    ) {
         for i in 0..basis.nrows() {
             self.g.extend(basis.row(i).iter().map(|v| -v));
             self.h.push(particular[i] - lo[i] + slack);
@@ -48,7 +56,13 @@ impl Limits {
     }
 
     /// Appends `f_p + N λ ≤ hi` for every cable, relaxed by `slack`.
-    pub fn push_upper(&mut self, particular: &DVector<f64>, basis: &DMatrix<f64>, hi: &DVector<f64>, slack: f64) {
+    pub fn push_upper(
+        &mut self,
+        particular: &DVector<f64>,
+        basis: &DMatrix<f64>,
+        hi: &DVector<f64>,
+        slack: f64,
+    ) {
         for i in 0..basis.nrows() {
             self.g.extend(basis.row(i).iter().copied());
             self.h.push(hi[i] - particular[i] + slack);
@@ -61,7 +75,12 @@ impl Limits {
 
     fn violation(&self, i: usize, lambda: &DVector<f64>) -> f64 {
         let r = lambda.len();
-        self.row(i, r).iter().zip(lambda.iter()).map(|(g, l)| g * l).sum::<f64>() - self.h[i]
+        self.row(i, r)
+            .iter()
+            .zip(lambda.iter())
+            .map(|(g, l)| g * l)
+            .sum::<f64>()
+            - self.h[i]
     }
 }
 
@@ -92,7 +111,11 @@ pub fn pnorm(y: &DVector<f64>, p: f64) -> f64 {
     if p.is_infinite() || s == 0.0 {
         return s;
     }
-    s * y.iter().map(|v| (v.abs() / s).powf(p)).sum::<f64>().powf(1.0 / p)
+    s * y
+        .iter()
+        .map(|v| (v.abs() / s).powf(p))
+        .sum::<f64>()
+        .powf(1.0 / p)
 }
 
 /// Σ|u_i|^p, its gradient and Hessian in λ, with u = (a + N λ)/s.
@@ -138,10 +161,17 @@ fn objective(a: &DVector<f64>, n: &DMatrix<f64>, lambda: &DVector<f64>, p: f64, 
 }
 
 /// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton.
-pub fn pnorm_unconstrained(a: &DVector<f64>, n: &DMatrix<f64>, p: f64, start: &DVector<f64>) -> LambdaOutcome {
+pub fn pnorm_unconstrained(
+    a: &DVector<f64>,
+    n: &DMatrix<f64>,
+    p: f64,
+    start: &DVector<f64>,
+) -> LambdaOutcome {
     let r = n.ncols();
     let mut lambda = start.clone();
-    let s = (a + n * &lambda).iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+    let s = (a + n * &lambda)
+        .iter()
+        .fold(0.0f64, |acc, v| acc.max(v.abs()));
     if s == 0.0 {
         return LambdaOutcome {
             lambda,
@@ -149,12 +179,17 @@ pub fn pnorm_unconstrained(a: &DVector<f64>, n: &DMatrix<f64>, p: f64, start: &D
             iterations: 0,
         };
     }
+    let mut polishing = 0;
     for it in 0..NEWTON_MAX_ITER {
         let (value, grad, hess) = derivatives(a, n, &lambda, p, s);
         let Some(chol) = hess.cholesky() else {
             // Singular Hessian: y = 0 on every cable with curvature, i.e. the minimum 0 is hit.
             return if value <= 1e-300 {
-                LambdaOutcome { lambda, status: Status::Solved, iterations: it }
+                LambdaOutcome {
+                    lambda,
+                    status: Status::Solved,
+                    iterations: it,
+                }
             } else {
                 LambdaOutcome::failed(r, Status::NumericalError, it)
             };
@@ -164,8 +199,19 @@ pub fn pnorm_unconstrained(a: &DVector<f64>, n: &DMatrix<f64>, p: f64, start: &D
         if !decrement.is_finite() {
             return LambdaOutcome::failed(r, Status::NumericalError, it);
         }
-        if decrement <= NEWTON_DECREMENT_TOL * value.max(1e-300) {
-            return LambdaOutcome { lambda, status: Status::Solved, iterations: it };
+        if decrement <= NEWTON_DECREMENT_TOL * value.max(1e-300) || polishing >= 3 {
+            return LambdaOutcome {
+                lambda,
+                status: Status::Solved,
+                iterations: it,
+            };
+        }
+        if decrement <= QUADRATIC_REGION * value {
+            // Inside the quadratic region the full step is right; the objective can no longer
+            // show a decrease above rounding, so no line search.
+            lambda += step;
+            polishing += 1;
+            continue;
         }
         // Armijo backtracking.
         let mut t = 1.0;
@@ -173,7 +219,7 @@ pub fn pnorm_unconstrained(a: &DVector<f64>, n: &DMatrix<f64>, p: f64, start: &D
         for _ in 0..60 {
             let trial = &lambda + &step * t;
             let v = objective(a, n, &trial, p, s);
-            if v.is_finite() && v <= value - 0.25 * t * decrement {
+            if v.is_finite() && v < value && v <= value - 0.25 * t * decrement {
                 lambda = trial;
                 accepted = true;
                 break;
@@ -181,8 +227,7 @@ pub fn pnorm_unconstrained(a: &DVector<f64>, n: &DMatrix<f64>, p: f64, start: &D
             t *= 0.5;
         }
         if !accepted {
-            // No decrease representable in floating point: we are at the minimum to rounding.
-            return LambdaOutcome { lambda, status: Status::Solved, iterations: it + 1 };
+            return LambdaOutcome::failed(r, Status::NumericalError, it + 1);
         }
     }
     LambdaOutcome::failed(r, Status::MaxIterations, NEWTON_MAX_ITER)
@@ -211,7 +256,10 @@ pub fn pnorm_polygon(
     let Some(poly) = polygon(limits, a, 1e4) else {
         return LambdaOutcome::failed(2, Status::Infeasible, iterations);
     };
-    let s = (a + n * &free.lambda).iter().fold(0.0f64, |acc, v| acc.max(v.abs())).max(1e-300);
+    let s = (a + n * &free.lambda)
+        .iter()
+        .fold(0.0f64, |acc, v| acc.max(v.abs()))
+        .max(1e-300);
     let k = poly.vertices.len();
     let mut best: Option<(f64, DVector<f64>, usize, f64)> = None;
     for pass in 0..2 {
@@ -239,9 +287,15 @@ pub fn pnorm_polygon(
     let prev = (e + k - 1) % k;
     let next = (e + 1) % k;
     let active: Vec<usize> = if t <= 1e-12 {
-        [poly.labels[prev], poly.labels[e]].into_iter().flatten().collect()
+        [poly.labels[prev], poly.labels[e]]
+            .into_iter()
+            .flatten()
+            .collect()
     } else if t >= 1.0 - 1e-12 {
-        [poly.labels[e], poly.labels[next]].into_iter().flatten().collect()
+        [poly.labels[e], poly.labels[next]]
+            .into_iter()
+            .flatten()
+            .collect()
     } else {
         poly.labels[e].into_iter().collect()
     };
@@ -267,7 +321,13 @@ pub fn polygon(limits: &Limits, a: &DVector<f64>, box_factor: f64) -> Option<Pol
             }
             continue;
         }
-        poly.clip(&HalfPlane { a: [row[0], row[1]], b: limits.h[i] }, i);
+        poly.clip(
+            &HalfPlane {
+                a: [row[0], row[1]],
+                b: limits.h[i],
+            },
+            i,
+        );
         if poly.is_empty() {
             return None;
         }
@@ -345,7 +405,11 @@ fn minimize_on_segment(
             return (0.5 * (lo + hi), it + 3);
         }
         let newton = t - g / h;
-        t = if h > 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        t = if h > 0.0 && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
         // Newton converged when the step is at rounding level.
         if (newton - t).abs() < f64::EPSILON && (g / h).abs() <= 1e-15 * (1.0 + t.abs()) {
             return (t, it + 3);
@@ -405,7 +469,10 @@ pub fn feasible(limits: &Limits, r: usize) -> (bool, u32) {
         let zero = DVector::zeros(2);
         // A box-limited λ satisfies ‖λ‖ = ‖f − f_p‖ ≤ √m · max|h|: the square contains it.
         let factor = 2.0 * (limits.len() as f64).sqrt();
-        (polygon(limits, &zero, factor).is_some(), limits.len() as u32)
+        (
+            polygon(limits, &zero, factor).is_some(),
+            limits.len() as u32,
+        )
     } else {
         match lp::minimize(&vec![0.0; r], &limits.g, &limits.h) {
             LpOutcome::Optimal { pivots, .. } => (true, pivots),

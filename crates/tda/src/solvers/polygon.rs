@@ -60,12 +60,17 @@ impl Polygon {
             let (vp, vq) = (vals[i], vals[j]);
             if vp <= 0.0 {
                 vertices.push(p);
-                labels.push(self.labels[i]);
-                if vq > 0.0 {
-                    vertices.push(lerp(p, q, vp / (vp - vq)));
+                if vq > 0.0 && vp == 0.0 {
+                    // p lies on the cut: the polygon leaves it along the new edge.
                     labels.push(Some(label));
+                } else {
+                    labels.push(self.labels[i]);
+                    if vq > 0.0 {
+                        vertices.push(lerp(p, q, vp / (vp - vq)));
+                        labels.push(Some(label));
+                    }
                 }
-            } else if vq <= 0.0 {
+            } else if vq < 0.0 {
                 vertices.push(lerp(p, q, vp / (vp - vq)));
                 labels.push(self.labels[i]);
             }
@@ -84,7 +89,10 @@ impl Polygon {
         let (mut area, mut cx, mut cy) = (0.0, 0.0, 0.0);
         for i in 1..k - 1 {
             let p = [self.vertices[i][0] - o[0], self.vertices[i][1] - o[1]];
-            let q = [self.vertices[i + 1][0] - o[0], self.vertices[i + 1][1] - o[1]];
+            let q = [
+                self.vertices[i + 1][0] - o[0],
+                self.vertices[i + 1][1] - o[1],
+            ];
             let cross = p[0] * q[1] - p[1] * q[0];
             area += cross;
             cx += cross * (p[0] + q[0]);
@@ -108,12 +116,24 @@ mod tests {
     #[test]
     fn clipping_a_square_by_a_diagonal_leaves_a_labelled_triangle() {
         let mut poly = Polygon::square([0.0, 0.0], 1.0);
-        poly.clip(&HalfPlane { a: [1.0, 1.0], b: 0.0 }, 7);
+        poly.clip(
+            &HalfPlane {
+                a: [1.0, 1.0],
+                b: 0.0,
+            },
+            7,
+        );
         assert_eq!(poly.vertices.len(), 3);
         assert_eq!(poly.labels.iter().filter(|l| **l == Some(7)).count(), 1);
         let c = poly.centroid().unwrap();
         assert!((c[0] + 1.0 / 3.0).abs() < 1e-12 && (c[1] + 1.0 / 3.0).abs() < 1e-12);
-        poly.clip(&HalfPlane { a: [-1.0, -1.0], b: -0.5 }, 8);
+        poly.clip(
+            &HalfPlane {
+                a: [-1.0, -1.0],
+                b: -0.5,
+            },
+            8,
+        );
         assert!(poly.is_empty());
     }
 }
