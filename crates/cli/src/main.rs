@@ -1,1 +1,115 @@
-fn main() {}
+//! The `cablebench` command line: validate experiments, run them, list methods, report.
+//!
+//! Exit codes: 0 success, 1 run failure (IO, Parquet), 2 invalid input.
+
+use anyhow::Result;
+use cablebench_experiment::ExperimentError;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Benchmark tension-distribution methods of cable-driven parallel robots.
+///
+/// An experiment file (YAML) names robots, pose sets and method families; `run` solves every
+/// combination and writes Parquet results; `report` turns results into tables and charts.
+#[derive(Parser)]
+#[command(name = "cablebench", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check experiment files without running them.
+    Validate {
+        /// Experiment files (`experiments/*.yaml`).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Run an experiment and write results/<name>/{poses,summary}.parquet and manifest.json.
+    Run {
+        /// Experiment file.
+        file: PathBuf,
+        /// Output folder (default: results/<experiment name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Overwrite existing results.
+        #[arg(long)]
+        force: bool,
+    },
+    /// List the registered method families and their parameters.
+    ListMethods,
+    /// Print the JSON Schema of experiment files (for editor validation and completion).
+    Schema,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match dispatch(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            if let Some(e) = err.downcast_ref::<ExperimentError>() {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            } else {
+                eprintln!("error: {err:#}");
+                ExitCode::from(1)
+            }
+        }
+    }
+}
+
+fn dispatch(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Validate { files } => {
+            for file in files {
+                let plan = cablebench_experiment::validate(&file)?;
+                println!(
+                    "{}: ok ({} robot(s), {} pose set(s), {} poses, {} methods + static-workspace)",
+                    file.display(),
+                    plan.robots.len(),
+                    plan.pose_sets.len(),
+                    plan.pose_count(),
+                    plan.methods.len()
+                );
+            }
+            Ok(())
+        }
+        Command::Run { file, out, threads, force } => {
+            let plan = cablebench_experiment::load(&file)?;
+            let out_dir = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
+            let options = cablebench_runner::RunOptions { out_dir: out_dir.clone(), threads, force, progress: true };
+            let manifest = cablebench_runner::run(&plan, &options)?;
+            println!(
+                "{}: {} poses x {} methods = {} rows in {:.1} s on {} threads -> {}",
+                plan.name,
+                manifest.poses,
+                manifest.methods,
+                manifest.rows,
+                manifest.solve_seconds,
+                manifest.threads,
+                out_dir.display()
+            );
+            Ok(())
+        }
+        Command::ListMethods => {
+            for fam in cablebench_tda::REGISTRY {
+                println!("{}\n    {}", fam.name(), fam.summary());
+                for p in fam.params() {
+                    let default = p.default.map(|d| format!(" (default {d})")).unwrap_or_default();
+                    println!("    {}: {}{default}", p.name, p.summary);
+                }
+            }
+            println!("static-workspace\n    always run: is there any f with f_min <= f <= f_max and W f = w (Eq. 9)?");
+            Ok(())
+        }
+        Command::Schema => {
+            println!("{}", serde_json::to_string_pretty(&cablebench_experiment::json_schema())?);
+            Ok(())
+        }
+    }
+}

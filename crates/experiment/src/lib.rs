@@ -1,1 +1,17 @@
-//! placeholder
+//! Versioned YAML experiment files: schema, validation and expansion into a [`Plan`].
+//!
+//! An experiment (`version: 1`) declares robots (by file or inline), pose sets (box grids,
+//! 2-D slices, explicit lists), method families whose list-valued parameters expand to a
+//! cartesian product, the admissibility tolerance and optional published reference values.
+//! Every error names the file, the line and column, and what was expected; unknown fields
+//! are errors. The YAML crate is used only in [`load`] and [`schema`] so it can be swapped.
+
+mod error;
+mod grid;
+mod plan;
+mod schema;
+
+pub use error::ExperimentError;
+pub use grid::{axis_values, Convention};
+pub use plan::{load, validate, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, MAX_POSES};
+pub use schema::{json_schema, ExperimentFile, RobotFile};

@@ -20,4 +20,4 @@ pub use robot::{Robot, RobotSpec};
 pub use statics::{cable_lengths, required_wrench, wrench_matrix, WrenchMatrix};
 
 /// Re-exported so that downstream crates name the same vector types.
-pub use nalgebra::{UnitQuaternion, Vector3, Vector6};
+pub use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};

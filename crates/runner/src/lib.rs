@@ -1,1 +1,42 @@
-//! placeholder
+//! Runs a [`Plan`](cablebench_experiment::Plan): per pose, builds W once, runs the
+//! static-workspace test and every method, in parallel over poses (rayon), timing each solve,
+//! and writes `poses.parquet`, `summary.parquet` and `manifest.json` atomically.
+
+mod execute;
+mod manifest;
+mod progress;
+mod write;
+
+pub use execute::{execute, MethodRow, PoseOutcome, RunOutput, STATIC_WORKSPACE};
+pub use manifest::Manifest;
+pub use write::{run, summarize, RunOptions, SummaryRow};
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// What can stop a run.
+#[derive(Debug, Error)]
+pub enum RunnerError {
+    /// Results exist and `--force` was not given.
+    #[error("{0} already holds results; pass --force to overwrite them")]
+    Exists(PathBuf),
+    /// A file or folder could not be written.
+    #[error("cannot write {path}: {source}")]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Building or writing a Parquet table failed.
+    #[error("cannot write Parquet file {path}: {message}")]
+    Parquet {
+        /// The path.
+        path: PathBuf,
+        /// The cause.
+        message: String,
+    },
+    /// The thread pool could not be built.
+    #[error("cannot start {0} worker threads")]
+    Threads(usize),
+}

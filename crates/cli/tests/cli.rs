@@ -1,0 +1,111 @@
+//! End-to-end tests of the `cablebench` binary: bad-input fixtures, a small run, reading the
+//! Parquet files back through polars' reader, determinism and refusal to overwrite.
+
+use polars::prelude::*;
+use polars_io::prelude::*;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn cablebench(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cablebench")).args(args).current_dir(repo()).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn every_bad_fixture_fails_with_its_stated_message_and_location() {
+    let dir = repo().join("tests/fixtures/bad");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expect = text.lines().next().and_then(|l| l.strip_prefix("# expect: ")).expect("first line states the message");
+        let rel = format!("tests/fixtures/bad/{}", path.file_name().unwrap().to_string_lossy());
+        let (code, _, stderr) = cablebench(&["validate", &rel]);
+        assert_eq!(code, 2, "{rel}: exit code {code}, stderr {stderr}");
+        assert!(stderr.contains(expect), "{rel}: expected `{expect}` in\n{stderr}");
+        // file:line:column: message
+        let located = stderr.split(".yaml:").nth(1).and_then(|rest| rest.split(':').next()).is_some_and(|l| l.parse::<usize>().is_ok());
+        assert!(located, "{rel}: no line number in {stderr}");
+        assert!(!stderr.contains("panicked"), "{rel}: {stderr}");
+        count += 1;
+    }
+    assert!(count >= 12);
+}
+
+fn read(path: &Path) -> DataFrame {
+    ParquetReader::new(std::fs::File::open(path).unwrap()).finish().unwrap()
+}
+
+#[test]
+fn run_writes_three_files_that_read_back_with_the_right_schema() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("tiny");
+    let out_s = out.to_str().unwrap();
+    let (code, stdout, stderr) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s, "--threads", "2"]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let poses = read(&out.join("poses.parquet"));
+    // 5 × 3 × 3 poses, 4 methods + the static-workspace test.
+    assert_eq!(poses.height(), 45 * 5);
+    let schema = poses.schema();
+    assert_eq!(schema.get("pose_id"), Some(&DataType::UInt32));
+    assert_eq!(schema.get("p"), Some(&DataType::Float64));
+    assert_eq!(schema.get("admissible"), Some(&DataType::Boolean));
+    assert_eq!(schema.get("tensions"), Some(&DataType::List(Box::new(DataType::Float64))));
+    assert_eq!(schema.get("time_ns"), Some(&DataType::UInt64));
+    for col in ["robot", "pose_set", "x", "y", "z", "roll", "pitch", "yaw", "method", "objective", "constraint", "reference", "status", "mu", "residual", "iterations"] {
+        assert!(schema.get(col).is_some(), "missing column {col}");
+    }
+    let p = poses.column("p").unwrap().f64().unwrap().clone();
+    assert!(p.into_iter().any(|v| v == Some(f64::INFINITY)));
+    let summary = read(&out.join("summary.parquet"));
+    assert_eq!(summary.height(), 5);
+    let manifest: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["poses"], 45);
+    assert_eq!(manifest["rows"], 225);
+    assert_eq!(manifest["experiment_sha256"].as_str().unwrap().len(), 64);
+
+    // Refuses to overwrite without --force.
+    let (code, _, stderr) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--force"), "{stderr}");
+
+    // Same content on a second run (timing aside), with another thread count.
+    let (code, _, _) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s, "--force", "--threads", "1"]);
+    assert_eq!(code, 0);
+    let again = read(&out.join("poses.parquet"));
+    let strip = |df: &DataFrame| df.drop("time_ns").unwrap();
+    assert!(strip(&poses).equals_missing(&strip(&again)));
+}
+
+#[test]
+fn an_unwritable_output_folder_is_a_clear_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("not-a-folder");
+    std::fs::write(&file, b"x").unwrap();
+    let out = file.join("results");
+    let (code, _, stderr) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("cannot write") && stderr.contains("not-a-folder"), "{stderr}");
+}
+
+#[test]
+fn list_methods_and_schema_describe_the_registry() {
+    let (code, stdout, _) = cablebench(&["list-methods"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("pnorm") && stdout.contains("barycenter") && stdout.contains("static-workspace"));
+    let (code, stdout, _) = cablebench(&["schema"]);
+    assert_eq!(code, 0);
+    let schema: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert!(schema.to_string().contains("pose_sets"));
+}
+
+#[test]
+fn the_shipped_experiments_validate() {
+    let (code, stdout, stderr) = cablebench(&["validate", "experiments/paper.yaml"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("44 methods") || stdout.contains("44"), "{stdout}");
+}

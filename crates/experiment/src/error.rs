@@ -1,0 +1,56 @@
+//! The experiment error: always a file, usually a line and column, and a message.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// An invalid experiment or robot file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentError {
+    /// The file at fault.
+    pub file: PathBuf,
+    /// 1-based line and column, when known.
+    pub location: Option<(usize, usize)>,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+impl ExperimentError {
+    /// An error at a known location.
+    pub fn at(file: impl Into<PathBuf>, location: Option<(usize, usize)>, message: impl Into<String>) -> Self {
+        ExperimentError { file: file.into(), location, message: message.into() }
+    }
+
+    /// An error located at the first occurrence of `needle` in `source` (for checks that run
+    /// after parsing, when the YAML parser's positions are gone).
+    pub fn near(file: impl Into<PathBuf>, source: &str, needle: &str, message: impl Into<String>) -> Self {
+        ExperimentError { file: file.into(), location: find(source, needle), message: message.into() }
+    }
+
+    pub(crate) fn from_yaml(file: impl Into<PathBuf>, err: &serde_yaml::Error) -> Self {
+        let location = err.location().map(|l| (l.line(), l.column()));
+        // serde_yaml appends " at line X column Y"; we print the location in front instead.
+        let mut message = err.to_string();
+        if let Some(pos) = message.find(" at line ") {
+            message.truncate(pos);
+        }
+        ExperimentError { file: file.into(), location, message }
+    }
+}
+
+fn find(source: &str, needle: &str) -> Option<(usize, usize)> {
+    source
+        .lines()
+        .enumerate()
+        .find_map(|(i, line)| line.find(needle).map(|c| (i + 1, c + 1)))
+}
+
+impl fmt::Display for ExperimentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.location {
+            Some((line, col)) => write!(f, "{}:{line}:{col}: {}", self.file.display(), self.message),
+            None => write!(f, "{}: {}", self.file.display(), self.message),
+        }
+    }
+}
+
+impl std::error::Error for ExperimentError {}

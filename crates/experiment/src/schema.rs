@@ -1,0 +1,452 @@
+//! The serde types of experiment and robot files (format version 1) and their JSON Schema.
+//!
+//! Numeric newtypes validate while parsing, so a NaN or a non-positive step is reported at its
+//! own line and column by the YAML parser.
+
+use crate::grid::Convention;
+use cablebench_tda::{ParamMap, ParamValue, REGISTRY};
+use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
+use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde::Deserialize;
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// A finite number (NaN and infinities are rejected where they appear).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Finite(pub f64);
+
+impl<'de> Deserialize<'de> for Finite {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = f64::deserialize(d)?;
+        if v.is_finite() {
+            Ok(Finite(v))
+        } else {
+            Err(de::Error::custom(format!("expected a finite number, found {v}")))
+        }
+    }
+}
+
+impl JsonSchema for Finite {
+    fn schema_name() -> Cow<'static, str> {
+        "Finite".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({ "type": "number" })
+    }
+}
+
+/// A finite number > 0 (steps, tolerances).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Positive(pub f64);
+
+impl<'de> Deserialize<'de> for Positive {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = f64::deserialize(d)?;
+        if v.is_finite() && v > 0.0 {
+            Ok(Positive(v))
+        } else {
+            Err(de::Error::custom(format!("expected a finite number > 0, found {v}")))
+        }
+    }
+}
+
+impl JsonSchema for Positive {
+    fn schema_name() -> Cow<'static, str> {
+        "Positive".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({ "type": "number", "exclusiveMinimum": 0 })
+    }
+}
+
+/// The format version; only 1 exists.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Version;
+
+impl<'de> Deserialize<'de> for Version {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match u32::deserialize(d)? {
+            1 => Ok(Version),
+            v => Err(de::Error::custom(format!("unsupported format version {v}; this cablebench reads version 1"))),
+        }
+    }
+}
+
+impl JsonSchema for Version {
+    fn schema_name() -> Cow<'static, str> {
+        "Version".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({ "const": 1 })
+    }
+}
+
+/// Per-cable limits: one number for every cable, or a list with one entry per cable.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Limits {
+    /// The same value for every cable.
+    All(f64),
+    /// One value per cable.
+    Each(Vec<f64>),
+}
+
+impl Limits {
+    /// The per-cable vector for `n` cables, `None` when a list has the wrong length.
+    pub fn expand(&self, n: usize) -> Option<Vec<f64>> {
+        match self {
+            Limits::All(v) => Some(vec![*v; n]),
+            Limits::Each(list) => (list.len() == n).then(|| list.clone()),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Limits {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Limits;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number or a list of numbers (one per cable)")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Limits, E> {
+                if v.is_finite() {
+                    Ok(Limits::All(v))
+                } else {
+                    Err(E::custom(format!("expected a finite number, found {v}")))
+                }
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Limits, E> {
+                Ok(Limits::All(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Limits, E> {
+                Ok(Limits::All(v as f64))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Limits, A::Error> {
+                let mut out = Vec::new();
+                while let Some(Finite(v)) = seq.next_element()? {
+                    out.push(v);
+                }
+                Ok(Limits::Each(out))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl JsonSchema for Limits {
+    fn schema_name() -> Cow<'static, str> {
+        "Limits".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({ "oneOf": [ { "type": "number" }, { "type": "array", "items": { "type": "number" } } ] })
+    }
+}
+
+/// A robot file (`experiments/robots/*.yaml`), or an inline robot.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RobotFile {
+    /// Format version, 1.
+    pub version: Version,
+    /// Display name.
+    pub name: String,
+    /// Free text: source of the data, units.
+    #[serde(default)]
+    pub description: String,
+    /// Cable exit points G_i, world frame, one `[x, y, z]` per cable.
+    pub anchors: Vec<[Finite; 3]>,
+    /// Attachment points M_i⁰, platform frame, one per cable.
+    pub attachments: Vec<[Finite; 3]>,
+    /// Platform plus payload mass.
+    pub mass: Finite,
+    /// Centre of mass in the platform frame (default: at P).
+    #[serde(default)]
+    pub center_of_mass: Option<[Finite; 3]>,
+    /// Lower tension limits.
+    pub tension_min: Limits,
+    /// Upper tension limits.
+    pub tension_max: Limits,
+    /// Gravity vector (default `[0, 0, -1]`: forces in kilogram-force, as in the paper).
+    #[serde(default)]
+    pub gravity: Option<[Finite; 3]>,
+    /// Extra external wrench at P, `[fx, fy, fz, mx, my, mz]` (default zero).
+    #[serde(default)]
+    pub external_wrench: Option<[Finite; 6]>,
+}
+
+/// A robot of an experiment: a file or an inline description, with optional overrides.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RobotEntry {
+    /// Identifier used in result files.
+    pub id: String,
+    /// Robot file, relative to the experiment file.
+    #[serde(default)]
+    pub file: Option<String>,
+    /// Inline robot description (instead of `file`).
+    #[serde(default)]
+    pub inline: Option<RobotFile>,
+    /// Overrides the robot's mass (payload).
+    #[serde(default)]
+    pub mass: Option<Finite>,
+    /// Overrides the lower tension limits.
+    #[serde(default)]
+    pub tension_min: Option<Limits>,
+    /// Overrides the upper tension limits.
+    #[serde(default)]
+    pub tension_max: Option<Limits>,
+    /// Overrides the external wrench.
+    #[serde(default)]
+    pub external_wrench: Option<[Finite; 6]>,
+}
+
+/// One axis of a grid.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    /// Lower end.
+    pub min: Finite,
+    /// Upper end.
+    pub max: Finite,
+    /// Points for `linspace`.
+    #[serde(default)]
+    pub count: Option<usize>,
+}
+
+/// A fixed platform orientation.
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Orientation {
+    /// Roll, pitch, yaw in degrees: Q = Rz(yaw) Ry(pitch) Rx(roll).
+    #[serde(default)]
+    pub rpy_deg: Option<[Finite; 3]>,
+    /// Unit quaternion `[w, x, y, z]` (normalized on load).
+    #[serde(default)]
+    pub quaternion: Option<[Finite; 4]>,
+}
+
+/// One explicit pose.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PoseEntry {
+    /// Position of P, metres.
+    pub position: [Finite; 3],
+    /// Roll, pitch, yaw in degrees (default identity).
+    #[serde(default)]
+    pub rpy_deg: Option<[Finite; 3]>,
+    /// Unit quaternion `[w, x, y, z]` (instead of `rpy_deg`).
+    #[serde(default)]
+    pub quaternion: Option<[Finite; 4]>,
+}
+
+/// A set of poses.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum PoseSetSpec {
+    /// A 3-D grid over a box at a fixed orientation (the Cartesian workspace C).
+    Box {
+        /// Name used in result files.
+        name: String,
+        /// x range.
+        x: Axis,
+        /// y range.
+        y: Axis,
+        /// z range.
+        z: Axis,
+        /// Grid step (all axes) unless `convention: linspace`.
+        #[serde(default)]
+        step: Option<Positive>,
+        /// Grid convention (default `colon`).
+        #[serde(default)]
+        convention: Option<Convention>,
+        /// Fixed orientation (default identity).
+        #[serde(default)]
+        orientation: Option<Orientation>,
+    },
+    /// A 2-D grid at fixed height z, for workspace figures.
+    Slice {
+        /// Name used in result files.
+        name: String,
+        /// x range.
+        x: Axis,
+        /// y range.
+        y: Axis,
+        /// Height of the slice.
+        z: Finite,
+        /// Grid step unless `convention: linspace`.
+        #[serde(default)]
+        step: Option<Positive>,
+        /// Grid convention (default `colon`).
+        #[serde(default)]
+        convention: Option<Convention>,
+        /// Fixed orientation (default identity).
+        #[serde(default)]
+        orientation: Option<Orientation>,
+    },
+    /// Explicit poses.
+    List {
+        /// Name used in result files.
+        name: String,
+        /// The poses.
+        poses: Vec<PoseEntry>,
+    },
+}
+
+/// A method family with parameters; list values expand to a cartesian product.
+#[derive(Debug, Clone)]
+pub struct MethodEntry {
+    /// Family name from the registry.
+    pub family: String,
+    /// Expanded scalar parameter sets, already validated by the family.
+    pub variants: Vec<ParamMap>,
+}
+
+fn scalar<E: de::Error>(v: &serde_yaml::Value) -> Result<ParamValue, E> {
+    match v {
+        serde_yaml::Value::Number(n) => n
+            .as_f64()
+            .filter(|x| !x.is_nan())
+            .map(ParamValue::Number)
+            .ok_or_else(|| E::custom("expected a number")),
+        serde_yaml::Value::String(s) => Ok(ParamValue::Text(s.clone())),
+        serde_yaml::Value::Bool(b) => Ok(ParamValue::Text(b.to_string())),
+        _ => Err(E::custom("expected a number, a word or a list of them")),
+    }
+}
+
+impl<'de> Deserialize<'de> for MethodEntry {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = MethodEntry;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a method: `family: NAME` and its parameters")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<MethodEntry, A::Error> {
+                let mut family: Option<String> = None;
+                let mut lists: BTreeMap<String, Vec<ParamValue>> = BTreeMap::new();
+                while let Some(key) = map.next_key::<String>()? {
+                    let value: serde_yaml::Value = map.next_value()?;
+                    if key == "family" {
+                        family = Some(value.as_str().ok_or_else(|| de::Error::custom("`family` must be a name"))?.to_string());
+                        continue;
+                    }
+                    let values = match &value {
+                        serde_yaml::Value::Sequence(items) => {
+                            if items.is_empty() {
+                                return Err(de::Error::custom(format!("parameter `{key}` is an empty list")));
+                            }
+                            items.iter().map(scalar).collect::<Result<Vec<_>, _>>()?
+                        }
+                        other => vec![scalar(other)?],
+                    };
+                    lists.insert(key, values);
+                }
+                let family = family.ok_or_else(|| de::Error::missing_field("family"))?;
+                let fam = cablebench_tda::family(&family).map_err(de::Error::custom)?;
+                let mut variants = vec![ParamMap::new()];
+                for (key, values) in &lists {
+                    variants = variants
+                        .into_iter()
+                        .flat_map(|base| {
+                            values.iter().map(move |v| {
+                                let mut m = base.clone();
+                                m.insert(key.clone(), v.clone());
+                                m
+                            })
+                        })
+                        .collect();
+                }
+                for params in &variants {
+                    fam.build(params).map_err(de::Error::custom)?;
+                }
+                Ok(MethodEntry { family, variants })
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+impl JsonSchema for MethodEntry {
+    fn schema_name() -> Cow<'static, str> {
+        "MethodEntry".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        let families: Vec<&str> = REGISTRY.iter().map(|f| f.name()).collect();
+        let scalar = json_schema!({ "type": ["number", "string"] });
+        let mut properties = serde_json::Map::new();
+        properties.insert("family".into(), serde_json::json!({ "enum": families, "description": "method family (see `cablebench list-methods`)" }));
+        for fam in REGISTRY {
+            for p in fam.params() {
+                let mut one = serde_json::json!({ "description": format!("{}: {}", fam.name(), p.summary) });
+                if !p.choices.is_empty() {
+                    one["anyOf"] = serde_json::json!([ { "enum": p.choices }, { "type": "array", "items": { "enum": p.choices } } ]);
+                } else {
+                    one["anyOf"] = serde_json::json!([ scalar, { "type": "array", "items": scalar } ]);
+                }
+                properties.insert(p.name.into(), one);
+            }
+        }
+        json_schema!({ "type": "object", "required": ["family"], "properties": properties, "additionalProperties": false })
+    }
+}
+
+/// Published reference values for one method.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PublishedEntry {
+    /// Admissible percentage of the grid.
+    #[serde(default)]
+    pub percent: Option<Finite>,
+    /// Force-distribution index μ (Eq. 14).
+    #[serde(default)]
+    pub mu: Option<Finite>,
+}
+
+/// Published values to put beside ours in reports.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PublishedSpec {
+    /// Where the numbers come from.
+    pub source: String,
+    /// The pose set the values refer to.
+    pub pose_set: String,
+    /// Static workspace percentage.
+    #[serde(default)]
+    pub static_workspace: Option<Finite>,
+    /// Values by canonical method id.
+    #[serde(default)]
+    pub methods: BTreeMap<String, PublishedEntry>,
+}
+
+/// An experiment file (`experiments/*.yaml`).
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentFile {
+    /// Format version, 1.
+    pub version: Version,
+    /// Name: the results and report folder.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Robots to run.
+    pub robots: Vec<RobotEntry>,
+    /// Pose sets to run.
+    pub pose_sets: Vec<PoseSetSpec>,
+    /// Method families; the static-workspace test always runs.
+    pub methods: Vec<MethodEntry>,
+    /// Admissibility tolerance in the force unit (default 1e-6).
+    #[serde(default)]
+    pub tolerance: Option<Positive>,
+    /// Published values for comparison.
+    #[serde(default)]
+    pub published: Option<PublishedSpec>,
+}
+
+/// The JSON Schema of experiment files, generated from these types.
+pub fn json_schema() -> serde_json::Value {
+    let schema = schemars::schema_for!(ExperimentFile);
+    serde_json::to_value(&schema).unwrap_or(serde_json::Value::Null)
+}
