@@ -79,10 +79,20 @@ fn dispatch(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Run { file, out, threads, force } => {
+        Command::Run {
+            file,
+            out,
+            threads,
+            force,
+        } => {
             let plan = cablebench_experiment::load(&file)?;
             let out_dir = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
-            let options = cablebench_runner::RunOptions { out_dir: out_dir.clone(), threads, force, progress: true };
+            let options = cablebench_runner::RunOptions {
+                out_dir: out_dir.clone(),
+                threads,
+                force,
+                progress: true,
+            };
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(
                 "{}: {} poses x {} methods = {} rows in {:.1} s on {} threads -> {}",
@@ -100,7 +110,10 @@ fn dispatch(cli: Cli) -> Result<()> {
             for fam in cablebench_tda::REGISTRY {
                 println!("{}\n    {}", fam.name(), fam.summary());
                 for p in fam.params() {
-                    let default = p.default.map(|d| format!(" (default {d})")).unwrap_or_default();
+                    let default = p
+                        .default
+                        .map(|d| format!(" (default {d})"))
+                        .unwrap_or_default();
                     println!("    {}: {}{default}", p.name, p.summary);
                 }
             }
@@ -108,7 +121,10 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Schema => {
-            println!("{}", serde_json::to_string_pretty(&cablebench_experiment::json_schema())?);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&cablebench_experiment::json_schema())?
+            );
             Ok(())
         }
     }

@@ -11,8 +11,16 @@ fn repo() -> PathBuf {
 }
 
 fn cablebench(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_cablebench")).args(args).current_dir(repo()).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    let out = Command::new(env!("CARGO_BIN_EXE_cablebench"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 #[test]
@@ -22,13 +30,27 @@ fn every_bad_fixture_fails_with_its_stated_message_and_location() {
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
-        let expect = text.lines().next().and_then(|l| l.strip_prefix("# expect: ")).expect("first line states the message");
-        let rel = format!("tests/fixtures/bad/{}", path.file_name().unwrap().to_string_lossy());
+        let expect = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# expect: "))
+            .expect("first line states the message");
+        let rel = format!(
+            "tests/fixtures/bad/{}",
+            path.file_name().unwrap().to_string_lossy()
+        );
         let (code, _, stderr) = cablebench(&["validate", &rel]);
         assert_eq!(code, 2, "{rel}: exit code {code}, stderr {stderr}");
-        assert!(stderr.contains(expect), "{rel}: expected `{expect}` in\n{stderr}");
+        assert!(
+            stderr.contains(expect),
+            "{rel}: expected `{expect}` in\n{stderr}"
+        );
         // file:line:column: message
-        let located = stderr.split(".yaml:").nth(1).and_then(|rest| rest.split(':').next()).is_some_and(|l| l.parse::<usize>().is_ok());
+        let located = stderr
+            .split(".yaml:")
+            .nth(1)
+            .and_then(|rest| rest.split(':').next())
+            .is_some_and(|l| l.parse::<usize>().is_ok());
         assert!(located, "{rel}: no line number in {stderr}");
         assert!(!stderr.contains("panicked"), "{rel}: {stderr}");
         count += 1;
@@ -37,7 +59,9 @@ fn every_bad_fixture_fails_with_its_stated_message_and_location() {
 }
 
 fn read(path: &Path) -> DataFrame {
-    ParquetReader::new(std::fs::File::open(path).unwrap()).finish().unwrap()
+    ParquetReader::new(std::fs::File::open(path).unwrap())
+        .finish()
+        .unwrap()
 }
 
 #[test]
@@ -45,7 +69,14 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("tiny");
     let out_s = out.to_str().unwrap();
-    let (code, stdout, stderr) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s, "--threads", "2"]);
+    let (code, stdout, stderr) = cablebench(&[
+        "run",
+        "tests/fixtures/good/tiny.yaml",
+        "--out",
+        out_s,
+        "--threads",
+        "2",
+    ]);
     assert_eq!(code, 0, "{stdout}{stderr}");
     let poses = read(&out.join("poses.parquet"));
     // 5 × 3 × 3 poses, 4 methods + the static-workspace test.
@@ -54,16 +85,37 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     assert_eq!(schema.get("pose_id"), Some(&DataType::UInt32));
     assert_eq!(schema.get("p"), Some(&DataType::Float64));
     assert_eq!(schema.get("admissible"), Some(&DataType::Boolean));
-    assert_eq!(schema.get("tensions"), Some(&DataType::List(Box::new(DataType::Float64))));
+    assert_eq!(
+        schema.get("tensions"),
+        Some(&DataType::List(Box::new(DataType::Float64)))
+    );
     assert_eq!(schema.get("time_ns"), Some(&DataType::UInt64));
-    for col in ["robot", "pose_set", "x", "y", "z", "roll", "pitch", "yaw", "method", "objective", "constraint", "reference", "status", "mu", "residual", "iterations"] {
+    for col in [
+        "robot",
+        "pose_set",
+        "x",
+        "y",
+        "z",
+        "roll",
+        "pitch",
+        "yaw",
+        "method",
+        "objective",
+        "constraint",
+        "reference",
+        "status",
+        "mu",
+        "residual",
+        "iterations",
+    ] {
         assert!(schema.get(col).is_some(), "missing column {col}");
     }
     let p = poses.column("p").unwrap().f64().unwrap().clone();
     assert!(p.into_iter().any(|v| v == Some(f64::INFINITY)));
     let summary = read(&out.join("summary.parquet"));
     assert_eq!(summary.height(), 5);
-    let manifest: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["poses"], 45);
     assert_eq!(manifest["rows"], 225);
     assert_eq!(manifest["experiment_sha256"].as_str().unwrap().len(), 64);
@@ -74,7 +126,15 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     assert!(stderr.contains("--force"), "{stderr}");
 
     // Same content on a second run (timing aside), with another thread count.
-    let (code, _, _) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s, "--force", "--threads", "1"]);
+    let (code, _, _) = cablebench(&[
+        "run",
+        "tests/fixtures/good/tiny.yaml",
+        "--out",
+        out_s,
+        "--force",
+        "--threads",
+        "1",
+    ]);
     assert_eq!(code, 0);
     let again = read(&out.join("poses.parquet"));
     let strip = |df: &DataFrame| df.drop("time_ns").unwrap();
@@ -87,16 +147,28 @@ fn an_unwritable_output_folder_is_a_clear_error() {
     let file = tmp.path().join("not-a-folder");
     std::fs::write(&file, b"x").unwrap();
     let out = file.join("results");
-    let (code, _, stderr) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out.to_str().unwrap()]);
+    let (code, _, stderr) = cablebench(&[
+        "run",
+        "tests/fixtures/good/tiny.yaml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, 1);
-    assert!(stderr.contains("cannot write") && stderr.contains("not-a-folder"), "{stderr}");
+    assert!(
+        stderr.contains("cannot write") && stderr.contains("not-a-folder"),
+        "{stderr}"
+    );
 }
 
 #[test]
 fn list_methods_and_schema_describe_the_registry() {
     let (code, stdout, _) = cablebench(&["list-methods"]);
     assert_eq!(code, 0);
-    assert!(stdout.contains("pnorm") && stdout.contains("barycenter") && stdout.contains("static-workspace"));
+    assert!(
+        stdout.contains("pnorm")
+            && stdout.contains("barycenter")
+            && stdout.contains("static-workspace")
+    );
     let (code, stdout, _) = cablebench(&["schema"]);
     assert_eq!(code, 0);
     let schema: serde_json::Value = serde_json::from_str(&stdout).unwrap();
@@ -107,5 +179,8 @@ fn list_methods_and_schema_describe_the_registry() {
 fn the_shipped_experiments_validate() {
     let (code, stdout, stderr) = cablebench(&["validate", "experiments/paper.yaml"]);
     assert_eq!(code, 0, "{stderr}");
-    assert!(stdout.contains("44 methods") || stdout.contains("44"), "{stdout}");
+    assert!(
+        stdout.contains("44 methods") || stdout.contains("44"),
+        "{stdout}"
+    );
 }

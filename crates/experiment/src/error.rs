@@ -16,14 +16,31 @@ pub struct ExperimentError {
 
 impl ExperimentError {
     /// An error at a known location.
-    pub fn at(file: impl Into<PathBuf>, location: Option<(usize, usize)>, message: impl Into<String>) -> Self {
-        ExperimentError { file: file.into(), location, message: message.into() }
+    pub fn at(
+        file: impl Into<PathBuf>,
+        location: Option<(usize, usize)>,
+        message: impl Into<String>,
+    ) -> Self {
+        ExperimentError {
+            file: file.into(),
+            location,
+            message: message.into(),
+        }
     }
 
     /// An error located at the first occurrence of `needle` in `source` (for checks that run
     /// after parsing, when the YAML parser's positions are gone).
-    pub fn near(file: impl Into<PathBuf>, source: &str, needle: &str, message: impl Into<String>) -> Self {
-        ExperimentError { file: file.into(), location: find(source, needle), message: message.into() }
+    pub fn near(
+        file: impl Into<PathBuf>,
+        source: &str,
+        needle: &str,
+        message: impl Into<String>,
+    ) -> Self {
+        ExperimentError {
+            file: file.into(),
+            location: find(source, needle),
+            message: message.into(),
+        }
     }
 
     pub(crate) fn from_yaml(file: impl Into<PathBuf>, err: &serde_yaml::Error) -> Self {
@@ -33,7 +50,11 @@ impl ExperimentError {
         if let Some(pos) = message.find(" at line ") {
             message.truncate(pos);
         }
-        ExperimentError { file: file.into(), location, message }
+        ExperimentError {
+            file: file.into(),
+            location,
+            message,
+        }
     }
 }
 
@@ -47,7 +68,9 @@ fn find(source: &str, needle: &str) -> Option<(usize, usize)> {
 impl fmt::Display for ExperimentError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.location {
-            Some((line, col)) => write!(f, "{}:{line}:{col}: {}", self.file.display(), self.message),
+            Some((line, col)) => {
+                write!(f, "{}:{line}:{col}: {}", self.file.display(), self.message)
+            }
             None => write!(f, "{}: {}", self.file.display(), self.message),
         }
     }

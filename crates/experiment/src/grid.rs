@@ -32,19 +32,31 @@ impl Convention {
 const SLACK: f64 = 1e-9;
 
 /// Sample points of one axis. `step` must be > 0 except for `linspace`, which uses `count`.
-pub fn axis_values(min: f64, max: f64, step: f64, count: usize, convention: Convention) -> Vec<f64> {
+pub fn axis_values(
+    min: f64,
+    max: f64,
+    step: f64,
+    count: usize,
+    convention: Convention,
+) -> Vec<f64> {
     match convention {
         Convention::Linspace => match count {
             0 => vec![],
             1 => vec![min],
-            _ => (0..count).map(|i| min + (max - min) * i as f64 / (count - 1) as f64).collect(),
+            _ => (0..count)
+                .map(|i| min + (max - min) * i as f64 / (count - 1) as f64)
+                .collect(),
         },
         Convention::Colon | Convention::Centered => {
             if max < min {
                 return vec![];
             }
             let k = ((max - min) / step + SLACK).floor() as usize + 1;
-            let offset = if convention == Convention::Centered { 0.5 * (max - min - (k - 1) as f64 * step) } else { 0.0 };
+            let offset = if convention == Convention::Centered {
+                0.5 * (max - min - (k - 1) as f64 * step)
+            } else {
+                0.0
+            };
             (0..k).map(|i| min + offset + i as f64 * step).collect()
         }
         Convention::Open => {
@@ -79,11 +91,17 @@ mod tests {
 
     #[test]
     fn conventions() {
-        assert_eq!(axis_values(0.0, 1.0, 0.25, 0, Convention::Open), vec![0.25, 0.5, 0.75]);
+        assert_eq!(
+            axis_values(0.0, 1.0, 0.25, 0, Convention::Open),
+            vec![0.25, 0.5, 0.75]
+        );
         let c = axis_values(0.0, 1.0, 0.3, 0, Convention::Centered);
         assert_eq!(c.len(), 4);
         assert!((c[0] - 0.05).abs() < 1e-12 && (c[3] - 0.95).abs() < 1e-12);
-        assert_eq!(axis_values(0.0, 1.0, 0.0, 3, Convention::Linspace), vec![0.0, 0.5, 1.0]);
+        assert_eq!(
+            axis_values(0.0, 1.0, 0.0, 3, Convention::Linspace),
+            vec![0.0, 0.5, 1.0]
+        );
         assert!(axis_values(1.0, 0.0, 0.1, 0, Convention::Colon).is_empty());
     }
 }

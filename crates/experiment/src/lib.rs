@@ -13,5 +13,7 @@ mod schema;
 
 pub use error::ExperimentError;
 pub use grid::{axis_values, Convention};
-pub use plan::{load, validate, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, MAX_POSES};
+pub use plan::{
+    load, validate, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, MAX_POSES,
+};
 pub use schema::{json_schema, ExperimentFile, RobotFile};

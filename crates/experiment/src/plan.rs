@@ -1,7 +1,9 @@
 //! Loading an experiment file and expanding it into a [`Plan`].
 
 use crate::grid::{axis_values, Convention};
-use crate::schema::{Axis, ExperimentFile, Finite, Limits, Orientation, PoseSetSpec, RobotEntry, RobotFile};
+use crate::schema::{
+    Axis, ExperimentFile, Finite, Limits, Orientation, PoseSetSpec, RobotEntry, RobotFile,
+};
 use crate::ExperimentError;
 use cablebench_model::{Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
 use cablebench_tda::{TensionDistribution, DEFAULT_TOLERANCE};
@@ -110,19 +112,33 @@ pub fn validate(path: &Path) -> Result<Plan, ExperimentError> {
 /// Reads, validates and expands an experiment file.
 pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     let text = read(path, path, None)?;
-    let file: ExperimentFile = serde_yaml::from_str(&text).map_err(|e| ExperimentError::from_yaml(path, &e))?;
+    let file: ExperimentFile =
+        serde_yaml::from_str(&text).map_err(|e| ExperimentError::from_yaml(path, &e))?;
     let base = path.parent().unwrap_or(Path::new("."));
-    let name_ok = !file.name.is_empty() && file.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    let name_ok = !file.name.is_empty()
+        && file
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
     if !name_ok {
         return Err(ExperimentError::near(path, &text, "name:", format!("experiment name `{}` must be letters, digits, `-` or `_` (it names the results folder)", file.name)));
     }
     if file.robots.is_empty() || file.pose_sets.is_empty() || file.methods.is_empty() {
-        return Err(ExperimentError::at(path, None, "an experiment needs at least one robot, one pose set and one method"));
+        return Err(ExperimentError::at(
+            path,
+            None,
+            "an experiment needs at least one robot, one pose set and one method",
+        ));
     }
     let mut robots = Vec::new();
     for entry in &file.robots {
         if robots.iter().any(|r: &PlannedRobot| r.id == entry.id) {
-            return Err(ExperimentError::near(path, &text, &format!("id: {}", entry.id), format!("robot id `{}` is used twice", entry.id)));
+            return Err(ExperimentError::near(
+                path,
+                &text,
+                &format!("id: {}", entry.id),
+                format!("robot id `{}` is used twice", entry.id),
+            ));
         }
         robots.push(robot(path, &text, base, entry)?);
     }
@@ -130,7 +146,12 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     for spec in &file.pose_sets {
         let set = pose_set(path, &text, spec)?;
         if pose_sets.iter().any(|s: &PoseSet| s.name == set.name) {
-            return Err(ExperimentError::near(path, &text, &format!("name: {}", set.name), format!("pose set `{}` is defined twice", set.name)));
+            return Err(ExperimentError::near(
+                path,
+                &text,
+                &format!("name: {}", set.name),
+                format!("pose set `{}` is defined twice", set.name),
+            ));
         }
         pose_sets.push(set);
     }
@@ -140,16 +161,29 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     }
     let mut methods: Vec<Box<dyn TensionDistribution>> = Vec::new();
     for entry in &file.methods {
-        let fam = cablebench_tda::family(&entry.family).map_err(|e| ExperimentError::near(path, &text, &entry.family, e.to_string()))?;
+        let fam = cablebench_tda::family(&entry.family)
+            .map_err(|e| ExperimentError::near(path, &text, &entry.family, e.to_string()))?;
         for params in &entry.variants {
-            let m = fam.build(params).map_err(|e| ExperimentError::near(path, &text, &entry.family, e.to_string()))?;
+            let m = fam
+                .build(params)
+                .map_err(|e| ExperimentError::near(path, &text, &entry.family, e.to_string()))?;
             for r in &robots {
                 if let Err(why) = m.supports(r.robot.cable_count()) {
-                    return Err(ExperimentError::near(path, &text, &entry.family, format!("method `{}` cannot run on robot `{}`: {why}", m.id(), r.id)));
+                    return Err(ExperimentError::near(
+                        path,
+                        &text,
+                        &entry.family,
+                        format!("method `{}` cannot run on robot `{}`: {why}", m.id(), r.id),
+                    ));
                 }
             }
             if methods.iter().any(|x| x.id() == m.id()) {
-                return Err(ExperimentError::near(path, &text, &entry.family, format!("method `{}` is listed twice", m.id())));
+                return Err(ExperimentError::near(
+                    path,
+                    &text,
+                    &entry.family,
+                    format!("method `{}` is listed twice", m.id()),
+                ));
             }
             methods.push(m);
         }
@@ -158,18 +192,45 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         None => None,
         Some(p) => {
             if !pose_sets.iter().any(|s| s.name == p.pose_set) {
-                return Err(ExperimentError::near(path, &text, "pose_set:", format!("published values refer to pose set `{}`, which is not defined", p.pose_set)));
+                return Err(ExperimentError::near(
+                    path,
+                    &text,
+                    "pose_set:",
+                    format!(
+                        "published values refer to pose set `{}`, which is not defined",
+                        p.pose_set
+                    ),
+                ));
             }
             for id in p.methods.keys() {
                 if !methods.iter().any(|m| m.id() == id) {
-                    return Err(ExperimentError::near(path, &text, id, format!("published value for `{id}`, which is not a method of this experiment")));
+                    return Err(ExperimentError::near(
+                        path,
+                        &text,
+                        id,
+                        format!(
+                            "published value for `{id}`, which is not a method of this experiment"
+                        ),
+                    ));
                 }
             }
             Some(Published {
                 source: p.source.clone(),
                 pose_set: p.pose_set.clone(),
                 static_workspace: p.static_workspace.map(|f| f.0),
-                methods: p.methods.iter().map(|(k, v)| (k.clone(), PublishedValue { percent: v.percent.map(|f| f.0), mu: v.mu.map(|f| f.0) })).collect(),
+                methods: p
+                    .methods
+                    .iter()
+                    .map(|(k, v)| {
+                        (
+                            k.clone(),
+                            PublishedValue {
+                                percent: v.percent.map(|f| f.0),
+                                mu: v.mu.map(|f| f.0),
+                            },
+                        )
+                    })
+                    .collect(),
             })
         }
     };
@@ -186,9 +247,18 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     })
 }
 
-fn read(path: &Path, referenced_from: &Path, from_text: Option<&(String, String)>) -> Result<String, ExperimentError> {
+fn read(
+    path: &Path,
+    referenced_from: &Path,
+    from_text: Option<&(String, String)>,
+) -> Result<String, ExperimentError> {
     std::fs::read_to_string(path).map_err(|e| match from_text {
-        Some((text, needle)) => ExperimentError::near(referenced_from, text, needle, format!("cannot read robot file `{}`: {e}", path.display())),
+        Some((text, needle)) => ExperimentError::near(
+            referenced_from,
+            text,
+            needle,
+            format!("cannot read robot file `{}`: {e}", path.display()),
+        ),
         None => ExperimentError::at(path, None, format!("cannot read the file: {e}")),
     })
 }
@@ -197,25 +267,47 @@ fn v3(p: &[Finite; 3]) -> Vector3<f64> {
     Vector3::new(p[0].0, p[1].0, p[2].0)
 }
 
-fn robot(path: &Path, text: &str, base: &Path, entry: &RobotEntry) -> Result<PlannedRobot, ExperimentError> {
-    let (file, file_path, file_text): (RobotFile, PathBuf, String) = match (&entry.file, &entry.inline) {
-        (Some(f), None) => {
-            let p = base.join(f);
-            let t = read(&p, path, Some(&(text.to_string(), f.clone())))?;
-            let parsed: RobotFile = serde_yaml::from_str(&t).map_err(|e| ExperimentError::from_yaml(&p, &e))?;
-            (parsed, p, t)
-        }
-        (None, Some(inline)) => (inline.clone(), path.to_path_buf(), text.to_string()),
-        _ => {
-            return Err(ExperimentError::near(path, text, &format!("id: {}", entry.id), format!("robot `{}` needs exactly one of `file` or `inline`", entry.id)));
-        }
-    };
+fn robot(
+    path: &Path,
+    text: &str,
+    base: &Path,
+    entry: &RobotEntry,
+) -> Result<PlannedRobot, ExperimentError> {
+    let (file, file_path, file_text): (RobotFile, PathBuf, String) =
+        match (&entry.file, &entry.inline) {
+            (Some(f), None) => {
+                let p = base.join(f);
+                let t = read(&p, path, Some(&(text.to_string(), f.clone())))?;
+                let parsed: RobotFile =
+                    serde_yaml::from_str(&t).map_err(|e| ExperimentError::from_yaml(&p, &e))?;
+                (parsed, p, t)
+            }
+            (None, Some(inline)) => (inline.clone(), path.to_path_buf(), text.to_string()),
+            _ => {
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("id: {}", entry.id),
+                    format!(
+                        "robot `{}` needs exactly one of `file` or `inline`",
+                        entry.id
+                    ),
+                ));
+            }
+        };
     let n = file.anchors.len();
     if n < 6 {
         return Err(ExperimentError::near(&file_path, &file_text, "anchors", format!("robot `{}` has {n} cables, fewer than the 6 degrees of freedom of a spatial platform", entry.id)));
     }
     let limits = |l: &Limits, what: &str, src: &Path, src_text: &str| {
-        l.expand(n).ok_or_else(|| ExperimentError::near(src, src_text, what, format!("`{what}` must have one entry per cable ({n})")))
+        l.expand(n).ok_or_else(|| {
+            ExperimentError::near(
+                src,
+                src_text,
+                what,
+                format!("`{what}` must have one entry per cable ({n})"),
+            )
+        })
     };
     let mut tension_min = limits(&file.tension_min, "tension_min", &file_path, &file_text)?;
     let mut tension_max = limits(&file.tension_max, "tension_max", &file_path, &file_text)?;
@@ -225,7 +317,12 @@ fn robot(path: &Path, text: &str, base: &Path, entry: &RobotEntry) -> Result<Pla
     if let Some(l) = &entry.tension_max {
         tension_max = limits(l, "tension_max", path, text)?;
     }
-    let wrench = entry.external_wrench.or(file.external_wrench).map_or(Vector6::zeros(), |w| Vector6::from_iterator(w.iter().map(|f| f.0)));
+    let wrench = entry
+        .external_wrench
+        .or(file.external_wrench)
+        .map_or(Vector6::zeros(), |w| {
+            Vector6::from_iterator(w.iter().map(|f| f.0))
+        });
     let spec = RobotSpec {
         name: file.name.clone(),
         anchors: file.anchors.iter().map(v3).collect(),
@@ -234,7 +331,10 @@ fn robot(path: &Path, text: &str, base: &Path, entry: &RobotEntry) -> Result<Pla
         center_of_mass: file.center_of_mass.as_ref().map_or(Vector3::zeros(), v3),
         tension_min,
         tension_max,
-        gravity: file.gravity.as_ref().map_or(Vector3::new(0.0, 0.0, -1.0), v3),
+        gravity: file
+            .gravity
+            .as_ref()
+            .map_or(Vector3::new(0.0, 0.0, -1.0), v3),
         external_wrench: wrench,
     };
     let robot = Robot::new(spec).map_err(|e| {
@@ -244,23 +344,62 @@ fn robot(path: &Path, text: &str, base: &Path, entry: &RobotEntry) -> Result<Pla
             cablebench_model::ModelError::LengthMismatch { what, .. } => what,
             _ => "anchors",
         };
-        ExperimentError::near(&file_path, &file_text, needle, format!("robot `{}`: {e}", entry.id))
+        ExperimentError::near(
+            &file_path,
+            &file_text,
+            needle,
+            format!("robot `{}`: {e}", entry.id),
+        )
     })?;
-    Ok(PlannedRobot { id: entry.id.clone(), robot })
+    Ok(PlannedRobot {
+        id: entry.id.clone(),
+        robot,
+    })
 }
 
-fn orientation(path: &Path, text: &str, o: Option<&Orientation>, name: &str) -> Result<UnitQuaternion<f64>, ExperimentError> {
-    quaternion_of(path, text, o.and_then(|o| o.rpy_deg), o.and_then(|o| o.quaternion), name)
+fn orientation(
+    path: &Path,
+    text: &str,
+    o: Option<&Orientation>,
+    name: &str,
+) -> Result<UnitQuaternion<f64>, ExperimentError> {
+    quaternion_of(
+        path,
+        text,
+        o.and_then(|o| o.rpy_deg),
+        o.and_then(|o| o.quaternion),
+        name,
+    )
 }
 
-fn quaternion_of(path: &Path, text: &str, rpy: Option<[Finite; 3]>, q: Option<[Finite; 4]>, name: &str) -> Result<UnitQuaternion<f64>, ExperimentError> {
+fn quaternion_of(
+    path: &Path,
+    text: &str,
+    rpy: Option<[Finite; 3]>,
+    q: Option<[Finite; 4]>,
+    name: &str,
+) -> Result<UnitQuaternion<f64>, ExperimentError> {
     match (rpy, q) {
-        (Some(_), Some(_)) => Err(ExperimentError::near(path, text, name, "give `rpy_deg` or `quaternion`, not both")),
-        (Some(r), None) => Ok(UnitQuaternion::from_euler_angles(r[0].0.to_radians(), r[1].0.to_radians(), r[2].0.to_radians())),
+        (Some(_), Some(_)) => Err(ExperimentError::near(
+            path,
+            text,
+            name,
+            "give `rpy_deg` or `quaternion`, not both",
+        )),
+        (Some(r), None) => Ok(UnitQuaternion::from_euler_angles(
+            r[0].0.to_radians(),
+            r[1].0.to_radians(),
+            r[2].0.to_radians(),
+        )),
         (None, Some(q)) => {
             let quat = cablebench_model::Quaternion::new(q[0].0, q[1].0, q[2].0, q[3].0);
             if quat.norm() < 1e-12 {
-                return Err(ExperimentError::near(path, text, "quaternion", "the quaternion is zero"));
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    "quaternion",
+                    "the quaternion is zero",
+                ));
             }
             Ok(UnitQuaternion::from_quaternion(quat))
         }
@@ -268,34 +407,82 @@ fn quaternion_of(path: &Path, text: &str, rpy: Option<[Finite; 3]>, q: Option<[F
     }
 }
 
-fn axis(path: &Path, text: &str, name: &str, label: &str, a: &Axis, step: Option<f64>, convention: Convention) -> Result<Vec<f64>, ExperimentError> {
+fn axis(
+    path: &Path,
+    text: &str,
+    name: &str,
+    label: &str,
+    a: &Axis,
+    step: Option<f64>,
+    convention: Convention,
+) -> Result<Vec<f64>, ExperimentError> {
     let (lo, hi) = (a.min.0, a.max.0);
     if lo > hi {
-        return Err(ExperimentError::near(path, text, &format!("name: {name}"), format!("pose set `{name}`: {label}.min = {lo} exceeds {label}.max = {hi}")));
+        return Err(ExperimentError::near(
+            path,
+            text,
+            &format!("name: {name}"),
+            format!("pose set `{name}`: {label}.min = {lo} exceeds {label}.max = {hi}"),
+        ));
     }
     let values = match convention {
         Convention::Linspace => {
             let Some(count) = a.count else {
-                return Err(ExperimentError::near(path, text, &format!("name: {name}"), format!("pose set `{name}`: convention `linspace` needs `{label}.count`")));
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("name: {name}"),
+                    format!("pose set `{name}`: convention `linspace` needs `{label}.count`"),
+                ));
             };
             axis_values(lo, hi, 0.0, count, convention)
         }
         _ => {
             let Some(step) = step else {
-                return Err(ExperimentError::near(path, text, &format!("name: {name}"), format!("pose set `{name}`: convention `{}` needs `step` (> 0)", convention.as_str())));
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("name: {name}"),
+                    format!(
+                        "pose set `{name}`: convention `{}` needs `step` (> 0)",
+                        convention.as_str()
+                    ),
+                ));
             };
             axis_values(lo, hi, step, 0, convention)
         }
     };
     if values.is_empty() {
-        return Err(ExperimentError::near(path, text, &format!("name: {name}"), format!("pose set `{name}`: the {label} axis has no points")));
+        return Err(ExperimentError::near(
+            path,
+            text,
+            &format!("name: {name}"),
+            format!("pose set `{name}`: the {label} axis has no points"),
+        ));
     }
     Ok(values)
 }
 
 fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, ExperimentError> {
     match spec {
-        PoseSetSpec::Box { name, x, y, step, convention, orientation: o, .. } | PoseSetSpec::Slice { name, x, y, step, convention, orientation: o, .. } => {
+        PoseSetSpec::Box {
+            name,
+            x,
+            y,
+            step,
+            convention,
+            orientation: o,
+            ..
+        }
+        | PoseSetSpec::Slice {
+            name,
+            x,
+            y,
+            step,
+            convention,
+            orientation: o,
+            ..
+        } => {
             let conv = convention.unwrap_or(Convention::Colon);
             let st = step.map(|s| s.0);
             let q = orientation(path, text, o.as_ref(), name)?;
@@ -303,34 +490,66 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
             let ys = axis(path, text, name, "y", y, st, conv)?;
             let (zs, kind) = match spec {
                 PoseSetSpec::Slice { z, .. } => (vec![z.0], PoseSetKind::Slice { z: z.0 }),
-                PoseSetSpec::Box { z, .. } => (axis(path, text, name, "z", z, st, conv)?, PoseSetKind::Box),
+                PoseSetSpec::Box { z, .. } => {
+                    (axis(path, text, name, "z", z, st, conv)?, PoseSetKind::Box)
+                }
                 PoseSetSpec::List { .. } => unreachable!("lists are handled below"),
             };
             let total = xs.len().saturating_mul(ys.len()).saturating_mul(zs.len());
             if total > MAX_POSES {
-                return Err(ExperimentError::near(path, text, &format!("name: {name}"), format!("pose set `{name}` has {total} poses, more than the limit of {MAX_POSES}")));
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("name: {name}"),
+                    format!(
+                        "pose set `{name}` has {total} poses, more than the limit of {MAX_POSES}"
+                    ),
+                ));
             }
             let mut poses = Vec::with_capacity(total);
             // x slowest, z fastest: pose ids follow MATLAB-style nested loops over x, y, z.
             for &xv in &xs {
                 for &yv in &ys {
                     for &zv in &zs {
-                        poses.push(Pose { position: Vector3::new(xv, yv, zv), orientation: q });
+                        poses.push(Pose {
+                            position: Vector3::new(xv, yv, zv),
+                            orientation: q,
+                        });
                     }
                 }
             }
-            Ok(PoseSet { name: name.clone(), kind, step: st, convention: Some(conv), poses })
+            Ok(PoseSet {
+                name: name.clone(),
+                kind,
+                step: st,
+                convention: Some(conv),
+                poses,
+            })
         }
         PoseSetSpec::List { name, poses } => {
             if poses.is_empty() {
-                return Err(ExperimentError::near(path, text, &format!("name: {name}"), format!("pose set `{name}` has no poses")));
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("name: {name}"),
+                    format!("pose set `{name}` has no poses"),
+                ));
             }
             let mut out = Vec::new();
             for p in poses {
                 let q = quaternion_of(path, text, p.rpy_deg, p.quaternion, name)?;
-                out.push(Pose { position: v3(&p.position), orientation: q });
+                out.push(Pose {
+                    position: v3(&p.position),
+                    orientation: q,
+                });
             }
-            Ok(PoseSet { name: name.clone(), kind: PoseSetKind::List, step: None, convention: None, poses: out })
+            Ok(PoseSet {
+                name: name.clone(),
+                kind: PoseSetKind::List,
+                step: None,
+                convention: None,
+                poses: out,
+            })
         }
     }
 }

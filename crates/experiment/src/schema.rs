@@ -22,7 +22,9 @@ impl<'de> Deserialize<'de> for Finite {
         if v.is_finite() {
             Ok(Finite(v))
         } else {
-            Err(de::Error::custom(format!("expected a finite number, found {v}")))
+            Err(de::Error::custom(format!(
+                "expected a finite number, found {v}"
+            )))
         }
     }
 }
@@ -46,7 +48,9 @@ impl<'de> Deserialize<'de> for Positive {
         if v.is_finite() && v > 0.0 {
             Ok(Positive(v))
         } else {
-            Err(de::Error::custom(format!("expected a finite number > 0, found {v}")))
+            Err(de::Error::custom(format!(
+                "expected a finite number > 0, found {v}"
+            )))
         }
     }
 }
@@ -68,7 +72,9 @@ impl<'de> Deserialize<'de> for Version {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         match u32::deserialize(d)? {
             1 => Ok(Version),
-            v => Err(de::Error::custom(format!("unsupported format version {v}; this cablebench reads version 1"))),
+            v => Err(de::Error::custom(format!(
+                "unsupported format version {v}; this cablebench reads version 1"
+            ))),
         }
     }
 }
@@ -329,13 +335,20 @@ impl<'de> Deserialize<'de> for MethodEntry {
                 while let Some(key) = map.next_key::<String>()? {
                     let value: serde_yaml::Value = map.next_value()?;
                     if key == "family" {
-                        family = Some(value.as_str().ok_or_else(|| de::Error::custom("`family` must be a name"))?.to_string());
+                        family = Some(
+                            value
+                                .as_str()
+                                .ok_or_else(|| de::Error::custom("`family` must be a name"))?
+                                .to_string(),
+                        );
                         continue;
                     }
                     let values = match &value {
                         serde_yaml::Value::Sequence(items) => {
                             if items.is_empty() {
-                                return Err(de::Error::custom(format!("parameter `{key}` is an empty list")));
+                                return Err(de::Error::custom(format!(
+                                    "parameter `{key}` is an empty list"
+                                )));
                             }
                             items.iter().map(scalar).collect::<Result<Vec<_>, _>>()?
                         }
@@ -379,11 +392,13 @@ impl JsonSchema for MethodEntry {
         properties.insert("family".into(), serde_json::json!({ "enum": families, "description": "method family (see `cablebench list-methods`)" }));
         for fam in REGISTRY {
             for p in fam.params() {
-                let mut one = serde_json::json!({ "description": format!("{}: {}", fam.name(), p.summary) });
+                let mut one =
+                    serde_json::json!({ "description": format!("{}: {}", fam.name(), p.summary) });
                 if !p.choices.is_empty() {
                     one["anyOf"] = serde_json::json!([ { "enum": p.choices }, { "type": "array", "items": { "enum": p.choices } } ]);
                 } else {
-                    one["anyOf"] = serde_json::json!([ scalar, { "type": "array", "items": scalar } ]);
+                    one["anyOf"] =
+                        serde_json::json!([ scalar, { "type": "array", "items": scalar } ]);
                 }
                 properties.insert(p.name.into(), one);
             }

@@ -3,7 +3,9 @@
 use crate::progress::Progress;
 use cablebench_experiment::Plan;
 use cablebench_model::{required_wrench, wrench_matrix, Pose};
-use cablebench_tda::{force_distribution, is_admissible, residual, static_workspace, FeasibilityPath, Problem};
+use cablebench_tda::{
+    force_distribution, is_admissible, residual, static_workspace, FeasibilityPath, Problem,
+};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -49,7 +51,15 @@ pub struct RunOutput {
 
 fn invalid(status: &'static str, count: usize) -> Vec<MethodRow> {
     (0..count)
-        .map(|_| MethodRow { status, admissible: false, tensions: vec![], mu: f64::NAN, residual: f64::NAN, iterations: 0, time_ns: 0 })
+        .map(|_| MethodRow {
+            status,
+            admissible: false,
+            tensions: vec![],
+            mu: f64::NAN,
+            residual: f64::NAN,
+            iterations: 0,
+            time_ns: 0,
+        })
         .collect()
 }
 
@@ -58,14 +68,28 @@ fn solve_pose(plan: &Plan, robot: &cablebench_model::Robot, pose: &Pose) -> Vec<
     let Ok(w) = wrench_matrix(robot, pose) else {
         return invalid("invalid-pose", count);
     };
-    let Ok(problem) = Problem::new(w, required_wrench(robot, pose), robot.tension_min(), robot.tension_max(), plan.tolerance) else {
+    let Ok(problem) = Problem::new(
+        w,
+        required_wrench(robot, pose),
+        robot.tension_min(),
+        robot.tension_max(),
+        plan.tolerance,
+    ) else {
         return invalid("invalid-pose", count);
     };
     let mut rows = Vec::with_capacity(count);
     let start = Instant::now();
     let ws = static_workspace(&problem, FeasibilityPath::Auto);
     let time_ns = start.elapsed().as_nanos() as u64;
-    rows.push(MethodRow { status: ws.status.as_str(), admissible: ws.feasible(), tensions: vec![], mu: f64::NAN, residual: f64::NAN, iterations: ws.iterations, time_ns });
+    rows.push(MethodRow {
+        status: ws.status.as_str(),
+        admissible: ws.feasible(),
+        tensions: vec![],
+        mu: f64::NAN,
+        residual: f64::NAN,
+        iterations: ws.iterations,
+        time_ns,
+    });
     for method in &plan.methods {
         let start = Instant::now();
         let s = method.solve(&problem);
@@ -74,8 +98,16 @@ fn solve_pose(plan: &Plan, robot: &cablebench_model::Robot, pose: &Pose) -> Vec<
         rows.push(MethodRow {
             status: s.status.as_str(),
             admissible: is_admissible(&problem, &s),
-            mu: if has { force_distribution(&problem, &s.tensions) } else { f64::NAN },
-            residual: if has { residual(&problem, &s.tensions) } else { f64::NAN },
+            mu: if has {
+                force_distribution(&problem, &s.tensions)
+            } else {
+                f64::NAN
+            },
+            residual: if has {
+                residual(&problem, &s.tensions)
+            } else {
+                f64::NAN
+            },
             tensions: s.tensions.iter().copied().collect(),
             iterations: s.iterations,
             time_ns,

@@ -25,7 +25,11 @@ impl Progress {
                     let d = done.load(Ordering::Relaxed);
                     let secs = t0.elapsed().as_secs_f64();
                     let rate = d as f64 / secs.max(1e-9);
-                    let eta = if rate > 0.0 { (total - d.min(total)) as f64 / rate } else { f64::NAN };
+                    let eta = if rate > 0.0 {
+                        (total - d.min(total)) as f64 / rate
+                    } else {
+                        f64::NAN
+                    };
                     eprint!("\r{d}/{total} poses, {rate:.0} poses/s, ETA {eta:.0} s   ");
                     let _ = std::io::stderr().flush();
                 }

@@ -52,22 +52,36 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let out = &options.out_dir;
     if !options.force {
         if let Some(existing) = FILES.iter().map(|f| out.join(f)).find(|p| p.exists()) {
-            return Err(RunnerError::Exists(existing.parent().unwrap_or(out).to_path_buf()));
+            return Err(RunnerError::Exists(
+                existing.parent().unwrap_or(out).to_path_buf(),
+            ));
         }
     }
-    std::fs::create_dir_all(out).map_err(|source| RunnerError::Io { path: out.clone(), source })?;
+    std::fs::create_dir_all(out).map_err(|source| RunnerError::Io {
+        path: out.clone(),
+        source,
+    })?;
     // Probe writability before spending minutes solving.
     let probe = out.join(format!(".write-probe-{}", std::process::id()));
-    std::fs::write(&probe, b"").map_err(|source| RunnerError::Io { path: out.clone(), source })?;
+    std::fs::write(&probe, b"").map_err(|source| RunnerError::Io {
+        path: out.clone(),
+        source,
+    })?;
     let _ = std::fs::remove_file(&probe);
     // The manifest marks a complete run: remove the old one first so an interrupted overwrite
     // never looks complete.
     let old_manifest = out.join("manifest.json");
     if old_manifest.exists() {
-        std::fs::remove_file(&old_manifest).map_err(|source| RunnerError::Io { path: old_manifest.clone(), source })?;
+        std::fs::remove_file(&old_manifest).map_err(|source| RunnerError::Io {
+            path: old_manifest.clone(),
+            source,
+        })?;
     }
     let started = manifest::now_rfc3339();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(options.threads).build().map_err(|_| RunnerError::Threads(options.threads))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads)
+        .build()
+        .map_err(|_| RunnerError::Threads(options.threads))?;
     let threads = pool.current_num_threads();
     let t0 = Instant::now();
     let output = pool.install(|| execute(plan, options.progress));
@@ -77,7 +91,8 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     write_parquet(&mut poses, &out.join("poses.parquet"))?;
     drop(poses);
     let summary = summarize(&output);
-    let mut summary_df = summary_frame(&summary).map_err(|e| parquet_err(out, "summary.parquet", e))?;
+    let mut summary_df =
+        summary_frame(&summary).map_err(|e| parquet_err(out, "summary.parquet", e))?;
     write_parquet(&mut summary_df, &out.join("summary.parquet"))?;
     let manifest = Manifest {
         experiment: plan.name.clone(),
@@ -98,41 +113,70 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         tolerance: plan.tolerance,
     };
     let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
-    write_atomic(&out.join("manifest.json"), |path| std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string()))?;
+    write_atomic(&out.join("manifest.json"), |path| {
+        std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
+    })?;
     Ok(manifest)
 }
 
 fn parquet_err(out: &Path, file: &str, e: PolarsError) -> RunnerError {
-    RunnerError::Parquet { path: out.join(file), message: e.to_string() }
+    RunnerError::Parquet {
+        path: out.join(file),
+        message: e.to_string(),
+    }
 }
 
 /// Writes through a temporary sibling and renames, so a failure leaves no complete-looking file.
-fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), RunnerError> {
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<(), RunnerError> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
     if let Err(message) = write(&tmp) {
         let _ = std::fs::remove_file(&tmp);
-        return Err(RunnerError::Parquet { path: path.to_path_buf(), message });
+        return Err(RunnerError::Parquet {
+            path: path.to_path_buf(),
+            message,
+        });
     }
-    std::fs::rename(&tmp, path).map_err(|source| RunnerError::Io { path: path.to_path_buf(), source })
+    std::fs::rename(&tmp, path).map_err(|source| RunnerError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 fn write_parquet(df: &mut DataFrame, path: &Path) -> Result<(), RunnerError> {
     write_atomic(path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-        ParquetWriter::new(file).finish(df).map(|_| ()).map_err(|e| e.to_string())
+        ParquetWriter::new(file)
+            .finish(df)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     })
 }
 
 fn poses_frame(plan: &Plan, output: &RunOutput) -> PolarsResult<DataFrame> {
-    let methods: Vec<Option<cablebench_tda::MethodColumns>> =
-        std::iter::once(None).chain(plan.methods.iter().map(|m| Some(m.columns()))).collect();
+    let methods: Vec<Option<cablebench_tda::MethodColumns>> = std::iter::once(None)
+        .chain(plan.methods.iter().map(|m| Some(m.columns())))
+        .collect();
     let rows: usize = output.blocks.iter().map(|b| b.2.len()).sum::<usize>() * methods.len();
     let mut pose_id = Vec::with_capacity(rows);
     let mut robot = Vec::with_capacity(rows);
     let mut pose_set = Vec::with_capacity(rows);
-    let (mut x, mut y, mut z) = (Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows));
-    let (mut roll, mut pitch, mut yaw) = (Vec::with_capacity(rows), Vec::with_capacity(rows), Vec::with_capacity(rows));
+    let (mut x, mut y, mut z) = (
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+    );
+    let (mut roll, mut pitch, mut yaw) = (
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+        Vec::with_capacity(rows),
+    );
     let mut method = Vec::with_capacity(rows);
     let mut objective = Vec::with_capacity(rows);
     let mut p = Vec::with_capacity(rows);
@@ -145,8 +189,19 @@ fn poses_frame(plan: &Plan, output: &RunOutput) -> PolarsResult<DataFrame> {
     let mut residual = Vec::with_capacity(rows);
     let mut iterations = Vec::with_capacity(rows);
     let mut time_ns = Vec::with_capacity(rows);
-    let n_values: usize = output.blocks.iter().flat_map(|b| b.2.iter()).flat_map(|o| o.rows.iter()).map(|r| r.tensions.len()).sum();
-    let mut tensions = ListPrimitiveChunkedBuilder::<Float64Type>::new("tensions".into(), rows, n_values, DataType::Float64);
+    let n_values: usize = output
+        .blocks
+        .iter()
+        .flat_map(|b| b.2.iter())
+        .flat_map(|o| o.rows.iter())
+        .map(|r| r.tensions.len())
+        .sum();
+    let mut tensions = ListPrimitiveChunkedBuilder::<Float64Type>::new(
+        "tensions".into(),
+        rows,
+        n_values,
+        DataType::Float64,
+    );
     for (robot_id, set_name, outcomes) in &output.blocks {
         for (i, outcome) in outcomes.iter().enumerate() {
             let (r, pi, ya) = outcome.pose.rpy();
@@ -255,14 +310,41 @@ pub fn summarize(output: &RunOutput) -> Vec<SummaryRow> {
 
 fn summary_frame(rows: &[SummaryRow]) -> PolarsResult<DataFrame> {
     DataFrame::new_infer_height(vec![
-        Column::new("robot".into(), rows.iter().map(|r| r.robot.as_str()).collect::<Vec<_>>()),
-        Column::new("pose_set".into(), rows.iter().map(|r| r.pose_set.as_str()).collect::<Vec<_>>()),
-        Column::new("method".into(), rows.iter().map(|r| r.method.as_str()).collect::<Vec<_>>()),
-        Column::new("poses".into(), rows.iter().map(|r| r.poses).collect::<Vec<_>>()),
-        Column::new("admissible".into(), rows.iter().map(|r| r.admissible).collect::<Vec<_>>()),
-        Column::new("percent".into(), rows.iter().map(|r| r.percent).collect::<Vec<_>>()),
-        Column::new("mean_mu".into(), rows.iter().map(|r| r.mean_mu).collect::<Vec<_>>()),
-        Column::new("median_ns".into(), rows.iter().map(|r| r.median_ns).collect::<Vec<_>>()),
-        Column::new("p95_ns".into(), rows.iter().map(|r| r.p95_ns).collect::<Vec<_>>()),
+        Column::new(
+            "robot".into(),
+            rows.iter().map(|r| r.robot.as_str()).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "pose_set".into(),
+            rows.iter().map(|r| r.pose_set.as_str()).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "method".into(),
+            rows.iter().map(|r| r.method.as_str()).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "poses".into(),
+            rows.iter().map(|r| r.poses).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "admissible".into(),
+            rows.iter().map(|r| r.admissible).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "percent".into(),
+            rows.iter().map(|r| r.percent).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "mean_mu".into(),
+            rows.iter().map(|r| r.mean_mu).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "median_ns".into(),
+            rows.iter().map(|r| r.median_ns).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "p95_ns".into(),
+            rows.iter().map(|r| r.p95_ns).collect::<Vec<_>>(),
+        ),
     ])
 }

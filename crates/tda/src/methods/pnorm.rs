@@ -302,7 +302,14 @@ impl TensionDistribution for PNorm {
         if !self.general {
             if let Some(ns) = problem.nullspace() {
                 if let Some(solution) = self.solve_fast(problem, ns, &c) {
-                    return solution;
+                    // A fast path that fails numerically (rare degenerate pivots) hands the
+                    // pose to the general solver rather than reporting a failure.
+                    if !matches!(
+                        solution.status,
+                        Status::NumericalError | Status::MaxIterations
+                    ) {
+                        return solution;
+                    }
                 }
             }
         }
