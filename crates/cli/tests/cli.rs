@@ -110,8 +110,8 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     ] {
         assert!(schema.get(col).is_some(), "missing column {col}");
     }
-    let p = poses.column("p").unwrap().f64().unwrap().clone();
-    assert!(p.into_iter().any(|v| v == Some(f64::INFINITY)));
+    let p = poses.column("p").unwrap().f64().unwrap();
+    assert!(p.iter().any(|v| v == Some(f64::INFINITY)));
     let summary = read(&out.join("summary.parquet"));
     assert_eq!(summary.height(), 5);
     let manifest: serde_json::Value =

@@ -133,6 +133,13 @@ impl Robot {
         &self.spec.tension_max
     }
 
+    /// The same robot under another display name.
+    pub fn spec_with_name(&self, name: &str) -> Robot {
+        let mut spec = self.spec.clone();
+        spec.name = name.to_string();
+        Robot { spec }
+    }
+
     /// A copy with different tension limits (validated again).
     pub fn with_tension_limits(&self, min: Vec<f64>, max: Vec<f64>) -> Result<Robot, ModelError> {
         let mut spec = self.spec.clone();
