@@ -1,8 +1,13 @@
 # cablebench tasks. `just --list` shows them. Each recipe is a plain cargo command too.
 
-# Run the paper's experiment (results/paper/).
+# Run the paper's experiment and write its report (results/paper/, reports/paper/).
 reproduce-paper:
-    cargo run --release -p cablebench -- run experiments/paper.yaml --force
+    cargo run --release -p cablebench -- reproduce-paper
+
+# Run any experiment and its report: `just experiment experiments/seven-cables.yaml`.
+experiment FILE:
+    cargo run --release -p cablebench -- run {{FILE}} --force
+    cargo run --release -p cablebench -- report results/$(basename {{FILE}} .yaml)
 
 # The test suite (what the README calls "the tests").
 test:

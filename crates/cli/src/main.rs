@@ -41,6 +41,20 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Write reports/<name>/ (README.md, report.html, SVG and PNG figures) from a results folder.
+    Report {
+        /// Results folder written by `run` (e.g. results/paper).
+        results: PathBuf,
+        /// Report folder (default: reports/<experiment name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run experiments/paper.yaml and write its report: the paper, reproduced, in one command.
+    ReproducePaper {
+        /// Worker threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+    },
     /// List the registered method families and their parameters.
     ListMethods,
     /// Print the JSON Schema of experiment files (for editor validation and completion).
@@ -61,6 +75,27 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+fn report(results: &std::path::Path, out: Option<PathBuf>) -> Result<()> {
+    let manifest = std::fs::read_to_string(results.join("manifest.json")).map_err(|e| {
+        anyhow::anyhow!(
+            "{} holds no complete run (manifest.json: {e})",
+            results.display()
+        )
+    })?;
+    let name = serde_json::from_str::<serde_json::Value>(&manifest)?["experiment"]
+        .as_str()
+        .unwrap_or("experiment")
+        .to_string();
+    let out_dir = out.unwrap_or_else(|| PathBuf::from("reports").join(name));
+    let written = cablebench_report::generate(results, &out_dir)?;
+    println!(
+        "report: {} files -> {}",
+        written.files.len(),
+        written.dir.display()
+    );
+    Ok(())
 }
 
 fn dispatch(cli: Cli) -> Result<()> {
@@ -105,6 +140,28 @@ fn dispatch(cli: Cli) -> Result<()> {
                 out_dir.display()
             );
             Ok(())
+        }
+        Command::Report { results, out } => report(&results, out),
+        Command::ReproducePaper { threads } => {
+            let file = PathBuf::from("experiments/paper.yaml");
+            let plan = cablebench_experiment::load(&file)?;
+            let out_dir = PathBuf::from("results").join(&plan.name);
+            let options = cablebench_runner::RunOptions {
+                out_dir: out_dir.clone(),
+                threads,
+                force: true,
+                progress: true,
+            };
+            let manifest = cablebench_runner::run(&plan, &options)?;
+            println!(
+                "{}: {} rows in {:.1} s on {} threads -> {}",
+                plan.name,
+                manifest.rows,
+                manifest.solve_seconds,
+                manifest.threads,
+                out_dir.display()
+            );
+            report(&out_dir, None)
         }
         Command::ListMethods => {
             for fam in cablebench_tda::REGISTRY {

@@ -8,7 +8,7 @@ mod progress;
 mod write;
 
 pub use execute::{execute, MethodRow, PoseOutcome, RunOutput, STATIC_WORKSPACE};
-pub use manifest::Manifest;
+pub use manifest::{Manifest, PoseSetInfo, PublishedInfo};
 pub use write::{run, summarize, RunOptions, SummaryRow};
 
 use std::path::PathBuf;

@@ -39,6 +39,40 @@ pub struct Manifest {
     pub rows: usize,
     /// Admissibility tolerance.
     pub tolerance: f64,
+    /// The pose sets, for reports (slices are drawn as workspace figures).
+    pub pose_sets: Vec<PoseSetInfo>,
+    /// Published reference values declared by the experiment.
+    pub published: Option<PublishedInfo>,
+}
+
+/// A pose set as recorded in the manifest.
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
+pub struct PoseSetInfo {
+    /// Name.
+    pub name: String,
+    /// `box`, `slice` or `list`.
+    pub kind: String,
+    /// Height of a slice.
+    pub z: Option<f64>,
+    /// Grid step.
+    pub step: Option<f64>,
+    /// Grid convention.
+    pub convention: Option<String>,
+    /// Number of poses.
+    pub poses: usize,
+}
+
+/// Published values as recorded in the manifest.
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
+pub struct PublishedInfo {
+    /// Source.
+    pub source: String,
+    /// Pose set the values refer to.
+    pub pose_set: String,
+    /// Static-workspace percentage.
+    pub static_workspace: Option<f64>,
+    /// Method id → (percent, mu).
+    pub methods: std::collections::BTreeMap<String, (Option<f64>, Option<f64>)>,
 }
 
 pub(crate) fn sha256_hex(bytes: &[u8]) -> String {

@@ -1,9 +1,10 @@
 //! Turning a [`RunOutput`] into Parquet tables and writing all three files atomically.
 
 use crate::execute::{execute, RunOutput, STATIC_WORKSPACE};
-use crate::manifest::{self, Manifest};
+use crate::manifest::{self, Manifest, PoseSetInfo, PublishedInfo};
 use crate::RunnerError;
 use cablebench_experiment::Plan;
+use cablebench_experiment::PoseSetKind;
 use polars::prelude::*;
 use polars_io::parquet::write::ParquetWriter;
 use std::path::{Path, PathBuf};
@@ -31,6 +32,16 @@ pub struct SummaryRow {
     pub pose_set: String,
     /// Method id.
     pub method: String,
+    /// Objective (`feasibility` for the static-workspace test).
+    pub objective: String,
+    /// Norm order, NaN when none.
+    pub p: f64,
+    /// Declared constraint.
+    pub constraint: String,
+    /// Norm reference.
+    pub reference: String,
+    /// Solver path.
+    pub solver: String,
     /// Poses.
     pub poses: u64,
     /// Admissible poses.
@@ -90,7 +101,7 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let rows = poses.height();
     write_parquet(&mut poses, &out.join("poses.parquet"))?;
     drop(poses);
-    let summary = summarize(&output);
+    let summary = summarize(plan, &output);
     let mut summary_df =
         summary_frame(&summary).map_err(|e| parquet_err(out, "summary.parquet", e))?;
     write_parquet(&mut summary_df, &out.join("summary.parquet"))?;
@@ -111,6 +122,36 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         methods: output.method_ids.len(),
         rows,
         tolerance: plan.tolerance,
+        pose_sets: plan
+            .pose_sets
+            .iter()
+            .map(|s| PoseSetInfo {
+                name: s.name.clone(),
+                kind: match s.kind {
+                    PoseSetKind::Box => "box",
+                    PoseSetKind::Slice { .. } => "slice",
+                    PoseSetKind::List => "list",
+                }
+                .into(),
+                z: match s.kind {
+                    PoseSetKind::Slice { z } => Some(z),
+                    _ => None,
+                },
+                step: s.step,
+                convention: s.convention.map(|c| c.as_str().to_string()),
+                poses: s.poses.len(),
+            })
+            .collect(),
+        published: plan.published.as_ref().map(|p| PublishedInfo {
+            source: p.source.clone(),
+            pose_set: p.pose_set.clone(),
+            static_workspace: p.static_workspace,
+            methods: p
+                .methods
+                .iter()
+                .map(|(k, v)| (k.clone(), (v.percent, v.mu)))
+                .collect(),
+        }),
     };
     let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     write_atomic(&out.join("manifest.json"), |path| {
@@ -279,7 +320,25 @@ fn percentile(sorted: &[u64], q: f64) -> f64 {
 }
 
 /// Per robot × pose set × method: counts, percentage, mean μ over admissible poses, timing.
-pub fn summarize(output: &RunOutput) -> Vec<SummaryRow> {
+pub fn summarize(plan: &Plan, output: &RunOutput) -> Vec<SummaryRow> {
+    let columns: Vec<(String, f64, String, String, String)> = std::iter::once((
+        "feasibility".to_string(),
+        f64::NAN,
+        "box".to_string(),
+        "zero".to_string(),
+        "auto".to_string(),
+    ))
+    .chain(plan.methods.iter().map(|m| {
+        let c = m.columns();
+        (
+            c.objective.to_string(),
+            c.p,
+            c.constraint.as_str().to_string(),
+            c.reference.as_str().to_string(),
+            c.solver.to_string(),
+        )
+    }))
+    .collect();
     let mut out = Vec::new();
     for (robot, set, outcomes) in &output.blocks {
         for (k, id) in output.method_ids.iter().enumerate() {
@@ -296,6 +355,11 @@ pub fn summarize(output: &RunOutput) -> Vec<SummaryRow> {
                 robot: robot.clone(),
                 pose_set: set.clone(),
                 method: id.clone(),
+                objective: columns[k].0.clone(),
+                p: columns[k].1,
+                constraint: columns[k].2.clone(),
+                reference: columns[k].3.clone(),
+                solver: columns[k].4.clone(),
                 poses: outcomes.len() as u64,
                 admissible: admissible.len() as u64,
                 percent: 100.0 * admissible.len() as f64 / outcomes.len().max(1) as f64,
@@ -321,6 +385,29 @@ fn summary_frame(rows: &[SummaryRow]) -> PolarsResult<DataFrame> {
         Column::new(
             "method".into(),
             rows.iter().map(|r| r.method.as_str()).collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "objective".into(),
+            rows.iter()
+                .map(|r| r.objective.as_str())
+                .collect::<Vec<_>>(),
+        ),
+        Column::new("p".into(), rows.iter().map(|r| r.p).collect::<Vec<_>>()),
+        Column::new(
+            "constraint".into(),
+            rows.iter()
+                .map(|r| r.constraint.as_str())
+                .collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "reference".into(),
+            rows.iter()
+                .map(|r| r.reference.as_str())
+                .collect::<Vec<_>>(),
+        ),
+        Column::new(
+            "solver".into(),
+            rows.iter().map(|r| r.solver.as_str()).collect::<Vec<_>>(),
         ),
         Column::new(
             "poses".into(),

@@ -1,0 +1,335 @@
+//! Charts drawn with plotters, each rendered twice from the same code: to an SVG string (inlined
+//! in the HTML, saved as `.svg`) and to a PNG file.
+
+use crate::data::SliceData;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::error::Error;
+use std::sync::Once;
+
+type DrawResult = Result<(), Box<dyn Error>>;
+
+static FONT: Once = Once::new();
+
+/// Registers the embedded font once, so PNG text needs no system font.
+pub(crate) fn register_font() {
+    FONT.call_once(|| {
+        let bytes: &'static [u8] = include_bytes!("../assets/DejaVuSans.ttf");
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, bytes);
+    });
+}
+
+/// Renders a drawing expression (using the area named by `$root`) to an SVG string and to a
+/// PNG file, from the same code; evaluates to `Result<String, String>` (the SVG).
+macro_rules! render_both {
+    ($size:expr, $png:expr, |$root:ident| $body:expr) => {{
+        $crate::charts::register_font();
+        let mut svg = String::new();
+        let mut result: Result<(), String> = Ok(());
+        {
+            let $root = plotters::prelude::IntoDrawingArea::into_drawing_area(
+                plotters::prelude::SVGBackend::with_string(&mut svg, $size),
+            );
+            if let Err(e) = $body {
+                result = Err(e.to_string());
+            } else if let Err(e) = $root.present() {
+                result = Err(e.to_string());
+            }
+        }
+        if result.is_ok() {
+            let $root = plotters::prelude::IntoDrawingArea::into_drawing_area(
+                plotters::prelude::BitMapBackend::new($png, $size),
+            );
+            if let Err(e) = $body {
+                result = Err(e.to_string());
+            } else if let Err(e) = $root.present() {
+                result = Err(e.to_string());
+            }
+        }
+        result.map(|_| svg)
+    }};
+}
+pub(crate) use render_both;
+
+/// Colours of the families in bar charts (colour-blind friendly, Okabe–Ito).
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(213, 94, 0),
+    RGBColor(240, 228, 66),
+    RGBColor(0, 0, 0),
+];
+
+/// Classes of the workspace slices, coloured as in the paper's Figs. 3–5.
+pub const ADMISSIBLE: RGBColor = RGBColor(244, 211, 66);
+/// Inside W_S but not admissible with this method.
+pub const INSIDE_ONLY: RGBColor = RGBColor(142, 201, 240);
+/// Outside W_S.
+pub const OUTSIDE: RGBColor = RGBColor(31, 59, 115);
+
+/// A grouped bar chart: for each norm (x group), one bar per family; a dashed line at `reference`.
+pub fn grouped_bars<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    groups: &[String],
+    series: &[(String, Vec<Option<f64>>)],
+    reference: Option<(String, f64)>,
+    y_label: &str,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let n = groups.len().max(1);
+    // y below 0 holds the group labels; above 100 leaves room for the legend.
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(30)
+        .y_label_area_size(56)
+        .build_cartesian_2d(0f64..n as f64, -7f64..125f64)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .disable_x_axis()
+        .y_labels(14)
+        .y_label_formatter(&|v| {
+            if *v < -0.5 || *v > 100.5 {
+                String::new()
+            } else {
+                format!("{v:.0}")
+            }
+        })
+        .x_desc("norm p")
+        .y_desc(y_label)
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    chart.draw_series(groups.iter().enumerate().map(|(g, l)| {
+        Text::new(
+            l.clone(),
+            (g as f64 + 0.5, -2.0),
+            ("sans-serif", 15).into_font().color(&BLACK).pos(
+                plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Top,
+                ),
+            ),
+        )
+    }))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(0.0, 0.0), (n as f64, 0.0)],
+        BLACK,
+    )))?;
+    let k = series.len().max(1) as f64;
+    let width = 0.8 / k;
+    for (s, (name, values)) in series.iter().enumerate() {
+        let color = PALETTE[s % PALETTE.len()];
+        let bars = values.iter().enumerate().filter_map(|(g, v)| {
+            v.map(|v| {
+                let x0 = g as f64 + 0.1 + s as f64 * width;
+                Rectangle::new([(x0, 0.0), (x0 + width * 0.92, v)], color.filled())
+            })
+        });
+        chart
+            .draw_series(bars)?
+            .label(name.clone())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
+    }
+    if let Some((name, value)) = reference {
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(0.0, value), (n as f64, value)],
+                6,
+                4,
+                BLACK.stroke_width(2),
+            ))?
+            .label(name)
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], BLACK.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()?;
+    Ok(())
+}
+
+/// Horizontal bars of time per solve on a log axis, one row per method.
+pub fn timing_bars<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    rows: &[(String, f64, f64)],
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let max = rows.iter().map(|r| r.2.max(r.1)).fold(10.0f64, f64::max) * 2.0;
+    let min = rows
+        .iter()
+        .map(|r| r.1)
+        .filter(|v| *v > 0.0)
+        .fold(max, f64::min)
+        .max(1.0)
+        / 2.0;
+    let n = rows.len().max(1);
+    let names: Vec<String> = rows.iter().map(|r| r.0.clone()).collect();
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(230)
+        .build_cartesian_2d((min..max).log_scale(), 0f64..n as f64)?;
+    chart
+        .configure_mesh()
+        .y_labels(2 * n + 1)
+        .y_label_formatter(&|v| {
+            let i = (*v - 0.5).round();
+            if (v - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
+                names[names.len() - 1 - i as usize].clone()
+            } else {
+                String::new()
+            }
+        })
+        .disable_y_mesh()
+        .x_desc("time per solve (ns, log scale)")
+        .label_style(("sans-serif", 12))
+        .draw()?;
+    let top = |i: usize| (n - 1 - i) as f64;
+    chart
+        .draw_series(rows.iter().enumerate().map(|(i, r)| {
+            Rectangle::new(
+                [(min, top(i) + 0.15), (r.1.max(min), top(i) + 0.85)],
+                PALETTE[0].filled(),
+            )
+        }))?
+        .label("median")
+        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], PALETTE[0].filled()));
+    chart
+        .draw_series(rows.iter().enumerate().map(|(i, r)| {
+            PathElement::new(
+                vec![(r.2.max(min), top(i) + 0.1), (r.2.max(min), top(i) + 0.9)],
+                PALETTE[5].stroke_width(2),
+            )
+        }))?
+        .label("p95")
+        .legend(|(x, y)| {
+            PathElement::new(
+                vec![(x + 6, y - 6), (x + 6, y + 6)],
+                PALETTE[5].stroke_width(2),
+            )
+        });
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// Small multiples of a workspace slice, one panel per (title, method id); rows of equal cells
+/// are merged into one rectangle to keep the SVG small.
+pub fn slice_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    slice: &SliceData,
+    panels: &[(String, String)],
+    columns: usize,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (title_area, body) = root.split_vertically(40);
+    title_area.titled(title, ("sans-serif", 20))?;
+    let (body, legend) = body.split_vertically(body.dim_in_pixel().1.saturating_sub(36));
+    let rows = panels.len().div_ceil(columns.max(1));
+    let areas = body.split_evenly((rows.max(1), columns.max(1)));
+    let (nx, ny) = (slice.xs.len(), slice.ys.len());
+    if nx == 0 || ny == 0 {
+        return Ok(());
+    }
+    let step = |v: &[f64]| if v.len() > 1 { v[1] - v[0] } else { 0.05 };
+    let (dx, dy) = (step(&slice.xs), step(&slice.ys));
+    let (x0, x1) = (slice.xs[0] - dx / 2.0, slice.xs[nx - 1] + dx / 2.0);
+    let (y0, y1) = (slice.ys[0] - dy / 2.0, slice.ys[ny - 1] + dy / 2.0);
+    for (area, (name, method)) in areas.iter().zip(panels) {
+        let Some(adm) = slice.admissible.get(method) else {
+            continue;
+        };
+        // Equal aspect: pad the plotting area to the box's proportions.
+        let (w, h) = area.dim_in_pixel();
+        let label = 34u32;
+        let plot_w = w.saturating_sub(label + 10) as f64;
+        let plot_h = h.saturating_sub(2 * label + 24) as f64;
+        let scale = (plot_w / (x1 - x0)).min(plot_h / (y1 - y0));
+        let pad_x = ((plot_w - scale * (x1 - x0)) / 2.0).max(0.0) as u32;
+        let pad_y = ((plot_h - scale * (y1 - y0)) / 2.0).max(0.0) as u32;
+        let mut chart = ChartBuilder::on(area)
+            .caption(name, ("sans-serif", 15))
+            .margin_left(pad_x + 4)
+            .margin_right(pad_x + 6)
+            .margin_top(pad_y)
+            .margin_bottom(pad_y)
+            .x_label_area_size(label)
+            .y_label_area_size(label)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(5)
+            .y_labels(3)
+            .label_style(("sans-serif", 11))
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .draw()?;
+        let class = |c: usize| {
+            if adm[c] {
+                2u8
+            } else if slice.inside[c] {
+                1
+            } else {
+                0
+            }
+        };
+        let mut rects = Vec::new();
+        for iy in 0..ny {
+            let mut ix = 0;
+            while ix < nx {
+                let k = class(iy * nx + ix);
+                let start = ix;
+                while ix < nx && class(iy * nx + ix) == k {
+                    ix += 1;
+                }
+                let color = [OUTSIDE, INSIDE_ONLY, ADMISSIBLE][k as usize];
+                rects.push(Rectangle::new(
+                    [
+                        (slice.xs[start] - dx / 2.0, slice.ys[iy] - dy / 2.0),
+                        (slice.xs[ix - 1] + dx / 2.0, slice.ys[iy] + dy / 2.0),
+                    ],
+                    color.filled(),
+                ));
+            }
+        }
+        chart.draw_series(rects)?;
+    }
+    // Legend strip.
+    let items = [
+        (ADMISSIBLE, "admissible with this method"),
+        (INSIDE_ONLY, "inside W_S, not admissible"),
+        (OUTSIDE, "outside W_S"),
+    ];
+    let mut x = 20i32;
+    for (color, text) in items {
+        legend.draw(&Rectangle::new([(x, 8), (x + 18, 26)], color.filled()))?;
+        legend.draw(&Text::new(text, (x + 24, 10), ("sans-serif", 14)))?;
+        x += 24 + 9 * text.len() as i32 + 30;
+    }
+    Ok(())
+}
