@@ -86,3 +86,21 @@ published:
     pnorm-p9-lower-mid: {percent: 71.9, mu: 91.3}
     pnorm-p10-lower-mid: {percent: 71.9, mu: 91.3}
     pnorm-pinf-lower-mid: {percent: 71.9, mu: 90.5}
+discussion: |
+  Every qualitative result of the paper is reproduced: the sign-constrained variants reach the
+  whole static workspace for every p, the unconstrained absolute percentages fall as p grows, the
+  relative ones rise towards W_S, the unconstrained relative infinity norm reaches W_S exactly, and
+  mu varies little between methods. The absolute percentages are not: our W_S on the colon grid is
+  74.25 % where the paper reports 71.9 %, and every percentage is 2 to 4 points above the paper's.
+  An independent NumPy/SciPy computation gives the same 74.25 % and 64.13 % on this grid.
+
+  Two companion experiments look for the cause (reports/sensitivity-grid, reports/sensitivity-limits).
+  The grid convention and step move W_S by about one point at most (73.0 % to 74.3 %, 78 % for the
+  strictly open box), and neither the upper limit nor the payload matters because no upper limit is
+  active. A minimum tension of about 0.3 kg instead of 0 gives W_S = 71.8 %, close to the paper's
+  71.9 %, but then the unconstrained 2-norm gives 62.5 %, not 60.3 %: a small positive tension floor
+  or feasibility margin in the paper's computation would explain its W_S, not all of Table 3.
+
+  One statement of the paper does not hold: the unconstrained relative infinity-norm problem does
+  reduce to Cadzow's minimum-effort problem by the shift x = f - f_mid (w becomes w - W f_mid);
+  cablebench solves it that way, and the conformance suite checks it against two LP solvers.

@@ -95,6 +95,8 @@ pub struct Plan {
     pub tolerance: f64,
     /// Published values.
     pub published: Option<Published>,
+    /// Discussion text for the report.
+    pub discussion: Option<String>,
 }
 
 impl Plan {
@@ -244,6 +246,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         methods,
         tolerance: file.tolerance.map_or(DEFAULT_TOLERANCE, |t| t.0),
         published,
+        discussion: file.discussion.clone(),
     })
 }
 

@@ -458,6 +458,9 @@ pub struct ExperimentFile {
     /// Published values for comparison.
     #[serde(default)]
     pub published: Option<PublishedSpec>,
+    /// Markdown paragraph(s) the report prints in its discussion section.
+    #[serde(default)]
+    pub discussion: Option<String>,
 }
 
 /// The JSON Schema of experiment files, generated from these types.

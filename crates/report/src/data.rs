@@ -253,6 +253,9 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
     })
 }
 
+/// One pose × method of a slice: x, y, method id, admissible.
+type SliceRow = (f64, f64, String, bool);
+
 fn load_slices(path: &Path, sets: &[(String, f64)]) -> Result<Vec<SliceData>, ReportError> {
     let cols = ["robot", "pose_set", "x", "y", "method", "admissible"]
         .map(String::from)
@@ -299,7 +302,7 @@ fn load_slices(path: &Path, sets: &[(String, f64)]) -> Result<Vec<SliceData>, Re
         .map_err(|e| fmt(e.to_string()))?
         .clone();
     // (robot, set) → rows of (x, y, method, admissible)
-    let mut grouped: BTreeMap<(String, String), Vec<(f64, f64, String, bool)>> = BTreeMap::new();
+    let mut grouped: BTreeMap<(String, String), Vec<SliceRow>> = BTreeMap::new();
     for i in 0..df.height() {
         let set = pose_set.get(i).unwrap_or("");
         if !sets.iter().any(|(n, _)| n == set) {

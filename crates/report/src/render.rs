@@ -126,6 +126,12 @@ pub fn generate(results_dir: &Path, out_dir: &Path) -> Result<ReportFiles, Repor
     }
     pose_set_overview(&results, &mut blocks);
     discrepancy(&results, reference_set.as_deref(), &mut blocks);
+    if let Some(text) = results.manifest["discussion"].as_str() {
+        blocks.push(Block::Heading(2, "Discussion".into()));
+        for para in text.split("\n\n").map(str::trim).filter(|p| !p.is_empty()) {
+            blocks.push(Block::Para(para.replace('\n', " ")));
+        }
+    }
     slices(&results, out_dir, &mut blocks, &mut files)?;
     let md = markdown(&blocks);
     let html = html(&name, &blocks);
@@ -497,15 +503,6 @@ fn discrepancy(results: &Results, set: Option<&str>, blocks: &mut Vec<Block>) {
         worst.iter().take(3).map(|w| w.1.clone()).collect::<Vec<_>>().join("; ")
     );
     blocks.push(Block::Para(text));
-    let ws_rows: Vec<f64> = results
-        .summary
-        .iter()
-        .filter(|r| r.method == "static-workspace")
-        .map(|r| r.percent)
-        .collect();
-    if ws_rows.len() > 1 {
-        blocks.push(Block::Para("The table of static workspaces above shows how W_S depends on the grid convention, the step and the limits of each pose set and robot of this experiment; where the published percentages differ from ours by the same offset as W_S, the difference lies in the discretization rather than in the tension-distribution methods.".into()));
-    }
 }
 
 fn slices(

@@ -43,6 +43,8 @@ pub struct Manifest {
     pub pose_sets: Vec<PoseSetInfo>,
     /// Published reference values declared by the experiment.
     pub published: Option<PublishedInfo>,
+    /// The experiment's discussion text, for the report.
+    pub discussion: Option<String>,
 }
 
 /// A pose set as recorded in the manifest.

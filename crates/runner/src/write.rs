@@ -152,6 +152,7 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
                 .map(|(k, v)| (k.clone(), (v.percent, v.mu)))
                 .collect(),
         }),
+        discussion: plan.discussion.clone(),
     };
     let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     write_atomic(&out.join("manifest.json"), |path| {
