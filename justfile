@@ -20,3 +20,15 @@ ci:
 # Criterion benchmarks of every method family.
 bench:
     cargo bench -p cablebench-tda
+
+# Instruction-count regression gate, as in CI.
+perf-gate:
+    bash .ci/perf-gate
+
+# Refresh the committed instruction-count baseline after an intended change.
+perf-baseline:
+    bash .ci/perf-gate --update
+
+# Whole-experiment throughput (poses/s and solves/s), no files written.
+bench-run FILE="experiments/paper.yaml":
+    cargo run --release -p cablebench -- bench {{FILE}}

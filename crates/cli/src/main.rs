@@ -55,6 +55,14 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         threads: usize,
     },
+    /// Time a whole experiment (solve stage only, nothing written): poses/s and solves/s.
+    Bench {
+        /// Experiment file.
+        file: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+    },
     /// List the registered method families and their parameters.
     ListMethods,
     /// Print the JSON Schema of experiment files (for editor validation and completion).
@@ -162,6 +170,24 @@ fn dispatch(cli: Cli) -> Result<()> {
                 out_dir.display()
             );
             report(&out_dir, None)
+        }
+        Command::Bench { file, threads } => {
+            let plan = cablebench_experiment::load(&file)?;
+            let pool = cablebench_runner::thread_pool(threads)?;
+            let start = std::time::Instant::now();
+            let output = pool.install(|| cablebench_runner::execute(&plan, false));
+            let secs = start.elapsed().as_secs_f64();
+            let poses: usize = output.blocks.iter().map(|b| b.2.len()).sum();
+            let solves = poses * output.method_ids.len();
+            println!(
+                "{}: {poses} poses x {} methods (static-workspace included) in {secs:.2} s on {} threads: {:.0} poses/s, {:.0} solves/s",
+                plan.name,
+                output.method_ids.len(),
+                pool.current_num_threads(),
+                poses as f64 / secs,
+                solves as f64 / secs
+            );
+            Ok(())
         }
         Command::ListMethods => {
             for fam in cablebench_tda::REGISTRY {

@@ -9,7 +9,7 @@ mod write;
 
 pub use execute::{execute, MethodRow, PoseOutcome, RunOutput, STATIC_WORKSPACE};
 pub use manifest::{Manifest, PoseSetInfo, PublishedInfo};
-pub use write::{run, summarize, RunOptions, SummaryRow};
+pub use write::{run, summarize, thread_pool, RunOptions, SummaryRow};
 
 use std::path::PathBuf;
 use thiserror::Error;

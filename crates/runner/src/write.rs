@@ -58,6 +58,14 @@ pub struct SummaryRow {
 
 const FILES: [&str; 3] = ["poses.parquet", "summary.parquet", "manifest.json"];
 
+/// A rayon pool with `threads` workers (0: one per core).
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RunnerError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|_| RunnerError::Threads(threads))
+}
+
 /// Runs `plan` and writes its results into `options.out_dir`.
 pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let out = &options.out_dir;
@@ -89,10 +97,7 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         })?;
     }
     let started = manifest::now_rfc3339();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads)
-        .build()
-        .map_err(|_| RunnerError::Threads(options.threads))?;
+    let pool = thread_pool(options.threads)?;
     let threads = pool.current_num_threads();
     let t0 = Instant::now();
     let output = pool.install(|| execute(plan, options.progress));

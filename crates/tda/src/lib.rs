@@ -15,6 +15,7 @@ pub mod problem;
 pub mod registry;
 pub mod solvers;
 pub mod static_workspace;
+pub mod workloads;
 
 pub use admissibility::{force_distribution, is_admissible, residual, DEFAULT_TOLERANCE};
 pub use method::{

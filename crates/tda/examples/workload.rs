@@ -1,0 +1,31 @@
+//! One fixed workload per method family, for instruction counting under valgrind (the CI
+//! performance gate, `.ci/perf-gate`). `workload NAME` runs it once; `workload --list` names them.
+
+use cablebench_tda::workloads::{is_general, paper_poses, paper_problems, run, WORKLOADS};
+
+fn main() -> std::process::ExitCode {
+    let name = std::env::args().nth(1).unwrap_or_default();
+    if name == "--list" || name.is_empty() {
+        for (w, _) in WORKLOADS {
+            println!("{w}");
+        }
+        return std::process::ExitCode::SUCCESS;
+    }
+    // 12 × 6 × 5 = 360 poses; 4 × 3 × 2 = 24 for the general path.
+    let poses = if is_general(&name) {
+        paper_poses(4, 3, 2)
+    } else {
+        paper_poses(12, 6, 5)
+    };
+    let problems = paper_problems(&poses);
+    match run(&name, &poses, &problems) {
+        Some(checksum) => {
+            println!("{name}: {} poses, checksum {checksum}", poses.len());
+            std::process::ExitCode::SUCCESS
+        }
+        None => {
+            eprintln!("unknown workload `{name}`; try --list");
+            std::process::ExitCode::from(2)
+        }
+    }
+}

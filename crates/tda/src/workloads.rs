@@ -1,0 +1,111 @@
+//! Fixed, deterministic workloads per method family on the paper robot, shared by the criterion
+//! benches and the instruction-count gate (`examples/workload.rs`, `.ci/perf-gate`).
+
+use crate::{
+    build_method, static_workspace, FeasibilityPath, ParamMap, ParamValue, Problem,
+    DEFAULT_TOLERANCE,
+};
+use cablebench_model::{presets::scaled_cogiro, required_wrench, wrench_matrix, Pose, Vector3};
+
+/// A deterministic lattice of `nx × ny × nz` poses over the paper's box (inside C, edges
+/// included, so infeasible poses are part of every workload).
+pub fn paper_poses(nx: usize, ny: usize, nz: usize) -> Vec<Pose> {
+    let lerp = |lo: f64, hi: f64, i: usize, n: usize| {
+        if n < 2 {
+            0.5 * (lo + hi)
+        } else {
+            lo + (hi - lo) * i as f64 / (n - 1) as f64
+        }
+    };
+    let mut out = Vec::with_capacity(nx * ny * nz);
+    for i in 0..nx {
+        for j in 0..ny {
+            for k in 0..nz {
+                out.push(Pose::at(Vector3::new(
+                    lerp(-4.5, 4.5, i, nx),
+                    lerp(-1.7, 1.7, j, ny),
+                    lerp(0.05, 2.45, k, nz),
+                )));
+            }
+        }
+    }
+    out
+}
+
+/// The problems of the paper robot at `poses` (poses with a degenerate cable are skipped).
+pub fn paper_problems(poses: &[Pose]) -> Vec<Problem> {
+    let robot = scaled_cogiro();
+    poses
+        .iter()
+        .filter_map(|pose| {
+            let w = wrench_matrix(&robot, pose).ok()?;
+            Problem::new(
+                w,
+                required_wrench(&robot, pose),
+                robot.tension_min(),
+                robot.tension_max(),
+                DEFAULT_TOLERANCE,
+            )
+            .ok()
+        })
+        .collect()
+}
+
+/// The named workloads: (name, pnorm parameters `p, constraint, reference, solver`), plus
+/// `factorize` and `static-workspace`, which are not methods.
+pub const WORKLOADS: &[(&str, Option<(&str, &str, &str, &str)>)] = &[
+    ("factorize", None),
+    ("static-workspace", None),
+    ("pinv", Some(("2", "none", "zero", "auto"))),
+    ("newton-p3", Some(("3", "none", "mid", "auto"))),
+    ("newton-p1000", Some(("1000", "none", "zero", "auto"))),
+    ("cadzow", Some(("inf", "none", "zero", "auto"))),
+    ("polygon-p3", Some(("3", "lower", "zero", "auto"))),
+    ("simplex-inf", Some(("inf", "lower", "mid", "auto"))),
+    ("general-p3", Some(("3", "none", "zero", "general"))),
+    (
+        "general-inf-lower",
+        Some(("inf", "lower", "mid", "general")),
+    ),
+];
+
+/// Runs workload `name` once on `problems` (`poses` for `factorize`) and returns a checksum that
+/// depends on every solve, or `None` for an unknown name.
+pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
+    let (_, params) = WORKLOADS.iter().find(|w| w.0 == name)?;
+    Some(match params {
+        None if name == "factorize" => paper_problems(poses)
+            .iter()
+            .map(|p| p.nullspace().is_some() as u64)
+            .sum(),
+        None => problems
+            .iter()
+            .map(|p| static_workspace(p, FeasibilityPath::Auto).feasible() as u64)
+            .sum(),
+        Some((p, constraint, reference, solver)) => {
+            let mut m = ParamMap::new();
+            m.insert(
+                "p".into(),
+                p.parse::<f64>()
+                    .map(ParamValue::Number)
+                    .unwrap_or(ParamValue::Text(p.to_string())),
+            );
+            m.insert(
+                "constraint".into(),
+                ParamValue::Text(constraint.to_string()),
+            );
+            m.insert("reference".into(), ParamValue::Text(reference.to_string()));
+            m.insert("solver".into(), ParamValue::Text(solver.to_string()));
+            let method = build_method("pnorm", &m).ok()?;
+            problems
+                .iter()
+                .map(|p| u64::from(method.solve(p).iterations) + 1)
+                .sum()
+        }
+    })
+}
+
+/// Workloads whose solves cost about a hundred times more run on fewer poses.
+pub fn is_general(name: &str) -> bool {
+    name.starts_with("general")
+}
