@@ -51,9 +51,12 @@ pub fn paper_problems(poses: &[Pose]) -> Vec<Problem> {
         .collect()
 }
 
+/// `p, constraint, reference, solver` of a p-norm workload.
+pub type PnormParams = (&'static str, &'static str, &'static str, &'static str);
+
 /// The named workloads: (name, pnorm parameters `p, constraint, reference, solver`), plus
 /// `factorize` and `static-workspace`, which are not methods.
-pub const WORKLOADS: &[(&str, Option<(&str, &str, &str, &str)>)] = &[
+pub const WORKLOADS: &[(&str, Option<PnormParams>)] = &[
     ("factorize", None),
     ("static-workspace", None),
     ("pinv", Some(("2", "none", "zero", "auto"))),
