@@ -110,7 +110,7 @@ fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Validate { files } => {
             for file in files {
-                let plan = cablebench_experiment::validate(&file)?;
+                let plan = cablebench_experiment::load(&file)?;
                 println!(
                     "{}: ok ({} robot(s), {} pose set(s), {} poses, {} methods + static-workspace)",
                     file.display(),

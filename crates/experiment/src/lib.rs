@@ -14,6 +14,6 @@ mod schema;
 pub use error::ExperimentError;
 pub use grid::{axis_values, Convention};
 pub use plan::{
-    load, validate, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, MAX_POSES,
+    load, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, MAX_POSES,
 };
 pub use schema::{json_schema, ExperimentFile, RobotFile};

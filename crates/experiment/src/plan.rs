@@ -106,11 +106,6 @@ impl Plan {
     }
 }
 
-/// Parses and validates an experiment file without building the pose grids.
-pub fn validate(path: &Path) -> Result<Plan, ExperimentError> {
-    load(path)
-}
-
 /// Reads, validates and expands an experiment file.
 pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     let text = read(path, path, None)?;

@@ -139,26 +139,4 @@ impl Robot {
         spec.name = name.to_string();
         Robot { spec }
     }
-
-    /// A copy with different tension limits (validated again).
-    pub fn with_tension_limits(&self, min: Vec<f64>, max: Vec<f64>) -> Result<Robot, ModelError> {
-        let mut spec = self.spec.clone();
-        spec.tension_min = min;
-        spec.tension_max = max;
-        Robot::new(spec)
-    }
-
-    /// A copy with a different mass (validated again).
-    pub fn with_mass(&self, mass: f64) -> Result<Robot, ModelError> {
-        let mut spec = self.spec.clone();
-        spec.mass = mass;
-        Robot::new(spec)
-    }
-
-    /// A copy with a different external wrench (validated again).
-    pub fn with_external_wrench(&self, wrench: Vector6<f64>) -> Result<Robot, ModelError> {
-        let mut spec = self.spec.clone();
-        spec.external_wrench = wrench;
-        Robot::new(spec)
-    }
 }
