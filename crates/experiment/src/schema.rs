@@ -16,16 +16,23 @@ use std::fmt;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Finite(pub f64);
 
+/// Reads a number and keeps it only if `ok`, so the YAML parser reports the value's position.
+fn checked_number<'de, D: Deserializer<'de>>(
+    d: D,
+    ok: fn(f64) -> bool,
+    expected: &str,
+) -> Result<f64, D::Error> {
+    let v = f64::deserialize(d)?;
+    if ok(v) {
+        Ok(v)
+    } else {
+        Err(de::Error::custom(format!("expected {expected}, found {v}")))
+    }
+}
+
 impl<'de> Deserialize<'de> for Finite {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = f64::deserialize(d)?;
-        if v.is_finite() {
-            Ok(Finite(v))
-        } else {
-            Err(de::Error::custom(format!(
-                "expected a finite number, found {v}"
-            )))
-        }
+        checked_number(d, f64::is_finite, "a finite number").map(Finite)
     }
 }
 
@@ -44,14 +51,7 @@ pub struct Positive(pub f64);
 
 impl<'de> Deserialize<'de> for Positive {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = f64::deserialize(d)?;
-        if v.is_finite() && v > 0.0 {
-            Ok(Positive(v))
-        } else {
-            Err(de::Error::custom(format!(
-                "expected a finite number > 0, found {v}"
-            )))
-        }
+        checked_number(d, |v| v.is_finite() && v > 0.0, "a finite number > 0").map(Positive)
     }
 }
 

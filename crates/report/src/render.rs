@@ -339,14 +339,14 @@ fn section_for_robot(
             path: png.clone(),
             message: e,
         })?;
-        save_svg(out_dir, &stem, &svg, files)?;
-        files.push(format!("{stem}.png"));
-        blocks.push(Block::Figure {
-            caption: format!("Fig. 6 — {title}. The dashed line is the static workspace."),
+        add_figure(
+            out_dir,
+            &stem,
             svg,
-            png: format!("{stem}.png"),
-            svg_file: format!("{stem}.svg"),
-        });
+            format!("Fig. 6 — {title}. The dashed line is the static workspace."),
+            blocks,
+            files,
+        )?;
     }
     // Timing.
     blocks.push(Block::Heading(3, "Solver timing".into()));
@@ -396,14 +396,14 @@ fn section_for_robot(
         path: png.clone(),
         message: e,
     })?;
-    save_svg(out_dir, &stem, &svg, files)?;
-    files.push(format!("{stem}.png"));
-    blocks.push(Block::Figure {
-        caption: format!("{title}: median (bar) and p95 (tick), log scale."),
+    add_figure(
+        out_dir,
+        &stem,
         svg,
-        png: format!("{stem}.png"),
-        svg_file: format!("{stem}.svg"),
-    });
+        format!("{title}: median (bar) and p95 (tick), log scale."),
+        blocks,
+        files,
+    )?;
     Ok(())
 }
 
@@ -560,31 +560,34 @@ fn slices(
                 path: png.clone(),
                 message: e,
             })?;
-            save_svg(out_dir, &stem, &svg, files)?;
-            files.push(format!("{stem}.png"));
-            blocks.push(Block::Figure {
-                caption: title,
-                svg,
-                png: format!("{stem}.png"),
-                svg_file: format!("{stem}.svg"),
-            });
+            add_figure(out_dir, &stem, svg, title, blocks, files)?;
         }
     }
     Ok(())
 }
 
-fn save_svg(
+/// Saves a rendered chart as `<stem>.svg` (its PNG is already written) and adds it to the document.
+fn add_figure(
     out_dir: &Path,
     stem: &str,
-    svg: &str,
+    svg: String,
+    caption: String,
+    blocks: &mut Vec<Block>,
     files: &mut Vec<String>,
 ) -> Result<(), ReportError> {
     let path = out_dir.join(format!("{stem}.svg"));
-    std::fs::write(&path, svg).map_err(|e| ReportError::Write {
+    std::fs::write(&path, &svg).map_err(|e| ReportError::Write {
         path: path.clone(),
         message: e.to_string(),
     })?;
     files.push(format!("{stem}.svg"));
+    files.push(format!("{stem}.png"));
+    blocks.push(Block::Figure {
+        caption,
+        svg,
+        png: format!("{stem}.png"),
+        svg_file: format!("{stem}.svg"),
+    });
     Ok(())
 }
 
