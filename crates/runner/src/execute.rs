@@ -3,9 +3,7 @@
 use crate::progress::Progress;
 use cablebench_experiment::Plan;
 use cablebench_model::{required_wrench, wrench_matrix, Pose};
-use cablebench_tda::{
-    force_distribution, is_admissible, residual, static_workspace, FeasibilityPath, Problem,
-};
+use cablebench_tda::{assess, static_workspace, FeasibilityPath, Problem};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -94,20 +92,12 @@ fn solve_pose(plan: &Plan, robot: &cablebench_model::Robot, pose: &Pose) -> Vec<
         let start = Instant::now();
         let s = method.solve(&problem);
         let time_ns = start.elapsed().as_nanos() as u64;
-        let has = s.status.has_tensions();
+        let quality = assess(&problem, &s);
         rows.push(MethodRow {
             status: s.status.as_str(),
-            admissible: is_admissible(&problem, &s),
-            mu: if has {
-                force_distribution(&problem, &s.tensions)
-            } else {
-                f64::NAN
-            },
-            residual: if has {
-                residual(&problem, &s.tensions)
-            } else {
-                f64::NAN
-            },
+            admissible: quality.admissible,
+            mu: quality.mu,
+            residual: quality.residual,
             tensions: s.tensions.iter().copied().collect(),
             iterations: s.iterations,
             time_ns,

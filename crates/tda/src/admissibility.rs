@@ -15,17 +15,44 @@ pub fn residual(problem: &Problem, f: &DVector<f64>) -> f64 {
         .sqrt()
 }
 
+/// The quality figures of one solve, computed in one pass: what the runner stores per row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Assessment {
+    /// See [`is_admissible`].
+    pub admissible: bool,
+    /// ‖W f − w‖, NaN when the status carries no tensions.
+    pub residual: f64,
+    /// μ = ‖f − f_mid‖_∞, NaN when the status carries no tensions.
+    pub mu: f64,
+}
+
+/// Residual, μ and admissibility of `solution`, the residual computed once.
+pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
+    let f = &solution.tensions;
+    if !solution.status.has_tensions() || f.len() != problem.cable_count() {
+        return Assessment {
+            admissible: false,
+            residual: f64::NAN,
+            mu: f64::NAN,
+        };
+    }
+    let tol = problem.tolerance;
+    let residual = residual(problem, f);
+    let within = f
+        .iter()
+        .zip(problem.f_min.iter().zip(problem.f_max.iter()))
+        .all(|(&fi, (&lo, &hi))| fi >= lo - tol && fi <= hi + tol);
+    Assessment {
+        admissible: within && residual <= tol,
+        residual,
+        mu: force_distribution(problem, f),
+    }
+}
+
 /// Admissible: the status carries tensions, `f_min − tol ≤ f ≤ f_max + tol` and
 /// `‖W f − w‖ ≤ tol`, with `tol = problem.tolerance`.
 pub fn is_admissible(problem: &Problem, solution: &Solution) -> bool {
-    let f = &solution.tensions;
-    let tol = problem.tolerance;
-    solution.status.has_tensions()
-        && f.len() == problem.cable_count()
-        && f.iter()
-            .zip(problem.f_min.iter().zip(problem.f_max.iter()))
-            .all(|(&fi, (&lo, &hi))| fi >= lo - tol && fi <= hi + tol)
-        && residual(problem, f) <= tol
+    assess(problem, solution).admissible
 }
 
 /// μ = ‖f − f_mid‖_∞, the integrand of Eq. (14).

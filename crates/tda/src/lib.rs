@@ -17,7 +17,9 @@ pub mod solvers;
 pub mod static_workspace;
 pub mod workloads;
 
-pub use admissibility::{force_distribution, is_admissible, residual, DEFAULT_TOLERANCE};
+pub use admissibility::{
+    assess, force_distribution, is_admissible, residual, Assessment, DEFAULT_TOLERANCE,
+};
 pub use method::{
     Constraint, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue,
     Reference, TensionDistribution,
