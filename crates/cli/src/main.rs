@@ -2,7 +2,7 @@
 //!
 //! Exit codes: 0 success, 1 run failure (IO, Parquet), 2 invalid input.
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use cablebench_experiment::ExperimentError;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -55,13 +55,24 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         threads: usize,
     },
-    /// Time a whole experiment (solve stage only, nothing written): poses/s and solves/s.
+    /// Time a whole experiment: poses/s and solves/s of the solve stage (nothing written), or
+    /// with --write the whole run stage, Parquet files included (written to a scratch folder
+    /// that is removed afterwards). Prints every repetition and the median.
     Bench {
         /// Experiment file.
         file: PathBuf,
         /// Worker threads (default: all cores).
         #[arg(long, default_value_t = 0)]
         threads: usize,
+        /// Repetitions (the median is reported).
+        #[arg(long, default_value_t = 1)]
+        repeat: usize,
+        /// Also build and write the Parquet files, as `run` does.
+        #[arg(long)]
+        write: bool,
+        /// Scratch folder for --write (default: a new folder in the system temporary folder).
+        #[arg(long)]
+        scratch: Option<PathBuf>,
     },
     /// List the registered method families and their parameters.
     ListMethods,
@@ -106,6 +117,86 @@ fn report(results: &std::path::Path, out: Option<PathBuf>) -> Result<()> {
     Ok(())
 }
 
+/// Median of a non-empty list.
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let k = values.len();
+    if k % 2 == 1 {
+        values[k / 2]
+    } else {
+        0.5 * (values[k / 2 - 1] + values[k / 2])
+    }
+}
+
+fn bench(
+    file: &std::path::Path,
+    threads: usize,
+    repeat: usize,
+    write: bool,
+    scratch: Option<PathBuf>,
+) -> Result<()> {
+    let plan = cablebench_experiment::load(file)?;
+    let pool = cablebench_runner::thread_pool(threads)?;
+    let threads = pool.current_num_threads();
+    let solves = plan.pose_count() * (plan.methods.len() + 1);
+    println!(
+        "{}: {} poses x {} methods (static-workspace included) = {solves} solves, {threads} threads, {}",
+        plan.name,
+        plan.pose_count(),
+        plan.methods.len() + 1,
+        if write { "solve + Parquet writing" } else { "solve stage only" }
+    );
+    let own_scratch = scratch.is_none();
+    let dir = scratch.unwrap_or_else(|| {
+        std::env::temp_dir().join(format!("cablebench-bench-{}", std::process::id()))
+    });
+    let mut totals = Vec::with_capacity(repeat);
+    let mut solve_times = Vec::with_capacity(repeat);
+    for run in 1..=repeat {
+        let start = std::time::Instant::now();
+        let (solve, written, total) = if write {
+            let options = cablebench_runner::RunOptions {
+                out_dir: dir.clone(),
+                threads,
+                force: true,
+                progress: false,
+            };
+            let manifest = cablebench_runner::run(&plan, &options)?;
+            let total = start.elapsed().as_secs_f64();
+            (manifest.solve_seconds, manifest.write_seconds, total)
+        } else {
+            let output = pool.install(|| cablebench_runner::execute(&plan, false));
+            let total = start.elapsed().as_secs_f64();
+            drop(output);
+            (total, 0.0, total)
+        };
+        println!(
+            "  run {run}: {total:.2} s wall (solve {solve:.2} s{}): {:.0} poses/s, {:.0} solves/s",
+            if write {
+                format!(", write {written:.2} s")
+            } else {
+                String::new()
+            },
+            plan.pose_count() as f64 / total,
+            solves as f64 / total
+        );
+        totals.push(total);
+        solve_times.push(solve);
+    }
+    if write && own_scratch {
+        std::fs::remove_dir_all(&dir)
+            .with_context(|| format!("cannot remove the scratch folder {}", dir.display()))?;
+    }
+    let total = median(&mut totals);
+    println!(
+        "median of {repeat}: {total:.2} s wall (solve {:.2} s): {:.0} poses/s, {:.0} solves/s",
+        median(&mut solve_times),
+        plan.pose_count() as f64 / total,
+        solves as f64 / total
+    );
+    Ok(())
+}
+
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Validate { files } => {
@@ -138,12 +229,13 @@ fn dispatch(cli: Cli) -> Result<()> {
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(
-                "{}: {} poses x {} methods = {} rows in {:.1} s on {} threads -> {}",
+                "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
                 plan.name,
                 manifest.poses,
                 manifest.methods,
                 manifest.rows,
                 manifest.solve_seconds,
+                manifest.write_seconds,
                 manifest.threads,
                 out_dir.display()
             );
@@ -162,33 +254,23 @@ fn dispatch(cli: Cli) -> Result<()> {
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(
-                "{}: {} rows in {:.1} s on {} threads -> {}",
+                "{}: {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
                 plan.name,
                 manifest.rows,
                 manifest.solve_seconds,
+                manifest.write_seconds,
                 manifest.threads,
                 out_dir.display()
             );
             report(&out_dir, None)
         }
-        Command::Bench { file, threads } => {
-            let plan = cablebench_experiment::load(&file)?;
-            let pool = cablebench_runner::thread_pool(threads)?;
-            let start = std::time::Instant::now();
-            let output = pool.install(|| cablebench_runner::execute(&plan, false));
-            let secs = start.elapsed().as_secs_f64();
-            let poses: usize = output.blocks.iter().map(|b| b.2.len()).sum();
-            let solves = poses * output.method_ids.len();
-            println!(
-                "{}: {poses} poses x {} methods (static-workspace included) in {secs:.2} s on {} threads: {:.0} poses/s, {:.0} solves/s",
-                plan.name,
-                output.method_ids.len(),
-                pool.current_num_threads(),
-                poses as f64 / secs,
-                solves as f64 / secs
-            );
-            Ok(())
-        }
+        Command::Bench {
+            file,
+            threads,
+            repeat,
+            write,
+            scratch,
+        } => bench(&file, threads, repeat.max(1), write, scratch),
         Command::ListMethods => {
             for fam in cablebench_tda::REGISTRY {
                 println!("{}\n    {}", fam.name(), fam.summary());

@@ -83,13 +83,21 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     assert_eq!(poses.height(), 45 * 5);
     let schema = poses.schema();
     assert_eq!(schema.get("pose_id"), Some(&DataType::UInt32));
-    assert_eq!(schema.get("p"), Some(&DataType::Float64));
     assert_eq!(schema.get("admissible"), Some(&DataType::Boolean));
-    assert_eq!(
-        schema.get("tensions"),
-        Some(&DataType::List(Box::new(DataType::Float64)))
-    );
+    for c in 1..=8 {
+        let name = format!("tension_{c}");
+        assert_eq!(
+            schema.get(name.as_str()),
+            Some(&DataType::Float64),
+            "{name}"
+        );
+    }
+    assert!(schema.get("tension_9").is_none());
     assert_eq!(schema.get("time_ns"), Some(&DataType::UInt64));
+    // Method parameters live once per method in summary.parquet, not on every row.
+    for col in ["objective", "p", "constraint", "reference", "solver"] {
+        assert!(schema.get(col).is_none(), "unexpected column {col}");
+    }
     for col in [
         "robot",
         "pose_set",
@@ -100,9 +108,6 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
         "pitch",
         "yaw",
         "method",
-        "objective",
-        "constraint",
-        "reference",
         "status",
         "mu",
         "residual",
@@ -110,10 +115,26 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     ] {
         assert!(schema.get(col).is_some(), "missing column {col}");
     }
-    let p = poses.column("p").unwrap().f64().unwrap();
-    assert!(p.iter().any(|v| v == Some(f64::INFINITY)));
+    // Solved rows carry 8 finite tensions; static-workspace rows carry none (NaN).
+    let method = poses.column("method").unwrap().str().unwrap();
+    let status = poses.column("status").unwrap().str().unwrap();
+    let t1 = poses.column("tension_1").unwrap().f64().unwrap();
+    for r in 0..poses.height() {
+        let (m, st, t) = (
+            method.get(r).unwrap(),
+            status.get(r).unwrap(),
+            t1.get(r).unwrap(),
+        );
+        if m == "static-workspace" {
+            assert!(t.is_nan(), "row {r}");
+        } else if st == "solved" {
+            assert!(t.is_finite(), "row {r}");
+        }
+    }
     let summary = read(&out.join("summary.parquet"));
     assert_eq!(summary.height(), 5);
+    let p = summary.column("p").unwrap().f64().unwrap();
+    assert!(p.iter().any(|v| v == Some(f64::INFINITY)));
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["poses"], 45);

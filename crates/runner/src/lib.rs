@@ -7,9 +7,12 @@ mod manifest;
 mod progress;
 mod write;
 
-pub use execute::{execute, MethodRow, PoseOutcome, RunOutput, STATIC_WORKSPACE};
+pub use execute::{
+    execute, execute_batches, method_ids, Batch, Block, RowStatus, Rows, RunOutput,
+    STATIC_WORKSPACE,
+};
 pub use manifest::{Manifest, PoseSetInfo, PublishedInfo};
-pub use write::{run, summarize, thread_pool, RunOptions, SummaryRow};
+pub use write::{poses_schema, run, thread_pool, RunOptions, SummaryRow};
 
 use std::path::PathBuf;
 use thiserror::Error;

@@ -29,8 +29,12 @@ pub struct Manifest {
     pub started: String,
     /// End, UTC, RFC 3339.
     pub finished: String,
-    /// Wall time of the solve stage, seconds.
+    /// Wall time from the start of solving until the last pose is solved, seconds (Parquet
+    /// encoding of earlier batches overlaps it).
     pub solve_seconds: f64,
+    /// Wall time from the last solve until `poses.parquet` and `summary.parquet` are written,
+    /// seconds: the run stage took `solve_seconds + write_seconds`.
+    pub write_seconds: f64,
     /// Total poses.
     pub poses: usize,
     /// Methods including the static-workspace test.

@@ -1,12 +1,13 @@
 //! Turning a [`RunOutput`] into Parquet tables and writing all three files atomically.
 
-use crate::execute::{execute, RunOutput, STATIC_WORKSPACE};
+use crate::execute::{execute_batches, method_ids, Batch, STATIC_WORKSPACE};
 use crate::manifest::{self, Manifest, PoseSetInfo, PublishedInfo};
 use crate::RunnerError;
 use cablebench_experiment::Plan;
 use cablebench_experiment::PoseSetKind;
+use cablebench_model::Pose;
 use polars::prelude::*;
-use polars_io::parquet::write::ParquetWriter;
+use polars_io::parquet::write::{ParquetCompression, ParquetWriter};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -56,6 +57,10 @@ pub struct SummaryRow {
     pub p95_ns: f64,
 }
 
+/// Poses solved and written per batch (one Parquet row group): bounds memory to a few tens of
+/// MB whatever the grid, while keeping row groups large enough to read fast.
+const BATCH_POSES: usize = 4096;
+
 const FILES: [&str; 3] = ["poses.parquet", "summary.parquet", "manifest.json"];
 
 /// A rayon pool with `threads` workers (0: one per core).
@@ -99,17 +104,60 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let started = manifest::now_rfc3339();
     let pool = thread_pool(options.threads)?;
     let threads = pool.current_num_threads();
+    let ids = method_ids(plan);
+    let width = plan
+        .robots
+        .iter()
+        .map(|r| r.robot.cable_count())
+        .max()
+        .unwrap_or(0);
+    let mut summary = SummaryBuilder::new(plan);
+    let mut rows = 0usize;
+    let poses_path = out.join("poses.parquet");
     let t0 = Instant::now();
-    let output = pool.install(|| execute(plan, options.progress));
-    let solve_seconds = t0.elapsed().as_secs_f64();
-    let mut poses = poses_frame(plan, &output).map_err(|e| parquet_err(out, "poses.parquet", e))?;
-    let rows = poses.height();
-    write_parquet(&mut poses, &out.join("poses.parquet"))?;
-    drop(poses);
-    let summary = summarize(plan, &output);
+    let mut solve_seconds = 0.0;
+    write_atomic(&poses_path, |tmp| {
+        let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
+        let schema = poses_schema(width);
+        let mut writer = ParquetWriter::new(file)
+            // LZ4: a fraction of zstd's write time; 2.8x smaller than uncompressed here.
+            .with_compression(ParquetCompression::Lz4Raw)
+            .batched(&schema)
+            .map_err(|e| e.to_string())?;
+        // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
+        // through a one-slot channel, so at most three batches are alive at a time.
+        std::thread::scope(|scope| {
+            let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
+            let ids = &ids;
+            let encoder = scope.spawn(move || -> Result<_, String> {
+                for batch in receive {
+                    let df = batch_frame(batch, ids, width).map_err(|e| e.to_string())?;
+                    writer.write_batch(&df).map_err(|e| e.to_string())?;
+                }
+                Ok(writer)
+            });
+            let solved = pool.install(|| {
+                execute_batches(plan, options.progress, BATCH_POSES, |batch| {
+                    summary.add(&batch);
+                    rows += batch.rows.len();
+                    // A closed channel means the writer failed; its error is reported below.
+                    send.send(batch).map_err(|_| ())
+                })
+            });
+            drop(send);
+            solve_seconds = t0.elapsed().as_secs_f64();
+            let writer = encoder
+                .join()
+                .map_err(|_| "the Parquet writer thread panicked".to_string())??;
+            solved.map_err(|()| "the Parquet writer stopped".to_string())?;
+            writer.finish().map_err(|e| e.to_string())?;
+            Ok(())
+        })
+    })?;
     let mut summary_df =
-        summary_frame(&summary).map_err(|e| parquet_err(out, "summary.parquet", e))?;
+        summary_frame(&summary.finish()).map_err(|e| parquet_err(out, "summary.parquet", e))?;
     write_parquet(&mut summary_df, &out.join("summary.parquet"))?;
+    let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
     let manifest = Manifest {
         experiment: plan.name.clone(),
         experiment_file: plan.source_path.display().to_string(),
@@ -123,8 +171,9 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         started,
         finished: manifest::now_rfc3339(),
         solve_seconds,
+        write_seconds,
         poses: plan.pose_count(),
-        methods: output.method_ids.len(),
+        methods: ids.len(),
         rows,
         tolerance: plan.tolerance,
         pose_sets: plan
@@ -200,119 +249,95 @@ fn write_parquet(df: &mut DataFrame, path: &Path) -> Result<(), RunnerError> {
     write_atomic(path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
         ParquetWriter::new(file)
+            .with_compression(ParquetCompression::Lz4Raw)
             .finish(df)
             .map(|_| ())
             .map_err(|e| e.to_string())
     })
 }
 
-fn poses_frame(plan: &Plan, output: &RunOutput) -> PolarsResult<DataFrame> {
-    let methods: Vec<Option<cablebench_tda::MethodColumns>> = std::iter::once(None)
-        .chain(plan.methods.iter().map(|m| Some(m.columns())))
-        .collect();
-    let rows: usize = output.blocks.iter().map(|b| b.2.len()).sum::<usize>() * methods.len();
-    let mut pose_id = Vec::with_capacity(rows);
-    let mut robot = Vec::with_capacity(rows);
-    let mut pose_set = Vec::with_capacity(rows);
-    let (mut x, mut y, mut z) = (
-        Vec::with_capacity(rows),
-        Vec::with_capacity(rows),
-        Vec::with_capacity(rows),
-    );
-    let (mut roll, mut pitch, mut yaw) = (
-        Vec::with_capacity(rows),
-        Vec::with_capacity(rows),
-        Vec::with_capacity(rows),
-    );
-    let mut method = Vec::with_capacity(rows);
-    let mut objective = Vec::with_capacity(rows);
-    let mut p = Vec::with_capacity(rows);
-    let mut constraint = Vec::with_capacity(rows);
-    let mut reference = Vec::with_capacity(rows);
-    let mut solver = Vec::with_capacity(rows);
-    let mut status = Vec::with_capacity(rows);
-    let mut admissible = Vec::with_capacity(rows);
-    let mut mu = Vec::with_capacity(rows);
-    let mut residual = Vec::with_capacity(rows);
-    let mut iterations = Vec::with_capacity(rows);
-    let mut time_ns = Vec::with_capacity(rows);
-    let n_values: usize = output
-        .blocks
-        .iter()
-        .flat_map(|b| b.2.iter())
-        .flat_map(|o| o.rows.iter())
-        .map(|r| r.tensions.len())
-        .sum();
-    let mut tensions = ListPrimitiveChunkedBuilder::<Float64Type>::new(
-        "tensions".into(),
-        rows,
-        n_values,
-        DataType::Float64,
-    );
-    for (robot_id, set_name, outcomes) in &output.blocks {
-        for (i, outcome) in outcomes.iter().enumerate() {
-            let (r, pi, ya) = outcome.pose.rpy();
-            for (k, row) in outcome.rows.iter().enumerate() {
-                pose_id.push(i as u32);
-                robot.push(robot_id.as_str());
-                pose_set.push(set_name.as_str());
-                x.push(outcome.pose.position.x);
-                y.push(outcome.pose.position.y);
-                z.push(outcome.pose.position.z);
-                roll.push(r);
-                pitch.push(pi);
-                yaw.push(ya);
-                method.push(output.method_ids[k].as_str());
-                match &methods[k] {
-                    None => {
-                        objective.push("feasibility");
-                        p.push(f64::NAN);
-                        constraint.push("box");
-                        reference.push("zero");
-                        solver.push("auto");
-                    }
-                    Some(c) => {
-                        objective.push(c.objective);
-                        p.push(c.p);
-                        constraint.push(c.constraint.as_str());
-                        reference.push(c.reference.as_str());
-                        solver.push(c.solver);
-                    }
-                }
-                status.push(row.status);
-                admissible.push(row.admissible);
-                tensions.append_slice(&row.tensions);
-                mu.push(row.mu);
-                residual.push(row.residual);
-                iterations.push(row.iterations);
-                time_ns.push(row.time_ns);
-            }
-        }
+/// The schema of `poses.parquet` for a plan whose widest robot has `width` cables. Method
+/// parameters are not repeated per row: they are one join (on `method`) away in
+/// `summary.parquet`.
+pub fn poses_schema(width: usize) -> Schema {
+    let mut fields = vec![
+        Field::new("pose_id".into(), DataType::UInt32),
+        Field::new("robot".into(), DataType::String),
+        Field::new("pose_set".into(), DataType::String),
+    ];
+    for name in ["x", "y", "z", "roll", "pitch", "yaw"] {
+        fields.push(Field::new(name.into(), DataType::Float64));
     }
-    DataFrame::new_infer_height(vec![
+    fields.extend([
+        Field::new("method".into(), DataType::String),
+        Field::new("status".into(), DataType::String),
+        Field::new("admissible".into(), DataType::Boolean),
+        Field::new("mu".into(), DataType::Float64),
+        Field::new("residual".into(), DataType::Float64),
+        Field::new("iterations".into(), DataType::UInt32),
+        Field::new("time_ns".into(), DataType::UInt64),
+    ]);
+    fields
+        .extend((1..=width).map(|c| Field::new(format!("tension_{c}").into(), DataType::Float64)));
+    Schema::from_iter(fields)
+}
+
+/// The rows of one batch as a frame with [`poses_schema`]; the result columns are moved, not
+/// copied. Tension columns hold NaN where a row has none (static-workspace test, invalid pose,
+/// failed solve) or its robot has fewer than `width` cables.
+fn batch_frame(batch: Batch<'_>, ids: &[String], width: usize) -> PolarsResult<DataFrame> {
+    let count = ids.len();
+    let n_rows = batch.rows.len();
+    let per_pose = |f: &dyn Fn(&Pose) -> f64| -> Vec<f64> {
+        let mut v = Vec::with_capacity(n_rows);
+        for pose in batch.poses {
+            v.extend(std::iter::repeat_n(f(pose), count));
+        }
+        v
+    };
+    let mut pose_id = Vec::with_capacity(n_rows);
+    for i in 0..batch.poses.len() {
+        pose_id.extend(std::iter::repeat_n((batch.first_pose + i) as u32, count));
+    }
+    let rpy: Vec<(f64, f64, f64)> = batch.poses.iter().map(|p| p.rpy()).collect();
+    let angle = |axis: usize| -> Vec<f64> {
+        let mut v = Vec::with_capacity(n_rows);
+        for a in &rpy {
+            v.extend(std::iter::repeat_n([a.0, a.1, a.2][axis], count));
+        }
+        v
+    };
+    let method: Vec<&str> = (0..n_rows).map(|r| ids[r % count].as_str()).collect();
+    let status: Vec<&str> = batch.rows.status.iter().map(|s| s.as_str()).collect();
+    let n = batch.cables;
+    let mut columns = vec![
         Column::new("pose_id".into(), pose_id),
-        Column::new("robot".into(), robot),
-        Column::new("pose_set".into(), pose_set),
-        Column::new("x".into(), x),
-        Column::new("y".into(), y),
-        Column::new("z".into(), z),
-        Column::new("roll".into(), roll),
-        Column::new("pitch".into(), pitch),
-        Column::new("yaw".into(), yaw),
+        Column::new_scalar("robot".into(), string_scalar(batch.robot), n_rows),
+        Column::new_scalar("pose_set".into(), string_scalar(batch.pose_set), n_rows),
+        Column::new("x".into(), per_pose(&|p| p.position.x)),
+        Column::new("y".into(), per_pose(&|p| p.position.y)),
+        Column::new("z".into(), per_pose(&|p| p.position.z)),
+        Column::new("roll".into(), angle(0)),
+        Column::new("pitch".into(), angle(1)),
+        Column::new("yaw".into(), angle(2)),
         Column::new("method".into(), method),
-        Column::new("objective".into(), objective),
-        Column::new("p".into(), p),
-        Column::new("constraint".into(), constraint),
-        Column::new("reference".into(), reference),
-        Column::new("solver".into(), solver),
         Column::new("status".into(), status),
-        Column::new("admissible".into(), admissible),
-        tensions.finish().into_series().into_column(),
-        Column::new("mu".into(), mu),
-        Column::new("residual".into(), residual),
-        Column::new("iterations".into(), iterations),
-        Column::new("time_ns".into(), time_ns),
-    ])
+        Column::new("admissible".into(), batch.rows.admissible),
+        Column::new("mu".into(), batch.rows.mu),
+        Column::new("residual".into(), batch.rows.residual),
+        Column::new("iterations".into(), batch.rows.iterations),
+        Column::new("time_ns".into(), batch.rows.time_ns),
+    ];
+    let tensions = &batch.rows.tensions;
+    columns.extend((0..width).map(|c| {
+        let values: Vec<f64> = if c < n {
+            tensions.iter().skip(c).step_by(n).copied().collect()
+        } else {
+            vec![f64::NAN; n_rows]
+        };
+        Column::new(format!("tension_{}", c + 1).into(), values)
+    }));
+    DataFrame::new(n_rows, columns)
 }
 
 fn percentile(sorted: &[u64], q: f64) -> f64 {
@@ -325,57 +350,104 @@ fn percentile(sorted: &[u64], q: f64) -> f64 {
     sorted[lo] as f64 + (sorted[hi] as f64 - sorted[lo] as f64) * (pos - lo as f64)
 }
 
-/// Per robot × pose set × method: counts, percentage, mean μ over admissible poses, timing.
-pub fn summarize(plan: &Plan, output: &RunOutput) -> Vec<SummaryRow> {
-    let columns: Vec<(String, f64, String, String, String)> = std::iter::once((
-        "feasibility".to_string(),
-        f64::NAN,
-        "box".to_string(),
-        "zero".to_string(),
-        "auto".to_string(),
-    ))
-    .chain(plan.methods.iter().map(|m| {
-        let c = m.columns();
-        (
-            c.objective.to_string(),
-            c.p,
-            c.constraint.as_str().to_string(),
-            c.reference.as_str().to_string(),
-            c.solver.to_string(),
-        )
-    }))
-    .collect();
-    let mut out = Vec::new();
-    for (robot, set, outcomes) in &output.blocks {
-        for (k, id) in output.method_ids.iter().enumerate() {
-            let rows = outcomes.iter().map(|o| &o.rows[k]);
-            let admissible: Vec<_> = rows.clone().filter(|r| r.admissible).collect();
-            let mut times: Vec<u64> = rows.map(|r| r.time_ns).collect();
-            times.sort_unstable();
-            let mean_mu = if id == STATIC_WORKSPACE || admissible.is_empty() {
-                f64::NAN
-            } else {
-                admissible.iter().map(|r| r.mu).sum::<f64>() / admissible.len() as f64
-            };
-            out.push(SummaryRow {
-                robot: robot.clone(),
-                pose_set: set.clone(),
-                method: id.clone(),
-                objective: columns[k].0.clone(),
-                p: columns[k].1,
-                constraint: columns[k].2.clone(),
-                reference: columns[k].3.clone(),
-                solver: columns[k].4.clone(),
-                poses: outcomes.len() as u64,
-                admissible: admissible.len() as u64,
-                percent: 100.0 * admissible.len() as f64 / outcomes.len().max(1) as f64,
-                mean_mu,
-                median_ns: percentile(&times, 0.5),
-                p95_ns: percentile(&times, 0.95),
-            });
+/// Accumulates `summary.parquet` batch by batch: per robot × pose set × method, counts,
+/// percentage, mean μ over admissible poses (summed in pose order), timing percentiles.
+struct SummaryBuilder {
+    /// objective, p, constraint, reference, solver per method column.
+    params: Vec<(String, f64, String, String, String)>,
+    ids: Vec<String>,
+    /// (robot, pose set, per method: poses, admissible, Σμ, times).
+    blocks: Vec<(String, String, Vec<MethodTally>)>,
+}
+
+#[derive(Default, Clone)]
+struct MethodTally {
+    poses: u64,
+    admissible: u64,
+    mu_sum: f64,
+    times: Vec<u64>,
+}
+
+impl SummaryBuilder {
+    fn new(plan: &Plan) -> Self {
+        let params = std::iter::once((
+            "feasibility".to_string(),
+            f64::NAN,
+            "box".to_string(),
+            "zero".to_string(),
+            "auto".to_string(),
+        ))
+        .chain(plan.methods.iter().map(|m| {
+            let c = m.columns();
+            (
+                c.objective.to_string(),
+                c.p,
+                c.constraint.as_str().to_string(),
+                c.reference.as_str().to_string(),
+                c.solver.to_string(),
+            )
+        }))
+        .collect();
+        SummaryBuilder {
+            params,
+            ids: method_ids(plan),
+            blocks: Vec::new(),
         }
     }
-    out
+
+    fn add(&mut self, batch: &Batch<'_>) {
+        let count = self.ids.len();
+        // Batches of a robot × pose set arrive in order; the first starts at pose 0.
+        if batch.first_pose == 0 || self.blocks.is_empty() {
+            self.blocks.push((
+                batch.robot.to_string(),
+                batch.pose_set.to_string(),
+                vec![MethodTally::default(); count],
+            ));
+        }
+        let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
+        for (r, &admissible) in batch.rows.admissible.iter().enumerate() {
+            let t = &mut tallies[r % count];
+            t.poses += 1;
+            if admissible {
+                t.admissible += 1;
+                t.mu_sum += batch.rows.mu[r];
+            }
+            t.times.push(batch.rows.time_ns[r]);
+        }
+    }
+
+    fn finish(self) -> Vec<SummaryRow> {
+        let mut out = Vec::new();
+        for (robot, pose_set, tallies) in self.blocks {
+            for (k, mut t) in tallies.into_iter().enumerate() {
+                t.times.sort_unstable();
+                let mean_mu = if self.ids[k] == STATIC_WORKSPACE || t.admissible == 0 {
+                    f64::NAN
+                } else {
+                    t.mu_sum / t.admissible as f64
+                };
+                let p = &self.params[k];
+                out.push(SummaryRow {
+                    robot: robot.clone(),
+                    pose_set: pose_set.clone(),
+                    method: self.ids[k].clone(),
+                    objective: p.0.clone(),
+                    p: p.1,
+                    constraint: p.2.clone(),
+                    reference: p.3.clone(),
+                    solver: p.4.clone(),
+                    poses: t.poses,
+                    admissible: t.admissible,
+                    percent: 100.0 * t.admissible as f64 / t.poses.max(1) as f64,
+                    mean_mu,
+                    median_ns: percentile(&t.times, 0.5),
+                    p95_ns: percentile(&t.times, 0.95),
+                });
+            }
+        }
+        out
+    }
 }
 
 fn summary_frame(rows: &[SummaryRow]) -> PolarsResult<DataFrame> {
@@ -440,4 +512,12 @@ fn summary_frame(rows: &[SummaryRow]) -> PolarsResult<DataFrame> {
             rows.iter().map(|r| r.p95_ns).collect::<Vec<_>>(),
         ),
     ])
+}
+
+/// A string cell repeated over a whole batch (robot, pose set).
+fn string_scalar(text: &str) -> Scalar {
+    Scalar::new(
+        DataType::String,
+        AnyValue::StringOwned(PlSmallStr::from_str(text)),
+    )
 }

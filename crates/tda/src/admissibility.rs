@@ -37,10 +37,21 @@ pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
         };
     }
     let tol = problem.tolerance;
-    let residual = residual(problem, f);
+    let residual = match problem.planar() {
+        Some(pl) => pl.residual(f.as_slice()),
+        None => residual(problem, f),
+    };
+    // Slices, not nalgebra's strided matrix iterators: this runs once per solve.
     let within = f
+        .as_slice()
         .iter()
-        .zip(problem.f_min.iter().zip(problem.f_max.iter()))
+        .zip(
+            problem
+                .f_min
+                .as_slice()
+                .iter()
+                .zip(problem.f_max.as_slice()),
+        )
         .all(|(&fi, (&lo, &hi))| fi >= lo - tol && fi <= hi + tol);
     Assessment {
         admissible: within && residual <= tol,
@@ -57,8 +68,15 @@ pub fn is_admissible(problem: &Problem, solution: &Solution) -> bool {
 
 /// μ = ‖f − f_mid‖_∞, the integrand of Eq. (14).
 pub fn force_distribution(problem: &Problem, f: &DVector<f64>) -> f64 {
-    f.iter()
-        .zip(problem.f_min.iter().zip(problem.f_max.iter()))
+    f.as_slice()
+        .iter()
+        .zip(
+            problem
+                .f_min
+                .as_slice()
+                .iter()
+                .zip(problem.f_max.as_slice()),
+        )
         .map(|(&fi, (&lo, &hi))| (fi - 0.5 * (lo + hi)).abs())
         .fold(0.0, f64::max)
 }

@@ -1,7 +1,8 @@
 //! One pose's tension-distribution problem, its shared factorization and a method's answer.
 
+use crate::solvers::planar::{Planar, CABLES};
 use cablebench_model::{Vector6, WrenchMatrix};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Matrix6, SMatrix};
 use thiserror::Error;
 
 /// Relative threshold on the diagonal of R (QR of Wᵀ) below which W is taken as rank-deficient.
@@ -64,6 +65,7 @@ pub struct Problem {
     /// Admissibility tolerance (same unit as the tensions).
     pub tolerance: f64,
     nullspace: Option<Nullspace>,
+    planar: Option<Planar>,
 }
 
 impl Problem {
@@ -98,6 +100,32 @@ impl Problem {
             return Err(ProblemError::BadTolerance(tolerance));
         }
         let nullspace = factorize(&w, &wrench);
+        let planar = nullspace
+            .as_ref()
+            .filter(|ns| ns.basis.nrows() == CABLES)
+            .map(|ns| {
+                let mut planar = Planar {
+                    particular: [0.0; CABLES],
+                    basis: [[0.0; 2]; CABLES],
+                    f_min: [0.0; CABLES],
+                    f_max: [0.0; CABLES],
+                    w_columns: [[0.0; 6]; CABLES],
+                    wrench: [0.0; 6],
+                };
+                for k in 0..6 {
+                    planar.wrench[k] = wrench[k];
+                }
+                for i in 0..CABLES {
+                    planar.particular[i] = ns.particular[i];
+                    planar.basis[i] = [ns.basis[(i, 0)], ns.basis[(i, 1)]];
+                    planar.f_min[i] = f_min[i];
+                    planar.f_max[i] = f_max[i];
+                    for k in 0..6 {
+                        planar.w_columns[i][k] = w[(k, i)];
+                    }
+                }
+                planar
+            });
         Ok(Problem {
             w,
             wrench,
@@ -105,6 +133,7 @@ impl Problem {
             f_max: DVector::from_column_slice(f_max),
             tolerance,
             nullspace,
+            planar,
         })
     }
 
@@ -118,6 +147,12 @@ impl Problem {
         self.nullspace.as_ref()
     }
 
+    /// The shared factorization as fixed-size arrays when the redundancy is 2 (8 cables), for
+    /// the allocation-free fast paths; `None` otherwise or when W does not have rank 6.
+    pub fn planar(&self) -> Option<&Planar> {
+        self.planar.as_ref()
+    }
+
     /// Mid-range tensions `(f_min + f_max) / 2`.
     pub fn f_mid(&self) -> DVector<f64> {
         (&self.f_min + &self.f_max) * 0.5
@@ -126,6 +161,9 @@ impl Problem {
 
 fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
     let n = w.ncols();
+    if n == CABLES {
+        return factorize_fixed(w, wrench);
+    }
     if n < 6 {
         return None;
     }
@@ -150,6 +188,28 @@ fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
         particular,
         basis,
         range,
+    })
+}
+
+/// [`factorize`] for 8 cables on stack matrices (no allocation until the result is stored):
+/// the same Householder QR of Wᵀ, the same rank test and the same particular solution.
+fn factorize_fixed(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
+    let wt = SMatrix::<f64, CABLES, 6>::from_fn(|i, k| w[(k, i)]);
+    let qr = wt.qr();
+    let r: Matrix6<f64> = qr.r();
+    let scale = (0..6).map(|k| r[(k, k)].abs()).fold(0.0, f64::max);
+    if !(scale > 0.0) || (0..6).any(|k| r[(k, k)].abs() <= RANK_TOLERANCE * scale) {
+        return None;
+    }
+    let mut qt = SMatrix::<f64, CABLES, CABLES>::identity();
+    qr.q_tr_mul(&mut qt);
+    let q = qt.transpose();
+    let z = r.transpose().solve_lower_triangular(wrench)?;
+    let particular = q.fixed_columns::<6>(0) * z;
+    Some(Nullspace {
+        particular: DVector::from_column_slice(particular.as_slice()),
+        basis: DMatrix::from_column_slice(CABLES, CABLES - 6, q.fixed_columns::<2>(6).as_slice()),
+        range: DMatrix::from_column_slice(CABLES, 6, q.fixed_columns::<6>(0).as_slice()),
     })
 }
 

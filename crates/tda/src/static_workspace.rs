@@ -3,10 +3,10 @@
 //!
 //! The limits are relaxed by the problem's tolerance, matching the admissibility test of
 //! [`crate::is_admissible`], so that "admissible with some method" implies "inside W_S".
-//! The fast path clips the 2-D polygon of the nullspace (redundancy 2) or runs the exact
+//! The fast path clips the 2-D polygon of the nullspace (redundancy 2, on the stack) or runs the exact
 //! simplex (other redundancy); the general path is a Clarabel LP.
 
-use crate::solvers::{general, nullspace};
+use crate::solvers::{general, nullspace, planar};
 use crate::{Problem, Status};
 
 /// Which implementation decides feasibility.
@@ -38,6 +38,17 @@ impl FeasibilityResult {
 pub fn static_workspace(problem: &Problem, path: FeasibilityPath) -> FeasibilityResult {
     let tol = problem.tolerance;
     if path == FeasibilityPath::Auto {
+        if let Some(pl) = problem.planar() {
+            let (feasible, iterations) = planar::feasible(&pl.limits(true, tol));
+            return FeasibilityResult {
+                status: if feasible {
+                    Status::Solved
+                } else {
+                    Status::Infeasible
+                },
+                iterations,
+            };
+        }
         if let Some(ns) = problem.nullspace() {
             let mut limits = nullspace::Limits::default();
             limits.push_lower(&ns.particular, &ns.basis, &problem.f_min, tol);

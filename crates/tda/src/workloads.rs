@@ -59,12 +59,12 @@ pub type PnormParams = (&'static str, &'static str, &'static str, &'static str);
 pub const WORKLOADS: &[(&str, Option<PnormParams>)] = &[
     ("factorize", None),
     ("static-workspace", None),
-    ("pinv", Some(("2", "none", "zero", "auto"))),
+    ("projection-p2", Some(("2", "none", "zero", "auto"))),
     ("newton-p3", Some(("3", "none", "mid", "auto"))),
     ("newton-p1000", Some(("1000", "none", "zero", "auto"))),
-    ("cadzow", Some(("inf", "none", "zero", "auto"))),
+    ("simplex-inf", Some(("inf", "none", "zero", "auto"))),
     ("polygon-p3", Some(("3", "lower", "zero", "auto"))),
-    ("simplex-inf", Some(("inf", "lower", "mid", "auto"))),
+    ("simplex-inf-lower", Some(("inf", "lower", "mid", "auto"))),
     ("general-p3", Some(("3", "none", "zero", "general"))),
     (
         "general-inf-lower",

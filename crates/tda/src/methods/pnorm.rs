@@ -15,6 +15,7 @@ use crate::method::{
     word_param, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue,
 };
 use crate::solvers::nullspace::{self, Limits};
+use crate::solvers::planar::{self, Planar, PlanarLimits, PlanarOutcome, Power};
 use crate::solvers::{cadzow, general};
 use crate::{Constraint, Problem, Reference, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
@@ -139,6 +140,8 @@ pub struct PNorm {
     constraint: Constraint,
     reference: Reference,
     general: bool,
+    /// `|u|^(p−2)` for the redundancy-2 Newton paths, when 2 ≤ p < ∞.
+    power: Option<Power>,
 }
 
 /// `3`, `2.5` or `inf`, as used in method ids.
@@ -168,7 +171,63 @@ impl PNorm {
             constraint,
             reference,
             general,
+            power: (p >= 2.0 && p.is_finite()).then(|| Power::new(p)),
         }
+    }
+
+    /// The redundancy-2 fast paths on fixed-size arrays; `None` where none applies (p < 2
+    /// except p = 1 is left to the n-cable paths).
+    fn solve_planar(&self, pl: &Planar) -> Option<Solution> {
+        let mid;
+        let reference = match self.reference {
+            Reference::Zero => None,
+            Reference::Mid => {
+                mid = pl.f_mid();
+                Some(&mid)
+            }
+        };
+        let a = pl.offset(reference);
+        let limits = match self.constraint {
+            Constraint::None => PlanarLimits::default(),
+            Constraint::Lower => pl.limits(false, 0.0),
+            Constraint::Box => pl.limits(true, 0.0),
+        };
+        let p = self.p;
+        let outcome = if p == 2.0 && limits.is_empty() {
+            PlanarOutcome {
+                lambda: pl.least_squares(&a),
+                status: Status::Solved,
+                iterations: 0,
+            }
+        } else if p.is_infinite() {
+            planar::inf_norm(&a, &pl.basis, &limits)
+        } else if let Some(power) = &self.power {
+            let start = if p > LARGE_P {
+                let inf = planar::inf_norm(&a, &pl.basis, &PlanarLimits::default());
+                if inf.status != Status::Solved {
+                    return None;
+                }
+                inf.lambda
+            } else {
+                // The 2-norm minimizer, as the paper's initial estimate.
+                pl.least_squares(&a)
+            };
+            if limits.is_empty() {
+                planar::pnorm_free(&a, &pl.basis, power, start)
+            } else {
+                planar::pnorm_polygon(&a, &pl.basis, power, &limits, start)
+            }
+        } else {
+            return None;
+        };
+        Some(if outcome.status == Status::Solved {
+            Solution::solved(
+                DVector::from_row_slice(&pl.tensions(outcome.lambda)),
+                outcome.iterations,
+            )
+        } else {
+            Solution::failed(planar::CABLES, outcome.status, outcome.iterations)
+        })
     }
 
     fn limits(&self, problem: &Problem, ns: &crate::Nullspace) -> Limits {
@@ -298,6 +357,16 @@ impl TensionDistribution for PNorm {
     }
 
     fn solve(&self, problem: &Problem) -> Solution {
+        if !self.general {
+            if let Some(solution) = problem.planar().and_then(|pl| self.solve_planar(pl)) {
+                if !matches!(
+                    solution.status,
+                    Status::NumericalError | Status::MaxIterations
+                ) {
+                    return solution;
+                }
+            }
+        }
         let c = self.reference.vector(problem);
         if !self.general {
             if let Some(ns) = problem.nullspace() {
@@ -321,5 +390,55 @@ impl TensionDistribution for PNorm {
             &(f - self.reference.vector(problem)),
             self.p,
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::workloads::{paper_poses, paper_problems};
+
+    /// The redundancy-2 array paths and the n-cable paths are two implementations of the same
+    /// algorithms (the latter on heap matrices, `powf`, no underflow flush): on the paper robot,
+    /// edges of the workspace included, they must agree on the status and, when solved, on the
+    /// tensions to 1e-7 kg and on the objective to 1e-9 relative.
+    #[test]
+    fn planar_paths_agree_with_the_n_cable_paths() {
+        let problems = paper_problems(&paper_poses(7, 5, 6));
+        let mut compared = 0;
+        for p in [2.0, 2.5, 3.0, 4.0, 7.0, 10.0, 30.0, 1000.0, f64::INFINITY] {
+            for constraint in Constraint::ALL {
+                for reference in Reference::ALL {
+                    let method = PNorm::new(p, constraint, reference, false);
+                    for problem in &problems {
+                        let (Some(pl), Some(ns)) = (problem.planar(), problem.nullspace()) else {
+                            continue;
+                        };
+                        let c = reference.vector(problem);
+                        let (Some(fast), Some(generic)) =
+                            (method.solve_planar(pl), method.solve_fast(problem, ns, &c))
+                        else {
+                            panic!("{}: a path declined", method.id());
+                        };
+                        assert_eq!(fast.status, generic.status, "{}", method.id());
+                        if fast.status == Status::Solved {
+                            let gap = (&fast.tensions - &generic.tensions).amax();
+                            assert!(gap < 1e-7, "{}: tensions differ by {gap}", method.id());
+                            let (of, og) = (
+                                method.objective(problem, &fast.tensions).unwrap(),
+                                method.objective(problem, &generic.tensions).unwrap(),
+                            );
+                            assert!(
+                                (of - og).abs() <= 1e-9 * og.max(1.0),
+                                "{}: objective {of} vs {og}",
+                                method.id()
+                            );
+                            compared += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(compared > 2000, "only {compared} solved comparisons");
     }
 }

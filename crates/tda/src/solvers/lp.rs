@@ -3,7 +3,7 @@
 //! Used where the number of variables is tiny (λ ∈ R^r plus a bound t), so a tableau is
 //! cheaper than an interior-point solver and the answer is a vertex, exact to rounding. The
 //! primal is solved through its standard-form dual `min bᵀu s.t. Aᵀu = −c, u ≥ 0`, two-phase
-//! with Bland's rule (no cycling); the primal x is read off the dual's simplex multipliers.
+//! with Dantzig's rule, then Bland's rule (no cycling); the primal x is read off the dual's simplex multipliers.
 
 /// Outcome of [`minimize`].
 #[derive(Debug, Clone, PartialEq)]
@@ -31,8 +31,55 @@ const PIVOT_EPS: f64 = 1e-11;
 /// Feasibility slack accepted on `A x ≤ b`, relative to max |b|.
 const FEAS_EPS: f64 = 1e-9;
 
+/// How [`minimize_in`] ended; the minimizer is in its `x` argument when `Optimal`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LpStatus {
+    /// `x` holds an optimal vertex.
+    Optimal {
+        /// Simplex pivots used.
+        pivots: u32,
+    },
+    /// See [`LpOutcome::Infeasible`].
+    Infeasible {
+        /// Simplex pivots used.
+        pivots: u32,
+    },
+    /// The pivot limit was reached.
+    IterationLimit,
+    /// Rounding made the answer inconsistent.
+    Numerical,
+}
+
+/// Length of the `work` buffer [`minimize_in`] needs for `m` constraints in `d` variables.
+pub const fn work_len(m: usize, d: usize) -> usize {
+    // Tableau d × (m + d + 1), cost row, scaled b, row flips.
+    d * (m + d + 1) + (m + d + 1) + m + d
+}
+
 /// Minimizes `cᵀx` subject to `A x ≤ b`; `a` is row-major `m × d`.
 pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
+    let (m, d) = (b.len(), c.len());
+    let mut work = vec![0.0; work_len(m, d)];
+    let mut basis = vec![0usize; d];
+    let mut x = vec![0.0; d];
+    match minimize_in(c, a, b, &mut work, &mut basis, &mut x) {
+        LpStatus::Optimal { pivots } => LpOutcome::Optimal { x, pivots },
+        LpStatus::Infeasible { pivots } => LpOutcome::Infeasible { pivots },
+        LpStatus::IterationLimit => LpOutcome::IterationLimit,
+        LpStatus::Numerical => LpOutcome::Numerical,
+    }
+}
+
+/// [`minimize`] in caller-provided storage (no allocation): `work` has at least
+/// [`work_len`]`(m, d)` entries, `basis` and `x` have `d`; the minimizer is written to `x`.
+pub fn minimize_in(
+    c: &[f64],
+    a: &[f64],
+    b: &[f64],
+    work: &mut [f64],
+    basis: &mut [usize],
+    x: &mut [f64],
+) -> LpStatus {
     let d = c.len();
     let m = b.len();
     debug_assert_eq!(a.len(), m * d);
@@ -40,8 +87,12 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
     // Tableau: d rows × (m + d + 1) columns (u, artificials, rhs); cost row separate.
     let cols = m + d + 1;
     let rhs = m + d;
-    let mut t = vec![0.0; d * cols];
-    let mut flip = vec![1.0; d];
+    let work = &mut work[..work_len(m, d)];
+    work.fill(0.0);
+    let (t, rest) = work.split_at_mut(d * cols);
+    let (z, rest) = rest.split_at_mut(cols);
+    let (cost_b, flip) = rest.split_at_mut(m);
+    let basis = &mut basis[..d];
     for k in 0..d {
         let q = -c[k];
         flip[k] = if q < 0.0 { -1.0 } else { 1.0 };
@@ -50,51 +101,43 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
         }
         t[k * cols + m + k] = 1.0;
         t[k * cols + rhs] = flip[k] * q;
+        basis[k] = m + k;
     }
-    let mut basis: Vec<usize> = (m..m + d).collect();
-    let cost_b: Vec<f64> = b.iter().map(|v| v / scale).collect();
+    for (cb, v) in cost_b.iter_mut().zip(b) {
+        *cb = v / scale;
+    }
     let max_pivots = 50 * (m + d) as u32;
     let mut pivots = 0u32;
 
     // Phase 1: minimize the sum of artificials.
-    let mut z = vec![0.0; cols];
     for k in 0..d {
         for j in 0..m {
             z[j] -= t[k * cols + j];
         }
         z[rhs] -= t[k * cols + rhs];
     }
-    match run(
-        &mut t,
-        &mut z,
-        &mut basis,
-        d,
-        cols,
-        m,
-        &mut pivots,
-        max_pivots,
-    ) {
+    match run(t, z, basis, d, cols, m, &mut pivots, max_pivots) {
         Run::Optimal => {}
-        Run::Unbounded => return LpOutcome::Numerical,
-        Run::Limit => return LpOutcome::IterationLimit,
+        Run::Unbounded => return LpStatus::Numerical,
+        Run::Limit => return LpStatus::IterationLimit,
     }
     let c_scale = c.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
     if -z[rhs] > 1e-9 * c_scale {
         // The dual is infeasible: the primal is infeasible or unbounded below.
-        return LpOutcome::Infeasible { pivots };
+        return LpStatus::Infeasible { pivots };
     }
     // Drive zero-level artificials out of the basis where possible.
     for k in 0..d {
         if basis[k] >= m {
             if let Some(j) = (0..m).find(|&j| t[k * cols + j].abs() > PIVOT_EPS) {
-                pivot(&mut t, &mut z, &mut basis, d, cols, k, j);
+                pivot(t, z, basis, d, cols, k, j);
                 pivots += 1;
             }
         }
     }
     // Phase 2: minimize bᵀu (scaled).
-    let mut z = vec![0.0; cols];
-    z[..m].copy_from_slice(&cost_b);
+    z.fill(0.0);
+    z[..m].copy_from_slice(cost_b);
     for k in 0..d {
         let cb = if basis[k] < m { cost_b[basis[k]] } else { 0.0 };
         if cb != 0.0 {
@@ -103,22 +146,12 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
             }
         }
     }
-    match run(
-        &mut t,
-        &mut z,
-        &mut basis,
-        d,
-        cols,
-        m,
-        &mut pivots,
-        max_pivots,
-    ) {
+    match run(t, z, basis, d, cols, m, &mut pivots, max_pivots) {
         Run::Optimal => {}
-        Run::Unbounded => return LpOutcome::Infeasible { pivots },
-        Run::Limit => return LpOutcome::IterationLimit,
+        Run::Unbounded => return LpStatus::Infeasible { pivots },
+        Run::Limit => return LpStatus::IterationLimit,
     }
     // Simplex multipliers π = c_Bᵀ B⁻¹ live in the artificial columns; x = π, un-flipped.
-    let mut x = vec![0.0; d];
     for k in 0..d {
         let mut pi = 0.0;
         for row in 0..d {
@@ -131,10 +164,10 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
     for i in 0..m {
         let lhs: f64 = (0..d).map(|k| a[i * d + k] * x[k]).sum();
         if lhs > b[i] + FEAS_EPS * scale.max(1.0) {
-            return LpOutcome::Numerical;
+            return LpStatus::Numerical;
         }
     }
-    LpOutcome::Optimal { x, pivots }
+    LpStatus::Optimal { pivots }
 }
 
 enum Run {
@@ -154,9 +187,22 @@ fn run(
     max_pivots: u32,
 ) -> Run {
     let rhs = cols - 1;
+    // Dantzig's rule (most negative reduced cost) takes fewer pivots; after `m + d` pivots in
+    // this phase Bland's rule (lowest improving index) takes over, which cannot cycle.
+    let dantzig_until = *pivots + (m + d) as u32;
     loop {
-        // Bland: the lowest-index improving column among the structural ones.
-        let Some(j) = (0..m).find(|&j| z[j] < -PIVOT_EPS) else {
+        let entering = if *pivots < dantzig_until {
+            let mut best: Option<(usize, f64)> = None;
+            for (j, &zj) in z[..m].iter().enumerate() {
+                if zj < -PIVOT_EPS && best.is_none_or(|(_, bz)| zj < bz) {
+                    best = Some((j, zj));
+                }
+            }
+            best.map(|(j, _)| j)
+        } else {
+            (0..m).find(|&j| z[j] < -PIVOT_EPS)
+        };
+        let Some(j) = entering else {
             return Run::Optimal;
         };
         let mut best: Option<(usize, f64)> = None;
@@ -196,26 +242,24 @@ fn pivot(
     k: usize,
     j: usize,
 ) {
-    let p = t[k * cols + j];
-    for c in 0..cols {
-        t[k * cols + c] /= p;
+    let t = &mut t[..d * cols];
+    let (before, rest) = t.split_at_mut(k * cols);
+    let (row, after) = rest.split_at_mut(cols);
+    let p = row[j];
+    for v in row.iter_mut() {
+        *v /= p;
     }
-    for r in 0..d {
-        if r != k {
-            let f = t[r * cols + j];
-            if f != 0.0 {
-                for c in 0..cols {
-                    t[r * cols + c] -= f * t[k * cols + c];
-                }
+    let eliminate = |other: &mut [f64]| {
+        let f = other[j];
+        if f != 0.0 {
+            for (x, &r) in other.iter_mut().zip(row.iter()) {
+                *x -= f * r;
             }
         }
-    }
-    let f = z[j];
-    if f != 0.0 {
-        for c in 0..cols {
-            z[c] -= f * t[k * cols + c];
-        }
-    }
+    };
+    before.chunks_exact_mut(cols).for_each(eliminate);
+    after.chunks_exact_mut(cols).for_each(eliminate);
+    eliminate(&mut z[..cols]);
     basis[k] = j;
 }
 

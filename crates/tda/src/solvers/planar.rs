@@ -1,0 +1,786 @@
+//! Allocation-free fast paths for redundancy 2 (8 cables, as the paper's robot), where
+//! `f = f_p + N λ` with λ ∈ R².
+//!
+//! The same algorithms as [`super::nullspace`] (damped Newton, feasible-polygon edge search, the
+//! exact simplex) on fixed-size arrays: no heap allocation per solve, integer norm orders raised
+//! by repeated multiplication instead of `powf`, and powers that would underflow to subnormals
+//! flushed to zero (they are below 1e-300 of the largest term and cannot change the answer).
+//! Every path here is checked against the general n-cable path and against Clarabel by the
+//! conformance suite.
+
+use super::lp::{self, LpStatus};
+use crate::Status;
+
+/// Cables of a redundancy-2 robot.
+pub const CABLES: usize = 8;
+/// Most half-planes a problem carries: a lower and an upper limit per cable.
+const MAX_LIMITS: usize = 2 * CABLES;
+/// Polygon vertex capacity: a square clipped by every limit gains at most one vertex per clip.
+const MAX_VERTICES: usize = 4 + MAX_LIMITS + 1;
+/// No constraint label (edges of the bounding square).
+const NO_LABEL: u8 = u8::MAX;
+
+/// Newton stops when the squared Newton decrement falls below this fraction of the objective.
+const NEWTON_DECREMENT_TOL: f64 = 1e-24;
+/// Below this squared decrement (relative), Newton takes full steps without a line search.
+const QUADRATIC_REGION: f64 = 1e-8;
+/// Newton iteration limit.
+const NEWTON_MAX_ITER: u32 = 400;
+/// Powers below this are flushed to zero.
+const TINY: f64 = 1e-300;
+
+/// One pose's nullspace data for 8 cables, copied from the shared factorization.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Planar {
+    /// The minimum-norm particular solution `f_p`.
+    pub particular: [f64; CABLES],
+    /// Rows `N_i` of the orthonormal nullspace basis.
+    pub basis: [[f64; 2]; CABLES],
+    /// Lower tension limits.
+    pub f_min: [f64; CABLES],
+    /// Upper tension limits.
+    pub f_max: [f64; CABLES],
+    /// W by columns (one per cable).
+    pub w_columns: [[f64; 6]; CABLES],
+    /// The required wrench w.
+    pub wrench: [f64; 6],
+}
+
+impl Planar {
+    /// `f_p + N λ`.
+    pub fn tensions(&self, lambda: [f64; 2]) -> [f64; CABLES] {
+        let mut f = [0.0; CABLES];
+        for i in 0..CABLES {
+            f[i] = self.particular[i] + self.basis[i][0] * lambda[0] + self.basis[i][1] * lambda[1];
+        }
+        f
+    }
+
+    /// ‖W f − w‖ for 8 tensions.
+    pub fn residual(&self, f: &[f64]) -> f64 {
+        let mut r = [0.0; 6];
+        for k in 0..6 {
+            r[k] = -self.wrench[k];
+        }
+        for (col, &fi) in self.w_columns.iter().zip(f) {
+            for k in 0..6 {
+                r[k] += col[k] * fi;
+            }
+        }
+        r.iter().map(|v| v * v).sum::<f64>().sqrt()
+    }
+
+    /// `f_p − c` for a reference `c` given per cable.
+    pub fn offset(&self, c: Option<&[f64; CABLES]>) -> [f64; CABLES] {
+        let mut a = self.particular;
+        if let Some(c) = c {
+            for i in 0..CABLES {
+                a[i] -= c[i];
+            }
+        }
+        a
+    }
+
+    /// `(f_min + f_max) / 2`.
+    pub fn f_mid(&self) -> [f64; CABLES] {
+        let mut m = [0.0; CABLES];
+        for i in 0..CABLES {
+            m[i] = 0.5 * (self.f_min[i] + self.f_max[i]);
+        }
+        m
+    }
+
+    /// The limits `f ≥ f_min − slack` and, with `upper`, `f ≤ f_max + slack`, as rows on λ.
+    pub fn limits(&self, upper: bool, slack: f64) -> PlanarLimits {
+        let mut limits = PlanarLimits::default();
+        for i in 0..CABLES {
+            limits.push(
+                [-self.basis[i][0], -self.basis[i][1]],
+                self.particular[i] - self.f_min[i] + slack,
+            );
+        }
+        if upper {
+            for i in 0..CABLES {
+                limits.push(self.basis[i], self.f_max[i] - self.particular[i] + slack);
+            }
+        }
+        limits
+    }
+
+    /// The 2-norm minimizer of `‖a + N λ‖` (N is orthonormal): `λ = −Nᵀ a`.
+    pub fn least_squares(&self, a: &[f64; CABLES]) -> [f64; 2] {
+        let mut l = [0.0; 2];
+        for i in 0..CABLES {
+            l[0] -= self.basis[i][0] * a[i];
+            l[1] -= self.basis[i][1] * a[i];
+        }
+        l
+    }
+}
+
+/// Linear limits `g_i · λ ≤ h_i` (at most 16).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanarLimits {
+    g: [[f64; 2]; MAX_LIMITS],
+    h: [f64; MAX_LIMITS],
+    len: usize,
+}
+
+impl Default for PlanarLimits {
+    fn default() -> Self {
+        PlanarLimits {
+            g: [[0.0; 2]; MAX_LIMITS],
+            h: [0.0; MAX_LIMITS],
+            len: 0,
+        }
+    }
+}
+
+impl PlanarLimits {
+    fn push(&mut self, g: [f64; 2], h: f64) {
+        self.g[self.len] = g;
+        self.h[self.len] = h;
+        self.len += 1;
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    fn violation(&self, i: usize, l: [f64; 2]) -> f64 {
+        self.g[i][0] * l[0] + self.g[i][1] * l[1] - self.h[i]
+    }
+}
+
+/// A fast-path answer in λ coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanarOutcome {
+    /// The minimizer (NaN when the status carries none).
+    pub lambda: [f64; 2],
+    /// How it ended.
+    pub status: Status,
+    /// Newton steps, 1-D steps or simplex pivots.
+    pub iterations: u32,
+}
+
+impl PlanarOutcome {
+    fn solved(lambda: [f64; 2], iterations: u32) -> Self {
+        PlanarOutcome {
+            lambda,
+            status: Status::Solved,
+            iterations,
+        }
+    }
+
+    fn failed(status: Status, iterations: u32) -> Self {
+        PlanarOutcome {
+            lambda: [f64::NAN; 2],
+            status,
+            iterations,
+        }
+    }
+}
+
+/// `|u|^(p−2)` for a fixed norm order p ≥ 2, cheap for integer p.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Power {
+    p: f64,
+    /// `p − 2` when it is an integer up to 4096.
+    integer: Option<u32>,
+    /// Below this `|u|`, `|u|^(p−2) < 1e-300`: flushed to 0.
+    cutoff: f64,
+}
+
+impl Power {
+    /// The power for norm order `p` (2 ≤ p < ∞).
+    pub fn new(p: f64) -> Power {
+        let e = p - 2.0;
+        let integer = (e.fract() == 0.0 && e <= 4096.0).then_some(e as u32);
+        let cutoff = if e > 0.0 { TINY.powf(1.0 / e) } else { 0.0 };
+        Power { p, integer, cutoff }
+    }
+
+    /// The norm order.
+    pub fn p(&self) -> f64 {
+        self.p
+    }
+
+    #[inline]
+    fn pm2(&self, au: f64) -> f64 {
+        match self.integer {
+            Some(0) => 1.0,
+            _ if au < self.cutoff => 0.0,
+            Some(k) => integer_power(au, k),
+            None => au.powf(self.p - 2.0),
+        }
+    }
+
+    /// [`Power::pm2`] of all eight cables at once, branch-free per cable so that the compiler
+    /// vectorizes it. Bases below the cutoff are raised as the cutoff (and the result then set
+    /// to 0), so no product ever falls into the slow subnormal range.
+    #[inline]
+    fn pm2_all(&self, au: &[f64; CABLES]) -> [f64; CABLES] {
+        match self.integer {
+            Some(0) => [1.0; CABLES],
+            Some(mut k) => {
+                let mut x = [0.0; CABLES];
+                for i in 0..CABLES {
+                    x[i] = au[i].max(self.cutoff);
+                }
+                let mut acc = [1.0; CABLES];
+                while k > 0 {
+                    if k & 1 == 1 {
+                        for i in 0..CABLES {
+                            acc[i] *= x[i];
+                        }
+                    }
+                    k >>= 1;
+                    if k > 0 {
+                        for i in 0..CABLES {
+                            x[i] *= x[i];
+                        }
+                    }
+                }
+                for i in 0..CABLES {
+                    if au[i] < self.cutoff {
+                        acc[i] = 0.0;
+                    }
+                }
+                acc
+            }
+            None => au.map(|a| self.pm2(a)),
+        }
+    }
+}
+
+/// `x^k` by binary exponentiation, inlined (the libm `powi` is an out-of-line call that costs
+/// more than the few multiplications small norm orders need).
+#[inline(always)]
+fn integer_power(mut x: f64, mut k: u32) -> f64 {
+    let mut acc = 1.0;
+    // No squaring past the highest bit: x^(2^j) ≥ x^k for |x| < 1, so nothing underflows
+    // into subnormals (slow on x86) unless the result itself does.
+    while k > 0 {
+        if k & 1 == 1 {
+            acc *= x;
+        }
+        k >>= 1;
+        if k > 0 {
+            x *= x;
+        }
+    }
+    acc
+}
+
+#[inline]
+fn point(a: &[f64; CABLES], n: &[[f64; 2]; CABLES], l: [f64; 2], i: usize) -> f64 {
+    a[i] + n[i][0] * l[0] + n[i][1] * l[1]
+}
+
+fn max_abs(a: &[f64; CABLES], n: &[[f64; 2]; CABLES], l: [f64; 2]) -> f64 {
+    (0..CABLES).fold(0.0f64, |acc, i| acc.max(point(a, n, l, i).abs()))
+}
+
+/// Σ|u_i|^p with u = (a + N λ)/s.
+fn objective(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    l: [f64; 2],
+    pw: &Power,
+    inv_s: f64,
+) -> f64 {
+    let mut au = [0.0; CABLES];
+    for i in 0..CABLES {
+        au[i] = (point(a, n, l, i) * inv_s).abs();
+    }
+    let pm2 = pw.pm2_all(&au);
+    let mut v = 0.0;
+    for i in 0..CABLES {
+        v += pm2[i] * au[i] * au[i];
+    }
+    v
+}
+
+/// Σ|u_i|^p, its gradient and its Hessian (h00, h01, h11) in λ, with u = (a + N λ)/s.
+#[inline]
+fn derivatives(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    l: [f64; 2],
+    pw: &Power,
+    inv_s: f64,
+) -> (f64, [f64; 2], [f64; 3]) {
+    let p = pw.p;
+    let mut u = [0.0; CABLES];
+    let mut au = [0.0; CABLES];
+    for i in 0..CABLES {
+        u[i] = point(a, n, l, i) * inv_s;
+        au[i] = u[i].abs();
+    }
+    let pm2s = pw.pm2_all(&au);
+    let (mut value, mut g0, mut g1, mut h00, mut h01, mut h11) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..CABLES {
+        let pm2 = pm2s[i];
+        value += pm2 * au[i] * au[i];
+        let gu = pm2 * u[i];
+        g0 += gu * n[i][0];
+        g1 += gu * n[i][1];
+        h00 += pm2 * n[i][0] * n[i][0];
+        h01 += pm2 * n[i][0] * n[i][1];
+        h11 += pm2 * n[i][1] * n[i][1];
+    }
+    let (gs, hs) = (p * inv_s, p * (p - 1.0) * inv_s * inv_s);
+    (value, [g0 * gs, g1 * gs], [h00 * hs, h01 * hs, h11 * hs])
+}
+
+/// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton. A full step that passes
+/// the Armijo test reuses its evaluation as the next iterate's derivatives.
+pub fn pnorm_free(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    pw: &Power,
+    start: [f64; 2],
+) -> PlanarOutcome {
+    let mut l = start;
+    let s = max_abs(a, n, l);
+    if s == 0.0 {
+        return PlanarOutcome::solved(l, 0);
+    }
+    let inv_s = 1.0 / s;
+    let mut polishing = 0;
+    let (mut value, mut g, mut h) = derivatives(a, n, l, pw, inv_s);
+    for it in 0..NEWTON_MAX_ITER {
+        let det = h[0] * h[2] - h[1] * h[1];
+        if !(h[0] > 0.0 && det > 0.0) {
+            // Singular Hessian: y = 0 on every cable with curvature, i.e. the minimum 0 is hit.
+            return if value <= TINY {
+                PlanarOutcome::solved(l, it)
+            } else {
+                PlanarOutcome::failed(Status::NumericalError, it)
+            };
+        }
+        let step = [
+            -(h[2] * g[0] - h[1] * g[1]) / det,
+            -(h[0] * g[1] - h[1] * g[0]) / det,
+        ];
+        let decrement = -(g[0] * step[0] + g[1] * step[1]);
+        if !decrement.is_finite() {
+            return PlanarOutcome::failed(Status::NumericalError, it);
+        }
+        if decrement <= NEWTON_DECREMENT_TOL * value.max(TINY) || polishing >= 3 {
+            return PlanarOutcome::solved(l, it);
+        }
+        if decrement <= QUADRATIC_REGION * value {
+            // Inside the quadratic region the full step is right; the objective can no longer
+            // show a decrease above rounding, so no line search.
+            l = [l[0] + step[0], l[1] + step[1]];
+            (value, g, h) = derivatives(a, n, l, pw, inv_s);
+            polishing += 1;
+            continue;
+        }
+        // Armijo backtracking; the full step is tried with all derivatives, shorter ones with
+        // the value only.
+        let armijo =
+            |v: f64, t: f64| v.is_finite() && v < value && v <= value - 0.25 * t * decrement;
+        let full = [l[0] + step[0], l[1] + step[1]];
+        let (v, g1, h1) = derivatives(a, n, full, pw, inv_s);
+        if armijo(v, 1.0) {
+            (l, value, g, h) = (full, v, g1, h1);
+            continue;
+        }
+        let mut t = 0.5;
+        let mut accepted = false;
+        for _ in 1..60 {
+            let trial = [l[0] + t * step[0], l[1] + t * step[1]];
+            if armijo(objective(a, n, trial, pw, inv_s), t) {
+                l = trial;
+                (value, g, h) = derivatives(a, n, l, pw, inv_s);
+                accepted = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        if !accepted {
+            return PlanarOutcome::failed(Status::NumericalError, it + 1);
+        }
+    }
+    PlanarOutcome::failed(Status::MaxIterations, NEWTON_MAX_ITER)
+}
+
+/// A convex polygon on the stack, vertices counter-clockwise, edge k from vertex k to k + 1
+/// labelled with the limit row it lies on.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanarPolygon {
+    vertices: [[f64; 2]; MAX_VERTICES],
+    labels: [u8; MAX_VERTICES],
+    len: usize,
+}
+
+impl PlanarPolygon {
+    fn square(half_width: f64) -> Self {
+        let h = half_width;
+        let mut vertices = [[0.0; 2]; MAX_VERTICES];
+        vertices[..4].copy_from_slice(&[[-h, -h], [h, -h], [h, h], [-h, h]]);
+        PlanarPolygon {
+            vertices,
+            labels: [NO_LABEL; MAX_VERTICES],
+            len: 4,
+        }
+    }
+
+    /// Number of vertices (0 when empty).
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether nothing is left.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Vertex `k`.
+    pub fn vertex(&self, k: usize) -> [f64; 2] {
+        self.vertices[k]
+    }
+
+    fn label(&self, k: usize) -> Option<usize> {
+        (self.labels[k] != NO_LABEL).then_some(self.labels[k] as usize)
+    }
+
+    /// Clips by `g · λ ≤ h` (Sutherland–Hodgman, one plane), labelling the new edge.
+    fn clip(&mut self, g: [f64; 2], h: f64, label: u8) {
+        let k = self.len;
+        let mut vals = [0.0; MAX_VERTICES];
+        let mut any_out = false;
+        for i in 0..k {
+            vals[i] = g[0] * self.vertices[i][0] + g[1] * self.vertices[i][1] - h;
+            any_out |= vals[i] > 0.0;
+        }
+        if !any_out {
+            return;
+        }
+        let mut out = PlanarPolygon {
+            vertices: [[0.0; 2]; MAX_VERTICES],
+            labels: [NO_LABEL; MAX_VERTICES],
+            len: 0,
+        };
+        let mut push = |v: [f64; 2], l: u8| {
+            // A convex polygon gains at most one vertex per clip; the guard only protects
+            // against rounding on degenerate input.
+            if out.len < MAX_VERTICES {
+                out.vertices[out.len] = v;
+                out.labels[out.len] = l;
+                out.len += 1;
+            }
+        };
+        for i in 0..k {
+            let j = if i + 1 == k { 0 } else { i + 1 };
+            let (p, q) = (self.vertices[i], self.vertices[j]);
+            let (vp, vq) = (vals[i], vals[j]);
+            if vp <= 0.0 {
+                if vq > 0.0 && vp == 0.0 {
+                    // p lies on the cut: the polygon leaves it along the new edge.
+                    push(p, label);
+                } else {
+                    push(p, self.labels[i]);
+                    if vq > 0.0 {
+                        push(lerp(p, q, vp / (vp - vq)), label);
+                    }
+                }
+            } else if vq < 0.0 {
+                push(lerp(p, q, vp / (vp - vq)), self.labels[i]);
+            }
+        }
+        *self = out;
+    }
+}
+
+fn lerp(p: [f64; 2], q: [f64; 2], t: f64) -> [f64; 2] {
+    [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]
+}
+
+/// The polygon `limits` inside a square of half-width `box_factor · (1 + ‖a‖_∞ + ‖h‖_∞)`;
+/// `None` when empty.
+pub fn polygon(limits: &PlanarLimits, a: &[f64; CABLES], box_factor: f64) -> Option<PlanarPolygon> {
+    let hmax = limits.h[..limits.len]
+        .iter()
+        .fold(0.0f64, |acc, v| acc.max(v.abs()));
+    let amax = a.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+    let mut poly = PlanarPolygon::square(box_factor * (1.0 + amax + hmax));
+    for i in 0..limits.len {
+        let g = limits.g[i];
+        if g[0].abs() + g[1].abs() < 1e-14 {
+            if limits.h[i] < 0.0 {
+                return None;
+            }
+            continue;
+        }
+        poly.clip(g, limits.h[i], i as u8);
+        if poly.is_empty() {
+            return None;
+        }
+    }
+    Some(poly)
+}
+
+/// Whether some λ satisfies `limits`, and the number of half-planes clipped.
+pub fn feasible(limits: &PlanarLimits) -> (bool, u32) {
+    // A box-limited λ satisfies ‖λ‖ = ‖f − f_p‖ ≤ √m · max|h|: the square contains it.
+    let factor = 2.0 * (limits.len as f64).sqrt();
+    (
+        polygon(limits, &[0.0; CABLES], factor).is_some(),
+        limits.len as u32,
+    )
+}
+
+/// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, over the polygon `limits`, from `start`.
+pub fn pnorm_polygon(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    pw: &Power,
+    limits: &PlanarLimits,
+    start: [f64; 2],
+) -> PlanarOutcome {
+    let free = pnorm_free(a, n, pw, start);
+    if free.status != Status::Solved {
+        return free;
+    }
+    let mut iterations = free.iterations;
+    // At the optimum at least one active constraint is violated by the free minimizer.
+    let mut violated = 0u32;
+    for i in 0..limits.len {
+        if limits.violation(i, free.lambda) > 0.0 {
+            violated |= 1 << i;
+        }
+    }
+    if violated == 0 {
+        return free;
+    }
+    let Some(poly) = polygon(limits, a, 1e4) else {
+        return PlanarOutcome::failed(Status::Infeasible, iterations);
+    };
+    let s = max_abs(a, n, free.lambda).max(TINY);
+    let k = poly.len;
+    let mut best: Option<(f64, [f64; 2], usize, f64)> = None;
+    for pass in 0..2 {
+        for e in 0..k {
+            let on_violated = poly.label(e).is_some_and(|l| violated & (1 << l) != 0);
+            if (pass == 0 && !on_violated) || (pass == 1 && best.is_some()) {
+                continue;
+            }
+            let p0 = poly.vertices[e];
+            let p1 = poly.vertices[(e + 1) % k];
+            let (t, steps) = minimize_on_segment(a, n, pw, s, p0, p1);
+            iterations += steps;
+            let pt = lerp(p0, p1, t);
+            let value = objective(a, n, pt, pw, 1.0 / s);
+            if best.as_ref().is_none_or(|b| value < b.0) {
+                best = Some((value, pt, e, t));
+            }
+        }
+    }
+    let Some((_, mut l, e, t)) = best else {
+        return PlanarOutcome::failed(Status::NumericalError, iterations);
+    };
+    // Snap exactly onto the active constraint line(s); the polygon's vertices carry the rounding
+    // of its bounding box.
+    let prev = (e + k - 1) % k;
+    let next = (e + 1) % k;
+    let (first, second) = if t <= 1e-12 {
+        (poly.label(prev), poly.label(e))
+    } else if t >= 1.0 - 1e-12 {
+        (poly.label(e), poly.label(next))
+    } else {
+        (poly.label(e), None)
+    };
+    match (first, second) {
+        (Some(i), Some(j)) if i != j => snap_two(&mut l, limits, i, j),
+        (Some(i), _) | (None, Some(i)) => snap_one(&mut l, limits, i),
+        (None, None) => {}
+    }
+    PlanarOutcome::solved(l, iterations)
+}
+
+fn snap_one(l: &mut [f64; 2], limits: &PlanarLimits, i: usize) {
+    let g = limits.g[i];
+    let v = limits.violation(i, *l);
+    let gg = g[0] * g[0] + g[1] * g[1];
+    l[0] -= v * g[0] / gg;
+    l[1] -= v * g[1] / gg;
+}
+
+fn snap_two(l: &mut [f64; 2], limits: &PlanarLimits, i: usize, j: usize) {
+    let (gi, gj) = (limits.g[i], limits.g[j]);
+    let det = gi[0] * gj[1] - gi[1] * gj[0];
+    if det.abs() > 1e-12 {
+        let (hi, hj) = (limits.h[i], limits.h[j]);
+        l[0] = (hi * gj[1] - gi[1] * hj) / det;
+        l[1] = (gi[0] * hj - hi * gj[0]) / det;
+    } else {
+        snap_one(l, limits, i);
+    }
+}
+
+/// Minimizes the convex φ(t) = Σ|u(t)|^p on t ∈ [0, 1] along p0 → p1 (safeguarded Newton).
+fn minimize_on_segment(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    pw: &Power,
+    s: f64,
+    p0: [f64; 2],
+    p1: [f64; 2],
+) -> (f64, u32) {
+    let p = pw.p;
+    let d = [p1[0] - p0[0], p1[1] - p0[1]];
+    let mut y0 = [0.0; CABLES];
+    let mut dy = [0.0; CABLES];
+    for i in 0..CABLES {
+        y0[i] = point(a, n, p0, i) / s;
+        dy[i] = (n[i][0] * d[0] + n[i][1] * d[1]) / s;
+    }
+    let derivs = |t: f64| -> (f64, f64) {
+        let mut u = [0.0; CABLES];
+        for i in 0..CABLES {
+            u[i] = y0[i] + t * dy[i];
+        }
+        let pm2 = pw.pm2_all(&u.map(f64::abs));
+        let (mut d1, mut d2) = (0.0, 0.0);
+        for i in 0..CABLES {
+            d1 += pm2[i] * u[i] * dy[i];
+            d2 += (p - 1.0) * pm2[i] * dy[i] * dy[i];
+        }
+        (d1, d2)
+    };
+    let (g0, _) = derivs(0.0);
+    if g0 >= 0.0 {
+        return (0.0, 1);
+    }
+    let (g1, _) = derivs(1.0);
+    if g1 <= 0.0 {
+        return (1.0, 2);
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut t = 0.5;
+    for it in 0..200u32 {
+        let (g, h) = derivs(t);
+        if g == 0.0 {
+            return (t, it + 3);
+        }
+        if g < 0.0 {
+            lo = t;
+        } else {
+            hi = t;
+        }
+        if hi - lo <= 1e-15 {
+            return (0.5 * (lo + hi), it + 3);
+        }
+        let newton = t - g / h;
+        t = if h > 0.0 && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+        // Newton converged when the step is at rounding level.
+        if (newton - t).abs() < f64::EPSILON && (g / h).abs() <= 1e-15 * (1.0 + t.abs()) {
+            return (t, it + 3);
+        }
+    }
+    (t, 203)
+}
+
+/// Minimizes ‖a + N λ‖_∞ subject to `limits`, as the LP `min τ s.t. |a + Nλ| ≤ τ, limits`,
+/// by the exact simplex in stack storage.
+pub fn inf_norm(a: &[f64; CABLES], n: &[[f64; 2]; CABLES], limits: &PlanarLimits) -> PlanarOutcome {
+    const D: usize = 3;
+    const M: usize = 2 * CABLES + MAX_LIMITS;
+    let m = 2 * CABLES + limits.len;
+    let mut rows = [0.0; M * D];
+    let mut b = [0.0; M];
+    for i in 0..CABLES {
+        for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
+            let r = 2 * i + k;
+            rows[r * D] = sign * n[i][0];
+            rows[r * D + 1] = sign * n[i][1];
+            rows[r * D + 2] = -1.0;
+            b[r] = -sign * a[i];
+        }
+    }
+    for i in 0..limits.len {
+        let r = 2 * CABLES + i;
+        rows[r * D] = limits.g[i][0];
+        rows[r * D + 1] = limits.g[i][1];
+        b[r] = limits.h[i];
+    }
+    let mut work = [0.0; lp::work_len(M, D)];
+    let mut basis = [0usize; D];
+    let mut x = [0.0; D];
+    match lp::minimize_in(
+        &[0.0, 0.0, 1.0],
+        &rows[..m * D],
+        &b[..m],
+        &mut work,
+        &mut basis,
+        &mut x,
+    ) {
+        LpStatus::Optimal { pivots } => PlanarOutcome::solved([x[0], x[1]], pivots),
+        LpStatus::Infeasible { pivots } => PlanarOutcome::failed(Status::Infeasible, pivots),
+        LpStatus::IterationLimit => PlanarOutcome::failed(Status::MaxIterations, 0),
+        LpStatus::Numerical => PlanarOutcome::failed(Status::NumericalError, 0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integer_and_real_powers_agree() {
+        // Tolerance: a few ulps of powf.
+        for p in [2.0, 3.0, 4.5, 10.0, 1000.0] {
+            let pw = Power::new(p);
+            for au in [0.0, 0.3, 0.5, 0.99, 1.0, 1.7] {
+                let want = if p == 2.0 {
+                    1.0
+                } else {
+                    f64::powf(au, p - 2.0)
+                };
+                let got = pw.pm2(au);
+                if want < TINY {
+                    assert!(got < TINY * 10.0, "p = {p}, |u| = {au}: {got}");
+                } else {
+                    assert!((got - want).abs() <= 1e-12 * want, "p = {p}, |u| = {au}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_vectorized_power_equals_the_scalar_one() {
+        // Exactly: same multiplications in the same order; below the cutoff both give 0.
+        for p in [2.0, 3.0, 4.5, 10.0, 1000.0] {
+            let pw = Power::new(p);
+            let au = [0.0, 0.3, 0.5, 0.51, 0.99, 1.0, 1.7, 1e-9];
+            let all = pw.pm2_all(&au);
+            for i in 0..CABLES {
+                assert_eq!(all[i], pw.pm2(au[i]), "p = {p}, |u| = {}", au[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn clipping_a_square_keeps_labels_and_can_empty_it() {
+        let mut limits = PlanarLimits::default();
+        limits.push([1.0, 1.0], 0.0);
+        let poly = polygon(&limits, &[0.0; CABLES], 0.5).unwrap();
+        assert_eq!(poly.len(), 3);
+        assert_eq!((0..3).filter(|&k| poly.label(k) == Some(0)).count(), 1);
+        limits.push([-1.0, -1.0], -0.5);
+        assert!(polygon(&limits, &[0.0; CABLES], 0.5).is_none());
+    }
+}
