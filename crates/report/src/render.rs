@@ -75,8 +75,17 @@ pub fn generate(results_dir: &Path, out_dir: &Path) -> Result<ReportFiles, Repor
         .to_string();
     let mut blocks = vec![Block::Heading(1, format!("cablebench report: {name}"))];
     let m = &results.manifest;
+    let solve = m["solve_seconds"].as_f64().unwrap_or(f64::NAN);
+    // Runs since the streaming writer record how long writing outlasted solving.
+    let stage = match m["write_seconds"].as_f64() {
+        Some(write) => format!(
+            "run stage {:.1} s (solving {solve:.1} s, Parquet writing overlapped with it and {write:.1} s after)",
+            solve + write
+        ),
+        None => format!("solve stage {solve:.1} s"),
+    };
     blocks.push(Block::Para(format!(
-        "Experiment `{}` (SHA-256 `{}`), cablebench {}, commit `{}`. Run on {} ({}), {} threads, {} poses × {} methods, solve stage {:.1} s. Admissibility tolerance {:e}.",
+        "Experiment `{}` (SHA-256 `{}`), cablebench {}, commit `{}`. Run on {} ({}), {} threads, {} poses × {} methods, {stage}. Admissibility tolerance {:e}.",
         m["experiment_file"].as_str().unwrap_or("?"),
         &m["experiment_sha256"].as_str().unwrap_or("?")[..12.min(m["experiment_sha256"].as_str().unwrap_or("?").len())],
         m["cablebench_version"].as_str().unwrap_or("?"),
@@ -86,7 +95,6 @@ pub fn generate(results_dir: &Path, out_dir: &Path) -> Result<ReportFiles, Repor
         m["threads"],
         m["poses"],
         m["methods"],
-        m["solve_seconds"].as_f64().unwrap_or(f64::NAN),
         m["tolerance"].as_f64().unwrap_or(f64::NAN),
     )));
     let published_set = m["published"]["pose_set"].as_str().map(String::from);
