@@ -31,4 +31,8 @@ perf-baseline:
 
 # Whole-experiment throughput (poses/s and solves/s), no files written.
 bench-run FILE="experiments/paper.yaml":
-    cargo run --release -p cablebench -- bench {{FILE}}
+    cargo run --release -p cablebench -- bench {{FILE}} --repeat 3
+
+# The whole run stage, Parquet writing included, to a scratch folder.
+bench-write FILE="experiments/paper.yaml":
+    cargo run --release -p cablebench -- bench {{FILE}} --repeat 3 --write

@@ -160,6 +160,7 @@ fn bench(
                 threads,
                 force: true,
                 progress: false,
+                batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             let total = start.elapsed().as_secs_f64();
@@ -226,6 +227,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 threads,
                 force,
                 progress: true,
+                batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(
@@ -251,6 +253,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 threads,
                 force: true,
                 progress: true,
+                batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(

@@ -12,7 +12,7 @@ pub use execute::{
     STATIC_WORKSPACE,
 };
 pub use manifest::{Manifest, PoseSetInfo, PublishedInfo};
-pub use write::{poses_schema, run, thread_pool, RunOptions, SummaryRow};
+pub use write::{poses_schema, run, thread_pool, RunOptions, SummaryRow, DEFAULT_BATCH_POSES};
 
 use std::path::PathBuf;
 use thiserror::Error;

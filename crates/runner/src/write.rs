@@ -7,7 +7,7 @@ use cablebench_experiment::Plan;
 use cablebench_experiment::PoseSetKind;
 use cablebench_model::Pose;
 use polars::prelude::*;
-use polars_io::parquet::write::{ParquetCompression, ParquetWriter};
+use polars_io::parquet::write::{ParquetCompression, ParquetWriter, StatisticsOptions};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -22,6 +22,9 @@ pub struct RunOptions {
     pub force: bool,
     /// Show a progress line when stderr is a terminal.
     pub progress: bool,
+    /// Poses solved and written per batch (one Parquet row group); results do not depend on
+    /// it. [`DEFAULT_BATCH_POSES`] unless testing.
+    pub batch_poses: usize,
 }
 
 /// One row of `summary.parquet`.
@@ -59,7 +62,7 @@ pub struct SummaryRow {
 
 /// Poses solved and written per batch (one Parquet row group): bounds memory to a few tens of
 /// MB whatever the grid, while keeping row groups large enough to read fast.
-const BATCH_POSES: usize = 4096;
+pub const DEFAULT_BATCH_POSES: usize = 4096;
 
 const FILES: [&str; 3] = ["poses.parquet", "summary.parquet", "manifest.json"];
 
@@ -122,6 +125,15 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         let mut writer = ParquetWriter::new(file)
             // LZ4: a fraction of zstd's write time; 2.8x smaller than uncompressed here.
             .with_compression(ParquetCompression::Lz4Raw)
+            // Null counts only: min/max statistics cost about a quarter of the encoding time
+            // and would only let readers skip row groups by pose set.
+            .with_statistics(StatisticsOptions {
+                min_value: false,
+                max_value: false,
+                distinct_count: false,
+                null_count: true,
+                binary_statistics_truncate_length: None,
+            })
             .batched(&schema)
             .map_err(|e| e.to_string())?;
         // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
@@ -137,7 +149,7 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
                 Ok(writer)
             });
             let solved = pool.install(|| {
-                execute_batches(plan, options.progress, BATCH_POSES, |batch| {
+                execute_batches(plan, options.progress, options.batch_poses, |batch| {
                     summary.add(&batch);
                     rows += batch.rows.len();
                     // A closed channel means the writer failed; its error is reported below.
@@ -331,7 +343,7 @@ fn batch_frame(batch: Batch<'_>, ids: &[String], width: usize) -> PolarsResult<D
     let tensions = &batch.rows.tensions;
     columns.extend((0..width).map(|c| {
         let values: Vec<f64> = if c < n {
-            tensions.iter().skip(c).step_by(n).copied().collect()
+            tensions.chunks_exact(n).map(|row| row[c]).collect()
         } else {
             vec![f64::NAN; n_rows]
         };
