@@ -37,31 +37,25 @@ impl FeasibilityResult {
 /// Decides whether the pose of `problem` is in the static workspace.
 pub fn static_workspace(problem: &Problem, path: FeasibilityPath) -> FeasibilityResult {
     let tol = problem.tolerance;
+    let decided = |feasible: bool, iterations: u32| FeasibilityResult {
+        status: if feasible {
+            Status::Solved
+        } else {
+            Status::Infeasible
+        },
+        iterations,
+    };
     if path == FeasibilityPath::Auto {
         if let Some(pl) = problem.planar() {
             let (feasible, iterations) = planar::feasible(&pl.limits(true, tol));
-            return FeasibilityResult {
-                status: if feasible {
-                    Status::Solved
-                } else {
-                    Status::Infeasible
-                },
-                iterations,
-            };
+            return decided(feasible, iterations);
         }
         if let Some(ns) = problem.nullspace() {
             let mut limits = nullspace::Limits::default();
             limits.push_lower(&ns.particular, &ns.basis, &problem.f_min, tol);
             limits.push_upper(&ns.particular, &ns.basis, &problem.f_max, tol);
             let (feasible, iterations) = nullspace::feasible(&limits, ns.redundancy());
-            return FeasibilityResult {
-                status: if feasible {
-                    Status::Solved
-                } else {
-                    Status::Infeasible
-                },
-                iterations,
-            };
+            return decided(feasible, iterations);
         }
     }
     let (status, iterations) = general::feasibility(problem, tol);

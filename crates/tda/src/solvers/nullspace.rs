@@ -381,6 +381,12 @@ fn minimize_on_segment(
         }
         (d1, d2)
     };
+    minimize_on_unit_interval(derivs)
+}
+
+/// Minimizes a convex φ on t ∈ [0, 1] from `derivs(t) = (φ′(t), φ″(t))` by Newton safeguarded
+/// with bisection; returns t and the number of derivative evaluations.
+pub(crate) fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (f64, u32) {
     let (g0, _) = derivs(0.0);
     if g0 >= 0.0 {
         return (0.0, 1);

@@ -9,6 +9,7 @@
 //! conformance suite.
 
 use super::lp::{self, LpStatus};
+use super::nullspace::minimize_on_unit_interval;
 use crate::Status;
 
 /// Cables of a redundancy-2 robot.
@@ -657,41 +658,7 @@ fn minimize_on_segment(
         }
         (d1, d2)
     };
-    let (g0, _) = derivs(0.0);
-    if g0 >= 0.0 {
-        return (0.0, 1);
-    }
-    let (g1, _) = derivs(1.0);
-    if g1 <= 0.0 {
-        return (1.0, 2);
-    }
-    let (mut lo, mut hi) = (0.0, 1.0);
-    let mut t = 0.5;
-    for it in 0..200u32 {
-        let (g, h) = derivs(t);
-        if g == 0.0 {
-            return (t, it + 3);
-        }
-        if g < 0.0 {
-            lo = t;
-        } else {
-            hi = t;
-        }
-        if hi - lo <= 1e-15 {
-            return (0.5 * (lo + hi), it + 3);
-        }
-        let newton = t - g / h;
-        t = if h > 0.0 && newton > lo && newton < hi {
-            newton
-        } else {
-            0.5 * (lo + hi)
-        };
-        // Newton converged when the step is at rounding level.
-        if (newton - t).abs() < f64::EPSILON && (g / h).abs() <= 1e-15 * (1.0 + t.abs()) {
-            return (t, it + 3);
-        }
-    }
-    (t, 203)
+    minimize_on_unit_interval(derivs)
 }
 
 /// Minimizes ‖a + N λ‖_∞ subject to `limits`, as the LP `min τ s.t. |a + Nλ| ≤ τ, limits`,
