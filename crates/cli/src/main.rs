@@ -166,9 +166,17 @@ fn bench(
             let total = start.elapsed().as_secs_f64();
             (manifest.solve_seconds, manifest.write_seconds, total)
         } else {
-            let output = pool.install(|| cablebench_runner::execute(&plan, false));
+            // The same batched loop as `run`, each solved batch dropped instead of written.
+            let solved: Result<(), std::convert::Infallible> = pool.install(|| {
+                cablebench_runner::execute_batches(
+                    &plan,
+                    false,
+                    cablebench_runner::DEFAULT_BATCH_POSES,
+                    |_| Ok(()),
+                )
+            });
+            let Ok(()) = solved;
             let total = start.elapsed().as_secs_f64();
-            drop(output);
             (total, 0.0, total)
         };
         println!(

@@ -33,8 +33,8 @@ impl RowStatus {
     }
 }
 
-/// Result columns of one robot × pose set, pose-major: row `pose · methods + k` holds method
-/// `k` (0 = the static-workspace test) at pose `pose`.
+/// Result columns of consecutive poses of one robot × pose set, pose-major: row
+/// `pose · methods + k` holds method `k` (0 = the static-workspace test) at pose `pose`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Rows {
     /// Status per row.
@@ -101,49 +101,6 @@ impl Rows {
         self.residual.push(residual);
         self.iterations.push(iterations);
         self.time_ns.push(time_ns);
-    }
-}
-
-/// All results of one robot × pose set.
-#[derive(Debug, Clone)]
-pub struct Block {
-    /// Robot id.
-    pub robot: String,
-    /// Pose set name.
-    pub pose_set: String,
-    /// Cables of the robot (tensions per row).
-    pub cables: usize,
-    /// The poses, in plan order.
-    pub poses: Vec<Pose>,
-    /// The result columns.
-    pub rows: Rows,
-}
-
-impl Block {
-    /// Row index of method `k` at pose `pose`, for `methods` methods per pose.
-    pub fn row(&self, pose: usize, k: usize, methods: usize) -> usize {
-        pose * methods + k
-    }
-}
-
-/// Results of a run, one block per robot × pose set.
-#[derive(Debug)]
-pub struct RunOutput {
-    /// Blocks in plan order (robots outer, pose sets inner).
-    pub blocks: Vec<Block>,
-    /// Method ids, static-workspace first.
-    pub method_ids: Vec<String>,
-}
-
-impl RunOutput {
-    /// Poses over all blocks.
-    pub fn pose_count(&self) -> usize {
-        self.blocks.iter().map(|b| b.poses.len()).sum()
-    }
-
-    /// Result rows over all blocks.
-    pub fn row_count(&self) -> usize {
-        self.blocks.iter().map(|b| b.rows.len()).sum()
     }
 }
 
@@ -214,7 +171,7 @@ pub struct Batch<'a> {
     pub first_pose: usize,
     /// The poses of the batch.
     pub poses: &'a [Pose],
-    /// Their result columns, pose-major as in [`Block`].
+    /// Their result columns.
     pub rows: Rows,
 }
 
@@ -268,26 +225,4 @@ pub fn execute_batches<'p, E>(
     }
     progress.finish();
     Ok(())
-}
-
-/// Runs every robot × pose set × method of `plan` on the current rayon pool and keeps all
-/// results in memory.
-pub fn execute(plan: &Plan, show_progress: bool) -> RunOutput {
-    let mut blocks: Vec<Block> = Vec::new();
-    let result: Result<(), std::convert::Infallible> =
-        execute_batches(plan, show_progress, usize::MAX, |batch| {
-            blocks.push(Block {
-                robot: batch.robot.to_string(),
-                pose_set: batch.pose_set.to_string(),
-                cables: batch.cables,
-                poses: batch.poses.to_vec(),
-                rows: batch.rows,
-            });
-            Ok(())
-        });
-    let Ok(()) = result;
-    RunOutput {
-        blocks,
-        method_ids: method_ids(plan),
-    }
 }

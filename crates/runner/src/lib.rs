@@ -7,10 +7,7 @@ mod manifest;
 mod progress;
 mod write;
 
-pub use execute::{
-    execute, execute_batches, method_ids, Batch, Block, RowStatus, Rows, RunOutput,
-    STATIC_WORKSPACE,
-};
+pub use execute::{execute_batches, method_ids, Batch, RowStatus, Rows, STATIC_WORKSPACE};
 pub use manifest::{Manifest, PoseSetInfo, PublishedInfo};
 pub use write::{poses_schema, run, thread_pool, RunOptions, SummaryRow, DEFAULT_BATCH_POSES};
 

@@ -1,4 +1,4 @@
-//! Turning a [`RunOutput`] into Parquet tables and writing all three files atomically.
+//! Streaming solved batches into Parquet and writing all three files atomically.
 
 use crate::execute::{execute_batches, method_ids, Batch, STATIC_WORKSPACE};
 use crate::manifest::{self, Manifest, PoseSetInfo, PublishedInfo};

@@ -1,5 +1,6 @@
 //! Admissibility of a tension vector and the force-distribution value μ (paper Eq. 14).
 
+use crate::solvers::planar;
 use crate::{Problem, Solution};
 use nalgebra::DVector;
 
@@ -8,6 +9,9 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
 /// Euclidean equilibrium residual ‖W f − w‖.
 pub fn residual(problem: &Problem, f: &DVector<f64>) -> f64 {
+    if let Some(pl) = problem.planar().filter(|_| f.len() == planar::CABLES) {
+        return pl.residual(f.as_slice());
+    }
     let wf = &problem.w * f;
     (0..6)
         .map(|k| (wf[k] - problem.wrench[k]).powi(2))
@@ -37,22 +41,8 @@ pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
         };
     }
     let tol = problem.tolerance;
-    let residual = match problem.planar() {
-        Some(pl) => pl.residual(f.as_slice()),
-        None => residual(problem, f),
-    };
-    // Slices, not nalgebra's strided matrix iterators: this runs once per solve.
-    let within = f
-        .as_slice()
-        .iter()
-        .zip(
-            problem
-                .f_min
-                .as_slice()
-                .iter()
-                .zip(problem.f_max.as_slice()),
-        )
-        .all(|(&fi, (&lo, &hi))| fi >= lo - tol && fi <= hi + tol);
+    let residual = residual(problem, f);
+    let within = with_limits(problem, f).all(|(fi, lo, hi)| fi >= lo - tol && fi <= hi + tol);
     Assessment {
         admissible: within && residual <= tol,
         residual,
@@ -68,6 +58,17 @@ pub fn is_admissible(problem: &Problem, solution: &Solution) -> bool {
 
 /// μ = ‖f − f_mid‖_∞, the integrand of Eq. (14).
 pub fn force_distribution(problem: &Problem, f: &DVector<f64>) -> f64 {
+    with_limits(problem, f)
+        .map(|(fi, lo, hi)| (fi - 0.5 * (lo + hi)).abs())
+        .fold(0.0, f64::max)
+}
+
+/// `(f_i, f_min,i, f_max,i)` per cable, over slices rather than nalgebra's strided matrix
+/// iterators (this runs once per solve).
+fn with_limits<'a>(
+    problem: &'a Problem,
+    f: &'a DVector<f64>,
+) -> impl Iterator<Item = (f64, f64, f64)> + 'a {
     f.as_slice()
         .iter()
         .zip(
@@ -77,6 +78,5 @@ pub fn force_distribution(problem: &Problem, f: &DVector<f64>) -> f64 {
                 .iter()
                 .zip(problem.f_max.as_slice()),
         )
-        .map(|(&fi, (&lo, &hi))| (fi - 0.5 * (lo + hi)).abs())
-        .fold(0.0, f64::max)
+        .map(|(&fi, (&lo, &hi))| (fi, lo, hi))
 }

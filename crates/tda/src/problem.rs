@@ -103,29 +103,7 @@ impl Problem {
         let planar = nullspace
             .as_ref()
             .filter(|ns| ns.basis.nrows() == CABLES)
-            .map(|ns| {
-                let mut planar = Planar {
-                    particular: [0.0; CABLES],
-                    basis: [[0.0; 2]; CABLES],
-                    f_min: [0.0; CABLES],
-                    f_max: [0.0; CABLES],
-                    w_columns: [[0.0; 6]; CABLES],
-                    wrench: [0.0; 6],
-                };
-                for k in 0..6 {
-                    planar.wrench[k] = wrench[k];
-                }
-                for i in 0..CABLES {
-                    planar.particular[i] = ns.particular[i];
-                    planar.basis[i] = [ns.basis[(i, 0)], ns.basis[(i, 1)]];
-                    planar.f_min[i] = f_min[i];
-                    planar.f_max[i] = f_max[i];
-                    for k in 0..6 {
-                        planar.w_columns[i][k] = w[(k, i)];
-                    }
-                }
-                planar
-            });
+            .map(|ns| Planar::from_factorization(ns, &w, &wrench, f_min, f_max));
         Ok(Problem {
             w,
             wrench,
@@ -170,8 +148,7 @@ fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
     let wt = DMatrix::from_iterator(n, 6, w.transpose().iter().copied());
     let qr = wt.qr();
     let r = qr.r();
-    let scale = (0..6).map(|k| r[(k, k)].abs()).fold(0.0, f64::max);
-    if !(scale > 0.0) || (0..6).any(|k| r[(k, k)].abs() <= RANK_TOLERANCE * scale) {
+    if !has_full_rank(|k| r[(k, k)]) {
         return None;
     }
     // Full Q from Householder reflectors: Qᵀ I gives every column, range first, kernel after.
@@ -191,14 +168,19 @@ fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
     })
 }
 
+/// Whether R of the QR of Wᵀ (diagonal entry k given by `diag(k)`) has rank 6.
+fn has_full_rank(diag: impl Fn(usize) -> f64) -> bool {
+    let scale = (0..6).map(|k| diag(k).abs()).fold(0.0, f64::max);
+    scale > 0.0 && (0..6).all(|k| diag(k).abs() > RANK_TOLERANCE * scale)
+}
+
 /// [`factorize`] for 8 cables on stack matrices (no allocation until the result is stored):
 /// the same Householder QR of Wᵀ, the same rank test and the same particular solution.
 fn factorize_fixed(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
     let wt = SMatrix::<f64, CABLES, 6>::from_fn(|i, k| w[(k, i)]);
     let qr = wt.qr();
     let r: Matrix6<f64> = qr.r();
-    let scale = (0..6).map(|k| r[(k, k)].abs()).fold(0.0, f64::max);
-    if !(scale > 0.0) || (0..6).any(|k| r[(k, k)].abs() <= RANK_TOLERANCE * scale) {
+    if !has_full_rank(|k| r[(k, k)]) {
         return None;
     }
     let mut qt = SMatrix::<f64, CABLES, CABLES>::identity();

@@ -178,15 +178,10 @@ impl PNorm {
     /// The redundancy-2 fast paths on fixed-size arrays; `None` where none applies (p < 2
     /// except p = 1 is left to the n-cable paths).
     fn solve_planar(&self, pl: &Planar) -> Option<Solution> {
-        let mid;
-        let reference = match self.reference {
+        let a = pl.offset(match self.reference {
             Reference::Zero => None,
-            Reference::Mid => {
-                mid = pl.f_mid();
-                Some(&mid)
-            }
-        };
-        let a = pl.offset(reference);
+            Reference::Mid => Some(&pl.f_mid),
+        });
         let limits = match self.constraint {
             Constraint::None => PlanarLimits::default(),
             Constraint::Lower => pl.limits(false, 0.0),
@@ -358,7 +353,17 @@ impl TensionDistribution for PNorm {
 
     fn solve(&self, problem: &Problem) -> Solution {
         if !self.general {
-            if let Some(solution) = problem.planar().and_then(|pl| self.solve_planar(pl)) {
+            // The array paths where they apply (8 cables), else the n-cable paths: the same
+            // algorithms, so when the first fails the second is not tried.
+            let fast = match problem.planar().and_then(|pl| self.solve_planar(pl)) {
+                Some(solution) => Some(solution),
+                None => problem
+                    .nullspace()
+                    .and_then(|ns| self.solve_fast(problem, ns, &self.reference.vector(problem))),
+            };
+            // A fast path that fails numerically (rare degenerate pivots) hands the pose to the
+            // general solver rather than reporting a failure.
+            if let Some(solution) = fast {
                 if !matches!(
                     solution.status,
                     Status::NumericalError | Status::MaxIterations
@@ -367,22 +372,12 @@ impl TensionDistribution for PNorm {
                 }
             }
         }
-        let c = self.reference.vector(problem);
-        if !self.general {
-            if let Some(ns) = problem.nullspace() {
-                if let Some(solution) = self.solve_fast(problem, ns, &c) {
-                    // A fast path that fails numerically (rare degenerate pivots) hands the
-                    // pose to the general solver rather than reporting a failure.
-                    if !matches!(
-                        solution.status,
-                        Status::NumericalError | Status::MaxIterations
-                    ) {
-                        return solution;
-                    }
-                }
-            }
-        }
-        general::pnorm(problem, self.p, self.constraint, &c)
+        general::pnorm(
+            problem,
+            self.p,
+            self.constraint,
+            &self.reference.vector(problem),
+        )
     }
 
     fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {

@@ -3,7 +3,8 @@
 //! Used where the number of variables is tiny (λ ∈ R^r plus a bound t), so a tableau is
 //! cheaper than an interior-point solver and the answer is a vertex, exact to rounding. The
 //! primal is solved through its standard-form dual `min bᵀu s.t. Aᵀu = −c, u ≥ 0`, two-phase
-//! with Dantzig's rule, then Bland's rule (no cycling); the primal x is read off the dual's simplex multipliers.
+//! with Dantzig's rule, then Bland's rule (no cycling); the primal x is read off the dual's
+//! simplex multipliers.
 
 /// Outcome of [`minimize`].
 #[derive(Debug, Clone, PartialEq)]

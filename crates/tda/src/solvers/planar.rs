@@ -10,7 +10,9 @@
 
 use super::lp::{self, LpStatus};
 use super::nullspace::minimize_on_unit_interval;
+use crate::Nullspace;
 use crate::Status;
+use cablebench_model::{Vector6, WrenchMatrix};
 
 /// Cables of a redundancy-2 robot.
 pub const CABLES: usize = 8;
@@ -41,6 +43,8 @@ pub struct Planar {
     pub f_min: [f64; CABLES],
     /// Upper tension limits.
     pub f_max: [f64; CABLES],
+    /// Mid-range tensions `(f_min + f_max) / 2`, the relative norms' reference.
+    pub f_mid: [f64; CABLES],
     /// W by columns (one per cable).
     pub w_columns: [[f64; 6]; CABLES],
     /// The required wrench w.
@@ -48,6 +52,37 @@ pub struct Planar {
 }
 
 impl Planar {
+    /// Copies the shared factorization of an 8-cable problem into arrays.
+    pub fn from_factorization(
+        ns: &Nullspace,
+        w: &WrenchMatrix,
+        wrench: &Vector6<f64>,
+        f_min: &[f64],
+        f_max: &[f64],
+    ) -> Planar {
+        let mut pl = Planar {
+            particular: [0.0; CABLES],
+            basis: [[0.0; 2]; CABLES],
+            f_min: [0.0; CABLES],
+            f_max: [0.0; CABLES],
+            f_mid: [0.0; CABLES],
+            w_columns: [[0.0; 6]; CABLES],
+            wrench: [0.0; 6],
+        };
+        pl.wrench.copy_from_slice(wrench.as_slice());
+        for i in 0..CABLES {
+            pl.particular[i] = ns.particular[i];
+            pl.basis[i] = [ns.basis[(i, 0)], ns.basis[(i, 1)]];
+            pl.f_min[i] = f_min[i];
+            pl.f_max[i] = f_max[i];
+            pl.f_mid[i] = 0.5 * (f_min[i] + f_max[i]);
+            for k in 0..6 {
+                pl.w_columns[i][k] = w[(k, i)];
+            }
+        }
+        pl
+    }
+
     /// `f_p + N λ`.
     pub fn tensions(&self, lambda: [f64; 2]) -> [f64; CABLES] {
         let mut f = [0.0; CABLES];
@@ -80,15 +115,6 @@ impl Planar {
             }
         }
         a
-    }
-
-    /// `(f_min + f_max) / 2`.
-    pub fn f_mid(&self) -> [f64; CABLES] {
-        let mut m = [0.0; CABLES];
-        for i in 0..CABLES {
-            m[i] = 0.5 * (self.f_min[i] + self.f_max[i]);
-        }
-        m
     }
 
     /// The limits `f ≥ f_min − slack` and, with `upper`, `f ≤ f_max + slack`, as rows on λ.
@@ -205,11 +231,6 @@ impl Power {
         let integer = (e.fract() == 0.0 && e <= 4096.0).then_some(e as u32);
         let cutoff = if e > 0.0 { TINY.powf(1.0 / e) } else { 0.0 };
         Power { p, integer, cutoff }
-    }
-
-    /// The norm order.
-    pub fn p(&self) -> f64 {
-        self.p
     }
 
     #[inline]
@@ -443,11 +464,6 @@ impl PlanarPolygon {
     /// Whether nothing is left.
     pub fn is_empty(&self) -> bool {
         self.len == 0
-    }
-
-    /// Vertex `k`.
-    pub fn vertex(&self, k: usize) -> [f64; 2] {
-        self.vertices[k]
     }
 
     fn label(&self, k: usize) -> Option<usize> {
