@@ -8,6 +8,9 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Benchmark tension-distribution methods of cable-driven parallel robots.
 ///
 /// An experiment file (YAML) names robots, pose sets and method families; `run` solves every
@@ -153,6 +156,17 @@ fn bench(
     let mut totals = Vec::with_capacity(repeat);
     let mut solve_times = Vec::with_capacity(repeat);
     for run in 1..=repeat {
+        if write {
+            // Each repetition writes new files, as a first run does: deleting the previous
+            // repetition's 0.5 GB outside the timing also drops its unwritten pages.
+            for name in ["poses.parquet", "summary.parquet", "manifest.json"] {
+                let path = dir.join(name);
+                if path.exists() {
+                    std::fs::remove_file(&path)
+                        .with_context(|| format!("cannot remove {}", path.display()))?;
+                }
+            }
+        }
         let start = std::time::Instant::now();
         let (solve, written, total) = if write {
             let options = cablebench_runner::RunOptions {

@@ -3,7 +3,7 @@
 use crate::progress::Progress;
 use cablebench_experiment::Plan;
 use cablebench_model::{required_wrench, wrench_matrix, Pose, Robot};
-use cablebench_tda::{assess, static_workspace, FeasibilityPath, Problem, Status};
+use cablebench_tda::{assess, static_workspace, FeasibilityPath, Problem, Solution, Status};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -24,11 +24,35 @@ pub enum RowStatus {
 }
 
 impl RowStatus {
+    /// Number of distinct row statuses.
+    pub const COUNT: usize = Status::ALL.len() + 1;
+
     /// Stable lower-case name used in result files.
     pub fn as_str(self) -> &'static str {
         match self {
             RowStatus::Solver(s) => s.as_str(),
             RowStatus::InvalidPose => "invalid-pose",
+        }
+    }
+
+    /// A dense index in `0..COUNT`: solver statuses in [`Status::ALL`] order, then
+    /// `invalid-pose`.
+    pub fn index(self) -> usize {
+        match self {
+            RowStatus::Solver(s) => Status::ALL
+                .iter()
+                .position(|&a| a == s)
+                .expect("ALL lists every status"),
+            RowStatus::InvalidPose => Status::ALL.len(),
+        }
+    }
+
+    /// The status with dense index `index`.
+    pub fn from_index(index: usize) -> Option<RowStatus> {
+        match Status::ALL.get(index) {
+            Some(&s) => Some(RowStatus::Solver(s)),
+            None if index == Status::ALL.len() => Some(RowStatus::InvalidPose),
+            None => None,
         }
     }
 }
@@ -104,7 +128,15 @@ impl Rows {
     }
 }
 
-fn solve_pose(plan: &Plan, robot: &Robot, pose: &Pose, out: &mut Rows) {
+/// Solves every method at `pose` and appends its rows to `out`; `solved` is scratch space
+/// reused across poses.
+fn solve_pose(
+    plan: &Plan,
+    robot: &Robot,
+    pose: &Pose,
+    out: &mut Rows,
+    solved: &mut Vec<(Solution, u64)>,
+) {
     let n = robot.cable_count();
     let count = plan.methods.len() + 1;
     let nan_tensions = |out: &mut Rows| out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
@@ -117,6 +149,7 @@ fn solve_pose(plan: &Plan, robot: &Robot, pose: &Pose, out: &mut Rows) {
             plan.tolerance,
         )
         .ok()
+        .map(Problem::with_shared_results)
     });
     let Some(problem) = problem else {
         for _ in 0..count {
@@ -125,9 +158,25 @@ fn solve_pose(plan: &Plan, robot: &Robot, pose: &Pose, out: &mut Rows) {
         }
         return;
     };
-    let start = Instant::now();
+    // One clock reading between consecutive solves (assessment comes after all of them): the
+    // clock costs about as much as the cheapest solve.
+    let mut clock = Instant::now();
     let ws = static_workspace(&problem, FeasibilityPath::Auto);
-    let time_ns = start.elapsed().as_nanos() as u64;
+    let mut lap = || {
+        let now = Instant::now();
+        let ns = now.duration_since(clock).as_nanos() as u64;
+        clock = now;
+        ns
+    };
+    let time_ns = lap();
+    solved.clear();
+    for method in &plan.methods {
+        let s = method.solve(&problem);
+        // Sub-results reused from an earlier method of this pose count as if recomputed, so
+        // the time is that of the method on its own.
+        let time_ns = lap() + s.reused_ns;
+        solved.push((s, time_ns));
+    }
     out.push(
         RowStatus::Solver(ws.status),
         ws.feasible(),
@@ -137,10 +186,7 @@ fn solve_pose(plan: &Plan, robot: &Robot, pose: &Pose, out: &mut Rows) {
         time_ns,
     );
     nan_tensions(out);
-    for method in &plan.methods {
-        let start = Instant::now();
-        let s = method.solve(&problem);
-        let time_ns = start.elapsed().as_nanos() as u64;
+    for (s, time_ns) in solved.drain(..) {
         let quality = assess(&problem, &s);
         out.push(
             RowStatus::Solver(s.status),
@@ -201,8 +247,9 @@ pub fn execute_batches<'p, E>(
                     .par_chunks(CHUNK_POSES)
                     .map(|poses| {
                         let mut rows = Rows::with_capacity(poses.len() * count, cables);
+                        let mut solved = Vec::with_capacity(plan.methods.len());
                         for pose in poses {
-                            solve_pose(plan, &r.robot, pose, &mut rows);
+                            solve_pose(plan, &r.robot, pose, &mut rows, &mut solved);
                             progress.tick();
                         }
                         rows

@@ -2,14 +2,16 @@
 //! static-workspace test and every method, in parallel over poses (rayon), timing each solve,
 //! and writes `poses.parquet`, `summary.parquet` and `manifest.json` atomically.
 
+mod encode;
 mod execute;
 mod manifest;
 mod progress;
 mod write;
 
+pub use encode::poses_schema;
 pub use execute::{execute_batches, method_ids, Batch, RowStatus, Rows, STATIC_WORKSPACE};
 pub use manifest::{Manifest, PoseSetInfo, PublishedInfo};
-pub use write::{poses_schema, run, thread_pool, RunOptions, SummaryRow, DEFAULT_BATCH_POSES};
+pub use write::{run, thread_pool, RunOptions, SummaryRow, DEFAULT_BATCH_POSES};
 
 use std::path::PathBuf;
 use thiserror::Error;

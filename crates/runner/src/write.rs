@@ -1,13 +1,14 @@
 //! Streaming solved batches into Parquet and writing all three files atomically.
 
+use crate::encode::PosesWriter;
 use crate::execute::{execute_batches, method_ids, Batch, STATIC_WORKSPACE};
 use crate::manifest::{self, Manifest, PoseSetInfo, PublishedInfo};
 use crate::RunnerError;
 use cablebench_experiment::Plan;
 use cablebench_experiment::PoseSetKind;
-use cablebench_model::Pose;
 use polars::prelude::*;
-use polars_io::parquet::write::{ParquetCompression, ParquetWriter, StatisticsOptions};
+use polars_io::parquet::write::{ParquetCompression, ParquetWriter};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -121,30 +122,18 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let mut solve_seconds = 0.0;
     write_atomic(&poses_path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-        let schema = poses_schema(width);
-        let mut writer = ParquetWriter::new(file)
-            // LZ4: a fraction of zstd's write time; 2.8x smaller than uncompressed here.
-            .with_compression(ParquetCompression::Lz4Raw)
-            // Null counts only: min/max statistics cost about a quarter of the encoding time
-            // and would only let readers skip row groups by pose set.
-            .with_statistics(StatisticsOptions {
-                min_value: false,
-                max_value: false,
-                distinct_count: false,
-                null_count: true,
-                binary_statistics_truncate_length: None,
-            })
-            .batched(&schema)
-            .map_err(|e| e.to_string())?;
+        let mut writer = PosesWriter::new(std::io::BufWriter::new(file), width, &ids)?;
         // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
-        // through a one-slot channel, so at most three batches are alive at a time.
+        // through a one-slot channel (at most three batches are alive at a time) and encodes
+        // their columns as tasks on the same pool, so the cores stay busy with whichever work
+        // is ready.
         std::thread::scope(|scope| {
             let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
-            let ids = &ids;
+            let pool = &pool;
             let encoder = scope.spawn(move || -> Result<_, String> {
                 for batch in receive {
-                    let df = batch_frame(batch, ids, width).map_err(|e| e.to_string())?;
-                    writer.write_batch(&df).map_err(|e| e.to_string())?;
+                    let group = pool.install(|| writer.encode(batch))?;
+                    writer.write(group)?;
                 }
                 Ok(writer)
             });
@@ -162,7 +151,8 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
                 .join()
                 .map_err(|_| "the Parquet writer thread panicked".to_string())??;
             solved.map_err(|()| "the Parquet writer stopped".to_string())?;
-            writer.finish().map_err(|e| e.to_string())?;
+            let mut file = writer.finish()?;
+            file.flush().map_err(|e| e.to_string())?;
             Ok(())
         })
     })?;
@@ -266,90 +256,6 @@ fn write_parquet(df: &mut DataFrame, path: &Path) -> Result<(), RunnerError> {
             .map(|_| ())
             .map_err(|e| e.to_string())
     })
-}
-
-/// The schema of `poses.parquet` for a plan whose widest robot has `width` cables. Method
-/// parameters are not repeated per row: they are one join (on `method`) away in
-/// `summary.parquet`.
-pub fn poses_schema(width: usize) -> Schema {
-    let mut fields = vec![
-        Field::new("pose_id".into(), DataType::UInt32),
-        Field::new("robot".into(), DataType::String),
-        Field::new("pose_set".into(), DataType::String),
-    ];
-    for name in ["x", "y", "z", "roll", "pitch", "yaw"] {
-        fields.push(Field::new(name.into(), DataType::Float64));
-    }
-    fields.extend([
-        Field::new("method".into(), DataType::String),
-        Field::new("status".into(), DataType::String),
-        Field::new("admissible".into(), DataType::Boolean),
-        Field::new("mu".into(), DataType::Float64),
-        Field::new("residual".into(), DataType::Float64),
-        Field::new("iterations".into(), DataType::UInt32),
-        Field::new("time_ns".into(), DataType::UInt64),
-    ]);
-    fields
-        .extend((1..=width).map(|c| Field::new(format!("tension_{c}").into(), DataType::Float64)));
-    Schema::from_iter(fields)
-}
-
-/// The rows of one batch as a frame with [`poses_schema`]; the result columns are moved, not
-/// copied. Tension columns hold NaN where a row has none (static-workspace test, invalid pose,
-/// failed solve) or its robot has fewer than `width` cables.
-fn batch_frame(batch: Batch<'_>, ids: &[String], width: usize) -> PolarsResult<DataFrame> {
-    let count = ids.len();
-    let n_rows = batch.rows.len();
-    let per_pose = |f: &dyn Fn(&Pose) -> f64| -> Vec<f64> {
-        let mut v = Vec::with_capacity(n_rows);
-        for pose in batch.poses {
-            v.extend(std::iter::repeat_n(f(pose), count));
-        }
-        v
-    };
-    let mut pose_id = Vec::with_capacity(n_rows);
-    for i in 0..batch.poses.len() {
-        pose_id.extend(std::iter::repeat_n((batch.first_pose + i) as u32, count));
-    }
-    let rpy: Vec<(f64, f64, f64)> = batch.poses.iter().map(|p| p.rpy()).collect();
-    let angle = |axis: usize| -> Vec<f64> {
-        let mut v = Vec::with_capacity(n_rows);
-        for a in &rpy {
-            v.extend(std::iter::repeat_n([a.0, a.1, a.2][axis], count));
-        }
-        v
-    };
-    let method: Vec<&str> = (0..n_rows).map(|r| ids[r % count].as_str()).collect();
-    let status: Vec<&str> = batch.rows.status.iter().map(|s| s.as_str()).collect();
-    let n = batch.cables;
-    let mut columns = vec![
-        Column::new("pose_id".into(), pose_id),
-        Column::new_scalar("robot".into(), string_scalar(batch.robot), n_rows),
-        Column::new_scalar("pose_set".into(), string_scalar(batch.pose_set), n_rows),
-        Column::new("x".into(), per_pose(&|p| p.position.x)),
-        Column::new("y".into(), per_pose(&|p| p.position.y)),
-        Column::new("z".into(), per_pose(&|p| p.position.z)),
-        Column::new("roll".into(), angle(0)),
-        Column::new("pitch".into(), angle(1)),
-        Column::new("yaw".into(), angle(2)),
-        Column::new("method".into(), method),
-        Column::new("status".into(), status),
-        Column::new("admissible".into(), batch.rows.admissible),
-        Column::new("mu".into(), batch.rows.mu),
-        Column::new("residual".into(), batch.rows.residual),
-        Column::new("iterations".into(), batch.rows.iterations),
-        Column::new("time_ns".into(), batch.rows.time_ns),
-    ];
-    let tensions = &batch.rows.tensions;
-    columns.extend((0..width).map(|c| {
-        let values: Vec<f64> = if c < n {
-            tensions.chunks_exact(n).map(|row| row[c]).collect()
-        } else {
-            vec![f64::NAN; n_rows]
-        };
-        Column::new(format!("tension_{}", c + 1).into(), values)
-    }));
-    DataFrame::new(n_rows, columns)
 }
 
 fn percentile(sorted: &[u64], q: f64) -> f64 {
@@ -524,12 +430,4 @@ fn summary_frame(rows: &[SummaryRow]) -> PolarsResult<DataFrame> {
             rows.iter().map(|r| r.p95_ns).collect::<Vec<_>>(),
         ),
     ])
-}
-
-/// A string cell repeated over a whole batch (robot, pose set).
-fn string_scalar(text: &str) -> Scalar {
-    Scalar::new(
-        DataType::String,
-        AnyValue::StringOwned(PlSmallStr::from_str(text)),
-    )
 }

@@ -46,3 +46,94 @@ fn batch_size_does_not_change_the_results() {
     let ids = poses_many.column("pose_id").unwrap().u32().unwrap();
     assert_eq!(ids.max(), Some(44));
 }
+
+/// The file holds what the solvers computed: its schema is `poses_schema`, and every row's
+/// pose, method, status, iterations and tensions equal an independent solve of that method on
+/// a fresh problem of that pose (bit for bit: sharing sub-results between methods changes
+/// nothing, and the encoding is lossless).
+#[test]
+fn poses_parquet_holds_the_solver_outputs_row_by_row() {
+    use cablebench_model::{required_wrench, wrench_matrix};
+    use cablebench_runner::{method_ids, poses_schema};
+    use cablebench_tda::{static_workspace, FeasibilityPath, Problem};
+    let plan =
+        cablebench_experiment::load(Path::new("../../tests/fixtures/good/tiny.yaml")).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let options = RunOptions {
+        out_dir: tmp.path().to_path_buf(),
+        threads: 2,
+        force: false,
+        progress: false,
+        batch_poses: 10,
+    };
+    run(&plan, &options).unwrap();
+    let df = read(&tmp.path().join("poses.parquet"));
+    let robot = &plan.robots[0].robot;
+    let n = robot.cable_count();
+    let expected = poses_schema(n);
+    let got: Vec<_> = df
+        .schema()
+        .iter()
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    let want: Vec<_> = expected
+        .iter()
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    assert_eq!(got, want);
+    let ids = method_ids(&plan);
+    let poses = &plan.pose_sets[0].poses;
+    assert_eq!(df.height(), poses.len() * ids.len());
+    let column = |name: &str| df.column(name).unwrap().as_materialized_series().clone();
+    let (pose_id, x, z) = (column("pose_id"), column("x"), column("z"));
+    let (method, status, iterations) = (column("method"), column("status"), column("iterations"));
+    let (robot_col, set_col) = (column("robot"), column("pose_set"));
+    let tensions: Vec<_> = (1..=n).map(|c| column(&format!("tension_{c}"))).collect();
+    for (r, (pose_index, k)) in (0..poses.len())
+        .flat_map(|i| (0..ids.len()).map(move |k| (i, k)))
+        .enumerate()
+    {
+        let pose = &poses[pose_index];
+        assert_eq!(pose_id.u32().unwrap().get(r), Some(pose_index as u32));
+        assert_eq!(
+            robot_col.str().unwrap().get(r),
+            Some(plan.robots[0].id.as_str())
+        );
+        assert_eq!(
+            set_col.str().unwrap().get(r),
+            Some(plan.pose_sets[0].name.as_str())
+        );
+        assert_eq!(x.f64().unwrap().get(r), Some(pose.position.x));
+        assert_eq!(z.f64().unwrap().get(r), Some(pose.position.z));
+        assert_eq!(method.str().unwrap().get(r), Some(ids[k].as_str()));
+        let problem = Problem::new(
+            wrench_matrix(robot, pose).unwrap(),
+            required_wrench(robot, pose),
+            robot.tension_min(),
+            robot.tension_max(),
+            plan.tolerance,
+        )
+        .unwrap();
+        let (want_status, want_iterations, want_tensions) = if k == 0 {
+            let ws = static_workspace(&problem, FeasibilityPath::Auto);
+            (ws.status.as_str(), ws.iterations, vec![f64::NAN; n])
+        } else {
+            let s = plan.methods[k - 1].solve(&problem);
+            (
+                s.status.as_str(),
+                s.iterations,
+                s.tensions.as_slice().to_vec(),
+            )
+        };
+        assert_eq!(status.str().unwrap().get(r), Some(want_status), "row {r}");
+        assert_eq!(
+            iterations.u32().unwrap().get(r),
+            Some(want_iterations),
+            "row {r}"
+        );
+        for (c, want) in want_tensions.iter().enumerate() {
+            let got = tensions[c].f64().unwrap().get(r).unwrap();
+            assert_eq!(got.to_bits(), want.to_bits(), "row {r} tension {}", c + 1);
+        }
+    }
+}

@@ -13,6 +13,7 @@ pub mod method;
 pub mod methods;
 pub mod problem;
 pub mod registry;
+pub mod shared;
 pub mod solvers;
 pub mod static_workspace;
 pub mod workloads;

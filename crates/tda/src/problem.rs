@@ -1,5 +1,6 @@
 //! One pose's tension-distribution problem, its shared factorization and a method's answer.
 
+use crate::shared::SharedResults;
 use crate::solvers::planar::{Planar, CABLES};
 use cablebench_model::{Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector, Matrix6, SMatrix};
@@ -66,6 +67,7 @@ pub struct Problem {
     pub tolerance: f64,
     nullspace: Option<Nullspace>,
     planar: Option<Planar>,
+    shared: SharedResults,
 }
 
 impl Problem {
@@ -112,6 +114,7 @@ impl Problem {
             tolerance,
             nullspace,
             planar,
+            shared: SharedResults::default(),
         })
     }
 
@@ -129,6 +132,18 @@ impl Problem {
     /// the allocation-free fast paths; `None` otherwise or when W does not have rank 6.
     pub fn planar(&self) -> Option<&Planar> {
         self.planar.as_ref()
+    }
+
+    /// This problem with sharing of sub-results between the methods solved on it turned on
+    /// (see [`crate::shared`]): for running many methods per pose. Answers are unchanged.
+    pub fn with_shared_results(mut self) -> Problem {
+        self.shared = SharedResults::enabled();
+        self
+    }
+
+    /// Sub-results the methods of this pose share (see [`crate::shared`]).
+    pub fn shared(&self) -> &SharedResults {
+        &self.shared
     }
 
     /// Mid-range tensions `(f_min + f_max) / 2`.
@@ -215,6 +230,17 @@ pub enum Status {
 }
 
 impl Status {
+    /// Every status.
+    pub const ALL: [Status; 7] = [
+        Status::Solved,
+        Status::AlmostSolved,
+        Status::Infeasible,
+        Status::MaxIterations,
+        Status::NumericalError,
+        Status::RankDeficient,
+        Status::Unsupported,
+    ];
+
     /// Stable lower-case name used in result files.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -242,8 +268,13 @@ pub struct Solution {
     pub tensions: DVector<f64>,
     /// How the solve ended.
     pub status: Status,
-    /// Iterations (Newton steps, simplex pivots, interior-point iterations...).
+    /// Iterations (Newton steps, simplex pivots, interior-point iterations...), those of
+    /// reused sub-results included.
     pub iterations: u32,
+    /// Wall time, in ns, that sub-results taken from [`Problem::shared`] cost when they were
+    /// first computed: add it to the measured time of this solve for the time the method
+    /// takes on its own.
+    pub reused_ns: u64,
 }
 
 impl Solution {
@@ -253,6 +284,7 @@ impl Solution {
             tensions,
             status: Status::Solved,
             iterations,
+            reused_ns: 0,
         }
     }
 
@@ -262,6 +294,7 @@ impl Solution {
             tensions: DVector::from_element(n, f64::NAN),
             status,
             iterations,
+            reused_ns: 0,
         }
     }
 }

@@ -1,9 +1,10 @@
 //! Fixed, deterministic workloads per method family on the paper robot, shared by the criterion
 //! benches and the instruction-count gate (`examples/workload.rs`, `.ci/perf-gate`).
 
+use crate::methods::pnorm::PNorm;
 use crate::{
-    build_method, static_workspace, FeasibilityPath, ParamMap, ParamValue, Problem,
-    DEFAULT_TOLERANCE,
+    build_method, static_workspace, Constraint, FeasibilityPath, ParamMap, ParamValue, Problem,
+    Reference, TensionDistribution, DEFAULT_TOLERANCE,
 };
 use cablebench_model::{presets::scaled_cogiro, required_wrench, wrench_matrix, Pose, Vector3};
 
@@ -55,10 +56,13 @@ pub fn paper_problems(poses: &[Pose]) -> Vec<Problem> {
 pub type PnormParams = (&'static str, &'static str, &'static str, &'static str);
 
 /// The named workloads: (name, pnorm parameters `p, constraint, reference, solver`), plus
-/// `factorize` and `static-workspace`, which are not methods.
+/// `factorize`, `static-workspace` and `paper-pose` (all 44 p-norm variants of the paper at
+/// each pose, in the paper experiment's order, sharing sub-results as a run does), which are
+/// not single methods. Only `paper-pose` shares sub-results between methods.
 pub const WORKLOADS: &[(&str, Option<PnormParams>)] = &[
     ("factorize", None),
     ("static-workspace", None),
+    ("paper-pose", None),
     ("projection-p2", Some(("2", "none", "zero", "auto"))),
     ("newton-p3", Some(("3", "none", "mid", "auto"))),
     ("newton-p1000", Some(("1000", "none", "zero", "auto"))),
@@ -81,6 +85,19 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
             .iter()
             .map(|p| p.nullspace().is_some() as u64)
             .sum(),
+        None if name == "paper-pose" => {
+            let methods = paper_methods();
+            problems
+                .iter()
+                .map(|p| {
+                    let p = &p.clone().with_shared_results();
+                    methods
+                        .iter()
+                        .map(|m| u64::from(m.solve(p).iterations) + 1)
+                        .sum::<u64>()
+                })
+                .sum()
+        }
         None => problems
             .iter()
             .map(|p| static_workspace(p, FeasibilityPath::Auto).feasible() as u64)
@@ -106,6 +123,22 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
                 .sum()
         }
     })
+}
+
+/// The 44 p-norm variants of the paper (p = 2..10, 1000, ∞; unconstrained and sign-constrained;
+/// absolute and relative) in the order `experiments/paper.yaml` lists them.
+pub fn paper_methods() -> Vec<Box<dyn TensionDistribution>> {
+    let mut ps: Vec<f64> = (2..=10).map(f64::from).collect();
+    ps.extend([1000.0, f64::INFINITY]);
+    let mut out = Vec::new();
+    for constraint in [Constraint::None, Constraint::Lower] {
+        for &p in &ps {
+            for reference in Reference::ALL {
+                out.push(Box::new(PNorm::new(p, constraint, reference, false)) as Box<_>);
+            }
+        }
+    }
+    out
 }
 
 /// Workloads whose solves cost about a hundred times more run on fewer poses.

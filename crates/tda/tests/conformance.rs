@@ -437,3 +437,55 @@ fn random_robot_seeds_are_reproducible() {
     let mut b = Rng(5);
     assert_eq!(a.next_u64(), b.next_u64());
 }
+
+/// Methods of one pose share sub-results (`cablebench_tda::shared`). Sharing must change
+/// nothing a run reports: every fast-path variant, solved after all the others on the same
+/// problem (in listing order and in reverse), returns bit-identical tensions, the same status
+/// and the same iteration count as when solved alone on a problem that shares nothing.
+#[test]
+fn sharing_sub_results_between_methods_changes_nothing() {
+    let variants: Vec<_> = all_variants()
+        .into_iter()
+        .filter(|m| m.columns().solver == "auto")
+        .collect();
+    let mut reused = 0usize;
+    let mut compared = 0usize;
+    for (robot, problems) in suite(6) {
+        let variants: Vec<_> = variants
+            .iter()
+            .filter(|m| m.supports(robot.cable_count()).is_ok())
+            .collect();
+        for problem in &problems {
+            assert!(!problem.shared().is_enabled(), "sharing is opt-in");
+            let alone: Vec<Solution> = variants.iter().map(|m| m.solve(problem)).collect();
+            for reverse in [false, true] {
+                let problem = &problem.clone().with_shared_results();
+                let order: Vec<usize> = if reverse {
+                    (0..variants.len()).rev().collect()
+                } else {
+                    (0..variants.len()).collect()
+                };
+                for k in order {
+                    let s = variants[k].solve(problem);
+                    let a = &alone[k];
+                    let id = variants[k].id();
+                    assert_eq!(s.status, a.status, "{id} on {}", robot.name());
+                    assert_eq!(s.iterations, a.iterations, "{id} on {}", robot.name());
+                    assert!(
+                        s.tensions
+                            .iter()
+                            .zip(a.tensions.iter())
+                            .all(|(x, y)| x.to_bits() == y.to_bits()),
+                        "{id} on {}: tensions differ when sharing",
+                        robot.name()
+                    );
+                    reused += (s.reused_ns > 0) as usize;
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 2000, "compared {compared} solves");
+    // Sharing actually happens (the 8-cable robots' constrained and large-p variants).
+    assert!(reused > 200, "only {reused} solves reused a sub-result");
+}

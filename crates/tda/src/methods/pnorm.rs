@@ -14,6 +14,7 @@
 use crate::method::{
     word_param, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue,
 };
+use crate::shared::{PolygonKey, SharedKey, SharedResults};
 use crate::solvers::nullspace::{self, Limits};
 use crate::solvers::planar::{self, Planar, PlanarLimits, PlanarOutcome, Power};
 use crate::solvers::{cadzow, general};
@@ -177,7 +178,7 @@ impl PNorm {
 
     /// The redundancy-2 fast paths on fixed-size arrays; `None` where none applies (p < 2
     /// except p = 1 is left to the n-cable paths).
-    fn solve_planar(&self, pl: &Planar) -> Option<Solution> {
+    fn solve_planar(&self, pl: &Planar, shared: &SharedResults) -> Option<Solution> {
         let a = pl.offset(match self.reference {
             Reference::Zero => None,
             Reference::Mid => Some(&pl.f_mid),
@@ -188,41 +189,72 @@ impl PNorm {
             Constraint::Box => pl.limits(true, 0.0),
         };
         let p = self.p;
-        let outcome = if p == 2.0 && limits.is_empty() {
-            PlanarOutcome {
-                lambda: pl.least_squares(&a),
-                status: Status::Solved,
-                iterations: 0,
-            }
+        let reference = self.reference;
+        // The unconstrained ∞-norm minimizer: the p = ∞ answer and the start for large p.
+        let free_inf = || {
+            shared.get_or_compute(SharedKey::FreeInf { reference }, || {
+                (planar::inf_norm(&a, &pl.basis, &PlanarLimits::default()), 0)
+            })
+        };
+        let (outcome, reused_ns) = if p == 2.0 && limits.is_empty() {
+            let lambda = pl.least_squares(&a);
+            (PlanarOutcome::solved(lambda, 0), 0)
         } else if p.is_infinite() {
-            planar::inf_norm(&a, &pl.basis, &limits)
-        } else if let Some(power) = &self.power {
-            let start = if p > LARGE_P {
-                let inf = planar::inf_norm(&a, &pl.basis, &PlanarLimits::default());
-                if inf.status != Status::Solved {
-                    return None;
-                }
-                inf.lambda
-            } else {
-                // The 2-norm minimizer, as the paper's initial estimate.
-                pl.least_squares(&a)
-            };
             if limits.is_empty() {
-                planar::pnorm_free(&a, &pl.basis, power, start)
+                free_inf()
             } else {
-                planar::pnorm_polygon(&a, &pl.basis, power, &limits, start)
+                (planar::inf_norm(&a, &pl.basis, &limits), 0)
+            }
+        } else if let Some(power) = &self.power {
+            let key = SharedKey::FreePNorm {
+                p_bits: p.to_bits(),
+                reference,
+            };
+            let (free, reused_ns) = shared.get_or_compute(key, || {
+                let (start, reused_ns) = if p > LARGE_P {
+                    let (inf, reused_ns) = free_inf();
+                    if inf.status != Status::Solved {
+                        // No start: a numerical failure, which hands the pose to Clarabel.
+                        let failed = PlanarOutcome::failed(Status::NumericalError, 0);
+                        return (failed, reused_ns);
+                    }
+                    (inf.lambda, reused_ns)
+                } else {
+                    // The 2-norm minimizer, as the paper's initial estimate.
+                    (pl.least_squares(&a), 0)
+                };
+                (planar::pnorm_free(&a, &pl.basis, power, start), reused_ns)
+            });
+            if limits.is_empty() {
+                (free, reused_ns)
+            } else {
+                let mut polygon_ns = 0;
+                let key = PolygonKey {
+                    constraint: self.constraint,
+                    reference,
+                };
+                let outcome = planar::pnorm_polygon(&a, &pl.basis, power, &limits, free, || {
+                    let (polygon, reused_ns) = shared.polygon(key, || {
+                        planar::polygon(&limits, &a, planar::EDGE_SEARCH_BOX)
+                    });
+                    polygon_ns = reused_ns;
+                    polygon
+                });
+                (outcome, reused_ns + polygon_ns)
             }
         } else {
             return None;
         };
-        Some(if outcome.status == Status::Solved {
+        let mut solution = if outcome.status == Status::Solved {
             Solution::solved(
                 DVector::from_row_slice(&pl.tensions(outcome.lambda)),
                 outcome.iterations,
             )
         } else {
             Solution::failed(planar::CABLES, outcome.status, outcome.iterations)
-        })
+        };
+        solution.reused_ns = reused_ns;
+        Some(solution)
     }
 
     fn limits(&self, problem: &Problem, ns: &crate::Nullspace) -> Limits {
@@ -355,7 +387,8 @@ impl TensionDistribution for PNorm {
         if !self.general {
             // The array paths where they apply (8 cables), else the n-cable paths: the same
             // algorithms, so when the first fails the second is not tried.
-            let fast = match problem.planar().and_then(|pl| self.solve_planar(pl)) {
+            let planar = problem.planar();
+            let fast = match planar.and_then(|pl| self.solve_planar(pl, problem.shared())) {
                 Some(solution) => Some(solution),
                 None => problem
                     .nullspace()
@@ -410,9 +443,10 @@ mod tests {
                             continue;
                         };
                         let c = reference.vector(problem);
-                        let (Some(fast), Some(generic)) =
-                            (method.solve_planar(pl), method.solve_fast(problem, ns, &c))
-                        else {
+                        let (Some(fast), Some(generic)) = (
+                            method.solve_planar(pl, problem.shared()),
+                            method.solve_fast(problem, ns, &c),
+                        ) else {
                             panic!("{}: a path declined", method.id());
                         };
                         assert_eq!(fast.status, generic.status, "{}", method.id());

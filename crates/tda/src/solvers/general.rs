@@ -225,6 +225,7 @@ fn finish(out: ConicOutcome, n: usize, s: f64) -> Solution {
             tensions: DVector::from_iterator(n, out.x[..n].iter().map(|v| v * s)),
             status: out.status,
             iterations: out.iterations,
+            reused_ns: 0,
         }
     } else {
         let status = if out.status.has_tensions() {

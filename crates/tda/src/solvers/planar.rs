@@ -197,7 +197,7 @@ pub struct PlanarOutcome {
 }
 
 impl PlanarOutcome {
-    fn solved(lambda: [f64; 2], iterations: u32) -> Self {
+    pub(crate) fn solved(lambda: [f64; 2], iterations: u32) -> Self {
         PlanarOutcome {
             lambda,
             status: Status::Solved,
@@ -205,7 +205,7 @@ impl PlanarOutcome {
         }
     }
 
-    fn failed(status: Status, iterations: u32) -> Self {
+    pub(crate) fn failed(status: Status, iterations: u32) -> Self {
         PlanarOutcome {
             lambda: [f64::NAN; 2],
             status,
@@ -522,6 +522,10 @@ fn lerp(p: [f64; 2], q: [f64; 2], t: f64) -> [f64; 2] {
     [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]
 }
 
+/// The bounding-square factor of the polygon [`pnorm_polygon`] searches: far larger than any
+/// minimizer can be from the particular solution.
+pub const EDGE_SEARCH_BOX: f64 = 1e4;
+
 /// The polygon `limits` inside a square of half-width `box_factor · (1 + ‖a‖_∞ + ‖h‖_∞)`;
 /// `None` when empty.
 pub fn polygon(limits: &PlanarLimits, a: &[f64; CABLES], box_factor: f64) -> Option<PlanarPolygon> {
@@ -556,15 +560,18 @@ pub fn feasible(limits: &PlanarLimits) -> (bool, u32) {
     )
 }
 
-/// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, over the polygon `limits`, from `start`.
+/// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, over the polygon `limits`, given `free`, the
+/// [`pnorm_free`] minimizer of the same norm (it is the answer when it satisfies the limits;
+/// otherwise it tells which limits can be active), and `polygon`, which returns
+/// [`polygon`]`(limits, a, `[`EDGE_SEARCH_BOX`]`)` when the search needs it.
 pub fn pnorm_polygon(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
     pw: &Power,
     limits: &PlanarLimits,
-    start: [f64; 2],
+    free: PlanarOutcome,
+    polygon: impl FnOnce() -> Option<PlanarPolygon>,
 ) -> PlanarOutcome {
-    let free = pnorm_free(a, n, pw, start);
     if free.status != Status::Solved {
         return free;
     }
@@ -579,7 +586,7 @@ pub fn pnorm_polygon(
     if violated == 0 {
         return free;
     }
-    let Some(poly) = polygon(limits, a, 1e4) else {
+    let Some(poly) = polygon() else {
         return PlanarOutcome::failed(Status::Infeasible, iterations);
     };
     let s = max_abs(a, n, free.lambda).max(TINY);
