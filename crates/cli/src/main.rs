@@ -181,14 +181,13 @@ fn bench(
             (manifest.solve_seconds, manifest.write_seconds, total)
         } else {
             // The same batched loop as `run`, each solved batch dropped instead of written.
-            let solved: Result<(), std::convert::Infallible> = pool.install(|| {
-                cablebench_runner::execute_batches(
-                    &plan,
-                    false,
-                    cablebench_runner::DEFAULT_BATCH_POSES,
-                    |_| Ok(()),
-                )
-            });
+            let solved: Result<(), std::convert::Infallible> = cablebench_runner::execute_batches(
+                &plan,
+                &pool,
+                false,
+                cablebench_runner::DEFAULT_BATCH_POSES,
+                |_| Ok(()),
+            );
             let Ok(()) = solved;
             let total = start.elapsed().as_secs_f64();
             (total, 0.0, total)

@@ -73,6 +73,9 @@ fn columns(width: usize) -> Vec<(String, Kind)> {
     out
 }
 
+/// A column's values and the Parquet encoding to write them with.
+type ColumnValues = (Box<dyn Array>, Encoding);
+
 /// One batch, encoded and compressed: the pages of every column, in schema order.
 pub struct EncodedGroup {
     rows: u64,
@@ -186,7 +189,7 @@ impl<W: Write> PosesWriter<W> {
     }
 
     /// The arrays of `batch` in schema order, each with its encoding.
-    fn arrays(&self, batch: Batch<'_>) -> Result<Vec<(Box<dyn Array>, Encoding)>, String> {
+    fn arrays(&self, batch: Batch<'_>) -> Result<Vec<ColumnValues>, String> {
         let count = self.methods.len();
         let n_rows = batch.rows.len();
         let n = batch.cables;

@@ -228,11 +228,15 @@ pub fn method_ids(plan: &Plan) -> Vec<String> {
     ids
 }
 
-/// Runs every robot × pose set × method of `plan` on the current rayon pool, `batch_poses`
-/// poses at a time, handing each solved batch to `sink` in plan order (so results can be
-/// written while memory stays bounded). Stops at the first error of `sink`.
+/// Runs every robot × pose set × method of `plan` on `pool`, `batch_poses` poses at a time,
+/// handing each solved batch to `sink` in plan order (so results can be written while memory
+/// stays bounded). Stops at the first error of `sink`.
+///
+/// `sink` runs on the calling thread, outside the pool: it may block (e.g. on a full channel)
+/// while other work, such as encoding the previous batch, uses every worker.
 pub fn execute_batches<'p, E>(
     plan: &'p Plan,
+    pool: &rayon::ThreadPool,
     show_progress: bool,
     batch_poses: usize,
     mut sink: impl FnMut(Batch<'p>) -> Result<(), E>,
@@ -243,18 +247,20 @@ pub fn execute_batches<'p, E>(
         let cables = r.robot.cable_count();
         for set in &plan.pose_sets {
             for (b, poses) in set.poses.chunks(batch_poses.max(1)).enumerate() {
-                let chunks: Vec<Rows> = poses
-                    .par_chunks(CHUNK_POSES)
-                    .map(|poses| {
-                        let mut rows = Rows::with_capacity(poses.len() * count, cables);
-                        let mut solved = Vec::with_capacity(plan.methods.len());
-                        for pose in poses {
-                            solve_pose(plan, &r.robot, pose, &mut rows, &mut solved);
-                            progress.tick();
-                        }
-                        rows
-                    })
-                    .collect();
+                let chunks: Vec<Rows> = pool.install(|| {
+                    poses
+                        .par_chunks(CHUNK_POSES)
+                        .map(|poses| {
+                            let mut rows = Rows::with_capacity(poses.len() * count, cables);
+                            let mut solved = Vec::with_capacity(plan.methods.len());
+                            for pose in poses {
+                                solve_pose(plan, &r.robot, pose, &mut rows, &mut solved);
+                                progress.tick();
+                            }
+                            rows
+                        })
+                        .collect()
+                });
                 let mut rows = Rows::with_capacity(poses.len() * count, cables);
                 for chunk in chunks {
                     rows.append(chunk);

@@ -137,14 +137,15 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
                 }
                 Ok(writer)
             });
-            let solved = pool.install(|| {
-                execute_batches(plan, options.progress, options.batch_poses, |batch| {
+            // This thread is no pool worker: while it waits for the writer to take a batch,
+            // every worker can encode.
+            let solved =
+                execute_batches(plan, pool, options.progress, options.batch_poses, |batch| {
                     summary.add(&batch);
                     rows += batch.rows.len();
                     // A closed channel means the writer failed; its error is reported below.
                     send.send(batch).map_err(|_| ())
-                })
-            });
+                });
             drop(send);
             solve_seconds = t0.elapsed().as_secs_f64();
             let writer = encoder

@@ -5,31 +5,41 @@ use polars::prelude::*;
 use polars_io::prelude::*;
 use std::path::Path;
 
+const TINY: &str = "../../tests/fixtures/good/tiny.yaml";
+
 fn read(path: &Path) -> DataFrame {
     ParquetReader::new(std::fs::File::open(path).unwrap())
         .finish()
         .unwrap()
 }
 
-/// 45 poses in batches of 7 (seven row groups, the last one short) against one batch: the same
-/// poses.parquet (timing aside; NaN equal to NaN) and the same summary counts and mean μ.
+/// 45 poses in batches of 7 (seven row groups, the last one short) on one thread against one
+/// batch on two: the same poses.parquet (timing aside; NaN equal to NaN) and the same summary
+/// counts and mean μ. A single worker must not deadlock between solving and encoding (the run
+/// is given a minute).
 #[test]
-fn batch_size_does_not_change_the_results() {
-    let plan =
-        cablebench_experiment::load(Path::new("../../tests/fixtures/good/tiny.yaml")).unwrap();
+fn batch_size_and_thread_count_do_not_change_the_results() {
     let tmp = tempfile::tempdir().unwrap();
-    let outputs: Vec<_> = [DEFAULT_BATCH_POSES, 7]
+    let outputs: Vec<_> = [(DEFAULT_BATCH_POSES, 2), (7, 1)]
         .into_iter()
-        .map(|batch_poses| {
+        .map(|(batch_poses, threads)| {
             let out_dir = tmp.path().join(format!("batch-{batch_poses}"));
             let options = RunOptions {
                 out_dir: out_dir.clone(),
-                threads: 2,
+                threads,
                 force: false,
                 progress: false,
                 batch_poses,
             };
-            let manifest = run(&plan, &options).unwrap();
+            let (done, finished) = std::sync::mpsc::channel();
+            std::thread::spawn(move || {
+                let plan = cablebench_experiment::load(Path::new(TINY)).unwrap();
+                // The receiver is gone only if the test already failed.
+                let _ = done.send(run(&plan, &options).unwrap());
+            });
+            let manifest = finished
+                .recv_timeout(std::time::Duration::from_secs(60))
+                .unwrap_or_else(|_| panic!("{threads}-thread run did not finish in a minute"));
             assert_eq!(manifest.rows, 45 * 5);
             (
                 read(&out_dir.join("poses.parquet")),
@@ -56,8 +66,7 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
     use cablebench_model::{required_wrench, wrench_matrix};
     use cablebench_runner::{method_ids, poses_schema};
     use cablebench_tda::{static_workspace, FeasibilityPath, Problem};
-    let plan =
-        cablebench_experiment::load(Path::new("../../tests/fixtures/good/tiny.yaml")).unwrap();
+    let plan = cablebench_experiment::load(Path::new(TINY)).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let options = RunOptions {
         out_dir: tmp.path().to_path_buf(),

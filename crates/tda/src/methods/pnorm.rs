@@ -10,6 +10,9 @@
 //! nullspace for 2 ≤ p < ∞ (with limits when the redundancy is 2); the exact simplex in the
 //! nullspace for p = 1 and p = ∞ with limits. Anything else, and any rank-deficient pose,
 //! falls back to the general Clarabel path, which `solver: general` forces.
+//!
+//! On a problem built `with_shared_results`, the redundancy-2 paths take the free minimizers and
+//! feasible polygons that other variants of the same pose already computed (`crate::shared`).
 
 use crate::method::{
     word_param, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue,
