@@ -15,9 +15,9 @@
 //! categoricals.
 
 use crate::execute::{Batch, RowStatus};
-use polars::prelude::{DataType, Field, PlSmallStr, Schema};
+use polars::prelude::{CompatLevel, DataType, Field, Schema, SchemaExt};
 use polars_arrow::array::{Array, BooleanArray, DictionaryArray, PrimitiveArray, Utf8ViewArray};
-use polars_arrow::datatypes::{ArrowDataType, ArrowSchema, Field as ArrowField, IntegerType};
+use polars_arrow::datatypes::{ArrowDataType, IntegerType};
 use polars_parquet::write::{
     array_to_columns, compress, fallible_streaming_iterator, to_parquet_type, CompressedPage,
     CompressionOptions, DynIter, DynStreamingIterator, Encoding, FileWriter, ParquetType,
@@ -30,47 +30,26 @@ use std::io::Write;
 /// parameters are not repeated per row: they are one join (on `method`) away in
 /// `summary.parquet`.
 pub fn poses_schema(width: usize) -> Schema {
-    Schema::from_iter(columns(width).into_iter().map(|(name, kind)| {
-        let dtype = match kind {
-            Kind::Text => DataType::String,
-            Kind::U32 => DataType::UInt32,
-            Kind::U64 => DataType::UInt64,
-            Kind::F64 => DataType::Float64,
-            Kind::Bool => DataType::Boolean,
-        };
-        Field::new(name.into(), dtype)
-    }))
-}
-
-#[derive(Clone, Copy)]
-enum Kind {
-    Text,
-    U32,
-    U64,
-    F64,
-    Bool,
-}
-
-fn columns(width: usize) -> Vec<(String, Kind)> {
-    let mut out: Vec<(String, Kind)> = vec![
-        ("pose_id".into(), Kind::U32),
-        ("robot".into(), Kind::Text),
-        ("pose_set".into(), Kind::Text),
+    let mut fields = vec![
+        Field::new("pose_id".into(), DataType::UInt32),
+        Field::new("robot".into(), DataType::String),
+        Field::new("pose_set".into(), DataType::String),
     ];
     for name in ["x", "y", "z", "roll", "pitch", "yaw"] {
-        out.push((name.into(), Kind::F64));
+        fields.push(Field::new(name.into(), DataType::Float64));
     }
-    out.extend([
-        ("method".into(), Kind::Text),
-        ("status".into(), Kind::Text),
-        ("admissible".into(), Kind::Bool),
-        ("mu".into(), Kind::F64),
-        ("residual".into(), Kind::F64),
-        ("iterations".into(), Kind::U32),
-        ("time_ns".into(), Kind::U64),
+    fields.extend([
+        Field::new("method".into(), DataType::String),
+        Field::new("status".into(), DataType::String),
+        Field::new("admissible".into(), DataType::Boolean),
+        Field::new("mu".into(), DataType::Float64),
+        Field::new("residual".into(), DataType::Float64),
+        Field::new("iterations".into(), DataType::UInt32),
+        Field::new("time_ns".into(), DataType::UInt64),
     ]);
-    out.extend((1..=width).map(|c| (format!("tension_{c}"), Kind::F64)));
-    out
+    fields
+        .extend((1..=width).map(|c| Field::new(format!("tension_{c}").into(), DataType::Float64)));
+    Schema::from_iter(fields)
 }
 
 /// A column's values and the Parquet encoding to write them with.
@@ -97,17 +76,8 @@ impl<W: Write> PosesWriter<W> {
     /// `r` of a batch holds method `ids[r % ids.len()]`).
     pub fn new(sink: W, width: usize, ids: &[String]) -> Result<Self, String> {
         let text = |e: polars::prelude::PolarsError| e.to_string();
-        let schema = ArrowSchema::from_iter(columns(width).into_iter().map(|(name, kind)| {
-            let dtype = match kind {
-                Kind::Text => ArrowDataType::Utf8View,
-                Kind::U32 => ArrowDataType::UInt32,
-                Kind::U64 => ArrowDataType::UInt64,
-                Kind::F64 => ArrowDataType::Float64,
-                Kind::Bool => ArrowDataType::Boolean,
-            };
-            let name = PlSmallStr::from_string(name);
-            (name.clone(), ArrowField::new(name, dtype, true))
-        }));
+        // The Arrow form polars itself reads back: strings are Utf8View.
+        let schema = poses_schema(width).to_arrow(CompatLevel::newest());
         let fields = schema
             .iter_values()
             .map(to_parquet_type)

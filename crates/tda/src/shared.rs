@@ -51,6 +51,7 @@ pub struct PolygonKey {
 
 /// Kept values of one kind: each with its key and the wall time its first computation took
 /// (sub-results it reused included).
+/// A disabled store (capacity 0) keeps nothing and reads no clock.
 #[derive(Debug, Clone)]
 struct Store<K, V> {
     entries: RefCell<Vec<(K, V, u64)>>,
@@ -66,6 +67,9 @@ impl<K: Copy + PartialEq, V: Copy> Store<K, V> {
     }
 
     fn get_or_compute(&self, key: K, compute: impl FnOnce() -> (V, u64)) -> (V, u64) {
+        if self.capacity == 0 {
+            return compute();
+        }
         if let Some(&(_, value, nanos)) = self.entries.borrow().iter().find(|e| e.0 == key) {
             return (value, nanos);
         }
@@ -97,18 +101,16 @@ impl<K: Copy + PartialEq, V: Copy> Store<K, V> {
 /// bookkeeping and clock readings; [`crate::Problem::with_shared_results`] turns it on.
 #[derive(Debug, Clone)]
 pub struct SharedResults {
-    enabled: bool,
     outcomes: Store<SharedKey, PlanarOutcome>,
     polygons: Store<PolygonKey, Option<PlanarPolygon>>,
 }
 
 impl Default for SharedResults {
+    /// Disabled: every lookup computes.
     fn default() -> Self {
         SharedResults {
-            enabled: false,
-            outcomes: Store::new(CAPACITY),
-            // Two constraints with limits × two references.
-            polygons: Store::new(4),
+            outcomes: Store::new(0),
+            polygons: Store::new(0),
         }
     }
 }
@@ -117,14 +119,15 @@ impl SharedResults {
     /// Storage that keeps what it computes.
     pub fn enabled() -> Self {
         SharedResults {
-            enabled: true,
-            ..SharedResults::default()
+            outcomes: Store::new(CAPACITY),
+            // Two constraints with limits × two references.
+            polygons: Store::new(4),
         }
     }
 
     /// Whether results are kept (otherwise every lookup computes).
     pub fn is_enabled(&self) -> bool {
-        self.enabled
+        self.outcomes.capacity > 0
     }
 
     /// The outcome for `key`, computed by `compute` unless already known, with the time to
@@ -135,9 +138,6 @@ impl SharedResults {
         key: SharedKey,
         compute: impl FnOnce() -> (PlanarOutcome, u64),
     ) -> (PlanarOutcome, u64) {
-        if !self.enabled {
-            return compute();
-        }
         self.outcomes.get_or_compute(key, compute)
     }
 
@@ -148,14 +148,10 @@ impl SharedResults {
         key: PolygonKey,
         build: impl FnOnce() -> Option<PlanarPolygon>,
     ) -> (Option<PlanarPolygon>, u64) {
-        if !self.enabled {
-            return (build(), 0);
-        }
         self.polygons.get_or_compute(key, || (build(), 0))
     }
 
-    /// Forgets every entry, so the next solve of each method pays for everything again
-    /// (benchmarks of one method on a fixed problem set call this between solves).
+    /// Forgets every entry: the next solve of each method pays for everything again.
     pub fn clear(&self) {
         self.outcomes.clear();
         self.polygons.clear();
