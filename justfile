@@ -9,9 +9,14 @@ experiment FILE:
     cargo run --release -p cablebench -- run {{FILE}} --force
     cargo run --release -p cablebench -- report results/$(basename {{FILE}} .yaml)
 
-# The test suite (what the README calls "the tests").
+# The test suite (what the README calls "the tests"), in the release profile shared with
+# reproduce-paper.
 test:
-    cargo test --workspace
+    cargo test --workspace --release
+
+# Our Parquet files read with pinned pyarrow, polars and DuckDB.
+interop:
+    bash .ci/interop
 
 # Exactly what CI runs.
 ci:

@@ -45,6 +45,13 @@ published:
   source: Birglen & Gouttefarde, Tables 3-7 (percent of the discretized box; mu in kg)
   pose_set: grid
   static_workspace: 71.9
+  # The paper's names for its groups of variants and for its figures and tables.
+  series:
+    - {label: Table 3, family: pnorm, params: {constraint: none, reference: zero}}
+    - {label: Table 4, family: pnorm, params: {constraint: lower, reference: zero}}
+    - {label: Table 5, family: pnorm, params: {constraint: none, reference: mid}}
+    - {label: Table 6, family: pnorm, params: {constraint: lower, reference: mid}}
+  figures: {coverage: Fig. 6, mu: Table 7, slices: Figs. 3-5}
   methods:
     pnorm-p2-none-zero: {percent: 60.3, mu: 91.6}
     pnorm-p3-none-zero: {percent: 55.0, mu: 90.7}

@@ -43,6 +43,9 @@ enum Command {
         /// Overwrite existing results.
         #[arg(long)]
         force: bool,
+        /// Poses per batch, i.e. per row group of poses.parquet (results do not depend on it).
+        #[arg(long, default_value_t = cablebench_runner::DEFAULT_BATCH_POSES as u32, value_parser = clap::value_parser!(u32).range(1..))]
+        batch_poses: u32,
     },
     /// Write reports/<name>/ (README.md, report.html, SVG and PNG figures) from a results folder.
     Report {
@@ -240,6 +243,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             out,
             threads,
             force,
+            batch_poses,
         } => {
             let plan = cablebench_experiment::load(&file)?;
             let out_dir = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
@@ -248,14 +252,14 @@ fn dispatch(cli: Cli) -> Result<()> {
                 threads,
                 force,
                 progress: true,
-                batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
+                batch_poses: batch_poses as usize,
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(
                 "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
                 plan.name,
                 manifest.poses,
-                manifest.methods,
+                manifest.methods.len(),
                 manifest.rows,
                 manifest.solve_seconds,
                 manifest.write_seconds,
@@ -304,6 +308,12 @@ fn dispatch(cli: Cli) -> Result<()> {
                         .map(|d| format!(" (default {d})"))
                         .unwrap_or_default();
                     println!("    {}: {}{default}", p.name, p.summary);
+                }
+                if let Some(axis) = fam.spec().sweep {
+                    println!("    (reports chart along {axis})");
+                }
+                for o in fam.spec().outputs {
+                    println!("    output column {} [{}]: {}", o.name, o.unit, o.summary);
                 }
             }
             println!("static-workspace\n    always run: is there any f with f_min <= f <= f_max and W f = w (Eq. 9)?");

@@ -79,8 +79,8 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     ]);
     assert_eq!(code, 0, "{stdout}{stderr}");
     let poses = read(&out.join("poses.parquet"));
-    // 5 × 3 × 3 poses, 4 methods + the static-workspace test.
-    assert_eq!(poses.height(), 45 * 5);
+    // 5 × 3 × 3 poses, 5 methods + the static-workspace test.
+    assert_eq!(poses.height(), 45 * 6);
     let schema = poses.schema();
     assert_eq!(schema.get("pose_id"), Some(&DataType::UInt32));
     assert_eq!(schema.get("admissible"), Some(&DataType::Boolean));
@@ -94,6 +94,10 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     }
     assert!(schema.get("tension_9").is_none());
     assert_eq!(schema.get("time_ns"), Some(&DataType::UInt64));
+    // The barycenter family's declared outputs.
+    for name in ["polygon_vertices", "polygon_area"] {
+        assert_eq!(schema.get(name), Some(&DataType::Float64), "{name}");
+    }
     // Method parameters live once per method in summary.parquet, not on every row.
     for col in ["objective", "p", "constraint", "reference", "solver"] {
         assert!(schema.get(col).is_none(), "unexpected column {col}");
@@ -115,30 +119,59 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     ] {
         assert!(schema.get(col).is_some(), "missing column {col}");
     }
-    // Solved rows carry 8 finite tensions; static-workspace rows carry none (NaN).
+    // Solved rows carry 8 finite tensions; static-workspace rows carry none (null).
     let method = poses.column("method").unwrap().str().unwrap();
     let status = poses.column("status").unwrap().str().unwrap();
     let t1 = poses.column("tension_1").unwrap().f64().unwrap();
     for r in 0..poses.height() {
-        let (m, st, t) = (
-            method.get(r).unwrap(),
-            status.get(r).unwrap(),
-            t1.get(r).unwrap(),
-        );
+        let (m, st, t) = (method.get(r).unwrap(), status.get(r).unwrap(), t1.get(r));
         if m == "static-workspace" {
-            assert!(t.is_nan(), "row {r}");
+            assert!(t.is_none(), "row {r}");
         } else if st == "solved" {
-            assert!(t.is_finite(), "row {r}");
+            assert!(t.is_some_and(f64::is_finite), "row {r}");
         }
     }
+    assert_eq!(
+        poses
+            .column("mu")
+            .unwrap()
+            .f64()
+            .unwrap()
+            .iter()
+            .flatten()
+            .filter(|v| v.is_nan())
+            .count(),
+        0
+    );
     let summary = read(&out.join("summary.parquet"));
-    assert_eq!(summary.height(), 5);
+    assert_eq!(summary.height(), 6);
+    // Typed parameter columns: numbers Float64, words String, null where a family lacks one.
+    let sschema = summary.schema();
+    assert_eq!(sschema.get("p"), Some(&DataType::Float64));
+    assert_eq!(sschema.get("constraint"), Some(&DataType::String));
     let p = summary.column("p").unwrap().f64().unwrap();
     assert!(p.iter().any(|v| v == Some(f64::INFINITY)));
+    let family = summary.column("family").unwrap().str().unwrap();
+    let families: Vec<_> = family.iter().flatten().collect();
+    assert_eq!(
+        families,
+        [
+            "static-workspace",
+            "pnorm",
+            "pnorm",
+            "pnorm",
+            "pnorm",
+            "barycenter"
+        ]
+    );
+    assert_eq!(p.get(0), None, "the static-workspace row has no p");
+    assert_eq!(p.get(5), None, "the barycenter row has no p");
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["poses"], 45);
-    assert_eq!(manifest["rows"], 225);
+    assert_eq!(manifest["rows"], 270);
+    assert_eq!(manifest["methods"].as_array().unwrap().len(), 6);
+    assert_eq!(manifest["families"][1]["sweep"], "p");
     assert_eq!(manifest["experiment_sha256"].as_str().unwrap().len(), 64);
 
     // Refuses to overwrite without --force.
@@ -189,6 +222,7 @@ fn list_methods_and_schema_describe_the_registry() {
         stdout.contains("pnorm")
             && stdout.contains("barycenter")
             && stdout.contains("static-workspace")
+            && stdout.contains("closed-form")
     );
     let (code, stdout, _) = cablebench(&["schema"]);
     assert_eq!(code, 0);

@@ -6,7 +6,7 @@ use crate::schema::{
 };
 use crate::ExperimentError;
 use cablebench_model::{Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
-use cablebench_tda::{TensionDistribution, DEFAULT_TOLERANCE};
+use cablebench_tda::{ParamMap, TensionDistribution, DEFAULT_TOLERANCE};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -72,6 +72,10 @@ pub struct Published {
     pub static_workspace: Option<f64>,
     /// By method id.
     pub methods: BTreeMap<String, PublishedValue>,
+    /// The publication's names for groups of variants: (label, family, parameter values).
+    pub series: Vec<(String, String, ParamMap)>,
+    /// The publication's names for figures: `coverage`, `mu`, `slices`.
+    pub figures: BTreeMap<String, String>,
 }
 
 /// An expanded experiment: robots × pose sets × methods.
@@ -156,28 +160,60 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     if total > MAX_POSES {
         return Err(ExperimentError::at(path, None, format!("the plan has {total} poses, more than the {MAX_POSES} this version holds in memory; use a coarser step or split the experiment")));
     }
+    let methods = methods(path, &text, &file, &robots)?;
+    let published = published(path, &text, &file, &pose_sets, &methods)?;
+    Ok(Plan {
+        name: file.name.clone(),
+        description: file.description.clone(),
+        source_path: path.to_path_buf(),
+        source_text: text,
+        robots,
+        pose_sets,
+        methods,
+        tolerance: file.tolerance.map_or(DEFAULT_TOLERANCE, |t| t.0),
+        published,
+        discussion: file.discussion.clone(),
+    })
+}
+
+/// The method variants of `file`, expanded and validated against the robots.
+fn methods(
+    path: &Path,
+    text: &str,
+    file: &ExperimentFile,
+    robots: &[PlannedRobot],
+) -> Result<Vec<Box<dyn TensionDistribution>>, ExperimentError> {
     let mut methods: Vec<Box<dyn TensionDistribution>> = Vec::new();
     for entry in &file.methods {
         let fam = cablebench_tda::family(&entry.family)
-            .map_err(|e| ExperimentError::near(path, &text, &entry.family, e.to_string()))?;
+            .map_err(|e| ExperimentError::near(path, text, &entry.family, e.to_string()))?;
         for params in &entry.variants {
             let m = fam
                 .build(params)
-                .map_err(|e| ExperimentError::near(path, &text, &entry.family, e.to_string()))?;
-            for r in &robots {
-                if let Err(why) = m.supports(r.robot.cable_count()) {
-                    return Err(ExperimentError::near(
-                        path,
-                        &text,
-                        &entry.family,
-                        format!("method `{}` cannot run on robot `{}`: {why}", m.id(), r.id),
-                    ));
-                }
+                .map_err(|e| ExperimentError::near(path, text, &entry.family, e.to_string()))?;
+            // A method runs on the robots it supports (its rows on the others are
+            // `unsupported`); one that supports none of them is a mistake.
+            if let Some(Err(why)) = robots
+                .iter()
+                .map(|r| m.supports(r.robot.cable_count()))
+                .reduce(|a, b| if a.is_ok() { a } else { b })
+            {
+                let names: Vec<&str> = robots.iter().map(|r| r.id.as_str()).collect();
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &entry.family,
+                    format!(
+                        "method `{}` cannot run on any robot of this experiment ({}): {why}",
+                        m.id(),
+                        names.join(", ")
+                    ),
+                ));
             }
             if methods.iter().any(|x| x.id() == m.id()) {
                 return Err(ExperimentError::near(
                     path,
-                    &text,
+                    text,
                     &entry.family,
                     format!("method `{}` is listed twice", m.id()),
                 ));
@@ -185,13 +221,24 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
             methods.push(m);
         }
     }
-    let published = match &file.published {
+    Ok(methods)
+}
+
+/// The `published:` block of `file`, checked against the plan's pose sets and methods.
+fn published(
+    path: &Path,
+    text: &str,
+    file: &ExperimentFile,
+    pose_sets: &[PoseSet],
+    methods: &[Box<dyn TensionDistribution>],
+) -> Result<Option<Published>, ExperimentError> {
+    Ok(match &file.published {
         None => None,
         Some(p) => {
             if !pose_sets.iter().any(|s| s.name == p.pose_set) {
                 return Err(ExperimentError::near(
                     path,
-                    &text,
+                    text,
                     "pose_set:",
                     format!(
                         "published values refer to pose set `{}`, which is not defined",
@@ -203,7 +250,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
                 if !methods.iter().any(|m| m.id() == id) {
                     return Err(ExperimentError::near(
                         path,
-                        &text,
+                        text,
                         id,
                         format!(
                             "published value for `{id}`, which is not a method of this experiment"
@@ -211,7 +258,58 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
                     ));
                 }
             }
+            let mut series = Vec::new();
+            for spec in &p.series {
+                let params: ParamMap = spec
+                    .params
+                    .iter()
+                    .map(|(k, v)| (k.clone(), v.0.clone()))
+                    .collect();
+                let matches = methods.iter().any(|m| {
+                    let meta = m.meta();
+                    meta.family.name == spec.family
+                        && params.iter().all(|(k, v)| {
+                            meta.value(k)
+                                .is_some_and(|x| match (x.as_number(), v.as_number()) {
+                                    (Some(a), Some(b)) => a == b,
+                                    _ => x == v,
+                                })
+                        })
+                });
+                if !matches {
+                    return Err(ExperimentError::near(
+                        path,
+                        text,
+                        &spec.label,
+                        format!(
+                            "published series `{}` matches no method of this experiment (family `{}` with {})",
+                            spec.label,
+                            spec.family,
+                            if params.is_empty() {
+                                "any parameters".to_string()
+                            } else {
+                                params
+                                    .iter()
+                                    .map(|(k, v)| format!("{k} = {v}"))
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            }
+                        ),
+                    ));
+                }
+                series.push((spec.label.clone(), spec.family.clone(), params));
+            }
+            let figures = [
+                ("coverage", &p.figures.coverage),
+                ("mu", &p.figures.mu),
+                ("slices", &p.figures.slices),
+            ]
+            .into_iter()
+            .filter_map(|(k, v)| v.clone().map(|v| (k.to_string(), v)))
+            .collect();
             Some(Published {
+                series,
+                figures,
                 source: p.source.clone(),
                 pose_set: p.pose_set.clone(),
                 static_workspace: p.static_workspace.map(|f| f.0),
@@ -230,18 +328,6 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
                     .collect(),
             })
         }
-    };
-    Ok(Plan {
-        name: file.name.clone(),
-        description: file.description.clone(),
-        source_path: path.to_path_buf(),
-        source_text: text,
-        robots,
-        pose_sets,
-        methods,
-        tolerance: file.tolerance.map_or(DEFAULT_TOLERANCE, |t| t.0),
-        published,
-        discussion: file.discussion.clone(),
     })
 }
 

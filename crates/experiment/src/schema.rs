@@ -394,8 +394,9 @@ impl JsonSchema for MethodEntry {
             for p in fam.params() {
                 let mut one =
                     serde_json::json!({ "description": format!("{}: {}", fam.name(), p.summary) });
-                if !p.choices.is_empty() {
-                    one["anyOf"] = serde_json::json!([ { "enum": p.choices }, { "type": "array", "items": { "enum": p.choices } } ]);
+                let choices = p.choices();
+                if !choices.is_empty() {
+                    one["anyOf"] = serde_json::json!([ { "enum": choices }, { "type": "array", "items": { "enum": choices } } ]);
                 } else {
                     one["anyOf"] =
                         serde_json::json!([ scalar, { "type": "array", "items": scalar } ]);
@@ -419,6 +420,54 @@ pub struct PublishedEntry {
     pub mu: Option<Finite>,
 }
 
+/// A parameter value of a published series: a number or a word.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarParam(pub ParamValue);
+
+impl<'de> Deserialize<'de> for ScalarParam {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = serde_yaml::Value::deserialize(d)?;
+        scalar(&v).map(ScalarParam)
+    }
+}
+
+impl JsonSchema for ScalarParam {
+    fn schema_name() -> Cow<'static, str> {
+        "ScalarParam".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({ "type": ["number", "string"] })
+    }
+}
+
+/// The publication's name for the variants of one family whose parameters match.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SeriesSpec {
+    /// The publication's name, e.g. `Table 3`.
+    pub label: String,
+    /// Method family.
+    pub family: String,
+    /// Parameter values every matching variant has (others may vary).
+    #[serde(default)]
+    pub params: BTreeMap<String, ScalarParam>,
+}
+
+/// The publication's names for the report's figures and tables.
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FigureLabels {
+    /// Admissible percentages along a family's sweep axis (the paper's `Fig. 6`).
+    #[serde(default)]
+    pub coverage: Option<String>,
+    /// The force-distribution index table (the paper's `Table 7`).
+    #[serde(default)]
+    pub mu: Option<String>,
+    /// Workspace slices (the paper's `Figs. 3-5`).
+    #[serde(default)]
+    pub slices: Option<String>,
+}
+
 /// Published values to put beside ours in reports.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -433,6 +482,12 @@ pub struct PublishedSpec {
     /// Values by canonical method id.
     #[serde(default)]
     pub methods: BTreeMap<String, PublishedEntry>,
+    /// The publication's names for groups of variants (its table numbers).
+    #[serde(default)]
+    pub series: Vec<SeriesSpec>,
+    /// The publication's names for the report's figures and tables.
+    #[serde(default)]
+    pub figures: FigureLabels,
 }
 
 /// An experiment file (`experiments/*.yaml`).

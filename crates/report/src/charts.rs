@@ -70,7 +70,8 @@ pub const INSIDE_ONLY: RGBColor = RGBColor(142, 201, 240);
 /// Outside W_S.
 pub const OUTSIDE: RGBColor = RGBColor(31, 59, 115);
 
-/// A grouped bar chart: for each norm (x group), one bar per family; a dashed line at `reference`.
+/// A grouped bar chart: for each sweep value (x group), one bar per series; a dashed line at
+/// `reference`.
 pub fn grouped_bars<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -78,6 +79,7 @@ pub fn grouped_bars<DB: DrawingBackend>(
     series: &[(String, Vec<Option<f64>>)],
     reference: Option<(String, f64)>,
     y_label: &str,
+    x_label: &str,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -103,7 +105,7 @@ where
                 format!("{v:.0}")
             }
         })
-        .x_desc("norm p")
+        .x_desc(x_label)
         .y_desc(y_label)
         .label_style(("sans-serif", 14))
         .draw()?;
@@ -332,4 +334,142 @@ where
         x += 24 + 9 * text.len() as i32 + 30;
     }
     Ok(())
+}
+
+/// One labelled point of a scatter chart: label, x, y and its colour group (a family).
+pub type Point = (String, f64, f64, usize);
+
+/// A scatter chart with one labelled point per method, coloured by group, and a legend of the
+/// groups. `x_log` draws x on a log scale with decade ticks formatted by `x_format`; `y_range`
+/// fixes the y axis (percentages live in [0, 100]), otherwise it fits the points.
+pub fn labelled_scatter<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    points: &[Point],
+    groups: &[String],
+    axes: (&str, &str),
+    x_log: bool,
+    y_range: Option<(f64, f64)>,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let finite: Vec<&Point> = points
+        .iter()
+        .filter(|p| p.1.is_finite() && p.2.is_finite() && (!x_log || p.1 > 0.0))
+        .collect();
+    let (xmin, xmax) = finite
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.1), a.1.max(p.1))
+        });
+    let (ymin, ymax) = finite
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.2), a.1.max(p.2))
+        });
+    let (ylo, yhi) = y_range.unwrap_or_else(|| {
+        if ymin.is_finite() {
+            let pad = ((ymax - ymin) * 0.08).max(0.5);
+            (ymin - pad, ymax + pad)
+        } else {
+            (0.0, 1.0)
+        }
+    });
+    let style = ("sans-serif", 11).into_font().color(&BLACK);
+    if x_log {
+        let (lo, hi) = if xmin.is_finite() {
+            (
+                10f64.powf(xmin.log10().floor()),
+                10f64.powf(xmax.log10().ceil().max(xmin.log10().floor() + 1.0)),
+            )
+        } else {
+            (1.0, 10.0)
+        };
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 20))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            .build_cartesian_2d((lo..hi).log_scale(), ylo..yhi)?;
+        chart
+            .configure_mesh()
+            .x_label_formatter(&|v| format_duration(*v))
+            .x_desc(axes.0)
+            .y_desc(axes.1)
+            .label_style(("sans-serif", 13))
+            .draw()?;
+        for (g, name) in groups.iter().enumerate() {
+            let color = PALETTE[g % PALETTE.len()];
+            chart
+                .draw_series(finite.iter().filter(|p| p.3 == g).map(|p| {
+                    EmptyElement::at((p.1, p.2))
+                        + Circle::new((0, 0), 4, color.filled())
+                        + Text::new(p.0.clone(), (6, -4), style.clone())
+                }))?
+                .label(name.clone())
+                .legend(move |(x, y)| Circle::new((x + 6, y), 4, color.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()?;
+    } else {
+        let (lo, hi) = if xmin.is_finite() {
+            let pad = ((xmax - xmin) * 0.08).max(0.5);
+            ((xmin - pad).max(0.0), (xmax + pad).min(100.0))
+        } else {
+            (0.0, 100.0)
+        };
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", 20))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            .build_cartesian_2d(lo..hi, ylo..yhi)?;
+        chart
+            .configure_mesh()
+            .x_desc(axes.0)
+            .y_desc(axes.1)
+            .label_style(("sans-serif", 13))
+            .draw()?;
+        for (g, name) in groups.iter().enumerate() {
+            let color = PALETTE[g % PALETTE.len()];
+            chart
+                .draw_series(finite.iter().filter(|p| p.3 == g).map(|p| {
+                    EmptyElement::at((p.1, p.2))
+                        + Circle::new((0, 0), 4, color.filled())
+                        + Text::new(p.0.clone(), (6, -4), style.clone())
+                }))?
+                .label(name.clone())
+                .legend(move |(x, y)| Circle::new((x + 6, y), 4, color.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// `100 ns`, `1 µs`, `10 ms`: a duration in nanoseconds for axis ticks.
+pub fn format_duration(ns: f64) -> String {
+    let (value, unit) = if ns >= 1e9 {
+        (ns / 1e9, "s")
+    } else if ns >= 1e6 {
+        (ns / 1e6, "ms")
+    } else if ns >= 1e3 {
+        (ns / 1e3, "µs")
+    } else {
+        (ns, "ns")
+    };
+    let text = format!("{value:.1}");
+    format!("{} {unit}", text.trim_end_matches(".0"))
 }

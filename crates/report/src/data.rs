@@ -1,12 +1,13 @@
 //! Loading a results folder into plain records.
 
 use crate::ReportError;
+use cablebench_results::{poses as pcol, summary as col, Manifest};
 use polars::prelude::*;
 use polars_io::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// One row of `summary.parquet`.
+/// One row of `summary.parquet` (column names from `cablebench_results::summary`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SummaryRecord {
     /// Robot id.
@@ -15,90 +16,30 @@ pub struct SummaryRecord {
     pub pose_set: String,
     /// Method id.
     pub method: String,
-    /// Objective (`feasibility` for the static-workspace test).
-    pub objective: String,
-    /// Norm order (NaN when none).
-    pub p: f64,
-    /// Constraint.
-    pub constraint: String,
-    /// Reference.
-    pub reference: String,
-    /// Solver path.
-    pub solver: String,
+    /// Family name.
+    pub family: String,
+    /// Human label.
+    pub label: String,
     /// Poses.
     pub poses: u64,
     /// Admissible poses.
-    pub admissible: u64,
+    pub admissible_poses: u64,
     /// Percentage admissible.
-    pub percent: f64,
-    /// Mean μ over admissible poses.
+    pub admissible_percent: f64,
+    /// Mean μ over admissible poses (NaN where the file has null).
     pub mean_mu: f64,
     /// Median ns per solve.
     pub median_ns: f64,
     /// p95 ns per solve.
     pub p95_ns: f64,
-}
-
-/// A family of variants differing only by p.
-#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Family {
-    /// Objective.
-    pub objective: String,
-    /// Constraint.
-    pub constraint: String,
-    /// Reference.
-    pub reference: String,
-    /// Solver path.
-    pub solver: String,
-}
-
-impl Family {
-    /// The family of a record.
-    pub fn of(r: &SummaryRecord) -> Family {
-        Family {
-            objective: r.objective.clone(),
-            constraint: r.constraint.clone(),
-            reference: r.reference.clone(),
-            solver: r.solver.clone(),
-        }
-    }
-
-    /// A readable name, with the paper's wording for the p-norm families.
-    pub fn label(&self) -> String {
-        let base = match (
-            self.objective.as_str(),
-            self.constraint.as_str(),
-            self.reference.as_str(),
-        ) {
-            ("pnorm", "none", "zero") => "Unconstrained".to_string(),
-            ("pnorm", "lower", "zero") => "Sign-constrained".to_string(),
-            ("pnorm", "none", "mid") => "Unconstrained (rel.)".to_string(),
-            ("pnorm", "lower", "mid") => "Sign-constrained (rel.)".to_string(),
-            ("pnorm", "box", "zero") => "Box-constrained".to_string(),
-            ("pnorm", "box", "mid") => "Box-constrained (rel.)".to_string(),
-            (o, c, r) => format!("{o} ({c}, {r})"),
-        };
-        if self.solver == "auto" {
-            base
-        } else {
-            format!("{base} [{}]", self.solver)
-        }
-    }
-
-    /// The paper's table for this family, if any.
-    pub fn paper_table(&self) -> Option<u8> {
-        match (
-            self.objective.as_str(),
-            self.constraint.as_str(),
-            self.reference.as_str(),
-        ) {
-            ("pnorm", "none", "zero") => Some(3),
-            ("pnorm", "lower", "zero") => Some(4),
-            ("pnorm", "none", "mid") => Some(5),
-            ("pnorm", "lower", "mid") => Some(6),
-            _ => None,
-        }
-    }
+    /// Longest solve, ns.
+    pub max_ns: f64,
+    /// Median iterations.
+    pub median_iterations: f64,
+    /// Most iterations.
+    pub max_iterations: f64,
+    /// Rows per status name (only statuses that occur).
+    pub statuses: BTreeMap<String, u64>,
 }
 
 /// One 2-D slice: classes per method on a regular (x, y) grid.
@@ -126,7 +67,7 @@ pub struct Results {
     /// The results folder.
     pub dir: PathBuf,
     /// `manifest.json`.
-    pub manifest: serde_json::Value,
+    pub manifest: Manifest,
     /// `summary.parquet`, in file order.
     pub summary: Vec<SummaryRecord>,
     /// Slices found in `poses.parquet` (empty when that file is absent).
@@ -182,68 +123,77 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
         path: manifest_path.clone(),
         message: e.to_string(),
     })?;
-    let manifest: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| ReportError::Format {
-            path: manifest_path.clone(),
-            message: e.to_string(),
-        })?;
+    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| ReportError::Format {
+        path: manifest_path.clone(),
+        message: e.to_string(),
+    })?;
     let summary_path = dir.join("summary.parquet");
     let df = read_parquet(&summary_path, None)?;
     let p = &summary_path;
-    let (robot, pose_set, method) = (
-        strs(&df, "robot", p)?,
-        strs(&df, "pose_set", p)?,
-        strs(&df, "method", p)?,
+    let (robot, pose_set, method, family, label) = (
+        strs(&df, col::ROBOT, p)?,
+        strs(&df, col::POSE_SET, p)?,
+        strs(&df, col::METHOD, p)?,
+        strs(&df, col::FAMILY, p)?,
+        strs(&df, col::LABEL, p)?,
     );
-    let (objective, constraint, reference, solver) = (
-        strs(&df, "objective", p)?,
-        strs(&df, "constraint", p)?,
-        strs(&df, "reference", p)?,
-        strs(&df, "solver", p)?,
+    let number = |name: &str| floats(&df, name, p);
+    let (poses, admissible, percent, mu) = (
+        number(col::POSES)?,
+        number(col::ADMISSIBLE_POSES)?,
+        number(col::ADMISSIBLE_PERCENT)?,
+        number(col::MEAN_MU)?,
     );
-    let (pv, poses, admissible, percent) = (
-        floats(&df, "p", p)?,
-        floats(&df, "poses", p)?,
-        floats(&df, "admissible", p)?,
-        floats(&df, "percent", p)?,
+    let (median, p95, max, median_it, max_it) = (
+        number(col::MEDIAN_NS)?,
+        number(col::P95_NS)?,
+        number(col::MAX_NS)?,
+        number(col::MEDIAN_ITERATIONS)?,
+        number(col::MAX_ITERATIONS)?,
     );
-    let (mu, median, p95) = (
-        floats(&df, "mean_mu", p)?,
-        floats(&df, "median_ns", p)?,
-        floats(&df, "p95_ns", p)?,
-    );
+    let statuses: Vec<(String, Vec<f64>)> = manifest
+        .statuses
+        .iter()
+        .map(|s| Ok((s.clone(), number(&col::status_count(s))?)))
+        .collect::<Result<_, ReportError>>()?;
     let summary = (0..df.height())
         .map(|i| SummaryRecord {
             robot: robot[i].clone(),
             pose_set: pose_set[i].clone(),
             method: method[i].clone(),
-            objective: objective[i].clone(),
-            p: pv[i],
-            constraint: constraint[i].clone(),
-            reference: reference[i].clone(),
-            solver: solver[i].clone(),
+            family: family[i].clone(),
+            label: label[i].clone(),
             poses: poses[i] as u64,
-            admissible: admissible[i] as u64,
-            percent: percent[i],
+            admissible_poses: admissible[i] as u64,
+            admissible_percent: percent[i],
             mean_mu: mu[i],
             median_ns: median[i],
             p95_ns: p95[i],
+            max_ns: max[i],
+            median_iterations: median_it[i],
+            max_iterations: max_it[i],
+            statuses: statuses
+                .iter()
+                .filter(|(_, v)| v[i] > 0.0)
+                .map(|(s, v)| (s.clone(), v[i] as u64))
+                .collect(),
         })
         .collect();
-    let slice_sets: Vec<(String, f64)> = manifest["pose_sets"]
-        .as_array()
-        .map(|sets| {
-            sets.iter()
-                .filter(|s| s["kind"] == "slice")
-                .filter_map(|s| Some((s["name"].as_str()?.to_string(), s["z"].as_f64()?)))
-                .collect()
-        })
+    let slice_sets: Vec<(String, f64)> = manifest
+        .pose_sets
+        .iter()
+        .filter(|s| s.kind == "slice")
+        .filter_map(|s| Some((s.name.clone(), s.z?)))
+        .collect();
+    let workspace = manifest
+        .workspace_method()
+        .map(|m| m.id.clone())
         .unwrap_or_default();
     let poses_path = dir.join("poses.parquet");
     let slices = if slice_sets.is_empty() || !poses_path.exists() {
         vec![]
     } else {
-        load_slices(&poses_path, &slice_sets)?
+        load_slices(&poses_path, &slice_sets, &workspace)?
     };
     Ok(Results {
         dir: dir.to_path_buf(),
@@ -256,47 +206,58 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
 /// One pose × method of a slice: x, y, method id, admissible.
 type SliceRow = (f64, f64, String, bool);
 
-fn load_slices(path: &Path, sets: &[(String, f64)]) -> Result<Vec<SliceData>, ReportError> {
-    let cols = ["robot", "pose_set", "x", "y", "method", "admissible"]
-        .map(String::from)
-        .to_vec();
+fn load_slices(
+    path: &Path,
+    sets: &[(String, f64)],
+    workspace: &str,
+) -> Result<Vec<SliceData>, ReportError> {
+    let cols = [
+        pcol::ROBOT,
+        pcol::POSE_SET,
+        pcol::X,
+        pcol::Y,
+        pcol::METHOD,
+        pcol::ADMISSIBLE,
+    ]
+    .map(String::from)
+    .to_vec();
     let df = read_parquet(path, Some(cols))?;
     let fmt = |m: String| ReportError::Format {
         path: path.to_path_buf(),
         message: m,
     };
     let pose_set = df
-        .column("pose_set")
+        .column(pcol::POSE_SET)
         .map_err(|e| fmt(e.to_string()))?
         .str()
         .map_err(|e| fmt(e.to_string()))?
         .clone();
     let robot = df
-        .column("robot")
+        .column(pcol::ROBOT)
         .map_err(|e| fmt(e.to_string()))?
         .str()
         .map_err(|e| fmt(e.to_string()))?
         .clone();
     let method = df
-        .column("method")
+        .column(pcol::METHOD)
         .map_err(|e| fmt(e.to_string()))?
         .str()
         .map_err(|e| fmt(e.to_string()))?
         .clone();
     let x = df
-        .column("x")
+        .column(pcol::X)
         .map_err(|e| fmt(e.to_string()))?
         .f64()
         .map_err(|e| fmt(e.to_string()))?
         .clone();
     let y = df
-        .column("y")
+        .column(pcol::Y)
         .map_err(|e| fmt(e.to_string()))?
         .f64()
         .map_err(|e| fmt(e.to_string()))?
         .clone();
     let adm = df
-        .column("admissible")
+        .column(pcol::ADMISSIBLE)
         .map_err(|e| fmt(e.to_string()))?
         .bool()
         .map_err(|e| fmt(e.to_string()))?
@@ -336,7 +297,7 @@ fn load_slices(path: &Path, sets: &[(String, f64)]) -> Result<Vec<SliceData>, Re
                 continue;
             };
             let cell = iy * xs.len() + ix;
-            if m == "static-workspace" {
+            if m == workspace {
                 inside[cell] = a;
             } else {
                 admissible.entry(m).or_insert_with(|| vec![false; cells])[cell] = a;

@@ -2,15 +2,16 @@
 //! writes `README.md` (renders on GitHub), a self-contained `report.html` (figures inlined as
 //! SVG) and every figure as SVG and PNG.
 //!
-//! Nothing here knows the paper's method list: families are the distinct
-//! (objective, constraint, reference, solver) combinations found in the results and norms the
-//! distinct `p`, so a variant added to an experiment appears in every table and chart.
+//! Nothing here names a method family: the manifest describes every family of the run (its
+//! parameters, its sweep axis) and every method (its label and series), and the report is
+//! built from that description, so a family added in its own file appears in every table and
+//! chart with no change here.
 
 mod charts;
 mod data;
 mod render;
 
-pub use data::{load, Family, Results, SliceData, SummaryRecord};
+pub use data::{load, Results, SliceData, SummaryRecord};
 pub use render::{generate, ReportFiles};
 
 use std::path::PathBuf;

@@ -1,9 +1,14 @@
 //! Building the report document once and writing it as Markdown and as HTML.
+//!
+//! Everything is driven by the manifest's description of the run: its methods (label, series,
+//! parameters, role) and its families (title, parameters, sweep axis). No family is named
+//! here; paper-specific words come only from the experiment's `published:` block.
 
-use crate::charts::{self, render_both};
-use crate::data::{load, Family, Results, SummaryRecord};
+use crate::charts::{self, render_both, Point};
+use crate::data::{load, Results, SliceData, SummaryRecord};
 use crate::ReportError;
-use std::collections::{BTreeMap, BTreeSet};
+use cablebench_results::{FamilyRecord, Manifest, MethodRecord, ParamRecord, Role};
+use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -31,6 +36,51 @@ enum Block {
     },
 }
 
+/// The document under construction and the files written so far.
+struct Doc {
+    out_dir: PathBuf,
+    blocks: Vec<Block>,
+    files: Vec<String>,
+}
+
+impl Doc {
+    fn heading(&mut self, level: u8, text: impl Into<String>) {
+        self.blocks.push(Block::Heading(level, text.into()));
+    }
+
+    fn para(&mut self, text: impl Into<String>) {
+        self.blocks.push(Block::Para(text.into()));
+    }
+
+    fn table(&mut self, header: Vec<String>, rows: Vec<Vec<String>>) {
+        self.blocks.push(Block::Table { header, rows });
+    }
+
+    fn png_path(&self, stem: &str) -> PathBuf {
+        self.out_dir.join(format!("{stem}.png"))
+    }
+
+    fn figure(
+        &mut self,
+        stem: &str,
+        svg: Result<String, String>,
+        caption: String,
+    ) -> Result<(), ReportError> {
+        let svg = svg.map_err(|message| ReportError::Write {
+            path: self.png_path(stem),
+            message,
+        })?;
+        add_figure(
+            &self.out_dir,
+            stem,
+            svg,
+            caption,
+            &mut self.blocks,
+            &mut self.files,
+        )
+    }
+}
+
 fn fmt(v: f64) -> String {
     if v.is_nan() {
         "–".into()
@@ -47,19 +97,75 @@ fn fmt_diff(v: f64) -> String {
     }
 }
 
-fn norm_label(p: f64) -> String {
-    if p.is_infinite() {
-        "∞".into()
-    } else if p.fract() == 0.0 {
-        format!("{}", p as i64)
+fn fmt_count(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
     } else {
-        format!("{p}")
+        format!("{v:.0}")
     }
 }
 
-fn published_of(results: &Results, method: &str) -> (Option<f64>, Option<f64>) {
-    let entry = &results.manifest["published"]["methods"][method];
-    (entry[0].as_f64(), entry[1].as_f64())
+/// A sweep-axis value as a column heading: `3`, `2.5`, `∞`.
+fn sweep_label(v: f64) -> String {
+    if v.is_infinite() {
+        "∞".into()
+    } else if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v}")
+    }
+}
+
+/// The first `n` characters of `s` (not bytes: manifest strings may be multibyte).
+fn prefix(s: &str, n: usize) -> String {
+    s.chars().take(n).collect()
+}
+
+fn published_of(m: &Manifest, method: &str) -> (Option<f64>, Option<f64>) {
+    m.published
+        .as_ref()
+        .and_then(|p| p.methods.get(method).copied())
+        .unwrap_or((None, None))
+}
+
+/// The publication's label for the series of `method`, when a published series matches it.
+fn series_label(m: &Manifest, method: &MethodRecord) -> Option<String> {
+    let same = |a: &ParamRecord, b: &ParamRecord| match (a.as_number(), b.as_number()) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    };
+    m.published.as_ref()?.series.iter().find_map(|s| {
+        (s.family == method.family
+            && s.params
+                .iter()
+                .all(|(k, v)| method.params.get(k).is_some_and(|x| same(x, v))))
+        .then(|| s.label.clone())
+    })
+}
+
+/// The publication's name for figure kind `key` (`coverage`, `mu`, `slices`).
+fn figure_label(m: &Manifest, key: &str) -> Option<String> {
+    m.published.as_ref()?.figures.get(key).cloned()
+}
+
+/// Failures by status: every status but `solved`, with its count.
+fn failures(r: &SummaryRecord) -> String {
+    let parts: Vec<String> = r
+        .statuses
+        .iter()
+        .filter(|(s, _)| s.as_str() != "solved")
+        .map(|(s, c)| format!("{s} {c}"))
+        .collect();
+    if parts.is_empty() {
+        "–".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// Whether the method ran at all on this row's robot.
+fn applies(r: &SummaryRecord) -> bool {
+    r.statuses.get("unsupported").copied().unwrap_or(0) < r.poses
 }
 
 /// Writes the report for the results in `results_dir` into `out_dir`.
@@ -69,41 +175,26 @@ pub fn generate(results_dir: &Path, out_dir: &Path) -> Result<ReportFiles, Repor
         path: out_dir.to_path_buf(),
         message: e.to_string(),
     })?;
-    let name = results.manifest["experiment"]
-        .as_str()
-        .unwrap_or("experiment")
-        .to_string();
-    let mut blocks = vec![Block::Heading(1, format!("cablebench report: {name}"))];
     let m = &results.manifest;
-    let solve = m["solve_seconds"].as_f64().unwrap_or(f64::NAN);
-    // Runs since the streaming writer record how long writing outlasted solving.
-    let stage = match m["write_seconds"].as_f64() {
-        Some(write) => format!(
-            "run stage {:.1} s (solving {solve:.1} s, Parquet writing overlapped with it and {write:.1} s after)",
-            solve + write
-        ),
-        None => format!("solve stage {solve:.1} s"),
+    let mut doc = Doc {
+        out_dir: out_dir.to_path_buf(),
+        blocks: Vec::new(),
+        files: Vec::new(),
     };
-    blocks.push(Block::Para(format!(
-        "Experiment `{}` (SHA-256 `{}`), cablebench {}, commit `{}`. Run on {} ({}), {} threads, {} poses × {} methods, {stage}. Admissibility tolerance {:e}.",
-        m["experiment_file"].as_str().unwrap_or("?"),
-        &m["experiment_sha256"].as_str().unwrap_or("?")[..12.min(m["experiment_sha256"].as_str().unwrap_or("?").len())],
-        m["cablebench_version"].as_str().unwrap_or("?"),
-        m["git_commit"].as_str().map(|c| &c[..12.min(c.len())]).unwrap_or("unknown"),
-        m["host"].as_str().unwrap_or("?"),
-        m["cpu"].as_str().unwrap_or("?"),
-        m["threads"],
-        m["poses"],
-        m["methods"],
-        m["tolerance"].as_f64().unwrap_or(f64::NAN),
-    )));
-    let published_set = m["published"]["pose_set"].as_str().map(String::from);
-    let reference_set = published_set.clone().or_else(|| {
-        m["pose_sets"]
-            .as_array()
-            .and_then(|s| s.iter().find(|p| p["kind"] == "box").or(s.first()))
-            .and_then(|p| p["name"].as_str().map(String::from))
-    });
+    doc.heading(1, format!("cablebench report: {}", m.experiment));
+    doc.para(provenance(m));
+    let reference_set = m
+        .published
+        .as_ref()
+        .map(|p| p.pose_set.clone())
+        .or_else(|| {
+            m.pose_sets
+                .iter()
+                .find(|p| p.kind == "box")
+                .or(m.pose_sets.first())
+                .map(|p| p.name.clone())
+        })
+        .unwrap_or_default();
     let robots: Vec<String> = results
         .summary
         .iter()
@@ -111,266 +202,440 @@ pub fn generate(results_dir: &Path, out_dir: &Path) -> Result<ReportFiles, Repor
         .collect::<BTreeSet<_>>()
         .into_iter()
         .collect();
-    let mut files = Vec::new();
     for robot in &robots {
-        let set = reference_set.clone().unwrap_or_default();
+        // Methods that do not apply to this robot (every row `unsupported`) are left out.
         let rows: Vec<&SummaryRecord> = results
             .summary
             .iter()
-            .filter(|r| &r.robot == robot && r.pose_set == set)
+            .filter(|r| &r.robot == robot && r.pose_set == reference_set && applies(r))
             .collect();
-        if rows.is_empty() {
-            continue;
+        if !rows.is_empty() {
+            robot_section(&results, robot, &reference_set, &rows, &mut doc)?;
         }
-        section_for_robot(
-            &results,
-            robot,
-            &set,
-            &rows,
-            out_dir,
-            &mut blocks,
-            &mut files,
-        )?;
     }
-    pose_set_overview(&results, &mut blocks);
-    discrepancy(&results, reference_set.as_deref(), &mut blocks);
-    if let Some(text) = results.manifest["discussion"].as_str() {
-        blocks.push(Block::Heading(2, "Discussion".into()));
+    pose_set_overview(&results, &mut doc);
+    discrepancy(&results, &reference_set, &mut doc);
+    if let Some(text) = &m.discussion {
+        doc.heading(2, "Discussion");
         for para in text.split("\n\n").map(str::trim).filter(|p| !p.is_empty()) {
-            blocks.push(Block::Para(para.replace('\n', " ")));
+            doc.para(para.replace('\n', " "));
         }
     }
-    slices(&results, out_dir, &mut blocks, &mut files)?;
-    let md = markdown(&blocks);
-    let html = html(&name, &blocks);
+    slices(&results, &mut doc)?;
+    let md = markdown(&doc.blocks);
+    let html = html(&m.experiment, &doc.blocks);
     for (file, text) in [("README.md", md), ("report.html", html)] {
         let path = out_dir.join(file);
         std::fs::write(&path, text).map_err(|e| ReportError::Write {
             path: path.clone(),
             message: e.to_string(),
         })?;
-        files.push(file.to_string());
+        doc.files.push(file.to_string());
     }
     Ok(ReportFiles {
         dir: out_dir.to_path_buf(),
-        files,
+        files: doc.files,
     })
 }
 
-fn families(rows: &[&SummaryRecord]) -> (Vec<Family>, Vec<f64>) {
-    let fams: BTreeSet<Family> = rows
-        .iter()
-        .filter(|r| r.objective == "pnorm")
-        .map(|r| Family::of(r))
-        .collect();
-    let mut norms: Vec<f64> = rows
-        .iter()
-        .filter(|r| r.objective == "pnorm")
-        .map(|r| r.p)
-        .collect();
-    norms.sort_by(f64::total_cmp);
-    norms.dedup();
-    // The paper's order: unconstrained, sign-constrained, then relative.
-    let mut fams: Vec<Family> = fams.into_iter().collect();
-    fams.sort_by_key(|f| {
-        (
-            f.solver.clone(),
-            f.reference != "zero",
-            f.reference.clone(),
-            f.constraint != "none",
-            f.constraint.clone(),
-            f.objective.clone(),
-        )
-    });
-    (fams, norms)
+fn provenance(m: &Manifest) -> String {
+    let stage = format!(
+        "run stage {:.1} s (solving {:.1} s, Parquet writing overlapped with it and {:.1} s after)",
+        m.solve_seconds + m.write_seconds,
+        m.solve_seconds,
+        m.write_seconds
+    );
+    format!(
+        "Experiment `{}` (SHA-256 `{}`), cablebench {}, commit `{}`. Run on {} ({}), {} threads, {} poses × {} methods, {stage}. Admissibility tolerance {:e}.",
+        m.experiment_file,
+        prefix(&m.experiment_sha256, 12),
+        m.cablebench_version,
+        m.git_commit.as_deref().map_or("unknown".into(), |c| prefix(c, 12)),
+        m.host,
+        m.cpu,
+        m.threads,
+        m.poses,
+        m.methods.len(),
+        m.tolerance,
+    )
 }
 
-fn section_for_robot(
+/// The families with distribution methods among `rows`, in manifest order.
+fn families_of<'a>(m: &'a Manifest, rows: &[&SummaryRecord]) -> Vec<&'a FamilyRecord> {
+    m.families
+        .iter()
+        .filter(|f| {
+            rows.iter().any(|r| {
+                r.family == f.name
+                    && m.method(&r.method)
+                        .is_some_and(|x| x.role == Role::Distribution)
+            })
+        })
+        .collect()
+}
+
+fn robot_section(
     results: &Results,
     robot: &str,
     set: &str,
     rows: &[&SummaryRecord],
-    out_dir: &Path,
-    blocks: &mut Vec<Block>,
-    files: &mut Vec<String>,
+    doc: &mut Doc,
 ) -> Result<(), ReportError> {
-    let ws = rows.iter().find(|r| r.method == "static-workspace");
-    let ws_pct = ws.map_or(f64::NAN, |r| r.percent);
-    let ws_paper = results.manifest["published"]["static_workspace"].as_f64();
-    let has_paper = results.manifest["published"]["pose_set"].as_str() == Some(set);
-    let (fams, norms) = families(rows);
-    let find = |f: &Family, p: f64| {
-        rows.iter()
-            .find(|r| Family::of(r) == *f && (r.p == p || (r.p.is_nan() && p.is_nan())))
+    let m = &results.manifest;
+    doc.heading(2, format!("Robot `{robot}`, pose set `{set}`"));
+    let workspace = m
+        .workspace_method()
+        .and_then(|w| rows.iter().find(|r| r.method == w.id));
+    let ws_pct = workspace.map_or(f64::NAN, |r| r.admissible_percent);
+    if let Some(ws) = workspace {
+        doc.para(format!(
+            "{} poses; the static workspace W_S (poses where some tensions within the limits balance the required wrench) holds {} % of them.",
+            ws.poses,
+            fmt(ws_pct)
+        ));
+    }
+    let families = families_of(m, rows);
+    comparison(results, robot, set, rows, &families, doc)?;
+    for family in &families {
+        let fam_rows: Vec<&SummaryRecord> = rows
+            .iter()
             .copied()
+            .filter(|r| r.family == family.name)
+            .collect();
+        family_section(results, robot, set, family, &fam_rows, ws_pct, doc)?;
+    }
+    timing(results, robot, set, rows, doc)
+}
+
+/// Across families: one table, coverage against mean μ and coverage against time.
+fn comparison(
+    results: &Results,
+    robot: &str,
+    set: &str,
+    rows: &[&SummaryRecord],
+    families: &[&FamilyRecord],
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
+    let m = &results.manifest;
+    let distribution: Vec<&SummaryRecord> = rows
+        .iter()
+        .copied()
+        .filter(|r| {
+            m.method(&r.method)
+                .is_some_and(|x| x.role == Role::Distribution)
+        })
+        .collect();
+    if distribution.is_empty() {
+        return Ok(());
+    }
+    doc.heading(3, "All methods compared");
+    doc.para("One row per method: the share of the pose set where its tensions are admissible, the force-distribution index μ (mean over those poses of ‖f − f_mid‖_∞, in the robot's force unit; lower is better balanced) and the median time per solve.");
+    let table = distribution
+        .iter()
+        .map(|r| {
+            vec![
+                r.label.clone(),
+                format!("`{}`", r.method),
+                fmt(r.admissible_percent),
+                fmt(r.mean_mu),
+                charts::format_duration(r.median_ns),
+            ]
+        })
+        .collect();
+    doc.table(
+        ["method", "id", "admissible %", "mean μ", "median time"]
+            .map(String::from)
+            .to_vec(),
+        table,
+    );
+    let groups: Vec<String> = families.iter().map(|f| f.title.clone()).collect();
+    let group_of = |r: &SummaryRecord| {
+        families
+            .iter()
+            .position(|f| f.name == r.family)
+            .unwrap_or(0)
     };
-    blocks.push(Block::Heading(
-        2,
-        format!("Robot `{robot}`, pose set `{set}`"),
-    ));
-    let ws_poses = ws.map_or(0, |r| r.poses);
-    blocks.push(Block::Para(format!(
-        "{ws_poses} poses; the static workspace W_S (Eq. 9) holds {} % of them.",
-        fmt(ws_pct)
-    )));
-    // Tables 3–6.
-    let mut header = vec!["Family".to_string(), "".to_string(), "W_S".to_string()];
-    header.extend(norms.iter().map(|p| format!("{}-norm", norm_label(*p))));
-    let mut table = Vec::new();
-    let mut mu_table = Vec::new();
-    for f in &fams {
-        let label = match f.paper_table() {
-            Some(t) if has_paper => format!("{} (Table {t})", f.label()),
-            _ => f.label(),
+    let points = |y: &dyn Fn(&SummaryRecord) -> (f64, f64)| -> Vec<Point> {
+        distribution
+            .iter()
+            .map(|r| {
+                let (x, y) = y(r);
+                (r.method.clone(), x, y, group_of(r))
+            })
+            .collect()
+    };
+    let mu_points = points(&|r| (r.admissible_percent, r.mean_mu));
+    let stem = format!("compare-mu-{robot}");
+    let title = format!("Admissible share against balance ({robot}, {set})");
+    let png = doc.png_path(&stem);
+    let svg = render_both!((1000, 620), &png, |root| {
+        charts::labelled_scatter(
+            &root,
+            &title,
+            &mu_points,
+            &groups,
+            ("admissible poses (%)", "mean μ = mean ‖f − f_mid‖_∞"),
+            false,
+            None,
+        )
+    });
+    doc.figure(
+        &stem,
+        svg,
+        format!("{title}: one point per method; right is more workspace, down is better balanced."),
+    )?;
+    let time_points = points(&|r| (r.median_ns, r.admissible_percent));
+    let stem = format!("compare-time-{robot}");
+    let title = format!("Admissible share against time per solve ({robot}, {set})");
+    let png = doc.png_path(&stem);
+    let svg = render_both!((1000, 620), &png, |root| {
+        charts::labelled_scatter(
+            &root,
+            &title,
+            &time_points,
+            &groups,
+            ("median time per solve (log scale)", "admissible poses (%)"),
+            true,
+            Some((0.0, 100.0)),
+        )
+    });
+    doc.figure(
+        &stem,
+        svg,
+        format!("{title}: one point per method; left is faster, up is more workspace."),
+    )
+}
+
+/// The variants of one family: a table of every statistic and, along the sweep axis, the
+/// coverage and μ matrices and a bar chart.
+fn family_section(
+    results: &Results,
+    robot: &str,
+    set: &str,
+    family: &FamilyRecord,
+    rows: &[&SummaryRecord],
+    ws_pct: f64,
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
+    doc.heading(3, format!("{} (`{}`)", family.title, family.name));
+    doc.para(family.summary.clone());
+    let table = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.label.clone(),
+                fmt(r.admissible_percent),
+                fmt(r.mean_mu),
+                charts::format_duration(r.median_ns),
+                charts::format_duration(r.p95_ns),
+                charts::format_duration(r.max_ns),
+                format!(
+                    "{} / {}",
+                    fmt_count(r.median_iterations),
+                    fmt_count(r.max_iterations)
+                ),
+                failures(r),
+            ]
+        })
+        .collect();
+    doc.table(
+        [
+            "variant",
+            "admissible %",
+            "mean μ",
+            "median time",
+            "p95 time",
+            "max time",
+            "iterations (median / max)",
+            "rows by status other than solved",
+        ]
+        .map(String::from)
+        .to_vec(),
+        table,
+    );
+    if let Some(axis) = &family.sweep {
+        sweep_tables(results, robot, set, family, axis, rows, ws_pct, doc)?;
+    }
+    Ok(())
+}
+
+/// Series of a sweep family (label → rows by sweep value) in first-appearance order, and the
+/// sorted sweep values.
+type Series<'a> = Vec<(&'a MethodRecord, Vec<(f64, &'a SummaryRecord)>)>;
+
+fn series_of<'a>(
+    m: &'a Manifest,
+    axis: &str,
+    rows: &[&'a SummaryRecord],
+) -> (Series<'a>, Vec<f64>) {
+    let mut series: Series<'a> = Vec::new();
+    let mut values = Vec::new();
+    for r in rows {
+        let Some(method) = m.method(&r.method) else {
+            continue;
         };
+        let Some(v) = method.params.get(axis).and_then(ParamRecord::as_number) else {
+            continue;
+        };
+        values.push(v);
+        match series.iter_mut().find(|s| s.0.series == method.series) {
+            Some(s) => s.1.push((v, r)),
+            None => series.push((method, vec![(v, r)])),
+        }
+    }
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    (series, values)
+}
+
+/// The row of `points` at sweep value `v`.
+fn find<'a>(points: &[(f64, &'a SummaryRecord)], v: f64) -> Option<&'a SummaryRecord> {
+    points.iter().find(|x| x.0 == v).map(|x| x.1)
+}
+
+fn sweep_tables(
+    results: &Results,
+    robot: &str,
+    set: &str,
+    family: &FamilyRecord,
+    axis: &str,
+    rows: &[&SummaryRecord],
+    ws_pct: f64,
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
+    let m = &results.manifest;
+    let has_paper = m.published.as_ref().is_some_and(|p| p.pose_set == set);
+    let ws_paper = m.published.as_ref().and_then(|p| p.static_workspace);
+    let (series, values) = series_of(m, axis, rows);
+    let mut header = vec!["series".to_string(), String::new(), "W_S".to_string()];
+    header.extend(
+        values
+            .iter()
+            .map(|v| format!("{axis} = {}", sweep_label(*v))),
+    );
+    let (mut coverage, mut balance) = (Vec::new(), Vec::new());
+    for (method, points) in &series {
+        let label = match series_label(m, method).filter(|_| has_paper) {
+            Some(l) => format!("{} ({l})", method.series),
+            None => method.series.clone(),
+        };
+        let published = |r: Option<&SummaryRecord>| {
+            r.filter(|_| has_paper)
+                .map_or((None, None), |r| published_of(m, &r.method))
+        };
+        let any_pct = values
+            .iter()
+            .any(|&v| published(find(points, v)).0.is_some());
+        let any_mu = values
+            .iter()
+            .any(|&v| published(find(points, v)).1.is_some());
         let mut ours = vec![label.clone(), "cablebench".into(), fmt(ws_pct)];
         let mut paper = vec![
-            String::new(),
-            "paper".into(),
-            ws_paper.filter(|_| has_paper).map_or("–".into(), fmt),
+            label.clone(),
+            "published".into(),
+            ws_paper.map_or("–".into(), fmt),
         ];
         let mut diff = vec![
             String::new(),
             "difference".into(),
-            ws_paper
-                .filter(|_| has_paper)
-                .map_or("–".into(), |v| fmt_diff(ws_pct - v)),
+            ws_paper.map_or("–".into(), |v| fmt_diff(ws_pct - v)),
         ];
-        let mut mu_ours = vec![label, "cablebench".into()];
-        let mut mu_paper = vec![String::new(), "paper".into()];
+        let mut mu_ours = vec![label.clone(), "cablebench".into()];
+        let mut mu_paper = vec![label, "published".into()];
         let mut mu_diff = vec![String::new(), "difference".into()];
-        let mut any_paper = false;
-        for &p in &norms {
-            let r = find(f, p);
-            let (pub_pct, pub_mu) = r.map_or((None, None), |r| {
-                if has_paper {
-                    published_of(results, &r.method)
-                } else {
-                    (None, None)
-                }
-            });
-            any_paper |= pub_pct.is_some() || pub_mu.is_some();
-            let pct = r.map_or(f64::NAN, |r| r.percent);
+        for &v in &values {
+            let r = find(points, v);
+            let (pub_pct, pub_mu) = published(r);
+            let pct = r.map_or(f64::NAN, |r| r.admissible_percent);
             let mu = r.map_or(f64::NAN, |r| r.mean_mu);
             ours.push(fmt(pct));
             paper.push(pub_pct.map_or("–".into(), fmt));
-            diff.push(pub_pct.map_or("–".into(), |v| fmt_diff(pct - v)));
+            diff.push(pub_pct.map_or("–".into(), |p| fmt_diff(pct - p)));
             mu_ours.push(fmt(mu));
             mu_paper.push(pub_mu.map_or("–".into(), fmt));
-            mu_diff.push(pub_mu.map_or("–".into(), |v| fmt_diff(mu - v)));
+            mu_diff.push(pub_mu.map_or("–".into(), |p| fmt_diff(mu - p)));
         }
-        if any_paper {
-            // The family name goes on the first of its three rows.
-            paper[0] = std::mem::take(&mut ours[0]);
-            mu_paper[0] = std::mem::take(&mut mu_ours[0]);
-            table.extend([paper, ours, diff]);
-            mu_table.extend([mu_paper, mu_ours, mu_diff]);
+        // Published rows only where the publication gives values; the label goes on the first
+        // row of the group.
+        if any_pct {
+            ours[0] = String::new();
+            coverage.extend([paper, ours, diff]);
         } else {
-            table.push(ours);
-            mu_table.push(mu_ours);
+            coverage.push(ours);
+        }
+        if any_mu {
+            mu_ours[0] = String::new();
+            balance.extend([mu_paper, mu_ours, mu_diff]);
+        } else {
+            balance.push(mu_ours);
         }
     }
-    blocks.push(Block::Heading(
-        3,
-        "Admissible percentage of the pose set (Tables 3–6)".into(),
-    ));
-    blocks.push(Block::Table {
-        header: header.clone(),
-        rows: table,
-    });
-    blocks.push(Block::Heading(
-        3,
-        "Force-distribution index μ (Table 7)".into(),
-    ));
-    blocks.push(Block::Para("μ = mean over the admissible poses of ‖f − f_mid‖_∞ (Eq. 14 on a uniform grid), in the force unit of the robot.".into()));
-    let mut mu_header = header.clone();
+    doc.heading(4, format!("Admissible percentage along {axis}"));
+    doc.table(header.clone(), coverage);
+    let mu_title = match figure_label(m, "mu").filter(|_| has_paper) {
+        Some(l) => format!("Force-distribution index μ along {axis} ({l})"),
+        None => format!("Force-distribution index μ along {axis}"),
+    };
+    doc.heading(4, mu_title);
+    doc.para("μ = mean over the admissible poses of ‖f − f_mid‖_∞ (uniform grid), in the force unit of the robot.");
+    let mut mu_header = header;
     mu_header.remove(2);
-    blocks.push(Block::Table {
-        header: mu_header,
-        rows: mu_table,
-    });
-    // Methods outside the p-norm families.
-    let others: Vec<&&SummaryRecord> = rows
+    doc.table(mu_header, balance);
+    let groups: Vec<String> = values.iter().map(|v| sweep_label(*v)).collect();
+    let bars: Vec<(String, Vec<Option<f64>>)> = series
         .iter()
-        .filter(|r| r.objective != "pnorm" && r.method != "static-workspace")
-        .collect();
-    if !others.is_empty() {
-        blocks.push(Block::Heading(3, "Other methods".into()));
-        let rows = others
-            .iter()
-            .map(|r| {
-                vec![
-                    format!("`{}`", r.method),
-                    fmt(r.percent),
-                    fmt(r.mean_mu),
-                    fmt(r.median_ns),
-                ]
-            })
-            .collect();
-        blocks.push(Block::Table {
-            header: vec![
-                "method".into(),
-                "admissible %".into(),
-                "μ".into(),
-                "median ns".into(),
-            ],
-            rows,
-        });
-    }
-    // Fig. 6.
-    let groups: Vec<String> = norms.iter().map(|p| norm_label(*p)).collect();
-    let series: Vec<(String, Vec<Option<f64>>)> = fams
-        .iter()
-        .map(|f| {
+        .map(|(method, points)| {
             (
-                f.label(),
-                norms
+                method.series.clone(),
+                values
                     .iter()
-                    .map(|&p| find(f, p).map(|r| r.percent))
+                    .map(|&v| find(points, v).map(|r| r.admissible_percent))
                     .collect(),
             )
         })
         .collect();
-    if !series.is_empty() {
-        let stem = format!("fig6-{robot}");
-        let png = out_dir.join(format!("{stem}.png"));
-        let title = format!("Admissible percentage of `{set}`, all methods ({robot})");
-        let svg = render_both!((1000, 520), &png, |root| charts::grouped_bars(
-            &root,
-            &title,
-            &groups,
-            &series,
-            Some((format!("W_S = {} %", fmt(ws_pct)), ws_pct)),
-            "admissible poses (%)"
-        ))
-        .map_err(|e| ReportError::Write {
-            path: png.clone(),
-            message: e,
-        })?;
-        add_figure(
-            out_dir,
-            &stem,
-            svg,
-            format!("Fig. 6 — {title}. The dashed line is the static workspace."),
-            blocks,
-            files,
-        )?;
-    }
-    // Timing.
-    blocks.push(Block::Heading(3, "Solver timing".into()));
-    blocks.push(Block::Para(format!(
-        "Wall time per solve on `{set}`, measured inside the run on {} with {} threads (the static-workspace test and every method of a pose share one factorization of W, timed separately). Shared machines are noisy: compare medians within one run.",
-        results.manifest["cpu"].as_str().unwrap_or("?"),
-        results.manifest["threads"]
-    )));
+    let stem = format!("sweep-{}-{robot}", family.name);
+    let title = format!("Admissible percentage of {set} along {axis} ({robot})");
+    let reference = (!ws_pct.is_nan()).then(|| (format!("W_S = {} %", fmt(ws_pct)), ws_pct));
+    let png = doc.png_path(&stem);
+    let svg = render_both!((1000, 520), &png, |root| charts::grouped_bars(
+        &root,
+        &title,
+        &groups,
+        &bars,
+        reference.clone(),
+        "admissible poses (%)",
+        axis
+    ));
+    let caption = match figure_label(m, "coverage").filter(|_| has_paper) {
+        Some(l) => format!("{l} — {title}. The dashed line is the static workspace."),
+        None => format!("{title}. The dashed line is the static workspace."),
+    };
+    doc.figure(&stem, svg, caption)
+}
+
+fn timing(
+    results: &Results,
+    robot: &str,
+    set: &str,
+    rows: &[&SummaryRecord],
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
+    doc.heading(3, "Solver timing");
+    doc.para(format!(
+        "Wall time per solve on `{set}`, measured inside the run on {} with {} threads (the static-workspace test and every method of a pose share one factorization of W, timed separately; median and p95 from a histogram within {:.1} %). Shared machines are noisy: compare medians within one run.",
+        results.manifest.cpu,
+        results.manifest.threads,
+        100.0 * cablebench_results::TIME_QUANTILE_RELATIVE_ERROR
+    ));
     let timing_rows: Vec<Vec<String>> = rows
         .iter()
         .map(|r| {
             vec![
                 format!("`{}`", r.method),
-                r.solver.clone(),
-                format!("{:.0}", r.median_ns),
-                format!("{:.0}", r.p95_ns),
+                fmt_count(r.median_ns),
+                fmt_count(r.p95_ns),
+                fmt_count(r.max_ns),
                 if r.median_ns > 0.0 {
                     format!("{:.0}", 1e9 / r.median_ns)
                 } else {
@@ -379,70 +644,63 @@ fn section_for_robot(
             ]
         })
         .collect();
-    blocks.push(Block::Table {
-        header: vec![
-            "method".into(),
-            "solver".into(),
-            "median ns".into(),
-            "p95 ns".into(),
-            "solves/s (median)".into(),
-        ],
-        rows: timing_rows,
-    });
+    doc.table(
+        [
+            "method",
+            "median ns",
+            "p95 ns",
+            "max ns",
+            "solves/s (median)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        timing_rows,
+    );
     let bars: Vec<(String, f64, f64)> = rows
         .iter()
         .map(|r| (r.method.clone(), r.median_ns, r.p95_ns))
         .collect();
     let stem = format!("timing-{robot}");
-    let png = out_dir.join(format!("{stem}.png"));
     let height = 90 + 18 * bars.len() as u32;
     let title = format!("Time per solve ({robot}, {set})");
-    let svg = render_both!((1000, height), &png, |root| charts::timing_bars(
-        &root, &title, &bars
-    ))
-    .map_err(|e| ReportError::Write {
-        path: png.clone(),
-        message: e,
-    })?;
-    add_figure(
-        out_dir,
+    let png = doc.png_path(&stem);
+    let svg = render_both!((1000, height), &png, |root| {
+        charts::timing_bars(&root, &title, &bars)
+    });
+    doc.figure(
         &stem,
         svg,
         format!("{title}: median (bar) and p95 (tick), log scale."),
-        blocks,
-        files,
-    )?;
-    Ok(())
+    )
 }
 
-fn pose_set_overview(results: &Results, blocks: &mut Vec<Block>) {
+fn pose_set_overview(results: &Results, doc: &mut Doc) {
+    let m = &results.manifest;
+    let Some(workspace) = m.workspace_method() else {
+        return;
+    };
     let rows: Vec<Vec<String>> = results
         .summary
         .iter()
-        .filter(|r| r.method == "static-workspace")
+        .filter(|r| r.method == workspace.id)
         .map(|r| {
-            let info = results.manifest["pose_sets"]
-                .as_array()
-                .and_then(|s| s.iter().find(|p| p["name"] == r.pose_set.as_str()))
-                .cloned()
-                .unwrap_or_default();
+            let info = m.pose_sets.iter().find(|p| p.name == r.pose_set);
             vec![
                 format!("`{}`", r.robot),
                 format!("`{}`", r.pose_set),
-                info["kind"].as_str().unwrap_or("?").to_string(),
-                info["convention"].as_str().unwrap_or("–").to_string(),
-                info["step"].as_f64().map_or("–".into(), |s| format!("{s}")),
+                info.map_or("?".into(), |i| i.kind.clone()),
+                info.and_then(|i| i.convention.clone())
+                    .unwrap_or_else(|| "–".into()),
+                info.and_then(|i| i.step)
+                    .map_or("–".into(), |s| format!("{s}")),
                 r.poses.to_string(),
-                fmt(r.percent),
+                fmt(r.admissible_percent),
             ]
         })
         .collect();
-    blocks.push(Block::Heading(
-        2,
-        "Static workspace by robot and pose set".into(),
-    ));
-    blocks.push(Block::Table {
-        header: [
+    doc.heading(2, "Static workspace by robot and pose set");
+    doc.table(
+        [
             "robot",
             "pose set",
             "kind",
@@ -454,23 +712,26 @@ fn pose_set_overview(results: &Results, blocks: &mut Vec<Block>) {
         .map(String::from)
         .to_vec(),
         rows,
-    });
+    );
 }
 
-fn discrepancy(results: &Results, set: Option<&str>, blocks: &mut Vec<Block>) {
-    let published = &results.manifest["published"];
-    let Some(source) = published["source"].as_str() else {
+fn discrepancy(results: &Results, set: &str, doc: &mut Doc) {
+    let m = &results.manifest;
+    let Some(published) = &m.published else {
         return;
     };
-    let set = set.unwrap_or("");
-    blocks.push(Block::Heading(2, "Reproduced and not reproduced".into()));
-    let ws = results
-        .summary
-        .iter()
-        .find(|r| r.method == "static-workspace" && r.pose_set == set)
-        .map_or(f64::NAN, |r| r.percent);
-    let mut text = format!("Published values: {source}. ");
-    if let Some(paper) = published["static_workspace"].as_f64() {
+    doc.heading(2, "Reproduced and not reproduced");
+    let ws = m
+        .workspace_method()
+        .and_then(|w| {
+            results
+                .summary
+                .iter()
+                .find(|r| r.method == w.id && r.pose_set == set)
+        })
+        .map_or(f64::NAN, |r| r.admissible_percent);
+    let mut text = format!("Published values: {}. ", published.source);
+    if let Some(paper) = published.static_workspace {
         let _ = write!(
             text,
             "The static workspace is {} % here against {} % published ({} percentage points). ",
@@ -479,29 +740,22 @@ fn discrepancy(results: &Results, set: Option<&str>, blocks: &mut Vec<Block>) {
             fmt_diff(ws - paper)
         );
     }
-    let mut within = 0;
-    let mut total = 0;
+    let (mut within, mut total, mut mu_within, mut mu_total) = (0, 0, 0, 0);
     let mut worst: Vec<(f64, String)> = Vec::new();
-    let mut mu_within = 0;
-    let mut mu_total = 0;
     for r in results.summary.iter().filter(|r| r.pose_set == set) {
-        let (pct, mu) = published_of(results, &r.method);
+        let (pct, mu) = published_of(m, &r.method);
         if let Some(p) = pct {
             total += 1;
-            let d = r.percent - p;
-            if d.abs() <= 1.0 {
-                within += 1;
-            }
+            let d = r.admissible_percent - p;
+            within += (d.abs() <= 1.0) as usize;
             worst.push((
                 d.abs(),
-                format!("`{}` {} vs {}", r.method, fmt(r.percent), fmt(p)),
+                format!("`{}` {} vs {}", r.method, fmt(r.admissible_percent), fmt(p)),
             ));
         }
-        if let Some(m) = mu {
+        if let Some(p) = mu {
             mu_total += 1;
-            if (r.mean_mu - m).abs() <= 0.5 {
-                mu_within += 1;
-            }
+            mu_within += ((r.mean_mu - p).abs() <= 0.5) as usize;
         }
     }
     worst.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -510,65 +764,111 @@ fn discrepancy(results: &Results, set: Option<&str>, blocks: &mut Vec<Block>) {
         "{within} of {total} published percentages are reproduced within 1 percentage point, and {mu_within} of {mu_total} published μ within 0.5. Largest percentage gaps: {}.",
         worst.iter().take(3).map(|w| w.1.clone()).collect::<Vec<_>>().join("; ")
     );
-    blocks.push(Block::Para(text));
+    doc.para(text);
 }
 
-fn slices(
-    results: &Results,
-    out_dir: &Path,
-    blocks: &mut Vec<Block>,
-    files: &mut Vec<String>,
-) -> Result<(), ReportError> {
+/// Panels of one slice figure: (panel title, method id).
+type Panels = Vec<(String, String)>;
+
+/// The slice figures of one family: (series label, stem suffix, panels).
+fn slice_groups(
+    m: &Manifest,
+    family: &FamilyRecord,
+    robot: &str,
+    set: &str,
+    summary: &[SummaryRecord],
+) -> Vec<(String, String, Panels)> {
+    let rows: Vec<&SummaryRecord> = summary
+        .iter()
+        .filter(|r| r.family == family.name && r.robot == robot && r.pose_set == set && applies(r))
+        .collect();
+    match &family.sweep {
+        Some(axis) => {
+            let (series, _) = series_of(m, axis, &rows);
+            series
+                .into_iter()
+                .map(|(method, mut points)| {
+                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    let panels = points
+                        .iter()
+                        .map(|(v, r)| (format!("{axis} = {}", sweep_label(*v)), r.method.clone()))
+                        .collect();
+                    // The stem names the series by its first method's id without the sweep part.
+                    let suffix = method
+                        .params
+                        .iter()
+                        .filter(|(k, _)| k.as_str() != axis)
+                        .map(|(_, v)| match v {
+                            ParamRecord::Number(x) => sweep_label(*x),
+                            ParamRecord::Text(t) => t.clone(),
+                        })
+                        .collect::<Vec<_>>()
+                        .join("-");
+                    (method.series.clone(), suffix, panels)
+                })
+                .collect()
+        }
+        None => {
+            let panels: Panels = rows
+                .iter()
+                .map(|r| (r.label.clone(), r.method.clone()))
+                .collect();
+            vec![(family.title.clone(), String::new(), panels)]
+        }
+    }
+}
+
+fn slices(results: &Results, doc: &mut Doc) -> Result<(), ReportError> {
     if results.slices.is_empty() {
         return Ok(());
     }
-    blocks.push(Block::Heading(2, "Workspace slices (Figs. 3–5)".into()));
-    // Families and norms from the summary, so slices follow the same grouping as the tables.
-    let mut by_family: BTreeMap<Family, Vec<(f64, String)>> = BTreeMap::new();
-    for r in &results.summary {
-        if r.objective == "pnorm" && results.slices.first().is_some_and(|s| s.name == r.pose_set) {
-            by_family
-                .entry(Family::of(r))
-                .or_default()
-                .push((r.p, r.method.clone()));
-        }
+    let m = &results.manifest;
+    match figure_label(m, "slices") {
+        Some(l) => doc.heading(2, format!("Workspace slices ({l})")),
+        None => doc.heading(2, "Workspace slices"),
     }
-    let mut fams: Vec<(Family, Vec<(f64, String)>)> = by_family.into_iter().collect();
-    fams.sort_by_key(|(f, _)| {
-        (
-            f.solver.clone(),
-            f.reference != "zero",
-            f.reference.clone(),
-            f.constraint != "none",
-            f.constraint.clone(),
-        )
-    });
     for slice in &results.slices {
-        let step = slice.xs.get(1).map_or(0.0, |x1| x1 - slice.xs[0]);
-        blocks.push(Block::Para(format!("Slice `{}` of robot `{}` at z = {} m, {} × {} poses ({:.0} mm step). Yellow: admissible with the method; light blue: inside W_S but not admissible; dark blue: outside W_S.", slice.name, slice.robot, slice.z, slice.xs.len(), slice.ys.len(), step * 1000.0)));
-        for (fam, methods) in &fams {
-            let mut methods = methods.clone();
-            methods.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let panels: Vec<(String, String)> = methods
-                .iter()
-                .map(|(p, id)| (format!("{}-norm", norm_label(*p)), id.clone()))
+        slice_figures(results, slice, doc)?;
+    }
+    Ok(())
+}
+
+fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<(), ReportError> {
+    let m = &results.manifest;
+    let step = slice.xs.get(1).map_or(0.0, |x1| x1 - slice.xs[0]);
+    doc.para(format!("Slice `{}` of robot `{}` at z = {} m, {} × {} poses ({:.0} mm step). Yellow: admissible with the method; light blue: inside W_S but not admissible; dark blue: outside W_S.", slice.name, slice.robot, slice.z, slice.xs.len(), slice.ys.len(), step * 1000.0));
+    let rows: Vec<&SummaryRecord> = results
+        .summary
+        .iter()
+        .filter(|r| r.robot == slice.robot && r.pose_set == slice.name && applies(r))
+        .collect();
+    for family in families_of(m, &rows) {
+        for (label, suffix, panels) in
+            slice_groups(m, family, &slice.robot, &slice.name, &results.summary)
+        {
+            let panels: Panels = panels
+                .into_iter()
+                .filter(|p| slice.admissible.contains_key(&p.1))
                 .collect();
+            if panels.is_empty() {
+                continue;
+            }
             let columns = 4;
-            let rows = panels.len().div_ceil(columns) as u32;
-            let stem = format!(
-                "slice-{}-{}-{}-{}-{}",
-                slice.robot, slice.name, fam.constraint, fam.reference, fam.solver
-            );
-            let png = out_dir.join(format!("{stem}.png"));
-            let title = format!("{} — z = {} m ({})", fam.label(), slice.z, slice.robot);
-            let svg = render_both!((1200, 90 + 170 * rows), &png, |root| charts::slice_panels(
-                &root, &title, slice, &panels, columns
-            ))
-            .map_err(|e| ReportError::Write {
-                path: png.clone(),
-                message: e,
-            })?;
-            add_figure(out_dir, &stem, svg, title, blocks, files)?;
+            let grid_rows = panels.len().div_ceil(columns) as u32;
+            let stem = if suffix.is_empty() {
+                format!("slice-{}-{}-{}", slice.robot, slice.name, family.name)
+            } else {
+                format!(
+                    "slice-{}-{}-{}-{suffix}",
+                    slice.robot, slice.name, family.name
+                )
+            };
+            let title = format!("{label} — z = {} m ({})", slice.z, slice.robot);
+            let png = doc.png_path(&stem);
+            let svg = render_both!((1200, 90 + 170 * grid_rows), &png, |root| {
+                charts::slice_panels(&root, &title, slice, &panels, columns)
+            });
+            doc.figure(&stem, svg, title)?;
         }
     }
     Ok(())

@@ -31,7 +31,7 @@ fn report_matches_the_committed_expected_report() {
     assert!(bless || compared >= 4, "compared {compared} files");
     let readme = std::fs::read_to_string(expected.join("README.md")).unwrap();
     // The fixture's published values and discussion reach the report.
-    assert!(readme.contains("| paper | 70.00 | 60.00"), "{readme}");
+    assert!(readme.contains("| published | 70.00 | 60.00"), "{readme}");
     assert!(readme.contains("A fixed paragraph"));
     assert!(readme.contains("`barycenter`"));
 }

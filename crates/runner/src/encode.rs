@@ -12,43 +12,50 @@
 //!   solves, and only the finished bytes are written in order.
 //!
 //! The file reads as the plain schema of [`poses_schema`]: strings are strings, not
-//! categoricals.
+//! categoricals. [`write_frame`] writes `summary.parquet` the same way (oldest Arrow types,
+//! full statistics).
 
 use crate::execute::{Batch, RowStatus};
-use polars::prelude::{CompatLevel, DataType, Field, Schema, SchemaExt};
-use polars_arrow::array::{Array, BooleanArray, DictionaryArray, PrimitiveArray, Utf8ViewArray};
+use cablebench_results::poses as col;
+use polars::prelude::{CompatLevel, DataFrame, DataType, Field, Schema, SchemaExt};
+use polars_arrow::array::{Array, BooleanArray, DictionaryArray, PrimitiveArray, Utf8Array};
+use polars_arrow::bitmap::Bitmap;
 use polars_arrow::datatypes::{ArrowDataType, IntegerType};
 use polars_parquet::write::{
-    array_to_columns, compress, fallible_streaming_iterator, to_parquet_type, CompressedPage,
-    CompressionOptions, DynIter, DynStreamingIterator, Encoding, FileWriter, ParquetType,
-    StatisticsOptions, Version, WriteOptions,
+    array_to_columns, compress, fallible_streaming_iterator, row_group_iter, to_parquet_type,
+    CompressedPage, CompressionOptions, DynIter, DynStreamingIterator, Encoding, FileWriter,
+    ParquetType, StatisticsOptions, Version, WriteOptions,
 };
 use rayon::prelude::*;
 use std::io::Write;
 
-/// The schema of `poses.parquet` for a plan whose widest robot has `width` cables. Method
-/// parameters are not repeated per row: they are one join (on `method`) away in
-/// `summary.parquet`.
-pub fn poses_schema(width: usize) -> Schema {
+/// The schema of `poses.parquet` (documented in `cablebench_results`) for a plan whose widest
+/// robot has `width` cables and whose families declare the extra outputs `outputs`. Method
+/// parameters are not repeated per row: they are in the manifest and in `summary.parquet`.
+pub fn poses_schema(width: usize, outputs: &[&str]) -> Schema {
     let mut fields = vec![
-        Field::new("pose_id".into(), DataType::UInt32),
-        Field::new("robot".into(), DataType::String),
-        Field::new("pose_set".into(), DataType::String),
+        Field::new(col::POSE_ID.into(), DataType::UInt32),
+        Field::new(col::ROBOT.into(), DataType::String),
+        Field::new(col::POSE_SET.into(), DataType::String),
     ];
-    for name in ["x", "y", "z", "roll", "pitch", "yaw"] {
+    for name in col::COORDINATES {
         fields.push(Field::new(name.into(), DataType::Float64));
     }
     fields.extend([
-        Field::new("method".into(), DataType::String),
-        Field::new("status".into(), DataType::String),
-        Field::new("admissible".into(), DataType::Boolean),
-        Field::new("mu".into(), DataType::Float64),
-        Field::new("residual".into(), DataType::Float64),
-        Field::new("iterations".into(), DataType::UInt32),
-        Field::new("time_ns".into(), DataType::UInt64),
+        Field::new(col::METHOD.into(), DataType::String),
+        Field::new(col::STATUS.into(), DataType::String),
+        Field::new(col::ADMISSIBLE.into(), DataType::Boolean),
+        Field::new(col::MU.into(), DataType::Float64),
+        Field::new(col::RESIDUAL.into(), DataType::Float64),
+        Field::new(col::ITERATIONS.into(), DataType::UInt32),
+        Field::new(col::TIME_NS.into(), DataType::UInt64),
     ]);
-    fields
-        .extend((1..=width).map(|c| Field::new(format!("tension_{c}").into(), DataType::Float64)));
+    fields.extend((1..=width).map(|c| Field::new(col::tension(c).into(), DataType::Float64)));
+    fields.extend(
+        outputs
+            .iter()
+            .map(|name| Field::new((*name).into(), DataType::Float64)),
+    );
     Schema::from_iter(fields)
 }
 
@@ -67,37 +74,32 @@ pub struct PosesWriter<W: Write> {
     fields: Vec<ParquetType>,
     options: WriteOptions,
     width: usize,
-    methods: Utf8ViewArray,
-    statuses: Utf8ViewArray,
+    outputs: usize,
+    methods: Utf8Array<i64>,
+    statuses: Utf8Array<i64>,
 }
 
 impl<W: Write> PosesWriter<W> {
-    /// A writer for robots of up to `width` cables and the result-file method ids `ids` (row
-    /// `r` of a batch holds method `ids[r % ids.len()]`).
-    pub fn new(sink: W, width: usize, ids: &[String]) -> Result<Self, String> {
+    /// A writer for robots of up to `width` cables, the result-file method ids `ids` (row
+    /// `r` of a batch holds method `ids[r % ids.len()]`) and the extra output columns `outputs`.
+    pub fn new(sink: W, width: usize, ids: &[String], outputs: &[&str]) -> Result<Self, String> {
         let text = |e: polars::prelude::PolarsError| e.to_string();
-        // The Arrow form polars itself reads back: strings are Utf8View.
-        let schema = poses_schema(width).to_arrow(CompatLevel::newest());
+        // The oldest Arrow form: strings are (large) UTF-8, which every reader's compute kernels
+        // take. Utf8View (polars' newest form) reads back in pyarrow as `string_view`, which its
+        // comparison kernels and dataset filters reject.
+        let schema = poses_schema(width, outputs).to_arrow(CompatLevel::oldest());
         let fields = schema
             .iter_values()
             .map(to_parquet_type)
             .collect::<Result<Vec<_>, _>>()
             .map_err(text)?;
-        let options = WriteOptions {
-            // Null counts only: min/max statistics cost about a quarter of the encoding time
-            // and would only let readers skip row groups by pose set.
-            statistics: StatisticsOptions {
-                min_value: false,
-                max_value: false,
-                distinct_count: false,
-                null_count: true,
-                binary_statistics_truncate_length: None,
-            },
-            version: Version::V1,
-            // LZ4: a fraction of zstd's time, about 3x smaller than uncompressed here.
-            compression: CompressionOptions::Lz4Raw,
-            data_page_size: None,
-        };
+        // Full min/max statistics. Null counts alone are not an option with this writer: its
+        // page index then marks every page as all-null (a page without a min value is a "null
+        // page"), and readers that trust the page index (DuckDB) skip every page under any
+        // filter and return nothing. Min/max also let readers skip row groups by pose set,
+        // pose id or coordinates. LZ4: a fraction of zstd's time, about 3x smaller than
+        // uncompressed here.
+        let options = write_options();
         let file = FileWriter::try_new(sink, schema, options).map_err(text)?;
         let statuses: Vec<&str> = (0..RowStatus::COUNT)
             .map(|i| RowStatus::from_index(i).expect("dense index").as_str())
@@ -107,8 +109,9 @@ impl<W: Write> PosesWriter<W> {
             fields,
             options,
             width,
-            methods: Utf8ViewArray::from_slice_values(ids),
-            statuses: Utf8ViewArray::from_slice_values(statuses),
+            outputs: outputs.len(),
+            methods: Utf8Array::<i64>::from_slice(ids),
+            statuses: Utf8Array::<i64>::from_slice(statuses),
         })
     }
 
@@ -181,12 +184,15 @@ impl<W: Write> PosesWriter<W> {
         let pose_keys = keys(&|r| (r / count) as u32);
         let per_pose =
             |values: Vec<f64>| dictionary(&pose_keys, PrimitiveArray::from_vec(values).boxed());
-        let text = |keys: &PrimitiveArray<u32>, values: &Utf8ViewArray| {
+        let text = |keys: &PrimitiveArray<u32>, values: &Utf8Array<i64>| {
             dictionary(keys, values.clone().boxed())
         };
         let zeros = keys(&|_| 0);
-        let single = |value: &str| text(&zeros, &Utf8ViewArray::from_slice_values([value]));
+        let single = |value: &str| text(&zeros, &Utf8Array::<i64>::from_slice([value]));
         let plain = |array: Box<dyn Array>| (array, Encoding::Plain);
+        // Missing values (no tensions, no μ) are Parquet NULLs, not NaN: SQL aggregates skip
+        // NULLs, while one NaN turns an `avg` into NaN.
+        let nullable = |values: Vec<f64>| plain(nan_as_null(values).boxed());
         let ids: Vec<u32> = (0..batch.poses.len())
             .map(|i| (batch.first_pose + i) as u32)
             .collect();
@@ -211,8 +217,8 @@ impl<W: Write> PosesWriter<W> {
         ];
         let tensions = batch.rows.tensions;
         out.extend([
-            plain(PrimitiveArray::from_vec(batch.rows.mu).boxed()),
-            plain(PrimitiveArray::from_vec(batch.rows.residual).boxed()),
+            nullable(batch.rows.mu),
+            nullable(batch.rows.residual),
             plain(PrimitiveArray::from_vec(batch.rows.iterations).boxed()),
             plain(PrimitiveArray::from_vec(batch.rows.time_ns).boxed()),
         ]);
@@ -222,8 +228,65 @@ impl<W: Write> PosesWriter<W> {
             } else {
                 vec![f64::NAN; n_rows]
             };
-            out.push(plain(PrimitiveArray::from_vec(values).boxed()));
+            out.push(nullable(values));
+        }
+        let outputs = batch.rows.outputs;
+        for k in 0..self.outputs {
+            let values = outputs
+                .chunks_exact(self.outputs)
+                .map(|row| row[k])
+                .collect();
+            out.push(nullable(values));
         }
         Ok(out)
     }
+}
+
+/// The write options of every result file: full min/max statistics (see [`PosesWriter::new`]),
+/// Parquet format 1, LZ4.
+fn write_options() -> WriteOptions {
+    WriteOptions {
+        statistics: StatisticsOptions {
+            min_value: true,
+            max_value: true,
+            distinct_count: false,
+            null_count: true,
+            binary_statistics_truncate_length: None,
+        },
+        version: Version::V1,
+        compression: CompressionOptions::Lz4Raw,
+        data_page_size: None,
+    }
+}
+
+/// Writes a small table (the summary) with the oldest Arrow types and full statistics, one row
+/// group per chunk.
+pub fn write_frame<W: Write>(df: &DataFrame, sink: W) -> Result<W, String> {
+    let text = |e: polars::prelude::PolarsError| e.to_string();
+    let schema = df.schema().to_arrow(CompatLevel::oldest());
+    let fields = schema
+        .iter_values()
+        .map(to_parquet_type)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(text)?;
+    let options = write_options();
+    let encodings: Vec<Vec<Encoding>> = fields.iter().map(|_| vec![Encoding::Plain]).collect();
+    let mut file = FileWriter::try_new(sink, schema, options).map_err(text)?;
+    for chunk in df.iter_chunks(CompatLevel::oldest(), false) {
+        let rows = chunk.len() as u64;
+        let columns = row_group_iter(chunk, encodings.clone().into(), fields.clone(), options);
+        file.write(rows, columns).map_err(text)?;
+    }
+    file.end(None).map_err(text)?;
+    Ok(file.into_inner())
+}
+
+/// `values` as an Arrow array in which NaN entries are nulls (no validity buffer when none is).
+fn nan_as_null(values: Vec<f64>) -> PrimitiveArray<f64> {
+    let array = PrimitiveArray::from_vec(values);
+    if !array.values().iter().any(|v| v.is_nan()) {
+        return array;
+    }
+    let valid: Bitmap = array.values().iter().map(|v| !v.is_nan()).collect();
+    array.with_validity(Some(valid))
 }

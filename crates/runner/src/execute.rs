@@ -3,7 +3,9 @@
 use crate::progress::Progress;
 use cablebench_experiment::Plan;
 use cablebench_model::{required_wrench, wrench_matrix, Pose, Robot};
-use cablebench_tda::{assess, static_workspace, FeasibilityPath, Problem, Solution, Status};
+use cablebench_tda::{
+    assess, static_workspace, FeasibilityPath, OutputInfo, Problem, Solution, Status,
+};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -75,10 +77,54 @@ pub struct Rows {
     pub time_ns: Vec<u64>,
     /// `cables` tensions per row (NaN where a row has none).
     pub tensions: Vec<f64>,
+    /// [`OutputLayout::names`]`.len()` declared outputs per row (NaN where a row has none).
+    pub outputs: Vec<f64>,
+}
+
+/// The union of the extra per-pose outputs the plan's families declare (one `poses.parquet`
+/// column each, by name), and where each method's outputs go in it.
+#[derive(Debug, Clone, Default)]
+pub struct OutputLayout {
+    /// The output columns, in order of first declaration.
+    pub names: Vec<&'static OutputInfo>,
+    /// Per plan method, the column of each of its family's outputs.
+    positions: Vec<Vec<usize>>,
+}
+
+impl OutputLayout {
+    /// The layout of `plan`'s methods.
+    pub fn of(plan: &Plan) -> OutputLayout {
+        let mut layout = OutputLayout::default();
+        for method in &plan.methods {
+            let mut positions = Vec::new();
+            for info in method.meta().family.outputs {
+                let k = match layout.names.iter().position(|o| o.name == info.name) {
+                    Some(k) => k,
+                    None => {
+                        layout.names.push(info);
+                        layout.names.len() - 1
+                    }
+                };
+                positions.push(k);
+            }
+            layout.positions.push(positions);
+        }
+        layout
+    }
+
+    /// Number of output columns.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Whether the plan declares none.
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
 }
 
 impl Rows {
-    fn with_capacity(rows: usize, cables: usize) -> Rows {
+    fn with_capacity(rows: usize, cables: usize, outputs: usize) -> Rows {
         Rows {
             status: Vec::with_capacity(rows),
             admissible: Vec::with_capacity(rows),
@@ -87,6 +133,7 @@ impl Rows {
             iterations: Vec::with_capacity(rows),
             time_ns: Vec::with_capacity(rows),
             tensions: Vec::with_capacity(rows * cables),
+            outputs: Vec::with_capacity(rows * outputs),
         }
     }
 
@@ -108,6 +155,7 @@ impl Rows {
         self.iterations.extend_from_slice(&other.iterations);
         self.time_ns.extend_from_slice(&other.time_ns);
         self.tensions.extend_from_slice(&other.tensions);
+        self.outputs.extend_from_slice(&other.outputs);
     }
 
     fn push(
@@ -132,6 +180,8 @@ impl Rows {
 /// reused across poses.
 fn solve_pose(
     plan: &Plan,
+    layout: &OutputLayout,
+    supported: &[bool],
     robot: &Robot,
     pose: &Pose,
     out: &mut Rows,
@@ -139,7 +189,11 @@ fn solve_pose(
 ) {
     let n = robot.cable_count();
     let count = plan.methods.len() + 1;
-    let nan_tensions = |out: &mut Rows| out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
+    let width = layout.len();
+    let nan_tensions = |out: &mut Rows| {
+        out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
+        out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
+    };
     let problem = wrench_matrix(robot, pose).ok().and_then(|w| {
         Problem::new(
             w,
@@ -170,7 +224,13 @@ fn solve_pose(
     };
     let time_ns = lap();
     solved.clear();
-    for method in &plan.methods {
+    for (method, &runs) in plan.methods.iter().zip(supported) {
+        if !runs {
+            // Restart the clock so the next method's time excludes this row.
+            lap();
+            solved.push((Solution::failed(n, Status::Unsupported, 0), 0));
+            continue;
+        }
         let s = method.solve(&problem);
         // Sub-results reused from an earlier method of this pose count as if recomputed, so
         // the time is that of the method on its own.
@@ -186,7 +246,7 @@ fn solve_pose(
         time_ns,
     );
     nan_tensions(out);
-    for (s, time_ns) in solved.drain(..) {
+    for (k, (s, time_ns)) in solved.drain(..).enumerate() {
         let quality = assess(&problem, &s);
         out.push(
             RowStatus::Solver(s.status),
@@ -199,7 +259,12 @@ fn solve_pose(
         if s.tensions.len() == n {
             out.tensions.extend_from_slice(s.tensions.as_slice());
         } else {
-            nan_tensions(out);
+            out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
+        }
+        let start = out.outputs.len();
+        out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
+        for (&column, &value) in layout.positions[k].iter().zip(&s.outputs) {
+            out.outputs[start + column] = value;
         }
     }
 }
@@ -243,25 +308,42 @@ pub fn execute_batches<'p, E>(
 ) -> Result<(), E> {
     let progress = Progress::start(plan.pose_count(), show_progress);
     let count = plan.methods.len() + 1;
+    let layout = &OutputLayout::of(plan);
+    let width = layout.len();
     for r in &plan.robots {
         let cables = r.robot.cable_count();
+        // Methods that do not apply to this robot are not called: their rows say `unsupported`.
+        let supported: Vec<bool> = plan
+            .methods
+            .iter()
+            .map(|m| m.supports(cables).is_ok())
+            .collect();
+        let supported = &supported;
         for set in &plan.pose_sets {
             for (b, poses) in set.poses.chunks(batch_poses.max(1)).enumerate() {
                 let chunks: Vec<Rows> = pool.install(|| {
                     poses
                         .par_chunks(CHUNK_POSES)
                         .map(|poses| {
-                            let mut rows = Rows::with_capacity(poses.len() * count, cables);
+                            let mut rows = Rows::with_capacity(poses.len() * count, cables, width);
                             let mut solved = Vec::with_capacity(plan.methods.len());
                             for pose in poses {
-                                solve_pose(plan, &r.robot, pose, &mut rows, &mut solved);
+                                solve_pose(
+                                    plan,
+                                    layout,
+                                    supported,
+                                    &r.robot,
+                                    pose,
+                                    &mut rows,
+                                    &mut solved,
+                                );
                                 progress.tick();
                             }
                             rows
                         })
                         .collect()
                 });
-                let mut rows = Rows::with_capacity(poses.len() * count, cables);
+                let mut rows = Rows::with_capacity(poses.len() * count, cables, width);
                 for chunk in chunks {
                     rows.append(chunk);
                 }

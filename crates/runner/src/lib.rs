@@ -6,12 +6,16 @@ mod encode;
 mod execute;
 mod manifest;
 mod progress;
+mod summary;
 mod write;
 
+pub use cablebench_results::Manifest;
 pub use encode::poses_schema;
-pub use execute::{execute_batches, method_ids, Batch, RowStatus, Rows, STATIC_WORKSPACE};
-pub use manifest::{Manifest, PoseSetInfo, PublishedInfo};
-pub use write::{run, thread_pool, RunOptions, SummaryRow, DEFAULT_BATCH_POSES};
+pub use execute::{
+    execute_batches, method_ids, Batch, OutputLayout, RowStatus, Rows, STATIC_WORKSPACE,
+};
+pub use summary::{LogHistogram, WORKSPACE_FAMILY};
+pub use write::{run, thread_pool, RunOptions, DEFAULT_BATCH_POSES};
 
 use std::path::PathBuf;
 use thiserror::Error;

@@ -1,84 +1,156 @@
 //! `manifest.json`: what was run, on what, by which code.
 
-use serde::Serialize;
+use crate::execute::RowStatus;
+use crate::summary::WORKSPACE_FAMILY;
+use cablebench_experiment::{Plan, PoseSetKind};
+use cablebench_results::{
+    FamilyRecord, MethodRecord, OutputRecord, ParamRecord, ParamSpecRecord, PoseSetInfo,
+    PublishedInfo, Role, SeriesLabel,
+};
+use cablebench_tda::{FamilySpec, ParamKind, ParamValue};
 use sha2::{Digest, Sha256};
 use std::time::{SystemTime, UNIX_EPOCH};
 
-/// The provenance record written next to the Parquet files.
-#[derive(Debug, Clone, Serialize)]
-pub struct Manifest {
-    /// Experiment name.
-    pub experiment: String,
-    /// Path of the experiment file as given.
-    pub experiment_file: String,
-    /// SHA-256 of the experiment file's bytes.
-    pub experiment_sha256: String,
-    /// The experiment file's text.
-    pub experiment_text: String,
-    /// `git rev-parse HEAD` of the working directory, if any.
-    pub git_commit: Option<String>,
-    /// cablebench version.
-    pub cablebench_version: String,
-    /// Host name.
-    pub host: String,
-    /// CPU model.
-    pub cpu: String,
-    /// Worker threads.
-    pub threads: usize,
-    /// Start, UTC, RFC 3339.
-    pub started: String,
-    /// End, UTC, RFC 3339.
-    pub finished: String,
-    /// Wall time from the start of solving until the last pose is solved, seconds (Parquet
-    /// encoding of earlier batches overlaps it).
-    pub solve_seconds: f64,
-    /// Wall time from the last solve until `poses.parquet` and `summary.parquet` are written,
-    /// seconds: the run stage took `solve_seconds + write_seconds`.
-    pub write_seconds: f64,
-    /// Total poses.
-    pub poses: usize,
-    /// Methods including the static-workspace test.
-    pub methods: usize,
-    /// Rows of poses.parquet.
-    pub rows: usize,
-    /// Admissibility tolerance.
-    pub tolerance: f64,
-    /// The pose sets, for reports (slices are drawn as workspace figures).
-    pub pose_sets: Vec<PoseSetInfo>,
-    /// Published reference values declared by the experiment.
-    pub published: Option<PublishedInfo>,
-    /// The experiment's discussion text, for the report.
-    pub discussion: Option<String>,
+fn param_record(v: &ParamValue) -> ParamRecord {
+    match v {
+        ParamValue::Number(x) if x.is_finite() => ParamRecord::Number(*x),
+        other => ParamRecord::Text(other.to_id_text()),
+    }
 }
 
-/// A pose set as recorded in the manifest.
-#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
-pub struct PoseSetInfo {
-    /// Name.
-    pub name: String,
-    /// `box`, `slice` or `list`.
-    pub kind: String,
-    /// Height of a slice.
-    pub z: Option<f64>,
-    /// Grid step.
-    pub step: Option<f64>,
-    /// Grid convention.
-    pub convention: Option<String>,
-    /// Number of poses.
-    pub poses: usize,
+fn family_record(spec: &FamilySpec) -> FamilyRecord {
+    FamilyRecord {
+        name: spec.name.into(),
+        title: spec.title.into(),
+        summary: spec.summary.into(),
+        params: spec
+            .params
+            .iter()
+            .map(|p| ParamSpecRecord {
+                name: p.name.into(),
+                kind: match p.kind {
+                    ParamKind::Number => "number",
+                    ParamKind::Word(_) => "word",
+                }
+                .into(),
+                summary: p.summary.into(),
+                default: p.default.map(String::from),
+                choices: p.choices().into_iter().map(String::from).collect(),
+            })
+            .collect(),
+        sweep: spec.sweep.map(String::from),
+        outputs: spec
+            .outputs
+            .iter()
+            .map(|o| OutputRecord {
+                name: o.name.into(),
+                unit: o.unit.into(),
+                summary: o.summary.into(),
+            })
+            .collect(),
+    }
 }
 
-/// Published values as recorded in the manifest.
-#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
-pub struct PublishedInfo {
-    /// Source.
-    pub source: String,
-    /// Pose set the values refer to.
-    pub pose_set: String,
-    /// Static-workspace percentage.
-    pub static_workspace: Option<f64>,
-    /// Method id → (percent, mu).
-    pub methods: std::collections::BTreeMap<String, (Option<f64>, Option<f64>)>,
+/// The methods of `plan` as result files name them (the static-workspace test first) and their
+/// families.
+pub(crate) fn method_records(plan: &Plan) -> (Vec<MethodRecord>, Vec<FamilyRecord>) {
+    let mut methods = vec![MethodRecord {
+        id: crate::STATIC_WORKSPACE.into(),
+        family: WORKSPACE_FAMILY.into(),
+        label: "static workspace".into(),
+        series: "static workspace".into(),
+        role: Role::Workspace,
+        params: Default::default(),
+        describe: "is there any f with f_min <= f <= f_max and W f = w? (static workspace)".into(),
+    }];
+    let mut families = vec![FamilyRecord {
+        name: WORKSPACE_FAMILY.into(),
+        title: "static workspace".into(),
+        summary: "poses where some tensions within the limits balance the required wrench".into(),
+        params: vec![],
+        sweep: None,
+        outputs: vec![],
+    }];
+    for m in &plan.methods {
+        let meta = m.meta();
+        methods.push(MethodRecord {
+            id: meta.id().into(),
+            family: meta.family.name.into(),
+            label: meta.label().into(),
+            series: meta.series().into(),
+            role: Role::Distribution,
+            params: meta
+                .family
+                .params
+                .iter()
+                .zip(&meta.values)
+                .map(|(info, v)| (info.name.to_string(), param_record(v)))
+                .collect(),
+            describe: m.describe(),
+        });
+        if !families.iter().any(|f| f.name == meta.family.name) {
+            families.push(family_record(meta.family));
+        }
+    }
+    (methods, families)
+}
+
+/// Every status name a row can have.
+pub(crate) fn status_names() -> Vec<String> {
+    (0..RowStatus::COUNT)
+        .filter_map(RowStatus::from_index)
+        .map(|s| s.as_str().to_string())
+        .collect()
+}
+
+/// The pose sets of `plan` as recorded.
+pub(crate) fn pose_set_records(plan: &Plan) -> Vec<PoseSetInfo> {
+    plan.pose_sets
+        .iter()
+        .map(|s| PoseSetInfo {
+            name: s.name.clone(),
+            kind: match s.kind {
+                PoseSetKind::Box => "box",
+                PoseSetKind::Slice { .. } => "slice",
+                PoseSetKind::List => "list",
+            }
+            .into(),
+            z: match s.kind {
+                PoseSetKind::Slice { z } => Some(z),
+                _ => None,
+            },
+            step: s.step,
+            convention: s.convention.map(|c| c.as_str().to_string()),
+            poses: s.poses.len(),
+        })
+        .collect()
+}
+
+/// The published block of `plan`, as recorded.
+pub(crate) fn published_record(plan: &Plan) -> Option<PublishedInfo> {
+    plan.published.as_ref().map(|p| PublishedInfo {
+        source: p.source.clone(),
+        pose_set: p.pose_set.clone(),
+        static_workspace: p.static_workspace,
+        methods: p
+            .methods
+            .iter()
+            .map(|(k, v)| (k.clone(), (v.percent, v.mu)))
+            .collect(),
+        series: p
+            .series
+            .iter()
+            .map(|(label, family, params)| SeriesLabel {
+                label: label.clone(),
+                family: family.clone(),
+                params: params
+                    .iter()
+                    .map(|(k, v)| (k.clone(), param_record(v)))
+                    .collect(),
+            })
+            .collect(),
+        figures: p.figures.clone(),
+    })
 }
 
 pub(crate) fn sha256_hex(bytes: &[u8]) -> String {

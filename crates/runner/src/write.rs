@@ -1,13 +1,13 @@
 //! Streaming solved batches into Parquet and writing all three files atomically.
 
 use crate::encode::PosesWriter;
-use crate::execute::{execute_batches, method_ids, Batch, STATIC_WORKSPACE};
-use crate::manifest::{self, Manifest, PoseSetInfo, PublishedInfo};
+use crate::execute::{execute_batches, method_ids, Batch, OutputLayout};
+use crate::manifest;
+use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::Plan;
-use cablebench_experiment::PoseSetKind;
+use cablebench_results::Manifest;
 use polars::prelude::*;
-use polars_io::parquet::write::{ParquetCompression, ParquetWriter};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -26,39 +26,6 @@ pub struct RunOptions {
     /// Poses solved and written per batch (one Parquet row group); results do not depend on
     /// it. [`DEFAULT_BATCH_POSES`] unless testing.
     pub batch_poses: usize,
-}
-
-/// One row of `summary.parquet`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SummaryRow {
-    /// Robot id.
-    pub robot: String,
-    /// Pose set.
-    pub pose_set: String,
-    /// Method id.
-    pub method: String,
-    /// Objective (`feasibility` for the static-workspace test).
-    pub objective: String,
-    /// Norm order, NaN when none.
-    pub p: f64,
-    /// Declared constraint.
-    pub constraint: String,
-    /// Norm reference.
-    pub reference: String,
-    /// Solver path.
-    pub solver: String,
-    /// Poses.
-    pub poses: u64,
-    /// Admissible poses.
-    pub admissible: u64,
-    /// 100 · admissible / poses.
-    pub percent: f64,
-    /// Mean μ over admissible poses (Eq. 14 on a uniform grid), NaN when none.
-    pub mean_mu: f64,
-    /// Median time per solve, ns.
-    pub median_ns: f64,
-    /// 95th percentile time per solve, ns.
-    pub p95_ns: f64,
 }
 
 /// Poses solved and written per batch (one Parquet row group): bounds memory to a few tens of
@@ -109,6 +76,8 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let pool = thread_pool(options.threads)?;
     let threads = pool.current_num_threads();
     let ids = method_ids(plan);
+    let layout = OutputLayout::of(plan);
+    let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
     let width = plan
         .robots
         .iter()
@@ -122,7 +91,8 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let mut solve_seconds = 0.0;
     write_atomic(&poses_path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-        let mut writer = PosesWriter::new(std::io::BufWriter::new(file), width, &ids)?;
+        let mut writer =
+            PosesWriter::new(std::io::BufWriter::new(file), width, &ids, &output_names)?;
         // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
         // through a one-slot channel (at most three batches are alive at a time) and encodes
         // their columns as tasks on the same pool, so the cores stay busy with whichever work
@@ -157,10 +127,12 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
             Ok(())
         })
     })?;
-    let mut summary_df =
-        summary_frame(&summary.finish()).map_err(|e| parquet_err(out, "summary.parquet", e))?;
+    let mut summary_df = summary
+        .finish()
+        .map_err(|e| parquet_err(out, "summary.parquet", e))?;
     write_parquet(&mut summary_df, &out.join("summary.parquet"))?;
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
+    let (methods, families) = manifest::method_records(plan);
     let manifest = Manifest {
         experiment: plan.name.clone(),
         experiment_file: plan.source_path.display().to_string(),
@@ -176,39 +148,13 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         solve_seconds,
         write_seconds,
         poses: plan.pose_count(),
-        methods: ids.len(),
         rows,
         tolerance: plan.tolerance,
-        pose_sets: plan
-            .pose_sets
-            .iter()
-            .map(|s| PoseSetInfo {
-                name: s.name.clone(),
-                kind: match s.kind {
-                    PoseSetKind::Box => "box",
-                    PoseSetKind::Slice { .. } => "slice",
-                    PoseSetKind::List => "list",
-                }
-                .into(),
-                z: match s.kind {
-                    PoseSetKind::Slice { z } => Some(z),
-                    _ => None,
-                },
-                step: s.step,
-                convention: s.convention.map(|c| c.as_str().to_string()),
-                poses: s.poses.len(),
-            })
-            .collect(),
-        published: plan.published.as_ref().map(|p| PublishedInfo {
-            source: p.source.clone(),
-            pose_set: p.pose_set.clone(),
-            static_workspace: p.static_workspace,
-            methods: p
-                .methods
-                .iter()
-                .map(|(k, v)| (k.clone(), (v.percent, v.mu)))
-                .collect(),
-        }),
+        methods,
+        families,
+        statuses: manifest::status_names(),
+        pose_sets: manifest::pose_set_records(plan),
+        published: manifest::published_record(plan),
         discussion: plan.discussion.clone(),
     };
     let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
@@ -251,184 +197,7 @@ fn write_atomic(
 fn write_parquet(df: &mut DataFrame, path: &Path) -> Result<(), RunnerError> {
     write_atomic(path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-        ParquetWriter::new(file)
-            .with_compression(ParquetCompression::Lz4Raw)
-            .finish(df)
-            .map(|_| ())
-            .map_err(|e| e.to_string())
+        let mut file = crate::encode::write_frame(df, std::io::BufWriter::new(file))?;
+        file.flush().map_err(|e| e.to_string())
     })
-}
-
-fn percentile(sorted: &[u64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    // Linear interpolation between closest ranks.
-    let pos = q * (sorted.len() - 1) as f64;
-    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
-    sorted[lo] as f64 + (sorted[hi] as f64 - sorted[lo] as f64) * (pos - lo as f64)
-}
-
-/// Accumulates `summary.parquet` batch by batch: per robot × pose set × method, counts,
-/// percentage, mean μ over admissible poses (summed in pose order), timing percentiles.
-struct SummaryBuilder {
-    /// objective, p, constraint, reference, solver per method column.
-    params: Vec<(String, f64, String, String, String)>,
-    ids: Vec<String>,
-    /// (robot, pose set, per method: poses, admissible, Σμ, times).
-    blocks: Vec<(String, String, Vec<MethodTally>)>,
-}
-
-#[derive(Default, Clone)]
-struct MethodTally {
-    poses: u64,
-    admissible: u64,
-    mu_sum: f64,
-    times: Vec<u64>,
-}
-
-impl SummaryBuilder {
-    fn new(plan: &Plan) -> Self {
-        let params = std::iter::once((
-            "feasibility".to_string(),
-            f64::NAN,
-            "box".to_string(),
-            "zero".to_string(),
-            "auto".to_string(),
-        ))
-        .chain(plan.methods.iter().map(|m| {
-            let c = m.columns();
-            (
-                c.objective.to_string(),
-                c.p,
-                c.constraint.as_str().to_string(),
-                c.reference.as_str().to_string(),
-                c.solver.to_string(),
-            )
-        }))
-        .collect();
-        SummaryBuilder {
-            params,
-            ids: method_ids(plan),
-            blocks: Vec::new(),
-        }
-    }
-
-    fn add(&mut self, batch: &Batch<'_>) {
-        let count = self.ids.len();
-        // Batches of a robot × pose set arrive in order; the first starts at pose 0.
-        if batch.first_pose == 0 || self.blocks.is_empty() {
-            self.blocks.push((
-                batch.robot.to_string(),
-                batch.pose_set.to_string(),
-                vec![MethodTally::default(); count],
-            ));
-        }
-        let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
-        for (r, &admissible) in batch.rows.admissible.iter().enumerate() {
-            let t = &mut tallies[r % count];
-            t.poses += 1;
-            if admissible {
-                t.admissible += 1;
-                t.mu_sum += batch.rows.mu[r];
-            }
-            t.times.push(batch.rows.time_ns[r]);
-        }
-    }
-
-    fn finish(self) -> Vec<SummaryRow> {
-        let mut out = Vec::new();
-        for (robot, pose_set, tallies) in self.blocks {
-            for (k, mut t) in tallies.into_iter().enumerate() {
-                t.times.sort_unstable();
-                let mean_mu = if self.ids[k] == STATIC_WORKSPACE || t.admissible == 0 {
-                    f64::NAN
-                } else {
-                    t.mu_sum / t.admissible as f64
-                };
-                let p = &self.params[k];
-                out.push(SummaryRow {
-                    robot: robot.clone(),
-                    pose_set: pose_set.clone(),
-                    method: self.ids[k].clone(),
-                    objective: p.0.clone(),
-                    p: p.1,
-                    constraint: p.2.clone(),
-                    reference: p.3.clone(),
-                    solver: p.4.clone(),
-                    poses: t.poses,
-                    admissible: t.admissible,
-                    percent: 100.0 * t.admissible as f64 / t.poses.max(1) as f64,
-                    mean_mu,
-                    median_ns: percentile(&t.times, 0.5),
-                    p95_ns: percentile(&t.times, 0.95),
-                });
-            }
-        }
-        out
-    }
-}
-
-fn summary_frame(rows: &[SummaryRow]) -> PolarsResult<DataFrame> {
-    DataFrame::new_infer_height(vec![
-        Column::new(
-            "robot".into(),
-            rows.iter().map(|r| r.robot.as_str()).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "pose_set".into(),
-            rows.iter().map(|r| r.pose_set.as_str()).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "method".into(),
-            rows.iter().map(|r| r.method.as_str()).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "objective".into(),
-            rows.iter()
-                .map(|r| r.objective.as_str())
-                .collect::<Vec<_>>(),
-        ),
-        Column::new("p".into(), rows.iter().map(|r| r.p).collect::<Vec<_>>()),
-        Column::new(
-            "constraint".into(),
-            rows.iter()
-                .map(|r| r.constraint.as_str())
-                .collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "reference".into(),
-            rows.iter()
-                .map(|r| r.reference.as_str())
-                .collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "solver".into(),
-            rows.iter().map(|r| r.solver.as_str()).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "poses".into(),
-            rows.iter().map(|r| r.poses).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "admissible".into(),
-            rows.iter().map(|r| r.admissible).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "percent".into(),
-            rows.iter().map(|r| r.percent).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "mean_mu".into(),
-            rows.iter().map(|r| r.mean_mu).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "median_ns".into(),
-            rows.iter().map(|r| r.median_ns).collect::<Vec<_>>(),
-        ),
-        Column::new(
-            "p95_ns".into(),
-            rows.iter().map(|r| r.p95_ns).collect::<Vec<_>>(),
-        ),
-    ])
 }

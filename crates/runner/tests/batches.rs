@@ -14,7 +14,7 @@ fn read(path: &Path) -> DataFrame {
 }
 
 /// 45 poses in batches of 7 (seven row groups, the last one short) on one thread against one
-/// batch on two: the same poses.parquet (timing aside; NaN equal to NaN) and the same summary
+/// batch on two: the same poses.parquet (timing aside; nulls equal) and the same summary
 /// counts and mean μ. A single worker must not deadlock between solving and encoding (the run
 /// is given a minute).
 #[test]
@@ -40,7 +40,7 @@ fn batch_size_and_thread_count_do_not_change_the_results() {
             let manifest = finished
                 .recv_timeout(std::time::Duration::from_secs(60))
                 .unwrap_or_else(|_| panic!("{threads}-thread run did not finish in a minute"));
-            assert_eq!(manifest.rows, 45 * 5);
+            assert_eq!(manifest.rows, 45 * 6);
             (
                 read(&out_dir.join("poses.parquet")),
                 read(&out_dir.join("summary.parquet")),
@@ -51,16 +51,16 @@ fn batch_size_and_thread_count_do_not_change_the_results() {
     let (poses_many, summary_many) = &outputs[1];
     let strip = |df: &DataFrame, cols: &[&str]| df.drop_many(cols.iter().copied());
     assert!(strip(poses_one, &["time_ns"]).equals_missing(&strip(poses_many, &["time_ns"])));
-    let timing = ["median_ns", "p95_ns"];
+    let timing = ["median_ns", "p95_ns", "max_ns"];
     assert!(strip(summary_one, &timing).equals_missing(&strip(summary_many, &timing)));
     let ids = poses_many.column("pose_id").unwrap().u32().unwrap();
     assert_eq!(ids.max(), Some(44));
 }
 
 /// The file holds what the solvers computed: its schema is `poses_schema`, and every row's
-/// pose, method, status, iterations and tensions equal an independent solve of that method on
-/// a fresh problem of that pose (bit for bit: sharing sub-results between methods changes
-/// nothing, and the encoding is lossless).
+/// pose, method, status, iterations, tensions and declared outputs equal an independent solve
+/// of that method on a fresh problem of that pose (bit for bit: sharing sub-results between
+/// methods changes nothing, and the encoding is lossless); values a row lacks are nulls.
 #[test]
 fn poses_parquet_holds_the_solver_outputs_row_by_row() {
     use cablebench_model::{required_wrench, wrench_matrix};
@@ -79,7 +79,10 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
     let df = read(&tmp.path().join("poses.parquet"));
     let robot = &plan.robots[0].robot;
     let n = robot.cable_count();
-    let expected = poses_schema(n);
+    let layout = cablebench_runner::OutputLayout::of(&plan);
+    let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
+    assert_eq!(output_names, ["polygon_vertices", "polygon_area"]);
+    let expected = poses_schema(n, &output_names);
     let got: Vec<_> = df
         .schema()
         .iter()
@@ -98,6 +101,7 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
     let (method, status, iterations) = (column("method"), column("status"), column("iterations"));
     let (robot_col, set_col) = (column("robot"), column("pose_set"));
     let tensions: Vec<_> = (1..=n).map(|c| column(&format!("tension_{c}"))).collect();
+    let outputs: Vec<_> = output_names.iter().map(|name| column(name)).collect();
     for (r, (pose_index, k)) in (0..poses.len())
         .flat_map(|i| (0..ids.len()).map(move |k| (i, k)))
         .enumerate()
@@ -123,15 +127,16 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
             plan.tolerance,
         )
         .unwrap();
-        let (want_status, want_iterations, want_tensions) = if k == 0 {
+        let (want_status, want_iterations, want_tensions, want_outputs) = if k == 0 {
             let ws = static_workspace(&problem, FeasibilityPath::Auto);
-            (ws.status.as_str(), ws.iterations, vec![f64::NAN; n])
+            (ws.status.as_str(), ws.iterations, vec![f64::NAN; n], vec![])
         } else {
             let s = plan.methods[k - 1].solve(&problem);
             (
                 s.status.as_str(),
                 s.iterations,
                 s.tensions.as_slice().to_vec(),
+                s.outputs.clone(),
             )
         };
         assert_eq!(status.str().unwrap().get(r), Some(want_status), "row {r}");
@@ -140,9 +145,30 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
             Some(want_iterations),
             "row {r}"
         );
+        // NaN (no value) is written as a null.
+        let bits = |v: f64| (!v.is_nan()).then(|| v.to_bits());
         for (c, want) in want_tensions.iter().enumerate() {
-            let got = tensions[c].f64().unwrap().get(r).unwrap();
-            assert_eq!(got.to_bits(), want.to_bits(), "row {r} tension {}", c + 1);
+            let got = tensions[c].f64().unwrap().get(r);
+            assert_eq!(
+                got.map(f64::to_bits),
+                bits(*want),
+                "row {r} tension {}",
+                c + 1
+            );
+        }
+        // Barycenter rows carry its two outputs; every other row has nulls there.
+        let method_outputs = plan
+            .methods
+            .get(k.wrapping_sub(1))
+            .map_or(0, |m| m.meta().family.outputs.len());
+        for (c, column) in outputs.iter().enumerate() {
+            let got = column.f64().unwrap().get(r);
+            let want = if method_outputs > 0 {
+                want_outputs[c]
+            } else {
+                f64::NAN
+            };
+            assert_eq!(got.map(f64::to_bits), bits(want), "row {r} output {c}");
         }
     }
 }

@@ -71,19 +71,199 @@ impl Reference {
     }
 }
 
-/// The parameter columns every method reports, so results of all families share one schema.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MethodColumns {
-    /// What is optimized, e.g. `pnorm`, `barycenter`.
-    pub objective: &'static str,
-    /// The norm order (`+inf` for ∞), NaN when the objective has none.
-    pub p: f64,
-    /// Declared constraint.
-    pub constraint: Constraint,
-    /// Norm reference.
-    pub reference: Reference,
-    /// Which solver path was requested (`auto`, `general`, ...).
-    pub solver: &'static str,
+/// The declared description of a method family: its parameters, its sweep axis and its extra
+/// per-pose outputs. Consumers (runner, summary, report) work from this description alone and
+/// never name a family.
+#[derive(Debug)]
+pub struct FamilySpec {
+    /// The YAML name and the first part of every variant id, e.g. `pnorm`.
+    pub name: &'static str,
+    /// Human name for report headings, e.g. `p-norm minimization`.
+    pub title: &'static str,
+    /// One-line description for `cablebench list-methods`.
+    pub summary: &'static str,
+    /// The parameters, in id and label order.
+    pub params: &'static [ParamInfo],
+    /// The numeric parameter reports chart along (p for `pnorm`), if any.
+    pub sweep: Option<&'static str>,
+    /// Extra per-pose outputs of every variant, in [`Solution::outputs`] order.
+    pub outputs: &'static [OutputInfo],
+}
+
+impl FamilySpec {
+    /// The parameter called `name`.
+    pub fn param(&self, name: &str) -> Option<&'static ParamInfo> {
+        self.params.iter().find(|p| p.name == name)
+    }
+}
+
+/// The type and domain of a parameter's values.
+#[derive(Debug, Clone, Copy)]
+pub enum ParamKind {
+    /// A real number (validated by the family's `build`); `inf` is a number too where the
+    /// family accepts it. Stored as a Float64 result column.
+    Number,
+    /// One word of a fixed list. Stored as a String result column.
+    Word(&'static [Choice]),
+}
+
+/// One allowed word of a [`ParamKind::Word`] parameter.
+#[derive(Debug, Clone, Copy)]
+pub struct Choice {
+    /// The YAML / Parquet spelling.
+    pub value: &'static str,
+    /// How labels show it; empty to leave it out of labels (a default not worth repeating).
+    pub label: &'static str,
+}
+
+/// How a parameter appears in a variant id.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IdStyle {
+    /// Name then value: `p3`, `pinf`.
+    NameValue,
+    /// The value alone: `lower`.
+    Value,
+    /// The value alone, left out when it is the default: `general`, nothing for `auto`.
+    ValueUnlessDefault,
+}
+
+/// Documentation and domain of one parameter of a family.
+#[derive(Debug, Clone, Copy)]
+pub struct ParamInfo {
+    /// Name in YAML and of the summary column.
+    pub name: &'static str,
+    /// What it means.
+    pub summary: &'static str,
+    /// Its type and allowed values.
+    pub kind: ParamKind,
+    /// Default when omitted, `None` when required.
+    pub default: Option<&'static str>,
+    /// Its part of the variant id.
+    pub id_style: IdStyle,
+}
+
+impl ParamInfo {
+    /// The allowed words (empty for numbers).
+    pub fn choices(&self) -> Vec<&'static str> {
+        match self.kind {
+            ParamKind::Number => Vec::new(),
+            ParamKind::Word(choices) => choices.iter().map(|c| c.value).collect(),
+        }
+    }
+}
+
+/// An extra per-pose output a family declares (a safety margin, a vertex count...): a nullable
+/// Float64 column of `poses.parquet` named `name`.
+#[derive(Debug, Clone, Copy)]
+pub struct OutputInfo {
+    /// Column name.
+    pub name: &'static str,
+    /// Unit (`force` for the robot's force unit, `1` for counts and ratios).
+    pub unit: &'static str,
+    /// What it holds, and on which rows it is null.
+    pub summary: &'static str,
+}
+
+/// What identifies one variant: its family and its typed parameter values (one per
+/// [`FamilySpec::params`], defaults filled in). The id and the human label are built here and
+/// only here.
+#[derive(Debug, Clone)]
+pub struct MethodMeta {
+    /// The family's description.
+    pub family: &'static FamilySpec,
+    /// One value per parameter of the family, in declaration order.
+    pub values: Vec<ParamValue>,
+    id: String,
+    label: String,
+    series: String,
+}
+
+impl MethodMeta {
+    /// The description of a variant with parameter `values` (one per family parameter).
+    pub fn new(family: &'static FamilySpec, values: Vec<ParamValue>) -> MethodMeta {
+        debug_assert_eq!(values.len(), family.params.len());
+        let mut id = family.name.to_string();
+        for (info, value) in family.params.iter().zip(&values) {
+            let text = value.to_id_text();
+            match info.id_style {
+                IdStyle::NameValue => id.push_str(&format!("-{}{text}", info.name)),
+                IdStyle::Value => id.push_str(&format!("-{text}")),
+                IdStyle::ValueUnlessDefault => {
+                    if info.default != Some(text.as_str()) {
+                        id.push_str(&format!("-{text}"));
+                    }
+                }
+            }
+        }
+        let part = |info: &ParamInfo, value: &ParamValue| -> String {
+            match (info.kind, value) {
+                (ParamKind::Word(choices), ParamValue::Text(t)) => choices
+                    .iter()
+                    .find(|c| c.value == t)
+                    .map_or(t.clone(), |c| c.label.to_string()),
+                _ => format!("{} = {}", info.name, value.to_label_text()),
+            }
+        };
+        let join = |skip_sweep: bool| {
+            let parts: Vec<String> = family
+                .params
+                .iter()
+                .zip(&values)
+                .filter(|(info, _)| !(skip_sweep && family.sweep == Some(info.name)))
+                .map(|(info, value)| part(info, value))
+                .filter(|p| !p.is_empty())
+                .collect();
+            if parts.is_empty() {
+                family.title.to_string()
+            } else {
+                format!("{}, {}", family.title, parts.join(", "))
+            }
+        };
+        MethodMeta {
+            family,
+            label: join(false),
+            series: join(true),
+            values,
+            id,
+        }
+    }
+
+    /// Canonical id, e.g. `pnorm-p3-lower-mid`: the Parquet `method` column.
+    pub fn id(&self) -> &str {
+        &self.id
+    }
+
+    /// Human label with every parameter, e.g. `p-norm, p = 3, f ≥ f_min, relative`.
+    pub fn label(&self) -> &str {
+        &self.label
+    }
+
+    /// The label without the sweep parameter: the series this variant belongs to in charts
+    /// along the sweep axis (the whole label when the family has none).
+    pub fn series(&self) -> &str {
+        &self.series
+    }
+
+    /// The value of parameter `name`.
+    pub fn value(&self, name: &str) -> Option<&ParamValue> {
+        let k = self.family.params.iter().position(|p| p.name == name)?;
+        self.values.get(k)
+    }
+
+    /// The sweep-axis value, when the family has a sweep axis.
+    pub fn sweep_value(&self) -> Option<f64> {
+        self.value(self.family.sweep?)?.as_number()
+    }
+
+    /// The parameters as a map, as an experiment file would give them.
+    pub fn param_map(&self) -> ParamMap {
+        self.family
+            .params
+            .iter()
+            .zip(&self.values)
+            .map(|(info, v)| (info.name.to_string(), v.clone()))
+            .collect()
+    }
 }
 
 /// A configured tension-distribution method.
@@ -91,12 +271,17 @@ pub struct MethodColumns {
 /// `solve` never panics and never returns an error for a numerical outcome: it returns a
 /// [`Solution`] whose [`crate::Status`] says what happened.
 pub trait TensionDistribution: Send + Sync + fmt::Debug {
+    /// Family, parameters, id and label of this variant.
+    fn meta(&self) -> &MethodMeta;
     /// Canonical id, stable across runs: the Parquet `method` column, e.g. `pnorm-p3-lower-mid`.
-    fn id(&self) -> &str;
-    /// One-line description.
+    fn id(&self) -> &str {
+        self.meta().id()
+    }
+    /// One-line description (the equation it solves).
     fn describe(&self) -> String;
-    /// Parameter columns for result files.
-    fn columns(&self) -> MethodColumns;
+    /// The tension limits every answer with tensions satisfies (checked by the conformance
+    /// suite).
+    fn guarantees(&self) -> Constraint;
     /// Whether the method applies to a robot with `cables` cables.
     fn supports(&self, cables: usize) -> Result<(), String>;
     /// Computes tensions for one pose.
@@ -115,6 +300,46 @@ pub enum ParamValue {
     Text(String),
 }
 
+impl ParamValue {
+    /// The number, for numeric values (`inf` included).
+    pub fn as_number(&self) -> Option<f64> {
+        match self {
+            ParamValue::Number(v) => Some(*v),
+            ParamValue::Text(t) if matches!(t.as_str(), "inf" | "infinity" | "∞") => {
+                Some(f64::INFINITY)
+            }
+            ParamValue::Text(_) => None,
+        }
+    }
+
+    /// The spelling in ids: `3`, `2.5`, `inf`, or the word.
+    pub fn to_id_text(&self) -> String {
+        match self.as_number() {
+            Some(v) => format_number(v),
+            None => self.to_string(),
+        }
+    }
+
+    /// The spelling in labels: as in ids, with `∞` for infinity.
+    pub fn to_label_text(&self) -> String {
+        match self.as_number() {
+            Some(v) if v.is_infinite() => "∞".into(),
+            _ => self.to_id_text(),
+        }
+    }
+}
+
+/// `3`, `2.5` or `inf`: numbers as they appear in ids.
+pub fn format_number(v: f64) -> String {
+    if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }.into()
+    } else if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v}")
+    }
+}
+
 impl fmt::Display for ParamValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -126,19 +351,6 @@ impl fmt::Display for ParamValue {
 
 /// Scalar parameters of one method variant, by name.
 pub type ParamMap = BTreeMap<String, ParamValue>;
-
-/// Documentation of one parameter of a family.
-#[derive(Debug, Clone, Copy)]
-pub struct ParamInfo {
-    /// Name in YAML.
-    pub name: &'static str,
-    /// What it means.
-    pub summary: &'static str,
-    /// Valid words, empty for numbers.
-    pub choices: &'static [&'static str],
-    /// Default when omitted, `None` when required.
-    pub default: Option<&'static str>,
-}
 
 /// A bad parameter set for a family; messages name the valid choices.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -187,16 +399,80 @@ pub enum ParamError {
 /// [`crate::registry::REGISTRY`]; the conformance suite then tests every
 /// [`MethodFamily::conformance_variants`] automatically.
 pub trait MethodFamily: Sync {
+    /// Its declared description.
+    fn spec(&self) -> &'static FamilySpec;
     /// The YAML name, e.g. `pnorm`.
-    fn name(&self) -> &'static str;
+    fn name(&self) -> &'static str {
+        self.spec().name
+    }
     /// One-line description for `cablebench list-methods`.
-    fn summary(&self) -> &'static str;
+    fn summary(&self) -> &'static str {
+        self.spec().summary
+    }
     /// The parameters the family accepts.
-    fn params(&self) -> &'static [ParamInfo];
+    fn params(&self) -> &'static [ParamInfo] {
+        self.spec().params
+    }
     /// Builds one variant from scalar parameters (after list expansion).
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError>;
     /// Parameter sets the conformance suite checks; should cover every code path.
     fn conformance_variants(&self) -> Vec<ParamMap>;
+    /// A variant (family name and parameters) that computes the same answer as the variant with
+    /// `params` by a different algorithm, for the conformance suite to compare with; `None`
+    /// when there is none.
+    fn counterpart(&self, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
+        let _ = params;
+        None
+    }
+}
+
+/// The values of every parameter of `spec` from `params` (defaults filled in), rejecting
+/// unknown names, missing required values and words outside their choices. Numbers are
+/// checked by the family.
+pub fn resolve_params(
+    spec: &'static FamilySpec,
+    params: &ParamMap,
+) -> Result<Vec<ParamValue>, ParamError> {
+    // Unknown names first: a misspelt parameter explains a "missing" one.
+    if let Some(key) = params.keys().find(|k| spec.param(k).is_none()) {
+        return Err(ParamError::UnknownParam {
+            family: spec.name,
+            name: key.clone(),
+            valid: if spec.params.is_empty() {
+                "(none)".into()
+            } else {
+                spec.params
+                    .iter()
+                    .map(|p| p.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            },
+        });
+    }
+    let mut out = Vec::with_capacity(spec.params.len());
+    for info in spec.params {
+        let value = match param_or_default(spec.name, spec.params, params, info.name)? {
+            None => {
+                return Err(ParamError::Missing {
+                    family: spec.name,
+                    name: info.name,
+                })
+            }
+            Some(v) => v,
+        };
+        if let ParamKind::Word(choices) = info.kind {
+            let ok = matches!(&value, ParamValue::Text(t) if choices.iter().any(|c| c.value == t));
+            if !ok {
+                return Err(ParamError::BadValue {
+                    family: spec.name,
+                    name: info.name,
+                    message: format!("`{value}` is not one of: {}", info.choices().join(", ")),
+                });
+            }
+        }
+        out.push(value);
+    }
+    Ok(out)
 }
 
 /// Checks that `params` only names parameters of `info`, and returns the value of `name` or
@@ -224,27 +500,4 @@ pub fn param_or_default(
         Some(v) => Some(v.clone()),
         None => spec.default.map(|d| ParamValue::Text(d.to_string())),
     })
-}
-
-/// Reads a word parameter constrained to `choices`.
-pub fn word_param(
-    family: &'static str,
-    info: &'static [ParamInfo],
-    params: &ParamMap,
-    name: &'static str,
-) -> Result<String, ParamError> {
-    let choices = info
-        .iter()
-        .find(|p| p.name == name)
-        .map(|p| p.choices)
-        .unwrap_or(&[]);
-    match param_or_default(family, info, params, name)? {
-        None => Err(ParamError::Missing { family, name }),
-        Some(ParamValue::Text(t)) if choices.contains(&t.as_str()) => Ok(t),
-        Some(other) => Err(ParamError::BadValue {
-            family,
-            name,
-            message: format!("`{other}` is not one of: {}", choices.join(", ")),
-        }),
-    }
 }

@@ -35,8 +35,6 @@ pub struct Nullspace {
     pub particular: DVector<f64>,
     /// An orthonormal basis of ker W, n × (n − 6).
     pub basis: DMatrix<f64>,
-    /// Orthonormal basis of the row space of W (n × 6): `Q₁` in `Wᵀ = Q₁ R`.
-    pub range: DMatrix<f64>,
 }
 
 impl Nullspace {
@@ -170,17 +168,12 @@ fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
     let mut qt = DMatrix::<f64>::identity(n, n);
     qr.q_tr_mul(&mut qt);
     let q = qt.transpose();
-    let range = q.columns(0, 6).into_owned();
     let basis = q.columns(6, n - 6).into_owned();
     // W f = w with W = Rᵀ Q₁ᵀ: f_p = Q₁ R⁻ᵀ w.
     let rt = r.transpose();
     let z = rt.solve_lower_triangular(&DVector::from_column_slice(wrench.as_slice()))?;
-    let particular = &range * z;
-    Some(Nullspace {
-        particular,
-        basis,
-        range,
-    })
+    let particular = q.columns(0, 6) * z;
+    Some(Nullspace { particular, basis })
 }
 
 /// Whether R of the QR of Wᵀ (diagonal entry k given by `diag(k)`) has rank 6.
@@ -206,7 +199,6 @@ fn factorize_fixed(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace>
     Some(Nullspace {
         particular: DVector::from_column_slice(particular.as_slice()),
         basis: DMatrix::from_column_slice(CABLES, CABLES - 6, q.fixed_columns::<2>(6).as_slice()),
-        range: DMatrix::from_column_slice(CABLES, 6, q.fixed_columns::<6>(0).as_slice()),
     })
 }
 
@@ -275,6 +267,9 @@ pub struct Solution {
     /// first computed: add it to the measured time of this solve for the time the method
     /// takes on its own.
     pub reused_ns: u64,
+    /// The family's extra per-pose outputs ([`crate::FamilySpec::outputs`] order; NaN where a
+    /// value is undefined). Empty for families that declare none.
+    pub outputs: Vec<f64>,
 }
 
 impl Solution {
@@ -285,6 +280,7 @@ impl Solution {
             status: Status::Solved,
             iterations,
             reused_ns: 0,
+            outputs: Vec::new(),
         }
     }
 
@@ -295,6 +291,7 @@ impl Solution {
             status,
             iterations,
             reused_ns: 0,
+            outputs: Vec::new(),
         }
     }
 }

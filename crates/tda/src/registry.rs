@@ -1,11 +1,13 @@
 //! The explicit list of method families. Adding a method: one file in `methods/`, one line here.
 
 use crate::method::{MethodFamily, ParamError, ParamMap};
-use crate::methods::{barycenter::BarycenterFamily, pnorm::PNormFamily};
+use crate::methods::{
+    barycenter::BarycenterFamily, closed_form::ClosedFormFamily, pnorm::PNormFamily,
+};
 use crate::TensionDistribution;
 
 /// Every method family, in `list-methods` order.
-pub const REGISTRY: &[&dyn MethodFamily] = &[&PNormFamily, &BarycenterFamily];
+pub const REGISTRY: &[&dyn MethodFamily] = &[&PNormFamily, &BarycenterFamily, &ClosedFormFamily];
 
 /// The family called `name`.
 pub fn family(name: &str) -> Result<&'static dyn MethodFamily, ParamError> {
@@ -41,7 +43,23 @@ mod tests {
         let names: HashSet<_> = REGISTRY.iter().map(|f| f.name()).collect();
         assert_eq!(names.len(), REGISTRY.len());
         let mut ids = HashSet::new();
+        // A parameter name means one type across families: it is one summary column.
+        let mut kinds = std::collections::HashMap::new();
         for fam in REGISTRY {
+            for p in fam.params() {
+                let number = matches!(p.kind, crate::ParamKind::Number);
+                assert_eq!(*kinds.entry(p.name).or_insert(number), number, "{}", p.name);
+            }
+            if let Some(axis) = fam.spec().sweep {
+                let p = fam
+                    .spec()
+                    .param(axis)
+                    .expect("the sweep axis is a parameter");
+                assert!(
+                    matches!(p.kind, crate::ParamKind::Number),
+                    "{axis} is not numeric"
+                );
+            }
             for params in fam.conformance_variants() {
                 let m = fam.build(&params).unwrap();
                 assert!(ids.insert(m.id().to_string()), "duplicate id {}", m.id());

@@ -54,8 +54,10 @@ pub fn static_workspace(problem: &Problem, path: FeasibilityPath) -> Feasibility
             let mut limits = nullspace::Limits::default();
             limits.push_lower(&ns.particular, &ns.basis, &problem.f_min, tol);
             limits.push_upper(&ns.particular, &ns.basis, &problem.f_max, tol);
-            let (feasible, iterations) = nullspace::feasible(&limits, ns.redundancy());
-            return decided(feasible, iterations);
+            // A simplex that stops without a verdict hands the pose to the LP below.
+            if let Some((feasible, iterations)) = nullspace::feasible(&limits, ns.redundancy()) {
+                return decided(feasible, iterations);
+            }
         }
     }
     let (status, iterations) = general::feasibility(problem, tol);

@@ -52,27 +52,126 @@ pub fn paper_problems(poses: &[Pose]) -> Vec<Problem> {
         .collect()
 }
 
-/// `p, constraint, reference, solver` of a p-norm workload.
-pub type PnormParams = (&'static str, &'static str, &'static str, &'static str);
+/// One method variant as a workload: family name and `(parameter, value)` pairs (values that
+/// parse as numbers are numbers).
+pub type MethodParams = (&'static str, &'static [(&'static str, &'static str)]);
 
-/// The named workloads: (name, pnorm parameters `p, constraint, reference, solver`), plus
-/// `factorize`, `static-workspace` and `paper-pose` (all 44 p-norm variants of the paper at
-/// each pose, in the paper experiment's order, sharing sub-results as a run does), which are
-/// not single methods. Only `paper-pose` shares sub-results between methods.
-pub const WORKLOADS: &[(&str, Option<PnormParams>)] = &[
+/// The named workloads: (name, the method variant), plus `factorize`, `static-workspace` and
+/// `paper-pose` (all 44 p-norm variants of the paper at each pose, in the paper experiment's
+/// order, sharing sub-results as a run does), which are not single methods. Only `paper-pose`
+/// shares sub-results between methods.
+pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("factorize", None),
     ("static-workspace", None),
     ("paper-pose", None),
-    ("projection-p2", Some(("2", "none", "zero", "auto"))),
-    ("newton-p3", Some(("3", "none", "mid", "auto"))),
-    ("newton-p1000", Some(("1000", "none", "zero", "auto"))),
-    ("simplex-inf", Some(("inf", "none", "zero", "auto"))),
-    ("polygon-p3", Some(("3", "lower", "zero", "auto"))),
-    ("simplex-inf-lower", Some(("inf", "lower", "mid", "auto"))),
-    ("general-p3", Some(("3", "none", "zero", "general"))),
+    (
+        "projection-p2",
+        Some((
+            "pnorm",
+            &[
+                ("p", "2"),
+                ("constraint", "none"),
+                ("reference", "zero"),
+                ("solver", "auto"),
+            ],
+        )),
+    ),
+    (
+        "newton-p3",
+        Some((
+            "pnorm",
+            &[
+                ("p", "3"),
+                ("constraint", "none"),
+                ("reference", "mid"),
+                ("solver", "auto"),
+            ],
+        )),
+    ),
+    (
+        "newton-p1000",
+        Some((
+            "pnorm",
+            &[
+                ("p", "1000"),
+                ("constraint", "none"),
+                ("reference", "zero"),
+                ("solver", "auto"),
+            ],
+        )),
+    ),
+    (
+        "simplex-inf",
+        Some((
+            "pnorm",
+            &[
+                ("p", "inf"),
+                ("constraint", "none"),
+                ("reference", "zero"),
+                ("solver", "auto"),
+            ],
+        )),
+    ),
+    (
+        "polygon-p3",
+        Some((
+            "pnorm",
+            &[
+                ("p", "3"),
+                ("constraint", "lower"),
+                ("reference", "zero"),
+                ("solver", "auto"),
+            ],
+        )),
+    ),
+    (
+        "simplex-inf-lower",
+        Some((
+            "pnorm",
+            &[
+                ("p", "inf"),
+                ("constraint", "lower"),
+                ("reference", "mid"),
+                ("solver", "auto"),
+            ],
+        )),
+    ),
+    (
+        "general-p3",
+        Some((
+            "pnorm",
+            &[
+                ("p", "3"),
+                ("constraint", "none"),
+                ("reference", "zero"),
+                ("solver", "general"),
+            ],
+        )),
+    ),
     (
         "general-inf-lower",
-        Some(("inf", "lower", "mid", "general")),
+        Some((
+            "pnorm",
+            &[
+                ("p", "inf"),
+                ("constraint", "lower"),
+                ("reference", "mid"),
+                ("solver", "general"),
+            ],
+        )),
+    ),
+    ("barycenter", Some(("barycenter", &[]))),
+    (
+        "closed-form-cf",
+        Some(("closed-form", &[("variant", "cf")])),
+    ),
+    (
+        "closed-form-icf",
+        Some(("closed-form", &[("variant", "icf")])),
+    ),
+    (
+        "closed-form-puncture",
+        Some(("closed-form", &[("variant", "puncture")])),
     ),
 ];
 
@@ -102,21 +201,18 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
             .iter()
             .map(|p| static_workspace(p, FeasibilityPath::Auto).feasible() as u64)
             .sum(),
-        Some((p, constraint, reference, solver)) => {
-            let mut m = ParamMap::new();
-            m.insert(
-                "p".into(),
-                p.parse::<f64>()
-                    .map(ParamValue::Number)
-                    .unwrap_or(ParamValue::Text(p.to_string())),
-            );
-            m.insert(
-                "constraint".into(),
-                ParamValue::Text(constraint.to_string()),
-            );
-            m.insert("reference".into(), ParamValue::Text(reference.to_string()));
-            m.insert("solver".into(), ParamValue::Text(solver.to_string()));
-            let method = build_method("pnorm", &m).ok()?;
+        Some((family, pairs)) => {
+            let params: ParamMap = pairs
+                .iter()
+                .map(|(k, v)| {
+                    let value = v
+                        .parse::<f64>()
+                        .map(ParamValue::Number)
+                        .unwrap_or(ParamValue::Text(v.to_string()));
+                    (k.to_string(), value)
+                })
+                .collect();
+            let method = build_method(family, &params).ok()?;
             problems
                 .iter()
                 .map(|p| u64::from(method.solve(p).iterations) + 1)

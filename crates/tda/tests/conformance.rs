@@ -37,7 +37,7 @@ fn check_declared_limits(method: &dyn TensionDistribution, problem: &Problem, s:
         method.id(),
         residual(problem, f)
     );
-    let constraint = method.columns().constraint;
+    let constraint = method.guarantees();
     for i in 0..f.len() {
         if constraint != Constraint::None {
             assert!(
@@ -58,19 +58,12 @@ fn check_declared_limits(method: &dyn TensionDistribution, problem: &Problem, s:
     }
 }
 
-/// The same variant with the other solver path, as an independent computation.
+/// The variant the family names as computing the same answer by another algorithm.
 fn counterpart(method: &dyn TensionDistribution) -> Option<Box<dyn TensionDistribution>> {
-    let cols = method.columns();
-    if cols.objective != "pnorm" {
-        return None;
-    }
-    let id = method.id();
-    let other = if let Some(base) = id.strip_suffix("-general") {
-        base.to_string()
-    } else {
-        format!("{id}-general")
-    };
-    all_variants().into_iter().find(|m| m.id() == other)
+    let meta = method.meta();
+    let family = cablebench_tda::family(meta.family.name).ok()?;
+    let (other_family, params) = family.counterpart(&meta.param_map())?;
+    Some(cablebench_tda::build_method(other_family, &params).expect("counterparts build"))
 }
 
 /// A zooming grid scan of λ ∈ R² (redundancy 2): an algorithm sharing nothing with the
@@ -82,7 +75,7 @@ fn scan_nullspace(
 ) -> Option<f64> {
     let ns = problem.nullspace()?;
     method.objective(problem, &ns.particular)?;
-    let constraint = method.columns().constraint;
+    let constraint = method.guarantees();
     let value = |l: &[f64; 2]| -> f64 {
         let f = ns.tensions(&DVector::from_column_slice(l));
         let ok = (0..f.len()).all(|i| {
@@ -124,8 +117,8 @@ fn scan_nullspace(
 fn every_registered_variant_passes_the_common_checks() {
     let variants = all_variants();
     assert!(
-        variants.len() >= 157,
-        "all pnorm variants and the barycenter are registered"
+        variants.len() >= 160,
+        "all pnorm variants, the barycenter and the closed forms are registered"
     );
     let mut checked = 0usize;
     for (robot, problems) in suite(12) {
@@ -446,7 +439,7 @@ fn random_robot_seeds_are_reproducible() {
 fn sharing_sub_results_between_methods_changes_nothing() {
     let variants: Vec<_> = all_variants()
         .into_iter()
-        .filter(|m| m.columns().solver == "auto")
+        .filter(|m| !matches!(m.meta().value("solver"), Some(cablebench_tda::ParamValue::Text(t)) if t == "general"))
         .collect();
     let mut reused = 0usize;
     let mut compared = 0usize;

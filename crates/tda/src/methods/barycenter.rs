@@ -7,36 +7,47 @@
 //! is in the static workspace. (The cited paper also proposes vertex-weighted variants; this
 //! is the plain area centroid.)
 
-use crate::method::{MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap};
+use crate::method::{
+    resolve_params, FamilySpec, MethodFamily, MethodMeta, OutputInfo, ParamError, ParamMap,
+};
 use crate::solvers::nullspace::{self, Limits};
-use crate::{Constraint, Problem, Reference, Solution, Status, TensionDistribution};
+use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::DVector;
 
 /// The `barycenter` family (no parameters).
 pub struct BarycenterFamily;
 
+/// Its declared description.
+pub static SPEC: FamilySpec = FamilySpec {
+    name: "barycenter",
+    title: "barycenter",
+    summary: "centroid of the feasible tension polygon f_min <= f <= f_max (redundancy 2 only)",
+    params: &[],
+    sweep: None,
+    outputs: &[
+        OutputInfo {
+            name: "polygon_vertices",
+            unit: "1",
+            summary: "vertices of the feasible tension polygon; null when it is empty",
+        },
+        OutputInfo {
+            name: "polygon_area",
+            unit: "force^2",
+            summary: "area of the feasible tension polygon in the nullspace coordinates λ (an orthonormal basis, so areas are those of the tension plane); null when it is empty",
+        },
+    ],
+};
+
 impl MethodFamily for BarycenterFamily {
-    fn name(&self) -> &'static str {
-        "barycenter"
-    }
-
-    fn summary(&self) -> &'static str {
-        "centroid of the feasible tension polygon f_min <= f <= f_max (redundancy 2 only)"
-    }
-
-    fn params(&self) -> &'static [ParamInfo] {
-        &[]
+    fn spec(&self) -> &'static FamilySpec {
+        &SPEC
     }
 
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
-        if let Some(name) = params.keys().next() {
-            return Err(ParamError::UnknownParam {
-                family: "barycenter",
-                name: name.clone(),
-                valid: "(none)".into(),
-            });
-        }
-        Ok(Box::new(Barycenter))
+        let values = resolve_params(&SPEC, params)?;
+        Ok(Box::new(Barycenter {
+            meta: MethodMeta::new(&SPEC, values),
+        }))
     }
 
     fn conformance_variants(&self) -> Vec<ParamMap> {
@@ -45,26 +56,22 @@ impl MethodFamily for BarycenterFamily {
 }
 
 /// The polygon-centroid method.
-#[derive(Debug, Clone, Copy)]
-pub struct Barycenter;
+#[derive(Debug, Clone)]
+pub struct Barycenter {
+    meta: MethodMeta,
+}
 
 impl TensionDistribution for Barycenter {
-    fn id(&self) -> &str {
-        "barycenter"
+    fn meta(&self) -> &MethodMeta {
+        &self.meta
     }
 
     fn describe(&self) -> String {
         "tensions at the area centroid of the feasible polygon (n = 8)".into()
     }
 
-    fn columns(&self) -> MethodColumns {
-        MethodColumns {
-            objective: "barycenter",
-            p: f64::NAN,
-            constraint: Constraint::Box,
-            reference: Reference::Mid,
-            solver: "auto",
-        }
+    fn guarantees(&self) -> Constraint {
+        Constraint::Box
     }
 
     fn supports(&self, cables: usize) -> Result<(), String> {
@@ -91,7 +98,11 @@ impl TensionDistribution for Barycenter {
         let zero = DVector::zeros(2);
         let factor = 2.0 * (limits.len() as f64).sqrt();
         match nullspace::polygon(&limits, &zero, factor) {
-            None => Solution::failed(n, Status::Infeasible, limits.len() as u32),
+            None => {
+                let mut s = Solution::failed(n, Status::Infeasible, limits.len() as u32);
+                s.outputs = vec![f64::NAN, f64::NAN];
+                s
+            }
             Some(poly) => {
                 // A degenerate (zero-area) polygon: its vertex average is the only sensible centre.
                 let centre = poly.centroid().unwrap_or_else(|| {
@@ -101,12 +112,41 @@ impl TensionDistribution for Barycenter {
                     [sx / k, sy / k]
                 });
                 let lambda = DVector::from_column_slice(&centre);
-                Solution::solved(ns.tensions(&lambda), limits.len() as u32)
+                let mut s = Solution::solved(ns.tensions(&lambda), limits.len() as u32);
+                s.outputs = vec![poly.vertices.len() as f64, shoelace_area(&poly.vertices)];
+                s
             }
         }
     }
 
     fn objective(&self, _problem: &Problem, _f: &DVector<f64>) -> Option<f64> {
         None
+    }
+}
+
+/// The area of a simple polygon by the shoelace formula (vertices in order, either sense).
+fn shoelace_area(vertices: &[[f64; 2]]) -> f64 {
+    let k = vertices.len();
+    let twice: f64 = (0..k)
+        .map(|i| {
+            let (a, b) = (vertices[i], vertices[(i + 1) % k]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum();
+    0.5 * twice.abs()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shoelace_area;
+
+    #[test]
+    fn shoelace_area_of_known_shapes() {
+        // A 2 × 3 rectangle and a right triangle with legs 4 and 5, both senses.
+        let rect = [[0.0, 0.0], [2.0, 0.0], [2.0, 3.0], [0.0, 3.0]];
+        assert_eq!(shoelace_area(&rect), 6.0);
+        let tri = [[1.0, 1.0], [1.0, 6.0], [5.0, 1.0]];
+        assert_eq!(shoelace_area(&tri), 10.0);
+        assert_eq!(shoelace_area(&[[0.0, 0.0], [1.0, 1.0]]), 0.0);
     }
 }

@@ -15,7 +15,8 @@
 //! feasible polygons that other variants of the same pose already computed (`crate::shared`).
 
 use crate::method::{
-    word_param, MethodColumns, MethodFamily, ParamError, ParamInfo, ParamMap, ParamValue,
+    format_number, resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta,
+    ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::shared::{PolygonKey, SharedKey, SharedResults};
 use crate::solvers::nullspace::{self, Limits};
@@ -30,59 +31,70 @@ const LARGE_P: f64 = 20.0;
 /// The `pnorm` family.
 pub struct PNormFamily;
 
-const PARAMS: &[ParamInfo] = &[
-    ParamInfo {
-        name: "p",
-        summary: "norm order, a number >= 1 or `inf`",
-        choices: &[],
-        default: None,
-    },
-    ParamInfo {
-        name: "constraint",
-        summary: "limits the answer must satisfy: none (paper: unconstrained), lower (f >= f_min, paper: sign-constrained), box (f_min <= f <= f_max)",
-        choices: &["none", "lower", "box"],
-        default: Some("none"),
-    },
-    ParamInfo {
-        name: "reference",
-        summary: "zero minimizes ||f||_p (absolute); mid minimizes ||f - f_mid||_p (relative)",
-        choices: &["zero", "mid"],
-        default: Some("zero"),
-    },
-    ParamInfo {
-        name: "solver",
-        summary: "auto uses exact fast paths where they apply; general always uses Clarabel",
-        choices: &["auto", "general"],
-        default: Some("auto"),
-    },
-];
+/// Its declared description.
+pub static SPEC: FamilySpec = FamilySpec {
+    name: "pnorm",
+    title: "p-norm",
+    summary: "minimize ||f - c||_p subject to W f = w (c = 0 or f_mid), optionally f >= f_min or f_min <= f <= f_max",
+    params: &[
+        ParamInfo {
+            name: "p",
+            summary: "norm order, a number >= 1 or `inf`",
+            kind: ParamKind::Number,
+            default: None,
+            id_style: IdStyle::NameValue,
+        },
+        ParamInfo {
+            name: "constraint",
+            summary: "limits the answer must satisfy: none (paper: unconstrained), lower (f >= f_min, paper: sign-constrained), box (f_min <= f <= f_max)",
+            kind: ParamKind::Word(&[
+                Choice { value: "none", label: "unconstrained" },
+                Choice { value: "lower", label: "f ≥ f_min" },
+                Choice { value: "box", label: "f_min ≤ f ≤ f_max" },
+            ]),
+            default: Some("none"),
+            id_style: IdStyle::Value,
+        },
+        ParamInfo {
+            name: "reference",
+            summary: "zero minimizes ||f||_p (absolute); mid minimizes ||f - f_mid||_p (relative)",
+            kind: ParamKind::Word(&[
+                Choice { value: "zero", label: "absolute" },
+                Choice { value: "mid", label: "relative to f_mid" },
+            ]),
+            default: Some("zero"),
+            id_style: IdStyle::Value,
+        },
+        ParamInfo {
+            name: "solver",
+            summary: "auto uses exact fast paths where they apply; general always uses Clarabel",
+            kind: ParamKind::Word(&[
+                Choice { value: "auto", label: "" },
+                Choice { value: "general", label: "Clarabel" },
+            ]),
+            default: Some("auto"),
+            id_style: IdStyle::ValueUnlessDefault,
+        },
+    ],
+    sweep: Some("p"),
+    outputs: &[],
+};
 
 impl MethodFamily for PNormFamily {
-    fn name(&self) -> &'static str {
-        "pnorm"
-    }
-
-    fn summary(&self) -> &'static str {
-        "minimize ||f - c||_p subject to W f = w (c = 0 or f_mid), optionally f >= f_min or f_min <= f <= f_max"
-    }
-
-    fn params(&self) -> &'static [ParamInfo] {
-        PARAMS
+    fn spec(&self) -> &'static FamilySpec {
+        &SPEC
     }
 
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
-        let family = "pnorm";
-        let p = match crate::method::param_or_default(family, PARAMS, params, "p")? {
-            None => return Err(ParamError::Missing { family, name: "p" }),
-            Some(ParamValue::Number(v)) => v,
-            Some(ParamValue::Text(t)) if matches!(t.as_str(), "inf" | "infinity" | "∞") => {
-                f64::INFINITY
-            }
-            Some(ParamValue::Text(t)) => {
+        let family = SPEC.name;
+        let values = resolve_params(&SPEC, params)?;
+        let p = match values[0].as_number() {
+            Some(v) => v,
+            None => {
                 return Err(ParamError::BadValue {
                     family,
                     name: "p",
-                    message: format!("`{t}` is not a number >= 1 or `inf`"),
+                    message: format!("`{}` is not a number >= 1 or `inf`", values[0]),
                 })
             }
         };
@@ -93,12 +105,22 @@ impl MethodFamily for PNormFamily {
                 message: format!("{p} is not a norm order: p must be >= 1 (or `inf`)"),
             });
         }
-        let constraint = Constraint::parse(&word_param(family, PARAMS, params, "constraint")?)
-            .expect("word_param checked the choices");
-        let reference = Reference::parse(&word_param(family, PARAMS, params, "reference")?)
-            .expect("word_param checked the choices");
-        let general = word_param(family, PARAMS, params, "solver")? == "general";
+        let word = |k: usize| values[k].to_string();
+        let constraint = Constraint::parse(&word(1)).expect("resolve_params checked the choices");
+        let reference = Reference::parse(&word(2)).expect("resolve_params checked the choices");
+        let general = word(3) == "general";
         Ok(Box::new(PNorm::new(p, constraint, reference, general)))
+    }
+
+    fn counterpart(&self, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
+        // The other solver path: fast exact paths against Clarabel.
+        let mut other = params.clone();
+        let general = matches!(params.get("solver"), Some(ParamValue::Text(t)) if t == "general");
+        other.insert(
+            "solver".into(),
+            ParamValue::Text(if general { "auto" } else { "general" }.into()),
+        );
+        Some((SPEC.name, other))
     }
 
     fn conformance_variants(&self) -> Vec<ParamMap> {
@@ -139,7 +161,7 @@ impl MethodFamily for PNormFamily {
 /// One p-norm variant.
 #[derive(Debug, Clone)]
 pub struct PNorm {
-    id: String,
+    meta: MethodMeta,
     p: f64,
     constraint: Constraint,
     reference: Reference,
@@ -150,27 +172,29 @@ pub struct PNorm {
 
 /// `3`, `2.5` or `inf`, as used in method ids.
 pub fn format_p(p: f64) -> String {
-    if p.is_infinite() {
-        "inf".into()
-    } else if p.fract() == 0.0 && p < 1e15 {
-        format!("{}", p as i64)
-    } else {
-        format!("{p}")
-    }
+    format_number(p)
 }
 
 impl PNorm {
     /// A variant; `general` forces the Clarabel path.
     pub fn new(p: f64, constraint: Constraint, reference: Reference, general: bool) -> PNorm {
-        let id = format!(
-            "pnorm-p{}-{}-{}{}",
-            format_p(p),
-            constraint.as_str(),
-            reference.as_str(),
-            if general { "-general" } else { "" }
+        let text = |t: &str| ParamValue::Text(t.into());
+        let p_value = if p.is_infinite() {
+            text("inf")
+        } else {
+            ParamValue::Number(p)
+        };
+        let meta = MethodMeta::new(
+            &SPEC,
+            vec![
+                p_value,
+                text(constraint.as_str()),
+                text(reference.as_str()),
+                text(if general { "general" } else { "auto" }),
+            ],
         );
         PNorm {
-            id,
+            meta,
             p,
             constraint,
             reference,
@@ -341,8 +365,8 @@ pub fn pseudo_inverse(problem: &Problem, c: &DVector<f64>) -> Solution {
 }
 
 impl TensionDistribution for PNorm {
-    fn id(&self) -> &str {
-        &self.id
+    fn meta(&self) -> &MethodMeta {
+        &self.meta
     }
 
     fn describe(&self) -> String {
@@ -366,14 +390,8 @@ impl TensionDistribution for PNorm {
         )
     }
 
-    fn columns(&self) -> MethodColumns {
-        MethodColumns {
-            objective: "pnorm",
-            p: self.p,
-            constraint: self.constraint,
-            reference: self.reference,
-            solver: if self.general { "general" } else { "auto" },
-        }
+    fn guarantees(&self) -> Constraint {
+        self.constraint
     }
 
     fn supports(&self, cables: usize) -> Result<(), String> {

@@ -226,6 +226,7 @@ fn finish(out: ConicOutcome, n: usize, s: f64) -> Solution {
             status: out.status,
             iterations: out.iterations,
             reused_ns: 0,
+            outputs: Vec::new(),
         }
     } else {
         let status = if out.status.has_tensions() {

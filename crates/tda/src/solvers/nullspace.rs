@@ -469,21 +469,23 @@ pub fn one_norm(a: &DVector<f64>, n: &DMatrix<f64>, limits: &Limits) -> LambdaOu
     from_lp(lp::minimize(&c, &rows, &b), r)
 }
 
-/// Whether `limits` admits some λ (r = 2 through the polygon, otherwise through the simplex).
-pub fn feasible(limits: &Limits, r: usize) -> (bool, u32) {
+/// Whether `limits` admits some λ (r = 2 through the polygon, otherwise through the simplex),
+/// with the work done; `None` when the simplex stopped without a verdict (pivot limit or a
+/// numerical failure), which must not be read as "infeasible".
+pub fn feasible(limits: &Limits, r: usize) -> Option<(bool, u32)> {
     if r == 2 {
         let zero = DVector::zeros(2);
         // A box-limited λ satisfies ‖λ‖ = ‖f − f_p‖ ≤ √m · max|h|: the square contains it.
         let factor = 2.0 * (limits.len() as f64).sqrt();
-        (
+        Some((
             polygon(limits, &zero, factor).is_some(),
             limits.len() as u32,
-        )
+        ))
     } else {
         match lp::minimize(&vec![0.0; r], &limits.g, &limits.h) {
-            LpOutcome::Optimal { pivots, .. } => (true, pivots),
-            LpOutcome::Infeasible { pivots } => (false, pivots),
-            _ => (false, 0),
+            LpOutcome::Optimal { pivots, .. } => Some((true, pivots)),
+            LpOutcome::Infeasible { pivots } => Some((false, pivots)),
+            LpOutcome::IterationLimit | LpOutcome::Numerical => None,
         }
     }
 }

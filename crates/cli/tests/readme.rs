@@ -1,0 +1,54 @@
+//! The figures the README quotes from the paper reproduction are the committed results: this
+//! test fails when a rerun of `reproduce-paper` changes `results/paper/summary.parquet` and the
+//! README is not updated with it.
+
+use polars::prelude::*;
+use polars_io::prelude::*;
+use std::path::Path;
+
+fn summary() -> DataFrame {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../results/paper/summary.parquet");
+    ParquetReader::new(std::fs::File::open(path).unwrap())
+        .finish()
+        .unwrap()
+}
+
+/// `admissible_percent` or `mean_mu` of method `id` on the paper's grid, as the README prints it.
+fn value(df: &DataFrame, id: &str, column: &str) -> String {
+    let method = df.column("method").unwrap().str().unwrap();
+    let set = df.column("pose_set").unwrap().str().unwrap();
+    let values = df.column(column).unwrap().f64().unwrap();
+    let row = (0..df.height())
+        .find(|&r| method.get(r) == Some(id) && set.get(r) == Some("grid"))
+        .unwrap_or_else(|| panic!("{id} is not in the summary"));
+    format!("{:.2}", values.get(row).unwrap())
+}
+
+#[test]
+fn the_readme_quotes_the_committed_paper_results() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"))
+            .unwrap();
+    let df = summary();
+    let ws = value(&df, "static-workspace", "admissible_percent");
+    let ps = ["2", "3", "4", "5", "6", "7", "8", "9", "10", "1000", "inf"];
+    for (row, reference) in [("unconstrained", "zero"), ("relative", "mid")] {
+        let mut want = format!("| {row}, cablebench | {ws} |");
+        for p in ps {
+            let id = format!("pnorm-p{p}-none-{reference}");
+            want.push_str(&format!(" {} |", value(&df, &id, "admissible_percent")));
+        }
+        assert!(readme.contains(&want), "README lacks the row\n{want}");
+    }
+    assert!(readme.contains(&format!("({ws} % here)")), "W_S {ws}");
+    for (id, quoted) in [
+        ("pnorm-p2-none-zero", "vs 91.6 for the unconstrained 2-norm"),
+        (
+            "pnorm-pinf-lower-zero",
+            "vs 94.8 for the sign-constrained ∞-norm",
+        ),
+    ] {
+        let want = format!("{} {quoted}", value(&df, id, "mean_mu"));
+        assert!(readme.contains(&want), "README lacks `{want}`");
+    }
+}

@@ -1,0 +1,341 @@
+//! The contract between the runner, which writes a results folder, and the report (or any other
+//! reader): the column names of `poses.parquet` and `summary.parquet`, and the typed
+//! [`Manifest`] of `manifest.json`. Both sides use these definitions; the Parquet files
+//! themselves carry the types.
+//!
+//! # `poses.parquet`: one row per pose × method
+//! | column | type | meaning |
+//! |---|---|---|
+//! | `pose_id` | UInt32 | index of the pose in its pose set |
+//! | `robot`, `pose_set` | String | robot id, pose set name |
+//! | `x`, `y`, `z` | Float64 | position of P (robot's length unit) |
+//! | `roll`, `pitch`, `yaw` | Float64 | orientation, radians (Z-Y-X convention) |
+//! | `method` | String | method id (see [`MethodRecord::id`]) |
+//! | `status` | String | how the solve ended (see [`Manifest::statuses`]) |
+//! | `admissible` | Boolean | tensions within the limits ± tolerance and `W f = w` (workspace rows: the pose is inside) |
+//! | `mu` | Float64, nullable | ‖f − f_mid‖_∞; null when the row has no tensions |
+//! | `residual` | Float64, nullable | ‖W f − w‖; null when the row has no tensions |
+//! | `iterations` | UInt32 | iterations of the solve |
+//! | `time_ns` | UInt64 | wall time of the solve, with the first computation of what it reused |
+//! | `tension_1` … `tension_n` | Float64, nullable | tensions; null when the row has none or the robot has fewer cables |
+//! | one column per declared output | Float64, nullable | see [`OutputRecord`]; null on rows of methods that do not declare it |
+//!
+//! # `summary.parquet`: one row per robot × pose set × method
+//! `robot`, `pose_set`, `method`, `family` and `label` (String); one nullable column per
+//! parameter name of the families present ([`FamilyRecord::params`]: numbers Float64, words
+//! String; null for methods without that parameter); then the columns of [`summary`].
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Column names of `poses.parquet`.
+pub mod poses {
+    /// Index of the pose in its pose set.
+    pub const POSE_ID: &str = "pose_id";
+    /// Robot id.
+    pub const ROBOT: &str = "robot";
+    /// Pose set name.
+    pub const POSE_SET: &str = "pose_set";
+    /// Position and orientation columns, in file order.
+    pub const COORDINATES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+    /// x of P.
+    pub const X: &str = "x";
+    /// y of P.
+    pub const Y: &str = "y";
+    /// Method id.
+    pub const METHOD: &str = "method";
+    /// Status name.
+    pub const STATUS: &str = "status";
+    /// Admissibility.
+    pub const ADMISSIBLE: &str = "admissible";
+    /// μ = ‖f − f_mid‖_∞.
+    pub const MU: &str = "mu";
+    /// ‖W f − w‖.
+    pub const RESIDUAL: &str = "residual";
+    /// Iterations.
+    pub const ITERATIONS: &str = "iterations";
+    /// Wall time per solve.
+    pub const TIME_NS: &str = "time_ns";
+
+    /// The tension column of cable `cable` (1-based).
+    pub fn tension(cable: usize) -> String {
+        format!("tension_{cable}")
+    }
+}
+
+/// Column names of `summary.parquet` after the parameter columns.
+pub mod summary {
+    /// Robot id.
+    pub const ROBOT: &str = "robot";
+    /// Pose set name.
+    pub const POSE_SET: &str = "pose_set";
+    /// Method id.
+    pub const METHOD: &str = "method";
+    /// Family name.
+    pub const FAMILY: &str = "family";
+    /// Human label of the method.
+    pub const LABEL: &str = "label";
+    /// Poses (UInt64).
+    pub const POSES: &str = "poses";
+    /// Admissible poses (UInt64).
+    pub const ADMISSIBLE_POSES: &str = "admissible_poses";
+    /// 100 · admissible / poses (Float64).
+    pub const ADMISSIBLE_PERCENT: &str = "admissible_percent";
+    /// Mean μ over admissible poses (Eq. 14 on a uniform grid), null when none or for
+    /// workspace rows (Float64).
+    pub const MEAN_MU: &str = "mean_mu";
+    /// Median time per solve, ns (Float64; from a log-bucket histogram, see
+    /// [`super::TIME_QUANTILE_RELATIVE_ERROR`]).
+    pub const MEDIAN_NS: &str = "median_ns";
+    /// 95th percentile time per solve, ns (Float64, same histogram).
+    pub const P95_NS: &str = "p95_ns";
+    /// Longest solve, ns (UInt64, exact).
+    pub const MAX_NS: &str = "max_ns";
+    /// Median iterations (Float64; exact below 64, within [`super::TIME_QUANTILE_RELATIVE_ERROR`] above).
+    pub const MEDIAN_ITERATIONS: &str = "median_iterations";
+    /// Most iterations (UInt32, exact).
+    pub const MAX_ITERATIONS: &str = "max_iterations";
+
+    /// The column counting rows with status `status` (UInt64): `status_` and the status name
+    /// with `-` as `_`, e.g. `status_numerical_error`.
+    pub fn status_count(status: &str) -> String {
+        format!("status_{}", status.replace('-', "_"))
+    }
+}
+
+/// Bound on the relative error of the timing quantiles of `summary.parquet`: times are kept in
+/// a log-bucket histogram (64 buckets per power of two), not one by one, so memory stays
+/// bounded whatever the number of poses.
+pub const TIME_QUANTILE_RELATIVE_ERROR: f64 = 0.0079;
+
+/// What a method row is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Role {
+    /// A tension-distribution method: rows carry tensions.
+    Distribution,
+    /// A workspace analysis (the static-workspace test): `admissible` says whether the pose is
+    /// in the workspace; no tensions.
+    Workspace,
+}
+
+/// A parameter value in the manifest (`inf` as the text `"inf"`: JSON has no infinity).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ParamRecord {
+    /// A finite number.
+    Number(f64),
+    /// A word, or `inf`.
+    Text(String),
+}
+
+impl ParamRecord {
+    /// The number (`inf` included).
+    pub fn as_number(&self) -> Option<f64> {
+        match self {
+            ParamRecord::Number(v) => Some(*v),
+            ParamRecord::Text(t) if t == "inf" => Some(f64::INFINITY),
+            ParamRecord::Text(_) => None,
+        }
+    }
+}
+
+/// One method of the run (the workspace analysis included).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MethodRecord {
+    /// Id: the `method` column.
+    pub id: String,
+    /// Family name (a [`FamilyRecord::name`]).
+    pub family: String,
+    /// Human label with every parameter.
+    pub label: String,
+    /// Label without the sweep parameter: the series in charts along the sweep axis.
+    pub series: String,
+    /// What its rows are.
+    pub role: Role,
+    /// Its parameter values by name.
+    pub params: BTreeMap<String, ParamRecord>,
+    /// One-line description.
+    pub describe: String,
+}
+
+/// One parameter of a family.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParamSpecRecord {
+    /// Name (the summary column).
+    pub name: String,
+    /// `number` or `word`.
+    pub kind: String,
+    /// Meaning.
+    pub summary: String,
+    /// Default, if optional.
+    pub default: Option<String>,
+    /// Allowed words (empty for numbers).
+    pub choices: Vec<String>,
+}
+
+/// An extra per-pose output column.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OutputRecord {
+    /// Column name in `poses.parquet`.
+    pub name: String,
+    /// Unit.
+    pub unit: String,
+    /// Meaning and when it is null.
+    pub summary: String,
+}
+
+/// A family present in the run, as it describes itself.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FamilyRecord {
+    /// Name.
+    pub name: String,
+    /// Human name.
+    pub title: String,
+    /// One-line description.
+    pub summary: String,
+    /// Its parameters.
+    pub params: Vec<ParamSpecRecord>,
+    /// The numeric parameter to chart along, if any.
+    pub sweep: Option<String>,
+    /// Its extra per-pose outputs.
+    pub outputs: Vec<OutputRecord>,
+}
+
+/// A pose set as recorded in the manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseSetInfo {
+    /// Name.
+    pub name: String,
+    /// `box`, `slice` or `list`.
+    pub kind: String,
+    /// Height of a slice.
+    pub z: Option<f64>,
+    /// Grid step.
+    pub step: Option<f64>,
+    /// Grid convention.
+    pub convention: Option<String>,
+    /// Number of poses.
+    pub poses: usize,
+}
+
+/// A published label for the variants whose parameters match, e.g. the paper's "Table 3" for
+/// the unconstrained absolute p-norms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SeriesLabel {
+    /// The publication's name for it.
+    pub label: String,
+    /// The family.
+    pub family: String,
+    /// Parameter values every matching variant has.
+    pub params: BTreeMap<String, ParamRecord>,
+}
+
+/// Published values as recorded in the manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PublishedInfo {
+    /// Source.
+    pub source: String,
+    /// Pose set the values refer to.
+    pub pose_set: String,
+    /// Workspace percentage.
+    pub static_workspace: Option<f64>,
+    /// Method id → (percent, mu).
+    pub methods: BTreeMap<String, (Option<f64>, Option<f64>)>,
+    /// The publication's names for groups of variants.
+    #[serde(default)]
+    pub series: Vec<SeriesLabel>,
+    /// The publication's names for the report's figures and tables: keys `coverage`
+    /// (percentages along the sweep axis), `mu` and `slices`.
+    #[serde(default)]
+    pub figures: BTreeMap<String, String>,
+}
+
+/// Provenance and description of a run: `manifest.json`, written last.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Experiment name.
+    pub experiment: String,
+    /// Path of the experiment file as given.
+    pub experiment_file: String,
+    /// SHA-256 of the experiment file's bytes.
+    pub experiment_sha256: String,
+    /// The experiment file's text.
+    pub experiment_text: String,
+    /// `git rev-parse HEAD` of the working directory, if any.
+    pub git_commit: Option<String>,
+    /// cablebench version.
+    pub cablebench_version: String,
+    /// Host name.
+    pub host: String,
+    /// CPU model.
+    pub cpu: String,
+    /// Worker threads.
+    pub threads: usize,
+    /// Start, UTC, RFC 3339.
+    pub started: String,
+    /// End, UTC, RFC 3339.
+    pub finished: String,
+    /// Wall time from the start of solving until the last pose is solved, seconds (Parquet
+    /// encoding of earlier batches overlaps it).
+    pub solve_seconds: f64,
+    /// Wall time from the last solve until `poses.parquet` and `summary.parquet` are written.
+    pub write_seconds: f64,
+    /// Total poses.
+    pub poses: usize,
+    /// Rows of `poses.parquet`.
+    pub rows: usize,
+    /// Admissibility tolerance.
+    pub tolerance: f64,
+    /// The methods, in result order (the workspace analysis first).
+    pub methods: Vec<MethodRecord>,
+    /// The families of those methods, as they describe themselves.
+    pub families: Vec<FamilyRecord>,
+    /// Every status name a row can have.
+    pub statuses: Vec<String>,
+    /// The pose sets.
+    pub pose_sets: Vec<PoseSetInfo>,
+    /// Published reference values declared by the experiment.
+    pub published: Option<PublishedInfo>,
+    /// The experiment's discussion text, for the report.
+    pub discussion: Option<String>,
+}
+
+impl Manifest {
+    /// The method with id `id`.
+    pub fn method(&self, id: &str) -> Option<&MethodRecord> {
+        self.methods.iter().find(|m| m.id == id)
+    }
+
+    /// The family called `name`.
+    pub fn family(&self, name: &str) -> Option<&FamilyRecord> {
+        self.families.iter().find(|f| f.name == name)
+    }
+
+    /// The workspace analysis, if the run has one.
+    pub fn workspace_method(&self) -> Option<&MethodRecord> {
+        self.methods.iter().find(|m| m.role == Role::Workspace)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_columns_are_identifiers() {
+        assert_eq!(
+            summary::status_count("numerical-error"),
+            "status_numerical_error"
+        );
+        assert_eq!(summary::status_count("solved"), "status_solved");
+    }
+
+    #[test]
+    fn parameter_records_keep_infinity_as_text() {
+        let inf = ParamRecord::Text("inf".into());
+        assert_eq!(inf.as_number(), Some(f64::INFINITY));
+        assert_eq!(ParamRecord::Number(3.0).as_number(), Some(3.0));
+        assert_eq!(ParamRecord::Text("lower".into()).as_number(), None);
+    }
+}
