@@ -37,7 +37,7 @@ enum Command {
         /// Output folder (default: results/<experiment name>).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads (default: all cores).
+        /// Worker threads; 0 uses every core.
         #[arg(long, default_value_t = 0)]
         threads: usize,
         /// Overwrite existing results.
@@ -57,7 +57,7 @@ enum Command {
     },
     /// Run experiments/paper.yaml and write its report: the paper, reproduced, in one command.
     ReproducePaper {
-        /// Worker threads (default: all cores).
+        /// Worker threads; 0 uses every core.
         #[arg(long, default_value_t = 0)]
         threads: usize,
     },
@@ -67,7 +67,7 @@ enum Command {
     Bench {
         /// Experiment file.
         file: PathBuf,
-        /// Worker threads (default: all cores).
+        /// Worker threads; 0 uses every core.
         #[arg(long, default_value_t = 0)]
         threads: usize,
         /// Repetitions (the median is reported).
@@ -119,6 +119,95 @@ fn report(results: &std::path::Path, out: Option<PathBuf>) -> Result<()> {
         "report: {} files -> {}",
         written.files.len(),
         written.dir.display()
+    );
+    Ok(())
+}
+
+/// The repository whose `experiments/paper.yaml` `reproduce-paper` runs: the current folder
+/// when it holds one, else the repository this binary was built from.
+fn repository() -> Result<PathBuf> {
+    let here = PathBuf::from(".");
+    if here.join("experiments/paper.yaml").is_file() {
+        return Ok(here);
+    }
+    let built_from = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    if built_from.join("experiments/paper.yaml").is_file() {
+        return Ok(built_from);
+    }
+    anyhow::bail!(
+        "experiments/paper.yaml is neither in the current folder nor in the repository this binary was built from ({}); run reproduce-paper from the cablebench repository",
+        built_from.display()
+    )
+}
+
+/// (robot, pose set, method) → (admissible poses, mean μ bits) of a results folder's summary.
+type Counts = std::collections::BTreeMap<(String, String, String), (u64, u64)>;
+
+fn counts(results: &std::path::Path) -> Option<Counts> {
+    let loaded = cablebench_report::load(results).ok()?;
+    Some(
+        loaded
+            .summary
+            .into_iter()
+            .map(|r| {
+                (
+                    (r.robot, r.pose_set, r.method),
+                    (r.admissible_poses, r.mean_mu.to_bits()),
+                )
+            })
+            .collect(),
+    )
+}
+
+fn reproduce_paper(threads: usize) -> Result<()> {
+    let repo = repository()?;
+    let file = repo.join("experiments/paper.yaml");
+    let plan = cablebench_experiment::load(&file)?;
+    let out_dir = repo.join("results").join(&plan.name);
+    let committed = counts(&out_dir);
+    let options = cablebench_runner::RunOptions {
+        out_dir: out_dir.clone(),
+        threads,
+        force: true,
+        progress: true,
+        batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
+    };
+    let manifest = cablebench_runner::run(&plan, &options)?;
+    println!(
+        "{}: {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
+        plan.name,
+        manifest.rows,
+        manifest.solve_seconds,
+        manifest.write_seconds,
+        manifest.threads,
+        out_dir.display()
+    );
+    let report_dir = repo.join("reports").join(&plan.name);
+    report(&out_dir, Some(report_dir.clone()))?;
+    // Did the rerun reproduce the numbers that were there (admissible counts and mean μ, to the
+    // bit; timing, host and commit always change)?
+    match (committed, counts(&out_dir)) {
+        (Some(before), Some(after)) if before == after => println!(
+            "the reproduced numbers equal the previous results ({} summary rows, admissible counts and mean μ to the bit)",
+            after.len()
+        ),
+        (Some(before), Some(after)) => {
+            let changed = after
+                .iter()
+                .filter(|(k, v)| before.get(*k) != Some(*v))
+                .count();
+            println!(
+                "the reproduced numbers DIFFER from the previous results in {changed} of {} summary rows (see git diff {})",
+                after.len(),
+                out_dir.join("summary.parquet").display()
+            );
+        }
+        _ => println!("no previous results to compare with"),
+    }
+    println!(
+        "wrote {} and {}",
+        report_dir.join("README.md").display(),
+        report_dir.join("report.html").display()
     );
     Ok(())
 }
@@ -269,29 +358,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Report { results, out } => report(&results, out),
-        Command::ReproducePaper { threads } => {
-            let file = PathBuf::from("experiments/paper.yaml");
-            let plan = cablebench_experiment::load(&file)?;
-            let out_dir = PathBuf::from("results").join(&plan.name);
-            let options = cablebench_runner::RunOptions {
-                out_dir: out_dir.clone(),
-                threads,
-                force: true,
-                progress: true,
-                batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
-            };
-            let manifest = cablebench_runner::run(&plan, &options)?;
-            println!(
-                "{}: {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
-                plan.name,
-                manifest.rows,
-                manifest.solve_seconds,
-                manifest.write_seconds,
-                manifest.threads,
-                out_dir.display()
-            );
-            report(&out_dir, None)
-        }
+        Command::ReproducePaper { threads } => reproduce_paper(threads),
         Command::Bench {
             file,
             threads,

@@ -3,6 +3,7 @@
 use crate::grid::{axis_values, Convention};
 use crate::schema::{
     Axis, ExperimentFile, Finite, Limits, Orientation, PoseSetSpec, RobotEntry, RobotFile,
+    SeriesSpec,
 };
 use crate::ExperimentError;
 use cablebench_model::{Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
@@ -258,47 +259,7 @@ fn published(
                     ));
                 }
             }
-            let mut series = Vec::new();
-            for spec in &p.series {
-                let params: ParamMap = spec
-                    .params
-                    .iter()
-                    .map(|(k, v)| (k.clone(), v.0.clone()))
-                    .collect();
-                let matches = methods.iter().any(|m| {
-                    let meta = m.meta();
-                    meta.family.name == spec.family
-                        && params.iter().all(|(k, v)| {
-                            meta.value(k)
-                                .is_some_and(|x| match (x.as_number(), v.as_number()) {
-                                    (Some(a), Some(b)) => a == b,
-                                    _ => x == v,
-                                })
-                        })
-                });
-                if !matches {
-                    return Err(ExperimentError::near(
-                        path,
-                        text,
-                        &spec.label,
-                        format!(
-                            "published series `{}` matches no method of this experiment (family `{}` with {})",
-                            spec.label,
-                            spec.family,
-                            if params.is_empty() {
-                                "any parameters".to_string()
-                            } else {
-                                params
-                                    .iter()
-                                    .map(|(k, v)| format!("{k} = {v}"))
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            }
-                        ),
-                    ));
-                }
-                series.push((spec.label.clone(), spec.family.clone(), params));
-            }
+            let series = published_series(path, text, &p.series, methods)?;
             let figures = [
                 ("coverage", &p.figures.coverage),
                 ("mu", &p.figures.mu),
@@ -329,6 +290,57 @@ fn published(
             })
         }
     })
+}
+
+/// The published series labels, each checked to match at least one method.
+fn published_series(
+    path: &Path,
+    text: &str,
+    specs: &[SeriesSpec],
+    methods: &[Box<dyn TensionDistribution>],
+) -> Result<Vec<(String, String, ParamMap)>, ExperimentError> {
+    let mut out = Vec::new();
+    for spec in specs {
+        let params: ParamMap = spec
+            .params
+            .iter()
+            .map(|(k, v)| (k.clone(), v.0.clone()))
+            .collect();
+        let matches = methods.iter().any(|m| {
+            let meta = m.meta();
+            meta.family.name == spec.family
+                && params.iter().all(|(k, v)| {
+                    meta.value(k)
+                        .is_some_and(|x| match (x.as_number(), v.as_number()) {
+                            (Some(a), Some(b)) => a == b,
+                            _ => x == v,
+                        })
+                })
+        });
+        if !matches {
+            return Err(ExperimentError::near(
+                path,
+                text,
+                &spec.label,
+                format!(
+                    "published series `{}` matches no method of this experiment (family `{}` with {})",
+                    spec.label,
+                    spec.family,
+                    if params.is_empty() {
+                        "any parameters".to_string()
+                    } else {
+                        params
+                            .iter()
+                            .map(|(k, v)| format!("{k} = {v}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    }
+                ),
+            ));
+        }
+        out.push((spec.label.clone(), spec.family.clone(), params));
+    }
+    Ok(out)
 }
 
 fn read(

@@ -377,7 +377,6 @@ where
             (0.0, 1.0)
         }
     });
-    let style = ("sans-serif", 11).into_font().color(&BLACK);
     if x_log {
         let (lo, hi) = if xmin.is_finite() {
             (
@@ -400,24 +399,7 @@ where
             .y_desc(axes.1)
             .label_style(("sans-serif", 13))
             .draw()?;
-        for (g, name) in groups.iter().enumerate() {
-            let color = PALETTE[g % PALETTE.len()];
-            chart
-                .draw_series(finite.iter().filter(|p| p.3 == g).map(|p| {
-                    EmptyElement::at((p.1, p.2))
-                        + Circle::new((0, 0), 4, color.filled())
-                        + Text::new(p.0.clone(), (6, -4), style.clone())
-                }))?
-                .label(name.clone())
-                .legend(move |(x, y)| Circle::new((x + 6, y), 4, color.filled()));
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()?;
+        draw_groups(&mut chart, &finite, groups, SeriesLabelPosition::LowerRight)?;
     } else {
         let (lo, hi) = if xmin.is_finite() {
             let pad = ((xmax - xmin) * 0.08).max(0.5);
@@ -437,25 +419,43 @@ where
             .y_desc(axes.1)
             .label_style(("sans-serif", 13))
             .draw()?;
-        for (g, name) in groups.iter().enumerate() {
-            let color = PALETTE[g % PALETTE.len()];
-            chart
-                .draw_series(finite.iter().filter(|p| p.3 == g).map(|p| {
-                    EmptyElement::at((p.1, p.2))
-                        + Circle::new((0, 0), 4, color.filled())
-                        + Text::new(p.0.clone(), (6, -4), style.clone())
-                }))?
-                .label(name.clone())
-                .legend(move |(x, y)| Circle::new((x + 6, y), 4, color.filled()));
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()?;
+        draw_groups(&mut chart, &finite, groups, SeriesLabelPosition::UpperLeft)?;
     }
+    Ok(())
+}
+
+/// The labelled points of each group in its colour, and a legend of the groups.
+fn draw_groups<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    points: &[&Point],
+    groups: &[String],
+    legend: SeriesLabelPosition,
+) -> DrawResult
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let style = ("sans-serif", 11).into_font().color(&BLACK);
+    for (g, name) in groups.iter().enumerate() {
+        let color = PALETTE[g % PALETTE.len()];
+        chart
+            .draw_series(points.iter().filter(|p| p.3 == g).map(|p| {
+                EmptyElement::at((p.1, p.2))
+                    + Circle::new((0, 0), 4, color.filled())
+                    + Text::new(p.0.clone(), (6, -4), style.clone())
+            }))?
+            .label(name.clone())
+            .legend(move |(x, y)| Circle::new((x + 6, y), 4, color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(legend)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()?;
     Ok(())
 }
 

@@ -245,12 +245,14 @@ fn provenance(m: &Manifest) -> String {
         m.solve_seconds,
         m.write_seconds
     );
+    let commit = |c: &Option<String>| c.as_deref().map_or("unknown".into(), |c| prefix(c, 12));
     format!(
-        "Experiment `{}` (SHA-256 `{}`), cablebench {}, commit `{}`. Run on {} ({}), {} threads, {} poses × {} methods, {stage}. Admissibility tolerance {:e}.",
+        "Experiment `{}` (SHA-256 `{}`, repository commit `{}`), cablebench {} built from commit `{}`. Run on {} ({}), {} threads, {} poses × {} methods, {stage}. Admissibility tolerance {:e}.",
         m.experiment_file,
         prefix(&m.experiment_sha256, 12),
+        commit(&m.experiment_commit),
         m.cablebench_version,
-        m.git_commit.as_deref().map_or("unknown".into(), |c| prefix(c, 12)),
+        commit(&m.build_commit),
         m.host,
         m.cpu,
         m.threads,
@@ -505,7 +507,6 @@ fn sweep_tables(
 ) -> Result<(), ReportError> {
     let m = &results.manifest;
     let has_paper = m.published.as_ref().is_some_and(|p| p.pose_set == set);
-    let ws_paper = m.published.as_ref().and_then(|p| p.static_workspace);
     let (series, values) = series_of(m, axis, rows);
     let mut header = vec!["series".to_string(), String::new(), "W_S".to_string()];
     header.extend(
@@ -513,63 +514,7 @@ fn sweep_tables(
             .iter()
             .map(|v| format!("{axis} = {}", sweep_label(*v))),
     );
-    let (mut coverage, mut balance) = (Vec::new(), Vec::new());
-    for (method, points) in &series {
-        let label = match series_label(m, method).filter(|_| has_paper) {
-            Some(l) => format!("{} ({l})", method.series),
-            None => method.series.clone(),
-        };
-        let published = |r: Option<&SummaryRecord>| {
-            r.filter(|_| has_paper)
-                .map_or((None, None), |r| published_of(m, &r.method))
-        };
-        let any_pct = values
-            .iter()
-            .any(|&v| published(find(points, v)).0.is_some());
-        let any_mu = values
-            .iter()
-            .any(|&v| published(find(points, v)).1.is_some());
-        let mut ours = vec![label.clone(), "cablebench".into(), fmt(ws_pct)];
-        let mut paper = vec![
-            label.clone(),
-            "published".into(),
-            ws_paper.map_or("–".into(), fmt),
-        ];
-        let mut diff = vec![
-            String::new(),
-            "difference".into(),
-            ws_paper.map_or("–".into(), |v| fmt_diff(ws_pct - v)),
-        ];
-        let mut mu_ours = vec![label.clone(), "cablebench".into()];
-        let mut mu_paper = vec![label, "published".into()];
-        let mut mu_diff = vec![String::new(), "difference".into()];
-        for &v in &values {
-            let r = find(points, v);
-            let (pub_pct, pub_mu) = published(r);
-            let pct = r.map_or(f64::NAN, |r| r.admissible_percent);
-            let mu = r.map_or(f64::NAN, |r| r.mean_mu);
-            ours.push(fmt(pct));
-            paper.push(pub_pct.map_or("–".into(), fmt));
-            diff.push(pub_pct.map_or("–".into(), |p| fmt_diff(pct - p)));
-            mu_ours.push(fmt(mu));
-            mu_paper.push(pub_mu.map_or("–".into(), fmt));
-            mu_diff.push(pub_mu.map_or("–".into(), |p| fmt_diff(mu - p)));
-        }
-        // Published rows only where the publication gives values; the label goes on the first
-        // row of the group.
-        if any_pct {
-            ours[0] = String::new();
-            coverage.extend([paper, ours, diff]);
-        } else {
-            coverage.push(ours);
-        }
-        if any_mu {
-            mu_ours[0] = String::new();
-            balance.extend([mu_paper, mu_ours, mu_diff]);
-        } else {
-            balance.push(mu_ours);
-        }
-    }
+    let (coverage, balance) = sweep_matrices(m, has_paper, ws_pct, &series, &values);
     doc.heading(4, format!("Admissible percentage along {axis}"));
     doc.table(header.clone(), coverage);
     let mu_title = match figure_label(m, "mu").filter(|_| has_paper) {
@@ -612,6 +557,76 @@ fn sweep_tables(
         None => format!("{title}. The dashed line is the static workspace."),
     };
     doc.figure(&stem, svg, caption)
+}
+
+/// The coverage and μ matrices of a sweep family: one row per series (with published and
+/// difference rows where the publication gives values), one column per sweep value.
+fn sweep_matrices(
+    m: &Manifest,
+    has_paper: bool,
+    ws_pct: f64,
+    series: &Series<'_>,
+    values: &[f64],
+) -> (Vec<Vec<String>>, Vec<Vec<String>>) {
+    let ws_paper = m.published.as_ref().and_then(|p| p.static_workspace);
+    let (mut coverage, mut balance) = (Vec::new(), Vec::new());
+    for (method, points) in series {
+        let label = match series_label(m, method).filter(|_| has_paper) {
+            Some(l) => format!("{} ({l})", method.series),
+            None => method.series.clone(),
+        };
+        let published = |r: Option<&SummaryRecord>| {
+            r.filter(|_| has_paper)
+                .map_or((None, None), |r| published_of(m, &r.method))
+        };
+        let any_pct = values
+            .iter()
+            .any(|&v| published(find(points, v)).0.is_some());
+        let any_mu = values
+            .iter()
+            .any(|&v| published(find(points, v)).1.is_some());
+        let mut ours = vec![label.clone(), "cablebench".into(), fmt(ws_pct)];
+        let mut paper = vec![
+            label.clone(),
+            "published".into(),
+            ws_paper.map_or("–".into(), fmt),
+        ];
+        let mut diff = vec![
+            String::new(),
+            "difference".into(),
+            ws_paper.map_or("–".into(), |v| fmt_diff(ws_pct - v)),
+        ];
+        let mut mu_ours = vec![label.clone(), "cablebench".into()];
+        let mut mu_paper = vec![label, "published".into()];
+        let mut mu_diff = vec![String::new(), "difference".into()];
+        for &v in values {
+            let r = find(points, v);
+            let (pub_pct, pub_mu) = published(r);
+            let pct = r.map_or(f64::NAN, |r| r.admissible_percent);
+            let mu = r.map_or(f64::NAN, |r| r.mean_mu);
+            ours.push(fmt(pct));
+            paper.push(pub_pct.map_or("–".into(), fmt));
+            diff.push(pub_pct.map_or("–".into(), |p| fmt_diff(pct - p)));
+            mu_ours.push(fmt(mu));
+            mu_paper.push(pub_mu.map_or("–".into(), fmt));
+            mu_diff.push(pub_mu.map_or("–".into(), |p| fmt_diff(mu - p)));
+        }
+        // Published rows only where the publication gives values; the label goes on the first
+        // row of the group.
+        if any_pct {
+            ours[0] = String::new();
+            coverage.extend([paper, ours, diff]);
+        } else {
+            coverage.push(ours);
+        }
+        if any_mu {
+            mu_ours[0] = String::new();
+            balance.extend([mu_paper, mu_ours, mu_diff]);
+        } else {
+            balance.push(mu_ours);
+        }
+    }
+    (coverage, balance)
 }
 
 fn timing(

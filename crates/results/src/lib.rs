@@ -262,8 +262,10 @@ pub struct Manifest {
     pub experiment_sha256: String,
     /// The experiment file's text.
     pub experiment_text: String,
-    /// `git rev-parse HEAD` of the working directory, if any.
-    pub git_commit: Option<String>,
+    /// The commit cablebench was built from, when built from a git checkout.
+    pub build_commit: Option<String>,
+    /// The commit of the repository holding the experiment file, when it is in one.
+    pub experiment_commit: Option<String>,
     /// cablebench version.
     pub cablebench_version: String,
     /// Host name.

@@ -160,8 +160,18 @@ pub(crate) fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
-pub(crate) fn git_commit() -> Option<String> {
+/// The commit cablebench was built from (recorded by the build script).
+pub(crate) fn build_commit() -> Option<String> {
+    option_env!("CABLEBENCH_BUILD_COMMIT").map(String::from)
+}
+
+/// `git rev-parse HEAD` in the folder of `file`, when that folder is in a repository.
+pub(crate) fn experiment_commit(file: &std::path::Path) -> Option<String> {
+    let dir = file.parent().filter(|d| !d.as_os_str().is_empty());
+    let dir = dir.unwrap_or(std::path::Path::new("."));
     let out = std::process::Command::new("git")
+        .arg("-C")
+        .arg(dir)
         .args(["rev-parse", "HEAD"])
         .output()
         .ok()?;

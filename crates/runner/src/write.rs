@@ -42,10 +42,10 @@ pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RunnerError> {
         .map_err(|_| RunnerError::Threads(threads))
 }
 
-/// Runs `plan` and writes its results into `options.out_dir`.
-pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
-    let out = &options.out_dir;
-    if !options.force {
+/// Refuses existing results without `force`, creates the folder, checks it is writable and
+/// removes an old manifest (so an interrupted overwrite never looks complete).
+fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
+    if !force {
         if let Some(existing) = FILES.iter().map(|f| out.join(f)).find(|p| p.exists()) {
             return Err(RunnerError::Exists(
                 existing.parent().unwrap_or(out).to_path_buf(),
@@ -53,13 +53,13 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         }
     }
     std::fs::create_dir_all(out).map_err(|source| RunnerError::Io {
-        path: out.clone(),
+        path: out.to_path_buf(),
         source,
     })?;
     // Probe writability before spending minutes solving.
     let probe = out.join(format!(".write-probe-{}", std::process::id()));
     std::fs::write(&probe, b"").map_err(|source| RunnerError::Io {
-        path: out.clone(),
+        path: out.to_path_buf(),
         source,
     })?;
     let _ = std::fs::remove_file(&probe);
@@ -72,6 +72,13 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
             source,
         })?;
     }
+    Ok(())
+}
+
+/// Runs `plan` and writes its results into `options.out_dir`.
+pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
+    let out = &options.out_dir;
+    prepare_output(out, options.force)?;
     let started = manifest::now_rfc3339();
     let pool = thread_pool(options.threads)?;
     let threads = pool.current_num_threads();
@@ -132,13 +139,30 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         .map_err(|e| parquet_err(out, "summary.parquet", e))?;
     write_parquet(&mut summary_df, &out.join("summary.parquet"))?;
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
+    let manifest = describe_run(plan, threads, started, (solve_seconds, write_seconds), rows);
+    let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+    write_atomic(&out.join("manifest.json"), |path| {
+        std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
+    })?;
+    Ok(manifest)
+}
+
+/// The manifest of a finished run of `plan`.
+fn describe_run(
+    plan: &Plan,
+    threads: usize,
+    started: String,
+    (solve_seconds, write_seconds): (f64, f64),
+    rows: usize,
+) -> Manifest {
     let (methods, families) = manifest::method_records(plan);
-    let manifest = Manifest {
+    Manifest {
         experiment: plan.name.clone(),
         experiment_file: plan.source_path.display().to_string(),
         experiment_sha256: manifest::sha256_hex(plan.source_text.as_bytes()),
         experiment_text: plan.source_text.clone(),
-        git_commit: manifest::git_commit(),
+        build_commit: manifest::build_commit(),
+        experiment_commit: manifest::experiment_commit(&plan.source_path),
         cablebench_version: env!("CARGO_PKG_VERSION").to_string(),
         host: manifest::host(),
         cpu: manifest::cpu(),
@@ -156,12 +180,7 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         pose_sets: manifest::pose_set_records(plan),
         published: manifest::published_record(plan),
         discussion: plan.discussion.clone(),
-    };
-    let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
-    write_atomic(&out.join("manifest.json"), |path| {
-        std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
-    })?;
-    Ok(manifest)
+    }
 }
 
 fn parquet_err(out: &Path, file: &str, e: PolarsError) -> RunnerError {

@@ -24,8 +24,10 @@
 //!   point of the segment satisfies `W f = w`, and the limits hold from that point to `f_c`
 //!   (a box is convex). Same claims as `icf`.
 //!
-//! The linear algebra is a QR factorization of the transposed reduced matrix `Aᵀ = Q R`
-//! (`A⁺ = Q R⁻ᵀ`), with the same relative rank threshold on R as the pose's factorization.
+//! With every cable free, the closed form is the projection `f_p + N Nᵀ (c − f_p)` on the
+//! pose's shared factorization (`f = f_p + N λ`). Once cables are fixed, it is computed from a
+//! QR factorization of the transposed reduced matrix `Aᵀ = Q R` (`A⁺ = Q R⁻ᵀ`), with the same
+//! relative rank threshold on R as the pose's factorization.
 
 use crate::method::{
     resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta, ParamError, ParamInfo,
@@ -173,12 +175,18 @@ fn closed_form_on(
     Some(c + qr.q() * z)
 }
 
+/// `c + W⁺ (w − W c)` with every cable free, from the pose's shared factorization: the point
+/// of the solution set `f_p + N λ` nearest `c` is `f_p + N Nᵀ (c − f_p)` (the same point, as
+/// `W⁺` projects onto the row space and `N` spans its complement).
+fn closed_form_all(problem: &Problem, c: &DVector<f64>) -> Option<DVector<f64>> {
+    let ns = problem.nullspace()?;
+    let lambda = ns.basis.tr_mul(&(c - &ns.particular));
+    Some(ns.tensions(&lambda))
+}
+
 /// The closed-form method: `f_m + W⁺ (w − W f_m)`, `None` when W has rank < 6.
 pub fn closed_form(problem: &Problem) -> Option<DVector<f64>> {
-    let n = problem.cable_count();
-    let all: Vec<usize> = (0..n).collect();
-    let b = DVector::from_column_slice(problem.wrench.as_slice());
-    closed_form_on(problem, &all, &b, &problem.f_mid())
+    closed_form_all(problem, &problem.f_mid())
 }
 
 /// The improved closed-form method, with the sequence of cables it fixed.
@@ -192,7 +200,12 @@ pub fn improved_closed_form(problem: &Problem) -> IcfOutcome {
     let mut fixed = Vec::new();
     loop {
         let c = DVector::from_iterator(free.len(), free.iter().map(|&j| f_mid[j]));
-        let Some(x) = closed_form_on(problem, &free, &b, &c) else {
+        let x = if fixed.is_empty() {
+            closed_form_all(problem, &c)
+        } else {
+            closed_form_on(problem, &free, &b, &c)
+        };
+        let Some(x) = x else {
             return IcfOutcome {
                 tensions: None,
                 fixed,
@@ -247,9 +260,7 @@ pub fn improved_closed_form(problem: &Problem) -> IcfOutcome {
 /// nearest `W⁺ w`; also returns the number of cables `icf` fixed.
 pub fn puncture(problem: &Problem) -> (Option<DVector<f64>>, u32) {
     let n = problem.cable_count();
-    let all: Vec<usize> = (0..n).collect();
-    let b = DVector::from_column_slice(problem.wrench.as_slice());
-    let Some(f0) = closed_form_on(problem, &all, &b, &DVector::zeros(n)) else {
+    let Some(f0) = closed_form_all(problem, &DVector::zeros(n)) else {
         return (None, 0);
     };
     let tol = problem.tolerance;
