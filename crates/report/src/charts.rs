@@ -86,78 +86,72 @@ where
 {
     root.fill(&WHITE)?;
     let n = groups.len().max(1);
-    // y below 0 holds the group labels; above 100 leaves room for the legend.
-    let mut chart = ChartBuilder::on(root)
+    // The legend gets its own strip on the right, so it never covers a bar; percentages live
+    // in [0, 100]. Group g is centred on x = g, so the integer ticks carry the group labels.
+    let (width, _) = root.dim_in_pixel();
+    let (plot, legend) = root.split_horizontally(width.saturating_sub(270));
+    let lo = -0.5;
+    let hi = n as f64 - 0.5;
+    let mut chart = ChartBuilder::on(&plot)
         .caption(title, ("sans-serif", 22))
         .margin(12)
-        .x_label_area_size(30)
+        .x_label_area_size(46)
         .y_label_area_size(56)
-        .build_cartesian_2d(0f64..n as f64, -7f64..125f64)?;
+        .build_cartesian_2d(lo..hi, 0f64..100f64)?;
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .disable_x_axis()
-        .y_labels(14)
-        .y_label_formatter(&|v| {
-            if *v < -0.5 || *v > 100.5 {
-                String::new()
+        .light_line_style(TRANSPARENT)
+        .x_labels(n)
+        .x_label_formatter(&|v| {
+            let g = v.round();
+            if (v - g).abs() < 1e-6 && g >= 0.0 && (g as usize) < groups.len() {
+                groups[g as usize].clone()
             } else {
-                format!("{v:.0}")
+                String::new()
             }
         })
+        .y_labels(11)
+        .y_label_formatter(&|v| format!("{v:.0}"))
         .x_desc(x_label)
         .y_desc(y_label)
         .label_style(("sans-serif", 14))
         .draw()?;
-    chart.draw_series(groups.iter().enumerate().map(|(g, l)| {
-        Text::new(
-            l.clone(),
-            (g as f64 + 0.5, -2.0),
-            ("sans-serif", 15).into_font().color(&BLACK).pos(
-                plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Center,
-                    plotters::style::text_anchor::VPos::Top,
-                ),
-            ),
-        )
-    }))?;
-    chart.draw_series(std::iter::once(PathElement::new(
-        vec![(0.0, 0.0), (n as f64, 0.0)],
-        BLACK,
-    )))?;
     let k = series.len().max(1) as f64;
-    let width = 0.8 / k;
+    let bar = 0.8 / k;
+    let mut entries: Vec<(String, RGBColor, bool)> = Vec::new();
     for (s, (name, values)) in series.iter().enumerate() {
         let color = PALETTE[s % PALETTE.len()];
         let bars = values.iter().enumerate().filter_map(|(g, v)| {
             v.map(|v| {
-                let x0 = g as f64 + 0.1 + s as f64 * width;
-                Rectangle::new([(x0, 0.0), (x0 + width * 0.92, v)], color.filled())
+                let x0 = g as f64 - 0.4 + s as f64 * bar;
+                Rectangle::new([(x0, 0.0), (x0 + bar * 0.92, v)], color.filled())
             })
         });
-        chart
-            .draw_series(bars)?
-            .label(name.clone())
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
+        chart.draw_series(bars)?;
+        entries.push((name.clone(), color, false));
     }
     if let Some((name, value)) = reference {
-        chart
-            .draw_series(DashedLineSeries::new(
-                vec![(0.0, value), (n as f64, value)],
-                6,
-                4,
-                BLACK.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], BLACK.stroke_width(2)));
+        chart.draw_series(DashedLineSeries::new(
+            vec![(lo, value), (hi, value)],
+            6,
+            4,
+            BLACK.stroke_width(2),
+        ))?;
+        entries.push((name, BLACK, true));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()?;
+    for (i, (name, color, dashed)) in entries.iter().enumerate() {
+        let y = 60 + 24 * i as i32;
+        if *dashed {
+            legend.draw(&PathElement::new(
+                vec![(8, y + 7), (26, y + 7)],
+                color.stroke_width(2),
+            ))?;
+        } else {
+            legend.draw(&Rectangle::new([(8, y), (26, y + 14)], color.filled()))?;
+        }
+        legend.draw(&Text::new(name.clone(), (32, y), ("sans-serif", 13)))?;
+    }
     Ok(())
 }
 
@@ -171,14 +165,16 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE)?;
-    let max = rows.iter().map(|r| r.2.max(r.1)).fold(10.0f64, f64::max) * 2.0;
+    // Decade bounds, so the bars start at a labelled tick (the axis' left end).
+    let max = rows.iter().map(|r| r.2.max(r.1)).fold(10.0f64, f64::max);
+    let max = 10f64.powf(max.log10().ceil());
     let min = rows
         .iter()
         .map(|r| r.1)
         .filter(|v| *v > 0.0)
         .fold(max, f64::min)
-        .max(1.0)
-        / 2.0;
+        .max(1.0);
+    let min = 10f64.powf((min.log10() - 1e-9).floor());
     let n = rows.len().max(1);
     let names: Vec<String> = rows.iter().map(|r| r.0.clone()).collect();
     let mut chart = ChartBuilder::on(root)
@@ -199,7 +195,8 @@ where
             }
         })
         .disable_y_mesh()
-        .x_desc("time per solve (ns, log scale)")
+        .x_label_formatter(&|v| format_duration(*v))
+        .x_desc("time per solve (log scale; bars start at the left axis)")
         .label_style(("sans-serif", 12))
         .draw()?;
     let top = |i: usize| (n - 1 - i) as f64;
@@ -324,8 +321,8 @@ where
     // Legend strip.
     let items = [
         (ADMISSIBLE, "admissible with this method"),
-        (INSIDE_ONLY, "inside W_S, not admissible"),
-        (OUTSIDE, "outside W_S"),
+        (INSIDE_ONLY, "inside the static workspace, not admissible"),
+        (OUTSIDE, "outside the static workspace"),
     ];
     let mut x = 20i32;
     for (color, text) in items {

@@ -541,7 +541,8 @@ fn sweep_tables(
         .collect();
     let stem = format!("sweep-{}-{robot}", family.name);
     let title = format!("Admissible percentage of {set} along {axis} ({robot})");
-    let reference = (!ws_pct.is_nan()).then(|| (format!("W_S = {} %", fmt(ws_pct)), ws_pct));
+    let reference =
+        (!ws_pct.is_nan()).then(|| (format!("static workspace {} %", fmt(ws_pct)), ws_pct));
     let png = doc.png_path(&stem);
     let svg = render_both!((1000, 520), &png, |root| charts::grouped_bars(
         &root,
