@@ -239,3 +239,53 @@ fn the_shipped_experiments_validate() {
         "{stdout}"
     );
 }
+
+#[test]
+fn a_folder_in_use_is_refused_and_mixed_files_are_not_reported() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("tiny");
+    let out_s = out.to_str().unwrap();
+    // A run holding the folder (here: its lock, taken by this test) makes a second run fail
+    // at once, writing nothing.
+    let lock = cablebench_results::lock_folder(&out).unwrap();
+    let (code, _, stderr) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("in use by another cablebench run"),
+        "{stderr}"
+    );
+    assert!(!out.join("manifest.json").exists() && !out.join("poses.parquet").exists());
+    drop(lock);
+    let (code, _, stderr) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s]);
+    assert_eq!(code, 0, "{stderr}");
+    // The manifest vouches for the exact files: sizes and SHA-256.
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let files = manifest["files"].as_array().unwrap();
+    assert_eq!(files.len(), 2);
+    for f in files {
+        let path = out.join(f["name"].as_str().unwrap());
+        assert_eq!(f["bytes"], std::fs::metadata(&path).unwrap().len());
+        assert_eq!(f["sha256"].as_str().unwrap().len(), 64);
+    }
+    let report = tmp.path().join("report");
+    let report_s = report.to_str().unwrap();
+    let (code, _, stderr) = cablebench(&["report", out_s, "--out", report_s]);
+    assert_eq!(code, 0, "{stderr}");
+    // Another run's poses.parquet in this folder: the report refuses it.
+    let other = tmp.path().join("other");
+    let (code, _, _) = cablebench(&[
+        "run",
+        "tests/fixtures/good/report-fixture.yaml",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    std::fs::copy(other.join("poses.parquet"), out.join("poses.parquet")).unwrap();
+    let (code, _, stderr) = cablebench(&["report", out_s, "--out", report_s]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("poses.parquet") && stderr.contains("does not match manifest.json"),
+        "{stderr}"
+    );
+}

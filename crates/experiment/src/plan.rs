@@ -1,6 +1,6 @@
 //! Loading an experiment file and expanding it into a [`Plan`].
 
-use crate::grid::{axis_values, Convention};
+use crate::grid::{axis_count, axis_values, Convention};
 use crate::schema::{
     Axis, ExperimentFile, Finite, Limits, Orientation, PoseSetSpec, RobotEntry, RobotFile,
     SeriesSpec,
@@ -144,6 +144,9 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         }
         robots.push(robot(path, &text, base, entry)?);
     }
+    // Count every pose arithmetically before building any: a tiny step must be an error, not
+    // an allocation of gigabytes.
+    check_pose_count(path, &text, &file.pose_sets, robots.len())?;
     let mut pose_sets = Vec::new();
     for spec in &file.pose_sets {
         let set = pose_set(path, &text, spec)?;
@@ -156,10 +159,6 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
             ));
         }
         pose_sets.push(set);
-    }
-    let total: usize = robots.len() * pose_sets.iter().map(|s| s.poses.len()).sum::<usize>();
-    if total > MAX_POSES {
-        return Err(ExperimentError::at(path, None, format!("the plan has {total} poses, more than the {MAX_POSES} this version holds in memory; use a coarser step or split the experiment")));
     }
     let methods = methods(path, &text, &file, &robots)?;
     let published = published(path, &text, &file, &pose_sets, &methods)?;
@@ -557,6 +556,68 @@ fn axis(
         ));
     }
     Ok(values)
+}
+
+/// Poses of one pose set, computed without building them; `None` past `u64`. An axis beyond
+/// [`MAX_POSES`] counts as too many even when another axis is empty.
+fn planned_poses(spec: &PoseSetSpec) -> Option<u64> {
+    let axis = |a: &Axis, step: Option<f64>, conv: Convention| {
+        // A missing step is reported when the set is built, with its own message.
+        let Some(step) = step.or((conv == Convention::Linspace).then_some(0.0)) else {
+            return Some(0);
+        };
+        let n = axis_count(a.min.0, a.max.0, step, a.count.unwrap_or(0), conv)?;
+        (n <= MAX_POSES as u64).then_some(n)
+    };
+    match spec {
+        PoseSetSpec::Box {
+            x,
+            y,
+            z,
+            step,
+            convention,
+            ..
+        } => {
+            let (st, conv) = (step.map(|s| s.0), convention.unwrap_or(Convention::Colon));
+            axis(x, st, conv)?
+                .checked_mul(axis(y, st, conv)?)?
+                .checked_mul(axis(z, st, conv)?)
+        }
+        PoseSetSpec::Slice {
+            x,
+            y,
+            step,
+            convention,
+            ..
+        } => {
+            let (st, conv) = (step.map(|s| s.0), convention.unwrap_or(Convention::Colon));
+            axis(x, st, conv)?.checked_mul(axis(y, st, conv)?)
+        }
+        PoseSetSpec::List { poses, .. } => Some(poses.len() as u64),
+    }
+}
+
+/// Refuses a plan of more than [`MAX_POSES`] poses over all robots and pose sets, saying the
+/// count (or that it overflows) and the limit.
+fn check_pose_count(
+    path: &Path,
+    text: &str,
+    specs: &[PoseSetSpec],
+    robots: usize,
+) -> Result<(), ExperimentError> {
+    let mut total: Option<u64> = Some(0);
+    for spec in specs {
+        let n = planned_poses(spec);
+        total = total.zip(n).and_then(|(t, n)| t.checked_add(n));
+    }
+    let total = total.and_then(|t| t.checked_mul(robots as u64));
+    match total {
+        Some(t) if t <= MAX_POSES as u64 => Ok(()),
+        Some(t) => Err(ExperimentError::near(path, text, "pose_sets:", format!("the plan has {t} poses ({robots} robot(s) × the pose sets), more than the limit of {MAX_POSES} this version holds in memory; use a coarser step or split the experiment"))),
+        None => {
+            Err(ExperimentError::near(path, text, "pose_sets:", format!("the plan has more poses than can be counted (a step tiny against its range, or an axis over the limit of {MAX_POSES}); the limit is {MAX_POSES} poses; use a coarser step")))
+        }
+    }
 }
 
 fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, ExperimentError> {

@@ -4,6 +4,7 @@ use crate::ReportError;
 use cablebench_results::{poses as pcol, summary as col, Manifest};
 use polars::prelude::*;
 use polars_io::prelude::*;
+use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -127,6 +128,7 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
         path: manifest_path.clone(),
         message: e.to_string(),
     })?;
+    verify_files(dir, &manifest)?;
     let summary_path = dir.join("summary.parquet");
     let df = read_parquet(&summary_path, None)?;
     let p = &summary_path;
@@ -201,6 +203,63 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
         summary,
         slices,
     })
+}
+
+/// Refuses a folder whose files are not the ones its manifest vouches for (a run interrupted
+/// while overwriting, or files of two runs mixed). `poses.parquet` may be absent (it is not
+/// committed); present, it must match. Manifests written before files were recorded vouch for
+/// nothing and are accepted as they are.
+fn verify_files(dir: &Path, manifest: &Manifest) -> Result<(), ReportError> {
+    for record in &manifest.files {
+        let path = dir.join(&record.name);
+        let Ok(meta) = std::fs::metadata(&path) else {
+            if record.name == "poses.parquet" {
+                continue;
+            }
+            return Err(ReportError::Format {
+                path,
+                message: "is missing, but the manifest lists it".into(),
+            });
+        };
+        let mismatch = |what: String| {
+            ReportError::Format {
+            path: path.clone(),
+            message: format!("does not match manifest.json ({what}): the folder holds files of different runs; rerun the experiment"),
+        }
+        };
+        if meta.len() != record.bytes {
+            return Err(mismatch(format!(
+                "{} bytes, the manifest says {}",
+                meta.len(),
+                record.bytes
+            )));
+        }
+        let mut file = std::fs::File::open(&path).map_err(|e| ReportError::Read {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        let mut hasher = Sha256::new();
+        let mut buffer = vec![0u8; 1 << 20];
+        loop {
+            let n = std::io::Read::read(&mut file, &mut buffer).map_err(|e| ReportError::Read {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            if n == 0 {
+                break;
+            }
+            hasher.update(&buffer[..n]);
+        }
+        let digest: String = hasher
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        if digest != record.sha256 {
+            return Err(mismatch("its SHA-256 differs".into()));
+        }
+    }
+    Ok(())
 }
 
 /// One pose × method of a slice: x, y, method id, admissible.

@@ -171,9 +171,15 @@ fn applies(r: &SummaryRecord) -> bool {
 /// Writes the report for the results in `results_dir` into `out_dir`.
 pub fn generate(results_dir: &Path, out_dir: &Path) -> Result<ReportFiles, ReportError> {
     let results = load(results_dir)?;
-    std::fs::create_dir_all(out_dir).map_err(|e| ReportError::Write {
+    // Held while the report is written: two reports into one folder cannot interleave.
+    let _lock = cablebench_results::lock_folder(out_dir).map_err(|e| ReportError::Write {
         path: out_dir.to_path_buf(),
-        message: e.to_string(),
+        message: match e {
+            cablebench_results::LockError::Busy => {
+                "in use by another cablebench report; wait for it to finish".into()
+            }
+            cablebench_results::LockError::Io(path, e) => format!("{}: {e}", path.display()),
+        },
     })?;
     let m = &results.manifest;
     let mut doc = Doc {

@@ -251,6 +251,48 @@ pub struct PublishedInfo {
     pub figures: BTreeMap<String, String>,
 }
 
+/// A file the manifest vouches for: readers refuse a folder whose files do not match.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileRecord {
+    /// File name in the results folder.
+    pub name: String,
+    /// Size in bytes.
+    pub bytes: u64,
+    /// SHA-256 of its bytes, lower-case hex.
+    pub sha256: String,
+}
+
+/// Name of the lock file a run (or a report) holds in its output folder for its whole
+/// duration, so that two cannot write one folder at once.
+pub const LOCK_FILE: &str = ".cablebench.lock";
+
+/// Why a folder's lock could not be taken.
+#[derive(Debug)]
+pub enum LockError {
+    /// Another process holds it.
+    Busy,
+    /// Creating the folder or the lock file failed.
+    Io(std::path::PathBuf, std::io::Error),
+}
+
+/// Creates `dir` and takes the exclusive lock of its [`LOCK_FILE`], held until the returned file
+/// is dropped (or the process ends, however it ends); another holder is an error, not a wait.
+pub fn lock_folder(dir: &std::path::Path) -> Result<std::fs::File, LockError> {
+    std::fs::create_dir_all(dir).map_err(|e| LockError::Io(dir.to_path_buf(), e))?;
+    let path = dir.join(LOCK_FILE);
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| LockError::Io(path.clone(), e))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => Err(LockError::Busy),
+        Err(std::fs::TryLockError::Error(e)) => Err(LockError::Io(path, e)),
+    }
+}
+
 /// Provenance and description of a run: `manifest.json`, written last.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -301,6 +343,9 @@ pub struct Manifest {
     pub published: Option<PublishedInfo>,
     /// The experiment's discussion text, for the report.
     pub discussion: Option<String>,
+    /// The result files of this run, with their sizes and SHA-256.
+    #[serde(default)]
+    pub files: Vec<FileRecord>,
 }
 
 impl Manifest {
@@ -323,6 +368,16 @@ impl Manifest {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_locked_folder_refuses_a_second_lock_until_released() {
+        let dir = std::env::temp_dir().join(format!("cablebench-lock-{}", std::process::id()));
+        let first = lock_folder(&dir).unwrap();
+        assert!(matches!(lock_folder(&dir), Err(LockError::Busy)));
+        drop(first);
+        assert!(lock_folder(&dir).is_ok());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn status_columns_are_identifiers() {

@@ -15,7 +15,7 @@ pub use execute::{
     execute_batches, method_ids, Batch, OutputLayout, RowStatus, Rows, STATIC_WORKSPACE,
 };
 pub use summary::{LogHistogram, WORKSPACE_FAMILY};
-pub use write::{run, thread_pool, RunOptions, DEFAULT_BATCH_POSES};
+pub use write::{lock_folder, run, thread_pool, RunOptions, DEFAULT_BATCH_POSES};
 
 use std::path::PathBuf;
 use thiserror::Error;
@@ -23,6 +23,9 @@ use thiserror::Error;
 /// What can stop a run.
 #[derive(Debug, Error)]
 pub enum RunnerError {
+    /// Another run (or report) holds the folder's lock.
+    #[error("{0} is in use by another cablebench run or report; wait for it to finish or choose another folder")]
+    Busy(PathBuf),
     /// Results exist and `--force` was not given.
     #[error("{0} already holds results; pass --force to overwrite them")]
     Exists(PathBuf),

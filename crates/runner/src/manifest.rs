@@ -4,8 +4,8 @@ use crate::execute::RowStatus;
 use crate::summary::WORKSPACE_FAMILY;
 use cablebench_experiment::{Plan, PoseSetKind};
 use cablebench_results::{
-    FamilyRecord, MethodRecord, OutputRecord, ParamRecord, ParamSpecRecord, PoseSetInfo,
-    PublishedInfo, Role, SeriesLabel,
+    FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord, ParamSpecRecord,
+    PoseSetInfo, PublishedInfo, Role, SeriesLabel,
 };
 use cablebench_tda::{FamilySpec, ParamKind, ParamValue};
 use sha2::{Digest, Sha256};
@@ -151,6 +151,52 @@ pub(crate) fn published_record(plan: &Plan) -> Option<PublishedInfo> {
             .collect(),
         figures: p.figures.clone(),
     })
+}
+
+/// A writer that hashes and counts every byte it passes on (the manifest's file records cost no
+/// second read of a 0.5 GB file).
+pub(crate) struct HashingWriter<W> {
+    inner: W,
+    hasher: Sha256,
+    bytes: u64,
+}
+
+impl<W: std::io::Write> HashingWriter<W> {
+    pub(crate) fn new(inner: W) -> Self {
+        HashingWriter {
+            inner,
+            hasher: Sha256::new(),
+            bytes: 0,
+        }
+    }
+
+    /// Flushes and returns the record of what was written as `name`.
+    pub(crate) fn finish(mut self, name: &str) -> std::io::Result<FileRecord> {
+        self.inner.flush()?;
+        Ok(FileRecord {
+            name: name.to_string(),
+            bytes: self.bytes,
+            sha256: self
+                .hasher
+                .finalize()
+                .iter()
+                .map(|b| format!("{b:02x}"))
+                .collect(),
+        })
+    }
+}
+
+impl<W: std::io::Write> std::io::Write for HashingWriter<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.hasher.update(&buf[..n]);
+        self.bytes += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
 }
 
 pub(crate) fn sha256_hex(bytes: &[u8]) -> String {

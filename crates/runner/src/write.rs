@@ -2,13 +2,12 @@
 
 use crate::encode::PosesWriter;
 use crate::execute::{execute_batches, method_ids, Batch, OutputLayout};
-use crate::manifest;
+use crate::manifest::{self, HashingWriter};
 use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::Plan;
-use cablebench_results::Manifest;
+use cablebench_results::{FileRecord, LockError, Manifest};
 use polars::prelude::*;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -42,8 +41,17 @@ pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RunnerError> {
         .map_err(|_| RunnerError::Threads(threads))
 }
 
+/// Creates `dir` and takes its exclusive lock (see [`cablebench_results::lock_folder`]).
+pub fn lock_folder(dir: &Path) -> Result<std::fs::File, RunnerError> {
+    cablebench_results::lock_folder(dir).map_err(|e| match e {
+        LockError::Busy => RunnerError::Busy(dir.to_path_buf()),
+        LockError::Io(path, source) => RunnerError::Io { path, source },
+    })
+}
+
 /// Refuses existing results without `force`, creates the folder, checks it is writable and
-/// removes an old manifest (so an interrupted overwrite never looks complete).
+/// removes an old manifest (so an interrupted overwrite never looks complete). Call with the
+/// folder's lock held.
 fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
     if !force {
         if let Some(existing) = FILES.iter().map(|f| out.join(f)).find(|p| p.exists()) {
@@ -78,6 +86,8 @@ fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
 /// Runs `plan` and writes its results into `options.out_dir`.
 pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let out = &options.out_dir;
+    // Held until the manifest is written: a second run into this folder fails at once.
+    let _lock = lock_folder(out)?;
     prepare_output(out, options.force)?;
     let started = manifest::now_rfc3339();
     let pool = thread_pool(options.threads)?;
@@ -96,10 +106,11 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let poses_path = out.join("poses.parquet");
     let t0 = Instant::now();
     let mut solve_seconds = 0.0;
+    let mut files = Vec::new();
     write_atomic(&poses_path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-        let mut writer =
-            PosesWriter::new(std::io::BufWriter::new(file), width, &ids, &output_names)?;
+        let sink = HashingWriter::new(std::io::BufWriter::new(file));
+        let mut writer = PosesWriter::new(sink, width, &ids, &output_names)?;
         // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
         // through a one-slot channel (at most three batches are alive at a time) and encodes
         // their columns as tasks on the same pool, so the cores stay busy with whichever work
@@ -129,17 +140,21 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
                 .join()
                 .map_err(|_| "the Parquet writer thread panicked".to_string())??;
             solved.map_err(|()| "the Parquet writer stopped".to_string())?;
-            let mut file = writer.finish()?;
-            file.flush().map_err(|e| e.to_string())?;
+            let file = writer.finish()?;
+            files.push(file.finish("poses.parquet").map_err(|e| e.to_string())?);
             Ok(())
         })
     })?;
     let mut summary_df = summary
         .finish()
         .map_err(|e| parquet_err(out, "summary.parquet", e))?;
-    write_parquet(&mut summary_df, &out.join("summary.parquet"))?;
+    files.push(write_parquet(
+        &mut summary_df,
+        &out.join("summary.parquet"),
+    )?);
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
-    let manifest = describe_run(plan, threads, started, (solve_seconds, write_seconds), rows);
+    let mut manifest = describe_run(plan, threads, started, (solve_seconds, write_seconds), rows);
+    manifest.files = files;
     let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     write_atomic(&out.join("manifest.json"), |path| {
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
@@ -180,6 +195,7 @@ fn describe_run(
         pose_sets: manifest::pose_set_records(plan),
         published: manifest::published_record(plan),
         discussion: plan.discussion.clone(),
+        files: Vec::new(),
     }
 }
 
@@ -213,10 +229,18 @@ fn write_atomic(
     })
 }
 
-fn write_parquet(df: &mut DataFrame, path: &Path) -> Result<(), RunnerError> {
+fn write_parquet(df: &mut DataFrame, path: &Path) -> Result<FileRecord, RunnerError> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let mut record = None;
     write_atomic(path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-        let mut file = crate::encode::write_frame(df, std::io::BufWriter::new(file))?;
-        file.flush().map_err(|e| e.to_string())
-    })
+        let sink = HashingWriter::new(std::io::BufWriter::new(file));
+        let file = crate::encode::write_frame(df, sink)?;
+        record = Some(file.finish(&name).map_err(|e| e.to_string())?);
+        Ok(())
+    })?;
+    Ok(record.expect("written above"))
 }
