@@ -109,10 +109,20 @@ fn report(results: &std::path::Path, out: Option<PathBuf>) -> Result<()> {
             results.display()
         )
     })?;
-    let name = serde_json::from_str::<serde_json::Value>(&manifest)?["experiment"]
+    let name = serde_json::from_str::<serde_json::Value>(&manifest)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", results.join("manifest.json").display()))?
+        ["experiment"]
         .as_str()
         .unwrap_or("experiment")
         .to_string();
+    // The default report folder is named after the experiment: never a path.
+    if !cablebench_results::is_safe_name(&name) {
+        anyhow::bail!(
+            "{}: experiment name `{}` is not a safe folder name",
+            results.join("manifest.json").display(),
+            name.chars().take(200).collect::<String>()
+        );
+    }
     let out_dir = out.unwrap_or_else(|| PathBuf::from("reports").join(name));
     let written = cablebench_report::generate(results, &out_dir)?;
     println!(

@@ -289,3 +289,28 @@ fn a_folder_in_use_is_refused_and_mixed_files_are_not_reported() {
         "{stderr}"
     );
 }
+
+#[test]
+fn a_tampered_manifest_cannot_send_the_report_outside_its_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("tiny");
+    let out_s = out.to_str().unwrap();
+    let (code, _, _) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s]);
+    assert_eq!(code, 0);
+    let path = out.join("manifest.json");
+    let mut manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for (field, value) in [("experiment", "../../../escaped"), ("experiment", "a/b")] {
+        manifest[field] = serde_json::Value::String(value.into());
+        std::fs::write(&path, manifest.to_string()).unwrap();
+        // The default report folder would be reports/<experiment>: refused.
+        let (code, _, stderr) = cablebench(&["report", out_s]);
+        assert_eq!(code, 1, "{stderr}");
+        assert!(stderr.contains("not a safe"), "{stderr}");
+        // With an explicit folder, the names inside still may not become paths.
+        let report = tmp.path().join("report");
+        let (code, _, stderr) = cablebench(&["report", out_s, "--out", report.to_str().unwrap()]);
+        assert_eq!(code, 1, "{stderr}");
+    }
+    assert!(!repo().join("../escaped").exists() && !repo().join("reports/a").exists());
+}

@@ -7,6 +7,7 @@ use crate::schema::{
 };
 use crate::ExperimentError;
 use cablebench_model::{Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
+use cablebench_results::is_safe_name;
 use cablebench_tda::{ParamMap, TensionDistribution, DEFAULT_TOLERANCE};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -117,13 +118,8 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     let file: ExperimentFile =
         serde_yaml::from_str(&text).map_err(|e| ExperimentError::from_yaml(path, &e))?;
     let base = path.parent().unwrap_or(Path::new("."));
-    let name_ok = !file.name.is_empty()
-        && file
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-    if !name_ok {
-        return Err(ExperimentError::near(path, &text, "name:", format!("experiment name `{}` must be letters, digits, `-` or `_` (it names the results folder)", file.name)));
+    if !is_safe_name(&file.name) {
+        return Err(ExperimentError::near(path, &text, "name:", format!("experiment name `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names the results folder)", quoted(&file.name))));
     }
     if file.robots.is_empty() || file.pose_sets.is_empty() || file.methods.is_empty() {
         return Err(ExperimentError::at(
@@ -134,6 +130,9 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     }
     let mut robots = Vec::new();
     for entry in &file.robots {
+        if !is_safe_name(&entry.id) {
+            return Err(ExperimentError::near(path, &text, &format!("id: {}", entry.id), format!("robot id `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names report files)", quoted(&entry.id))));
+        }
         if robots.iter().any(|r: &PlannedRobot| r.id == entry.id) {
             return Err(ExperimentError::near(
                 path,
@@ -149,6 +148,10 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     check_pose_count(path, &text, &file.pose_sets, robots.len())?;
     let mut pose_sets = Vec::new();
     for spec in &file.pose_sets {
+        let name = spec.name();
+        if !is_safe_name(name) {
+            return Err(ExperimentError::near(path, &text, &format!("name: {name}"), format!("pose set name `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names report files)", quoted(name))));
+        }
         let set = pose_set(path, &text, spec)?;
         if pose_sets.iter().any(|s: &PoseSet| s.name == set.name) {
             return Err(ExperimentError::near(
@@ -556,6 +559,15 @@ fn axis(
         ));
     }
     Ok(values)
+}
+
+/// `text` for an error message, cut to 200 characters.
+fn quoted(text: &str) -> String {
+    if text.chars().count() > 200 {
+        format!("{}…", text.chars().take(200).collect::<String>())
+    } else {
+        text.to_string()
+    }
 }
 
 /// Poses of one pose set, computed without building them; `None` past `u64`. An axis beyond

@@ -299,6 +299,17 @@ pub enum PoseSetSpec {
     },
 }
 
+impl PoseSetSpec {
+    /// The set's name.
+    pub fn name(&self) -> &str {
+        match self {
+            PoseSetSpec::Box { name, .. }
+            | PoseSetSpec::Slice { name, .. }
+            | PoseSetSpec::List { name, .. } => name,
+        }
+    }
+}
+
 /// A method family with parameters; list values expand to a cartesian product.
 #[derive(Debug, Clone)]
 pub struct MethodEntry {

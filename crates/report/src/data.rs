@@ -1,7 +1,7 @@
 //! Loading a results folder into plain records.
 
 use crate::ReportError;
-use cablebench_results::{poses as pcol, summary as col, Manifest};
+use cablebench_results::{is_safe_name, poses as pcol, summary as col, Manifest};
 use polars::prelude::*;
 use polars_io::prelude::*;
 use sha2::{Digest, Sha256};
@@ -129,6 +129,18 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
         message: e.to_string(),
     })?;
     verify_files(dir, &manifest)?;
+    // Names become report file names: refuse any that could leave the report folder.
+    let names = std::iter::once(manifest.experiment.as_str())
+        .chain(manifest.pose_sets.iter().map(|s| s.name.as_str()));
+    if let Some(bad) = names.into_iter().find(|n| !is_safe_name(n)) {
+        return Err(ReportError::Format {
+            path: manifest_path,
+            message: format!(
+                "`{}` is not a safe file name (letters, digits, `-`, `_`, `.`)",
+                bad.chars().take(200).collect::<String>()
+            ),
+        });
+    }
     let summary_path = dir.join("summary.parquet");
     let df = read_parquet(&summary_path, None)?;
     let p = &summary_path;
@@ -158,6 +170,15 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
         .iter()
         .map(|s| Ok((s.clone(), number(&col::status_count(s))?)))
         .collect::<Result<_, ReportError>>()?;
+    if let Some(bad) = robot.iter().find(|r| !is_safe_name(r)) {
+        return Err(ReportError::Format {
+            path: summary_path.clone(),
+            message: format!(
+                "robot id `{}` is not a safe file name",
+                bad.chars().take(200).collect::<String>()
+            ),
+        });
+    }
     let summary = (0..df.height())
         .map(|i| SummaryRecord {
             robot: robot[i].clone(),

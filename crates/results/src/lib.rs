@@ -266,6 +266,18 @@ pub struct FileRecord {
 /// duration, so that two cannot write one folder at once.
 pub const LOCK_FILE: &str = ".cablebench.lock";
 
+/// Whether `name` (an experiment name, robot id or pose set name) is safe as a file or folder
+/// name component: 1 to 100 ASCII letters, digits, `-`, `_` or `.`, not starting with `.`. Result
+/// and report files are named after these, so anything else could write outside its folder.
+pub fn is_safe_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 100
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+}
+
 /// Why a folder's lock could not be taken.
 #[derive(Debug)]
 pub enum LockError {
@@ -377,6 +389,27 @@ mod tests {
         drop(first);
         assert!(lock_folder(&dir).is_ok());
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn only_plain_names_are_safe_path_components() {
+        for ok in ["paper", "slice-z0.25", "cogiro_7", "a.b"] {
+            assert!(is_safe_name(ok), "{ok}");
+        }
+        for bad in [
+            "",
+            ".",
+            "..",
+            "../x",
+            "a/b",
+            "a\\b",
+            ".hidden",
+            "é",
+            "a b",
+            &"x".repeat(101),
+        ] {
+            assert!(!is_safe_name(bad), "{bad}");
+        }
     }
 
     #[test]
