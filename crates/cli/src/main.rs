@@ -154,10 +154,10 @@ fn repository() -> Result<PathBuf> {
 type Counts = std::collections::BTreeMap<(String, String, String), (u64, u64)>;
 
 fn counts(results: &std::path::Path) -> Option<Counts> {
-    let loaded = cablebench_report::load(results).ok()?;
+    // The summary alone: the verdict needs no per-pose file.
+    let (_, summary) = cablebench_report::load_summary(results).ok()?;
     Some(
-        loaded
-            .summary
+        summary
             .into_iter()
             .map(|r| {
                 (

@@ -119,6 +119,43 @@ fn floats(df: &DataFrame, name: &str, path: &Path) -> Result<Vec<f64>, ReportErr
 
 /// Reads `manifest.json`, `summary.parquet` and, for slices, `poses.parquet` from `dir`.
 pub fn load(dir: &Path) -> Result<Results, ReportError> {
+    let (manifest, summary) = read_summary(dir, true)?;
+    let slice_sets: Vec<(String, f64)> = manifest
+        .pose_sets
+        .iter()
+        .filter(|s| s.kind == "slice")
+        .filter_map(|s| Some((s.name.clone(), s.z?)))
+        .collect();
+    let workspace = manifest
+        .workspace_method()
+        .map(|m| m.id.clone())
+        .unwrap_or_default();
+    let poses_path = dir.join("poses.parquet");
+    let slices = if slice_sets.is_empty() || !poses_path.exists() {
+        vec![]
+    } else {
+        load_slices(&poses_path, &slice_sets, &workspace)?
+    };
+    Ok(Results {
+        dir: dir.to_path_buf(),
+        manifest,
+        summary,
+        slices,
+    })
+}
+
+/// Reads `manifest.json` and `summary.parquet` only (checked against the manifest; nothing of
+/// `poses.parquet` is read).
+pub fn load_summary(dir: &Path) -> Result<(Manifest, Vec<SummaryRecord>), ReportError> {
+    read_summary(dir, false)
+}
+
+/// The manifest and the summary of `dir`; `with_poses` also checks `poses.parquet` against the
+/// manifest.
+fn read_summary(
+    dir: &Path,
+    with_poses: bool,
+) -> Result<(Manifest, Vec<SummaryRecord>), ReportError> {
     let manifest_path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&manifest_path).map_err(|e| ReportError::Read {
         path: manifest_path.clone(),
@@ -128,7 +165,7 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
         path: manifest_path.clone(),
         message: e.to_string(),
     })?;
-    verify_files(dir, &manifest)?;
+    verify_files(dir, &manifest, with_poses)?;
     // Names become report file names: refuse any that could leave the report folder.
     let names = std::iter::once(manifest.experiment.as_str())
         .chain(manifest.pose_sets.iter().map(|s| s.name.as_str()));
@@ -202,36 +239,19 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
                 .collect(),
         })
         .collect();
-    let slice_sets: Vec<(String, f64)> = manifest
-        .pose_sets
-        .iter()
-        .filter(|s| s.kind == "slice")
-        .filter_map(|s| Some((s.name.clone(), s.z?)))
-        .collect();
-    let workspace = manifest
-        .workspace_method()
-        .map(|m| m.id.clone())
-        .unwrap_or_default();
-    let poses_path = dir.join("poses.parquet");
-    let slices = if slice_sets.is_empty() || !poses_path.exists() {
-        vec![]
-    } else {
-        load_slices(&poses_path, &slice_sets, &workspace)?
-    };
-    Ok(Results {
-        dir: dir.to_path_buf(),
-        manifest,
-        summary,
-        slices,
-    })
+    Ok((manifest, summary))
 }
 
 /// Refuses a folder whose files are not the ones its manifest vouches for (a run interrupted
 /// while overwriting, or files of two runs mixed). `poses.parquet` may be absent (it is not
 /// committed); present, it must match. Manifests written before files were recorded vouch for
 /// nothing and are accepted as they are.
-fn verify_files(dir: &Path, manifest: &Manifest) -> Result<(), ReportError> {
-    for record in &manifest.files {
+fn verify_files(dir: &Path, manifest: &Manifest, with_poses: bool) -> Result<(), ReportError> {
+    let checked = manifest
+        .files
+        .iter()
+        .filter(|r| with_poses || r.name != "poses.parquet");
+    for record in checked {
         let path = dir.join(&record.name);
         let Ok(meta) = std::fs::metadata(&path) else {
             if record.name == "poses.parquet" {

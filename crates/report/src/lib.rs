@@ -11,7 +11,7 @@ mod charts;
 mod data;
 mod render;
 
-pub use data::{load, Results, SliceData, SummaryRecord};
+pub use data::{load, load_summary, Results, SliceData, SummaryRecord};
 pub use render::{generate, ReportFiles};
 
 use std::path::PathBuf;

@@ -20,7 +20,7 @@ use cablebench_results::poses as col;
 use polars::prelude::{CompatLevel, DataFrame, DataType, Field, Schema, SchemaExt};
 use polars_arrow::array::{Array, BooleanArray, DictionaryArray, PrimitiveArray, Utf8Array};
 use polars_arrow::bitmap::Bitmap;
-use polars_arrow::datatypes::{ArrowDataType, IntegerType};
+use polars_arrow::datatypes::{ArrowDataType, ArrowSchema, IntegerType};
 use polars_parquet::write::{
     array_to_columns, compress, fallible_streaming_iterator, row_group_iter, to_parquet_type,
     CompressedPage, CompressionOptions, DynIter, DynStreamingIterator, Encoding, FileWriter,
@@ -88,11 +88,7 @@ impl<W: Write> PosesWriter<W> {
         // take. Utf8View (polars' newest form) reads back in pyarrow as `string_view`, which its
         // comparison kernels and dataset filters reject.
         let schema = poses_schema(width, outputs).to_arrow(CompatLevel::oldest());
-        let fields = schema
-            .iter_values()
-            .map(to_parquet_type)
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(text)?;
+        let fields = parquet_fields(&schema)?;
         // Full min/max statistics. Null counts alone are not an option with this writer: its
         // page index then marks every page as all-null (a page without a min value is a "null
         // page"), and readers that trust the page index (DuckDB) skip every page under any
@@ -264,11 +260,7 @@ fn write_options() -> WriteOptions {
 pub fn write_frame<W: Write>(df: &DataFrame, sink: W) -> Result<W, String> {
     let text = |e: polars::prelude::PolarsError| e.to_string();
     let schema = df.schema().to_arrow(CompatLevel::oldest());
-    let fields = schema
-        .iter_values()
-        .map(to_parquet_type)
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(text)?;
+    let fields = parquet_fields(&schema)?;
     let options = write_options();
     let encodings: Vec<Vec<Encoding>> = fields.iter().map(|_| vec![Encoding::Plain]).collect();
     let mut file = FileWriter::try_new(sink, schema, options).map_err(text)?;
@@ -283,10 +275,20 @@ pub fn write_frame<W: Write>(df: &DataFrame, sink: W) -> Result<W, String> {
 
 /// `values` as an Arrow array in which NaN entries are nulls (no validity buffer when none is).
 fn nan_as_null(values: Vec<f64>) -> PrimitiveArray<f64> {
+    let valid: Bitmap = values.iter().map(|v| !v.is_nan()).collect();
     let array = PrimitiveArray::from_vec(values);
-    if !array.values().iter().any(|v| v.is_nan()) {
-        return array;
+    if valid.unset_bits() == 0 {
+        array
+    } else {
+        array.with_validity(Some(valid))
     }
-    let valid: Bitmap = array.values().iter().map(|v| !v.is_nan()).collect();
-    array.with_validity(Some(valid))
+}
+
+/// The Parquet types of an Arrow schema's fields.
+fn parquet_fields(schema: &ArrowSchema) -> Result<Vec<ParquetType>, String> {
+    schema
+        .iter_values()
+        .map(to_parquet_type)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())
 }

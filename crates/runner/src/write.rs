@@ -49,9 +49,9 @@ pub fn lock_folder(dir: &Path) -> Result<std::fs::File, RunnerError> {
     })
 }
 
-/// Refuses existing results without `force`, creates the folder, checks it is writable and
-/// removes an old manifest (so an interrupted overwrite never looks complete). Call with the
-/// folder's lock held.
+/// Refuses existing results without `force`, checks the folder (created by [`lock_folder`]) is
+/// writable and removes an old manifest (so an interrupted overwrite never looks complete).
+/// Call with the folder's lock held.
 fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
     if !force {
         if let Some(existing) = FILES.iter().map(|f| out.join(f)).find(|p| p.exists()) {
@@ -60,10 +60,6 @@ fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
             ));
         }
     }
-    std::fs::create_dir_all(out).map_err(|source| RunnerError::Io {
-        path: out.to_path_buf(),
-        source,
-    })?;
     // Probe writability before spending minutes solving.
     let probe = out.join(format!(".write-probe-{}", std::process::id()));
     std::fs::write(&probe, b"").map_err(|source| RunnerError::Io {
@@ -145,16 +141,19 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
             Ok(())
         })
     })?;
-    let mut summary_df = summary
+    let summary_df = summary
         .finish()
         .map_err(|e| parquet_err(out, "summary.parquet", e))?;
-    files.push(write_parquet(
-        &mut summary_df,
-        &out.join("summary.parquet"),
-    )?);
+    files.push(write_parquet(&summary_df, &out.join("summary.parquet"))?);
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
-    let mut manifest = describe_run(plan, threads, started, (solve_seconds, write_seconds), rows);
-    manifest.files = files;
+    let manifest = describe_run(
+        plan,
+        threads,
+        started,
+        (solve_seconds, write_seconds),
+        rows,
+        files,
+    );
     let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     write_atomic(&out.join("manifest.json"), |path| {
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
@@ -169,6 +168,7 @@ fn describe_run(
     started: String,
     (solve_seconds, write_seconds): (f64, f64),
     rows: usize,
+    files: Vec<FileRecord>,
 ) -> Manifest {
     let (methods, families) = manifest::method_records(plan);
     Manifest {
@@ -195,7 +195,7 @@ fn describe_run(
         pose_sets: manifest::pose_set_records(plan),
         published: manifest::published_record(plan),
         discussion: plan.discussion.clone(),
-        files: Vec::new(),
+        files,
     }
 }
 
@@ -229,7 +229,7 @@ fn write_atomic(
     })
 }
 
-fn write_parquet(df: &mut DataFrame, path: &Path) -> Result<FileRecord, RunnerError> {
+fn write_parquet(df: &DataFrame, path: &Path) -> Result<FileRecord, RunnerError> {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().to_string())

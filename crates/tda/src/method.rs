@@ -451,14 +451,12 @@ pub fn resolve_params(
     }
     let mut out = Vec::with_capacity(spec.params.len());
     for info in spec.params {
-        let value = match param_or_default(spec.name, spec.params, params, info.name)? {
-            None => {
-                return Err(ParamError::Missing {
-                    family: spec.name,
-                    name: info.name,
-                })
-            }
-            Some(v) => v,
+        let given = params.get(info.name).cloned();
+        let Some(value) = given.or_else(|| info.default.map(|d| ParamValue::Text(d.into()))) else {
+            return Err(ParamError::Missing {
+                family: spec.name,
+                name: info.name,
+            });
         };
         if let ParamKind::Word(choices) = info.kind {
             let ok = matches!(&value, ParamValue::Text(t) if choices.iter().any(|c| c.value == t));
@@ -473,31 +471,4 @@ pub fn resolve_params(
         out.push(value);
     }
     Ok(out)
-}
-
-/// Checks that `params` only names parameters of `info`, and returns the value of `name` or
-/// its default.
-pub fn param_or_default(
-    family: &'static str,
-    info: &'static [ParamInfo],
-    params: &ParamMap,
-    name: &'static str,
-) -> Result<Option<ParamValue>, ParamError> {
-    for key in params.keys() {
-        if !info.iter().any(|p| p.name == key) {
-            return Err(ParamError::UnknownParam {
-                family,
-                name: key.clone(),
-                valid: info.iter().map(|p| p.name).collect::<Vec<_>>().join(", "),
-            });
-        }
-    }
-    let spec = info
-        .iter()
-        .find(|p| p.name == name)
-        .expect("families only ask for parameters they declare");
-    Ok(match params.get(name) {
-        Some(v) => Some(v.clone()),
-        None => spec.default.map(|d| ParamValue::Text(d.to_string())),
-    })
 }

@@ -177,7 +177,7 @@ fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
 }
 
 /// Whether R of the QR of Wᵀ (diagonal entry k given by `diag(k)`) has rank 6.
-fn has_full_rank(diag: impl Fn(usize) -> f64) -> bool {
+pub(crate) fn has_full_rank(diag: impl Fn(usize) -> f64) -> bool {
     let scale = (0..6).map(|k| diag(k).abs()).fold(0.0, f64::max);
     scale > 0.0 && (0..6).all(|k| diag(k).abs() > RANK_TOLERANCE * scale)
 }

@@ -33,12 +33,9 @@ use crate::method::{
     resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta, ParamError, ParamInfo,
     ParamKind, ParamMap, ParamValue,
 };
+use crate::problem::has_full_rank;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector};
-
-/// Relative threshold on the diagonal of R below which the reduced matrix is rank-deficient
-/// (the same as the pose's own factorization).
-const RANK_TOLERANCE: f64 = 1e-10;
 
 /// Violations within this relative amount of the largest count as tied with it.
 pub const TIE_TOLERANCE: f64 = 1e-9;
@@ -160,8 +157,8 @@ fn closed_form_on(
     let at = DMatrix::from_fn(k, 6, |i, r| problem.w[(r, free[i])]);
     let qr = at.qr();
     let r = qr.r();
-    let scale = (0..6).map(|d| r[(d, d)].abs()).fold(0.0, f64::max);
-    if !(scale > 0.0) || (0..6).any(|d| !(r[(d, d)].abs() > RANK_TOLERANCE * scale)) {
+    // The same rank test as the pose's own factorization.
+    if !has_full_rank(|d| r[(d, d)]) {
         return None;
     }
     // b − A c, then Rᵀ z = (b − A c) and x = c + Q z.
@@ -260,7 +257,8 @@ pub fn improved_closed_form(problem: &Problem) -> IcfOutcome {
 /// nearest `W⁺ w`; also returns the number of cables `icf` fixed.
 pub fn puncture(problem: &Problem) -> (Option<DVector<f64>>, u32) {
     let n = problem.cable_count();
-    let Some(f0) = closed_form_all(problem, &DVector::zeros(n)) else {
+    // W⁺ w is the particular solution of the pose's factorization.
+    let Some(f0) = problem.nullspace().map(|ns| ns.particular.clone()) else {
         return (None, 0);
     };
     let tol = problem.tolerance;

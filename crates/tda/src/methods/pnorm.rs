@@ -170,11 +170,6 @@ pub struct PNorm {
     power: Option<Power>,
 }
 
-/// `3`, `2.5` or `inf`, as used in method ids.
-pub fn format_p(p: f64) -> String {
-    format_number(p)
-}
-
 impl PNorm {
     /// A variant; `general` forces the Clarabel path.
     pub fn new(p: f64, constraint: Constraint, reference: Reference, general: bool) -> PNorm {
@@ -381,7 +376,7 @@ impl TensionDistribution for PNorm {
         };
         format!(
             "minimize ||{target}||_{} subject to W f = w{limits} ({} solver)",
-            format_p(self.p),
+            format_number(self.p),
             if self.general {
                 "general Clarabel"
             } else {
