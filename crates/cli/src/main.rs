@@ -82,6 +82,8 @@ enum Command {
     },
     /// List the registered method families and their parameters.
     ListMethods,
+    /// List the solver settings an experiment's `settings:` block can change, with defaults.
+    ListSettings,
     /// Print the JSON Schema of experiment files (for editor validation and completion).
     Schema,
 }
@@ -394,6 +396,19 @@ fn dispatch(cli: Cli) -> Result<()> {
                 }
             }
             println!("static-workspace\n    always run: is there any f with f_min <= f <= f_max and W f = w (Eq. 9)?");
+            Ok(())
+        }
+        Command::ListSettings => {
+            let defaults = cablebench_tda::Settings::default();
+            for info in cablebench_tda::Settings::FIELDS {
+                let value = defaults.get(info.name).unwrap_or(f64::NAN);
+                let value = match info.kind {
+                    cablebench_tda::SettingKind::Count => format!("{value}"),
+                    cablebench_tda::SettingKind::Positive => format!("{value:e}"),
+                };
+                println!("{} (default {value})", info.name);
+                println!("    {}", info.summary.trim());
+            }
             Ok(())
         }
         Command::Schema => {

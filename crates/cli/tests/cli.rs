@@ -3,6 +3,7 @@
 
 use polars::prelude::*;
 use polars_io::prelude::*;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -313,4 +314,86 @@ fn a_tampered_manifest_cannot_send_the_report_outside_its_folder() {
         assert_eq!(code, 1, "{stderr}");
     }
     assert!(!repo().join("../escaped").exists() && !repo().join("reports/a").exists());
+}
+
+/// Runs a two-method experiment on the paper robot's 3 × 2 × 2 central grid with `settings`
+/// (YAML lines under `settings:`), returning the status counts per method and the manifest.
+fn run_with_settings(settings: &str) -> (BTreeMap<(String, String), u32>, serde_json::Value) {
+    let tmp = tempfile::tempdir().unwrap();
+    let robot = repo().join("experiments/robots/cogiro-scaled.yaml");
+    let file = tmp.path().join("settings.yaml");
+    std::fs::write(
+        &file,
+        format!(
+            "version: 1\nname: settings\nrobots:\n  - id: cogiro\n    file: {}\npose_sets:\n  - name: grid\n    kind: box\n    x: {{min: -1.0, max: 1.0}}\n    y: {{min: -0.5, max: 0.5}}\n    z: {{min: 0.5, max: 1.5}}\n    step: 1.0\nmethods:\n  - family: pnorm\n    p: 3\n    constraint: lower\n    solver: general\n  - family: closed-form\n    variant: cf\n{settings}",
+            robot.display()
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let (code, stdout, stderr) = cablebench(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let poses = read(&out.join("poses.parquet"));
+    let (methods, statuses) = (
+        poses.column("method").unwrap().str().unwrap().clone(),
+        poses.column("status").unwrap().str().unwrap().clone(),
+    );
+    let mut counts = BTreeMap::new();
+    for (m, s) in methods.iter().zip(statuses.iter()) {
+        *counts
+            .entry((m.unwrap().to_string(), s.unwrap().to_string()))
+            .or_insert(0) += 1;
+    }
+    let manifest =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    (counts, manifest)
+}
+
+#[test]
+fn experiment_settings_reach_the_solvers_and_the_manifest() {
+    let key = |m: &str, s: &str| (m.to_string(), s.to_string());
+    // Defaults: of the 3 × 2 × 2 poses Clarabel solves or proves infeasible every one, and the
+    // closed form, which exists wherever W has rank 6, solves all.
+    let (counts, manifest) = run_with_settings("");
+    let general = "pnorm-p3-lower-zero-general";
+    let solved = counts.get(&key(general, "solved")).copied().unwrap_or(0);
+    let infeasible = counts
+        .get(&key(general, "infeasible"))
+        .copied()
+        .unwrap_or(0);
+    assert!(solved > 0 && solved + infeasible == 12, "{counts:?}");
+    assert_eq!(counts.get(&key("closed-form-cf", "solved")), Some(&12));
+    let setting = |manifest: &serde_json::Value, name: &str| {
+        let all = manifest["settings"].as_array().unwrap();
+        let s = all.iter().find(|s| s["name"] == name).unwrap();
+        (s["value"].as_f64().unwrap(), s["default"].as_f64().unwrap())
+    };
+    assert_eq!(
+        setting(&manifest, "clarabel_max_iterations"),
+        (200.0, 200.0)
+    );
+    assert_eq!(setting(&manifest, "rank_tolerance"), (1e-10, 1e-10));
+    assert_eq!(
+        manifest["settings"].as_array().unwrap().len(),
+        cablebench_tda::Settings::FIELDS.len()
+    );
+    // One Clarabel iteration cannot converge; a rank threshold of 1 (every diagonal entry of R
+    // equal to the largest) declares every pose rank-deficient, for every method.
+    let (counts, manifest) =
+        run_with_settings("settings:\n  clarabel_max_iterations: 1\n  rank_tolerance: 1.0\n");
+    assert_eq!(setting(&manifest, "clarabel_max_iterations"), (1.0, 200.0));
+    assert_eq!(
+        counts.get(&key("closed-form-cf", "rank-deficient")),
+        Some(&12)
+    );
+    assert_eq!(counts.get(&key(general, "solved")), None, "{counts:?}");
+    assert!(
+        counts.contains_key(&key(general, "max-iterations")),
+        "{counts:?}"
+    );
 }

@@ -8,7 +8,7 @@ use crate::schema::{
 use crate::ExperimentError;
 use cablebench_model::{Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
 use cablebench_results::is_safe_name;
-use cablebench_tda::{ParamMap, TensionDistribution, DEFAULT_TOLERANCE};
+use cablebench_tda::{ParamMap, Settings, TensionDistribution, DEFAULT_TOLERANCE};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -99,6 +99,8 @@ pub struct Plan {
     pub methods: Vec<Box<dyn TensionDistribution>>,
     /// Admissibility tolerance.
     pub tolerance: f64,
+    /// Solver settings: the defaults with the experiment's `settings:` applied.
+    pub settings: Settings,
     /// Published values.
     pub published: Option<Published>,
     /// Discussion text for the report.
@@ -163,6 +165,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         }
         pose_sets.push(set);
     }
+    let settings = settings(path, &text, &file)?;
     let methods = methods(path, &text, &file, &robots)?;
     let published = published(path, &text, &file, &pose_sets, &methods)?;
     Ok(Plan {
@@ -174,9 +177,21 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         pose_sets,
         methods,
         tolerance: file.tolerance.map_or(DEFAULT_TOLERANCE, |t| t.0),
+        settings,
         published,
         discussion: file.discussion.clone(),
     })
+}
+
+/// The default settings with the file's `settings:` applied, each checked by name and domain.
+fn settings(path: &Path, text: &str, file: &ExperimentFile) -> Result<Settings, ExperimentError> {
+    let mut settings = Settings::default();
+    for (name, &value) in &file.settings {
+        settings
+            .set(name, value)
+            .map_err(|e| ExperimentError::near(path, text, &format!("{name}:"), e.to_string()))?;
+    }
+    Ok(settings)
 }
 
 /// The method variants of `file`, expanded and validated against the robots.

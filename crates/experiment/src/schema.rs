@@ -521,6 +521,10 @@ pub struct ExperimentFile {
     /// Admissibility tolerance in the force unit (default 1e-6).
     #[serde(default)]
     pub tolerance: Option<Positive>,
+    /// Solver settings (tolerances, iteration limits) by name; omitted ones keep their
+    /// defaults (`cablebench list-settings`).
+    #[serde(default)]
+    pub settings: BTreeMap<String, f64>,
     /// Published values for comparison.
     #[serde(default)]
     pub published: Option<PublishedSpec>,

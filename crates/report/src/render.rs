@@ -265,7 +265,28 @@ fn provenance(m: &Manifest) -> String {
         m.poses,
         m.methods.len(),
         m.tolerance,
-    )
+    ) + &format!(" {}", settings_sentence(m))
+}
+
+/// The run's solver settings as a sentence: the ones that differ from their defaults.
+fn settings_sentence(m: &Manifest) -> String {
+    if m.settings.is_empty() {
+        return "Solver settings were not recorded.".into();
+    }
+    let changed: Vec<String> = m
+        .settings
+        .iter()
+        .filter(|s| s.value != s.default)
+        .map(|s| format!("`{}` = {:e} (default {:e})", s.name, s.value, s.default))
+        .collect();
+    if changed.is_empty() {
+        "Solver settings: the defaults.".into()
+    } else {
+        format!(
+            "Solver settings changed from the defaults: {}.",
+            changed.join(", ")
+        )
+    }
 }
 
 /// The families with distribution methods among `rows`, in manifest order.

@@ -343,6 +343,11 @@ pub struct Manifest {
     pub rows: usize,
     /// Admissibility tolerance.
     pub tolerance: f64,
+    /// Every solver setting the run used (tolerances and iteration limits), defaults included,
+    /// each with its default and meaning. Empty in manifests written before settings were
+    /// recorded.
+    #[serde(default)]
+    pub settings: Vec<SettingRecord>,
     /// The methods, in result order (the workspace analysis first).
     pub methods: Vec<MethodRecord>,
     /// The families of those methods, as they describe themselves.
@@ -358,6 +363,19 @@ pub struct Manifest {
     /// The result files of this run, with their sizes and SHA-256.
     #[serde(default)]
     pub files: Vec<FileRecord>,
+}
+
+/// One solver setting of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SettingRecord {
+    /// Name, as in the experiment file's `settings:`.
+    pub name: String,
+    /// The value the run used.
+    pub value: f64,
+    /// The default of the cablebench that ran.
+    pub default: f64,
+    /// What it controls.
+    pub summary: String,
 }
 
 impl Manifest {

@@ -195,12 +195,13 @@ fn solve_pose(
         out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
     };
     let problem = wrench_matrix(robot, pose).ok().and_then(|w| {
-        Problem::new(
+        Problem::with_settings(
             w,
             required_wrench(robot, pose),
             robot.tension_min(),
             robot.tension_max(),
             plan.tolerance,
+            plan.settings,
         )
         .ok()
         .map(Problem::with_shared_results)

@@ -5,9 +5,9 @@ use crate::summary::WORKSPACE_FAMILY;
 use cablebench_experiment::{Plan, PoseSetKind};
 use cablebench_results::{
     FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord, ParamSpecRecord,
-    PoseSetInfo, PublishedInfo, Role, SeriesLabel,
+    PoseSetInfo, PublishedInfo, Role, SeriesLabel, SettingRecord,
 };
-use cablebench_tda::{FamilySpec, ParamKind, ParamValue};
+use cablebench_tda::{FamilySpec, ParamKind, ParamValue, Settings};
 use sha2::{Digest, Sha256};
 use std::time::{SystemTime, UNIX_EPOCH};
 
@@ -267,4 +267,18 @@ pub(crate) fn now_rfc3339() -> String {
         rem % 3600 / 60,
         rem % 60
     )
+}
+
+/// Every solver setting with its value, default and meaning.
+pub fn setting_records(settings: &Settings) -> Vec<SettingRecord> {
+    let defaults = Settings::default();
+    Settings::FIELDS
+        .iter()
+        .map(|f| SettingRecord {
+            name: f.name.to_string(),
+            value: settings.get(f.name).unwrap_or(f64::NAN),
+            default: defaults.get(f.name).unwrap_or(f64::NAN),
+            summary: f.summary.trim().to_string(),
+        })
+        .collect()
 }

@@ -189,6 +189,7 @@ fn describe_run(
         poses: plan.pose_count(),
         rows,
         tolerance: plan.tolerance,
+        settings: manifest::setting_records(&plan.settings),
         methods,
         families,
         statuses: manifest::status_names(),

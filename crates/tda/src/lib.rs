@@ -13,6 +13,7 @@ pub mod method;
 pub mod methods;
 pub mod problem;
 pub mod registry;
+pub mod settings;
 pub mod shared;
 pub mod solvers;
 pub mod static_workspace;
@@ -28,4 +29,5 @@ pub use method::{
 };
 pub use problem::{Nullspace, Problem, ProblemError, Solution, Status};
 pub use registry::{build_method, family, REGISTRY};
+pub use settings::{SettingInfo, SettingKind, Settings, SettingsError};
 pub use static_workspace::{static_workspace, FeasibilityPath, FeasibilityResult};

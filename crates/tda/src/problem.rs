@@ -1,13 +1,11 @@
 //! One pose's tension-distribution problem, its shared factorization and a method's answer.
 
+use crate::settings::Settings;
 use crate::shared::SharedResults;
 use crate::solvers::planar::{Planar, CABLES};
 use cablebench_model::{Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector, Matrix6, SMatrix};
 use thiserror::Error;
-
-/// Relative threshold on the diagonal of R (QR of Wᵀ) below which W is taken as rank-deficient.
-const RANK_TOLERANCE: f64 = 1e-10;
 
 /// Inputs that cannot form a problem at all (as opposed to a problem a solver fails on).
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -63,20 +61,34 @@ pub struct Problem {
     pub f_max: DVector<f64>,
     /// Admissibility tolerance (same unit as the tensions).
     pub tolerance: f64,
+    settings: Settings,
     nullspace: Option<Nullspace>,
     planar: Option<Planar>,
     shared: SharedResults,
 }
 
 impl Problem {
-    /// Validates the inputs and factorizes W once. A rank-deficient W is a valid problem
-    /// without a [`Nullspace`]; methods then report [`Status::RankDeficient`].
+    /// [`Problem::with_settings`] with the default [`Settings`].
     pub fn new(
         w: WrenchMatrix,
         wrench: Vector6<f64>,
         f_min: &[f64],
         f_max: &[f64],
         tolerance: f64,
+    ) -> Result<Problem, ProblemError> {
+        Problem::with_settings(w, wrench, f_min, f_max, tolerance, Settings::default())
+    }
+
+    /// Validates the inputs and factorizes W once. A rank-deficient W (by
+    /// [`Settings::rank_tolerance`]) is a valid problem without a [`Nullspace`]; methods then
+    /// report [`Status::RankDeficient`]. Every method solved on it uses `settings`.
+    pub fn with_settings(
+        w: WrenchMatrix,
+        wrench: Vector6<f64>,
+        f_min: &[f64],
+        f_max: &[f64],
+        tolerance: f64,
+        settings: Settings,
     ) -> Result<Problem, ProblemError> {
         let n = w.ncols();
         for len in [f_min.len(), f_max.len()] {
@@ -99,7 +111,7 @@ impl Problem {
         if !(tolerance.is_finite() && tolerance >= 0.0) {
             return Err(ProblemError::BadTolerance(tolerance));
         }
-        let nullspace = factorize(&w, &wrench);
+        let nullspace = factorize(&w, &wrench, settings.rank_tolerance);
         let planar = nullspace
             .as_ref()
             .filter(|ns| ns.basis.nrows() == CABLES)
@@ -110,6 +122,7 @@ impl Problem {
             f_min: DVector::from_column_slice(f_min),
             f_max: DVector::from_column_slice(f_max),
             tolerance,
+            settings,
             nullspace,
             planar,
             shared: SharedResults::default(),
@@ -119,6 +132,11 @@ impl Problem {
     /// Number of cables n.
     pub fn cable_count(&self) -> usize {
         self.w.ncols()
+    }
+
+    /// The solver settings every method uses on this pose.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
     }
 
     /// The shared factorization, `None` when W does not have rank 6.
@@ -150,10 +168,10 @@ impl Problem {
     }
 }
 
-fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
+fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>, rank_tolerance: f64) -> Option<Nullspace> {
     let n = w.ncols();
     if n == CABLES {
-        return factorize_fixed(w, wrench);
+        return factorize_fixed(w, wrench, rank_tolerance);
     }
     if n < 6 {
         return None;
@@ -161,7 +179,7 @@ fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
     let wt = DMatrix::from_iterator(n, 6, w.transpose().iter().copied());
     let qr = wt.qr();
     let r = qr.r();
-    if !has_full_rank(|k| r[(k, k)]) {
+    if !has_full_rank(|k| r[(k, k)], rank_tolerance) {
         return None;
     }
     // Full Q from Householder reflectors: Qᵀ I gives every column, range first, kernel after.
@@ -176,19 +194,24 @@ fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
     Some(Nullspace { particular, basis })
 }
 
-/// Whether R of the QR of Wᵀ (diagonal entry k given by `diag(k)`) has rank 6.
-pub(crate) fn has_full_rank(diag: impl Fn(usize) -> f64) -> bool {
+/// Whether R of the QR of Wᵀ (diagonal entry k given by `diag(k)`) has rank 6: every diagonal
+/// entry above `tolerance` times the largest.
+pub(crate) fn has_full_rank(diag: impl Fn(usize) -> f64, tolerance: f64) -> bool {
     let scale = (0..6).map(|k| diag(k).abs()).fold(0.0, f64::max);
-    scale > 0.0 && (0..6).all(|k| diag(k).abs() > RANK_TOLERANCE * scale)
+    scale > 0.0 && (0..6).all(|k| diag(k).abs() > tolerance * scale)
 }
 
 /// [`factorize`] for 8 cables on stack matrices (no allocation until the result is stored):
 /// the same Householder QR of Wᵀ, the same rank test and the same particular solution.
-fn factorize_fixed(w: &WrenchMatrix, wrench: &Vector6<f64>) -> Option<Nullspace> {
+fn factorize_fixed(
+    w: &WrenchMatrix,
+    wrench: &Vector6<f64>,
+    rank_tolerance: f64,
+) -> Option<Nullspace> {
     let wt = SMatrix::<f64, CABLES, 6>::from_fn(|i, k| w[(k, i)]);
     let qr = wt.qr();
     let r: Matrix6<f64> = qr.r();
-    if !has_full_rank(|k| r[(k, k)]) {
+    if !has_full_rank(|k| r[(k, k)], rank_tolerance) {
         return None;
     }
     let mut qt = SMatrix::<f64, CABLES, CABLES>::identity();

@@ -55,7 +55,9 @@ pub fn static_workspace(problem: &Problem, path: FeasibilityPath) -> Feasibility
             limits.push_lower(&ns.particular, &ns.basis, &problem.f_min, tol);
             limits.push_upper(&ns.particular, &ns.basis, &problem.f_max, tol);
             // A simplex that stops without a verdict hands the pose to the LP below.
-            if let Some((feasible, iterations)) = nullspace::feasible(&limits, ns.redundancy()) {
+            if let Some((feasible, iterations)) =
+                nullspace::feasible(&limits, ns.redundancy(), problem.settings())
+            {
                 return decided(feasible, iterations);
             }
         }

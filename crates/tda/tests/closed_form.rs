@@ -5,9 +5,7 @@
 
 mod common;
 
-use cablebench_tda::methods::closed_form::{
-    closed_form, improved_closed_form, puncture, TIE_TOLERANCE,
-};
+use cablebench_tda::methods::closed_form::{closed_form, improved_closed_form, puncture};
 use cablebench_tda::workloads::{paper_poses, paper_problems};
 use cablebench_tda::{
     build_method, residual, static_workspace, FeasibilityPath, ParamMap, ParamValue, Problem,
@@ -105,7 +103,8 @@ fn icf_by_svd(problem: &Problem) -> (Vec<(usize, bool)>, Option<DVector<f64>>) {
         let largest = (0..free.len())
             .map(violation)
             .fold(f64::NEG_INFINITY, f64::max);
-        let cutoff = largest - TIE_TOLERANCE * largest.abs().max(1.0);
+        let tie = problem.settings().tie_tolerance;
+        let cutoff = largest - tie * largest.abs().max(1.0);
         let worst = (largest > problem.tolerance)
             .then(|| (0..free.len()).find(|&i| violation(i) >= cutoff))
             .flatten();

@@ -366,6 +366,7 @@ fn cadzow_and_the_linear_programs_give_the_same_optimal_value() {
                     &(&ns.particular - &c),
                     &ns.basis,
                     &Default::default(),
+                    &Default::default(),
                 );
                 let lp_f = ns.tensions(&lp.lambda);
                 let clarabel = cablebench_tda::solvers::general::pnorm(

@@ -10,7 +10,7 @@
 use crate::method::{
     resolve_params, FamilySpec, MethodFamily, MethodMeta, OutputInfo, ParamError, ParamMap,
 };
-use crate::solvers::nullspace::{self, Limits};
+use crate::solvers::planar;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::DVector;
 
@@ -86,34 +86,35 @@ impl TensionDistribution for Barycenter {
 
     fn solve(&self, problem: &Problem) -> Solution {
         let n = problem.cable_count();
-        let Some(ns) = problem.nullspace() else {
+        if problem.nullspace().is_none() {
             return Solution::failed(n, Status::RankDeficient, 0);
-        };
-        if ns.redundancy() != 2 {
-            return Solution::failed(n, Status::Unsupported, 0);
         }
-        let mut limits = Limits::default();
-        limits.push_lower(&ns.particular, &ns.basis, &problem.f_min, 0.0);
-        limits.push_upper(&ns.particular, &ns.basis, &problem.f_max, 0.0);
-        let zero = DVector::zeros(2);
+        // Redundancy 2 is exactly the 8-cable case, which always has the array form.
+        let Some(pl) = problem.planar() else {
+            return Solution::failed(n, Status::Unsupported, 0);
+        };
+        let limits = pl.limits(true, 0.0);
+        // A box-limited λ satisfies ‖λ‖ = ‖f − f_p‖ ≤ √m · max|h|: the square contains it.
         let factor = 2.0 * (limits.len() as f64).sqrt();
-        match nullspace::polygon(&limits, &zero, factor) {
+        let clipped = limits.len() as u32;
+        match planar::polygon(&limits, &[0.0; planar::CABLES], factor) {
             None => {
-                let mut s = Solution::failed(n, Status::Infeasible, limits.len() as u32);
+                let mut s = Solution::failed(n, Status::Infeasible, clipped);
                 s.outputs = vec![f64::NAN, f64::NAN];
                 s
             }
             Some(poly) => {
+                let vertices = poly.vertices();
                 // A degenerate (zero-area) polygon: its vertex average is the only sensible centre.
                 let centre = poly.centroid().unwrap_or_else(|| {
-                    let k = poly.vertices.len() as f64;
-                    let sx: f64 = poly.vertices.iter().map(|v| v[0]).sum();
-                    let sy: f64 = poly.vertices.iter().map(|v| v[1]).sum();
+                    let k = vertices.len() as f64;
+                    let sx: f64 = vertices.iter().map(|v| v[0]).sum();
+                    let sy: f64 = vertices.iter().map(|v| v[1]).sum();
                     [sx / k, sy / k]
                 });
-                let lambda = DVector::from_column_slice(&centre);
-                let mut s = Solution::solved(ns.tensions(&lambda), limits.len() as u32);
-                s.outputs = vec![poly.vertices.len() as f64, shoelace_area(&poly.vertices)];
+                let tensions = DVector::from_row_slice(&pl.tensions(centre));
+                let mut s = Solution::solved(tensions, clipped);
+                s.outputs = vec![vertices.len() as f64, shoelace_area(vertices)];
                 s
             }
         }

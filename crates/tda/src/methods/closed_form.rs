@@ -37,9 +37,6 @@ use crate::problem::has_full_rank;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector};
 
-/// Violations within this relative amount of the largest count as tied with it.
-pub const TIE_TOLERANCE: f64 = 1e-9;
-
 /// The `closed-form` family.
 pub struct ClosedFormFamily;
 
@@ -158,7 +155,7 @@ fn closed_form_on(
     let qr = at.qr();
     let r = qr.r();
     // The same rank test as the pose's own factorization.
-    if !has_full_rank(|d| r[(d, d)]) {
+    if !has_full_rank(|d| r[(d, d)], problem.settings().rank_tolerance) {
         return None;
     }
     // b − A c, then Rᵀ z = (b − A c) and x = c + Q z.
@@ -225,7 +222,8 @@ pub fn improved_closed_form(problem: &Problem) -> IcfOutcome {
             .fold(f64::NEG_INFINITY, f64::max);
         let worst = (largest > tol)
             .then(|| {
-                let cutoff = largest - TIE_TOLERANCE * largest.abs().max(1.0);
+                let tie = problem.settings().tie_tolerance;
+                let cutoff = largest - tie * largest.abs().max(1.0);
                 (0..free.len()).find(|&i| violation(i).0 >= cutoff)
             })
             .flatten()

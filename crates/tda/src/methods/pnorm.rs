@@ -18,15 +18,12 @@ use crate::method::{
     format_number, resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta,
     ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
-use crate::shared::{PolygonKey, SharedKey, SharedResults};
+use crate::shared::{PolygonKey, SharedKey};
 use crate::solvers::nullspace::{self, Limits};
 use crate::solvers::planar::{self, Planar, PlanarLimits, PlanarOutcome, Power};
 use crate::solvers::{cadzow, general};
 use crate::{Constraint, Problem, Reference, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
-
-/// Above this p, Newton starts from the ∞-norm solution instead of the 2-norm one.
-const LARGE_P: f64 = 20.0;
 
 /// The `pnorm` family.
 pub struct PNormFamily;
@@ -200,7 +197,8 @@ impl PNorm {
 
     /// The redundancy-2 fast paths on fixed-size arrays; `None` where none applies (p < 2
     /// except p = 1 is left to the n-cable paths).
-    fn solve_planar(&self, pl: &Planar, shared: &SharedResults) -> Option<Solution> {
+    fn solve_planar(&self, pl: &Planar, problem: &Problem) -> Option<Solution> {
+        let (shared, settings) = (problem.shared(), problem.settings());
         let a = pl.offset(match self.reference {
             Reference::Zero => None,
             Reference::Mid => Some(&pl.f_mid),
@@ -215,7 +213,10 @@ impl PNorm {
         // The unconstrained ∞-norm minimizer: the p = ∞ answer and the start for large p.
         let free_inf = || {
             shared.get_or_compute(SharedKey::FreeInf { reference }, || {
-                (planar::inf_norm(&a, &pl.basis, &PlanarLimits::default()), 0)
+                (
+                    planar::inf_norm(&a, &pl.basis, &PlanarLimits::default(), settings),
+                    0,
+                )
             })
         };
         let (outcome, reused_ns) = if p == 2.0 && limits.is_empty() {
@@ -225,7 +226,7 @@ impl PNorm {
             if limits.is_empty() {
                 free_inf()
             } else {
-                (planar::inf_norm(&a, &pl.basis, &limits), 0)
+                (planar::inf_norm(&a, &pl.basis, &limits, settings), 0)
             }
         } else if let Some(power) = &self.power {
             let key = SharedKey::FreePNorm {
@@ -233,7 +234,7 @@ impl PNorm {
                 reference,
             };
             let (free, reused_ns) = shared.get_or_compute(key, || {
-                let (start, reused_ns) = if p > LARGE_P {
+                let (start, reused_ns) = if p > settings.newton_large_p {
                     let (inf, reused_ns) = free_inf();
                     if inf.status != Status::Solved {
                         // No start: a numerical failure, which hands the pose to Clarabel.
@@ -245,7 +246,10 @@ impl PNorm {
                     // The 2-norm minimizer, as the paper's initial estimate.
                     (pl.least_squares(&a), 0)
                 };
-                (planar::pnorm_free(&a, &pl.basis, power, start), reused_ns)
+                (
+                    planar::pnorm_free(&a, &pl.basis, power, start, settings),
+                    reused_ns,
+                )
             });
             if limits.is_empty() {
                 (free, reused_ns)
@@ -296,7 +300,7 @@ impl PNorm {
         ns: &crate::Nullspace,
         c: &DVector<f64>,
     ) -> Option<Solution> {
-        let (p, r) = (self.p, ns.redundancy());
+        let p = self.p;
         let n = problem.cable_count();
         if self.constraint == Constraint::None && p == 2.0 {
             return Some(pseudo_inverse(problem, c));
@@ -304,7 +308,8 @@ impl PNorm {
         if self.constraint == Constraint::None && p.is_infinite() {
             let b = DVector::from_column_slice((problem.wrench - &problem.w * c).as_slice());
             let a = DMatrix::from_column_slice(6, n, problem.w.as_slice());
-            return Some(match cadzow::minimum_effort(&a, &b) {
+            let zero = problem.settings().cadzow_zero_tolerance;
+            return Some(match cadzow::minimum_effort(&a, &b, zero) {
                 cadzow::CadzowOutcome::Optimal { x, steps } => Solution::solved(c + x, steps),
                 cadzow::CadzowOutcome::StepLimit => Solution::failed(n, Status::MaxIterations, 0),
                 cadzow::CadzowOutcome::RankDeficient => {
@@ -314,13 +319,14 @@ impl PNorm {
         }
         let a = &ns.particular - c;
         let limits = self.limits(problem, ns);
+        let settings = problem.settings();
         let outcome = if p.is_infinite() {
-            nullspace::inf_norm(&a, &ns.basis, &limits)
+            nullspace::inf_norm(&a, &ns.basis, &limits, settings)
         } else if p == 1.0 {
-            nullspace::one_norm(&a, &ns.basis, &limits)
-        } else if p >= 2.0 && (limits.is_empty() || r == 2) {
-            let start = if p > LARGE_P {
-                let inf = nullspace::inf_norm(&a, &ns.basis, &Limits::default());
+            nullspace::one_norm(&a, &ns.basis, &limits, settings)
+        } else if p >= 2.0 && limits.is_empty() {
+            let start = if p > settings.newton_large_p {
+                let inf = nullspace::inf_norm(&a, &ns.basis, &Limits::default(), settings);
                 if inf.status != Status::Solved {
                     return None;
                 }
@@ -329,12 +335,10 @@ impl PNorm {
                 // The 2-norm minimizer, as the paper's initial estimate.
                 -ns.basis.tr_mul(&a)
             };
-            if limits.is_empty() {
-                nullspace::pnorm_unconstrained(&a, &ns.basis, p, &start)
-            } else {
-                nullspace::pnorm_polygon(&a, &ns.basis, p, &limits, &start)
-            }
+            nullspace::pnorm_unconstrained(&a, &ns.basis, p, &start, settings)
         } else {
+            // Limits with 2 ≤ p < ∞ have an exact path for r = 2 only (the planar edge search,
+            // tried before this); other r go to Clarabel.
             return None;
         };
         Some(if outcome.status == Status::Solved {
@@ -404,7 +408,7 @@ impl TensionDistribution for PNorm {
             // The array paths where they apply (8 cables), else the n-cable paths: the same
             // algorithms, so when the first fails the second is not tried.
             let planar = problem.planar();
-            let fast = match planar.and_then(|pl| self.solve_planar(pl, problem.shared())) {
+            let fast = match planar.and_then(|pl| self.solve_planar(pl, problem)) {
                 Some(solution) => Some(solution),
                 None => problem
                     .nullspace()
@@ -442,10 +446,13 @@ mod tests {
     use super::*;
     use crate::workloads::{paper_poses, paper_problems};
 
-    /// The redundancy-2 array paths and the n-cable paths are two implementations of the same
-    /// algorithms (the latter on heap matrices, `powf`, no underflow flush): on the paper robot,
+    /// Where both exist, the redundancy-2 array paths and the n-cable paths run the same
+    /// algorithms on different storage (arrays and 2 × 2 closed-form Newton systems, against
+    /// heap matrices, a Cholesky and a separately built simplex tableau): on the paper robot,
     /// edges of the workspace included, they must agree on the status and, when solved, on the
-    /// tensions to 1e-7 kg and on the objective to 1e-9 relative.
+    /// tensions to 1e-7 kg and on the objective to 1e-9 relative. With limits and a finite
+    /// p ≥ 2 only the array path (the polygon edge search) exists; the conformance suite holds
+    /// it to Clarabel.
     #[test]
     fn planar_paths_agree_with_the_n_cable_paths() {
         let problems = paper_problems(&paper_poses(7, 5, 6));
@@ -459,11 +466,14 @@ mod tests {
                             continue;
                         };
                         let c = reference.vector(problem);
-                        let (Some(fast), Some(generic)) = (
-                            method.solve_planar(pl, problem.shared()),
-                            method.solve_fast(problem, ns, &c),
-                        ) else {
-                            panic!("{}: a path declined", method.id());
+                        let fast = method.solve_planar(pl, problem).expect("p >= 2 has one");
+                        let Some(generic) = method.solve_fast(problem, ns, &c) else {
+                            assert!(
+                                constraint != Constraint::None && p.is_finite(),
+                                "{}: the n-cable path declined",
+                                method.id()
+                            );
+                            continue;
                         };
                         assert_eq!(fast.status, generic.status, "{}", method.id());
                         if fast.status == Status::Solved {

@@ -25,10 +25,10 @@ pub enum CadzowOutcome {
     RankDeficient,
 }
 
-const ZERO: f64 = 1e-13;
-
-/// Minimizes ‖x‖_∞ subject to `A x = b`, A of size m × n with full row rank m ≤ n.
-pub fn minimum_effort(a: &DMatrix<f64>, b: &DVector<f64>) -> CadzowOutcome {
+/// Minimizes ‖x‖_∞ subject to `A x = b`, A of size m × n with full row rank m ≤ n. A projected
+/// descent direction shorter than `zero` times the gradient counts as zero
+/// ([`crate::Settings::cadzow_zero_tolerance`]).
+pub fn minimum_effort(a: &DMatrix<f64>, b: &DVector<f64>, zero: f64) -> CadzowOutcome {
     let (m, n) = a.shape();
     let b_norm2 = b.norm_squared();
     if b_norm2 == 0.0 {
@@ -52,7 +52,7 @@ pub fn minimum_effort(a: &DMatrix<f64>, b: &DVector<f64>) -> CadzowOutcome {
             // Not yet at a vertex: steepest descent projected on the face.
             let g = smooth_gradient(a, &s, &zero_set);
             let mut d = -project_out(&face, &g);
-            if d.norm() <= ZERO * (1.0 + g.norm()) {
+            if d.norm() <= zero * (1.0 + g.norm()) {
                 // Flat on this face: any direction in it reaches a breakpoint without ascent.
                 match (0..m).find_map(|k| {
                     let e = project_out(&face, &DVector::from_fn(m, |i, _| f64::from(i == k)));

@@ -6,6 +6,7 @@
 //! p ≥ 1 uses n power cones: `(r_i, t, f_i − c_i) ∈ K_pow(1/p)` with `Σ r_i = t`, which
 //! encodes `‖f − c‖_p ≤ t`.
 
+use crate::settings::Settings;
 use crate::{Constraint, Problem, Solution, Status};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -85,15 +86,16 @@ fn equilibrium_and_limits(
     }
 }
 
-fn settings() -> DefaultSettings<f64> {
+/// Clarabel's settings from ours ([`Settings::clarabel_max_iterations`] and
+/// [`Settings::clarabel_tolerance`]).
+fn clarabel_settings(settings: &Settings) -> DefaultSettings<f64> {
+    let tol = settings.clarabel_tolerance;
     DefaultSettings {
         verbose: false,
-        max_iter: 200,
-        // Tighter than Clarabel's 1e-8 defaults: p-norm optima are flat, and tensions are
-        // only as accurate as the square root of the gap would suggest.
-        tol_gap_abs: 1e-11,
-        tol_gap_rel: 1e-11,
-        tol_feas: 1e-11,
+        max_iter: settings.clarabel_max_iterations,
+        tol_gap_abs: tol,
+        tol_gap_rel: tol,
+        tol_feas: tol,
         ..DefaultSettings::default()
     }
 }
@@ -105,7 +107,13 @@ struct ConicOutcome {
     iterations: u32,
 }
 
-fn solve_conic(nvars: usize, p_diag: Option<usize>, q: Vec<f64>, rows: Rows) -> ConicOutcome {
+fn solve_conic(
+    nvars: usize,
+    p_diag: Option<usize>,
+    q: Vec<f64>,
+    rows: Rows,
+    settings: &Settings,
+) -> ConicOutcome {
     let p = match p_diag {
         Some(k) => {
             let (i, j, v): (Vec<usize>, Vec<usize>, Vec<f64>) =
@@ -123,7 +131,14 @@ fn solve_conic(nvars: usize, p_diag: Option<usize>, q: Vec<f64>, rows: Rows) -> 
     };
     let m = rows.b.len();
     let a = CscMatrix::new_from_triplets(m, nvars, rows.i, rows.j, rows.v);
-    let Ok(mut solver) = DefaultSolver::new(&p, &q, &a, &rows.b, &rows.cones, settings()) else {
+    let Ok(mut solver) = DefaultSolver::new(
+        &p,
+        &q,
+        &a,
+        &rows.b,
+        &rows.cones,
+        clarabel_settings(settings),
+    ) else {
         return ConicOutcome {
             x: vec![f64::NAN; nvars],
             status: Status::NumericalError,
@@ -193,7 +208,7 @@ pub fn pnorm(problem: &Problem, p: f64, constraint: Constraint, c: &DVector<f64>
         q[t] = 1.0;
         (2 * n + 1, None, q)
     };
-    let mut out = solve_conic(nvars, p_diag, q, rows);
+    let mut out = solve_conic(nvars, p_diag, q, rows, problem.settings());
     if constraint != Constraint::None
         && matches!(out.status, Status::NumericalError | Status::MaxIterations)
     {
@@ -201,7 +216,7 @@ pub fn pnorm(problem: &Problem, p: f64, constraint: Constraint, c: &DVector<f64>
         // limits is the reliable infeasibility certificate.
         let mut rows = Rows::new();
         equilibrium_and_limits(&mut rows, problem, s, constraint, 0.0);
-        let lp = solve_conic(n, None, vec![0.0; n], rows);
+        let lp = solve_conic(n, None, vec![0.0; n], rows, problem.settings());
         if lp.status == Status::Infeasible {
             out.status = Status::Infeasible;
         }
@@ -215,7 +230,7 @@ pub fn feasibility(problem: &Problem, slack: f64) -> (Status, u32) {
     let s = scale_of(problem);
     let mut rows = Rows::new();
     equilibrium_and_limits(&mut rows, problem, s, Constraint::Box, slack);
-    let out = solve_conic(n, None, vec![0.0; n], rows);
+    let out = solve_conic(n, None, vec![0.0; n], rows, problem.settings());
     (out.status, out.iterations)
 }
 

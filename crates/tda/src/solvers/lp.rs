@@ -6,6 +6,8 @@
 //! with Dantzig's rule, then Bland's rule (no cycling); the primal x is read off the dual's
 //! simplex multipliers.
 
+use crate::settings::Settings;
+
 /// Outcome of [`minimize`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum LpOutcome {
@@ -26,11 +28,6 @@ pub enum LpOutcome {
     /// Rounding made the answer inconsistent.
     Numerical,
 }
-
-/// Pivot entries smaller than this (after scaling b to unit size) are treated as zero.
-const PIVOT_EPS: f64 = 1e-11;
-/// Feasibility slack accepted on `A x ≤ b`, relative to max |b|.
-const FEAS_EPS: f64 = 1e-9;
 
 /// How [`minimize_in`] ended; the minimizer is in its `x` argument when `Optimal`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,12 +55,12 @@ pub const fn work_len(m: usize, d: usize) -> usize {
 }
 
 /// Minimizes `cᵀx` subject to `A x ≤ b`; `a` is row-major `m × d`.
-pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
+pub fn minimize(c: &[f64], a: &[f64], b: &[f64], settings: &Settings) -> LpOutcome {
     let (m, d) = (b.len(), c.len());
     let mut work = vec![0.0; work_len(m, d)];
     let mut basis = vec![0usize; d];
     let mut x = vec![0.0; d];
-    match minimize_in(c, a, b, &mut work, &mut basis, &mut x) {
+    match minimize_in(c, a, b, &mut work, &mut basis, &mut x, settings) {
         LpStatus::Optimal { pivots } => LpOutcome::Optimal { x, pivots },
         LpStatus::Infeasible { pivots } => LpOutcome::Infeasible { pivots },
         LpStatus::IterationLimit => LpOutcome::IterationLimit,
@@ -73,6 +70,8 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64]) -> LpOutcome {
 
 /// [`minimize`] in caller-provided storage (no allocation): `work` has at least
 /// [`work_len`]`(m, d)` entries, `basis` and `x` have `d`; the minimizer is written to `x`.
+/// Pivots and feasibility use [`Settings::simplex_pivot_tolerance`] and
+/// [`Settings::simplex_feasibility_tolerance`].
 pub fn minimize_in(
     c: &[f64],
     a: &[f64],
@@ -80,7 +79,10 @@ pub fn minimize_in(
     work: &mut [f64],
     basis: &mut [usize],
     x: &mut [f64],
+    settings: &Settings,
 ) -> LpStatus {
+    let pivot_eps = settings.simplex_pivot_tolerance;
+    let feasibility = settings.simplex_feasibility_tolerance;
     let d = c.len();
     let m = b.len();
     debug_assert_eq!(a.len(), m * d);
@@ -117,20 +119,20 @@ pub fn minimize_in(
         }
         z[rhs] -= t[k * cols + rhs];
     }
-    match run(t, z, basis, d, cols, m, &mut pivots, max_pivots) {
+    match run(t, z, basis, d, cols, m, &mut pivots, max_pivots, pivot_eps) {
         Run::Optimal => {}
         Run::Unbounded => return LpStatus::Numerical,
         Run::Limit => return LpStatus::IterationLimit,
     }
     let c_scale = c.iter().fold(1.0f64, |acc, v| acc.max(v.abs()));
-    if -z[rhs] > 1e-9 * c_scale {
+    if -z[rhs] > feasibility * c_scale {
         // The dual is infeasible: the primal is infeasible or unbounded below.
         return LpStatus::Infeasible { pivots };
     }
     // Drive zero-level artificials out of the basis where possible.
     for k in 0..d {
         if basis[k] >= m {
-            if let Some(j) = (0..m).find(|&j| t[k * cols + j].abs() > PIVOT_EPS) {
+            if let Some(j) = (0..m).find(|&j| t[k * cols + j].abs() > pivot_eps) {
                 pivot(t, z, basis, d, cols, k, j);
                 pivots += 1;
             }
@@ -147,7 +149,7 @@ pub fn minimize_in(
             }
         }
     }
-    match run(t, z, basis, d, cols, m, &mut pivots, max_pivots) {
+    match run(t, z, basis, d, cols, m, &mut pivots, max_pivots, pivot_eps) {
         Run::Optimal => {}
         Run::Unbounded => return LpStatus::Infeasible { pivots },
         Run::Limit => return LpStatus::IterationLimit,
@@ -164,7 +166,7 @@ pub fn minimize_in(
     }
     for i in 0..m {
         let lhs: f64 = (0..d).map(|k| a[i * d + k] * x[k]).sum();
-        if lhs > b[i] + FEAS_EPS * scale.max(1.0) {
+        if lhs > b[i] + feasibility * scale.max(1.0) {
             return LpStatus::Numerical;
         }
     }
@@ -186,6 +188,7 @@ fn run(
     m: usize,
     pivots: &mut u32,
     max_pivots: u32,
+    pivot_eps: f64,
 ) -> Run {
     let rhs = cols - 1;
     // Dantzig's rule (most negative reduced cost) takes fewer pivots; after `m + d` pivots in
@@ -195,13 +198,13 @@ fn run(
         let entering = if *pivots < dantzig_until {
             let mut best: Option<(usize, f64)> = None;
             for (j, &zj) in z[..m].iter().enumerate() {
-                if zj < -PIVOT_EPS && best.is_none_or(|(_, bz)| zj < bz) {
+                if zj < -pivot_eps && best.is_none_or(|(_, bz)| zj < bz) {
                     best = Some((j, zj));
                 }
             }
             best.map(|(j, _)| j)
         } else {
-            (0..m).find(|&j| z[j] < -PIVOT_EPS)
+            (0..m).find(|&j| z[j] < -pivot_eps)
         };
         let Some(j) = entering else {
             return Run::Optimal;
@@ -209,7 +212,7 @@ fn run(
         let mut best: Option<(usize, f64)> = None;
         for k in 0..d {
             let akj = t[k * cols + j];
-            if akj > PIVOT_EPS {
+            if akj > pivot_eps {
                 let ratio = t[k * cols + rhs] / akj;
                 best = match best {
                     None => Some((k, ratio)),
@@ -269,7 +272,7 @@ mod tests {
     use super::*;
 
     fn check(c: &[f64], a: &[f64], b: &[f64], expected: Option<&[f64]>) {
-        match (minimize(c, a, b), expected) {
+        match (minimize(c, a, b, &Settings::default()), expected) {
             (LpOutcome::Optimal { x, .. }, Some(e)) => {
                 for (xi, ei) in x.iter().zip(e) {
                     assert!((xi - ei).abs() < 1e-9, "x = {x:?}, expected {e:?}");
@@ -345,7 +348,7 @@ mod tests {
                     }
                 }
             }
-            match (minimize(&c, &a, &b), best) {
+            match (minimize(&c, &a, &b, &Settings::default()), best) {
                 (LpOutcome::Optimal { x, .. }, Some(v)) => {
                     assert!((c[0] * x[0] + c[1] * x[1] - v).abs() < 1e-9);
                 }

@@ -1,15 +1,18 @@
 //! Allocation-free fast paths for redundancy 2 (8 cables, as the paper's robot), where
 //! `f = f_p + N λ` with λ ∈ R².
 //!
-//! The same algorithms as [`super::nullspace`] (damped Newton, feasible-polygon edge search, the
-//! exact simplex) on fixed-size arrays: no heap allocation per solve, integer norm orders raised
-//! by repeated multiplication instead of `powf`, and powers that would underflow to subnormals
-//! flushed to zero (they are below 1e-300 of the largest term and cannot change the answer).
-//! Every path here is checked against the general n-cable path and against Clarabel by the
-//! conformance suite.
+//! The damped Newton of [`super::newton`] and the exact simplex of [`super::lp`] run here on
+//! fixed-size arrays (no heap allocation per solve; the n-cable paths of [`super::nullspace`]
+//! run the same two on `DVector`s), plus what only r = 2 has: the feasible set of λ is a
+//! polygon, so the limit-constrained p-norm minimizer is found by a 1-D search along the
+//! polygon's edges, and the barycenter is its centroid. Every path here is checked against
+//! Clarabel by the conformance suite.
 
 use super::lp::{self, LpStatus};
-use super::nullspace::minimize_on_unit_interval;
+pub use super::newton::Power;
+use super::newton::TINY;
+use super::newton::{damped_newton, minimize_on_unit_interval, Evaluation, NewtonObjective};
+use crate::settings::Settings;
 use crate::Nullspace;
 use crate::Status;
 use cablebench_model::{Vector6, WrenchMatrix};
@@ -22,15 +25,6 @@ const MAX_LIMITS: usize = 2 * CABLES;
 const MAX_VERTICES: usize = 4 + MAX_LIMITS + 1;
 /// No constraint label (edges of the bounding square).
 const NO_LABEL: u8 = u8::MAX;
-
-/// Newton stops when the squared Newton decrement falls below this fraction of the objective.
-const NEWTON_DECREMENT_TOL: f64 = 1e-24;
-/// Below this squared decrement (relative), Newton takes full steps without a line search.
-const QUADRATIC_REGION: f64 = 1e-8;
-/// Newton iteration limit.
-const NEWTON_MAX_ITER: u32 = 400;
-/// Powers below this are flushed to zero.
-const TINY: f64 = 1e-300;
 
 /// One pose's nullspace data for 8 cables, copied from the shared factorization.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -214,92 +208,6 @@ impl PlanarOutcome {
     }
 }
 
-/// `|u|^(p−2)` for a fixed norm order p ≥ 2, cheap for integer p.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Power {
-    p: f64,
-    /// `p − 2` when it is an integer up to 4096.
-    integer: Option<u32>,
-    /// Below this `|u|`, `|u|^(p−2) < 1e-300`: flushed to 0.
-    cutoff: f64,
-}
-
-impl Power {
-    /// The power for norm order `p` (2 ≤ p < ∞).
-    pub fn new(p: f64) -> Power {
-        let e = p - 2.0;
-        let integer = (e.fract() == 0.0 && e <= 4096.0).then_some(e as u32);
-        let cutoff = if e > 0.0 { TINY.powf(1.0 / e) } else { 0.0 };
-        Power { p, integer, cutoff }
-    }
-
-    #[inline]
-    fn pm2(&self, au: f64) -> f64 {
-        match self.integer {
-            Some(0) => 1.0,
-            _ if au < self.cutoff => 0.0,
-            Some(k) => integer_power(au, k),
-            None => au.powf(self.p - 2.0),
-        }
-    }
-
-    /// [`Power::pm2`] of all eight cables at once, branch-free per cable so that the compiler
-    /// vectorizes it. Bases below the cutoff are raised as the cutoff (and the result then set
-    /// to 0), so no product ever falls into the slow subnormal range.
-    #[inline]
-    fn pm2_all(&self, au: &[f64; CABLES]) -> [f64; CABLES] {
-        match self.integer {
-            Some(0) => [1.0; CABLES],
-            Some(mut k) => {
-                let mut x = [0.0; CABLES];
-                for i in 0..CABLES {
-                    x[i] = au[i].max(self.cutoff);
-                }
-                let mut acc = [1.0; CABLES];
-                while k > 0 {
-                    if k & 1 == 1 {
-                        for i in 0..CABLES {
-                            acc[i] *= x[i];
-                        }
-                    }
-                    k >>= 1;
-                    if k > 0 {
-                        for i in 0..CABLES {
-                            x[i] *= x[i];
-                        }
-                    }
-                }
-                for i in 0..CABLES {
-                    if au[i] < self.cutoff {
-                        acc[i] = 0.0;
-                    }
-                }
-                acc
-            }
-            None => au.map(|a| self.pm2(a)),
-        }
-    }
-}
-
-/// `x^k` by binary exponentiation, inlined (the libm `powi` is an out-of-line call that costs
-/// more than the few multiplications small norm orders need).
-#[inline(always)]
-fn integer_power(mut x: f64, mut k: u32) -> f64 {
-    let mut acc = 1.0;
-    // No squaring past the highest bit: x^(2^j) ≥ x^k for |x| < 1, so nothing underflows
-    // into subnormals (slow on x86) unless the result itself does.
-    while k > 0 {
-        if k & 1 == 1 {
-            acc *= x;
-        }
-        k >>= 1;
-        if k > 0 {
-            x *= x;
-        }
-    }
-    acc
-}
-
 #[inline]
 fn point(a: &[f64; CABLES], n: &[[f64; 2]; CABLES], l: [f64; 2], i: usize) -> f64 {
     a[i] + n[i][0] * l[0] + n[i][1] * l[1]
@@ -361,78 +269,72 @@ fn derivatives(
     (value, [g0 * gs, g1 * gs], [h00 * hs, h01 * hs, h11 * hs])
 }
 
-/// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton. A full step that passes
-/// the Armijo test reuses its evaluation as the next iterate's derivatives.
-pub fn pnorm_free(
-    a: &[f64; CABLES],
-    n: &[[f64; 2]; CABLES],
-    pw: &Power,
-    start: [f64; 2],
-) -> PlanarOutcome {
-    let mut l = start;
-    let s = max_abs(a, n, l);
-    if s == 0.0 {
-        return PlanarOutcome::solved(l, 0);
-    }
-    let inv_s = 1.0 / s;
-    let mut polishing = 0;
-    let (mut value, mut g, mut h) = derivatives(a, n, l, pw, inv_s);
-    for it in 0..NEWTON_MAX_ITER {
+/// Σ|u_i|^p with u = (a + N λ)/s, as a [`NewtonObjective`] in λ ∈ R²: the 2 × 2 Newton
+/// system is solved in closed form.
+struct PlanarObjective<'a> {
+    a: &'a [f64; CABLES],
+    n: &'a [[f64; 2]; CABLES],
+    power: &'a Power,
+    inv_s: f64,
+}
+
+impl NewtonObjective for PlanarObjective<'_> {
+    type Point = [f64; 2];
+
+    #[inline]
+    fn evaluate(&self, l: &[f64; 2]) -> Evaluation<[f64; 2]> {
+        let (value, g, h) = derivatives(self.a, self.n, *l, self.power, self.inv_s);
         let det = h[0] * h[2] - h[1] * h[1];
         if !(h[0] > 0.0 && det > 0.0) {
-            // Singular Hessian: y = 0 on every cable with curvature, i.e. the minimum 0 is hit.
-            return if value <= TINY {
-                PlanarOutcome::solved(l, it)
-            } else {
-                PlanarOutcome::failed(Status::NumericalError, it)
+            return Evaluation {
+                value,
+                step: None,
+                decrement: 0.0,
             };
         }
         let step = [
             -(h[2] * g[0] - h[1] * g[1]) / det,
             -(h[0] * g[1] - h[1] * g[0]) / det,
         ];
-        let decrement = -(g[0] * step[0] + g[1] * step[1]);
-        if !decrement.is_finite() {
-            return PlanarOutcome::failed(Status::NumericalError, it);
-        }
-        if decrement <= NEWTON_DECREMENT_TOL * value.max(TINY) || polishing >= 3 {
-            return PlanarOutcome::solved(l, it);
-        }
-        if decrement <= QUADRATIC_REGION * value {
-            // Inside the quadratic region the full step is right; the objective can no longer
-            // show a decrease above rounding, so no line search.
-            l = [l[0] + step[0], l[1] + step[1]];
-            (value, g, h) = derivatives(a, n, l, pw, inv_s);
-            polishing += 1;
-            continue;
-        }
-        // Armijo backtracking; the full step is tried with all derivatives, shorter ones with
-        // the value only.
-        let armijo =
-            |v: f64, t: f64| v.is_finite() && v < value && v <= value - 0.25 * t * decrement;
-        let full = [l[0] + step[0], l[1] + step[1]];
-        let (v, g1, h1) = derivatives(a, n, full, pw, inv_s);
-        if armijo(v, 1.0) {
-            (l, value, g, h) = (full, v, g1, h1);
-            continue;
-        }
-        let mut t = 0.5;
-        let mut accepted = false;
-        for _ in 1..60 {
-            let trial = [l[0] + t * step[0], l[1] + t * step[1]];
-            if armijo(objective(a, n, trial, pw, inv_s), t) {
-                l = trial;
-                (value, g, h) = derivatives(a, n, l, pw, inv_s);
-                accepted = true;
-                break;
-            }
-            t *= 0.5;
-        }
-        if !accepted {
-            return PlanarOutcome::failed(Status::NumericalError, it + 1);
+        Evaluation {
+            value,
+            step: Some(step),
+            decrement: -(g[0] * step[0] + g[1] * step[1]),
         }
     }
-    PlanarOutcome::failed(Status::MaxIterations, NEWTON_MAX_ITER)
+
+    fn value(&self, l: &[f64; 2]) -> f64 {
+        objective(self.a, self.n, *l, self.power, self.inv_s)
+    }
+
+    #[inline]
+    fn moved(&self, l: &[f64; 2], step: &[f64; 2], t: f64) -> [f64; 2] {
+        [l[0] + t * step[0], l[1] + t * step[1]]
+    }
+}
+
+/// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton.
+pub fn pnorm_free(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    power: &Power,
+    start: [f64; 2],
+    settings: &Settings,
+) -> PlanarOutcome {
+    let s = max_abs(a, n, start);
+    if s == 0.0 {
+        return PlanarOutcome::solved(start, 0);
+    }
+    let objective = PlanarObjective {
+        a,
+        n,
+        power,
+        inv_s: 1.0 / s,
+    };
+    match damped_newton(&objective, start, settings) {
+        (l, Status::Solved, iterations) => PlanarOutcome::solved(l, iterations),
+        (_, status, iterations) => PlanarOutcome::failed(status, iterations),
+    }
 }
 
 /// A convex polygon on the stack, vertices counter-clockwise, edge k from vertex k to k + 1
@@ -468,6 +370,36 @@ impl PlanarPolygon {
 
     fn label(&self, k: usize) -> Option<usize> {
         (self.labels[k] != NO_LABEL).then_some(self.labels[k] as usize)
+    }
+
+    /// The vertices, counter-clockwise.
+    pub fn vertices(&self) -> &[[f64; 2]] {
+        &self.vertices[..self.len]
+    }
+
+    /// The area-weighted centroid (the barycenter of the region); `None` for a polygon of zero
+    /// area.
+    pub fn centroid(&self) -> Option<[f64; 2]> {
+        let v = self.vertices();
+        if v.len() < 3 {
+            return None;
+        }
+        // Fan triangles from the first vertex, in coordinates relative to it (less rounding
+        // for polygons far from the origin).
+        let o = v[0];
+        let (mut area, mut cx, mut cy) = (0.0, 0.0, 0.0);
+        for k in 1..v.len() - 1 {
+            let p = [v[k][0] - o[0], v[k][1] - o[1]];
+            let q = [v[k + 1][0] - o[0], v[k + 1][1] - o[1]];
+            let cross = p[0] * q[1] - p[1] * q[0];
+            area += cross;
+            cx += cross * (p[0] + q[0]);
+            cy += cross * (p[1] + q[1]);
+        }
+        if area.abs() < TINY {
+            return None;
+        }
+        Some([o[0] + cx / (3.0 * area), o[1] + cy / (3.0 * area)])
     }
 
     /// Clips by `g · λ ≤ h` (Sutherland–Hodgman, one plane), labelling the new edge.
@@ -686,7 +618,12 @@ fn minimize_on_segment(
 
 /// Minimizes ‖a + N λ‖_∞ subject to `limits`, as the LP `min τ s.t. |a + Nλ| ≤ τ, limits`,
 /// by the exact simplex in stack storage.
-pub fn inf_norm(a: &[f64; CABLES], n: &[[f64; 2]; CABLES], limits: &PlanarLimits) -> PlanarOutcome {
+pub fn inf_norm(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    limits: &PlanarLimits,
+    settings: &Settings,
+) -> PlanarOutcome {
     const D: usize = 3;
     const M: usize = 2 * CABLES + MAX_LIMITS;
     let m = 2 * CABLES + limits.len;
@@ -717,6 +654,7 @@ pub fn inf_norm(a: &[f64; CABLES], n: &[[f64; 2]; CABLES], limits: &PlanarLimits
         &mut work,
         &mut basis,
         &mut x,
+        settings,
     ) {
         LpStatus::Optimal { pivots } => PlanarOutcome::solved([x[0], x[1]], pivots),
         LpStatus::Infeasible { pivots } => PlanarOutcome::failed(Status::Infeasible, pivots),
@@ -730,40 +668,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn integer_and_real_powers_agree() {
-        // Tolerance: a few ulps of powf.
-        for p in [2.0, 3.0, 4.5, 10.0, 1000.0] {
-            let pw = Power::new(p);
-            for au in [0.0, 0.3, 0.5, 0.99, 1.0, 1.7] {
-                let want = if p == 2.0 {
-                    1.0
-                } else {
-                    f64::powf(au, p - 2.0)
-                };
-                let got = pw.pm2(au);
-                if want < TINY {
-                    assert!(got < TINY * 10.0, "p = {p}, |u| = {au}: {got}");
-                } else {
-                    assert!((got - want).abs() <= 1e-12 * want, "p = {p}, |u| = {au}");
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn the_vectorized_power_equals_the_scalar_one() {
-        // Exactly: same multiplications in the same order; below the cutoff both give 0.
-        for p in [2.0, 3.0, 4.5, 10.0, 1000.0] {
-            let pw = Power::new(p);
-            let au = [0.0, 0.3, 0.5, 0.51, 0.99, 1.0, 1.7, 1e-9];
-            let all = pw.pm2_all(&au);
-            for i in 0..CABLES {
-                assert_eq!(all[i], pw.pm2(au[i]), "p = {p}, |u| = {}", au[i]);
-            }
-        }
-    }
-
-    #[test]
     fn clipping_a_square_keeps_labels_and_can_empty_it() {
         let mut limits = PlanarLimits::default();
         limits.push([1.0, 1.0], 0.0);
@@ -772,5 +676,34 @@ mod tests {
         assert_eq!((0..3).filter(|&k| poly.label(k) == Some(0)).count(), 1);
         limits.push([-1.0, -1.0], -0.5);
         assert!(polygon(&limits, &[0.0; CABLES], 0.5).is_none());
+    }
+
+    #[test]
+    fn the_centroid_of_a_clipped_square_is_the_triangles() {
+        // The square |λ| ≤ 1 cut by λ₀ + λ₁ ≤ 0 is the triangle (−1, −1), (1, −1), (−1, 1),
+        // whose centroid is the mean of its vertices, (−1/3, −1/3); a 3 × 1 rectangle's is its
+        // centre. Tolerance: rounding of a few operations on O(1) numbers.
+        let mut limits = PlanarLimits::default();
+        limits.push([1.0, 1.0], 0.0);
+        let tri = polygon(&limits, &[0.0; CABLES], 1.0).unwrap();
+        let c = tri.centroid().unwrap();
+        assert!((c[0] + 1.0 / 3.0).abs() < 1e-15 && (c[1] + 1.0 / 3.0).abs() < 1e-15);
+        let mut limits = PlanarLimits::default();
+        limits.push([0.0, 1.0], -0.5);
+        limits.push([-1.0, 0.0], 0.5);
+        limits.push([1.0, 0.0], 2.5);
+        limits.push([0.0, -1.0], 1.5);
+        let rect = polygon(&limits, &[0.0; CABLES], 10.0).unwrap();
+        assert_eq!(rect.vertices().len(), 4);
+        let c = rect.centroid().unwrap();
+        assert!(
+            (c[0] - 1.0).abs() < 1e-14 && (c[1] + 1.0).abs() < 1e-14,
+            "{c:?}"
+        );
+        // A sliver of zero area has none.
+        limits.push([0.0, 1.0], -1.0);
+        limits.push([0.0, -1.0], 1.0);
+        let line = polygon(&limits, &[0.0; CABLES], 10.0);
+        assert!(line.is_none_or(|p| p.centroid().is_none()));
     }
 }
