@@ -326,36 +326,20 @@ fn load_slices(
         path: path.to_path_buf(),
         message: m,
     };
-    let pose_set = df
-        .column(pcol::POSE_SET)
-        .map_err(|e| fmt(e.to_string()))?
-        .str()
-        .map_err(|e| fmt(e.to_string()))?
-        .clone();
-    let robot = df
-        .column(pcol::ROBOT)
-        .map_err(|e| fmt(e.to_string()))?
-        .str()
-        .map_err(|e| fmt(e.to_string()))?
-        .clone();
-    let method = df
-        .column(pcol::METHOD)
-        .map_err(|e| fmt(e.to_string()))?
-        .str()
-        .map_err(|e| fmt(e.to_string()))?
-        .clone();
-    let x = df
-        .column(pcol::X)
-        .map_err(|e| fmt(e.to_string()))?
-        .f64()
-        .map_err(|e| fmt(e.to_string()))?
-        .clone();
-    let y = df
-        .column(pcol::Y)
-        .map_err(|e| fmt(e.to_string()))?
-        .f64()
-        .map_err(|e| fmt(e.to_string()))?
-        .clone();
+    let text = |name: &str| -> Result<StringChunked, ReportError> {
+        let c = df.column(name).map_err(|e| fmt(e.to_string()))?;
+        Ok(c.str().map_err(|e| fmt(e.to_string()))?.clone())
+    };
+    let number = |name: &str| -> Result<Float64Chunked, ReportError> {
+        let c = df.column(name).map_err(|e| fmt(e.to_string()))?;
+        Ok(c.f64().map_err(|e| fmt(e.to_string()))?.clone())
+    };
+    let (pose_set, robot, method) = (
+        text(pcol::POSE_SET)?,
+        text(pcol::ROBOT)?,
+        text(pcol::METHOD)?,
+    );
+    let (x, y) = (number(pcol::X)?, number(pcol::Y)?);
     let adm = df
         .column(pcol::ADMISSIBLE)
         .map_err(|e| fmt(e.to_string()))?
@@ -381,41 +365,52 @@ fn load_slices(
     }
     let mut out = Vec::new();
     for ((robot, name), rows) in grouped {
-        let key = |v: f64| (v * 1e9).round() as i64;
-        let mut xs: Vec<f64> = rows.iter().map(|r| r.0).collect();
-        let mut ys: Vec<f64> = rows.iter().map(|r| r.1).collect();
-        for v in [&mut xs, &mut ys] {
-            v.sort_by(f64::total_cmp);
-            v.dedup_by(|a, b| key(*a) == key(*b));
-        }
-        let index = |v: f64, axis: &[f64]| axis.binary_search_by(|a| key(*a).cmp(&key(v))).ok();
-        let cells = xs.len() * ys.len();
-        let mut inside = vec![false; cells];
-        let mut admissible: BTreeMap<String, Vec<bool>> = BTreeMap::new();
-        for (xv, yv, m, a) in rows {
-            let (Some(ix), Some(iy)) = (index(xv, &xs), index(yv, &ys)) else {
-                continue;
-            };
-            let cell = iy * xs.len() + ix;
-            if m == workspace {
-                inside[cell] = a;
-            } else {
-                admissible.entry(m).or_insert_with(|| vec![false; cells])[cell] = a;
-            }
-        }
         let z = sets
             .iter()
             .find(|(n, _)| *n == name)
             .map_or(f64::NAN, |s| s.1);
-        out.push(SliceData {
-            name,
-            robot,
-            z,
-            xs,
-            ys,
-            inside,
-            admissible,
-        });
+        out.push(grid_slice(robot, name, z, rows, workspace));
     }
     Ok(out)
+}
+
+/// One slice's rows placed on its x-y grid (coordinates matched to 1e-9).
+fn grid_slice(
+    robot: String,
+    name: String,
+    z: f64,
+    rows: Vec<SliceRow>,
+    workspace: &str,
+) -> SliceData {
+    let key = |v: f64| (v * 1e9).round() as i64;
+    let mut xs: Vec<f64> = rows.iter().map(|r| r.0).collect();
+    let mut ys: Vec<f64> = rows.iter().map(|r| r.1).collect();
+    for v in [&mut xs, &mut ys] {
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| key(*a) == key(*b));
+    }
+    let index = |v: f64, axis: &[f64]| axis.binary_search_by(|a| key(*a).cmp(&key(v))).ok();
+    let cells = xs.len() * ys.len();
+    let mut inside = vec![false; cells];
+    let mut admissible: BTreeMap<String, Vec<bool>> = BTreeMap::new();
+    for (xv, yv, m, a) in rows {
+        let (Some(ix), Some(iy)) = (index(xv, &xs), index(yv, &ys)) else {
+            continue;
+        };
+        let cell = iy * xs.len() + ix;
+        if m == workspace {
+            inside[cell] = a;
+        } else {
+            admissible.entry(m).or_insert_with(|| vec![false; cells])[cell] = a;
+        }
+    }
+    SliceData {
+        name,
+        robot,
+        z,
+        xs,
+        ys,
+        inside,
+        admissible,
+    }
 }

@@ -251,7 +251,13 @@ fn provenance(m: &Manifest) -> String {
         m.solve_seconds,
         m.write_seconds
     );
-    let commit = |c: &Option<String>| c.as_deref().map_or("unknown".into(), |c| prefix(c, 12));
+    let commit = |c: &Option<String>| {
+        c.as_deref()
+            .map_or("unknown".into(), |c| match c.strip_suffix("-dirty") {
+                Some(hash) => format!("{} with uncommitted changes", prefix(hash, 12)),
+                None => prefix(c, 12),
+            })
+    };
     format!(
         "Experiment `{}` (SHA-256 `{}`, repository commit `{}`), cablebench {} built from commit `{}`. Run on {} ({}), {} threads, {} poses × {} methods, {stage}. Admissibility tolerance {:e}.",
         m.experiment_file,
