@@ -35,4 +35,11 @@ methods:
   - family: barycenter
   - family: closed-form
     variant: [cf, icf, puncture]
+  - family: optimally-safe
+    alpha: [0, 1, 2]
+  - family: analytic-centre
+  - family: dykstra
+    reference: [zero, mid]
+  - family: alternating-projection
+    reference: mid
 tolerance: 1.0e-6

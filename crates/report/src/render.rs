@@ -331,6 +331,9 @@ fn robot_section(
     }
     let families = families_of(m, rows);
     comparison(results, robot, set, rows, &families, doc)?;
+    if let Some(ws) = workspace {
+        findings(m, ws, rows, doc);
+    }
     for family in &families {
         let fam_rows: Vec<&SummaryRecord> = rows
             .iter()
@@ -340,6 +343,88 @@ fn robot_section(
         family_section(results, robot, set, family, &fam_rows, ws_pct, doc)?;
     }
     timing(results, robot, set, rows, doc)
+}
+
+/// The section's conclusions, generated from its rows so that they cannot go stale: which
+/// methods are admissible on the whole static workspace, which of those balance tensions best,
+/// and what they cost per solve.
+fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut Doc) {
+    let mut methods: Vec<&SummaryRecord> = rows
+        .iter()
+        .copied()
+        .filter(|r| {
+            m.method(&r.method)
+                .is_some_and(|x| x.role == Role::Distribution)
+                && r.statuses.get("unsupported") != Some(&r.poses)
+        })
+        .collect();
+    if methods.is_empty() {
+        return;
+    }
+    methods.sort_by(|a, b| a.label.cmp(&b.label));
+    let named = |r: &SummaryRecord| format!("{} (`{}`)", r.label, r.method);
+    let (full, partial): (Vec<&SummaryRecord>, Vec<&SummaryRecord>) = methods
+        .iter()
+        .copied()
+        .partition(|r| r.admissible_poses == ws.admissible_poses);
+    let mut text = String::from("**Findings.** ");
+    if full.is_empty() {
+        text.push_str("No method is admissible on the whole static workspace. ");
+    } else {
+        text.push_str(&format!(
+            "{} of {} methods are admissible on the whole static workspace ({} % of the poses): {}. ",
+            full.len(),
+            methods.len(),
+            fmt(ws.admissible_percent),
+            full.iter().map(|r| named(r)).collect::<Vec<_>>().join(", ")
+        ));
+    }
+    if let Some(worst) = partial
+        .iter()
+        .min_by(|a, b| a.admissible_percent.total_cmp(&b.admissible_percent))
+    {
+        text.push_str(&format!(
+            "The other {} fall short of it, down to {} % for {}. ",
+            partial.len(),
+            fmt(worst.admissible_percent),
+            named(worst)
+        ));
+    }
+    let pool = if full.is_empty() { &methods } else { &full };
+    let balanced = pool
+        .iter()
+        .filter(|r| r.mean_mu.is_finite())
+        .min_by(|a, b| a.mean_mu.total_cmp(&b.mean_mu));
+    if let Some(best) = balanced {
+        text.push_str(&format!(
+            "Among {}, {} balances tensions best (mean μ {}). ",
+            if full.is_empty() {
+                "all methods"
+            } else {
+                "those"
+            },
+            named(best),
+            fmt(best.mean_mu)
+        ));
+    }
+    let timed: Vec<&&SummaryRecord> = pool.iter().filter(|r| r.median_ns.is_finite()).collect();
+    if let (Some(fast), Some(slow)) = (
+        timed
+            .iter()
+            .min_by(|a, b| a.median_ns.total_cmp(&b.median_ns)),
+        timed
+            .iter()
+            .max_by(|a, b| a.median_ns.total_cmp(&b.median_ns)),
+    ) {
+        text.push_str(&format!(
+            "Median time per solve ranges from {} for {} to {} for {}.",
+            charts::format_duration(fast.median_ns),
+            named(fast),
+            charts::format_duration(slow.median_ns),
+            named(slow)
+        ));
+    }
+    doc.para(text);
 }
 
 /// Across families: one table, coverage against mean μ and coverage against time.

@@ -96,6 +96,30 @@ pub mod summary {
     /// Most iterations (UInt32, exact).
     pub const MAX_ITERATIONS: &str = "max_iterations";
 
+    /// The fixed columns: no family parameter may take one of these names (nor start with
+    /// `status_`), since parameters are summary columns too.
+    pub const RESERVED: [&str; 14] = [
+        ROBOT,
+        POSE_SET,
+        METHOD,
+        FAMILY,
+        LABEL,
+        POSES,
+        ADMISSIBLE_POSES,
+        ADMISSIBLE_PERCENT,
+        MEAN_MU,
+        MEDIAN_NS,
+        P95_NS,
+        MAX_NS,
+        MEDIAN_ITERATIONS,
+        MAX_ITERATIONS,
+    ];
+
+    /// Whether `name` is a fixed column or a status count.
+    pub fn is_reserved(name: &str) -> bool {
+        RESERVED.contains(&name) || name.starts_with("status_")
+    }
+
     /// The column counting rows with status `status` (UInt64): `status_` and the status name
     /// with `-` as `_`, e.g. `status_numerical_error`.
     pub fn status_count(status: &str) -> String {

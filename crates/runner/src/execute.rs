@@ -233,9 +233,9 @@ fn solve_pose(
             continue;
         }
         let s = method.solve(&problem);
-        // Sub-results reused from an earlier method of this pose count as if recomputed, so
-        // the time is that of the method on its own.
-        let time_ns = lap() + s.reused_ns;
+        // Sub-results reused from an earlier method of this pose count as if recomputed, and
+        // diagnostic outputs do not count, so the time is that of the method on its own.
+        let time_ns = (lap() + s.reused_ns).saturating_sub(s.diagnostic_ns);
         solved.push((s, time_ns));
     }
     out.push(

@@ -280,6 +280,20 @@ mod tests {
     use super::LogHistogram;
 
     #[test]
+    fn no_registered_parameter_takes_a_fixed_summary_column_name() {
+        for family in cablebench_tda::REGISTRY {
+            for p in family.params() {
+                assert!(
+                    !cablebench_results::summary::is_reserved(p.name),
+                    "{}: parameter `{}` would collide with a summary column",
+                    family.name(),
+                    p.name
+                );
+            }
+        }
+    }
+
+    #[test]
     fn histogram_quantiles_are_within_the_stated_error_of_exact_ranks() {
         // A deterministic spread over seven decades, against sorting.
         let mut values: Vec<u64> = (0..20_000u64)

@@ -125,6 +125,9 @@ pub enum IdStyle {
     Value,
     /// The value alone, left out when it is the default: `general`, nothing for `auto`.
     ValueUnlessDefault,
+    /// Name then value, left out (of ids and labels) when it is the default: nothing for the
+    /// default iteration limit, `-iteration_limit500` otherwise.
+    NameValueUnlessDefault,
 }
 
 /// Documentation and domain of one parameter of a family.
@@ -143,6 +146,20 @@ pub struct ParamInfo {
 }
 
 impl ParamInfo {
+    /// Whether `value` is this parameter's default (numbers compared as numbers, so `1e-9`
+    /// and `0.000000001` are the same).
+    pub fn is_default(&self, value: &ParamValue) -> bool {
+        let Some(default) = self.default else {
+            return false;
+        };
+        let default = ParamValue::Text(default.into());
+        match (self.kind, default.as_number(), value.as_number()) {
+            (ParamKind::Number, Some(d), Some(v)) => d == v,
+            (ParamKind::Number, None, Some(v)) => default.to_string().parse::<f64>() == Ok(v),
+            _ => default.to_string() == value.to_string(),
+        }
+    }
+
     /// The allowed words (empty for numbers).
     pub fn choices(&self) -> Vec<&'static str> {
         match self.kind {
@@ -189,13 +206,21 @@ impl MethodMeta {
                 IdStyle::NameValue => id.push_str(&format!("-{}{text}", info.name)),
                 IdStyle::Value => id.push_str(&format!("-{text}")),
                 IdStyle::ValueUnlessDefault => {
-                    if info.default != Some(text.as_str()) {
+                    if !info.is_default(value) {
                         id.push_str(&format!("-{text}"));
+                    }
+                }
+                IdStyle::NameValueUnlessDefault => {
+                    if !info.is_default(value) {
+                        id.push_str(&format!("-{}{text}", info.name));
                     }
                 }
             }
         }
         let part = |info: &ParamInfo, value: &ParamValue| -> String {
+            if info.id_style == IdStyle::NameValueUnlessDefault && info.is_default(value) {
+                return String::new();
+            }
             match (info.kind, value) {
                 (ParamKind::Word(choices), ParamValue::Text(t)) => choices
                     .iter()
@@ -452,7 +477,11 @@ pub fn resolve_params(
     let mut out = Vec::with_capacity(spec.params.len());
     for info in spec.params {
         let given = params.get(info.name).cloned();
-        let Some(value) = given.or_else(|| info.default.map(|d| ParamValue::Text(d.into()))) else {
+        let default = info.default.map(|d| match (info.kind, d.parse::<f64>()) {
+            (ParamKind::Number, Ok(v)) => ParamValue::Number(v),
+            _ => ParamValue::Text(d.into()),
+        });
+        let Some(value) = given.or(default) else {
             return Err(ParamError::Missing {
                 family: spec.name,
                 name: info.name,

@@ -242,11 +242,14 @@ pub enum Status {
     RankDeficient,
     /// The method does not apply to this robot (e.g. needs redundancy 2).
     Unsupported,
+    /// The feasible set is not empty but has no interior (a face or a single point): a
+    /// method that needs interior points (the analytic centre) has no answer.
+    NoInterior,
 }
 
 impl Status {
     /// Every status.
-    pub const ALL: [Status; 7] = [
+    pub const ALL: [Status; 8] = [
         Status::Solved,
         Status::AlmostSolved,
         Status::Infeasible,
@@ -254,6 +257,7 @@ impl Status {
         Status::NumericalError,
         Status::RankDeficient,
         Status::Unsupported,
+        Status::NoInterior,
     ];
 
     /// Stable lower-case name used in result files.
@@ -266,6 +270,7 @@ impl Status {
             Status::NumericalError => "numerical-error",
             Status::RankDeficient => "rank-deficient",
             Status::Unsupported => "unsupported",
+            Status::NoInterior => "no-interior",
         }
     }
 
@@ -290,6 +295,10 @@ pub struct Solution {
     /// first computed: add it to the measured time of this solve for the time the method
     /// takes on its own.
     pub reused_ns: u64,
+    /// Wall time, in ns, the method spent on diagnostic outputs that are not part of the method
+    /// (e.g. the distance of an answer to a reference answer): subtract it from the measured
+    /// time.
+    pub diagnostic_ns: u64,
     /// The family's extra per-pose outputs ([`crate::FamilySpec::outputs`] order; NaN where a
     /// value is undefined). Empty for families that declare none.
     pub outputs: Vec<f64>,
@@ -303,6 +312,7 @@ impl Solution {
             status: Status::Solved,
             iterations,
             reused_ns: 0,
+            diagnostic_ns: 0,
             outputs: Vec::new(),
         }
     }
@@ -314,6 +324,7 @@ impl Solution {
             status,
             iterations,
             reused_ns: 0,
+            diagnostic_ns: 0,
             outputs: Vec::new(),
         }
     }

@@ -2,12 +2,25 @@
 
 use crate::method::{MethodFamily, ParamError, ParamMap};
 use crate::methods::{
-    barycenter::BarycenterFamily, closed_form::ClosedFormFamily, pnorm::PNormFamily,
+    analytic_centre::AnalyticCentreFamily,
+    barycenter::BarycenterFamily,
+    closed_form::ClosedFormFamily,
+    optimally_safe::OptimallySafeFamily,
+    pnorm::PNormFamily,
+    projection::{AlternatingProjectionFamily, DykstraFamily},
 };
 use crate::TensionDistribution;
 
 /// Every method family, in `list-methods` order.
-pub const REGISTRY: &[&dyn MethodFamily] = &[&PNormFamily, &BarycenterFamily, &ClosedFormFamily];
+pub const REGISTRY: &[&dyn MethodFamily] = &[
+    &PNormFamily,
+    &BarycenterFamily,
+    &ClosedFormFamily,
+    &OptimallySafeFamily,
+    &AnalyticCentreFamily,
+    &DykstraFamily,
+    &AlternatingProjectionFamily,
+];
 
 /// The family called `name`.
 pub fn family(name: &str) -> Result<&'static dyn MethodFamily, ParamError> {

@@ -34,9 +34,15 @@ impl FeasibilityResult {
     }
 }
 
-/// Decides whether the pose of `problem` is in the static workspace.
+/// Decides whether the pose of `problem` is in the static workspace (limits relaxed by the
+/// problem's tolerance).
 pub fn static_workspace(problem: &Problem, path: FeasibilityPath) -> FeasibilityResult {
-    let tol = problem.tolerance;
+    feasible_within(problem, path, problem.tolerance)
+}
+
+/// Decides whether some f with `f_min − slack ≤ f ≤ f_max + slack` satisfies `W f = w`.
+pub fn feasible_within(problem: &Problem, path: FeasibilityPath, slack: f64) -> FeasibilityResult {
+    let tol = slack;
     let decided = |feasible: bool, iterations: u32| FeasibilityResult {
         status: if feasible {
             Status::Solved

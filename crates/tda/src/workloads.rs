@@ -173,6 +173,20 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
         "closed-form-puncture",
         Some(("closed-form", &[("variant", "puncture")])),
     ),
+    (
+        "optimally-safe",
+        Some(("optimally-safe", &[("alpha", "1"), ("solver", "auto")])),
+    ),
+    (
+        "general-optimally-safe",
+        Some(("optimally-safe", &[("alpha", "1"), ("solver", "general")])),
+    ),
+    ("analytic-centre", Some(("analytic-centre", &[]))),
+    ("dykstra", Some(("dykstra", &[("reference", "mid")]))),
+    (
+        "alternating-projection",
+        Some(("alternating-projection", &[("reference", "mid")])),
+    ),
 ];
 
 /// Runs workload `name` once on `problems` (`poses` for `factorize`) and returns a checksum that

@@ -140,7 +140,7 @@ fn every_registered_variant_passes_the_common_checks() {
                 assert_eq!(s.tensions.len(), robot.cable_count());
                 if !matches!(
                     s.status,
-                    Status::Solved | Status::AlmostSolved | Status::Infeasible
+                    Status::Solved | Status::AlmostSolved | Status::Infeasible | Status::NoInterior
                 ) {
                     panic!(
                         "{} on {} pose {k}: unexpected status {:?}",

@@ -1,5 +1,8 @@
 //! One file per method family. Register a new family in [`crate::registry::REGISTRY`].
 
+pub mod analytic_centre;
 pub mod barycenter;
 pub mod closed_form;
+pub mod optimally_safe;
 pub mod pnorm;
+pub mod projection;

@@ -224,6 +224,38 @@ pub fn pnorm(problem: &Problem, p: f64, constraint: Constraint, c: &DVector<f64>
     finish(out, n, s)
 }
 
+/// `max s s.t. W f = w, f ≥ f_min + s·1, f ≤ f_max − α s·1` (an LP in (f, s)), for any W:
+/// the tensions, the margin s and the status.
+pub fn max_margin(problem: &Problem, alpha: f64) -> (Solution, f64) {
+    let n = problem.cable_count();
+    let scale = scale_of(problem);
+    let mut rows = Rows::new();
+    for k in 0..6 {
+        let coeffs: Vec<(usize, f64)> = (0..n).map(|j| (j, problem.w[(k, j)])).collect();
+        rows.row(&coeffs, problem.wrench[k] / scale);
+    }
+    rows.cones.push(ZeroConeT(6));
+    let s = n;
+    for j in 0..n {
+        // f_j − s − f_min,j ≥ 0
+        rows.row(&[(j, -1.0), (s, 1.0)], -problem.f_min[j] / scale);
+    }
+    for j in 0..n {
+        // f_max,j − f_j − α s ≥ 0
+        rows.row(&[(j, 1.0), (s, alpha)], problem.f_max[j] / scale);
+    }
+    rows.cones.push(NonnegativeConeT(2 * n));
+    let mut q = vec![0.0; n + 1];
+    q[s] = -1.0;
+    let out = solve_conic(n + 1, None, q, rows, problem.settings());
+    let margin = if out.status.has_tensions() {
+        out.x[s] * scale
+    } else {
+        f64::NAN
+    };
+    (finish(out, n, scale), margin)
+}
+
 /// Whether some f with `f_min − slack ≤ f ≤ f_max + slack` satisfies `W f = w` (an LP).
 pub fn feasibility(problem: &Problem, slack: f64) -> (Status, u32) {
     let n = problem.cable_count();
@@ -241,6 +273,7 @@ fn finish(out: ConicOutcome, n: usize, s: f64) -> Solution {
             status: out.status,
             iterations: out.iterations,
             reused_ns: 0,
+            diagnostic_ns: 0,
             outputs: Vec::new(),
         }
     } else {

@@ -32,14 +32,21 @@ pub trait NewtonObjective {
     fn value(&self, x: &Self::Point) -> f64;
     /// `x + t · step`.
     fn moved(&self, x: &Self::Point, step: &Self::Point, t: f64) -> Self::Point;
+    /// What the squared decrement is compared with by the stopping tests: the value itself for
+    /// positive objectives whose scale is arbitrary (p-norm sums), 1 for self-concordant ones
+    /// (log barriers), whose decrement bounds the suboptimality in absolute terms.
+    fn decrement_scale(&self, value: f64) -> f64 {
+        value.max(TINY)
+    }
 }
 
 /// Minimizes `objective` from `start` by Newton with Armijo backtracking; returns the last
 /// iterate, the status and the number of Newton steps.
 ///
-/// Stops when the squared decrement falls below `newton_decrement_tolerance` of the value or
-/// after three full steps inside the quadratic region (`newton_quadratic_region`), where the
-/// objective can no longer show a decrease above rounding. A full step that passes the Armijo
+/// Stops when the squared decrement falls below `newton_decrement_tolerance` of
+/// [`NewtonObjective::decrement_scale`] or after three full steps inside the quadratic region
+/// (`newton_quadratic_region` of the same scale), where the objective can no longer show a
+/// decrease above rounding. A full step that passes the Armijo
 /// test reuses its evaluation for the next iterate.
 pub fn damped_newton<O: NewtonObjective>(
     objective: &O,
@@ -64,10 +71,11 @@ pub fn damped_newton<O: NewtonObjective>(
         if !decrement.is_finite() {
             return (x, Status::NumericalError, it);
         }
-        if decrement <= settings.newton_decrement_tolerance * value.max(TINY) || polishing >= 3 {
+        let scale = objective.decrement_scale(value);
+        if decrement <= settings.newton_decrement_tolerance * scale || polishing >= 3 {
             return (x, Status::Solved, it);
         }
-        if decrement <= settings.newton_quadratic_region * value {
+        if decrement <= settings.newton_quadratic_region * scale {
             x = objective.moved(&x, &step, 1.0);
             eval = objective.evaluate(&x);
             polishing += 1;

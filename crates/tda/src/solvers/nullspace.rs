@@ -258,6 +258,44 @@ pub fn one_norm(
     from_lp(lp::minimize(&c, &rows, &b, settings), r)
 }
 
+/// The largest margin `s` with `f_min + s ≤ f_p + N λ ≤ f_max − α s` (the LP in (λ, s) of the
+/// optimally-safe method), by the exact simplex: `(λ, s, pivots)`, `None` when the simplex
+/// stopped without an answer (pivot limit, numerical failure, or an unbounded margin, which
+/// needs every cable free of both limits: impossible with `f_min ≤ f_max`).
+pub fn max_margin(
+    particular: &DVector<f64>,
+    basis: &DMatrix<f64>,
+    f_min: &DVector<f64>,
+    f_max: &DVector<f64>,
+    alpha: f64,
+    settings: &Settings,
+) -> Option<(DVector<f64>, f64, u32)> {
+    let (m, r) = (basis.nrows(), basis.ncols());
+    let d = r + 1;
+    let mut rows = Vec::with_capacity(2 * m * d);
+    let mut b = Vec::with_capacity(2 * m);
+    for i in 0..m {
+        // −N_i λ + s ≤ f_p,i − f_min,i
+        rows.extend(basis.row(i).iter().map(|v| -v));
+        rows.push(1.0);
+        b.push(particular[i] - f_min[i]);
+    }
+    for i in 0..m {
+        // N_i λ + α s ≤ f_max,i − f_p,i
+        rows.extend(basis.row(i).iter().copied());
+        rows.push(alpha);
+        b.push(f_max[i] - particular[i]);
+    }
+    let mut c = vec![0.0; d];
+    c[r] = -1.0;
+    match lp::minimize(&c, &rows, &b, settings) {
+        LpOutcome::Optimal { x, pivots } => {
+            Some((DVector::from_column_slice(&x[..r]), x[r], pivots))
+        }
+        _ => None,
+    }
+}
+
 /// Whether `limits` on λ ∈ R^r admit some λ, by the simplex, with its pivots; `None` when the
 /// simplex stopped without a verdict (pivot limit or a numerical failure), which must not be
 /// read as "infeasible".

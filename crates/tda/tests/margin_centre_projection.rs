@@ -1,0 +1,224 @@
+//! The optimally-safe method, the analytic centre and the projection methods, each held to a
+//! relation with an independent computation: the static-workspace test, the barrier's
+//! stationarity, and Clarabel's box-limited 2-norm minimizer.
+
+mod common;
+
+use cablebench_tda::methods::analytic_centre::nullspace_gradient;
+use cablebench_tda::static_workspace::{static_workspace, FeasibilityPath};
+use cablebench_tda::{
+    build_method, is_admissible, residual, ParamMap, ParamValue, Problem, Status,
+};
+use common::suite;
+use nalgebra::DVector;
+
+fn params(pairs: &[(&str, ParamValue)]) -> ParamMap {
+    pairs
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.clone()))
+        .collect()
+}
+
+fn text(t: &str) -> ParamValue {
+    ParamValue::Text(t.into())
+}
+
+fn inside_limits(problem: &Problem, f: &DVector<f64>, slack: f64) -> bool {
+    (0..f.len()).all(|i| f[i] >= problem.f_min[i] - slack && f[i] <= problem.f_max[i] + slack)
+}
+
+#[test]
+fn the_optimal_margin_is_nonnegative_exactly_on_the_static_workspace() {
+    // With α = 1, some f has f_min − tol ≤ f ≤ f_max + tol iff s* ≥ −tol: the static-workspace
+    // test (polygon or simplex on the limits alone) decides the same thing without any margin.
+    // The margin the method reports is also recomputed from its tensions (at an optimum the
+    // tightest limit is at distance s*); tolerance 1e-7 kg, rounding of the simplex.
+    let method = build_method(
+        "optimally-safe",
+        &params(&[("alpha", ParamValue::Number(1.0))]),
+    )
+    .unwrap();
+    let mut compared = (0, 0);
+    for (robot, problems) in suite(60) {
+        for problem in &problems {
+            let s = method.solve(problem);
+            assert_eq!(s.status, Status::Solved, "{}", robot.name());
+            assert!(residual(problem, &s.tensions) < 1e-6);
+            let margin = s.outputs[0];
+            let recomputed = (0..s.tensions.len())
+                .map(|i| (s.tensions[i] - problem.f_min[i]).min(problem.f_max[i] - s.tensions[i]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                (margin - recomputed).abs() < 1e-7,
+                "{margin} vs {recomputed}"
+            );
+            let tol = problem.tolerance;
+            if (margin + tol).abs() < 1e-9 {
+                continue; // on the boundary of the relaxed set: either answer is rounding
+            }
+            let ws = static_workspace(problem, FeasibilityPath::General).feasible();
+            assert_eq!(margin >= -tol, ws, "{}: margin {margin}", robot.name());
+            assert_eq!(is_admissible(problem, &s), margin >= -tol);
+            if ws {
+                compared.0 += 1;
+            } else {
+                compared.1 += 1;
+            }
+        }
+    }
+    assert!(
+        compared.0 > 50 && compared.1 > 20,
+        "{compared:?} poses in / out"
+    );
+}
+
+#[test]
+fn a_larger_alpha_never_increases_the_margin() {
+    // s*(α) is non-increasing in α where s* ≥ 0 (a larger weight on the upper margin only
+    // tightens f ≤ f_max − α s), and every α gives the same sign of s*.
+    let build = |a: f64| {
+        build_method(
+            "optimally-safe",
+            &params(&[("alpha", ParamValue::Number(a))]),
+        )
+    };
+    let (a0, a1, a2) = (
+        build(0.0).unwrap(),
+        build(1.0).unwrap(),
+        build(2.0).unwrap(),
+    );
+    for (_, problems) in suite(30) {
+        for problem in &problems {
+            let m: Vec<f64> = [&a0, &a1, &a2]
+                .iter()
+                .map(|m| m.solve(problem).outputs[0])
+                .collect();
+            if m[1] >= 1e-9 {
+                assert!(m[0] >= m[1] - 1e-7 && m[1] >= m[2] - 1e-7, "{m:?}");
+            }
+            assert_eq!(m[0] >= -1e-9, m[2] >= -1e-9, "{m:?}");
+        }
+    }
+}
+
+#[test]
+fn the_analytic_centre_is_a_stationary_interior_point() {
+    // KKT of max Σ log(f − f_min) + log(f_max − f) s.t. W f = w: the barrier's gradient has no
+    // component in ker W. Measured relative to Σ (1/g + 1/h), the size its terms can have;
+    // 1e-9 is far above Newton's final decrement and far below any non-stationary point.
+    let centre = build_method("analytic-centre", &ParamMap::new()).unwrap();
+    let safe = build_method("optimally-safe", &ParamMap::new()).unwrap();
+    let mut solved = 0;
+    for (robot, problems) in suite(60) {
+        for problem in &problems {
+            let s = centre.solve(problem);
+            let margin = safe.solve(problem).outputs[0];
+            let tol = problem.tolerance;
+            // Statuses follow the phase-one margin, computed here by the optimally-safe method.
+            let expected = if margin > tol {
+                Status::Solved
+            } else if margin >= -tol {
+                Status::NoInterior
+            } else {
+                Status::Infeasible
+            };
+            assert_eq!(s.status, expected, "{}: margin {margin}", robot.name());
+            if s.status != Status::Solved {
+                continue;
+            }
+            assert!(residual(problem, &s.tensions) < 1e-6);
+            assert!(inside_limits(problem, &s.tensions, -1e-12), "not interior");
+            let grad = nullspace_gradient(problem, &s.tensions).unwrap();
+            let size: f64 = (0..s.tensions.len())
+                .map(|i| {
+                    1.0 / (s.tensions[i] - problem.f_min[i])
+                        + 1.0 / (problem.f_max[i] - s.tensions[i])
+                })
+                .sum();
+            assert!(
+                grad.amax() <= 1e-9 * size,
+                "{}: stationarity residual {} of {size}",
+                robot.name(),
+                grad.amax()
+            );
+            solved += 1;
+        }
+    }
+    assert!(solved > 50, "{solved} solved");
+}
+
+#[test]
+fn dykstra_computes_the_projection_and_alternating_projection_does_not() {
+    // The projection of c on the admissible set is the box-limited 2-norm minimizer, here by
+    // Clarabel's QP (tensions accurate to ~1e-6 of the 200 kg scale): Dykstra must land on it
+    // to 1e-4 kg. Plain alternating projection ends on an admissible point that is, on some
+    // poses, clearly elsewhere; and Dykstra needs more than one pass wherever P_B(P_A(c)) is
+    // not already the answer (the one-step defect of a peer's implementation).
+    let mut far = 0;
+    let mut many_steps = 0;
+    for reference in ["zero", "mid"] {
+        let qp = build_method(
+            "pnorm",
+            &params(&[
+                ("p", ParamValue::Number(2.0)),
+                ("constraint", text("box")),
+                ("reference", text(reference)),
+                ("solver", text("general")),
+            ]),
+        )
+        .unwrap();
+        let dykstra = build_method("dykstra", &params(&[("reference", text(reference))])).unwrap();
+        let alternating = build_method(
+            "alternating-projection",
+            &params(&[("reference", text(reference))]),
+        )
+        .unwrap();
+        for (robot, problems) in suite(30) {
+            for problem in &problems {
+                let (d, a, q) = (
+                    dykstra.solve(problem),
+                    alternating.solve(problem),
+                    qp.solve(problem),
+                );
+                assert_eq!(
+                    d.status.has_tensions(),
+                    q.status.has_tensions(),
+                    "{}",
+                    robot.name()
+                );
+                assert_eq!(d.status.has_tensions(), a.status.has_tensions());
+                if !d.status.has_tensions() {
+                    continue;
+                }
+                for s in [&d, &a] {
+                    assert!(residual(problem, &s.tensions) < 1e-6);
+                    assert!(inside_limits(problem, &s.tensions, 1e-6));
+                }
+                let gap = (&d.tensions - &q.tensions).amax();
+                assert!(
+                    gap < 1e-4,
+                    "{} {reference}: Dykstra is {gap} kg from the QP",
+                    robot.name()
+                );
+                let distance = (&a.tensions - &q.tensions).amax();
+                // The reported diagnostic is that distance (to the exact fast path's answer).
+                assert!(
+                    (a.outputs[0] - distance).abs() < 1e-4,
+                    "{} vs {distance}",
+                    a.outputs[0]
+                );
+                if distance > 1e-2 {
+                    far += 1;
+                }
+                if d.iterations > 2 {
+                    many_steps += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        far >= 5,
+        "alternating projection was far from the projection on {far} poses"
+    );
+    assert!(many_steps > 10, "Dykstra iterated on {many_steps} poses");
+}
