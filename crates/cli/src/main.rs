@@ -37,7 +37,7 @@ enum Command {
         /// Output folder (default: results/<experiment name>).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads; 0 uses every core.
+        /// Worker threads, at most 1024; 0 uses every core.
         #[arg(long, default_value_t = 0)]
         threads: usize,
         /// Overwrite existing results.
@@ -57,7 +57,7 @@ enum Command {
     },
     /// Run experiments/paper.yaml and write its report: the paper, reproduced, in one command.
     ReproducePaper {
-        /// Worker threads; 0 uses every core.
+        /// Worker threads, at most 1024; 0 uses every core.
         #[arg(long, default_value_t = 0)]
         threads: usize,
     },
@@ -67,7 +67,7 @@ enum Command {
     Bench {
         /// Experiment file.
         file: PathBuf,
-        /// Worker threads; 0 uses every core.
+        /// Worker threads, at most 1024; 0 uses every core.
         #[arg(long, default_value_t = 0)]
         threads: usize,
         /// Repetitions (the median is reported).

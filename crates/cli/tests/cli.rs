@@ -397,3 +397,71 @@ fn experiment_settings_reach_the_solvers_and_the_manifest() {
         "{counts:?}"
     );
 }
+
+/// An experiment in `dir` whose robot entry reads `robot_file`.
+fn experiment_reading(dir: &Path, robot_file: &Path) -> PathBuf {
+    let file = dir.join("e.yaml");
+    std::fs::write(
+        &file,
+        format!(
+            "version: 1\nname: e\nrobots:\n  - id: r\n    file: {}\npose_sets:\n  - name: one\n    kind: list\n    poses:\n      - position: [0.0, 0.0, 1.0]\nmethods:\n  - family: pnorm\n    p: 2\n",
+            robot_file.display()
+        ),
+    )
+    .unwrap();
+    file
+}
+
+#[test]
+fn devices_fifos_and_huge_files_are_refused_without_reading_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A character device (endless) and a FIFO (blocks on open): refused from their metadata.
+    let fifo = tmp.path().join("fifo.yaml");
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    for robot in [Path::new("/dev/zero"), fifo.as_path()] {
+        let file = experiment_reading(tmp.path(), robot);
+        let (code, _, stderr) = cablebench(&["validate", file.to_str().unwrap()]);
+        assert_eq!(code, 2, "{stderr}");
+        assert!(stderr.contains("not a regular file"), "{stderr}");
+    }
+    // A 17 MB file: refused by size; a 2 MB one-line file: parsed, and the error quoting it
+    // is cut to a readable length.
+    let huge = tmp.path().join("huge.yaml");
+    std::fs::write(&huge, "x".repeat(17 * 1024 * 1024)).unwrap();
+    let file = experiment_reading(tmp.path(), &huge);
+    let (code, _, stderr) = cablebench(&["validate", file.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("more than the 16777216"),
+        "{}",
+        &stderr[..stderr.len().min(500)]
+    );
+    let line = tmp.path().join("line.yaml");
+    std::fs::write(
+        &line,
+        format!("version: 1\nname: {}\n", "y".repeat(2_000_000)),
+    )
+    .unwrap();
+    let file = experiment_reading(tmp.path(), &line);
+    let (code, _, stderr) = cablebench(&["validate", file.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(stderr.len() < 2_000, "{} bytes of error", stderr.len());
+}
+
+#[test]
+fn too_many_threads_is_refused_before_any_folder_is_made() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("never");
+    let (code, _, stderr) = cablebench(&[
+        "run",
+        "tests/fixtures/good/tiny.yaml",
+        "--out",
+        out.to_str().unwrap(),
+        "--threads",
+        "100000",
+    ]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("at most 1024"), "{stderr}");
+    assert!(!out.exists(), "an empty folder was left behind");
+}

@@ -14,6 +14,20 @@ pub struct ExperimentError {
     pub message: String,
 }
 
+/// Longest message kept, in characters: a message quoting an offending value (a 100 MB
+/// one-line file, a binary file read by mistake) is cut here.
+pub const MAX_MESSAGE_CHARS: usize = 1000;
+
+fn capped(message: String) -> String {
+    match message.char_indices().nth(MAX_MESSAGE_CHARS) {
+        Some((cut, _)) => {
+            let rest = message[cut..].chars().count();
+            format!("{}… ({rest} more characters)", &message[..cut])
+        }
+        None => message,
+    }
+}
+
 impl ExperimentError {
     /// An error at a known location.
     pub fn at(
@@ -24,7 +38,7 @@ impl ExperimentError {
         ExperimentError {
             file: file.into(),
             location,
-            message: message.into(),
+            message: capped(message.into()),
         }
     }
 
@@ -39,7 +53,7 @@ impl ExperimentError {
         ExperimentError {
             file: file.into(),
             location: find(source, needle),
-            message: message.into(),
+            message: capped(message.into()),
         }
     }
 
@@ -53,7 +67,7 @@ impl ExperimentError {
         ExperimentError {
             file: file.into(),
             location,
-            message,
+            message: capped(message),
         }
     }
 }

@@ -165,6 +165,8 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         }
         pose_sets.push(set);
     }
+    let tolerance = file.tolerance.map_or(DEFAULT_TOLERANCE, |t| t.0);
+    check_tolerance(path, &text, tolerance, &robots)?;
     let settings = settings(path, &text, &file)?;
     let methods = methods(path, &text, &file, &robots)?;
     let published = published(path, &text, &file, &pose_sets, &methods)?;
@@ -176,11 +178,50 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         robots,
         pose_sets,
         methods,
-        tolerance: file.tolerance.map_or(DEFAULT_TOLERANCE, |t| t.0),
+        tolerance,
         settings,
         published,
         discussion: file.discussion.clone(),
     })
+}
+
+/// Largest admissibility tolerance relative to a robot's load (or, for an unloaded robot, its
+/// tension limits): a larger one would decide admissibility by itself.
+const MAX_RELATIVE_TOLERANCE: f64 = 1e-3;
+
+/// Refuses a tolerance that is not small against every robot's load.
+fn check_tolerance(
+    path: &Path,
+    text: &str,
+    tolerance: f64,
+    robots: &[PlannedRobot],
+) -> Result<(), ExperimentError> {
+    for r in robots {
+        let load = r.robot.load_scale();
+        let (scale, what) = if load > 0.0 {
+            (load, "load (weight plus external wrench)")
+        } else {
+            (r.robot.tension_scale(), "tension limits")
+        };
+        if scale > 0.0 && tolerance > MAX_RELATIVE_TOLERANCE * scale {
+            let needle = if text.contains("tolerance:") {
+                "tolerance:".to_string()
+            } else {
+                format!("id: {}", r.id)
+            };
+            return Err(ExperimentError::near(
+                path,
+                text,
+                &needle,
+                format!(
+                    "the admissibility tolerance {tolerance:e} is not small against robot `{}`'s {what} ({scale:e}): it must be at most 1e-3 of it ({:e})",
+                    r.id,
+                    MAX_RELATIVE_TOLERANCE * scale
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The default settings with the file's `settings:` applied, each checked by name and domain.
@@ -360,11 +401,36 @@ fn published_series(
     Ok(out)
 }
 
+/// Largest experiment or robot file read: far above any real one (the paper's is 3 KB), and
+/// small enough that a wrong path (a device, a data file) fails at once.
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
 fn read(
     path: &Path,
     referenced_from: &Path,
     from_text: Option<&(String, String)>,
 ) -> Result<String, ExperimentError> {
+    // Checked before opening: a FIFO would block the open, a device would never end.
+    let refuse = |why: String| match from_text {
+        Some((text, needle)) => ExperimentError::near(
+            referenced_from,
+            text,
+            needle,
+            format!("cannot read robot file `{}`: {why}", path.display()),
+        ),
+        None => ExperimentError::at(path, None, format!("cannot read the file: {why}")),
+    };
+    if let Ok(meta) = std::fs::metadata(path) {
+        if !meta.is_file() {
+            return Err(refuse("not a regular file".into()));
+        }
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(refuse(format!(
+                "{} bytes, more than the {MAX_FILE_BYTES} an experiment or robot file may have",
+                meta.len()
+            )));
+        }
+    }
     std::fs::read_to_string(path).map_err(|e| match from_text {
         Some((text, needle)) => ExperimentError::near(
             referenced_from,
@@ -451,18 +517,25 @@ fn robot(
         external_wrench: wrench,
     };
     let robot = Robot::new(spec).map_err(|e| {
+        use cablebench_model::ModelError as M;
         let needle = match &e {
-            cablebench_model::ModelError::InvertedLimits { .. } => "tension_min",
-            cablebench_model::ModelError::NegativeMass(_) => "mass",
-            cablebench_model::ModelError::LengthMismatch { what, .. } => what,
+            M::InvertedLimits { .. } => "tension_min",
+            M::NegativeMass(_) | M::NegligibleLoad { .. } => "mass:",
+            M::LengthMismatch { what, .. } => what,
             _ => "anchors",
         };
-        ExperimentError::near(
-            &file_path,
-            &file_text,
-            needle,
-            format!("robot `{}`: {e}", entry.id),
-        )
+        // A value the experiment overrides is reported where the experiment gives it.
+        let overridden = match needle {
+            "mass:" => entry.mass.is_some(),
+            "tension_min" => entry.tension_min.is_some() || entry.tension_max.is_some(),
+            _ => false,
+        };
+        let (src, src_text) = if overridden {
+            (path, text)
+        } else {
+            (file_path.as_path(), file_text.as_str())
+        };
+        ExperimentError::near(src, src_text, needle, format!("robot `{}`: {e}", entry.id))
     })?;
     Ok(PlannedRobot {
         id: entry.id.clone(),
@@ -505,8 +578,11 @@ fn quaternion_of(
             r[2].0.to_radians(),
         )),
         (None, Some(q)) => {
-            let quat = cablebench_model::Quaternion::new(q[0].0, q[1].0, q[2].0, q[3].0);
-            if quat.norm() < 1e-12 {
+            // Scaled by its largest component first, so that the norm cannot overflow.
+            let largest = q.iter().fold(0.0f64, |acc, c| acc.max(c.0.abs()));
+            let quat = cablebench_model::Quaternion::new(q[0].0, q[1].0, q[2].0, q[3].0)
+                / largest.max(f64::MIN_POSITIVE);
+            if largest == 0.0 || quat.norm() < 1e-12 {
                 return Err(ExperimentError::near(
                     path,
                     text,

@@ -4,6 +4,7 @@
 //! own line and column by the YAML parser.
 
 use crate::grid::Convention;
+use cablebench_model::MAX_MAGNITUDE;
 use cablebench_tda::{ParamMap, ParamValue, REGISTRY};
 use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
@@ -26,13 +27,21 @@ fn checked_number<'de, D: Deserializer<'de>>(
     if ok(v) {
         Ok(v)
     } else {
-        Err(de::Error::custom(format!("expected {expected}, found {v}")))
+        Err(de::Error::custom(format!(
+            "expected {expected}, found {}",
+            shown(v)
+        )))
     }
 }
 
 impl<'de> Deserialize<'de> for Finite {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        checked_number(d, f64::is_finite, "a finite number").map(Finite)
+        checked_number(
+            d,
+            |v| v.is_finite() && v.abs() <= MAX_MAGNITUDE,
+            "a finite number of magnitude at most 1e9",
+        )
+        .map(Finite)
     }
 }
 
@@ -51,7 +60,12 @@ pub struct Positive(pub f64);
 
 impl<'de> Deserialize<'de> for Positive {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        checked_number(d, |v| v.is_finite() && v > 0.0, "a finite number > 0").map(Positive)
+        checked_number(
+            d,
+            |v| v.is_finite() && v > 0.0 && v <= MAX_MAGNITUDE,
+            "a finite number > 0 and at most 1e9",
+        )
+        .map(Positive)
     }
 }
 
@@ -88,6 +102,42 @@ impl JsonSchema for Version {
     }
 }
 
+/// A number as an error message shows it: plainly when short, in exponent form when huge or
+/// tiny (a 1e308 printed plainly is 309 digits).
+fn shown(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// A map that refuses a key given twice (serde's own maps keep the last silently).
+fn unique_keys<'de, D, V>(d: D) -> Result<BTreeMap<String, V>, D::Error>
+where
+    D: Deserializer<'de>,
+    V: Deserialize<'de>,
+{
+    struct Unique<V>(std::marker::PhantomData<V>);
+    impl<'de, V: Deserialize<'de>> Visitor<'de> for Unique<V> {
+        type Value = BTreeMap<String, V>;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("a map")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some(key) = map.next_key::<String>()? {
+                let value = map.next_value()?;
+                if out.insert(key.clone(), value).is_some() {
+                    return Err(de::Error::custom(format!("duplicate key `{key}`")));
+                }
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Unique(std::marker::PhantomData))
+}
+
 /// Per-cable limits: one number for every cable, or a list with one entry per cable.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Limits {
@@ -116,17 +166,20 @@ impl<'de> Deserialize<'de> for Limits {
                 f.write_str("a number or a list of numbers (one per cable)")
             }
             fn visit_f64<E: de::Error>(self, v: f64) -> Result<Limits, E> {
-                if v.is_finite() {
+                if v.is_finite() && v.abs() <= MAX_MAGNITUDE {
                     Ok(Limits::All(v))
                 } else {
-                    Err(E::custom(format!("expected a finite number, found {v}")))
+                    Err(E::custom(format!(
+                        "expected a finite number of magnitude at most 1e9, found {}",
+                        shown(v)
+                    )))
                 }
             }
             fn visit_i64<E: de::Error>(self, v: i64) -> Result<Limits, E> {
-                Ok(Limits::All(v as f64))
+                self.visit_f64(v as f64)
             }
             fn visit_u64<E: de::Error>(self, v: u64) -> Result<Limits, E> {
-                Ok(Limits::All(v as f64))
+                self.visit_f64(v as f64)
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Limits, A::Error> {
                 let mut out = Vec::new();
@@ -345,6 +398,11 @@ impl<'de> Deserialize<'de> for MethodEntry {
                 let mut lists: BTreeMap<String, Vec<ParamValue>> = BTreeMap::new();
                 while let Some(key) = map.next_key::<String>()? {
                     let value: serde_yaml::Value = map.next_value()?;
+                    if (key == "family" && family.is_some()) || lists.contains_key(&key) {
+                        return Err(de::Error::custom(format!(
+                            "duplicate key `{key}` in a method entry"
+                        )));
+                    }
                     if key == "family" {
                         family = Some(
                             value
@@ -491,7 +549,7 @@ pub struct PublishedSpec {
     #[serde(default)]
     pub static_workspace: Option<Finite>,
     /// Values by canonical method id.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "unique_keys")]
     pub methods: BTreeMap<String, PublishedEntry>,
     /// The publication's names for groups of variants (its table numbers).
     #[serde(default)]
@@ -523,7 +581,7 @@ pub struct ExperimentFile {
     pub tolerance: Option<Positive>,
     /// Solver settings (tolerances, iteration limits) by name; omitted ones keep their
     /// defaults (`cablebench list-settings`).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "unique_keys")]
     pub settings: BTreeMap<String, f64>,
     /// Published values for comparison.
     #[serde(default)]

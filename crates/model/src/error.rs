@@ -26,6 +26,22 @@ pub enum ModelError {
         /// Its value.
         value: f64,
     },
+    /// A finite value beyond [`crate::robot::MAX_MAGNITUDE`].
+    #[error("{what} = {value:e} is out of range: physical inputs must have magnitude at most 1e9 (choose units that make them so)")]
+    OutOfRange {
+        /// The offending quantity.
+        what: String,
+        /// Its value.
+        value: f64,
+    },
+    /// The load is so small against the tension limits that tolerances would decide results.
+    #[error("the load (weight plus external wrench, {load:e}) is below 1e-6 of the tension limits ({tensions:e}): solver tolerances, not the robot, would decide the results; use units where the load is larger, or a massless platform (mass 0)")]
+    NegligibleLoad {
+        /// `mass · |g| + |F_ext| + |M_ext|`.
+        load: f64,
+        /// The largest tension limit in magnitude.
+        tensions: f64,
+    },
     /// `f_min > f_max` for a cable.
     #[error("cable {cable}: minimum tension {min} exceeds maximum tension {max}")]
     InvertedLimits {

@@ -16,7 +16,7 @@ mod statics;
 
 pub use error::ModelError;
 pub use pose::Pose;
-pub use robot::{Robot, RobotSpec};
+pub use robot::{Robot, RobotSpec, MAX_MAGNITUDE, MIN_RELATIVE_LOAD};
 pub use statics::{cable_lengths, required_wrench, wrench_matrix, WrenchMatrix};
 
 /// Re-exported so that downstream crates name the same vector types.

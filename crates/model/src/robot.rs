@@ -32,14 +32,28 @@ pub struct Robot {
     spec: RobotSpec,
 }
 
+/// Largest magnitude of any physical input (coordinates, mass, limits, wrench components,
+/// tolerances), in the user's units. Far beyond any robot, and small enough that every product
+/// and sum the computation forms stays finite and exact to the precision the solvers need.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+
+/// The smallest load, relative to the tension limits, that the solvers resolve: below it the
+/// required wrench is at the level of their tolerances and the answer is decided by rounding.
+pub const MIN_RELATIVE_LOAD: f64 = 1e-6;
+
 fn check_finite(what: impl FnOnce() -> String, value: f64) -> Result<(), ModelError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
+    if !value.is_finite() {
         Err(ModelError::NotFinite {
             what: what(),
             value,
         })
+    } else if value.abs() > MAX_MAGNITUDE {
+        Err(ModelError::OutOfRange {
+            what: what(),
+            value,
+        })
+    } else {
+        Ok(())
     }
 }
 
@@ -100,7 +114,30 @@ impl Robot {
         for k in 0..6 {
             check_finite(|| format!("external_wrench[{k}]"), spec.external_wrench[k])?;
         }
-        Ok(Robot { spec })
+        let robot = Robot { spec };
+        let (load, tensions) = (robot.load_scale(), robot.tension_scale());
+        if load > 0.0 && load < MIN_RELATIVE_LOAD * tensions {
+            return Err(ModelError::NegligibleLoad { load, tensions });
+        }
+        Ok(robot)
+    }
+
+    /// The size of the load the cables carry: the weight `mass · |gravity|` plus the norms of
+    /// the external force and moment (0 for a massless, unloaded platform).
+    pub fn load_scale(&self) -> f64 {
+        let s = &self.spec;
+        let force = s.external_wrench.fixed_rows::<3>(0).norm();
+        let moment = s.external_wrench.fixed_rows::<3>(3).norm();
+        s.mass * s.gravity.norm() + force + moment
+    }
+
+    /// The size of the tension limits: the largest `|f_min,i|` or `|f_max,i|`.
+    pub fn tension_scale(&self) -> f64 {
+        self.spec
+            .tension_min
+            .iter()
+            .chain(&self.spec.tension_max)
+            .fold(0.0, |acc: f64, v| acc.max(v.abs()))
     }
 
     /// The validated description.

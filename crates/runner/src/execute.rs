@@ -247,7 +247,12 @@ fn solve_pose(
         time_ns,
     );
     nan_tensions(out);
-    for (k, (s, time_ns)) in solved.drain(..).enumerate() {
+    for (k, (mut s, time_ns)) in solved.drain(..).enumerate() {
+        // A solver that claims tensions but returns a non-finite one has failed, whatever it
+        // says: such a row is never `solved` nor admissible.
+        if s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
+            s.status = Status::NumericalError;
+        }
         let quality = assess(&problem, &s);
         out.push(
             RowStatus::Solver(s.status),

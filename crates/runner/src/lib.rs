@@ -46,6 +46,6 @@ pub enum RunnerError {
         message: String,
     },
     /// The thread pool could not be built.
-    #[error("cannot start {0} worker threads")]
+    #[error("cannot start {0} worker threads (at most 1024, and as many as the system allows)")]
     Threads(usize),
 }

@@ -35,11 +35,18 @@ const FILES: [&str; 3] = ["poses.parquet", "summary.parquet", "manifest.json"];
 
 /// A rayon pool with `threads` workers (0: one per core).
 pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RunnerError> {
+    if threads > MAX_THREADS {
+        return Err(RunnerError::Threads(threads));
+    }
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|_| RunnerError::Threads(threads))
 }
+
+/// The most worker threads a run accepts: beyond any machine it runs on, and far below what
+/// exhausts the operating system's thread limit.
+pub const MAX_THREADS: usize = 1024;
 
 /// Creates `dir` and takes its exclusive lock (see [`cablebench_results::lock_folder`]).
 pub fn lock_folder(dir: &Path) -> Result<std::fs::File, RunnerError> {
@@ -82,11 +89,12 @@ fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
 /// Runs `plan` and writes its results into `options.out_dir`.
 pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let out = &options.out_dir;
+    // Before the folder exists: a refused thread count leaves nothing behind.
+    let pool = thread_pool(options.threads)?;
     // Held until the manifest is written: a second run into this folder fails at once.
     let _lock = lock_folder(out)?;
     prepare_output(out, options.force)?;
     let started = manifest::now_rfc3339();
-    let pool = thread_pool(options.threads)?;
     let threads = pool.current_num_threads();
     let ids = method_ids(plan);
     let layout = OutputLayout::of(plan);

@@ -33,7 +33,10 @@ pub struct Assessment {
 /// Residual, μ and admissibility of `solution`, the residual computed once.
 pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
     let f = &solution.tensions;
-    if !solution.status.has_tensions() || f.len() != problem.cable_count() {
+    if !solution.status.has_tensions()
+        || f.len() != problem.cable_count()
+        || !f.iter().all(|v| v.is_finite())
+    {
         return Assessment {
             admissible: false,
             residual: f64::NAN,
