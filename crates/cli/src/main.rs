@@ -54,6 +54,10 @@ enum Command {
         /// Report folder (default: reports/<experiment name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Report from manifest.json and summary.parquet alone (no workspace slices); without
+        /// it a missing poses.parquet is an error.
+        #[arg(long)]
+        summary_only: bool,
     },
     /// Run experiments/paper.yaml and write its report: the paper, reproduced, in one command.
     ReproducePaper {
@@ -104,7 +108,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn report(results: &std::path::Path, out: Option<PathBuf>) -> Result<()> {
+fn report(results: &std::path::Path, out: Option<PathBuf>, summary_only: bool) -> Result<()> {
     let manifest = std::fs::read_to_string(results.join("manifest.json")).map_err(|e| {
         anyhow::anyhow!(
             "{} holds no complete run (manifest.json: {e})",
@@ -126,7 +130,7 @@ fn report(results: &std::path::Path, out: Option<PathBuf>) -> Result<()> {
         );
     }
     let out_dir = out.unwrap_or_else(|| PathBuf::from("reports").join(name));
-    let written = cablebench_report::generate(results, &out_dir)?;
+    let written = cablebench_report::generate_with(results, &out_dir, summary_only)?;
     println!(
         "report: {} files -> {}",
         written.files.len(),
@@ -183,6 +187,7 @@ fn reproduce_paper(threads: usize) -> Result<()> {
         force: true,
         progress: true,
         batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
+        cancel: interrupt_flag(),
     };
     let manifest = cablebench_runner::run(&plan, &options)?;
     println!(
@@ -195,7 +200,7 @@ fn reproduce_paper(threads: usize) -> Result<()> {
         out_dir.display()
     );
     let report_dir = repo.join("reports").join(&plan.name);
-    report(&out_dir, Some(report_dir.clone()))?;
+    report(&out_dir, Some(report_dir.clone()), false)?;
     // Did the rerun reproduce the numbers that were there (admissible counts and mean μ, to the
     // bit; timing, host and commit always change)?
     match (committed, counts(&out_dir)) {
@@ -257,6 +262,9 @@ fn bench(
     let dir = scratch.unwrap_or_else(|| {
         std::env::temp_dir().join(format!("cablebench-bench-{}", std::process::id()))
     });
+    // Our own scratch folder goes however the benchmark ends (an error, an interrupt).
+    let _scratch = (write && own_scratch).then(|| RemoveOnDrop(dir.clone()));
+    let cancel = interrupt_flag();
     let mut totals = Vec::with_capacity(repeat);
     let mut solve_times = Vec::with_capacity(repeat);
     for run in 1..=repeat {
@@ -279,6 +287,7 @@ fn bench(
                 force: true,
                 progress: false,
                 batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
+                cancel: cancel.clone(),
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             let total = start.elapsed().as_secs_f64();
@@ -309,10 +318,6 @@ fn bench(
         totals.push(total);
         solve_times.push(solve);
     }
-    if write && own_scratch {
-        std::fs::remove_dir_all(&dir)
-            .with_context(|| format!("cannot remove the scratch folder {}", dir.display()))?;
-    }
     let total = median(&mut totals);
     println!(
         "median of {repeat}: {total:.2} s wall (solve {:.2} s): {:.0} poses/s, {:.0} solves/s",
@@ -321,6 +326,34 @@ fn bench(
         solves as f64 / total
     );
     Ok(())
+}
+
+/// Removes a folder when dropped.
+struct RemoveOnDrop(PathBuf);
+
+impl Drop for RemoveOnDrop {
+    fn drop(&mut self) {
+        if self.0.exists() {
+            if let Err(e) = std::fs::remove_dir_all(&self.0) {
+                eprintln!(
+                    "warning: cannot remove the scratch folder {}: {e}",
+                    self.0.display()
+                );
+            }
+        }
+    }
+}
+
+/// A flag set by the first SIGINT or SIGTERM, for the runner to stop at the next batch and
+/// remove its temporary files; a second signal ends the process at once.
+fn interrupt_flag() -> Option<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for signal in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(signal, 130, flag.clone()).ok()?;
+        signal_hook::flag::register(signal, flag.clone()).ok()?;
+    }
+    Some(flag)
 }
 
 fn dispatch(cli: Cli) -> Result<()> {
@@ -354,6 +387,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 force,
                 progress: true,
                 batch_poses: batch_poses as usize,
+                cancel: interrupt_flag(),
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(
@@ -369,7 +403,11 @@ fn dispatch(cli: Cli) -> Result<()> {
             );
             Ok(())
         }
-        Command::Report { results, out } => report(&results, out),
+        Command::Report {
+            results,
+            out,
+            summary_only,
+        } => report(&results, out, summary_only),
         Command::ReproducePaper { threads } => reproduce_paper(threads),
         Command::Bench {
             file,

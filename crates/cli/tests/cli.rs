@@ -465,3 +465,90 @@ fn too_many_threads_is_refused_before_any_folder_is_made() {
     assert!(stderr.contains("at most 1024"), "{stderr}");
     assert!(!out.exists(), "an empty folder was left behind");
 }
+
+#[test]
+fn a_report_without_poses_parquet_fails_unless_summary_only_is_asked() {
+    // The committed report fixture has slice pose sets, drawn from poses.parquet.
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    std::fs::create_dir(&results).unwrap();
+    for f in ["manifest.json", "summary.parquet"] {
+        std::fs::copy(
+            repo().join("tests/fixtures/results/report-fixture").join(f),
+            results.join(f),
+        )
+        .unwrap();
+    }
+    let out = tmp.path().join("report");
+    let args = [
+        "report",
+        results.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let (code, _, stderr) = cablebench(&args);
+    assert_ne!(code, 0);
+    assert!(
+        stderr.contains("poses.parquet") && stderr.contains("missing"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("--summary-only"), "{stderr}");
+    let mut summary_only = args.to_vec();
+    summary_only.push("--summary-only");
+    let (code, stdout, stderr) = cablebench(&summary_only);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("summary-only report"),
+        "the report says what it left out"
+    );
+    assert!(!std::fs::read_dir(&out).unwrap().any(|e| e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with("slice-")));
+}
+
+#[test]
+fn an_interrupted_run_leaves_no_files_and_stale_temporaries_are_removed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("paper");
+    // The paper's experiment on one thread takes several seconds: interrupt it after one.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cablebench"))
+        .args(["run", "experiments/paper.yaml", "--threads", "1", "--out"])
+        .arg(&out)
+        .current_dir(repo())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success(),
+        "the run finished before the signal"
+    );
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n != ".cablebench.lock")
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+    // A temporary a killed run left (SIGKILL cannot be caught) goes with the next run.
+    let stale = out.join(".poses.parquet.tmp-999999");
+    std::fs::write(&stale, b"partial").unwrap();
+    let (code, stdout, stderr) = cablebench(&[
+        "run",
+        "tests/fixtures/good/tiny.yaml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(!stale.exists(), "the stale temporary is still there");
+}

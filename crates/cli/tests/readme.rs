@@ -52,3 +52,40 @@ fn the_readme_quotes_the_committed_paper_results() {
         assert!(readme.contains(&want), "README lacks `{want}`");
     }
 }
+
+#[test]
+fn the_readme_states_the_input_limits_the_code_enforces() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"))
+            .unwrap();
+    let limits = [
+        (
+            format!("at most {:e} in magnitude", cablebench_model::MAX_MAGNITUDE),
+            "MAX_MAGNITUDE",
+        ),
+        (
+            format!(
+                "below {:e} of the tension",
+                cablebench_model::MIN_RELATIVE_LOAD
+            ),
+            "MIN_RELATIVE_LOAD",
+        ),
+        (
+            format!(
+                "at most {} MiB",
+                cablebench_experiment::MAX_FILE_BYTES / (1024 * 1024)
+            ),
+            "MAX_FILE_BYTES",
+        ),
+        (
+            format!("at most {}", cablebench_runner::MAX_THREADS),
+            "MAX_THREADS",
+        ),
+    ];
+    for (text, constant) in limits {
+        assert!(
+            readme.contains(&text),
+            "the README does not say `{text}` ({constant} changed?)"
+        );
+    }
+}

@@ -72,11 +72,19 @@ impl ExperimentError {
     }
 }
 
+/// The first occurrence of `needle` outside YAML comments (text after a `#` that starts a
+/// line or follows a space), 1-based.
 fn find(source: &str, needle: &str) -> Option<(usize, usize)> {
-    source
-        .lines()
-        .enumerate()
-        .find_map(|(i, line)| line.find(needle).map(|c| (i + 1, c + 1)))
+    source.lines().enumerate().find_map(|(i, line)| {
+        let code = match line
+            .find('#')
+            .filter(|&k| k == 0 || line[..k].ends_with(' '))
+        {
+            Some(k) => &line[..k],
+            None => line,
+        };
+        code.find(needle).map(|c| (i + 1, c + 1))
+    })
 }
 
 impl fmt::Display for ExperimentError {

@@ -14,6 +14,7 @@ mod schema;
 pub use error::ExperimentError;
 pub use grid::{axis_values, Convention};
 pub use plan::{
-    load, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, MAX_POSES,
+    load, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, MAX_FILE_BYTES,
+    MAX_POSES,
 };
 pub use schema::{json_schema, ExperimentFile, RobotFile};

@@ -165,7 +165,15 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         }
         pose_sets.push(set);
     }
-    let tolerance = file.tolerance.map_or(DEFAULT_TOLERANCE, |t| t.0);
+    let tolerance = file.tolerance.unwrap_or(DEFAULT_TOLERANCE);
+    if !(tolerance.is_finite() && tolerance > 0.0 && tolerance <= cablebench_model::MAX_MAGNITUDE) {
+        return Err(ExperimentError::near(
+            path,
+            &text,
+            "tolerance:",
+            format!("`tolerance` must be a finite number > 0 and at most 1e9, found {tolerance}"),
+        ));
+    }
     check_tolerance(path, &text, tolerance, &robots)?;
     let settings = settings(path, &text, &file)?;
     let methods = methods(path, &text, &file, &robots)?;

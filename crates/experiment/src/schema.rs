@@ -576,9 +576,10 @@ pub struct ExperimentFile {
     pub pose_sets: Vec<PoseSetSpec>,
     /// Method families; the static-workspace test always runs.
     pub methods: Vec<MethodEntry>,
-    /// Admissibility tolerance in the force unit (default 1e-6).
+    /// Admissibility tolerance in the force unit (default 1e-6; a finite number > 0, checked
+    /// after parsing so that the error points at its line).
     #[serde(default)]
-    pub tolerance: Option<Positive>,
+    pub tolerance: Option<f64>,
     /// Solver settings (tolerances, iteration limits) by name; omitted ones keep their
     /// defaults (`cablebench list-settings`).
     #[serde(default, deserialize_with = "unique_keys")]

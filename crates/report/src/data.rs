@@ -117,9 +117,11 @@ fn floats(df: &DataFrame, name: &str, path: &Path) -> Result<Vec<f64>, ReportErr
     Ok(ca.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
 }
 
-/// Reads `manifest.json`, `summary.parquet` and, for slices, `poses.parquet` from `dir`.
-pub fn load(dir: &Path) -> Result<Results, ReportError> {
-    let (manifest, summary) = read_summary(dir, true)?;
+/// Reads `manifest.json`, `summary.parquet` and, for slices, `poses.parquet` from `dir`. A
+/// run with slice pose sets needs `poses.parquet`: its absence is an error (the report would
+/// silently lose its figures) unless `summary_only`, which skips it.
+pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
+    let (manifest, summary) = read_summary(dir, !summary_only)?;
     let slice_sets: Vec<(String, f64)> = manifest
         .pose_sets
         .iter()
@@ -131,7 +133,21 @@ pub fn load(dir: &Path) -> Result<Results, ReportError> {
         .map(|m| m.id.clone())
         .unwrap_or_default();
     let poses_path = dir.join("poses.parquet");
-    let slices = if slice_sets.is_empty() || !poses_path.exists() {
+    if !summary_only && !slice_sets.is_empty() && !poses_path.exists() {
+        return Err(ReportError::Read {
+            path: poses_path,
+            message: format!(
+                "missing: the workspace slices of {} pose set(s) ({}) are drawn from it; run the experiment again, or pass --summary-only for a report of summary.parquet alone",
+                slice_sets.len(),
+                slice_sets
+                    .iter()
+                    .map(|s| s.0.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        });
+    }
+    let slices = if slice_sets.is_empty() || summary_only {
         vec![]
     } else {
         load_slices(&poses_path, &slice_sets, &workspace)?

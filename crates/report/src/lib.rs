@@ -12,7 +12,7 @@ mod data;
 mod render;
 
 pub use data::{load, load_summary, Results, SliceData, SummaryRecord};
-pub use render::{generate, ReportFiles};
+pub use render::{generate, generate_with, ReportFiles};
 
 use std::path::PathBuf;
 use thiserror::Error;

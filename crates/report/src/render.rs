@@ -170,7 +170,17 @@ fn applies(r: &SummaryRecord) -> bool {
 
 /// Writes the report for the results in `results_dir` into `out_dir`.
 pub fn generate(results_dir: &Path, out_dir: &Path) -> Result<ReportFiles, ReportError> {
-    let results = load(results_dir)?;
+    generate_with(results_dir, out_dir, false)
+}
+
+/// [`generate`], or with `summary_only` a report of `summary.parquet` alone: `poses.parquet`
+/// is not read, and the report says that its workspace slices are left out.
+pub fn generate_with(
+    results_dir: &Path,
+    out_dir: &Path,
+    summary_only: bool,
+) -> Result<ReportFiles, ReportError> {
+    let results = load(results_dir, summary_only)?;
     // Held while the report is written: two reports into one folder cannot interleave.
     let _lock = cablebench_results::lock_folder(out_dir).map_err(|e| ReportError::Write {
         path: out_dir.to_path_buf(),
@@ -226,6 +236,10 @@ pub fn generate(results_dir: &Path, out_dir: &Path) -> Result<ReportFiles, Repor
         for para in text.split("\n\n").map(str::trim).filter(|p| !p.is_empty()) {
             doc.para(para.replace('\n', " "));
         }
+    }
+    if summary_only && m.pose_sets.iter().any(|s| s.kind == "slice") {
+        doc.heading(2, "Workspace slices");
+        doc.para("Left out: this is a summary-only report, made without `poses.parquet`.");
     }
     slices(&results, &mut doc)?;
     let md = markdown(&doc.blocks);

@@ -15,7 +15,7 @@ pub use execute::{
     execute_batches, method_ids, Batch, OutputLayout, RowStatus, Rows, STATIC_WORKSPACE,
 };
 pub use summary::{LogHistogram, WORKSPACE_FAMILY};
-pub use write::{lock_folder, run, thread_pool, RunOptions, DEFAULT_BATCH_POSES};
+pub use write::{lock_folder, run, thread_pool, RunOptions, DEFAULT_BATCH_POSES, MAX_THREADS};
 
 use std::path::PathBuf;
 use thiserror::Error;
@@ -45,6 +45,9 @@ pub enum RunnerError {
         /// The cause.
         message: String,
     },
+    /// The run was interrupted (a signal); its temporary files are removed.
+    #[error("interrupted: {0} holds no results of this run")]
+    Interrupted(PathBuf),
     /// The thread pool could not be built.
     #[error("cannot start {0} worker threads (at most 1024, and as many as the system allows)")]
     Threads(usize),

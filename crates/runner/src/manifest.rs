@@ -159,6 +159,29 @@ pub(crate) struct HashingWriter<W> {
     inner: W,
     hasher: Sha256,
     bytes: u64,
+    error: IoErrorSlot,
+}
+
+/// The first I/O error a [`HashingWriter`] met, kept where the caller can read it after the
+/// Parquet encoder has wrapped it in its own message ("Invalid thrift: transport error" for a
+/// full disk).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct IoErrorSlot(std::sync::Arc<std::sync::Mutex<Option<String>>>);
+
+impl IoErrorSlot {
+    fn record(&self, e: &std::io::Error) {
+        if let Ok(mut slot) = self.0.lock() {
+            slot.get_or_insert_with(|| e.to_string());
+        }
+    }
+
+    /// The I/O error if there was one, else `message`.
+    pub(crate) fn explain(&self, message: String) -> String {
+        match self.0.lock().ok().and_then(|s| s.clone()) {
+            Some(io) => io,
+            None => message,
+        }
+    }
 }
 
 impl<W: std::io::Write> HashingWriter<W> {
@@ -167,7 +190,13 @@ impl<W: std::io::Write> HashingWriter<W> {
             inner,
             hasher: Sha256::new(),
             bytes: 0,
+            error: IoErrorSlot::default(),
         }
+    }
+
+    /// Where the first I/O error is kept.
+    pub(crate) fn io_errors(&self) -> IoErrorSlot {
+        self.error.clone()
     }
 
     /// Flushes and returns the record of what was written as `name`.
@@ -188,14 +217,17 @@ impl<W: std::io::Write> HashingWriter<W> {
 
 impl<W: std::io::Write> std::io::Write for HashingWriter<W> {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let n = self.inner.write(buf)?;
+        let n = self
+            .inner
+            .write(buf)
+            .inspect_err(|e| self.error.record(e))?;
         self.hasher.update(&buf[..n]);
         self.bytes += n as u64;
         Ok(n)
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
-        self.inner.flush()
+        self.inner.flush().inspect_err(|e| self.error.record(e))
     }
 }
 

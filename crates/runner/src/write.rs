@@ -9,6 +9,8 @@ use cablebench_experiment::Plan;
 use cablebench_results::{FileRecord, LockError, Manifest};
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// How to run.
@@ -25,6 +27,9 @@ pub struct RunOptions {
     /// Poses solved and written per batch (one Parquet row group); results do not depend on
     /// it. [`DEFAULT_BATCH_POSES`] unless testing.
     pub batch_poses: usize,
+    /// Set (by a signal handler) to stop the run after the batch in progress: the run then
+    /// removes its temporary file and fails with [`RunnerError::Interrupted`].
+    pub cancel: Option<Arc<AtomicBool>>,
 }
 
 /// Poses solved and written per batch (one Parquet row group): bounds memory to a few tens of
@@ -60,6 +65,7 @@ pub fn lock_folder(dir: &Path) -> Result<std::fs::File, RunnerError> {
 /// writable and removes an old manifest (so an interrupted overwrite never looks complete).
 /// Call with the folder's lock held.
 fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
+    remove_stale_temporaries(out);
     if !force {
         if let Some(existing) = FILES.iter().map(|f| out.join(f)).find(|p| p.exists()) {
             return Err(RunnerError::Exists(
@@ -111,44 +117,62 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let t0 = Instant::now();
     let mut solve_seconds = 0.0;
     let mut files = Vec::new();
-    write_atomic(&poses_path, |tmp| {
+    let cancelled = || {
+        options
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+    };
+    let streamed = write_atomic(&poses_path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
         let sink = HashingWriter::new(std::io::BufWriter::new(file));
-        let mut writer = PosesWriter::new(sink, width, &ids, &output_names)?;
-        // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
-        // through a one-slot channel (at most three batches are alive at a time) and encodes
-        // their columns as tasks on the same pool, so the cores stay busy with whichever work
-        // is ready.
-        std::thread::scope(|scope| {
-            let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
-            let pool = &pool;
-            let encoder = scope.spawn(move || -> Result<_, String> {
-                for batch in receive {
-                    let group = pool.install(|| writer.encode(batch))?;
-                    writer.write(group)?;
-                }
-                Ok(writer)
-            });
-            // This thread is no pool worker: while it waits for the writer to take a batch,
-            // every worker can encode.
-            let solved =
-                execute_batches(plan, pool, options.progress, options.batch_poses, |batch| {
-                    summary.add(&batch);
-                    rows += batch.rows.len();
-                    // A closed channel means the writer failed; its error is reported below.
-                    send.send(batch).map_err(|_| ())
+        let io = sink.io_errors();
+        let stream = || -> Result<(), String> {
+            let mut writer = PosesWriter::new(sink, width, &ids, &output_names)?;
+            // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
+            // through a one-slot channel (at most three batches are alive at a time) and encodes
+            // their columns as tasks on the same pool, so the cores stay busy with whichever work
+            // is ready.
+            std::thread::scope(|scope| {
+                let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
+                let pool = &pool;
+                let encoder = scope.spawn(move || -> Result<_, String> {
+                    for batch in receive {
+                        let group = pool.install(|| writer.encode(batch))?;
+                        writer.write(group)?;
+                    }
+                    Ok(writer)
                 });
-            drop(send);
-            solve_seconds = t0.elapsed().as_secs_f64();
-            let writer = encoder
-                .join()
-                .map_err(|_| "the Parquet writer thread panicked".to_string())??;
-            solved.map_err(|()| "the Parquet writer stopped".to_string())?;
-            let file = writer.finish()?;
-            files.push(file.finish("poses.parquet").map_err(|e| e.to_string())?);
-            Ok(())
-        })
-    })?;
+                // This thread is no pool worker: while it waits for the writer to take a batch,
+                // every worker can encode.
+                let solved =
+                    execute_batches(plan, pool, options.progress, options.batch_poses, |batch| {
+                        if cancelled() {
+                            return Err(());
+                        }
+                        summary.add(&batch);
+                        rows += batch.rows.len();
+                        // A closed channel means the writer failed; its error is reported below.
+                        send.send(batch).map_err(|_| ())
+                    });
+                drop(send);
+                solve_seconds = t0.elapsed().as_secs_f64();
+                let writer = encoder
+                    .join()
+                    .map_err(|_| "the Parquet writer thread panicked".to_string())??;
+                solved.map_err(|()| "the Parquet writer stopped".to_string())?;
+                let file = writer.finish()?;
+                files.push(file.finish("poses.parquet").map_err(|e| e.to_string())?);
+                Ok(())
+            })
+        };
+        stream().map_err(|m| io.explain(m))
+    });
+    if cancelled() {
+        // The temporary file is gone (write_atomic removes it on error); nothing else exists.
+        return Err(RunnerError::Interrupted(out.to_path_buf()));
+    }
+    streamed?;
     let summary_df = summary
         .finish()
         .map_err(|e| parquet_err(out, "summary.parquet", e))?;
@@ -215,6 +239,23 @@ fn parquet_err(out: &Path, file: &str, e: PolarsError) -> RunnerError {
     }
 }
 
+/// Removes temporary files (`.NAME.tmp-PID`) that a killed run left in `out`. Called with the
+/// folder's lock held, so no live run can own them.
+fn remove_stale_temporaries(out: &Path) {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        let ours = FILES
+            .iter()
+            .any(|f| name.starts_with(&format!(".{f}.tmp-")));
+        if ours {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 /// Writes through a temporary sibling and renames, so a failure leaves no complete-looking file.
 fn write_atomic(
     path: &Path,
@@ -246,10 +287,44 @@ fn write_parquet(df: &DataFrame, path: &Path) -> Result<FileRecord, RunnerError>
     let mut record = None;
     write_atomic(path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-        let sink = HashingWriter::new(std::io::BufWriter::new(file));
-        let file = crate::encode::write_frame(df, sink)?;
-        record = Some(file.finish(&name).map_err(|e| e.to_string())?);
+        record = Some(frame_to(df, std::io::BufWriter::new(file), &name)?);
         Ok(())
     })?;
     Ok(record.expect("written above"))
+}
+
+/// Encodes `df` as Parquet into `sink`, returning the record of the bytes written as `name`;
+/// an I/O failure is reported as itself ("No space left on device"), not as the encoder's
+/// wrapping of it.
+fn frame_to<W: std::io::Write>(df: &DataFrame, sink: W, name: &str) -> Result<FileRecord, String> {
+    let sink = HashingWriter::new(sink);
+    let io = sink.io_errors();
+    let written = crate::encode::write_frame(df, sink).map_err(|m| io.explain(m))?;
+    written.finish(name).map_err(|e| io.explain(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::frame_to;
+    use polars::prelude::*;
+
+    /// A disk that is full from the first byte.
+    struct Full;
+
+    impl std::io::Write for Full {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            Err(std::io::Error::from_raw_os_error(28))
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_full_disk_is_reported_as_a_full_disk() {
+        let df = df!("x" => [1.0f64, 2.0, 3.0]).unwrap();
+        let message = frame_to(&df, Full, "summary.parquet").unwrap_err();
+        assert!(message.contains("No space left on device"), "{message}");
+        assert!(frame_to(&df, Vec::new(), "summary.parquet").is_ok());
+    }
 }

@@ -30,6 +30,7 @@ fn batch_size_and_thread_count_do_not_change_the_results() {
                 force: false,
                 progress: false,
                 batch_poses,
+                cancel: None,
             };
             let (done, finished) = std::sync::mpsc::channel();
             std::thread::spawn(move || {
@@ -74,6 +75,7 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
         force: false,
         progress: false,
         batch_poses: 10,
+        cancel: None,
     };
     run(&plan, &options).unwrap();
     let df = read(&tmp.path().join("poses.parquet"));
