@@ -514,7 +514,7 @@ fn an_interrupted_run_leaves_no_files_and_stale_temporaries_are_removed() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("paper");
     // The paper's experiment on one thread takes several seconds: interrupt it after one.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cablebench"))
+    let child = Command::new(env!("CARGO_BIN_EXE_cablebench"))
         .args(["run", "experiments/paper.yaml", "--threads", "1", "--out"])
         .arg(&out)
         .current_dir(repo())
