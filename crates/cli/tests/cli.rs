@@ -552,3 +552,34 @@ fn an_interrupted_run_leaves_no_files_and_stale_temporaries_are_removed() {
     assert_eq!(code, 0, "{stdout}{stderr}");
     assert!(!stale.exists(), "the stale temporary is still there");
 }
+
+#[test]
+fn a_report_replaces_the_previous_one_whole_and_keeps_other_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("report");
+    std::fs::create_dir(&out).unwrap();
+    // A figure only an earlier report had, and a file of the user's.
+    std::fs::write(out.join("slice-gone-robot-z9.svg"), "<svg/>").unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let (code, stdout, stderr) = cablebench(&[
+        "report",
+        "tests/fixtures/results/report-fixture",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    assert!(
+        !names.iter().any(|n| n == "slice-gone-robot-z9.svg"),
+        "{names:?}"
+    );
+    assert!(names.iter().any(|n| n == "notes.txt"));
+    assert!(names.iter().any(|n| n == "README.md"));
+    assert!(
+        !names.iter().any(|n| n.starts_with(".report.tmp")),
+        "{names:?}"
+    );
+}

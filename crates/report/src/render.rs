@@ -191,9 +191,67 @@ pub fn generate_with(
             cablebench_results::LockError::Io(path, e) => format!("{}: {e}", path.display()),
         },
     })?;
+    // Written into a temporary folder first: a report that fails half-way leaves the previous
+    // one as it was.
+    let staging = out_dir.join(format!(".report.tmp-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&staging);
+    std::fs::create_dir(&staging).map_err(|e| ReportError::Write {
+        path: staging.clone(),
+        message: e.to_string(),
+    })?;
+    let written = write_report(&results, &staging, summary_only);
+    let files = match written {
+        Ok(files) => files,
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            return Err(e);
+        }
+    };
+    let published = publish(&staging, out_dir, &files);
+    let _ = std::fs::remove_dir_all(&staging);
+    published?;
+    Ok(ReportFiles {
+        dir: out_dir.to_path_buf(),
+        files,
+    })
+}
+
+/// Whether `name` is a file a report writes (what [`publish`] may replace or remove).
+fn is_report_file(name: &str) -> bool {
+    name == "README.md" || name == "report.html" || name.ends_with(".svg") || name.ends_with(".png")
+}
+
+/// Moves the staged report into `out_dir` (one rename per file) and removes the files of an
+/// earlier report that this one no longer has.
+fn publish(staging: &Path, out_dir: &Path, files: &[String]) -> Result<(), ReportError> {
+    let write_err = |path: &Path, e: std::io::Error| ReportError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    for name in files {
+        let target = out_dir.join(name);
+        std::fs::rename(staging.join(name), &target).map_err(|e| write_err(&target, e))?;
+    }
+    let entries = std::fs::read_dir(out_dir).map_err(|e| write_err(out_dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        let stale = is_report_file(&name) && !files.contains(&name);
+        if stale && entry.file_type().is_ok_and(|t| t.is_file()) {
+            std::fs::remove_file(entry.path()).map_err(|e| write_err(&entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes every file of the report into `dir`; returns their names.
+fn write_report(
+    results: &Results,
+    dir: &Path,
+    summary_only: bool,
+) -> Result<Vec<String>, ReportError> {
     let m = &results.manifest;
     let mut doc = Doc {
-        out_dir: out_dir.to_path_buf(),
+        out_dir: dir.to_path_buf(),
         blocks: Vec::new(),
         files: Vec::new(),
     };
@@ -245,17 +303,14 @@ pub fn generate_with(
     let md = markdown(&doc.blocks);
     let html = html(&m.experiment, &doc.blocks);
     for (file, text) in [("README.md", md), ("report.html", html)] {
-        let path = out_dir.join(file);
+        let path = dir.join(file);
         std::fs::write(&path, text).map_err(|e| ReportError::Write {
             path: path.clone(),
             message: e.to_string(),
         })?;
         doc.files.push(file.to_string());
     }
-    Ok(ReportFiles {
-        dir: out_dir.to_path_buf(),
-        files: doc.files,
-    })
+    Ok(doc.files)
 }
 
 fn provenance(m: &Manifest) -> String {
