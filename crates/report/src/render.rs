@@ -284,11 +284,11 @@ fn write_report(
             .filter(|r| &r.robot == robot && r.pose_set == reference_set && applies(r))
             .collect();
         if !rows.is_empty() {
-            robot_section(&results, robot, &reference_set, &rows, &mut doc)?;
+            robot_section(results, robot, &reference_set, &rows, &mut doc)?;
         }
     }
-    pose_set_overview(&results, &mut doc);
-    discrepancy(&results, &reference_set, &mut doc);
+    pose_set_overview(results, &mut doc);
+    discrepancy(results, &reference_set, &mut doc);
     if let Some(text) = &m.discussion {
         doc.heading(2, "Discussion");
         for para in text.split("\n\n").map(str::trim).filter(|p| !p.is_empty()) {
@@ -299,7 +299,7 @@ fn write_report(
         doc.heading(2, "Workspace slices");
         doc.para("Left out: this is a summary-only report, made without `poses.parquet`.");
     }
-    slices(&results, &mut doc)?;
+    slices(results, &mut doc)?;
     let md = markdown(&doc.blocks);
     let html = html(&m.experiment, &doc.blocks);
     for (file, text) in [("README.md", md), ("report.html", html)] {
