@@ -1,7 +1,7 @@
 # Every registered method family on three robots: the paper's scaled CoGiRo (8 cables,
 # redundancy 2), the same without cable 8 (7 cables, redundancy 1) and with four lower cables
 # (12 cables, redundancy 6, fully constrained). A method that applies to only some robots (the
-# barycenter needs redundancy 2) runs on those; its rows elsewhere are `unsupported` and the
+# barycenter needs redundancy 1 or 2) runs on those; its rows elsewhere are `unsupported` and the
 # report leaves it out of that robot's section.
 version: 1
 name: methods
@@ -33,6 +33,7 @@ methods:
     constraint: [none, lower]
     reference: [zero, mid]
   - family: barycenter
+    variant: [centroid, vertex-mean]
   - family: closed-form
     variant: [cf, icf, puncture]
   - family: optimally-safe

@@ -96,7 +96,7 @@ fn run_writes_three_files_that_read_back_with_the_right_schema() {
     assert!(schema.get("tension_9").is_none());
     assert_eq!(schema.get("time_ns"), Some(&DataType::UInt64));
     // The barycenter family's declared outputs.
-    for name in ["polygon_vertices", "polygon_area"] {
+    for name in ["feasible_vertices", "feasible_measure"] {
         assert_eq!(schema.get(name), Some(&DataType::Float64), "{name}");
     }
     // Method parameters live once per method in summary.parquet, not on every row.

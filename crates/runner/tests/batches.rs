@@ -83,7 +83,7 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
     let n = robot.cable_count();
     let layout = cablebench_runner::OutputLayout::of(&plan);
     let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
-    assert_eq!(output_names, ["polygon_vertices", "polygon_area"]);
+    assert_eq!(output_names, ["feasible_vertices", "feasible_measure"]);
     let expected = poses_schema(n, &output_names);
     let got: Vec<_> = df
         .schema()

@@ -162,6 +162,10 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ),
     ("barycenter", Some(("barycenter", &[]))),
     (
+        "barycenter-vertex-mean",
+        Some(("barycenter", &[("variant", "vertex-mean")])),
+    ),
+    (
         "closed-form-cf",
         Some(("closed-form", &[("variant", "cf")])),
     ),

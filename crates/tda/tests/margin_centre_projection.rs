@@ -222,3 +222,64 @@ fn dykstra_computes_the_projection_and_alternating_projection_does_not() {
     );
     assert!(many_steps > 10, "Dykstra iterated on {many_steps} poses");
 }
+
+#[test]
+fn the_barycenters_are_admissible_exactly_on_the_static_workspace_and_centred() {
+    // For 7 and 8 cables the feasible set P is a segment or a polygon; both variants return a
+    // point of P whenever P is non-empty, which the static-workspace test (run on the general
+    // path, Clarabel's LP) decides independently. For 7 cables the answer is P's midpoint:
+    // from it, the distance to the nearest limit along +N and along −N, measured on the
+    // tensions by ratio tests, is the same (to 1e-9 relative).
+    let variants: Vec<_> = ["centroid", "vertex-mean"]
+        .iter()
+        .map(|v| build_method("barycenter", &params(&[("variant", text(v))])).unwrap())
+        .collect();
+    let mut checked = [0usize; 2];
+    for (robot, problems) in suite(60) {
+        let n = robot.cable_count();
+        if n != 7 && n != 8 {
+            continue;
+        }
+        for problem in &problems {
+            let ws = static_workspace(problem, FeasibilityPath::General).feasible();
+            for m in &variants {
+                let s = m.solve(problem);
+                assert_eq!(
+                    is_admissible(problem, &s),
+                    ws,
+                    "{} on {}",
+                    m.id(),
+                    robot.name()
+                );
+                if !ws || n != 7 {
+                    continue;
+                }
+                let ns = problem.nullspace().unwrap();
+                let d = ns.basis.column(0);
+                let reach = |sign: f64| {
+                    (0..n)
+                        .filter_map(|i| {
+                            let di = sign * d[i];
+                            if di > 1e-14 {
+                                Some((problem.f_max[i] - s.tensions[i]) / di)
+                            } else if di < -1e-14 {
+                                Some((problem.f_min[i] - s.tensions[i]) / di)
+                            } else {
+                                None
+                            }
+                        })
+                        .fold(f64::INFINITY, f64::min)
+                };
+                let (up, down) = (reach(1.0), reach(-1.0));
+                assert!(
+                    (up - down).abs() <= 1e-9 * (1.0 + up.abs()),
+                    "{}: {up} vs {down}",
+                    m.id()
+                );
+                assert!((s.outputs[1] - (up + down)).abs() <= 1e-9 * (1.0 + up + down));
+            }
+            checked[(n == 8) as usize] += 1;
+        }
+    }
+    assert!(checked[0] > 20 && checked[1] > 20, "{checked:?}");
+}

@@ -1,14 +1,26 @@
-//! The barycenter of the feasible tension polygon, for robots with redundancy 2
-//! (in the spirit of Gouttefarde, Lamaury, Reichert & Bruckmann 2015).
+//! The barycenter of the feasible set `P = {λ : f_min ≤ f_p + N λ ≤ f_max}` (Gouttefarde,
+//! Lamaury, Reichert & Bruckmann, "A versatile tension distribution algorithm for n-DOF
+//! parallel robots driven by n + 2 cables", *IEEE Transactions on Robotics* 31(6), 2015, for
+//! redundancy 2), for redundancy 1 and 2:
 //!
-//! For n = 8 the admissible tensions `f_min ≤ f_p + N λ ≤ f_max` form a convex polygon in
-//! λ ∈ R². This method returns the tensions at its area centroid: the point farthest "on
-//! average" from every limit, continuous along trajectories, and admissible wherever the pose
-//! is in the static workspace. (The cited paper also proposes vertex-weighted variants; this
-//! is the plain area centroid.)
+//! - `variant: centroid` (default): the centroid of P: for r = 1 P is a segment and this is
+//!   its midpoint; for r = 2 P is a convex polygon and this is its area centroid.
+//! - `variant: vertex-mean`: the mean of P's vertices (Mikelsons, Bruckmann, Hiller & Schramm,
+//!   ICRA 2008; WireX's "weightedSum"): the same point for r = 1, another interior point of the
+//!   polygon for r = 2.
+//!
+//! Both are exact (no iteration), unique, continuous in the pose where P keeps its vertex
+//! count, and admissible exactly where the pose is in the static workspace (P non-empty),
+//! which the test suite checks against the static-workspace test. Per-pose outputs: P's vertex
+//! count and its measure (length for r = 1, area for r = 2).
+//!
+//! Redundancy 3 and more is not supported: the volume centroid needs an exact enumeration of
+//! P's vertices and faces and a triangulation, whose cost grows combinatorially with the number
+//! of limits; it is left for a later version rather than approximated.
 
 use crate::method::{
-    resolve_params, FamilySpec, MethodFamily, MethodMeta, OutputInfo, ParamError, ParamMap,
+    resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo, ParamError,
+    ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::solvers::planar;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
@@ -21,19 +33,34 @@ pub struct BarycenterFamily;
 pub static SPEC: FamilySpec = FamilySpec {
     name: "barycenter",
     title: "barycenter",
-    summary: "centroid of the feasible tension polygon f_min <= f <= f_max (redundancy 2 only)",
-    params: &[],
+    summary: "centroid (or vertex mean) of the feasible set f_min <= f_p + N lambda <= f_max: a segment's midpoint for 7 cables, a polygon's for 8",
+    params: &[ParamInfo {
+        name: "variant",
+        summary: "centroid: the segment's midpoint or the polygon's area centroid; vertex-mean: the mean of the vertices",
+        kind: ParamKind::Word(&[
+            Choice {
+                value: "centroid",
+                label: "",
+            },
+            Choice {
+                value: "vertex-mean",
+                label: "vertex mean",
+            },
+        ]),
+        default: Some("centroid"),
+        id_style: IdStyle::ValueUnlessDefault,
+    }],
     sweep: None,
     outputs: &[
         OutputInfo {
-            name: "polygon_vertices",
+            name: "feasible_vertices",
             unit: "1",
-            summary: "vertices of the feasible tension polygon; null when it is empty",
+            summary: "vertices of the feasible set P (2 for a segment, 1 when it is a point); null when it is empty",
         },
         OutputInfo {
-            name: "polygon_area",
-            unit: "force^2",
-            summary: "area of the feasible tension polygon in the nullspace coordinates λ (an orthonormal basis, so areas are those of the tension plane); null when it is empty",
+            name: "feasible_measure",
+            unit: "force^r",
+            summary: "length (r = 1) or area (r = 2) of P in the nullspace coordinates λ (an orthonormal basis, so they are those of the set of admissible tensions); null when it is empty",
         },
     ],
 };
@@ -45,20 +72,82 @@ impl MethodFamily for BarycenterFamily {
 
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let values = resolve_params(&SPEC, params)?;
+        let vertex_mean = values[0].to_string() == "vertex-mean";
         Ok(Box::new(Barycenter {
             meta: MethodMeta::new(&SPEC, values),
+            vertex_mean,
         }))
     }
 
     fn conformance_variants(&self) -> Vec<ParamMap> {
-        vec![ParamMap::new()]
+        ["centroid", "vertex-mean"]
+            .into_iter()
+            .map(|v| ParamMap::from([("variant".to_string(), ParamValue::Text(v.into()))]))
+            .collect()
     }
 }
 
-/// The polygon-centroid method.
+/// The barycenter method.
 #[derive(Debug, Clone)]
 pub struct Barycenter {
     meta: MethodMeta,
+    vertex_mean: bool,
+}
+
+/// The polygon's vertices without the repeats clipping can leave (consecutive vertices closer
+/// than 1e-12 of the polygon's size), so that counting and averaging see each corner once.
+fn distinct(vertices: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let size = vertices
+        .iter()
+        .flat_map(|v| v.iter())
+        .fold(0.0f64, |acc, c| acc.max(c.abs()))
+        .max(f64::MIN_POSITIVE);
+    let close =
+        |a: &[f64; 2], b: &[f64; 2]| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) <= 1e-12 * size;
+    let mut out: Vec<[f64; 2]> = Vec::with_capacity(vertices.len());
+    for v in vertices {
+        if out.last().is_none_or(|last| !close(last, v)) {
+            out.push(*v);
+        }
+    }
+    if out.len() > 1 && close(&out[0], &out[out.len() - 1]) {
+        out.pop();
+    }
+    out
+}
+
+/// The feasible interval `[lo, hi]` of λ for redundancy 1, `None` when it is empty (beyond a
+/// rounding slack of 1e-12 of the tension scale, within which it is a point).
+fn feasible_interval(problem: &Problem, ns: &crate::Nullspace) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    let scale = problem.f_max.amax().max(problem.f_min.amax()).max(1.0);
+    for i in 0..problem.cable_count() {
+        let (p, d) = (ns.particular[i], ns.basis[(i, 0)]);
+        let (a, b) = (problem.f_min[i] - p, problem.f_max[i] - p);
+        if d.abs() <= 1e-14 {
+            // This cable's tension does not move along the segment.
+            if a > 1e-12 * scale || b < -1e-12 * scale {
+                return None;
+            }
+            continue;
+        }
+        let (t0, t1) = if d > 0.0 {
+            (a / d, b / d)
+        } else {
+            (b / d, a / d)
+        };
+        lo = lo.max(t0);
+        hi = hi.min(t1);
+    }
+    if lo > hi {
+        // Equal up to rounding: a single point.
+        if lo - hi <= 1e-12 * (1.0 + lo.abs()) {
+            let mid = 0.5 * (lo + hi);
+            return Some((mid, mid));
+        }
+        return None;
+    }
+    Some((lo, hi))
 }
 
 impl TensionDistribution for Barycenter {
@@ -67,7 +156,11 @@ impl TensionDistribution for Barycenter {
     }
 
     fn describe(&self) -> String {
-        "tensions at the area centroid of the feasible polygon (n = 8)".into()
+        if self.vertex_mean {
+            "tensions at the mean of the feasible set's vertices (7 or 8 cables)".into()
+        } else {
+            "tensions at the centroid of the feasible set: segment midpoint or polygon area centroid (7 or 8 cables)".into()
+        }
     }
 
     fn guarantees(&self) -> Constraint {
@@ -75,19 +168,35 @@ impl TensionDistribution for Barycenter {
     }
 
     fn supports(&self, cables: usize) -> Result<(), String> {
-        if cables == 8 {
+        if cables == 7 || cables == 8 {
             Ok(())
         } else {
             Err(format!(
-                "the barycenter needs redundancy 2 (8 cables), this robot has {cables}"
+                "the barycenter needs redundancy 1 or 2 (7 or 8 cables), this robot has {cables}"
             ))
         }
     }
 
     fn solve(&self, problem: &Problem) -> Solution {
         let n = problem.cable_count();
-        if problem.nullspace().is_none() {
+        let Some(ns) = problem.nullspace() else {
             return Solution::failed(n, Status::RankDeficient, 0);
+        };
+        if ns.redundancy() == 1 {
+            return match feasible_interval(problem, ns) {
+                None => {
+                    let mut s = Solution::failed(n, Status::Infeasible, n as u32);
+                    s.outputs = vec![f64::NAN, f64::NAN];
+                    s
+                }
+                Some((lo, hi)) => {
+                    let lambda = DVector::from_element(1, 0.5 * (lo + hi));
+                    let mut s = Solution::solved(ns.tensions(&lambda), n as u32);
+                    let vertices = if hi > lo { 2.0 } else { 1.0 };
+                    s.outputs = vec![vertices, hi - lo];
+                    s
+                }
+            };
         }
         // Redundancy 2 is exactly the 8-cable case, which always has the array form.
         let Some(pl) = problem.planar() else {
@@ -104,14 +213,20 @@ impl TensionDistribution for Barycenter {
                 s
             }
             Some(poly) => {
-                let vertices = poly.vertices();
-                // A degenerate (zero-area) polygon: its vertex average is the only sensible centre.
-                let centre = poly.centroid().unwrap_or_else(|| {
+                let vertices = distinct(poly.vertices());
+                let vertices = vertices.as_slice();
+                let mean = || {
                     let k = vertices.len() as f64;
                     let sx: f64 = vertices.iter().map(|v| v[0]).sum();
                     let sy: f64 = vertices.iter().map(|v| v[1]).sum();
                     [sx / k, sy / k]
-                });
+                };
+                // A degenerate (zero-area) polygon: its vertex mean is the only sensible centre.
+                let centre = if self.vertex_mean {
+                    mean()
+                } else {
+                    poly.centroid().unwrap_or_else(mean)
+                };
                 let tensions = DVector::from_row_slice(&pl.tensions(centre));
                 let mut s = Solution::solved(tensions, clipped);
                 s.outputs = vec![vertices.len() as f64, shoelace_area(vertices)];
