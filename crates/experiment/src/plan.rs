@@ -3,7 +3,7 @@
 use crate::grid::{axis_count, axis_values, Convention};
 use crate::schema::{
     Axis, ExperimentFile, Finite, Limits, Orientation, PoseSetSpec, RobotEntry, RobotFile,
-    SeriesSpec,
+    SeriesSpec, WrenchSetKind, WrenchSetSpec,
 };
 use crate::ExperimentError;
 use cablebench_model::{Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
@@ -23,6 +23,9 @@ pub struct PlannedRobot {
     pub id: String,
     /// The validated robot, overrides applied.
     pub robot: Robot,
+    /// The vertices of the required set of external wrenches (each replaces the robot's
+    /// `external_wrench`), when the experiment or the robot entry gives one.
+    pub wrench_set: Option<Vec<Vector6<f64>>>,
 }
 
 /// What a pose set is, for reports.
@@ -143,7 +146,12 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
                 format!("robot id `{}` is used twice", entry.id),
             ));
         }
-        robots.push(robot(path, &text, base, entry)?);
+        let mut planned = robot(path, &text, base, entry)?;
+        if let Some(set) = entry.wrench_set.as_ref().or(file.wrench_set.as_ref()) {
+            let external = planned.robot.spec().external_wrench;
+            planned.wrench_set = Some(wrench_vertices(path, &text, set, &external)?);
+        }
+        robots.push(planned);
     }
     // Count every pose arithmetically before building any: a tiny step must be an error, not
     // an allocation of gigabytes.
@@ -548,7 +556,96 @@ fn robot(
     Ok(PlannedRobot {
         id: entry.id.clone(),
         robot,
+        wrench_set: None,
     })
+}
+
+/// The vertices of a wrench set for a robot whose external wrench is `external`.
+fn wrench_vertices(
+    path: &Path,
+    text: &str,
+    spec: &WrenchSetSpec,
+    external: &Vector6<f64>,
+) -> Result<Vec<Vector6<f64>>, ExperimentError> {
+    let misplaced = |field: &str, kind: &str| {
+        ExperimentError::near(
+            path,
+            text,
+            &format!("{field}:"),
+            format!("`{field}` does not belong to a wrench set of kind `{kind}`"),
+        )
+    };
+    match spec.kind {
+        WrenchSetKind::Box => {
+            if spec.wrenches.is_some() {
+                return Err(misplaced("wrenches", "box"));
+            }
+            let Some(half_widths) = &spec.half_widths else {
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    "wrench_set:",
+                    "a wrench set of kind `box` needs `half_widths` (six numbers >= 0)",
+                ));
+            };
+            if let Some(k) = half_widths.iter().position(|h| h.0 < 0.0) {
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    "half_widths",
+                    format!(
+                        "`half_widths` must be >= 0; component {} is {}",
+                        k + 1,
+                        half_widths[k].0
+                    ),
+                ));
+            }
+            let c = spec
+                .center
+                .as_ref()
+                .map_or(*external, |c| Vector6::from_fn(|i, _| c[i].0));
+            // One vertex per sign pattern of the components with a width: at most 64.
+            let axes: Vec<usize> = (0..6).filter(|&i| half_widths[i].0 > 0.0).collect();
+            Ok((0..1u32 << axes.len())
+                .map(|mask| {
+                    let mut v = c;
+                    for (bit, &i) in axes.iter().enumerate() {
+                        let sign = if mask & (1 << bit) != 0 { 1.0 } else { -1.0 };
+                        v[i] += sign * half_widths[i].0;
+                    }
+                    v
+                })
+                .collect())
+        }
+        WrenchSetKind::Points => {
+            for field in ["center", "half_widths"] {
+                let given = match field {
+                    "center" => spec.center.is_some(),
+                    _ => spec.half_widths.is_some(),
+                };
+                if given {
+                    return Err(misplaced(field, "points"));
+                }
+            }
+            let wrenches = spec.wrenches.as_deref().unwrap_or_default();
+            if wrenches.is_empty() {
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    if spec.wrenches.is_some() {
+                        "wrenches"
+                    } else {
+                        "wrench_set:"
+                    },
+                    "`wrenches` must list at least one wrench",
+                ));
+            }
+            Ok(wrenches
+                .iter()
+                .map(|w| Vector6::from_fn(|i, _| w[i].0))
+                .collect())
+        }
+    }
 }
 
 fn orientation(

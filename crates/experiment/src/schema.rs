@@ -258,6 +258,40 @@ pub struct RobotEntry {
     /// Overrides the external wrench.
     #[serde(default)]
     pub external_wrench: Option<[Finite; 6]>,
+    /// Overrides the experiment's required wrench set for this robot.
+    #[serde(default)]
+    pub wrench_set: Option<WrenchSetSpec>,
+}
+
+/// The set of external wrenches (at P, world frame, as `external_wrench`, which it replaces for
+/// the workspace analyses that test a set) acting together with gravity: `kind: box` with
+/// `half_widths` (and an optional `center`, default the robot's `external_wrench`), or
+/// `kind: points` with `wrenches` (their convex hull). A plain struct rather than a tagged enum,
+/// so that errors inside it keep their line.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WrenchSetSpec {
+    /// `box` or `points`.
+    pub kind: WrenchSetKind,
+    /// Box centre `[fx, fy, fz, mx, my, mz]`.
+    #[serde(default)]
+    pub center: Option<[Finite; 6]>,
+    /// Box half-widths, each ≥ 0 (a zero width adds no vertices).
+    #[serde(default)]
+    pub half_widths: Option<[Finite; 6]>,
+    /// The wrenches whose convex hull is the set, at least one.
+    #[serde(default)]
+    pub wrenches: Option<Vec<[Finite; 6]>>,
+}
+
+/// The shape of a wrench set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum WrenchSetKind {
+    /// `center ± half_widths`.
+    Box,
+    /// The convex hull of `wrenches`.
+    Points,
 }
 
 /// One axis of a grid.
@@ -576,6 +610,10 @@ pub struct ExperimentFile {
     pub pose_sets: Vec<PoseSetSpec>,
     /// Method families; the static-workspace test always runs.
     pub methods: Vec<MethodEntry>,
+    /// The required wrench set of the `wrench-feasible` analysis (default: the single required
+    /// wrench, i.e. the static workspace).
+    #[serde(default)]
+    pub wrench_set: Option<WrenchSetSpec>,
     /// Admissibility tolerance in the force unit (default 1e-6; a finite number > 0, checked
     /// after parsing so that the error points at its line).
     #[serde(default)]

@@ -398,6 +398,7 @@ fn robot_section(
             fmt(ws_pct)
         ));
     }
+    workspaces(m, workspace.copied(), rows, doc);
     let families = families_of(m, rows);
     comparison(results, robot, set, rows, &families, doc)?;
     if let Some(ws) = workspace {
@@ -412,6 +413,49 @@ fn robot_section(
         family_section(results, robot, set, family, &fam_rows, ws_pct, doc)?;
     }
     timing(results, robot, set, rows, doc)
+}
+
+/// The workspace analyses other than the static workspace (the wrench-feasible workspace...):
+/// their coverage beside W_S.
+fn workspaces(
+    m: &Manifest,
+    static_ws: Option<&SummaryRecord>,
+    rows: &[&SummaryRecord],
+    doc: &mut Doc,
+) {
+    let others: Vec<&SummaryRecord> = rows
+        .iter()
+        .copied()
+        .filter(|r| {
+            m.method(&r.method)
+                .is_some_and(|x| x.role == Role::Workspace)
+                && static_ws.is_none_or(|w| w.method != r.method)
+        })
+        .collect();
+    if others.is_empty() {
+        return;
+    }
+    doc.heading(3, "Workspaces");
+    doc.para("Each workspace analysis: the share of the pose set inside it and, beside the static workspace W_S, the share of W_S it keeps.");
+    let table = others
+        .iter()
+        .map(|r| {
+            let of_ws = static_ws
+                .filter(|w| w.admissible_poses > 0)
+                .map_or(f64::NAN, |w| {
+                    100.0 * r.admissible_poses as f64 / w.admissible_poses as f64
+                });
+            vec![
+                r.label.clone(),
+                format!("`{}`", r.method),
+                fmt(r.admissible_percent),
+                fmt(of_ws),
+                charts::format_duration(r.median_ns),
+            ]
+        })
+        .collect();
+    let header = ["workspace", "id", "% of poses", "% of W_S", "median time"];
+    doc.table(header.iter().map(|h| h.to_string()).collect(), table);
 }
 
 /// The section's conclusions, generated from its rows so that they cannot go stale: which

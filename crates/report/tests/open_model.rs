@@ -6,8 +6,8 @@
 
 use cablebench_runner::{run, RunOptions, DEFAULT_BATCH_POSES};
 use cablebench_tda::{
-    Constraint, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo, ParamError, ParamInfo,
-    ParamKind, ParamMap, ParamValue, Problem, Solution, Status, TensionDistribution,
+    Constraint, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo, ParamError,
+    ParamInfo, ParamKind, ParamMap, ParamValue, Problem, Solution, Status, TensionDistribution,
 };
 use nalgebra::DVector;
 use std::path::Path;
@@ -24,6 +24,7 @@ static SPEC: FamilySpec = FamilySpec {
         default: None,
         id_style: IdStyle::NameValue,
     }],
+    role: FamilyRole::Distribution,
     sweep: Some("weight"),
     outputs: &[OutputInfo {
         name: "shift_norm",

@@ -2,9 +2,9 @@
 
 use crate::progress::Progress;
 use cablebench_experiment::Plan;
-use cablebench_model::{required_wrench, wrench_matrix, Pose, Robot};
+use cablebench_model::{required_wrench, wrench_matrix, Pose, Robot, Vector6};
 use cablebench_tda::{
-    assess, static_workspace, FeasibilityPath, OutputInfo, Problem, Solution, Status,
+    assess, static_workspace, FamilyRole, FeasibilityPath, OutputInfo, Problem, Solution, Status,
 };
 use rayon::prelude::*;
 use std::time::Instant;
@@ -183,6 +183,7 @@ fn solve_pose(
     layout: &OutputLayout,
     supported: &[bool],
     robot: &Robot,
+    wrench_set: Option<&[Vector6<f64>]>,
     pose: &Pose,
     out: &mut Rows,
     solved: &mut Vec<(Solution, u64)>,
@@ -194,17 +195,28 @@ fn solve_pose(
         out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
         out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
     };
+    let required = required_wrench(robot, pose);
     let problem = wrench_matrix(robot, pose).ok().and_then(|w| {
-        Problem::with_settings(
+        let problem = Problem::with_settings(
             w,
-            required_wrench(robot, pose),
+            required,
             robot.tension_min(),
             robot.tension_max(),
             plan.tolerance,
             plan.settings,
         )
-        .ok()
-        .map(Problem::with_shared_results)
+        .ok()?
+        .with_shared_results();
+        match wrench_set {
+            // Each external wrench of the set replaces the robot's own.
+            Some(set) => {
+                let gravity = required + robot.spec().external_wrench;
+                problem
+                    .with_wrench_set(set.iter().map(|v| gravity - v).collect())
+                    .ok()
+            }
+            None => Some(problem),
+        }
     });
     let Some(problem) = problem else {
         for _ in 0..count {
@@ -248,12 +260,21 @@ fn solve_pose(
     );
     nan_tensions(out);
     for (k, (mut s, time_ns)) in solved.drain(..).enumerate() {
+        let workspace = plan.methods[k].meta().family.role == FamilyRole::Workspace;
         // A solver that claims tensions but returns a non-finite one has failed, whatever it
-        // says: such a row is never `solved` nor admissible.
-        if s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
+        // says: such a row is never `solved` nor admissible. (Workspace analyses carry none.)
+        if !workspace && s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
             s.status = Status::NumericalError;
         }
-        let quality = assess(&problem, &s);
+        let quality = if workspace {
+            cablebench_tda::Assessment {
+                admissible: s.status == Status::Solved,
+                residual: f64::NAN,
+                mu: f64::NAN,
+            }
+        } else {
+            assess(&problem, &s)
+        };
         out.push(
             RowStatus::Solver(s.status),
             quality.admissible,
@@ -339,6 +360,7 @@ pub fn execute_batches<'p, E>(
                                     layout,
                                     supported,
                                     &r.robot,
+                                    r.wrench_set.as_deref(),
                                     pose,
                                     &mut rows,
                                     &mut solved,

@@ -78,7 +78,10 @@ pub(crate) fn method_records(plan: &Plan) -> (Vec<MethodRecord>, Vec<FamilyRecor
             family: meta.family.name.into(),
             label: meta.label().into(),
             series: meta.series().into(),
-            role: Role::Distribution,
+            role: match meta.family.role {
+                cablebench_tda::FamilyRole::Distribution => Role::Distribution,
+                cablebench_tda::FamilyRole::Workspace => Role::Workspace,
+            },
             params: meta
                 .family
                 .params

@@ -58,6 +58,10 @@ methods:
     variant: [cf, icf]
   - family: optimally-safe
   - family: barycenter
+  - family: wrench-feasible
+wrench_set:
+  kind: box
+  half_widths: [1, 1, 1, 0.1, 0.1, 0.1]
 settings:
   newton_max_iterations: 50
 tolerance: 1.0e-6

@@ -23,9 +23,9 @@ pub use admissibility::{
     assess, force_distribution, is_admissible, residual, Assessment, DEFAULT_TOLERANCE,
 };
 pub use method::{
-    format_number, resolve_params, Choice, Constraint, FamilySpec, IdStyle, MethodFamily,
-    MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue, Reference,
-    TensionDistribution,
+    format_number, resolve_params, Choice, Constraint, FamilyRole, FamilySpec, IdStyle,
+    MethodFamily, MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
+    Reference, TensionDistribution,
 };
 pub use problem::{Nullspace, Problem, ProblemError, Solution, Status};
 pub use registry::{build_method, family, REGISTRY};

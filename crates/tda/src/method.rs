@@ -84,6 +84,8 @@ pub struct FamilySpec {
     pub summary: &'static str,
     /// The parameters, in id and label order.
     pub params: &'static [ParamInfo],
+    /// Whether its variants distribute tensions or decide workspace membership.
+    pub role: FamilyRole,
     /// The numeric parameter reports chart along (p for `pnorm`), if any.
     pub sweep: Option<&'static str>,
     /// Extra per-pose outputs of every variant, in [`Solution::outputs`] order.
@@ -95,6 +97,16 @@ impl FamilySpec {
     pub fn param(&self, name: &str) -> Option<&'static ParamInfo> {
         self.params.iter().find(|p| p.name == name)
     }
+}
+
+/// What a family's variants compute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FamilyRole {
+    /// Tensions for a pose: rows carry tensions, admissibility is judged from them.
+    Distribution,
+    /// Workspace membership of a pose (`solved` means inside, `infeasible` outside): rows carry
+    /// no tensions, and `admissible` is that membership.
+    Workspace,
 }
 
 /// The type and domain of a parameter's values.

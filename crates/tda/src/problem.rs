@@ -62,6 +62,7 @@ pub struct Problem {
     /// Admissibility tolerance (same unit as the tensions).
     pub tolerance: f64,
     settings: Settings,
+    wrench_set: Option<std::sync::Arc<[Vector6<f64>]>>,
     nullspace: Option<Nullspace>,
     planar: Option<Planar>,
     shared: SharedResults,
@@ -123,6 +124,7 @@ impl Problem {
             f_max: DVector::from_column_slice(f_max),
             tolerance,
             settings,
+            wrench_set: None,
             nullspace,
             planar,
             shared: SharedResults::default(),
@@ -132,6 +134,26 @@ impl Problem {
     /// Number of cables n.
     pub fn cable_count(&self) -> usize {
         self.w.ncols()
+    }
+
+    /// This problem with a set of required wrenches (the vertices of the required wrench set,
+    /// each as `wrench` is: what `W f` must equal), for the workspace analyses that test a set.
+    /// Entries that are not finite are refused. Tension-distribution methods ignore it.
+    pub fn with_wrench_set(mut self, wrenches: Vec<Vector6<f64>>) -> Result<Problem, ProblemError> {
+        if !wrenches.iter().all(|w| w.iter().all(|v| v.is_finite())) {
+            return Err(ProblemError::NotFinite("the required wrench set"));
+        }
+        self.wrench_set = Some(wrenches.into());
+        Ok(self)
+    }
+
+    /// The required wrenches of the set the pose must hold: those given by
+    /// [`Problem::with_wrench_set`], or the single `wrench`.
+    pub fn wrench_set(&self) -> &[Vector6<f64>] {
+        match &self.wrench_set {
+            Some(set) => set,
+            None => std::slice::from_ref(&self.wrench),
+        }
     }
 
     /// The solver settings every method uses on this pose.

@@ -8,6 +8,7 @@ use crate::methods::{
     optimally_safe::OptimallySafeFamily,
     pnorm::PNormFamily,
     projection::{AlternatingProjectionFamily, DykstraFamily},
+    wrench_feasible::WrenchFeasibleFamily,
 };
 use crate::TensionDistribution;
 
@@ -20,6 +21,7 @@ pub const REGISTRY: &[&dyn MethodFamily] = &[
     &AnalyticCentreFamily,
     &DykstraFamily,
     &AlternatingProjectionFamily,
+    &WrenchFeasibleFamily,
 ];
 
 /// The family called `name`.

@@ -6,7 +6,9 @@ use crate::{
     build_method, static_workspace, Constraint, FeasibilityPath, ParamMap, ParamValue, Problem,
     Reference, TensionDistribution, DEFAULT_TOLERANCE,
 };
-use cablebench_model::{presets::scaled_cogiro, required_wrench, wrench_matrix, Pose, Vector3};
+use cablebench_model::{
+    presets::scaled_cogiro, required_wrench, wrench_matrix, Pose, Vector3, Vector6,
+};
 
 /// A deterministic lattice of `nx × ny × nz` poses over the paper's box (inside C, edges
 /// included, so infeasible poses are part of every workload).
@@ -58,12 +60,14 @@ pub type MethodParams = (&'static str, &'static [(&'static str, &'static str)]);
 
 /// The named workloads: (name, the method variant), plus `factorize`, `static-workspace` and
 /// `paper-pose` (all 44 p-norm variants of the paper at each pose, in the paper experiment's
-/// order, sharing sub-results as a run does), which are not single methods. Only `paper-pose`
+/// order, sharing sub-results as a run does) and `wrench-feasible-box` (the wrench-feasible
+/// test of a 64-vertex box of wrenches), which are not single methods. Only `paper-pose`
 /// shares sub-results between methods.
 pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("factorize", None),
     ("static-workspace", None),
     ("paper-pose", None),
+    ("wrench-feasible-box", None),
     (
         "projection-p2",
         Some((
@@ -214,6 +218,26 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
                         .sum::<u64>()
                 })
                 .sum()
+        }
+        None if name == "wrench-feasible-box" => {
+            // The wrench-workspaces experiment's set: ±5 force and ±1 moment units, 64 vertices.
+            let method = build_method("wrench-feasible", &ParamMap::new()).ok()?;
+            let half = [5.0, 5.0, 5.0, 1.0, 1.0, 1.0];
+            problems
+                .iter()
+                .map(|p| {
+                    let set = (0..64u32)
+                        .map(|mask| {
+                            Vector6::from_fn(|i, _| {
+                                let sign = if mask & (1 << i) != 0 { 1.0 } else { -1.0 };
+                                p.wrench[i] + sign * half[i]
+                            })
+                        })
+                        .collect();
+                    let boxed = p.clone().with_wrench_set(set).ok()?;
+                    Some(u64::from(method.solve(&boxed).iterations) + 1)
+                })
+                .sum::<Option<u64>>()?
         }
         None => problems
             .iter()

@@ -18,9 +18,12 @@ const FEASIBILITY_TOL: f64 = 1e-6;
 /// relative duality gap of 1e-8; the scan below at ~1e-9 relative.
 const OBJECTIVE_RTOL: f64 = 1e-6;
 
+/// Every variant of every tension-distribution family (workspace analyses have their own
+/// checks, in `tests/wrench_feasible.rs`).
 fn all_variants() -> Vec<Box<dyn TensionDistribution>> {
     REGISTRY
         .iter()
+        .filter(|fam| fam.spec().role == cablebench_tda::FamilyRole::Distribution)
         .flat_map(|fam| {
             fam.conformance_variants()
                 .into_iter()

@@ -27,7 +27,9 @@
 //! nullspace vanishes at it (KKT of the equality-constrained problem); for 8 cables, no point
 //! of a dense λ scan has a larger barrier value; admissible wherever the margin is positive.
 
-use crate::method::{resolve_params, FamilySpec, MethodFamily, MethodMeta, ParamError, ParamMap};
+use crate::method::{
+    resolve_params, FamilyRole, FamilySpec, MethodFamily, MethodMeta, ParamError, ParamMap,
+};
 use crate::solvers::newton::{damped_newton, Evaluation, NewtonObjective};
 use crate::solvers::nullspace;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
@@ -42,6 +44,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     title: "analytic centre",
     summary: "maximize sum log(f - f_min) + log(f_max - f) s.t. W f = w: the unique interior centre, smooth in the pose (any n >= 7)",
     params: &[],
+    role: FamilyRole::Distribution,
     sweep: None,
     outputs: &[],
 };

@@ -19,8 +19,8 @@
 //! of limits; it is left for a later version rather than approximated.
 
 use crate::method::{
-    resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo, ParamError,
-    ParamInfo, ParamKind, ParamMap, ParamValue,
+    resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
+    ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::solvers::planar;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
@@ -50,6 +50,7 @@ pub static SPEC: FamilySpec = FamilySpec {
         default: Some("centroid"),
         id_style: IdStyle::ValueUnlessDefault,
     }],
+    role: FamilyRole::Distribution,
     sweep: None,
     outputs: &[
         OutputInfo {

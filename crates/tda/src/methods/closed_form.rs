@@ -30,8 +30,8 @@
 //! relative rank threshold on R as the pose's factorization.
 
 use crate::method::{
-    resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta, ParamError, ParamInfo,
-    ParamKind, ParamMap, ParamValue,
+    resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, ParamError,
+    ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::problem::has_full_rank;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
@@ -65,6 +65,7 @@ pub static SPEC: FamilySpec = FamilySpec {
         default: None,
         id_style: IdStyle::Value,
     }],
+    role: FamilyRole::Distribution,
     sweep: None,
     outputs: &[],
 };

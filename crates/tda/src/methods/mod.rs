@@ -6,3 +6,4 @@ pub mod closed_form;
 pub mod optimally_safe;
 pub mod pnorm;
 pub mod projection;
+pub mod wrench_feasible;

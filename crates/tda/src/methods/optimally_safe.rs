@@ -23,8 +23,8 @@
 //! `solver: general` forces.
 
 use crate::method::{
-    resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo, ParamError,
-    ParamInfo, ParamKind, ParamMap, ParamValue,
+    resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
+    ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::solvers::{general, nullspace};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
@@ -63,6 +63,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             id_style: IdStyle::ValueUnlessDefault,
         },
     ],
+    role: FamilyRole::Distribution,
     sweep: Some("alpha"),
     outputs: &[OutputInfo {
         name: "margin",

@@ -15,8 +15,8 @@
 //! feasible polygons that other variants of the same pose already computed (`crate::shared`).
 
 use crate::method::{
-    format_number, resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta,
-    ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
+    format_number, resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily,
+    MethodMeta, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::shared::{PolygonKey, SharedKey};
 use crate::solvers::nullspace::{self, Limits};
@@ -73,6 +73,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             id_style: IdStyle::ValueUnlessDefault,
         },
     ],
+    role: FamilyRole::Distribution,
     sweep: Some("p"),
     outputs: &[],
 };

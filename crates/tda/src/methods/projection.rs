@@ -33,8 +33,8 @@
 //! terms, so it is alternating projection and does not compute the projection its name says.
 
 use crate::method::{
-    resolve_params, Choice, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo, ParamError,
-    ParamInfo, ParamKind, ParamMap, ParamValue,
+    resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
+    ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::static_workspace::{feasible_within, FeasibilityPath};
 use crate::{Constraint, Nullspace, Problem, Reference, Solution, Status, TensionDistribution};
@@ -87,6 +87,7 @@ pub static DYKSTRA: FamilySpec = FamilySpec {
     title: "Dykstra projection",
     summary: "Dykstra's alternating projections between W f = w and the box, with correction terms: converges to argmin ||f - c||_2 over the admissible tensions (Hassan & Khajepour 2008)",
     params: &[REFERENCE, TOLERANCE, ITERATION_LIMIT],
+    role: FamilyRole::Distribution,
     sweep: None,
     outputs: &[],
 };
@@ -97,6 +98,7 @@ pub static ALTERNATING: FamilySpec = FamilySpec {
     title: "alternating projection",
     summary: "alternating projections between W f = w and the box without corrections: some admissible point, not the projection",
     params: &[REFERENCE, TOLERANCE, ITERATION_LIMIT],
+    role: FamilyRole::Distribution,
     sweep: None,
     outputs: &[OutputInfo {
         name: "distance_to_projection",

@@ -113,16 +113,27 @@ impl Planar {
 
     /// The limits `f ≥ f_min − slack` and, with `upper`, `f ≤ f_max + slack`, as rows on λ.
     pub fn limits(&self, upper: bool, slack: f64) -> PlanarLimits {
+        self.limits_about(&self.particular, upper, slack)
+    }
+
+    /// [`Planar::limits`] about another particular solution (that of another wrench: the
+    /// nullspace basis does not depend on the wrench).
+    pub fn limits_about(
+        &self,
+        particular: &[f64; CABLES],
+        upper: bool,
+        slack: f64,
+    ) -> PlanarLimits {
         let mut limits = PlanarLimits::default();
         for i in 0..CABLES {
             limits.push(
                 [-self.basis[i][0], -self.basis[i][1]],
-                self.particular[i] - self.f_min[i] + slack,
+                particular[i] - self.f_min[i] + slack,
             );
         }
         if upper {
             for i in 0..CABLES {
-                limits.push(self.basis[i], self.f_max[i] - self.particular[i] + slack);
+                limits.push(self.basis[i], self.f_max[i] - particular[i] + slack);
             }
         }
         limits
