@@ -1083,13 +1083,20 @@ fn slices(results: &Results, doc: &mut Doc) -> Result<(), ReportError> {
 fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<(), ReportError> {
     let m = &results.manifest;
     let step = slice.xs.get(1).map_or(0.0, |x1| x1 - slice.xs[0]);
-    doc.para(format!("Slice `{}` of robot `{}` at z = {} m, {} × {} poses ({:.0} mm step). Yellow: admissible with the method; light blue: inside W_S but not admissible; dark blue: outside W_S.", slice.name, slice.robot, slice.z, slice.xs.len(), slice.ys.len(), step * 1000.0));
+    doc.para(format!("Slice `{}` of robot `{}` at z = {} m, {} × {} poses ({:.0} mm step). Yellow: admissible with the method (for a workspace analysis: inside its workspace); light blue: inside W_S but not admissible; dark blue: outside W_S.", slice.name, slice.robot, slice.z, slice.xs.len(), slice.ys.len(), step * 1000.0));
     let rows: Vec<&SummaryRecord> = results
         .summary
         .iter()
         .filter(|r| r.robot == slice.robot && r.pose_set == slice.name && applies(r))
         .collect();
-    for family in families_of(m, &rows) {
+    // Every family with rows here, workspace analyses included: their panels show the poses
+    // inside their workspace against W_S the same way.
+    let families: Vec<&FamilyRecord> = m
+        .families
+        .iter()
+        .filter(|f| rows.iter().any(|r| r.family == f.name))
+        .collect();
+    for family in families {
         for (label, suffix, panels) in
             slice_groups(m, family, &slice.robot, &slice.name, &results.summary)
         {
