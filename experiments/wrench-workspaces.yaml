@@ -1,7 +1,8 @@
 # The wrench-feasible workspace of the paper's robot: where the platform holds its 40 kg payload
 # and also resists any external wrench of the box ±5 kg of force on each axis and ±1 kg·m of
 # moment about each axis (64 vertices, each an exact feasibility test), beside the static
-# workspace of the payload alone, on the paper's grid.
+# workspace of the payload alone, on the paper's grid; and the capacity margin of that box (how
+# far, in wrench units, it could move before leaving the available wrench set).
 version: 1
 name: wrench-workspaces
 description: Wrench-feasible workspace of the scaled CoGiRo for a box of disturbances, beside its static workspace.
@@ -27,5 +28,6 @@ wrench_set:
   half_widths: [5, 5, 5, 1, 1, 1]
 methods:
   - family: wrench-feasible
+  - family: capacity-margin
   - family: optimally-safe
 tolerance: 1.0e-6

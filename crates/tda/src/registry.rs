@@ -4,6 +4,7 @@ use crate::method::{MethodFamily, ParamError, ParamMap};
 use crate::methods::{
     analytic_centre::AnalyticCentreFamily,
     barycenter::BarycenterFamily,
+    capacity_margin::CapacityMarginFamily,
     closed_form::ClosedFormFamily,
     optimally_safe::OptimallySafeFamily,
     pnorm::PNormFamily,
@@ -22,6 +23,7 @@ pub const REGISTRY: &[&dyn MethodFamily] = &[
     &DykstraFamily,
     &AlternatingProjectionFamily,
     &WrenchFeasibleFamily,
+    &CapacityMarginFamily,
 ];
 
 /// The family called `name`.

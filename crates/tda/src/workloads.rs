@@ -60,14 +60,15 @@ pub type MethodParams = (&'static str, &'static [(&'static str, &'static str)]);
 
 /// The named workloads: (name, the method variant), plus `factorize`, `static-workspace` and
 /// `paper-pose` (all 44 p-norm variants of the paper at each pose, in the paper experiment's
-/// order, sharing sub-results as a run does) and `wrench-feasible-box` (the wrench-feasible
-/// test of a 64-vertex box of wrenches), which are not single methods. Only `paper-pose`
+/// order, sharing sub-results as a run does), `wrench-feasible-box` and `capacity-margin-box`
+/// (the two analyses of a 64-vertex box of wrenches), which are not single methods. Only `paper-pose`
 /// shares sub-results between methods.
 pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("factorize", None),
     ("static-workspace", None),
     ("paper-pose", None),
     ("wrench-feasible-box", None),
+    ("capacity-margin-box", None),
     (
         "projection-p2",
         Some((
@@ -219,9 +220,10 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
                 })
                 .sum()
         }
-        None if name == "wrench-feasible-box" => {
+        None if name == "wrench-feasible-box" || name == "capacity-margin-box" => {
             // The wrench-workspaces experiment's set: ±5 force and ±1 moment units, 64 vertices.
-            let method = build_method("wrench-feasible", &ParamMap::new()).ok()?;
+            let family = name.trim_end_matches("-box");
+            let method = build_method(family, &ParamMap::new()).ok()?;
             let half = [5.0, 5.0, 5.0, 1.0, 1.0, 1.0];
             problems
                 .iter()

@@ -108,3 +108,51 @@ fn with_a_box_of_wrenches_it_holds_every_wrench_inside_and_rejects_with_a_witnes
         "Clarabel undecided on {undecided}"
     );
 }
+
+#[test]
+fn the_capacity_margins_sign_is_the_wrench_feasible_verdict() {
+    // Two algorithms sharing nothing: facets of the available wrench set by hyperplane
+    // shifting, against one feasibility test per vertex in tension space. On robots of 7, 8,
+    // 10 and 12 cables, with the single required wrench and with a box of wrenches. Ties: the
+    // feasibility test relaxes the limits by the tolerance (1e-6), which moves the wrench set by
+    // at most Σ|w_i|·1e-6 ≲ 1e-5, so poses with |margin| < 1e-5 are not compared.
+    let margin = build_method("capacity-margin", &ParamMap::new()).unwrap();
+    let feasible = variant("auto");
+    let half = [2.0, 2.0, 2.0, 0.3, 0.3, 0.3];
+    let mut compared = [0usize; 2];
+    for (robot, problems) in suite(30) {
+        for problem in &problems {
+            let boxed: Vec<Vector6<f64>> = (0..64u32)
+                .map(|mask| {
+                    Vector6::from_fn(|i, _| {
+                        let sign = if mask & (1 << i) != 0 { 1.0 } else { -1.0 };
+                        problem.wrench[i] + sign * half[i]
+                    })
+                })
+                .collect();
+            for p in [
+                problem.clone(),
+                problem.clone().with_wrench_set(boxed).unwrap(),
+            ] {
+                let m = margin.solve(&p);
+                let s = m.outputs[0];
+                assert!(s.is_finite(), "{}", robot.name());
+                if s.abs() < 1e-5 {
+                    continue;
+                }
+                let f = feasible.solve(&p);
+                assert_eq!(
+                    s > 0.0,
+                    f.status == Status::Solved,
+                    "{}: margin {s}",
+                    robot.name()
+                );
+                compared[(s > 0.0) as usize] += 1;
+            }
+        }
+    }
+    assert!(
+        compared[0] > 20 && compared[1] > 20,
+        "{compared:?} outside / inside"
+    );
+}

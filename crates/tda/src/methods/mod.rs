@@ -2,6 +2,7 @@
 
 pub mod analytic_centre;
 pub mod barycenter;
+pub mod capacity_margin;
 pub mod closed_form;
 pub mod optimally_safe;
 pub mod pnorm;
