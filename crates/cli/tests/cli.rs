@@ -213,6 +213,8 @@ fn an_unwritable_output_folder_is_a_clear_error() {
         stderr.contains("cannot write") && stderr.contains("not-a-folder"),
         "{stderr}"
     );
+    // The operating system's reason, once.
+    assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
 }
 
 #[test]
@@ -582,4 +584,21 @@ fn a_report_replaces_the_previous_one_whole_and_keeps_other_files() {
         !names.iter().any(|n| n.starts_with(".report.tmp")),
         "{names:?}"
     );
+}
+
+#[test]
+fn a_report_into_an_unwritable_folder_names_the_path_and_the_reason_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("not-a-folder");
+    std::fs::write(&file, b"x").unwrap();
+    let out = file.join("report");
+    let (code, _, stderr) = cablebench(&[
+        "report",
+        "tests/fixtures/results/report-fixture",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert_eq!(stderr.matches("not-a-folder").count(), 1, "{stderr}");
+    assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
 }

@@ -182,13 +182,15 @@ pub fn generate_with(
 ) -> Result<ReportFiles, ReportError> {
     let results = load(results_dir, summary_only)?;
     // Held while the report is written: two reports into one folder cannot interleave.
-    let _lock = cablebench_results::lock_folder(out_dir).map_err(|e| ReportError::Write {
-        path: out_dir.to_path_buf(),
-        message: match e {
-            cablebench_results::LockError::Busy => {
-                "in use by another cablebench report; wait for it to finish".into()
-            }
-            cablebench_results::LockError::Io(path, e) => format!("{}: {e}", path.display()),
+    let _lock = cablebench_results::lock_folder(out_dir).map_err(|e| match e {
+        cablebench_results::LockError::Busy => ReportError::Write {
+            path: out_dir.to_path_buf(),
+            message: "in use by another cablebench report; wait for it to finish".into(),
+        },
+        // The path that failed, named once.
+        cablebench_results::LockError::Io(path, e) => ReportError::Write {
+            path,
+            message: e.to_string(),
         },
     })?;
     // Written into a temporary folder first: a report that fails half-way leaves the previous

@@ -30,12 +30,13 @@ pub enum RunnerError {
     #[error("{0} already holds results; pass --force to overwrite them")]
     Exists(PathBuf),
     /// A file or folder could not be written.
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}: {cause}")]
     Io {
         /// The path.
         path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (in the message, not as an error source, so that a printed error chain
+        /// shows it once).
+        cause: std::io::Error,
     },
     /// Building or writing a Parquet table failed.
     #[error("cannot write Parquet file {path}: {message}")]

@@ -57,7 +57,7 @@ pub const MAX_THREADS: usize = 1024;
 pub fn lock_folder(dir: &Path) -> Result<std::fs::File, RunnerError> {
     cablebench_results::lock_folder(dir).map_err(|e| match e {
         LockError::Busy => RunnerError::Busy(dir.to_path_buf()),
-        LockError::Io(path, source) => RunnerError::Io { path, source },
+        LockError::Io(path, cause) => RunnerError::Io { path, cause },
     })
 }
 
@@ -75,18 +75,18 @@ fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
     }
     // Probe writability before spending minutes solving.
     let probe = out.join(format!(".write-probe-{}", std::process::id()));
-    std::fs::write(&probe, b"").map_err(|source| RunnerError::Io {
+    std::fs::write(&probe, b"").map_err(|cause| RunnerError::Io {
         path: out.to_path_buf(),
-        source,
+        cause,
     })?;
     let _ = std::fs::remove_file(&probe);
     // The manifest marks a complete run: remove the old one first so an interrupted overwrite
     // never looks complete.
     let old_manifest = out.join("manifest.json");
     if old_manifest.exists() {
-        std::fs::remove_file(&old_manifest).map_err(|source| RunnerError::Io {
+        std::fs::remove_file(&old_manifest).map_err(|cause| RunnerError::Io {
             path: old_manifest.clone(),
-            source,
+            cause,
         })?;
     }
     Ok(())
@@ -273,9 +273,9 @@ fn write_atomic(
             message,
         });
     }
-    std::fs::rename(&tmp, path).map_err(|source| RunnerError::Io {
+    std::fs::rename(&tmp, path).map_err(|cause| RunnerError::Io {
         path: path.to_path_buf(),
-        source,
+        cause,
     })
 }
 
