@@ -602,3 +602,42 @@ fn a_report_into_an_unwritable_folder_names_the_path_and_the_reason_once() {
     assert_eq!(stderr.matches("not-a-folder").count(), 1, "{stderr}");
     assert_eq!(stderr.matches("os error").count(), 1, "{stderr}");
 }
+
+#[test]
+fn a_byte_order_mark_a_truncated_manifest_and_a_manifest_array_are_handled() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A UTF-8 byte-order mark before a valid experiment: read as the experiment.
+    let text = std::fs::read_to_string(repo().join("tests/fixtures/good/tiny.yaml"))
+        .unwrap()
+        .replace(
+            "../../../experiments/robots/",
+            &format!("{}/", repo().join("experiments/robots").display()),
+        );
+    let bom = tmp.path().join("bom.yaml");
+    std::fs::write(&bom, format!("\u{feff}{text}")).unwrap();
+    let (code, stdout, stderr) = cablebench(&["validate", bom.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    // A truncated manifest and one that is a JSON array: errors naming manifest.json, exit ≠ 0,
+    // and no report.
+    for (name, manifest) in [
+        ("truncated", "{\"experiment\": \"x\", \"host"),
+        ("array", "[1, 2]"),
+    ] {
+        let results = tmp.path().join(name);
+        std::fs::create_dir(&results).unwrap();
+        std::fs::write(results.join("manifest.json"), manifest).unwrap();
+        let out = tmp.path().join(format!("{name}-report"));
+        let (code, _, stderr) = cablebench(&[
+            "report",
+            results.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_ne!(code, 0, "{name}");
+        assert!(stderr.contains("manifest.json"), "{name}: {stderr}");
+        assert!(
+            !out.join("README.md").exists(),
+            "{name}: a report was written"
+        );
+    }
+}
