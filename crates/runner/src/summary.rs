@@ -232,8 +232,11 @@ impl SummaryBuilder {
                 col::MEAN_MU.into(),
                 rows.iter()
                     .map(|r| {
+                        // Null, never NaN, where there is no μ: the workspace test, no
+                        // admissible pose, or a workspace analysis (rows without tensions).
                         (!is_workspace(r.0) && r.3.admissible > 0)
                             .then(|| r.3.mu_sum / r.3.admissible as f64)
+                            .filter(|mu| mu.is_finite())
                     })
                     .collect::<Vec<_>>(),
             ),
