@@ -93,11 +93,10 @@ impl WrenchFeasible {
     fn fast(
         &self,
         problem: &Problem,
-        gram: &Matrix6<f64>,
+        chol: &nalgebra::Cholesky<f64, nalgebra::U6>,
         w: &nalgebra::Vector6<f64>,
     ) -> Option<(bool, u32)> {
         let ns = problem.nullspace()?;
-        let chol = gram.cholesky()?;
         // W⁺ w = Wᵀ (W Wᵀ)⁻¹ w: the particular solution of this wrench (the basis is shared).
         let particular = problem.w.tr_mul(&chol.solve(w));
         let tol = problem.tolerance;
@@ -139,12 +138,12 @@ impl TensionDistribution for WrenchFeasible {
 
     fn solve(&self, problem: &Problem) -> Solution {
         let n = problem.cable_count();
+        // One factorization of W Wᵀ per pose, shared by every vertex (not per vertex).
         let gram: Matrix6<f64> = &problem.w * problem.w.transpose();
+        let chol = (!self.general).then(|| gram.cholesky()).flatten();
         let mut work = 0u32;
         for (k, w) in problem.wrench_set().iter().enumerate() {
-            let fast = (!self.general)
-                .then(|| self.fast(problem, &gram, w))
-                .flatten();
+            let fast = chol.as_ref().and_then(|c| self.fast(problem, c, w));
             let (feasible, steps) = match fast {
                 Some(verdict) => verdict,
                 None => {
