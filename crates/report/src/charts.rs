@@ -1,5 +1,5 @@
-//! Charts drawn with plotters, each rendered twice from the same code: to an SVG string (inlined
-//! in the HTML, saved as `.svg`) and to a PNG file.
+//! Charts drawn with plotters to an SVG string (inlined in the HTML, saved as `.svg`); the PNG
+//! beside it is rasterized from that string by `raster`.
 
 use crate::data::SliceData;
 use plotters::coord::Shift;
@@ -11,18 +11,21 @@ type DrawResult = Result<(), Box<dyn Error>>;
 
 static FONT: Once = Once::new();
 
-/// Registers the embedded font once, so PNG text needs no system font.
+/// The embedded font: plotters measures text with it for layout, and resvg draws the PNG with it.
+pub(crate) const FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+/// Registers the embedded font once, so text is measured the same on every machine.
 pub(crate) fn register_font() {
     FONT.call_once(|| {
-        let bytes: &'static [u8] = include_bytes!("../assets/DejaVuSans.ttf");
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, bytes);
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT_BYTES);
     });
 }
 
-/// Renders a drawing expression (using the area named by `$root`) to an SVG string and to a
-/// PNG file, from the same code; evaluates to `Result<String, String>` (the SVG).
-macro_rules! render_both {
-    ($size:expr, $png:expr, |$root:ident| $body:expr) => {{
+/// Renders a drawing expression (using the area named by `$root`) to an SVG string; evaluates
+/// to `Result<String, String>`. The PNG is rasterized from this string (see `raster`), so the
+/// two files are one picture.
+macro_rules! render_svg {
+    ($size:expr, |$root:ident| $body:expr) => {{
         $crate::charts::register_font();
         let mut svg = String::new();
         let mut result: Result<(), String> = Ok(());
@@ -36,20 +39,10 @@ macro_rules! render_both {
                 result = Err(e.to_string());
             }
         }
-        if result.is_ok() {
-            let $root = plotters::prelude::IntoDrawingArea::into_drawing_area(
-                plotters::prelude::BitMapBackend::new($png, $size),
-            );
-            if let Err(e) = $body {
-                result = Err(e.to_string());
-            } else if let Err(e) = $root.present() {
-                result = Err(e.to_string());
-            }
-        }
         result.map(|_| svg)
     }};
 }
-pub(crate) use render_both;
+pub(crate) use render_svg;
 
 /// Colours of the families in bar charts (colour-blind friendly, Okabe–Ito).
 pub const PALETTE: [RGBColor; 8] = [
@@ -180,6 +173,8 @@ where
     let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 20))
         .margin(12)
+        // Room for the last decade's label, centred on the axis' right end.
+        .margin_right(36)
         .x_label_area_size(40)
         .y_label_area_size(230)
         .build_cartesian_2d((min..max).log_scale(), 0f64..n as f64)?;
@@ -262,29 +257,23 @@ where
         let Some(adm) = slice.admissible.get(method) else {
             continue;
         };
-        // Equal aspect: pad the plotting area to the box's proportions.
+        // Equal scale on both axes: measure the plotting area plotters leaves for this
+        // caption and these label areas, then pad it to the box's proportions.
         let (w, h) = area.dim_in_pixel();
-        let label = 34u32;
-        let plot_w = w.saturating_sub(label + 10) as f64;
-        let plot_h = h.saturating_sub(2 * label + 24) as f64;
+        let (plot_w, plot_h) = plotting_size((w, h), name)?;
+        let (plot_w, plot_h) = (plot_w as f64, plot_h as f64);
         let scale = (plot_w / (x1 - x0)).min(plot_h / (y1 - y0));
-        let pad_x = ((plot_w - scale * (x1 - x0)) / 2.0).max(0.0) as u32;
-        let pad_y = ((plot_h - scale * (y1 - y0)) / 2.0).max(0.0) as u32;
-        let mut chart = ChartBuilder::on(area)
-            .caption(name, ("sans-serif", 15))
-            .margin_left(pad_x + 4)
-            .margin_right(pad_x + 6)
-            .margin_top(pad_y)
-            .margin_bottom(pad_y)
-            .x_label_area_size(label)
-            .y_label_area_size(label)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
+        let pad_x = ((plot_w - scale * (x1 - x0)) / 2.0).max(0.0).round() as u32;
+        let pad_y = ((plot_h - scale * (y1 - y0)) / 2.0).max(0.0).round() as u32;
+        let mut chart =
+            slice_chart_builder(area, name, (pad_x, pad_y)).build_cartesian_2d(x0..x1, y0..y1)?;
         chart
             .configure_mesh()
             .disable_mesh()
             .x_labels(5)
             .y_labels(3)
             .label_style(("sans-serif", 11))
+            .y_label_offset(0)
             .x_desc("x (m)")
             .y_desc("y (m)")
             .draw()?;
@@ -331,6 +320,53 @@ where
         x += 24 + 9 * text.len() as i32 + 30;
     }
     Ok(())
+}
+
+/// The height in pixels that a slice panel `width` pixels wide needs to show the slice's box to
+/// scale (within [120, 420], so extreme boxes stay legible): the box's height at the width
+/// left beside the label area, plus the caption and the x labels.
+pub fn slice_panel_height(slice: &SliceData, width: u32) -> u32 {
+    let extent = |v: &[f64]| match v {
+        [] => 1.0,
+        [_] => 0.1,
+        [first, .., last] => (last - first) * v.len() as f64 / (v.len() - 1) as f64,
+    };
+    let aspect = extent(&slice.ys) / extent(&slice.xs);
+    let plot_w = width.saturating_sub(SLICE_LABEL_AREA + 14) as f64;
+    (plot_w * aspect + 80.0).clamp(120.0, 420.0).round() as u32
+}
+
+/// Label area of the slice panels' axes, in pixels: room for the tick labels and, clear of
+/// them, the axis title.
+const SLICE_LABEL_AREA: u32 = 44;
+
+/// The chart builder of one slice panel, with `pad` pixels added on each side horizontally
+/// and vertically.
+fn slice_chart_builder<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    pad: (u32, u32),
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .caption(caption, ("sans-serif", 15))
+        .margin_left(pad.0 + 4)
+        .margin_right(pad.0 + 10)
+        .margin_top(pad.1 + 4)
+        .margin_bottom(pad.1)
+        .x_label_area_size(SLICE_LABEL_AREA - 8)
+        .y_label_area_size(SLICE_LABEL_AREA);
+    builder
+}
+
+/// The size in pixels of the plotting area of an unpadded slice panel of `size`, measured by
+/// laying it out on a scratch SVG (plotters computes the caption's height from the font).
+fn plotting_size(size: (u32, u32), caption: &str) -> Result<(u32, u32), Box<dyn Error>> {
+    let mut scratch = String::new();
+    let area = SVGBackend::with_string(&mut scratch, size).into_drawing_area();
+    let chart =
+        slice_chart_builder(&area, caption, (0, 0)).build_cartesian_2d(0f64..1.0, 0f64..1.0)?;
+    Ok(chart.plotting_area().dim_in_pixel())
 }
 
 /// One labelled point of a scatter chart: label, x, y and its colour group (a family).
@@ -391,7 +427,9 @@ where
             .build_cartesian_2d((lo..hi).log_scale(), ylo..yhi)?;
         chart
             .configure_mesh()
+            .light_line_style(TRANSPARENT)
             .x_label_formatter(&|v| format_duration(*v))
+            .y_label_formatter(&|v| format!("{v:.0}"))
             .x_desc(axes.0)
             .y_desc(axes.1)
             .label_style(("sans-serif", 13))
@@ -412,6 +450,7 @@ where
             .build_cartesian_2d(lo..hi, ylo..yhi)?;
         chart
             .configure_mesh()
+            .light_line_style(TRANSPARENT)
             .x_desc(axes.0)
             .y_desc(axes.1)
             .label_style(("sans-serif", 13))
@@ -421,7 +460,15 @@ where
     Ok(())
 }
 
-/// The labelled points of each group in its colour, and a legend of the groups.
+/// Label font size of scatter points, and the width of one character at that size (DejaVu
+/// Sans averages about 0.56 em), used to keep labels from overlapping.
+const POINT_LABEL_SIZE: f64 = 11.0;
+const POINT_LABEL_CHAR: f64 = 0.56 * POINT_LABEL_SIZE;
+
+/// The points of each group in its colour, a legend of the groups, and the points' labels
+/// placed greedily where they overlap no earlier label or point and stay inside the plot; a
+/// label with no free place is left out, and points on top of one another share one label
+/// "first (+k)" (the report's tables list every method).
 fn draw_groups<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     points: &[&Point],
@@ -434,18 +481,77 @@ where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
-    let style = ("sans-serif", 11).into_font().color(&BLACK);
     for (g, name) in groups.iter().enumerate() {
         let color = PALETTE[g % PALETTE.len()];
         chart
-            .draw_series(points.iter().filter(|p| p.3 == g).map(|p| {
-                EmptyElement::at((p.1, p.2))
-                    + Circle::new((0, 0), 4, color.filled())
-                    + Text::new(p.0.clone(), (6, -4), style.clone())
-            }))?
+            .draw_series(
+                points
+                    .iter()
+                    .filter(|p| p.3 == g)
+                    .map(|p| Circle::new((p.1, p.2), 4, color.filled())),
+            )?
             .label(name.clone())
             .legend(move |(x, y)| Circle::new((x + 6, y), 4, color.filled()));
     }
+    let (x_range, y_range) = chart.plotting_area().get_pixel_range();
+    let pixel: Vec<(f64, f64)> = points
+        .iter()
+        .map(|p| {
+            let (x, y) = chart.backend_coord(&(p.1, p.2));
+            (x as f64, y as f64)
+        })
+        .collect();
+    type Box2 = (f64, f64, f64, f64);
+    let overlaps = |a: &Box2, b: &Box2| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+    // Every marker is an obstacle from the start; labels join as they are placed.
+    let mut taken: Vec<Box2> = pixel
+        .iter()
+        .map(|&(x, y)| (x - 4.0, y - 4.0, x + 4.0, y + 4.0))
+        .collect();
+    let style = ("sans-serif", POINT_LABEL_SIZE).into_font().color(&BLACK);
+    let mut labels = Vec::new();
+    for (i, (p, &(px, py))) in points.iter().zip(&pixel).enumerate() {
+        // Points drawn on top of one another get one label, "first (+k)", on the first.
+        let near = |q: &(f64, f64)| (q.0 - px).abs() <= 3.0 && (q.1 - py).abs() <= 3.0;
+        if pixel[..i].iter().any(near) {
+            continue;
+        }
+        let others = pixel[i + 1..].iter().filter(|q| near(q)).count();
+        let text = if others == 0 {
+            p.0.clone()
+        } else {
+            format!("{} (+{others})", p.0)
+        };
+        let w = POINT_LABEL_CHAR * text.chars().count() as f64;
+        let h = POINT_LABEL_SIZE + 2.0;
+        // Right, left, above, below, then the diagonals: top-left corners relative to the point.
+        let candidates = [
+            (7.0, -h / 2.0),
+            (-7.0 - w, -h / 2.0),
+            (-w / 2.0, -6.0 - h),
+            (-w / 2.0, 6.0),
+            (7.0, -4.0 - h),
+            (7.0, 4.0),
+            (-7.0 - w, -4.0 - h),
+            (-7.0 - w, 4.0),
+        ];
+        let free = candidates.iter().find_map(|&(dx, dy)| {
+            let b = (px + dx, py + dy, px + dx + w, py + dy + h);
+            let inside = b.0 >= x_range.start as f64
+                && b.2 <= x_range.end as f64
+                && b.1 >= y_range.start as f64
+                && b.3 <= y_range.end as f64;
+            (inside && !taken.iter().any(|t| overlaps(t, &b))).then_some((b, dx, dy))
+        });
+        if let Some((b, dx, dy)) = free {
+            taken.push(b);
+            labels.push(
+                EmptyElement::at((p.1, p.2))
+                    + Text::new(text, (dx as i32, dy as i32 + 1), style.clone()),
+            );
+        }
+    }
+    chart.draw_series(labels)?;
     chart
         .configure_series_labels()
         .position(legend)

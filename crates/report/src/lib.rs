@@ -9,6 +9,7 @@
 
 mod charts;
 mod data;
+mod raster;
 mod render;
 
 pub use data::{load, load_summary, Results, SliceData, SummaryRecord};

@@ -4,8 +4,9 @@
 //! parameters, role) and its families (title, parameters, sweep axis). No family is named
 //! here; paper-specific words come only from the experiment's `published:` block.
 
-use crate::charts::{self, render_both, Point};
+use crate::charts::{self, render_svg, Point};
 use crate::data::{load, Results, SliceData, SummaryRecord};
+use crate::raster;
 use crate::ReportError;
 use cablebench_results::{FamilyRecord, Manifest, MethodRecord, ParamRecord, Role};
 use std::collections::BTreeSet;
@@ -602,8 +603,7 @@ fn comparison(
     let mu_points = points(&|r| (r.admissible_percent, r.mean_mu));
     let stem = format!("compare-mu-{robot}");
     let title = format!("Admissible share against balance ({robot}, {set})");
-    let png = doc.png_path(&stem);
-    let svg = render_both!((1000, 620), &png, |root| {
+    let svg = render_svg!((1000, 620), |root| {
         charts::labelled_scatter(
             &root,
             &title,
@@ -617,13 +617,12 @@ fn comparison(
     doc.figure(
         &stem,
         svg,
-        format!("{title}: one point per method; right is more workspace, down is better balanced."),
+        format!("{title}: one point per method; right is more workspace, down is better balanced. Labels that would overlap are left out, and \"m (+k)\" marks k more methods at the same place; the table above lists them all."),
     )?;
     let time_points = points(&|r| (r.median_ns, r.admissible_percent));
     let stem = format!("compare-time-{robot}");
     let title = format!("Admissible share against time per solve ({robot}, {set})");
-    let png = doc.png_path(&stem);
-    let svg = render_both!((1000, 620), &png, |root| {
+    let svg = render_svg!((1000, 620), |root| {
         charts::labelled_scatter(
             &root,
             &title,
@@ -637,7 +636,7 @@ fn comparison(
     doc.figure(
         &stem,
         svg,
-        format!("{title}: one point per method; left is faster, up is more workspace."),
+        format!("{title}: one point per method; left is faster, up is more workspace (labels as in the previous figure)."),
     )
 }
 
@@ -776,8 +775,7 @@ fn sweep_tables(
     let title = format!("Admissible percentage of {set} along {axis} ({robot})");
     let reference =
         (!ws_pct.is_nan()).then(|| (format!("static workspace {} %", fmt(ws_pct)), ws_pct));
-    let png = doc.png_path(&stem);
-    let svg = render_both!((1000, 520), &png, |root| charts::grouped_bars(
+    let svg = render_svg!((1000, 520), |root| charts::grouped_bars(
         &root,
         &title,
         &groups,
@@ -912,8 +910,7 @@ fn timing(
     let stem = format!("timing-{robot}");
     let height = 90 + 18 * bars.len() as u32;
     let title = format!("Time per solve ({robot}, {set})");
-    let png = doc.png_path(&stem);
-    let svg = render_both!((1000, height), &png, |root| {
+    let svg = render_svg!((1000, height), |root| {
         charts::timing_bars(&root, &title, &bars)
     });
     doc.figure(
@@ -1120,8 +1117,8 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
                 )
             };
             let title = format!("{label} — z = {} m ({})", slice.z, slice.robot);
-            let png = doc.png_path(&stem);
-            let svg = render_both!((1200, 90 + 170 * grid_rows), &png, |root| {
+            let panel_height = charts::slice_panel_height(slice, 1200 / columns as u32);
+            let svg = render_svg!((1200, 76 + panel_height * grid_rows), |root| {
                 charts::slice_panels(&root, &title, slice, &panels, columns)
             });
             doc.figure(&stem, svg, title)?;
@@ -1130,7 +1127,8 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
     Ok(())
 }
 
-/// Saves a rendered chart as `<stem>.svg` (its PNG is already written) and adds it to the document.
+/// Typesets a rendered chart, saves it as `<stem>.svg` and, rasterized from that same SVG, as
+/// `<stem>.png`, and adds it to the document.
 fn add_figure(
     out_dir: &Path,
     stem: &str,
@@ -1139,12 +1137,22 @@ fn add_figure(
     blocks: &mut Vec<Block>,
     files: &mut Vec<String>,
 ) -> Result<(), ReportError> {
+    let svg = raster::typeset(&svg);
     let path = out_dir.join(format!("{stem}.svg"));
     std::fs::write(&path, &svg).map_err(|e| ReportError::Write {
         path: path.clone(),
         message: e.to_string(),
     })?;
     files.push(format!("{stem}.svg"));
+    let png_path = out_dir.join(format!("{stem}.png"));
+    let png = raster::png(&svg).map_err(|message| ReportError::Write {
+        path: png_path.clone(),
+        message,
+    })?;
+    std::fs::write(&png_path, png).map_err(|e| ReportError::Write {
+        path: png_path.clone(),
+        message: e.to_string(),
+    })?;
     files.push(format!("{stem}.png"));
     blocks.push(Block::Figure {
         caption,
