@@ -7,6 +7,7 @@ use cablebench_experiment::ExperimentError;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
@@ -130,6 +131,11 @@ fn report(results: &std::path::Path, out: Option<PathBuf>, summary_only: bool) -
         );
     }
     let out_dir = out.unwrap_or_else(|| PathBuf::from("reports").join(name));
+    // What the report stage does (the folder it writes is named when it is done).
+    eprintln!(
+        "report: reading {}, drawing its tables, charts and workspace slices",
+        results.display()
+    );
     let written = cablebench_report::generate_with(results, &out_dir, summary_only)?;
     println!(
         "report: {} files -> {}",
@@ -175,6 +181,43 @@ fn counts(results: &std::path::Path) -> Option<Counts> {
     )
 }
 
+/// Shortest estimated run that is announced: shorter runs start without a word.
+const ANNOUNCE_FROM: Duration = Duration::from_secs(3);
+
+/// Before a run: its cost from a short timed sample of its own poses, and the methods that
+/// take most of it, when the run is long enough for that to matter.
+fn announce_cost(plan: &cablebench_experiment::Plan, threads: usize) {
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
+    let estimate = cablebench_runner::estimate(plan, cablebench_runner::SAMPLE_POSES);
+    let total = estimate.total();
+    let wall = total.div_f64(threads as f64);
+    if wall < ANNOUNCE_FROM {
+        return;
+    }
+    eprintln!(
+        "estimate from {} timed poses: about {:.0} s of solving on {threads} thread(s)",
+        estimate.sampled_poses,
+        wall.as_secs_f64()
+    );
+    for m in estimate.slowest().into_iter().take(3) {
+        let share = m.time.as_secs_f64() / total.as_secs_f64().max(1e-12);
+        if share < 0.10 {
+            break;
+        }
+        eprintln!(
+            "  {} on {} poses: about {:.0} s, {:.0} % of this run",
+            m.method,
+            cablebench_runner::grouped(m.poses),
+            m.time.div_f64(threads as f64).as_secs_f64(),
+            100.0 * share
+        );
+    }
+}
+
 fn reproduce_paper(threads: usize) -> Result<()> {
     let repo = repository()?;
     let file = repo.join("experiments/paper.yaml");
@@ -189,6 +232,7 @@ fn reproduce_paper(threads: usize) -> Result<()> {
         batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
         cancel: interrupt_flag(),
     };
+    announce_cost(&plan, threads);
     let manifest = cablebench_runner::run(&plan, &options)?;
     println!(
         "{}: {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
@@ -389,6 +433,7 @@ fn dispatch(cli: Cli) -> Result<()> {
                 batch_poses: batch_poses as usize,
                 cancel: interrupt_flag(),
             };
+            announce_cost(&plan, threads);
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(
                 "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",

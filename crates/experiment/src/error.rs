@@ -57,6 +57,23 @@ impl ExperimentError {
         }
     }
 
+    /// As [`from_yaml`](Self::from_yaml), for an error about the whole document (serde gives
+    /// none a location): it is placed at the document's first line that is not a comment.
+    pub(crate) fn from_yaml_document(
+        file: impl Into<PathBuf>,
+        text: &str,
+        err: &serde_yaml::Error,
+    ) -> Self {
+        let mut e = Self::from_yaml(file, err);
+        if e.location.is_none() {
+            e.location = text
+                .lines()
+                .position(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+                .map(|i| (i + 1, 1));
+        }
+        e
+    }
+
     pub(crate) fn from_yaml(file: impl Into<PathBuf>, err: &serde_yaml::Error) -> Self {
         let location = err.location().map(|l| (l.line(), l.column()));
         // serde_yaml appends " at line X column Y"; we print the location in front instead.

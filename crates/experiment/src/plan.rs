@@ -474,7 +474,8 @@ fn robot(
                 let p = base.join(f);
                 let t = read(&p, path, Some(&(text.to_string(), f.clone())))?;
                 let parsed: RobotFile =
-                    serde_yaml::from_str(&t).map_err(|e| ExperimentError::from_yaml(&p, &e))?;
+                    crate::schema::read_robot(serde_yaml::Deserializer::from_str(&t))
+                        .map_err(|e| ExperimentError::from_yaml_document(&p, &t, &e))?;
                 (parsed, p, t)
             }
             (None, Some(inline)) => (inline.clone(), path.to_path_buf(), text.to_string()),

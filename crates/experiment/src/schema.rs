@@ -202,7 +202,9 @@ impl JsonSchema for Limits {
     }
 }
 
-/// A robot file (`experiments/robots/*.yaml`), or an inline robot.
+/// A robot file (`experiments/robots/*.yaml`), or an inline robot. Read through
+/// [`RobotFields`] ([`read_robot`]), so that a robot missing several required fields is told
+/// all of them at once.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RobotFile {
@@ -234,6 +236,95 @@ pub struct RobotFile {
     pub external_wrench: Option<[Finite; 6]>,
 }
 
+/// The fields of a robot as written, each optional, so that every missing required field is
+/// found before any is reported.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotFields {
+    version: Option<Version>,
+    name: Option<String>,
+    #[serde(default)]
+    description: String,
+    anchors: Option<Vec<[Finite; 3]>>,
+    attachments: Option<Vec<[Finite; 3]>>,
+    mass: Option<Finite>,
+    #[serde(default)]
+    center_of_mass: Option<[Finite; 3]>,
+    tension_min: Option<Limits>,
+    tension_max: Option<Limits>,
+    #[serde(default)]
+    gravity: Option<[Finite; 3]>,
+    #[serde(default)]
+    external_wrench: Option<[Finite; 6]>,
+}
+
+/// Reads a robot, naming every missing required field in one error.
+pub fn read_robot<'de, D: serde::Deserializer<'de>>(d: D) -> Result<RobotFile, D::Error> {
+    RobotFile::try_from(RobotFields::deserialize(d)?).map_err(serde::de::Error::custom)
+}
+
+fn inline_robot<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<RobotFile>, D::Error> {
+    read_robot(d).map(Some)
+}
+
+impl TryFrom<RobotFields> for RobotFile {
+    type Error = String;
+
+    fn try_from(f: RobotFields) -> Result<Self, String> {
+        let mut missing = Vec::new();
+        let mut need = |present: bool, name: &'static str| {
+            if !present {
+                missing.push(format!("`{name}`"));
+            }
+        };
+        need(f.version.is_some(), "version");
+        need(f.name.is_some(), "name");
+        need(f.anchors.is_some(), "anchors");
+        need(f.attachments.is_some(), "attachments");
+        need(f.mass.is_some(), "mass");
+        need(f.tension_min.is_some(), "tension_min");
+        need(f.tension_max.is_some(), "tension_max");
+        match (
+            f.version,
+            f.name,
+            f.anchors,
+            f.attachments,
+            f.mass,
+            f.tension_min,
+            f.tension_max,
+        ) {
+            (
+                Some(version),
+                Some(name),
+                Some(anchors),
+                Some(attachments),
+                Some(mass),
+                Some(tension_min),
+                Some(tension_max),
+            ) => Ok(RobotFile {
+                version,
+                name,
+                description: f.description,
+                anchors,
+                attachments,
+                mass,
+                center_of_mass: f.center_of_mass,
+                tension_min,
+                tension_max,
+                gravity: f.gravity,
+                external_wrench: f.external_wrench,
+            }),
+            _ => Err(format!(
+                "the robot is missing {} {} (a robot needs `version`, `name`, `anchors`, \
+                 `attachments`, `mass`, `tension_min` and `tension_max`; see the README's robot \
+                 file format)",
+                if missing.len() == 1 { "field" } else { "fields" },
+                missing.join(", ")
+            )),
+        }
+    }
+}
+
 /// A robot of an experiment: a file or an inline description, with optional overrides.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -244,7 +335,7 @@ pub struct RobotEntry {
     #[serde(default)]
     pub file: Option<String>,
     /// Inline robot description (instead of `file`).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "inline_robot")]
     pub inline: Option<RobotFile>,
     /// Overrides the robot's mass (payload).
     #[serde(default)]

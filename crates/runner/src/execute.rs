@@ -124,7 +124,7 @@ impl OutputLayout {
 }
 
 impl Rows {
-    fn with_capacity(rows: usize, cables: usize, outputs: usize) -> Rows {
+    pub(crate) fn with_capacity(rows: usize, cables: usize, outputs: usize) -> Rows {
         Rows {
             status: Vec::with_capacity(rows),
             admissible: Vec::with_capacity(rows),
@@ -178,7 +178,7 @@ impl Rows {
 
 /// Solves every method at `pose` and appends its rows to `out`; `solved` is scratch space
 /// reused across poses.
-fn solve_pose(
+pub(crate) fn solve_pose(
     plan: &Plan,
     layout: &OutputLayout,
     supported: &[bool],

@@ -3,6 +3,7 @@
 //! and writes `poses.parquet`, `summary.parquet` and `manifest.json` atomically.
 
 mod encode;
+mod estimate;
 mod execute;
 mod manifest;
 mod progress;
@@ -11,10 +12,12 @@ mod write;
 
 pub use cablebench_results::Manifest;
 pub use encode::poses_schema;
+pub use estimate::{estimate, Estimate, MethodCost, SAMPLE_POSES};
 pub use execute::{
     execute_batches, method_ids, Batch, OutputLayout, RowStatus, Rows, STATIC_WORKSPACE,
 };
 pub use summary::{LogHistogram, WORKSPACE_FAMILY};
+pub use progress::{grouped, PLAIN_INTERVAL};
 pub use write::{lock_folder, run, thread_pool, RunOptions, DEFAULT_BATCH_POSES, MAX_THREADS};
 
 use std::path::PathBuf;
