@@ -85,6 +85,22 @@ enum Command {
         #[arg(long)]
         scratch: Option<PathBuf>,
     },
+    /// Draw the performance history (`.ci/perf-history.tsv`, from `.ci/perf-history`): one
+    /// chart per workload over commits with its steps marked, and tables of the latest changes.
+    PerfReport {
+        /// History file.
+        #[arg(default_value = ".ci/perf-history.tsv")]
+        history: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "reports/performance")]
+        out: PathBuf,
+        /// Step threshold in percent (the gate's default).
+        #[arg(long, default_value_t = 3.0)]
+        threshold: f64,
+        /// Step threshold in percent of the Clarabel (`general-*`) workloads.
+        #[arg(long, default_value_t = 5.0)]
+        threshold_general: f64,
+    },
     /// List the registered method families and their parameters.
     ListMethods,
     /// List the solver settings an experiment's `settings:` block can change, with defaults.
@@ -454,6 +470,29 @@ fn dispatch(cli: Cli) -> Result<()> {
             summary_only,
         } => report(&results, out, summary_only),
         Command::ReproducePaper { threads } => reproduce_paper(threads),
+        Command::PerfReport {
+            history,
+            out,
+            threshold,
+            threshold_general,
+        } => {
+            for t in [threshold, threshold_general] {
+                if !(t.is_finite() && t > 0.0) {
+                    anyhow::bail!("a threshold must be a positive percentage, not {t}");
+                }
+            }
+            let thresholds = cablebench_report::Thresholds {
+                default: threshold,
+                general: threshold_general,
+            };
+            let written = cablebench_report::performance_report(&history, &out, thresholds)?;
+            println!(
+                "performance report: {} files -> {}",
+                written.files.len(),
+                written.dir.display()
+            );
+            Ok(())
+        }
         Command::Bench {
             file,
             threads,

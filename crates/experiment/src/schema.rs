@@ -318,7 +318,11 @@ impl TryFrom<RobotFields> for RobotFile {
                 "the robot is missing {} {} (a robot needs `version`, `name`, `anchors`, \
                  `attachments`, `mass`, `tension_min` and `tension_max`; see the README's robot \
                  file format)",
-                if missing.len() == 1 { "field" } else { "fields" },
+                if missing.len() == 1 {
+                    "field"
+                } else {
+                    "fields"
+                },
                 missing.join(", ")
             )),
         }

@@ -9,10 +9,12 @@
 
 mod charts;
 mod data;
+mod performance;
 mod raster;
 mod render;
 
 pub use data::{load, load_summary, Results, SliceData, SummaryRecord};
+pub use performance::{performance_report, read_history, Commit, History, Step, Thresholds};
 pub use render::{generate, generate_with, ReportFiles};
 
 use std::path::PathBuf;

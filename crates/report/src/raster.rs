@@ -56,10 +56,39 @@ fn attribute<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
     Some(&tag[start..start + len])
 }
 
-/// One text node's content with its notation set as subscripts.
+/// One SVG text node's content with its notation set as subscripts.
 fn subscripts(text: &str, size: f64) -> String {
     let drop = SUB_DROP * size;
     let small = SUB_SCALE * size;
+    set_notation(text, |base, sub| {
+        format!(
+            "{base}<tspan dy=\"{drop:.2}\" font-size=\"{small:.2}\">{sub}</tspan><tspan dy=\"-{drop:.2}\"></tspan>"
+        )
+    })
+}
+
+/// Text for HTML or GitHub Markdown with the notation set as `<sub>` subscripts, except inside
+/// backtick code spans (identifiers such as `f_mid`-named columns stay as written).
+pub(crate) fn html_subscripts(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for (i, part) in text.split('`').enumerate() {
+        if i > 0 {
+            out.push('`');
+        }
+        if i % 2 == 1 {
+            out.push_str(part);
+        } else {
+            out.push_str(&set_notation(part, |base, sub| {
+                format!("{base}<sub>{sub}</sub>")
+            }));
+        }
+    }
+    out
+}
+
+/// `text` with every standalone occurrence of the notation of [`SUBSCRIPTS`] replaced by
+/// `render(base, sub)`.
+fn set_notation(text: &str, render: impl Fn(&str, &str) -> String) -> String {
     let mut out = String::with_capacity(text.len());
     let mut i = 0;
     'scan: while i < text.len() {
@@ -85,10 +114,7 @@ fn subscripts(text: &str, size: f64) -> String {
                 && standalone_start
                 && standalone_end
             {
-                out.push_str(base);
-                out.push_str(&format!(
-                    "<tspan dy=\"{drop:.2}\" font-size=\"{small:.2}\">{sub}</tspan><tspan dy=\"-{drop:.2}\"></tspan>"
-                ));
+                out.push_str(&render(base, sub));
                 i += pattern_len;
                 continue 'scan;
             }
@@ -150,6 +176,14 @@ mod tests {
         assert!(out.contains("my_robot, f_mix"));
         assert!(out.ends_with("</text><rect/></svg>"));
         assert_eq!(typeset("<svg><rect/></svg>"), "<svg><rect/></svg>");
+    }
+
+    #[test]
+    fn html_notation_uses_sub_outside_code_spans() {
+        assert_eq!(
+            html_subscripts("inside W_S, relative to f_mid; `f_mid` and `pnorm-p2-none-mid`"),
+            "inside W<sub>S</sub>, relative to f<sub>mid</sub>; `f_mid` and `pnorm-p2-none-mid`"
+        );
     }
 
     #[test]

@@ -182,7 +182,23 @@ pub fn generate_with(
     summary_only: bool,
 ) -> Result<ReportFiles, ReportError> {
     let results = load(results_dir, summary_only)?;
-    // Held while the report is written: two reports into one folder cannot interleave.
+    let files = write_staged(out_dir, |staging| {
+        write_report(&results, staging, summary_only)
+    })?;
+    Ok(ReportFiles {
+        dir: out_dir.to_path_buf(),
+        files,
+    })
+}
+
+/// Writes a report into `out_dir` through a staging folder: `write` fills the staging folder
+/// and names its files, which then replace those of the previous report one rename each (the
+/// previous report's other files are removed). A report that fails half-way leaves the
+/// previous one as it was; the folder is locked meanwhile, so two reports cannot interleave.
+pub(crate) fn write_staged(
+    out_dir: &Path,
+    write: impl FnOnce(&Path) -> Result<Vec<String>, ReportError>,
+) -> Result<Vec<String>, ReportError> {
     let _lock = cablebench_results::lock_folder(out_dir).map_err(|e| match e {
         cablebench_results::LockError::Busy => ReportError::Write {
             path: out_dir.to_path_buf(),
@@ -194,16 +210,13 @@ pub fn generate_with(
             message: e.to_string(),
         },
     })?;
-    // Written into a temporary folder first: a report that fails half-way leaves the previous
-    // one as it was.
     let staging = out_dir.join(format!(".report.tmp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&staging);
     std::fs::create_dir(&staging).map_err(|e| ReportError::Write {
         path: staging.clone(),
         message: e.to_string(),
     })?;
-    let written = write_report(&results, &staging, summary_only);
-    let files = match written {
+    let files = match write(&staging) {
         Ok(files) => files,
         Err(e) => {
             let _ = std::fs::remove_dir_all(&staging);
@@ -213,10 +226,7 @@ pub fn generate_with(
     let published = publish(&staging, out_dir, &files);
     let _ = std::fs::remove_dir_all(&staging);
     published?;
-    Ok(ReportFiles {
-        dir: out_dir.to_path_buf(),
-        files,
-    })
+    Ok(files)
 }
 
 /// Whether `name` is a file a report writes (what [`publish`] may replace or remove).
@@ -1127,23 +1137,15 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
     Ok(())
 }
 
-/// Typesets a rendered chart, saves it as `<stem>.svg` and, rasterized from that same SVG, as
-/// `<stem>.png`, and adds it to the document.
-fn add_figure(
-    out_dir: &Path,
-    stem: &str,
-    svg: String,
-    caption: String,
-    blocks: &mut Vec<Block>,
-    files: &mut Vec<String>,
-) -> Result<(), ReportError> {
-    let svg = raster::typeset(&svg);
+/// Typesets a rendered chart and saves it as `<stem>.svg` and, rasterized from that same SVG,
+/// as `<stem>.png`; returns the typeset SVG.
+pub(crate) fn save_figure(out_dir: &Path, stem: &str, svg: &str) -> Result<String, ReportError> {
+    let svg = raster::typeset(svg);
     let path = out_dir.join(format!("{stem}.svg"));
     std::fs::write(&path, &svg).map_err(|e| ReportError::Write {
         path: path.clone(),
         message: e.to_string(),
     })?;
-    files.push(format!("{stem}.svg"));
     let png_path = out_dir.join(format!("{stem}.png"));
     let png = raster::png(&svg).map_err(|message| ReportError::Write {
         path: png_path.clone(),
@@ -1153,6 +1155,20 @@ fn add_figure(
         path: png_path.clone(),
         message: e.to_string(),
     })?;
+    Ok(svg)
+}
+
+/// Saves a rendered chart ([`save_figure`]) and adds it to the document.
+fn add_figure(
+    out_dir: &Path,
+    stem: &str,
+    svg: String,
+    caption: String,
+    blocks: &mut Vec<Block>,
+    files: &mut Vec<String>,
+) -> Result<(), ReportError> {
+    let svg = save_figure(out_dir, stem, &svg)?;
+    files.push(format!("{stem}.svg"));
     files.push(format!("{stem}.png"));
     blocks.push(Block::Figure {
         caption,
@@ -1164,29 +1180,33 @@ fn add_figure(
 }
 
 fn markdown(blocks: &[Block]) -> String {
+    // GitHub renders `<sub>`: the notation is set as subscripts outside code spans.
+    let sub = raster::html_subscripts;
     let mut out = String::new();
     for b in blocks {
         match b {
             Block::Heading(level, text) => {
-                let _ = writeln!(out, "{} {text}\n", "#".repeat(*level as usize));
+                let _ = writeln!(out, "{} {}\n", "#".repeat(*level as usize), sub(text));
             }
             Block::Para(text) => {
-                let _ = writeln!(out, "{text}\n");
+                let _ = writeln!(out, "{}\n", sub(text));
             }
             Block::Table { header, rows } => {
-                let _ = writeln!(out, "| {} |", header.join(" | "));
+                let cells = |r: &[String]| r.iter().map(|c| sub(c)).collect::<Vec<_>>().join(" | ");
+                let _ = writeln!(out, "| {} |", cells(header));
                 let _ = writeln!(
                     out,
                     "|{}|",
                     header.iter().map(|_| "---").collect::<Vec<_>>().join("|")
                 );
                 for r in rows {
-                    let _ = writeln!(out, "| {} |", r.join(" | "));
+                    let _ = writeln!(out, "| {} |", cells(r));
                 }
                 out.push('\n');
             }
             Block::Figure { caption, png, .. } => {
-                let _ = writeln!(out, "![{caption}]({png})\n\n*{caption}*\n");
+                // Alt text is plain: the notation stays as written there.
+                let _ = writeln!(out, "![{caption}]({png})\n\n*{}*\n", sub(caption));
             }
         }
     }
@@ -1199,14 +1219,15 @@ fn escape(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
-/// Inline code spans in backticks become `<code>`.
+/// Inline code spans in backticks become `<code>`; outside them the notation is set as
+/// subscripts.
 fn inline(s: &str) -> String {
     let mut out = String::new();
     for (i, part) in escape(s).split('`').enumerate() {
         if i % 2 == 1 {
             let _ = write!(out, "<code>{part}</code>");
         } else {
-            out.push_str(part);
+            out.push_str(&raster::html_subscripts(part));
         }
     }
     out

@@ -123,7 +123,7 @@ fn a_family_defined_in_a_test_appears_in_every_table_and_chart() {
         readme.contains("### shifted projection (`shifted-projection`)"),
         "{readme}"
     );
-    assert!(readme.contains("the solution nearest weight * f_mid"));
+    assert!(readme.contains("the solution nearest weight * f<sub>mid</sub>"));
     // Every variant in the comparison table, its family table and the timing table.
     for id in ids {
         assert!(
@@ -143,16 +143,26 @@ fn a_family_defined_in_a_test_appears_in_every_table_and_chart() {
     let sweep =
         std::fs::read_to_string(report.join("sweep-shifted-projection-cogiro.svg")).unwrap();
     assert!(sweep.contains("weight"));
-    // Both comparison charts plot a labelled point per variant, coloured as its family.
+    // Both comparison charts plot a point per variant, coloured as its family's legend entry.
+    // (Labels are placed only where they overlap nothing, and points on top of one another
+    // share one label — weight 1 is exactly the minimum 2-norm about f_mid — so the points,
+    // not the labels, are counted.)
     for chart in ["compare-mu-cogiro.svg", "compare-time-cogiro.svg"] {
         let svg = std::fs::read_to_string(report.join(chart)).unwrap();
-        for id in ids {
-            assert!(svg.contains(id), "{chart}: {id} missing");
-        }
-        assert!(
-            svg.contains("shifted projection"),
-            "{chart}: no legend entry"
-        );
+        let legend = svg
+            .find("shifted projection\n</text>")
+            .unwrap_or_else(|| panic!("{chart}: no legend entry"));
+        let marker = &svg[svg[..legend].rfind("<circle").unwrap()..legend];
+        let fill = &marker[marker.find("fill=\"").unwrap() + 6..];
+        let fill = &fill[..fill.find('"').unwrap()];
+        let points = svg
+            .matches("<circle")
+            .zip(svg.split("<circle").skip(1))
+            .filter(|(_, c)| c.contains(&format!("r=\"4\" opacity=\"1\" fill=\"{fill}\"")))
+            .count();
+        // Three points and the legend's marker.
+        assert_eq!(points, ids.len() + 1, "{chart}: points coloured {fill}");
+        assert!(svg.contains(ids[0]), "{chart}: {} unlabelled", ids[0]);
     }
     // Its workspace slices.
     assert!(written

@@ -16,8 +16,8 @@ pub use estimate::{estimate, Estimate, MethodCost, SAMPLE_POSES};
 pub use execute::{
     execute_batches, method_ids, Batch, OutputLayout, RowStatus, Rows, STATIC_WORKSPACE,
 };
-pub use summary::{LogHistogram, WORKSPACE_FAMILY};
 pub use progress::{grouped, PLAIN_INTERVAL};
+pub use summary::{LogHistogram, WORKSPACE_FAMILY};
 pub use write::{lock_folder, run, thread_pool, RunOptions, DEFAULT_BATCH_POSES, MAX_THREADS};
 
 use std::path::PathBuf;

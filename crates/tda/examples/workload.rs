@@ -1,5 +1,7 @@
 //! One fixed workload per method family, for instruction counting under valgrind (the CI
 //! performance gate, `.ci/perf-gate`). `workload NAME` runs it once; `workload --list` names them.
+//! `CABLEBENCH_WORKLOAD_REPEAT=k` runs it k times: a deliberate slowdown, with which the gate's
+//! self-test (`.ci/perf-gate-selftest`) checks that the gate fails.
 
 use cablebench_tda::workloads::{is_general, paper_poses, paper_problems, run, WORKLOADS};
 
@@ -18,6 +20,13 @@ fn main() -> std::process::ExitCode {
         paper_poses(12, 6, 5)
     };
     let problems = paper_problems(&poses);
+    let repeat: usize = std::env::var("CABLEBENCH_WORKLOAD_REPEAT")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1);
+    for _ in 1..repeat {
+        let _ = run(&name, &poses, &problems);
+    }
     match run(&name, &poses, &problems) {
         Some(checksum) => {
             println!("{name}: {} poses, checksum {checksum}", poses.len());
