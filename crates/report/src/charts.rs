@@ -316,8 +316,9 @@ where
     let mut x = 20i32;
     for (color, text) in items {
         legend.draw(&Rectangle::new([(x, 8), (x + 18, 26)], color.filled()))?;
-        legend.draw(&Text::new(text, (x + 24, 10), ("sans-serif", 14)))?;
-        x += 24 + 9 * text.len() as i32 + 30;
+        legend.draw(&Text::new(text, (x + 24, 10), ("sans-serif", 13)))?;
+        // DejaVu Sans averages about 0.55 em a character: 7.2 px at 13 px.
+        x += 24 + (7.2 * text.chars().count() as f64) as i32 + 30;
     }
     Ok(())
 }

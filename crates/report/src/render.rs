@@ -1116,7 +1116,10 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
             if panels.is_empty() {
                 continue;
             }
-            let columns = 4;
+            // Up to four panels a row, each at least 300 px wide; the figure is at least 900 px
+            // wide so the legend fits.
+            let columns = panels.len().clamp(1, 4);
+            let width = (300 * columns as u32).max(900);
             let grid_rows = panels.len().div_ceil(columns) as u32;
             let stem = if suffix.is_empty() {
                 format!("slice-{}-{}-{}", slice.robot, slice.name, family.name)
@@ -1127,8 +1130,8 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
                 )
             };
             let title = format!("{label} — z = {} m ({})", slice.z, slice.robot);
-            let panel_height = charts::slice_panel_height(slice, 1200 / columns as u32);
-            let svg = render_svg!((1200, 76 + panel_height * grid_rows), |root| {
+            let panel_height = charts::slice_panel_height(slice, width / columns as u32);
+            let svg = render_svg!((width, 76 + panel_height * grid_rows), |root| {
                 charts::slice_panels(&root, &title, slice, &panels, columns)
             });
             doc.figure(&stem, svg, title)?;
