@@ -2,13 +2,18 @@
 # and also resists any external wrench of the box ±5 kg of force on each axis and ±1 kg·m of
 # moment about each axis (64 vertices, each an exact feasibility test), beside the static
 # workspace of the payload alone, on the paper's grid; and the capacity margin of that box (how
-# far, in wrench units, it could move before leaving the available wrench set).
+# far, in wrench units, it could move before leaving the available wrench set). Beside it, the
+# wrench-closure workspace (where positive tensions balance any wrench): empty for the suspended
+# paper robot, as it must be, and measured on a fully constrained 8-cable frame around the same
+# box (robots/crossed-8.yaml, a test design).
 version: 1
 name: wrench-workspaces
-description: Wrench-feasible workspace of the scaled CoGiRo for a box of disturbances, beside its static workspace.
+description: Wrench-feasible workspace of the scaled CoGiRo for a box of disturbances, beside its static workspace; wrench-closure workspaces of it and of a fully constrained frame.
 robots:
   - id: cogiro-scaled
     file: robots/cogiro-scaled.yaml
+  - id: crossed-8
+    file: robots/crossed-8.yaml
 pose_sets:
   - name: grid
     kind: box
@@ -29,5 +34,6 @@ wrench_set:
 methods:
   - family: wrench-feasible
   - family: capacity-margin
+  - family: wrench-closure
   - family: optimally-safe
 tolerance: 1.0e-6

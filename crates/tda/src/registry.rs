@@ -9,6 +9,7 @@ use crate::methods::{
     optimally_safe::OptimallySafeFamily,
     pnorm::PNormFamily,
     projection::{AlternatingProjectionFamily, DykstraFamily},
+    wrench_closure::WrenchClosureFamily,
     wrench_feasible::WrenchFeasibleFamily,
 };
 use crate::TensionDistribution;
@@ -24,6 +25,7 @@ pub const REGISTRY: &[&dyn MethodFamily] = &[
     &AlternatingProjectionFamily,
     &WrenchFeasibleFamily,
     &CapacityMarginFamily,
+    &WrenchClosureFamily,
 ];
 
 /// The family called `name`.

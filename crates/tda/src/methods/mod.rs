@@ -7,4 +7,5 @@ pub mod closed_form;
 pub mod optimally_safe;
 pub mod pnorm;
 pub mod projection;
+pub mod wrench_closure;
 pub mod wrench_feasible;
