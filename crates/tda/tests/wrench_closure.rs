@@ -6,6 +6,8 @@
 //! - for 8 cables (a 2-D kernel) the margin is a brute-force scan of the kernel's directions:
 //!   for a direction f = N (cos θ, sin θ) with min f > 0 the best scale gives
 //!   s = min f / (min f + max f), so s* is the maximum of that over θ;
+//! - the tension factor (Pham et al. 2009) is, by its definition, the maximum of min h / max h
+//!   over the same scan;
 //! - the exact simplex and the Clarabel LP agree on the margin.
 
 mod common;
@@ -41,21 +43,22 @@ fn balanced(n: usize, rng: &mut Rng) -> DMatrix<f64> {
     w
 }
 
-/// s* by a scan of the kernel's directions, for a 2-D kernel (8 cables).
-fn scanned_margin(problem: &Problem) -> f64 {
+/// s* and the tension factor by a scan of the kernel's directions, for a 2-D kernel (8 cables).
+fn scanned_margin(problem: &Problem) -> (f64, f64) {
     let ns = problem.nullspace().expect("rank 6");
     assert_eq!(ns.basis.ncols(), 2);
     let steps = 400_000;
-    let mut best = 0.0f64;
+    let (mut best, mut factor) = (0.0f64, 0.0f64);
     for k in 0..steps {
         let theta = 2.0 * std::f64::consts::PI * k as f64 / steps as f64;
         let f = &ns.basis * nalgebra::DVector::from_vec(vec![theta.cos(), theta.sin()]);
         let (lo, hi) = (f.min(), f.max());
         if lo > 0.0 {
             best = best.max(lo / (lo + hi));
+            factor = factor.max(lo / hi);
         }
     }
-    best
+    (best, factor)
 }
 
 #[test]
@@ -114,7 +117,7 @@ fn for_eight_cables_the_margin_is_the_scan_of_the_kernel_directions() {
         // Random 6 × 8 matrices: some have a positive kernel vector, some do not.
         let w = DMatrix::from_fn(6, 8, |_, _| rng.uniform(-1.0, 1.0));
         let problem = bare(w);
-        let scan = scanned_margin(&problem);
+        let (scan, scan_factor) = scanned_margin(&problem);
         let a = auto.solve(&problem);
         let g = general.solve(&problem);
         // The scan approaches s* from below; 4e5 directions resolve it to about 1e-6 here.
@@ -133,6 +136,12 @@ fn for_eight_cables_the_margin_is_the_scan_of_the_kernel_directions() {
             "general {} auto {}",
             g.outputs[0],
             a.outputs[0]
+        );
+        // The tension factor by its own definition, min h / max h over the scanned directions.
+        assert!(
+            (a.outputs[1] - scan_factor).abs() < 1e-4,
+            "tension factor {} scan {scan_factor}",
+            a.outputs[1]
         );
         if scan > 1e-6 {
             assert_eq!(a.status, Status::Solved);

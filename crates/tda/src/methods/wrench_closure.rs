@@ -15,15 +15,23 @@
 //! (the optimally-safe LP with w = 0, f_min = 0, f_max = 1, α = 1): the pose is in the
 //! workspace iff s* > 0, beyond the LP's feasibility tolerance. s* ∈ [0, ½] is the per-pose output
 //! `closure_margin`, a dimensionless measure of how far the kernel's positive cone is from
-//! losing a cable (½ exactly when the uniform tensions `1/2` balance each other). Tension
+//! losing a cable (½ exactly when the uniform tensions `1/2` balance each other).
+//!
+//! The same LP gives the tension factor of Pham, Yeo, Yang, Kurbanhusen & Chen, "Workspace
+//! analysis of fully restrained cable-driven manipulators", *Robotics and Autonomous Systems*
+//! 57(9), 2009: `TF = max over h > 0 in ker W of min_i h_i / max_i h_i`. For a kernel direction
+//! h the best scale in the LP gives s = min h / (min h + max h) = 1 / (1 + max h / min h), an
+//! increasing function of min h / max h, so the same h is optimal for both and
+//! `TF = s* / (1 − s*)` (in [0, 1]; 0 outside the workspace), the output `tension_factor`. Tension
 //! limits, the payload and the wrench set play no part: the criterion is geometric. A workspace
 //! analysis: `solved` inside, `infeasible` outside, `rank-deficient` where W has rank < 6.
 //!
 //! Claims, each tested against an independent computation (`tests/wrench_closure.rs`): a
 //! suspended robot (every cable pulls the platform up) has an empty wrench-closure workspace,
 //! since no positive combination of upward forces is zero; a robot symmetric about its centre
-//! pose reaches the maximum s* = ½ there (uniform tensions balance); and the exact simplex and
-//! the Clarabel LP (`solver: general`) agree on s* pose by pose.
+//! pose reaches the maximum s* = ½ there (uniform tensions balance); the exact simplex and
+//! the Clarabel LP (`solver: general`) agree on s* pose by pose; and for 8 cables both s* and
+//! the tension factor equal a brute-force scan of the kernel's directions.
 
 use crate::method::{
     resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
@@ -59,11 +67,18 @@ pub static SPEC: FamilySpec = FamilySpec {
     }],
     role: FamilyRole::Workspace,
     sweep: None,
-    outputs: &[OutputInfo {
-        name: "closure_margin",
-        unit: "1",
-        summary: "s* = max s with s <= f <= 1 - s for some f in the kernel of W: in [0, 1/2], positive inside the wrench-closure workspace; null where W has rank < 6",
-    }],
+    outputs: &[
+        OutputInfo {
+            name: "closure_margin",
+            unit: "1",
+            summary: "s* = max s with s <= f <= 1 - s for some f in the kernel of W: in [0, 1/2], positive inside the wrench-closure workspace; null where W has rank < 6",
+        },
+        OutputInfo {
+            name: "tension_factor",
+            unit: "1",
+            summary: "max over h > 0 in the kernel of W of min h / max h (Pham et al. 2009), = s* / (1 - s*): in [0, 1], 0 outside the wrench-closure workspace; null where W has rank < 6",
+        },
+    ],
 };
 
 impl MethodFamily for WrenchClosureFamily {
@@ -163,7 +178,7 @@ impl TensionDistribution for WrenchClosure {
         let n = problem.cable_count();
         let Some((margin, iterations)) = self.margin(problem) else {
             let mut s = Solution::failed(n, Status::RankDeficient, 0);
-            s.outputs = vec![f64::NAN];
+            s.outputs = vec![f64::NAN, f64::NAN];
             return s;
         };
         // Margins within the LP's own feasibility tolerance cannot be told from zero.
@@ -173,8 +188,11 @@ impl TensionDistribution for WrenchClosure {
         } else {
             Status::Infeasible
         };
+        // s* ≥ 0 always (f = 0, s = 0 is feasible): a negative value is rounding.
+        let margin = margin.max(0.0);
+        let tension_factor = if inside { margin / (1.0 - margin) } else { 0.0 };
         let mut s = Solution::failed(n, status, iterations);
-        s.outputs = vec![margin.max(0.0)];
+        s.outputs = vec![margin, tension_factor];
         s
     }
 
