@@ -34,6 +34,14 @@ perf-gate:
 perf-baseline:
     bash .ci/perf-gate --update
 
+# Measure the gate's instruction counts at the commits not yet in .ci/perf-history.tsv.
+perf-history:
+    bash .ci/perf-history
+
+# Draw the instruction-count history (reports/performance/).
+perf-report:
+    cargo run --release -p cablebench -- perf-report
+
 # Whole-experiment throughput (poses/s and solves/s), no files written.
 bench-run FILE="experiments/paper.yaml":
     cargo run --release -p cablebench -- bench {{FILE}} --repeat 3

@@ -191,6 +191,10 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
         Some(("optimally-safe", &[("alpha", "1"), ("solver", "general")])),
     ),
     ("analytic-centre", Some(("analytic-centre", &[]))),
+    (
+        "wrench-closure",
+        Some(("wrench-closure", &[("solver", "auto")])),
+    ),
     ("dykstra", Some(("dykstra", &[("reference", "mid")]))),
     (
         "alternating-projection",
