@@ -641,3 +641,67 @@ fn a_byte_order_mark_a_truncated_manifest_and_a_manifest_array_are_handled() {
         );
     }
 }
+
+#[test]
+fn perf_report_draws_each_workload_and_tabulates_its_steps() {
+    let tmp = tempfile::tempdir().unwrap();
+    let history = tmp.path().join("history.tsv");
+    // Three commits; `fast` steps down 10 % at the second, `slow` creeps +2 % then +4 %.
+    std::fs::write(
+        &history,
+        "commit\tdate\tsubject\tworkload\tinstructions\n\
+         aaaaaaaaaaaa1\t2026-01-01T00:00:00Z\tfirst\tfast\t1000000\n\
+         aaaaaaaaaaaa1\t2026-01-01T00:00:00Z\tfirst\tslow\t1000000\n\
+         bbbbbbbbbbbb2\t2026-01-02T00:00:00Z\tsecond\tfast\t900000\n\
+         bbbbbbbbbbbb2\t2026-01-02T00:00:00Z\tsecond\tslow\t1020000\n\
+         cccccccccccc3\t2026-01-03T00:00:00Z\tthird | pipe\tfast\t900000\n\
+         cccccccccccc3\t2026-01-03T00:00:00Z\tthird | pipe\tslow\t1060800\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("performance");
+    let (code, stdout, stderr) = cablebench(&[
+        "perf-report",
+        history.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("5 files"), "{stdout}");
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    // The 10 % drop and the +4 % step are steps; the +2 % change is not.
+    assert!(
+        readme.contains("| `bbbbbbbbbb` | 2026-01-02 | second | `fast` | -10.00 % |"),
+        "{readme}"
+    );
+    assert!(
+        readme.contains("| `cccccccccc` | 2026-01-03 | third \\| pipe | `slow` | +4.00 % |"),
+        "{readme}"
+    );
+    assert!(!readme.contains("+2.00 % |\n"), "{readme}");
+    // Latest change and change since the first measurement.
+    assert!(readme.contains("| `slow` | 1.00 M (`aaaaaaaaaa`) | 1.02 M | 1.06 M (`cccccccccc`) | +4.00 % | +6.08 % |"), "{readme}");
+    for w in ["fast", "slow"] {
+        let svg = std::fs::read_to_string(out.join(format!("workload-{w}.svg"))).unwrap();
+        assert!(svg.contains("bbbbbbb") || w == "slow", "{w}: no step label");
+        assert!(out.join(format!("workload-{w}.png")).is_file());
+    }
+    // A malformed history: an error naming the file and the line, nothing written.
+    std::fs::write(
+        &history,
+        "commit\tdate\tsubject\tworkload\tinstructions\nx\ty\tz\tw\tmany\n",
+    )
+    .unwrap();
+    let bad = tmp.path().join("bad");
+    let (code, _, stderr) = cablebench(&[
+        "perf-report",
+        history.to_str().unwrap(),
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        stderr.contains("history.tsv") && stderr.contains("line 2"),
+        "{stderr}"
+    );
+    assert!(!bad.join("README.md").exists());
+}

@@ -311,6 +311,8 @@ where
     // From zero, so the height of a step reads as its share of the count.
     let top = (hi * 1.15).max(lo + 1e-9);
     let n = h.commits.len().max(2) as f64;
+    // Two decimals more than the top's order of magnitude: 0.20 for a 0.2 M count, 48 for 48 M.
+    let digits = (1.0 - top.log10().floor()).clamp(0.0, 4.0) as usize;
     let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 18))
         .margin(12)
@@ -330,7 +332,7 @@ where
                 String::new()
             }
         })
-        .y_label_formatter(&|v| format!("{v:.1}"))
+        .y_label_formatter(&|v| format!("{v:.digits$}"))
         .x_desc("commit (oldest left)")
         .y_desc("million instructions")
         .label_style(("sans-serif", 12))
@@ -341,7 +343,7 @@ where
             .iter()
             .map(|&p| Circle::new(p, 3, PALETTE[0].filled())),
     )?;
-    for s in steps {
+    for (k, s) in steps.iter().enumerate() {
         let Some(&(_, count)) = series.iter().find(|p| p.0 == s.to) else {
             continue;
         };
@@ -360,7 +362,8 @@ where
                         short(&h.commits[s.to].hash)[..7].to_owned(),
                         s.percent
                     ),
-                    (-30, -20),
+                    // Consecutive labels alternate between two heights, so near steps stay legible.
+                    (-30, if k % 2 == 0 { -20 } else { -34 }),
                     ("sans-serif", 11).into_font().color(&color),
                 ),
         ))?;
