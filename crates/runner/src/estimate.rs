@@ -40,7 +40,7 @@ impl Estimate {
     /// Methods sorted by decreasing estimated time.
     pub fn slowest(&self) -> Vec<&MethodCost> {
         let mut v: Vec<&MethodCost> = self.methods.iter().collect();
-        v.sort_by(|a, b| b.time.cmp(&a.time));
+        v.sort_by_key(|m| std::cmp::Reverse(m.time));
         v
     }
 }
