@@ -337,6 +337,289 @@ pub fn slice_panel_height(slice: &SliceData, width: u32) -> u32 {
     (plot_w * aspect + 80.0).clamp(120.0, 420.0).round() as u32
 }
 
+/// Colour levels on each side of a value map: few enough that runs of equal colour merge into
+/// one rectangle (a small SVG), many enough that the map reads as continuous.
+const MAP_LEVELS: f64 = 24.0;
+
+/// Cells of a value map with no value (the method did not apply, or W lost rank).
+const NO_VALUE: RGBColor = RGBColor(215, 215, 215);
+
+/// The colour scale of a value map: diverging about zero (blue below, red above, white at 0)
+/// when values of both signs occur, else sequential (viridis) from 0 to the largest value.
+#[derive(Debug, Clone, Copy)]
+pub struct ColourScale {
+    /// Lower end of the scale.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+    /// Diverging about zero.
+    pub diverging: bool,
+}
+
+impl ColourScale {
+    /// The scale of these values (NaN ignored).
+    pub fn of<'a>(values: impl Iterator<Item = &'a f64>) -> ColourScale {
+        let (lo, hi) = values
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
+                (a.0.min(v), a.1.max(v))
+            });
+        if !lo.is_finite() {
+            return ColourScale {
+                lo: 0.0,
+                hi: 1.0,
+                diverging: false,
+            };
+        }
+        if lo < 0.0 && hi > 0.0 {
+            let r = lo.abs().max(hi);
+            ColourScale {
+                lo: -r,
+                hi: r,
+                diverging: true,
+            }
+        } else if hi <= 0.0 {
+            ColourScale {
+                lo: lo.min(-1e-300),
+                hi: 0.0,
+                diverging: false,
+            }
+        } else {
+            ColourScale {
+                lo: 0.0,
+                hi: hi.max(1e-300),
+                diverging: false,
+            }
+        }
+    }
+
+    /// The quantized colour of `v`.
+    pub fn colour(&self, v: f64) -> RGBColor {
+        if !v.is_finite() {
+            return NO_VALUE;
+        }
+        let lerp = |a: (u8, u8, u8), b: (u8, u8, u8), t: f64| {
+            let f = |x: u8, y: u8| (x as f64 + (y as f64 - x as f64) * t).round() as u8;
+            RGBColor(f(a.0, b.0), f(a.1, b.1), f(a.2, b.2))
+        };
+        let ramp = |stops: &[(u8, u8, u8)], t: f64| {
+            let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
+            let k = (t.floor() as usize).min(stops.len() - 2);
+            lerp(stops[k], stops[k + 1], t - k as f64)
+        };
+        if self.diverging {
+            // RdBu (ColorBrewer), blue for negative values.
+            let t = ((v / self.hi) * MAP_LEVELS).round() / MAP_LEVELS;
+            let (neg, pos) = (
+                [(247, 247, 247), (146, 197, 222), (33, 102, 172)],
+                [(247, 247, 247), (244, 165, 130), (178, 24, 43)],
+            );
+            if t < 0.0 {
+                ramp(&neg, -t)
+            } else {
+                ramp(&pos, t)
+            }
+        } else {
+            let t = ((v - self.lo) / (self.hi - self.lo) * MAP_LEVELS).round() / MAP_LEVELS;
+            ramp(
+                &[
+                    (68, 1, 84),
+                    (59, 82, 139),
+                    (33, 145, 140),
+                    (94, 201, 98),
+                    (253, 231, 37),
+                ],
+                t,
+            )
+        }
+    }
+}
+
+/// Small multiples of one per-pose output on a workspace slice, one panel per (title, method
+/// id), on one colour scale with its colour bar; on a diverging scale the zero contour (the
+/// workspace's boundary) is drawn in black. Equal scale on both axes, as the class slices.
+pub fn slice_value_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    slice: &SliceData,
+    output: &str,
+    panels: &[(String, String)],
+    columns: usize,
+    bar_label: &str,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (title_area, body) = root.split_vertically(40);
+    title_area.titled(title, ("sans-serif", 20))?;
+    let (w_px, _) = body.dim_in_pixel();
+    let (body, bar) = body.split_horizontally(w_px.saturating_sub(110));
+    let rows = panels.len().div_ceil(columns.max(1));
+    let areas = body.split_evenly((rows.max(1), columns.max(1)));
+    let (nx, ny) = (slice.xs.len(), slice.ys.len());
+    if nx == 0 || ny == 0 {
+        return Ok(());
+    }
+    let none = Vec::new();
+    let values_of = |method: &str| {
+        slice
+            .values
+            .get(method)
+            .and_then(|v| v.get(output))
+            .unwrap_or(&none)
+    };
+    let scale = ColourScale::of(panels.iter().flat_map(|p| values_of(&p.1).iter()));
+    let step = |v: &[f64]| if v.len() > 1 { v[1] - v[0] } else { 0.05 };
+    let (dx, dy) = (step(&slice.xs), step(&slice.ys));
+    let (x0, x1) = (slice.xs[0] - dx / 2.0, slice.xs[nx - 1] + dx / 2.0);
+    let (y0, y1) = (slice.ys[0] - dy / 2.0, slice.ys[ny - 1] + dy / 2.0);
+    for (area, (name, method)) in areas.iter().zip(panels) {
+        let values = values_of(method);
+        if values.len() != nx * ny {
+            continue;
+        }
+        let (w, h) = area.dim_in_pixel();
+        let (plot_w, plot_h) = plotting_size((w, h), name)?;
+        let (plot_w, plot_h) = (plot_w as f64, plot_h as f64);
+        let px = (plot_w / (x1 - x0)).min(plot_h / (y1 - y0));
+        let pad_x = ((plot_w - px * (x1 - x0)) / 2.0).max(0.0).round() as u32;
+        let pad_y = ((plot_h - px * (y1 - y0)) / 2.0).max(0.0).round() as u32;
+        let mut chart =
+            slice_chart_builder(area, name, (pad_x, pad_y)).build_cartesian_2d(x0..x1, y0..y1)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(5)
+            .y_labels(3)
+            .label_style(("sans-serif", 11))
+            .y_label_offset(0)
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .draw()?;
+        let mut rects = Vec::new();
+        for iy in 0..ny {
+            let mut ix = 0;
+            while ix < nx {
+                let colour = scale.colour(values[iy * nx + ix]);
+                let start = ix;
+                while ix < nx && scale.colour(values[iy * nx + ix]) == colour {
+                    ix += 1;
+                }
+                rects.push(Rectangle::new(
+                    [
+                        (slice.xs[start] - dx / 2.0, slice.ys[iy] - dy / 2.0),
+                        (slice.xs[ix - 1] + dx / 2.0, slice.ys[iy] + dy / 2.0),
+                    ],
+                    colour.filled(),
+                ));
+            }
+        }
+        chart.draw_series(rects)?;
+        if scale.diverging {
+            // The zero contour: cell edges between values of opposite signs.
+            let sign = |c: usize| values[c].is_finite().then(|| values[c] > 0.0);
+            let mut edges = Vec::new();
+            for iy in 0..ny {
+                for ix in 0..nx {
+                    let c = iy * nx + ix;
+                    if ix + 1 < nx {
+                        if let (Some(a), Some(b)) = (sign(c), sign(c + 1)) {
+                            if a != b {
+                                let xe = slice.xs[ix] + dx / 2.0;
+                                edges.push(vec![
+                                    (xe, slice.ys[iy] - dy / 2.0),
+                                    (xe, slice.ys[iy] + dy / 2.0),
+                                ]);
+                            }
+                        }
+                    }
+                    if iy + 1 < ny {
+                        if let (Some(a), Some(b)) = (sign(c), sign(c + nx)) {
+                            if a != b {
+                                let ye = slice.ys[iy] + dy / 2.0;
+                                edges.push(vec![
+                                    (slice.xs[ix] - dx / 2.0, ye),
+                                    (slice.xs[ix] + dx / 2.0, ye),
+                                ]);
+                            }
+                        }
+                    }
+                }
+            }
+            chart.draw_series(
+                edges
+                    .into_iter()
+                    .map(|e| PathElement::new(e, BLACK.stroke_width(2))),
+            )?;
+        }
+    }
+    // The colour bar: the scale from bottom (lo) to top (hi), ticks at both ends and at zero.
+    let (_, bar_h) = bar.dim_in_pixel();
+    let (top, bottom) = (30i32, bar_h as i32 - 50);
+    let steps = 96;
+    for k in 0..steps {
+        let t0 = k as f64 / steps as f64;
+        let v = scale.lo + (scale.hi - scale.lo) * (t0 + 0.5 / steps as f64);
+        let ya = bottom - ((bottom - top) as f64 * (k + 1) as f64 / steps as f64).round() as i32;
+        let yb = bottom - ((bottom - top) as f64 * k as f64 / steps as f64).round() as i32;
+        bar.draw(&Rectangle::new(
+            [(20, ya), (40, yb)],
+            scale.colour(v).filled(),
+        ))?;
+    }
+    bar.draw(&Rectangle::new(
+        [(20, top), (40, bottom)],
+        BLACK.stroke_width(1),
+    ))?;
+    let at = |v: f64| {
+        bottom - ((v - scale.lo) / (scale.hi - scale.lo) * (bottom - top) as f64).round() as i32
+    };
+    let mut ticks = vec![scale.lo, scale.hi];
+    if scale.lo < 0.0 && scale.hi > 0.0 {
+        ticks.push(0.0);
+    }
+    for v in ticks {
+        let y = at(v);
+        bar.draw(&PathElement::new(
+            vec![(40, y), (46, y)],
+            BLACK.stroke_width(1),
+        ))?;
+        bar.draw(&Text::new(format_value(v), (48, y - 6), ("sans-serif", 12)))?;
+    }
+    bar.draw(&Text::new(
+        bar_label.to_string(),
+        (4, top - 24),
+        ("sans-serif", 12),
+    ))?;
+    if scale.diverging {
+        bar.draw(&Text::new(
+            "black: 0".to_string(),
+            (4, bottom + 14),
+            ("sans-serif", 11),
+        ))?;
+    }
+    bar.draw(&Rectangle::new(
+        [(4, bottom + 30), (16, bottom + 42)],
+        NO_VALUE.filled(),
+    ))?;
+    bar.draw(&Text::new(
+        "no value".to_string(),
+        (20, bottom + 30),
+        ("sans-serif", 11),
+    ))?;
+    Ok(())
+}
+
+/// A tick value with three significant digits.
+fn format_value(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let digits = (2.0 - v.abs().log10().floor()).clamp(0.0, 6.0) as usize;
+    format!("{v:.digits$}")
+}
+
 /// Label area of the slice panels' axes, in pixels: room for the tick labels and, clear of
 /// them, the axis title.
 const SLICE_LABEL_AREA: u32 = 44;

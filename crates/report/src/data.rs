@@ -60,6 +60,9 @@ pub struct SliceData {
     pub inside: Vec<bool>,
     /// Method id → admissible, same indexing.
     pub admissible: BTreeMap<String, Vec<bool>>,
+    /// Method id → per-pose output name → its values (NaN where null), same indexing: the
+    /// outputs of the workspace analyses, for slices coloured by value.
+    pub values: BTreeMap<String, BTreeMap<String, Vec<f64>>>,
 }
 
 /// Everything a report needs.
@@ -150,7 +153,22 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
     let slices = if slice_sets.is_empty() || summary_only {
         vec![]
     } else {
-        load_slices(&poses_path, &slice_sets, &workspace)?
+        // The per-pose outputs of the workspace analyses (margins, factors), drawn as maps.
+        let mut outputs: Vec<String> = Vec::new();
+        for f in &manifest.families {
+            let analysis = manifest
+                .methods
+                .iter()
+                .any(|m| m.family == f.name && m.role == cablebench_results::Role::Workspace);
+            if analysis {
+                for o in &f.outputs {
+                    if !outputs.contains(&o.name) {
+                        outputs.push(o.name.clone());
+                    }
+                }
+            }
+        }
+        load_slices(&poses_path, &slice_sets, &workspace, &outputs)?
     };
     Ok(Results {
         dir: dir.to_path_buf(),
@@ -319,15 +337,17 @@ fn verify_files(dir: &Path, manifest: &Manifest, with_poses: bool) -> Result<(),
     Ok(())
 }
 
-/// One pose × method of a slice: x, y, method id, admissible.
-type SliceRow = (f64, f64, String, bool);
+/// One pose × method of a slice: x, y, method id, admissible, the loaded outputs (NaN where
+/// null).
+type SliceRow = (f64, f64, String, bool, Vec<f64>);
 
 fn load_slices(
     path: &Path,
     sets: &[(String, f64)],
     workspace: &str,
+    outputs: &[String],
 ) -> Result<Vec<SliceData>, ReportError> {
-    let cols = [
+    let mut cols = [
         pcol::ROBOT,
         pcol::POSE_SET,
         pcol::X,
@@ -337,6 +357,7 @@ fn load_slices(
     ]
     .map(String::from)
     .to_vec();
+    cols.extend(outputs.iter().cloned());
     let df = read_parquet(path, Some(cols))?;
     let fmt = |m: String| ReportError::Format {
         path: path.to_path_buf(),
@@ -362,7 +383,11 @@ fn load_slices(
         .bool()
         .map_err(|e| fmt(e.to_string()))?
         .clone();
-    // (robot, set) → rows of (x, y, method, admissible)
+    let output_columns: Vec<Float64Chunked> = outputs
+        .iter()
+        .map(|o| number(o))
+        .collect::<Result<_, _>>()?;
+    // (robot, set) → rows of (x, y, method, admissible, outputs)
     let mut grouped: BTreeMap<(String, String), Vec<SliceRow>> = BTreeMap::new();
     for i in 0..df.height() {
         let set = pose_set.get(i).unwrap_or("");
@@ -377,6 +402,10 @@ fn load_slices(
                 y.get(i).unwrap_or(f64::NAN),
                 method.get(i).unwrap_or("").to_string(),
                 adm.get(i).unwrap_or(false),
+                output_columns
+                    .iter()
+                    .map(|c| c.get(i).unwrap_or(f64::NAN))
+                    .collect(),
             ));
     }
     let mut out = Vec::new();
@@ -385,7 +414,7 @@ fn load_slices(
             .iter()
             .find(|(n, _)| *n == name)
             .map_or(f64::NAN, |s| s.1);
-        out.push(grid_slice(robot, name, z, rows, workspace));
+        out.push(grid_slice(robot, name, z, rows, workspace, outputs));
     }
     Ok(out)
 }
@@ -397,6 +426,7 @@ fn grid_slice(
     z: f64,
     rows: Vec<SliceRow>,
     workspace: &str,
+    outputs: &[String],
 ) -> SliceData {
     let key = |v: f64| (v * 1e9).round() as i64;
     let mut xs: Vec<f64> = rows.iter().map(|r| r.0).collect();
@@ -409,16 +439,27 @@ fn grid_slice(
     let cells = xs.len() * ys.len();
     let mut inside = vec![false; cells];
     let mut admissible: BTreeMap<String, Vec<bool>> = BTreeMap::new();
-    for (xv, yv, m, a) in rows {
+    let mut values: BTreeMap<String, BTreeMap<String, Vec<f64>>> = BTreeMap::new();
+    for (xv, yv, m, a, v) in rows {
         let (Some(ix), Some(iy)) = (index(xv, &xs), index(yv, &ys)) else {
             continue;
         };
         let cell = iy * xs.len() + ix;
         if m == workspace {
             inside[cell] = a;
-        } else {
-            admissible.entry(m).or_insert_with(|| vec![false; cells])[cell] = a;
+            continue;
         }
+        for (name, value) in outputs.iter().zip(v) {
+            // Only the outputs a method has: a column is null on other families' rows.
+            if value.is_finite() {
+                values
+                    .entry(m.clone())
+                    .or_default()
+                    .entry(name.clone())
+                    .or_insert_with(|| vec![f64::NAN; cells])[cell] = value;
+            }
+        }
+        admissible.entry(m).or_insert_with(|| vec![false; cells])[cell] = a;
     }
     SliceData {
         name,
@@ -428,5 +469,6 @@ fn grid_slice(
         ys,
         inside,
         admissible,
+        values,
     }
 }

@@ -411,7 +411,7 @@ fn robot_section(
             fmt(ws_pct)
         ));
     }
-    workspaces(m, workspace.copied(), rows, doc);
+    workspaces(m, set, workspace.copied(), rows, doc);
     let families = families_of(m, rows);
     comparison(results, robot, set, rows, &families, doc)?;
     if let Some(ws) = workspace {
@@ -432,6 +432,7 @@ fn robot_section(
 /// their coverage beside W_S.
 fn workspaces(
     m: &Manifest,
+    set: &str,
     static_ws: Option<&SummaryRecord>,
     rows: &[&SummaryRecord],
     doc: &mut Doc,
@@ -448,27 +449,67 @@ fn workspaces(
     if others.is_empty() {
         return;
     }
+    // The measure of one grid cell: a box's cell is a cube of the step, a slice's a square;
+    // a list of poses has none.
+    let info = m.pose_sets.iter().find(|p| p.name == set);
+    let cell = info.and_then(|p| match (p.kind.as_str(), p.step) {
+        ("box", Some(h)) => Some((h * h * h, "volume", "³")),
+        ("slice", Some(h)) => Some((h * h, "area", "²")),
+        _ => None,
+    });
     doc.heading(3, "Workspaces");
-    doc.para("Each workspace analysis: the share of the pose set inside it and, beside the static workspace W_S, the share of W_S it keeps.");
-    let table = others
-        .iter()
-        .map(|r| {
-            let of_ws = static_ws
-                .filter(|w| w.admissible_poses > 0)
-                .map_or(f64::NAN, |w| {
-                    100.0 * r.admissible_poses as f64 / w.admissible_poses as f64
-                });
+    let measure_note = match cell {
+        Some((_, what, power)) => format!(
+            " Its {what} is its number of grid poses times the grid cell's (step{power}), in the robot's length unit{power}."
+        ),
+        None => String::new(),
+    };
+    doc.para(format!("Each workspace analysis: the share of the pose set inside it and, beside the static workspace W_S, the share of W_S it keeps.{measure_note}"));
+    let measure = |r: &SummaryRecord| {
+        cell.map_or("–".to_string(), |(c, _, _)| {
+            format!("{:.3}", r.admissible_poses as f64 * c)
+        })
+    };
+    let mut table: Vec<Vec<String>> = static_ws
+        .map(|w| {
             vec![
-                r.label.clone(),
-                format!("`{}`", r.method),
-                fmt(r.admissible_percent),
-                fmt(of_ws),
-                charts::format_duration(r.median_ns),
+                "static workspace W_S".to_string(),
+                format!("`{}`", w.method),
+                fmt(w.admissible_percent),
+                "100.00".to_string(),
+                measure(w),
+                charts::format_duration(w.median_ns),
             ]
         })
+        .into_iter()
         .collect();
-    let header = ["workspace", "id", "% of poses", "% of W_S", "median time"];
-    doc.table(header.iter().map(|h| h.to_string()).collect(), table);
+    table.extend(others.iter().map(|r| {
+        let of_ws = static_ws
+            .filter(|w| w.admissible_poses > 0)
+            .map_or(f64::NAN, |w| {
+                100.0 * r.admissible_poses as f64 / w.admissible_poses as f64
+            });
+        vec![
+            r.label.clone(),
+            format!("`{}`", r.method),
+            fmt(r.admissible_percent),
+            fmt(of_ws),
+            measure(r),
+            charts::format_duration(r.median_ns),
+        ]
+    }));
+    let measure_header = cell.map_or("measure".to_string(), |(_, what, power)| {
+        format!("{what} (unit{power})")
+    });
+    let header = [
+        "workspace".to_string(),
+        "id".into(),
+        "% of poses".into(),
+        "% of W_S".into(),
+        measure_header,
+        "median time".into(),
+    ];
+    doc.table(header.to_vec(), table);
 }
 
 /// The section's conclusions, generated from its rows so that they cannot go stale: which
@@ -1134,7 +1175,82 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
             let svg = render_svg!((width, 76 + panel_height * grid_rows), |root| {
                 charts::slice_panels(&root, &title, slice, &panels, columns)
             });
-            doc.figure(&stem, svg, title)?;
+            doc.figure(&stem, svg, title.clone())?;
+            // A workspace analysis' per-pose outputs (margins, factors) as maps on one colour
+            // scale per output, its panels as above.
+            let analysis = panels.iter().all(|p| {
+                m.method(&p.1)
+                    .is_some_and(|x| x.role == cablebench_results::Role::Workspace)
+            });
+            if !analysis {
+                continue;
+            }
+            for output in &family.outputs {
+                let mapped: Panels = panels
+                    .iter()
+                    .filter(|p| {
+                        slice
+                            .values
+                            .get(&p.1)
+                            .is_some_and(|v| v.contains_key(&output.name))
+                    })
+                    .cloned()
+                    .collect();
+                if mapped.is_empty() {
+                    continue;
+                }
+                // A constant output is said, not drawn (a suspended robot's closure margin).
+                let (lo, hi) = mapped
+                    .iter()
+                    .flat_map(|p| slice.values[&p.1][&output.name].iter())
+                    .filter(|v| v.is_finite())
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
+                        (a.0.min(v), a.1.max(v))
+                    });
+                if lo == hi {
+                    doc.para(format!(
+                        "`{}` of {label} is {} at every pose of this slice where it is defined.",
+                        output.name,
+                        fmt(lo)
+                    ));
+                    continue;
+                }
+                let columns = mapped.len().clamp(1, 4);
+                let width = (300 * columns as u32).max(900);
+                let grid_rows = mapped.len().div_ceil(columns) as u32;
+                let map_title = format!(
+                    "{label}: {} — z = {} m ({})",
+                    output.name, slice.z, slice.robot
+                );
+                let panel_height =
+                    charts::slice_panel_height(slice, (width - 110) / columns as u32);
+                // The title names the output; the bar gives its unit.
+                let bar_label = if output.unit == "1" {
+                    "(no unit)".to_string()
+                } else {
+                    format!("in {}", output.unit)
+                };
+                let svg = render_svg!((width, 76 + panel_height * grid_rows), |root| {
+                    charts::slice_value_panels(
+                        &root,
+                        &map_title,
+                        slice,
+                        &output.name,
+                        &mapped,
+                        columns,
+                        &bar_label,
+                    )
+                });
+                doc.figure(
+                    &format!("{stem}-{}", output.name),
+                    svg,
+                    format!(
+                        "{map_title}. {}: {}.",
+                        output.name,
+                        output.summary.trim_end_matches('.')
+                    ),
+                )?;
+            }
         }
     }
     Ok(())

@@ -1,8 +1,9 @@
 //! Every figure kind of a report, checked by machine on the files a reader opens: the SVG's
 //! text carries no Markdown quoting and no underscore notation (it is typeset as subscripts),
 //! each PNG has its SVG's size (it is rasterized from it), percentage axes run over [0, 100]
-//! exactly, the timing axis is labelled in decades, and workspace slices are drawn to scale for
-//! a wide, a square-ish and a tall box.
+//! exactly, the timing axis is labelled in decades, and workspace slices, and the value maps of a
+//! workspace analysis' output (with a colour bar and the zero contour), are drawn to scale for a
+//! wide, a square-ish and a tall box.
 
 use cablebench_runner::{run, RunOptions, DEFAULT_BATCH_POSES};
 use std::collections::BTreeMap;
@@ -115,6 +116,8 @@ pose_sets:
 methods:
   - {{family: pnorm, p: [2, inf], constraint: [none, lower], reference: [zero, mid]}}
   - {{family: closed-form, variant: [cf, puncture]}}
+  - {{family: capacity-margin}}
+wrench_set: {{kind: box, half_widths: [5, 5, 5, 1, 1, 1]}}
 published:
   source: made-up values for the test
   pose_set: grid
@@ -156,6 +159,7 @@ fn every_figure_is_typeset_rasterized_from_its_svg_and_to_scale() {
     let tmp = tempfile::tempdir().unwrap();
     let (out, aspects) = report(tmp.path());
     let mut kinds = BTreeMap::<String, usize>::new();
+    let mut maps = 0;
     for entry in std::fs::read_dir(&out).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().and_then(|e| e.to_str()) != Some("svg") {
@@ -223,11 +227,31 @@ fn every_figure_is_typeset_rasterized_from_its_svg_and_to_scale() {
                 let classes = ["#F4D342", "#8EC9F0", "#1F3B73"];
                 // The legend's swatches, in the bottom strip, are not cells.
                 let legend_top = size("height") as f64 - 36.0;
+                let map = name.contains("capacity_margin");
+                // A value map: every cell is coloured (not white), the colour bar is the
+                // right-hand strip, 110 px wide.
+                let bar_left = size("width") as f64 - 110.0;
                 let cells: Vec<_> = rects(&svg)
                     .into_iter()
-                    .filter(|r| classes.contains(&r.4.as_str()) && r.1 < legend_top)
+                    .filter(|r| {
+                        if map {
+                            r.4 != "#FFFFFF" && r.0 + r.2 <= bar_left && r.1 >= 40.0
+                        } else {
+                            classes.contains(&r.4.as_str()) && r.1 < legend_top
+                        }
+                    })
                     .map(|r| (r.0, r.1, r.0 + r.2, r.1 + r.3))
                     .collect();
+                if map {
+                    maps += 1;
+                    // A diverging scale: the colour bar is labelled at zero, and the zero
+                    // contour (the workspace's boundary) is drawn.
+                    assert!(texts.iter().any(|t| t.content == "0"), "{name}: no 0 tick");
+                    assert!(
+                        svg.contains("stroke=\"#000000\" stroke-width=\"2\""),
+                        "{name}: no zero contour"
+                    );
+                }
                 let panels = clusters(&cells);
                 assert!(!panels.is_empty(), "{name}: no panels");
                 for p in panels {
@@ -248,6 +272,8 @@ fn every_figure_is_typeset_rasterized_from_its_svg_and_to_scale() {
             _ => {}
         }
     }
+    // The capacity margin drawn as a map on each of the three slices.
+    assert_eq!(maps, 3, "capacity-margin maps");
     for kind in ["sweep", "compare", "timing", "slice"] {
         assert!(kinds.contains_key(kind), "no {kind} figure in {kinds:?}");
     }
