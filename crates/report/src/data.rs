@@ -41,6 +41,9 @@ pub struct SummaryRecord {
     pub max_iterations: f64,
     /// Rows per status name (only statuses that occur).
     pub statuses: BTreeMap<String, u64>,
+    /// Per declared output with values on this row: its (min, median, max) over the poses
+    /// where it is defined (results written before these columns existed have none).
+    pub outputs: BTreeMap<String, [f64; 3]>,
 }
 
 /// One 2-D slice: classes per method on a regular (x, y) grid.
@@ -241,6 +244,20 @@ fn read_summary(
         .iter()
         .map(|s| Ok((s.clone(), number(&col::status_count(s))?)))
         .collect::<Result<_, ReportError>>()?;
+    // (output, [min, median, max] columns) for every declared output whose columns exist.
+    let mut output_stats: Vec<(String, [Vec<f64>; 3])> = Vec::new();
+    for f in &manifest.families {
+        for o in &f.outputs {
+            if output_stats.iter().any(|(n, _)| *n == o.name) {
+                continue;
+            }
+            let names = col::OUTPUT_STATISTICS.map(|st| col::output_statistic(&o.name, st));
+            if names.iter().all(|n| df.column(n).is_ok()) {
+                let [a, b, c] = names;
+                output_stats.push((o.name.clone(), [number(&a)?, number(&b)?, number(&c)?]));
+            }
+        }
+    }
     if let Some(bad) = robot.iter().find(|r| !is_safe_name(r)) {
         return Err(ReportError::Format {
             path: summary_path.clone(),
@@ -270,6 +287,11 @@ fn read_summary(
                 .iter()
                 .filter(|(_, v)| v[i] > 0.0)
                 .map(|(s, v)| (s.clone(), v[i] as u64))
+                .collect(),
+            outputs: output_stats
+                .iter()
+                .filter(|(_, [lo, _, _])| lo[i].is_finite())
+                .map(|(o, [lo, mid, hi])| (o.clone(), [lo[i], mid[i], hi[i]]))
                 .collect(),
         })
         .collect();

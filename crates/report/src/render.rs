@@ -8,7 +8,7 @@ use crate::charts::{self, render_svg, Point};
 use crate::data::{load, Results, SliceData, SummaryRecord};
 use crate::raster;
 use crate::ReportError;
-use cablebench_results::{FamilyRecord, Manifest, MethodRecord, ParamRecord, Role};
+use cablebench_results::{FamilyRecord, Manifest, MethodRecord, OutputRecord, ParamRecord, Role};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -510,6 +510,13 @@ fn workspaces(
         "median time".into(),
     ];
     doc.table(header.to_vec(), table);
+    let outputs: Vec<OutputRecord> = m
+        .families
+        .iter()
+        .filter(|f| others.iter().any(|r| r.family == f.name))
+        .flat_map(|f| f.outputs.iter().cloned())
+        .collect();
+    output_table(&outputs, &others, doc);
 }
 
 /// The section's conclusions, generated from its rows so that they cannot go stale: which
@@ -738,10 +745,62 @@ fn family_section(
         .to_vec(),
         table,
     );
+    output_table(&family.outputs, rows, doc);
     if let Some(axis) = &family.sweep {
         sweep_tables(results, robot, set, family, axis, rows, ws_pct, doc)?;
     }
     Ok(())
+}
+
+/// The table of the per-pose outputs `outputs` of `rows`: minimum, median and maximum over the
+/// poses where each is defined, with the outputs' meanings above it; nothing without values.
+fn output_table(outputs: &[OutputRecord], rows: &[&SummaryRecord], doc: &mut Doc) {
+    let table: Vec<Vec<String>> = rows
+        .iter()
+        .flat_map(|r| {
+            outputs.iter().filter_map(move |o| {
+                r.outputs.get(&o.name).map(|[lo, mid, hi]| {
+                    vec![
+                        r.label.clone(),
+                        format!("`{}`", o.name),
+                        fmt_value(*lo),
+                        fmt_value(*mid),
+                        fmt_value(*hi),
+                    ]
+                })
+            })
+        })
+        .collect();
+    if table.is_empty() {
+        return;
+    }
+    let present: Vec<String> = outputs
+        .iter()
+        .filter(|o| rows.iter().any(|r| r.outputs.contains_key(&o.name)))
+        .map(|o| format!("`{}` ({}): {}", o.name, o.unit, o.summary))
+        .collect();
+    doc.para(format!(
+        "Per-pose outputs: minimum, median and maximum over the poses where each is defined. {}.",
+        present.join("; ")
+    ));
+    doc.table(
+        ["variant", "output", "min", "median", "max"]
+            .map(String::from)
+            .to_vec(),
+        table,
+    );
+}
+
+/// A per-pose output value with four significant digits (margins range from 1e-3 to 1e2).
+fn fmt_value(v: f64) -> String {
+    if !v.is_finite() {
+        return "–".into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let digits = (3.0 - v.abs().log10().floor()).clamp(0.0, 8.0) as usize;
+    format!("{v:.digits$}")
 }
 
 /// Series of a sweep family (label → rows by sweep value) in first-appearance order, and the

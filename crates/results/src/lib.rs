@@ -23,7 +23,11 @@
 //! # `summary.parquet`: one row per robot × pose set × method
 //! `robot`, `pose_set`, `method`, `family` and `label` (String); one nullable column per
 //! parameter name of the families present ([`FamilyRecord::params`]: numbers Float64, words
-//! String; null for methods without that parameter); then the columns of [`summary`].
+//! String; null for methods without that parameter); then the columns of [`summary`]; then, for
+//! each declared per-pose output `o` of the families present, `o_min`, `o_median` and `o_max`
+//! (Float64, nullable; [`summary::output_statistic`]): the exact minimum, median (the mean of
+//! the two middle values for an even count) and maximum of `o` over the poses where it is not
+//! null, null for methods that do not declare `o` or where it is null at every pose.
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -118,6 +122,15 @@ pub mod summary {
     /// Whether `name` is a fixed column or a status count.
     pub fn is_reserved(name: &str) -> bool {
         RESERVED.contains(&name) || name.starts_with("status_")
+    }
+
+    /// The statistics of each per-pose output, in column order.
+    pub const OUTPUT_STATISTICS: [&str; 3] = ["min", "median", "max"];
+
+    /// The summary column of statistic `statistic` (one of [`OUTPUT_STATISTICS`]) of the
+    /// per-pose output `output`, e.g. `capacity_margin_median`.
+    pub fn output_statistic(output: &str, statistic: &str) -> String {
+        format!("{output}_{statistic}")
     }
 
     /// The column counting rows with status `status` (UInt64): `status_` and the status name

@@ -84,6 +84,8 @@ struct Tally {
     iterations: LogHistogram,
     max_iterations: u32,
     statuses: [u64; RowStatus::COUNT],
+    /// Per output column of the layout: its non-null values (for exact statistics).
+    outputs: Vec<Vec<f64>>,
 }
 
 /// A summary column holding one parameter of the plan's families.
@@ -104,6 +106,8 @@ pub struct SummaryBuilder {
     families: Vec<String>,
     labels: Vec<String>,
     params: Vec<ParamColumn>,
+    /// The per-pose output columns, in the layout's order.
+    outputs: Vec<String>,
     /// (robot, pose set, per method tallies).
     blocks: Vec<(String, String, Vec<Tally>)>,
 }
@@ -138,11 +142,17 @@ impl SummaryBuilder {
                 .chain(plan.methods.iter().map(|m| m.meta().value(c.name).cloned()))
                 .collect();
         }
+        let outputs = crate::execute::OutputLayout::of(plan)
+            .names
+            .iter()
+            .map(|o| o.name.to_string())
+            .collect();
         SummaryBuilder {
             ids,
             families,
             labels,
             params,
+            outputs,
             blocks: Vec::new(),
         }
     }
@@ -155,9 +165,16 @@ impl SummaryBuilder {
             self.blocks.push((
                 batch.robot.to_string(),
                 batch.pose_set.to_string(),
-                vec![Tally::default(); count],
+                vec![
+                    Tally {
+                        outputs: vec![Vec::new(); self.outputs.len()],
+                        ..Tally::default()
+                    };
+                    count
+                ],
             ));
         }
+        let width = self.outputs.len();
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
         let rows = &batch.rows;
         for (r, &admissible) in rows.admissible.iter().enumerate() {
@@ -174,6 +191,11 @@ impl SummaryBuilder {
             t.iterations.add(u64::from(iterations));
             t.max_iterations = t.max_iterations.max(iterations);
             t.statuses[rows.status[r].index()] += 1;
+            for (o, &v) in rows.outputs[r * width..(r + 1) * width].iter().enumerate() {
+                if v.is_finite() {
+                    t.outputs[o].push(v);
+                }
+            }
         }
     }
 
@@ -273,6 +295,38 @@ impl SummaryBuilder {
                 col::status_count(name).into(),
                 rows.iter().map(|r| r.3.statuses[s]).collect::<Vec<_>>(),
             ));
+        }
+        // Exact statistics of each output over the poses where it is defined.
+        let statistics: Vec<Vec<Option<[f64; 3]>>> = (0..self.outputs.len())
+            .map(|o| {
+                rows.iter()
+                    .map(|r| {
+                        let mut v = r.3.outputs[o].clone();
+                        if v.is_empty() {
+                            return None;
+                        }
+                        v.sort_by(f64::total_cmp);
+                        let n = v.len();
+                        let median = if n % 2 == 1 {
+                            v[n / 2]
+                        } else {
+                            0.5 * (v[n / 2 - 1] + v[n / 2])
+                        };
+                        Some([v[0], median, v[n - 1]])
+                    })
+                    .collect()
+            })
+            .collect();
+        for (o, name) in self.outputs.iter().enumerate() {
+            for (k, statistic) in col::OUTPUT_STATISTICS.iter().enumerate() {
+                columns.push(Column::new(
+                    col::output_statistic(name, statistic).into(),
+                    statistics[o]
+                        .iter()
+                        .map(|s| s.map(|s| s[k]))
+                        .collect::<Vec<_>>(),
+                ));
+            }
         }
         DataFrame::new_infer_height(columns)
     }
