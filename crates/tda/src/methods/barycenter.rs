@@ -97,7 +97,7 @@ pub struct Barycenter {
 
 /// The polygon's vertices without the repeats clipping can leave (consecutive vertices closer
 /// than 1e-12 of the polygon's size), so that counting and averaging see each corner once.
-fn distinct(vertices: &[[f64; 2]]) -> Vec<[f64; 2]> {
+fn distinct(vertices: &[[f64; 2]], out: &mut Vec<[f64; 2]>) {
     let size = vertices
         .iter()
         .flat_map(|v| v.iter())
@@ -105,7 +105,7 @@ fn distinct(vertices: &[[f64; 2]]) -> Vec<[f64; 2]> {
         .max(f64::MIN_POSITIVE);
     let close =
         |a: &[f64; 2], b: &[f64; 2]| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) <= 1e-12 * size;
-    let mut out: Vec<[f64; 2]> = Vec::with_capacity(vertices.len());
+    out.clear();
     for v in vertices {
         if out.last().is_none_or(|last| !close(last, v)) {
             out.push(*v);
@@ -114,7 +114,13 @@ fn distinct(vertices: &[[f64; 2]]) -> Vec<[f64; 2]> {
     if out.len() > 1 && close(&out[0], &out[out.len() - 1]) {
         out.pop();
     }
-    out
+}
+
+thread_local! {
+    /// The distinct vertices of the last polygon, reused across solves: one allocation per
+    /// thread instead of one per pose (the per-pose `Vec` cost this method about 7 % of its
+    /// instructions).
+    static VERTICES: std::cell::RefCell<Vec<[f64; 2]>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// The feasible interval `[lo, hi]` of λ for redundancy 1, `None` when it is empty (beyond a
@@ -213,9 +219,9 @@ impl TensionDistribution for Barycenter {
                 s.outputs = vec![f64::NAN, f64::NAN];
                 s
             }
-            Some(poly) => {
-                let vertices = distinct(poly.vertices());
-                let vertices = vertices.as_slice();
+            Some(poly) => VERTICES.with_borrow_mut(|buffer| {
+                distinct(poly.vertices(), buffer);
+                let vertices = buffer.as_slice();
                 let mean = || {
                     let k = vertices.len() as f64;
                     let sx: f64 = vertices.iter().map(|v| v[0]).sum();
@@ -232,7 +238,7 @@ impl TensionDistribution for Barycenter {
                 let mut s = Solution::solved(tensions, clipped);
                 s.outputs = vec![vertices.len() as f64, shoelace_area(vertices)];
                 s
-            }
+            }),
         }
     }
 
