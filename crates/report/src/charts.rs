@@ -2,6 +2,7 @@
 //! beside it is rasterized from that string by `raster`.
 
 use crate::data::SliceData;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::error::Error;
@@ -245,67 +246,24 @@ where
     let (body, legend) = body.split_vertically(body.dim_in_pixel().1.saturating_sub(36));
     let rows = panels.len().div_ceil(columns.max(1));
     let areas = body.split_evenly((rows.max(1), columns.max(1)));
-    let (nx, ny) = (slice.xs.len(), slice.ys.len());
-    if nx == 0 || ny == 0 {
+    let Some(extent) = Extent::of(slice) else {
         return Ok(());
-    }
-    let step = |v: &[f64]| if v.len() > 1 { v[1] - v[0] } else { 0.05 };
-    let (dx, dy) = (step(&slice.xs), step(&slice.ys));
-    let (x0, x1) = (slice.xs[0] - dx / 2.0, slice.xs[nx - 1] + dx / 2.0);
-    let (y0, y1) = (slice.ys[0] - dy / 2.0, slice.ys[ny - 1] + dy / 2.0);
+    };
     for (area, (name, method)) in areas.iter().zip(panels) {
         let Some(adm) = slice.admissible.get(method) else {
             continue;
         };
-        // Equal scale on both axes: measure the plotting area plotters leaves for this
-        // caption and these label areas, then pad it to the box's proportions.
-        let (w, h) = area.dim_in_pixel();
-        let (plot_w, plot_h) = plotting_size((w, h), name)?;
-        let (plot_w, plot_h) = (plot_w as f64, plot_h as f64);
-        let scale = (plot_w / (x1 - x0)).min(plot_h / (y1 - y0));
-        let pad_x = ((plot_w - scale * (x1 - x0)) / 2.0).max(0.0).round() as u32;
-        let pad_y = ((plot_h - scale * (y1 - y0)) / 2.0).max(0.0).round() as u32;
-        let mut chart =
-            slice_chart_builder(area, name, (pad_x, pad_y)).build_cartesian_2d(x0..x1, y0..y1)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_labels(5)
-            .y_labels(3)
-            .label_style(("sans-serif", 11))
-            .y_label_offset(0)
-            .x_desc("x (m)")
-            .y_desc("y (m)")
-            .draw()?;
+        let mut chart = slice_panel(area, name, &extent)?;
         let class = |c: usize| {
             if adm[c] {
-                2u8
+                ADMISSIBLE
             } else if slice.inside[c] {
-                1
+                INSIDE_ONLY
             } else {
-                0
+                OUTSIDE
             }
         };
-        let mut rects = Vec::new();
-        for iy in 0..ny {
-            let mut ix = 0;
-            while ix < nx {
-                let k = class(iy * nx + ix);
-                let start = ix;
-                while ix < nx && class(iy * nx + ix) == k {
-                    ix += 1;
-                }
-                let color = [OUTSIDE, INSIDE_ONLY, ADMISSIBLE][k as usize];
-                rects.push(Rectangle::new(
-                    [
-                        (slice.xs[start] - dx / 2.0, slice.ys[iy] - dy / 2.0),
-                        (slice.xs[ix - 1] + dx / 2.0, slice.ys[iy] + dy / 2.0),
-                    ],
-                    color.filled(),
-                ));
-            }
-        }
-        chart.draw_series(rects)?;
+        chart.draw_series(cell_runs(slice, &extent, class))?;
     }
     // Legend strip.
     let items = [
@@ -327,14 +285,107 @@ where
 /// scale (within [120, 420], so extreme boxes stay legible): the box's height at the width
 /// left beside the label area, plus the caption and the x labels.
 pub fn slice_panel_height(slice: &SliceData, width: u32) -> u32 {
-    let extent = |v: &[f64]| match v {
-        [] => 1.0,
-        [_] => 0.1,
-        [first, .., last] => (last - first) * v.len() as f64 / (v.len() - 1) as f64,
-    };
-    let aspect = extent(&slice.ys) / extent(&slice.xs);
+    let aspect = Extent::of(slice).map_or(1.0, |e| e.height() / e.width());
     let plot_w = width.saturating_sub(SLICE_LABEL_AREA + 14) as f64;
     (plot_w * aspect + 80.0).clamp(120.0, 420.0).round() as u32
+}
+
+/// The box a slice's cells cover: the cell centres ± half a step (0.05 for a single row or
+/// column).
+#[derive(Debug, Clone, Copy)]
+struct Extent {
+    dx: f64,
+    dy: f64,
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl Extent {
+    fn of(slice: &SliceData) -> Option<Extent> {
+        let (xs, ys) = (&slice.xs, &slice.ys);
+        let (&x_first, &x_last, &y_first, &y_last) =
+            (xs.first()?, xs.last()?, ys.first()?, ys.last()?);
+        let step = |v: &[f64]| if v.len() > 1 { v[1] - v[0] } else { 0.05 };
+        let (dx, dy) = (step(xs), step(ys));
+        Some(Extent {
+            dx,
+            dy,
+            x: (x_first - dx / 2.0, x_last + dx / 2.0),
+            y: (y_first - dy / 2.0, y_last + dy / 2.0),
+        })
+    }
+
+    fn width(&self) -> f64 {
+        self.x.1 - self.x.0
+    }
+
+    fn height(&self) -> f64 {
+        self.y.1 - self.y.0
+    }
+}
+
+/// A slice panel's chart.
+type SliceChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// One slice panel with its axes drawn, padded so that both axes have the same scale: the
+/// plotting area plotters leaves for this caption and these label areas is measured, then
+/// padded to the box's proportions.
+fn slice_panel<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    name: &str,
+    extent: &Extent,
+) -> Result<SliceChart<'a, DB>, Box<dyn Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let (plot_w, plot_h) = plotting_size(area.dim_in_pixel(), name)?;
+    let (plot_w, plot_h) = (plot_w as f64, plot_h as f64);
+    let scale = (plot_w / extent.width()).min(plot_h / extent.height());
+    let pad_x = ((plot_w - scale * extent.width()) / 2.0).max(0.0).round() as u32;
+    let pad_y = ((plot_h - scale * extent.height()) / 2.0).max(0.0).round() as u32;
+    let mut chart = slice_chart_builder(area, name, (pad_x, pad_y))
+        .build_cartesian_2d(extent.x.0..extent.x.1, extent.y.0..extent.y.1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(5)
+        .y_labels(3)
+        .label_style(("sans-serif", 11))
+        .y_label_offset(0)
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .draw()?;
+    Ok(chart)
+}
+
+/// The slice's cells as rectangles, one per run of equal colour along a row (which keeps the
+/// SVG small); `colour` gives the colour of the cell `iy · nx + ix`.
+fn cell_runs(
+    slice: &SliceData,
+    extent: &Extent,
+    colour: impl Fn(usize) -> RGBColor,
+) -> Vec<Rectangle<(f64, f64)>> {
+    let (nx, ny) = (slice.xs.len(), slice.ys.len());
+    let (dx, dy) = (extent.dx, extent.dy);
+    let mut rects = Vec::new();
+    for iy in 0..ny {
+        let mut ix = 0;
+        while ix < nx {
+            let c = colour(iy * nx + ix);
+            let start = ix;
+            while ix < nx && colour(iy * nx + ix) == c {
+                ix += 1;
+            }
+            rects.push(Rectangle::new(
+                [
+                    (slice.xs[start] - dx / 2.0, slice.ys[iy] - dy / 2.0),
+                    (slice.xs[ix - 1] + dx / 2.0, slice.ys[iy] + dy / 2.0),
+                ],
+                c.filled(),
+            ));
+        }
+    }
+    rects
 }
 
 /// Colour levels on each side of a value map: few enough that runs of equal colour merge into
@@ -457,10 +508,11 @@ where
     let (body, bar) = body.split_horizontally(w_px.saturating_sub(110));
     let rows = panels.len().div_ceil(columns.max(1));
     let areas = body.split_evenly((rows.max(1), columns.max(1)));
-    let (nx, ny) = (slice.xs.len(), slice.ys.len());
-    if nx == 0 || ny == 0 {
+    let Some(extent) = Extent::of(slice) else {
         return Ok(());
-    }
+    };
+    let (nx, ny) = (slice.xs.len(), slice.ys.len());
+    let (dx, dy) = (extent.dx, extent.dy);
     let none = Vec::new();
     let values_of = |method: &str| {
         slice
@@ -470,52 +522,13 @@ where
             .unwrap_or(&none)
     };
     let scale = ColourScale::of(panels.iter().flat_map(|p| values_of(&p.1).iter()));
-    let step = |v: &[f64]| if v.len() > 1 { v[1] - v[0] } else { 0.05 };
-    let (dx, dy) = (step(&slice.xs), step(&slice.ys));
-    let (x0, x1) = (slice.xs[0] - dx / 2.0, slice.xs[nx - 1] + dx / 2.0);
-    let (y0, y1) = (slice.ys[0] - dy / 2.0, slice.ys[ny - 1] + dy / 2.0);
     for (area, (name, method)) in areas.iter().zip(panels) {
         let values = values_of(method);
         if values.len() != nx * ny {
             continue;
         }
-        let (w, h) = area.dim_in_pixel();
-        let (plot_w, plot_h) = plotting_size((w, h), name)?;
-        let (plot_w, plot_h) = (plot_w as f64, plot_h as f64);
-        let px = (plot_w / (x1 - x0)).min(plot_h / (y1 - y0));
-        let pad_x = ((plot_w - px * (x1 - x0)) / 2.0).max(0.0).round() as u32;
-        let pad_y = ((plot_h - px * (y1 - y0)) / 2.0).max(0.0).round() as u32;
-        let mut chart =
-            slice_chart_builder(area, name, (pad_x, pad_y)).build_cartesian_2d(x0..x1, y0..y1)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_labels(5)
-            .y_labels(3)
-            .label_style(("sans-serif", 11))
-            .y_label_offset(0)
-            .x_desc("x (m)")
-            .y_desc("y (m)")
-            .draw()?;
-        let mut rects = Vec::new();
-        for iy in 0..ny {
-            let mut ix = 0;
-            while ix < nx {
-                let colour = scale.colour(values[iy * nx + ix]);
-                let start = ix;
-                while ix < nx && scale.colour(values[iy * nx + ix]) == colour {
-                    ix += 1;
-                }
-                rects.push(Rectangle::new(
-                    [
-                        (slice.xs[start] - dx / 2.0, slice.ys[iy] - dy / 2.0),
-                        (slice.xs[ix - 1] + dx / 2.0, slice.ys[iy] + dy / 2.0),
-                    ],
-                    colour.filled(),
-                ));
-            }
-        }
-        chart.draw_series(rects)?;
+        let mut chart = slice_panel(area, name, &extent)?;
+        chart.draw_series(cell_runs(slice, &extent, |c| scale.colour(values[c])))?;
         if scale.diverging {
             // The zero contour: cell edges between values of opposite signs.
             let sign = |c: usize| values[c].is_finite().then(|| values[c] > 0.0);
