@@ -128,6 +128,43 @@ pub struct Choice {
     pub label: &'static str,
 }
 
+/// The choices of the `solver` parameter of families with an exact fast path and a Clarabel
+/// path: `auto` (the fast path where it applies; left out of labels) and `general` (Clarabel).
+pub const SOLVER_CHOICES: &[Choice] = &[
+    Choice {
+        value: "auto",
+        label: "",
+    },
+    Choice {
+        value: "general",
+        label: "Clarabel",
+    },
+];
+
+/// The `solver` parameter ([`SOLVER_CHOICES`], default `auto`), with the family's own
+/// `summary` of what each path does.
+pub const fn solver_param(summary: &'static str) -> ParamInfo {
+    ParamInfo {
+        name: "solver",
+        summary,
+        kind: ParamKind::Word(SOLVER_CHOICES),
+        default: Some("auto"),
+        id_style: IdStyle::ValueUnlessDefault,
+    }
+}
+
+/// The same variant on the other solver path (`auto` ↔ `general`): the
+/// [`MethodFamily::counterpart`] of a family with a [`solver_param`].
+pub fn other_solver(family: &'static str, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
+    let general = matches!(params.get("solver"), Some(ParamValue::Text(t)) if t == "general");
+    let mut other = params.clone();
+    other.insert(
+        "solver".into(),
+        ParamValue::Text(if general { "auto" } else { "general" }.into()),
+    );
+    Some((family, other))
+}
+
 /// How a parameter appears in a variant id.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum IdStyle {

@@ -23,8 +23,8 @@
 //! `solver: general` forces.
 
 use crate::method::{
-    resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
-    ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
+    other_solver, resolve_params, solver_param, FamilyRole, FamilySpec, IdStyle, MethodFamily,
+    MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::solvers::{general, nullspace};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
@@ -46,22 +46,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             default: Some("1"),
             id_style: IdStyle::NameValue,
         },
-        ParamInfo {
-            name: "solver",
-            summary: "auto: exact simplex in the nullspace; general: Clarabel LP in (f, s)",
-            kind: ParamKind::Word(&[
-                Choice {
-                    value: "auto",
-                    label: "",
-                },
-                Choice {
-                    value: "general",
-                    label: "Clarabel",
-                },
-            ]),
-            default: Some("auto"),
-            id_style: IdStyle::ValueUnlessDefault,
-        },
+        solver_param("auto: exact simplex in the nullspace; general: Clarabel LP in (f, s)"),
     ],
     role: FamilyRole::Distribution,
     sweep: Some("alpha"),
@@ -105,14 +90,8 @@ impl MethodFamily for OptimallySafeFamily {
     }
 
     fn counterpart(&self, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
-        // The fast simplex against the Clarabel LP (and back).
-        let general = matches!(params.get("solver"), Some(ParamValue::Text(t)) if t == "general");
-        let mut other = params.clone();
-        other.insert(
-            "solver".into(),
-            ParamValue::Text(if general { "auto" } else { "general" }.into()),
-        );
-        Some((SPEC.name, other))
+        // The fast path against Clarabel (and back).
+        other_solver(SPEC.name, params)
     }
 }
 

@@ -15,8 +15,8 @@
 //! feasible polygons that other variants of the same pose already computed (`crate::shared`).
 
 use crate::method::{
-    format_number, resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily,
-    MethodMeta, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
+    format_number, other_solver, resolve_params, solver_param, Choice, FamilyRole, FamilySpec,
+    IdStyle, MethodFamily, MethodMeta, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
 use crate::shared::{PolygonKey, SharedKey};
 use crate::solvers::nullspace::{self, Limits};
@@ -62,16 +62,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             default: Some("zero"),
             id_style: IdStyle::Value,
         },
-        ParamInfo {
-            name: "solver",
-            summary: "auto uses exact fast paths where they apply; general always uses Clarabel",
-            kind: ParamKind::Word(&[
-                Choice { value: "auto", label: "" },
-                Choice { value: "general", label: "Clarabel" },
-            ]),
-            default: Some("auto"),
-            id_style: IdStyle::ValueUnlessDefault,
-        },
+        solver_param("auto uses exact fast paths where they apply; general always uses Clarabel"),
     ],
     role: FamilyRole::Distribution,
     sweep: Some("p"),
@@ -111,14 +102,8 @@ impl MethodFamily for PNormFamily {
     }
 
     fn counterpart(&self, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
-        // The other solver path: fast exact paths against Clarabel.
-        let mut other = params.clone();
-        let general = matches!(params.get("solver"), Some(ParamValue::Text(t)) if t == "general");
-        other.insert(
-            "solver".into(),
-            ParamValue::Text(if general { "auto" } else { "general" }.into()),
-        );
-        Some((SPEC.name, other))
+        // The fast path against Clarabel (and back).
+        other_solver(SPEC.name, params)
     }
 
     fn conformance_variants(&self) -> Vec<ParamMap> {

@@ -34,8 +34,8 @@
 //! the tension factor equal a brute-force scan of the kernel's directions.
 
 use crate::method::{
-    resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
-    ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
+    other_solver, resolve_params, solver_param, FamilyRole, FamilySpec, MethodFamily, MethodMeta,
+    OutputInfo, ParamError, ParamMap,
 };
 use crate::solvers::{general, nullspace};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
@@ -49,22 +49,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     name: "wrench-closure",
     title: "wrench-closure workspace",
     summary: "poses where positive tensions balance any wrench: W of rank 6 with a strictly positive kernel vector (max s, W f = 0, s <= f <= 1 - s; inside iff s > 0)",
-    params: &[ParamInfo {
-        name: "solver",
-        summary: "auto: exact simplex in the nullspace; general: Clarabel LP in (f, s)",
-        kind: ParamKind::Word(&[
-            Choice {
-                value: "auto",
-                label: "",
-            },
-            Choice {
-                value: "general",
-                label: "Clarabel",
-            },
-        ]),
-        default: Some("auto"),
-        id_style: IdStyle::ValueUnlessDefault,
-    }],
+    params: &[solver_param("auto: exact simplex in the nullspace; general: Clarabel LP in (f, s)")],
     role: FamilyRole::Workspace,
     sweep: None,
     outputs: &[
@@ -100,13 +85,8 @@ impl MethodFamily for WrenchClosureFamily {
     }
 
     fn counterpart(&self, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
-        let general = matches!(params.get("solver"), Some(ParamValue::Text(t)) if t == "general");
-        let mut other = params.clone();
-        other.insert(
-            "solver".into(),
-            ParamValue::Text(if general { "auto" } else { "general" }.into()),
-        );
-        Some((SPEC.name, other))
+        // The fast path against Clarabel (and back).
+        other_solver(SPEC.name, params)
     }
 }
 

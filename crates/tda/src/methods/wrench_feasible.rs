@@ -18,8 +18,8 @@
 //! membership, and iterations count the vertices tested.
 
 use crate::method::{
-    resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
-    ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
+    resolve_params, solver_param, FamilyRole, FamilySpec, MethodFamily, MethodMeta, OutputInfo,
+    ParamError, ParamMap, ParamValue,
 };
 use crate::solvers::{general, nullspace, planar};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
@@ -33,22 +33,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     name: "wrench-feasible",
     title: "wrench-feasible workspace",
     summary: "is every wrench of the experiment's wrench_set (its vertices) feasible with f_min <= f <= f_max? Without a set, the static workspace",
-    params: &[ParamInfo {
-        name: "solver",
-        summary: "auto: polygon (8 cables) or exact simplex per vertex; general: a Clarabel LP per vertex",
-        kind: ParamKind::Word(&[
-            Choice {
-                value: "auto",
-                label: "",
-            },
-            Choice {
-                value: "general",
-                label: "Clarabel",
-            },
-        ]),
-        default: Some("auto"),
-        id_style: IdStyle::ValueUnlessDefault,
-    }],
+    params: &[solver_param("auto: polygon (8 cables) or exact simplex per vertex; general: a Clarabel LP per vertex")],
     role: FamilyRole::Workspace,
     sweep: None,
     outputs: &[OutputInfo {
