@@ -3,7 +3,7 @@
 //! the run will (same problem, same clock), and its mean time is scaled to the set's size. The
 //! CLI uses it to say, before a long run, which methods will take the time.
 
-use crate::execute::{method_ids, solve_pose, OutputLayout, Rows};
+use crate::execute::{method_ids, solve_pose, supported_methods, OutputLayout, Rows};
 use cablebench_experiment::Plan;
 use std::time::Duration;
 
@@ -63,11 +63,7 @@ pub fn estimate(plan: &Plan, per_set: usize) -> Estimate {
     let mut solved = Vec::new();
     for r in &plan.robots {
         let cables = r.robot.cable_count();
-        let supported: Vec<bool> = plan
-            .methods
-            .iter()
-            .map(|m| m.supports(cables).is_ok())
-            .collect();
+        let supported = supported_methods(plan, cables);
         for set in &plan.pose_sets {
             let n = set.poses.len();
             let take = per_set.min(n);

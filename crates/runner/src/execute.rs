@@ -176,6 +176,15 @@ impl Rows {
     }
 }
 
+/// Which methods of `plan` apply to a robot of `cables` cables: the others are not called, and
+/// their rows say `unsupported`.
+pub(crate) fn supported_methods(plan: &Plan, cables: usize) -> Vec<bool> {
+    plan.methods
+        .iter()
+        .map(|m| m.supports(cables).is_ok())
+        .collect()
+}
+
 /// Solves every method at `pose` and appends its rows to `out`; `solved` is scratch space
 /// reused across poses.
 pub(crate) fn solve_pose(
@@ -339,13 +348,7 @@ pub fn execute_batches<'p, E>(
     let width = layout.len();
     for r in &plan.robots {
         let cables = r.robot.cable_count();
-        // Methods that do not apply to this robot are not called: their rows say `unsupported`.
-        let supported: Vec<bool> = plan
-            .methods
-            .iter()
-            .map(|m| m.supports(cables).is_ok())
-            .collect();
-        let supported = &supported;
+        let supported = &supported_methods(plan, cables);
         for set in &plan.pose_sets {
             for (b, poses) in set.poses.chunks(batch_poses.max(1)).enumerate() {
                 let chunks: Vec<Rows> = pool.install(|| {

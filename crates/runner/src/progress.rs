@@ -86,18 +86,15 @@ impl Progress {
         self.done.fetch_add(1, Ordering::Relaxed);
     }
 
-    /// Stops reporting (the bar is cleared).
-    pub(crate) fn finish(mut self) {
-        self.stop.store(true, Ordering::Relaxed);
-        if let Some(h) = self.handle.take() {
-            let _ = h.join();
-        }
+    /// Stops reporting (the bar is cleared); dropping does the same.
+    pub(crate) fn finish(self) {
+        drop(self);
     }
 }
 
 impl Drop for Progress {
     fn drop(&mut self) {
-        // A run that stops early (an error, an interrupt) still stops the drawing thread.
+        // Also when a run stops early (an error, an interrupt): the drawing thread stops.
         self.stop.store(true, Ordering::Relaxed);
         if let Some(h) = self.handle.take() {
             let _ = h.join();
