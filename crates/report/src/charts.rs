@@ -598,7 +598,11 @@ where
             vec![(40, y), (46, y)],
             BLACK.stroke_width(1),
         ))?;
-        bar.draw(&Text::new(format_value(v), (48, y - 6), ("sans-serif", 12)))?;
+        bar.draw(&Text::new(
+            significant(v, 3),
+            (48, y - 6),
+            ("sans-serif", 12),
+        ))?;
     }
     bar.draw(&Text::new(
         bar_label.to_string(),
@@ -624,13 +628,17 @@ where
     Ok(())
 }
 
-/// A tick value with three significant digits.
-fn format_value(v: f64) -> String {
+/// `v` with `digits` significant digits (at most 8 decimals), "0" for zero and "–" when not
+/// finite: margins and factors range from 1e-3 to 1e2.
+pub(crate) fn significant(v: f64, digits: i32) -> String {
+    if !v.is_finite() {
+        return "–".into();
+    }
     if v == 0.0 {
         return "0".into();
     }
-    let digits = (2.0 - v.abs().log10().floor()).clamp(0.0, 6.0) as usize;
-    format!("{v:.digits$}")
+    let decimals = (digits as f64 - 1.0 - v.abs().log10().floor()).clamp(0.0, 8.0) as usize;
+    format!("{v:.decimals$}")
 }
 
 /// Label area of the slice panels' axes, in pixels: room for the tick labels and, clear of

@@ -763,9 +763,9 @@ fn output_table(outputs: &[OutputRecord], rows: &[&SummaryRecord], doc: &mut Doc
                     vec![
                         r.label.clone(),
                         format!("`{}`", o.name),
-                        fmt_value(*lo),
-                        fmt_value(*mid),
-                        fmt_value(*hi),
+                        charts::significant(*lo, 4),
+                        charts::significant(*mid, 4),
+                        charts::significant(*hi, 4),
                     ]
                 })
             })
@@ -789,18 +789,6 @@ fn output_table(outputs: &[OutputRecord], rows: &[&SummaryRecord], doc: &mut Doc
             .to_vec(),
         table,
     );
-}
-
-/// A per-pose output value with four significant digits (margins range from 1e-3 to 1e2).
-fn fmt_value(v: f64) -> String {
-    if !v.is_finite() {
-        return "–".into();
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let digits = (3.0 - v.abs().log10().floor()).clamp(0.0, 8.0) as usize;
-    format!("{v:.digits$}")
 }
 
 /// Series of a sweep family (label → rows by sweep value) in first-appearance order, and the
