@@ -284,10 +284,24 @@ where
 /// The height in pixels that a slice panel `width` pixels wide needs to show the slice's box to
 /// scale (within [120, 420], so extreme boxes stay legible): the box's height at the width
 /// left beside the label area, plus the caption and the x labels.
-pub fn slice_panel_height(slice: &SliceData, width: u32) -> u32 {
+fn slice_panel_height(slice: &SliceData, width: u32) -> u32 {
     let aspect = Extent::of(slice).map_or(1.0, |e| e.height() / e.width());
     let plot_w = width.saturating_sub(SLICE_LABEL_AREA + 14) as f64;
     (plot_w * aspect + 80.0).clamp(120.0, 420.0).round() as u32
+}
+
+/// Width in pixels of the colour bar strip beside value maps.
+pub const COLOUR_BAR_WIDTH: u32 = 110;
+
+/// Columns and pixel size of a slice figure of `panels` panels with a strip `side` pixels wide
+/// beside them (the colour bar, or 0): up to four panels a row, each at least 300 px wide, the
+/// figure at least 900 px wide so the legend fits, and panels as tall as their box needs.
+pub fn slice_figure_size(slice: &SliceData, panels: usize, side: u32) -> (usize, (u32, u32)) {
+    let columns = panels.clamp(1, 4);
+    let width = (300 * columns as u32).max(900);
+    let rows = panels.div_ceil(columns) as u32;
+    let panel_height = slice_panel_height(slice, (width - side) / columns as u32);
+    (columns, (width, 76 + panel_height * rows))
 }
 
 /// The box a slice's cells cover: the cell centres ± half a step (0.05 for a single row or
@@ -505,7 +519,7 @@ where
     let (title_area, body) = root.split_vertically(40);
     title_area.titled(title, ("sans-serif", 20))?;
     let (w_px, _) = body.dim_in_pixel();
-    let (body, bar) = body.split_horizontally(w_px.saturating_sub(110));
+    let (body, bar) = body.split_horizontally(w_px.saturating_sub(COLOUR_BAR_WIDTH));
     let rows = panels.len().div_ceil(columns.max(1));
     let areas = body.split_evenly((rows.max(1), columns.max(1)));
     let Some(extent) = Extent::of(slice) else {

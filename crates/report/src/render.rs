@@ -1204,11 +1204,7 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
             if panels.is_empty() {
                 continue;
             }
-            // Up to four panels a row, each at least 300 px wide; the figure is at least 900 px
-            // wide so the legend fits.
-            let columns = panels.len().clamp(1, 4);
-            let width = (300 * columns as u32).max(900);
-            let grid_rows = panels.len().div_ceil(columns) as u32;
+            let (columns, size) = charts::slice_figure_size(slice, panels.len(), 0);
             let stem = if suffix.is_empty() {
                 format!("slice-{}-{}-{}", slice.robot, slice.name, family.name)
             } else {
@@ -1218,8 +1214,7 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
                 )
             };
             let title = format!("{label} — z = {} m ({})", slice.z, slice.robot);
-            let panel_height = charts::slice_panel_height(slice, width / columns as u32);
-            let svg = render_svg!((width, 76 + panel_height * grid_rows), |root| {
+            let svg = render_svg!(size, |root| {
                 charts::slice_panels(&root, &title, slice, &panels, columns)
             });
             doc.figure(&stem, svg, title.clone())?;
@@ -1262,22 +1257,19 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
                     ));
                     continue;
                 }
-                let columns = mapped.len().clamp(1, 4);
-                let width = (300 * columns as u32).max(900);
-                let grid_rows = mapped.len().div_ceil(columns) as u32;
+                let (columns, size) =
+                    charts::slice_figure_size(slice, mapped.len(), charts::COLOUR_BAR_WIDTH);
                 let map_title = format!(
                     "{label}: {} — z = {} m ({})",
                     output.name, slice.z, slice.robot
                 );
-                let panel_height =
-                    charts::slice_panel_height(slice, (width - 110) / columns as u32);
                 // The title names the output; the bar gives its unit.
                 let bar_label = if output.unit == "1" {
                     "(no unit)".to_string()
                 } else {
                     format!("in {}", output.unit)
                 };
-                let svg = render_svg!((width, 76 + panel_height * grid_rows), |root| {
+                let svg = render_svg!(size, |root| {
                     charts::slice_value_panels(
                         &root,
                         &map_title,
