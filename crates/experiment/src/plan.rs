@@ -8,7 +8,7 @@ use crate::schema::{
 use crate::ExperimentError;
 use cablebench_model::{Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
 use cablebench_results::is_safe_name;
-use cablebench_tda::{ParamMap, Settings, TensionDistribution, DEFAULT_TOLERANCE};
+use cablebench_tda::{ParamMap, Settings, TensionDistribution, WrenchSet, DEFAULT_TOLERANCE};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -23,9 +23,9 @@ pub struct PlannedRobot {
     pub id: String,
     /// The validated robot, overrides applied.
     pub robot: Robot,
-    /// The vertices of the required set of external wrenches (each replaces the robot's
-    /// `external_wrench`), when the experiment or the robot entry gives one.
-    pub wrench_set: Option<Vec<Vector6<f64>>>,
+    /// The required set of external wrenches (each replaces the robot's `external_wrench`),
+    /// when the experiment or the robot entry gives one.
+    pub wrench_set: Option<WrenchSet>,
 }
 
 /// What a pose set is, for reports.
@@ -149,7 +149,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         let mut planned = robot(path, &text, base, entry)?;
         if let Some(set) = entry.wrench_set.as_ref().or(file.wrench_set.as_ref()) {
             let external = planned.robot.spec().external_wrench;
-            planned.wrench_set = Some(wrench_vertices(path, &text, set, &external)?);
+            planned.wrench_set = Some(wrench_set(path, &text, set, &external)?);
         }
         robots.push(planned);
     }
@@ -561,13 +561,16 @@ fn robot(
     })
 }
 
-/// The vertices of a wrench set for a robot whose external wrench is `external`.
-fn wrench_vertices(
+/// The wrench set of `spec` for a robot whose external wrench is `external`.
+fn wrench_set(
     path: &Path,
     text: &str,
     spec: &WrenchSetSpec,
     external: &Vector6<f64>,
-) -> Result<Vec<Vector6<f64>>, ExperimentError> {
+) -> Result<WrenchSet, ExperimentError> {
+    let refused = |e: cablebench_tda::ProblemError| {
+        ExperimentError::near(path, text, "wrench_set:", format!("wrench set: {e}"))
+    };
     let misplaced = |field: &str, kind: &str| {
         ExperimentError::near(
             path,
@@ -605,18 +608,7 @@ fn wrench_vertices(
                 .center
                 .as_ref()
                 .map_or(*external, |c| Vector6::from_fn(|i, _| c[i].0));
-            // One vertex per sign pattern of the components with a width: at most 64.
-            let axes: Vec<usize> = (0..6).filter(|&i| half_widths[i].0 > 0.0).collect();
-            Ok((0..1u32 << axes.len())
-                .map(|mask| {
-                    let mut v = c;
-                    for (bit, &i) in axes.iter().enumerate() {
-                        let sign = if mask & (1 << bit) != 0 { 1.0 } else { -1.0 };
-                        v[i] += sign * half_widths[i].0;
-                    }
-                    v
-                })
-                .collect())
+            WrenchSet::cuboid(c, Vector6::from_fn(|i, _| half_widths[i].0)).map_err(refused)
         }
         WrenchSetKind::Points => {
             for field in ["center", "half_widths"] {
@@ -641,10 +633,13 @@ fn wrench_vertices(
                     "`wrenches` must list at least one wrench",
                 ));
             }
-            Ok(wrenches
-                .iter()
-                .map(|w| Vector6::from_fn(|i, _| w[i].0))
-                .collect())
+            WrenchSet::points(
+                wrenches
+                    .iter()
+                    .map(|w| Vector6::from_fn(|i, _| w[i].0))
+                    .collect(),
+            )
+            .map_err(refused)
         }
     }
 }

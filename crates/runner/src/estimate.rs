@@ -79,7 +79,7 @@ pub fn estimate(plan: &Plan, per_set: usize) -> Estimate {
                     &layout,
                     &supported,
                     &r.robot,
-                    r.wrench_set.as_deref(),
+                    r.wrench_set.as_ref(),
                     pose,
                     &mut rows,
                     &mut solved,

@@ -2,9 +2,10 @@
 
 use crate::progress::Progress;
 use cablebench_experiment::Plan;
-use cablebench_model::{required_wrench, wrench_matrix, Pose, Robot, Vector6};
+use cablebench_model::{required_wrench, wrench_matrix, Pose, Robot};
 use cablebench_tda::{
     assess, static_workspace, FamilyRole, FeasibilityPath, OutputInfo, Problem, Solution, Status,
+    WrenchSet,
 };
 use rayon::prelude::*;
 use std::time::Instant;
@@ -192,7 +193,7 @@ pub(crate) fn solve_pose(
     layout: &OutputLayout,
     supported: &[bool],
     robot: &Robot,
-    wrench_set: Option<&[Vector6<f64>]>,
+    wrench_set: Option<&WrenchSet>,
     pose: &Pose,
     out: &mut Rows,
     solved: &mut Vec<(Solution, u64)>,
@@ -220,9 +221,7 @@ pub(crate) fn solve_pose(
             // Each external wrench of the set replaces the robot's own.
             Some(set) => {
                 let gravity = required + robot.spec().external_wrench;
-                problem
-                    .with_wrench_set(set.iter().map(|v| gravity - v).collect())
-                    .ok()
+                Some(problem.with_wrench_set(set.reflected(&gravity)))
             }
             None => Some(problem),
         }
@@ -363,7 +362,7 @@ pub fn execute_batches<'p, E>(
                                     layout,
                                     supported,
                                     &r.robot,
-                                    r.wrench_set.as_deref(),
+                                    r.wrench_set.as_ref(),
                                     pose,
                                     &mut rows,
                                     &mut solved,

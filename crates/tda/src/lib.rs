@@ -18,6 +18,7 @@ pub mod shared;
 pub mod solvers;
 pub mod static_workspace;
 pub mod workloads;
+pub mod wrench_set;
 
 pub use admissibility::{
     assess, force_distribution, is_admissible, residual, Assessment, DEFAULT_TOLERANCE,
@@ -31,3 +32,4 @@ pub use problem::{Nullspace, Problem, ProblemError, Solution, Status};
 pub use registry::{build_method, family, REGISTRY};
 pub use settings::{SettingInfo, SettingKind, Settings, SettingsError};
 pub use static_workspace::{static_workspace, FeasibilityPath, FeasibilityResult};
+pub use wrench_set::WrenchSet;

@@ -3,6 +3,7 @@
 use crate::settings::Settings;
 use crate::shared::SharedResults;
 use crate::solvers::planar::{Planar, CABLES};
+use crate::wrench_set::WrenchSet;
 use cablebench_model::{Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector, Matrix6, SMatrix};
 use thiserror::Error;
@@ -24,6 +25,17 @@ pub enum ProblemError {
     /// The admissibility tolerance must be finite and non-negative.
     #[error("tolerance {0} must be finite and >= 0")]
     BadTolerance(f64),
+    /// A required wrench set of points needs at least one.
+    #[error("a required wrench set needs at least one wrench")]
+    EmptyWrenchSet,
+    /// A box of wrenches has a negative half-width.
+    #[error("half-width {component} of a box of wrenches is {value}, it must be >= 0")]
+    NegativeHalfWidth {
+        /// Component index, 0-based.
+        component: usize,
+        /// The value given.
+        value: f64,
+    },
 }
 
 /// The solution manifold `f = f_p + N λ` of `W f = w`, from one QR factorization of Wᵀ.
@@ -62,7 +74,7 @@ pub struct Problem {
     /// Admissibility tolerance (same unit as the tensions).
     pub tolerance: f64,
     settings: Settings,
-    wrench_set: Option<std::sync::Arc<[Vector6<f64>]>>,
+    wrench_set: Option<WrenchSet>,
     nullspace: Option<Nullspace>,
     planar: Option<Planar>,
     shared: SharedResults,
@@ -136,23 +148,38 @@ impl Problem {
         self.w.ncols()
     }
 
-    /// This problem with a set of required wrenches (the vertices of the required wrench set,
-    /// each as `wrench` is: what `W f` must equal), for the workspace analyses that test a set.
-    /// Entries that are not finite are refused. Tension-distribution methods ignore it.
-    pub fn with_wrench_set(mut self, wrenches: Vec<Vector6<f64>>) -> Result<Problem, ProblemError> {
-        if !wrenches.iter().all(|w| w.iter().all(|v| v.is_finite())) {
-            return Err(ProblemError::NotFinite("the required wrench set"));
-        }
-        self.wrench_set = Some(wrenches.into());
-        Ok(self)
+    /// This problem with a set of required wrenches (each member as `wrench` is: what `W f`
+    /// must equal), for the workspace analyses that test a set. Tension-distribution methods
+    /// ignore it.
+    pub fn with_wrench_set(mut self, wrenches: WrenchSet) -> Problem {
+        self.wrench_set = Some(wrenches);
+        self
     }
 
-    /// The required wrenches of the set the pose must hold: those given by
+    /// The vertices of the required wrench set the pose must hold: those of
     /// [`Problem::with_wrench_set`], or the single `wrench`.
     pub fn wrench_set(&self) -> &[Vector6<f64>] {
         match &self.wrench_set {
-            Some(set) => set,
+            Some(set) => set.vertices(),
             None => std::slice::from_ref(&self.wrench),
+        }
+    }
+
+    /// The required wrench set given by [`Problem::with_wrench_set`], if any.
+    pub fn required_wrench_set(&self) -> Option<&WrenchSet> {
+        self.wrench_set.as_ref()
+    }
+
+    /// `(min, max)` of `cᵀ v` over the required wrench set ([`WrenchSet::support_range`];
+    /// the single `wrench` without a set).
+    #[inline]
+    pub fn wrench_support_range(&self, c: &Vector6<f64>) -> (f64, f64) {
+        match &self.wrench_set {
+            Some(set) => set.support_range(c),
+            None => {
+                let cw = c.dot(&self.wrench);
+                (cw, cw)
+            }
         }
     }
 

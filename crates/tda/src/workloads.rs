@@ -4,7 +4,7 @@
 use crate::methods::pnorm::PNorm;
 use crate::{
     build_method, static_workspace, Constraint, FeasibilityPath, ParamMap, ParamValue, Problem,
-    Reference, TensionDistribution, DEFAULT_TOLERANCE,
+    Reference, TensionDistribution, WrenchSet, DEFAULT_TOLERANCE,
 };
 use cablebench_model::{
     presets::scaled_cogiro, required_wrench, wrench_matrix, Pose, Vector3, Vector6,
@@ -228,19 +228,12 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
             // The wrench-workspaces experiment's set: ±5 force and ±1 moment units, 64 vertices.
             let family = name.trim_end_matches("-box");
             let method = build_method(family, &ParamMap::new()).ok()?;
-            let half = [5.0, 5.0, 5.0, 1.0, 1.0, 1.0];
+            let half = Vector6::new(5.0, 5.0, 5.0, 1.0, 1.0, 1.0);
             problems
                 .iter()
                 .map(|p| {
-                    let set = (0..64u32)
-                        .map(|mask| {
-                            Vector6::from_fn(|i, _| {
-                                let sign = if mask & (1 << i) != 0 { 1.0 } else { -1.0 };
-                                p.wrench[i] + sign * half[i]
-                            })
-                        })
-                        .collect();
-                    let boxed = p.clone().with_wrench_set(set).ok()?;
+                    let set = WrenchSet::cuboid(p.wrench, half).ok()?;
+                    let boxed = p.clone().with_wrench_set(set);
                     Some(u64::from(method.solve(&boxed).iterations) + 1)
                 })
                 .sum::<Option<u64>>()?

@@ -8,6 +8,7 @@ mod common;
 use cablebench_tda::solvers::general;
 use cablebench_tda::{
     build_method, static_workspace, FeasibilityPath, ParamMap, ParamValue, Problem, Status,
+    WrenchSet,
 };
 use common::{suite, Rng};
 use nalgebra::Vector6;
@@ -67,7 +68,9 @@ fn with_a_box_of_wrenches_it_holds_every_wrench_inside_and_rejects_with_a_witnes
                     })
                 })
                 .collect();
-            let boxed = problem.clone().with_wrench_set(vertices.clone()).unwrap();
+            let boxed = problem
+                .clone()
+                .with_wrench_set(WrenchSet::points(vertices.clone()).unwrap());
             let s = auto.solve(&boxed);
             let g = general.solve(&boxed);
             // Clarabel's interior point may stop at its iteration limit on an infeasible
@@ -118,22 +121,12 @@ fn the_capacity_margins_sign_is_the_wrench_feasible_verdict() {
     // at most Σ|w_i|·1e-6 ≲ 1e-5, so poses with |margin| < 1e-5 are not compared.
     let margin = build_method("capacity-margin", &ParamMap::new()).unwrap();
     let feasible = variant("auto");
-    let half = [2.0, 2.0, 2.0, 0.3, 0.3, 0.3];
+    let half = Vector6::new(2.0, 2.0, 2.0, 0.3, 0.3, 0.3);
     let mut compared = [0usize; 2];
     for (robot, problems) in suite(30) {
         for problem in &problems {
-            let boxed: Vec<Vector6<f64>> = (0..64u32)
-                .map(|mask| {
-                    Vector6::from_fn(|i, _| {
-                        let sign = if mask & (1 << i) != 0 { 1.0 } else { -1.0 };
-                        problem.wrench[i] + sign * half[i]
-                    })
-                })
-                .collect();
-            for p in [
-                problem.clone(),
-                problem.clone().with_wrench_set(boxed).unwrap(),
-            ] {
+            let boxed = WrenchSet::cuboid(problem.wrench, half).unwrap();
+            for p in [problem.clone(), problem.clone().with_wrench_set(boxed)] {
                 let m = margin.solve(&p);
                 let s = m.outputs[0];
                 assert!(s.is_finite(), "{}", robot.name());
