@@ -84,6 +84,21 @@ enum Command {
         /// Scratch folder for --write (default: a new folder in the system temporary folder).
         #[arg(long)]
         scratch: Option<PathBuf>,
+        /// Time only this robot (repeatable; default every robot).
+        #[arg(long = "robot", value_name = "ID")]
+        robots: Vec<String>,
+        /// Time only this pose set (repeatable; default every pose set).
+        #[arg(long = "pose-set", value_name = "NAME")]
+        pose_sets: Vec<String>,
+        /// Time only this method id (repeatable; default every method). The static-workspace
+        /// test always runs (it is part of every pose's solve); `--method static-workspace`
+        /// alone times it alone.
+        #[arg(long = "method", value_name = "ID")]
+        methods: Vec<String>,
+        /// Save the measurement to RESULTS/bench/<what was timed>.json (e.g. results/NAME), where
+        /// the report of that folder states it.
+        #[arg(long, value_name = "RESULTS")]
+        record: Option<PathBuf>,
     },
     /// Draw the performance history (`.ci/perf-history.tsv`, from `.ci/perf-history`): one
     /// chart per workload over commits with its steps marked, and tables of the latest changes.
@@ -289,15 +304,12 @@ fn reproduce_paper(threads: usize) -> Result<()> {
     Ok(())
 }
 
-/// Median of a non-empty list.
-fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let k = values.len();
-    if k % 2 == 1 {
-        values[k / 2]
-    } else {
-        0.5 * (values[k / 2 - 1] + values[k / 2])
-    }
+/// What `bench` times and where it records it.
+struct BenchTarget {
+    robots: Vec<String>,
+    pose_sets: Vec<String>,
+    methods: Vec<String>,
+    record: Option<PathBuf>,
 }
 
 fn bench(
@@ -306,8 +318,24 @@ fn bench(
     repeat: usize,
     write: bool,
     scratch: Option<PathBuf>,
+    target: BenchTarget,
 ) -> Result<()> {
-    let plan = cablebench_experiment::load(file)?;
+    // `static-workspace` names the test every pose runs anyway: alone, it times the test alone.
+    let is_test = |m: &String| m == cablebench_runner::STATIC_WORKSPACE;
+    let methods: Vec<String> = target
+        .methods
+        .iter()
+        .filter(|m| !is_test(m))
+        .cloned()
+        .collect();
+    let mut plan = cablebench_experiment::load(file)?.restricted(
+        &target.robots,
+        &target.pose_sets,
+        &methods,
+    )?;
+    if methods.is_empty() && !target.methods.is_empty() {
+        plan.methods.clear();
+    }
     let pool = cablebench_runner::thread_pool(threads)?;
     let threads = pool.current_num_threads();
     let solves = plan.pose_count() * (plan.methods.len() + 1);
@@ -378,13 +406,25 @@ fn bench(
         totals.push(total);
         solve_times.push(solve);
     }
-    let total = median(&mut totals);
+    let total = cablebench_results::median(&totals);
     println!(
         "median of {repeat}: {total:.2} s wall (solve {:.2} s): {:.0} poses/s, {:.0} solves/s",
-        median(&mut solve_times),
+        cablebench_results::median(&solve_times),
         plan.pose_count() as f64 / total,
         solves as f64 / total
     );
+    if let Some(results) = &target.record {
+        let record = cablebench_runner::bench_record(&plan, threads, write, &totals);
+        let label = cablebench_runner::bench_label(
+            &target.robots,
+            &target.pose_sets,
+            &target.methods,
+            threads,
+            write,
+        );
+        let path = cablebench_runner::write_bench_record(results, &label, &record)?;
+        println!("recorded -> {}", path.display());
+    }
     Ok(())
 }
 
@@ -499,7 +539,23 @@ fn dispatch(cli: Cli) -> Result<()> {
             repeat,
             write,
             scratch,
-        } => bench(&file, threads, repeat.max(1), write, scratch),
+            robots,
+            pose_sets,
+            methods,
+            record,
+        } => bench(
+            &file,
+            threads,
+            repeat.max(1),
+            write,
+            scratch,
+            BenchTarget {
+                robots,
+                pose_sets,
+                methods,
+                record,
+            },
+        ),
         Command::ListMethods => {
             for fam in cablebench_tda::REGISTRY {
                 println!("{}\n    {}", fam.name(), fam.summary());

@@ -705,3 +705,90 @@ fn perf_report_draws_each_workload_and_tabulates_its_steps() {
     );
     assert!(!bad.join("README.md").exists());
 }
+
+#[test]
+fn bench_records_what_it_timed_and_the_report_states_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    let (code, _, stderr) = cablebench(&[
+        "run",
+        "tests/fixtures/good/tiny.yaml",
+        "--out",
+        results.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let bench = |extra: &[&str]| {
+        let mut args = vec![
+            "bench",
+            "tests/fixtures/good/tiny.yaml",
+            "--threads",
+            "1",
+            "--repeat",
+            "3",
+            "--record",
+            results.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        cablebench(&args)
+    };
+    let (code, stdout, stderr) = bench(&["--method", "barycenter"]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.contains("45 poses x 2 methods"), "{stdout}");
+    let (code, stdout, stderr) = bench(&["--method", "static-workspace"]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.contains("45 poses x 1 methods"), "{stdout}");
+    let record: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(results.join("bench/all_all_barycenter_1t.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        record["methods"],
+        serde_json::json!(["static-workspace", "barycenter"])
+    );
+    assert_eq!(record["poses"], 45);
+    assert_eq!(record["solves"], 90);
+    assert_eq!(record["runs_seconds"].as_array().unwrap().len(), 3);
+
+    // Unknown names are refused, naming the valid ones, and write nothing.
+    let (code, _, stderr) = bench(&["--robot", "nobody"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("no robot `nobody`") && stderr.contains("cogiro"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_dir(results.join("bench")).unwrap().count(), 2);
+
+    let report = tmp.path().join("report");
+    let (code, _, stderr) = cablebench(&[
+        "report",
+        results.to_str().unwrap(),
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let readme = std::fs::read_to_string(report.join("README.md")).unwrap();
+    let section = &readme[readme.find("## Measured speed").expect("a speed section")..];
+    let rows: Vec<&str> = section
+        .lines()
+        .filter(|l| l.starts_with("| `") || l.starts_with("| all"))
+        .collect();
+    assert_eq!(rows.len(), 2, "{section}");
+    assert!(
+        rows[0].contains("`barycenter`") && rows[0].contains("| 90 |"),
+        "{section}"
+    );
+
+    // A record that does not parse stops the report, naming the file.
+    std::fs::write(results.join("bench/broken.json"), "{").unwrap();
+    let (code, _, stderr) = cablebench(&[
+        "report",
+        results.to_str().unwrap(),
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        stderr.contains("broken.json") && stderr.contains("not a bench record"),
+        "{stderr}"
+    );
+}

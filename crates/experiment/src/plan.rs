@@ -115,6 +115,52 @@ impl Plan {
     pub fn pose_count(&self) -> usize {
         self.robots.len() * self.pose_sets.iter().map(|s| s.poses.len()).sum::<usize>()
     }
+
+    /// This plan restricted to the robots, pose sets and methods named (an empty list keeps
+    /// all of that kind), in the plan's order: for timing part of an experiment. A name the
+    /// plan does not hold is an error naming the valid ones.
+    pub fn restricted(
+        mut self,
+        robots: &[String],
+        pose_sets: &[String],
+        methods: &[String],
+    ) -> Result<Plan, ExperimentError> {
+        let check = |kind: &str, wanted: &[String], have: Vec<String>| match wanted
+            .iter()
+            .find(|w| !have.contains(w))
+        {
+            Some(unknown) => Err(ExperimentError::at(
+                &self.source_path,
+                None,
+                format!(
+                    "no {kind} `{unknown}` in this experiment; it has: {}",
+                    have.join(", ")
+                ),
+            )),
+            None => Ok(()),
+        };
+        check(
+            "robot",
+            robots,
+            self.robots.iter().map(|r| r.id.clone()).collect(),
+        )?;
+        check(
+            "pose set",
+            pose_sets,
+            self.pose_sets.iter().map(|p| p.name.clone()).collect(),
+        )?;
+        check(
+            "method",
+            methods,
+            self.methods.iter().map(|m| m.id().to_string()).collect(),
+        )?;
+        let keep =
+            |wanted: &[String], name: &str| wanted.is_empty() || wanted.iter().any(|w| w == name);
+        self.robots.retain(|r| keep(robots, &r.id));
+        self.pose_sets.retain(|p| keep(pose_sets, &p.name));
+        self.methods.retain(|m| keep(methods, m.id()));
+        Ok(self)
+    }
 }
 
 /// Reads, validates and expands an experiment file.

@@ -1,7 +1,9 @@
 //! Loading a results folder into plain records.
 
 use crate::ReportError;
-use cablebench_results::{is_safe_name, poses as pcol, summary as col, Manifest};
+use cablebench_results::{
+    is_safe_name, poses as pcol, summary as col, BenchRecord, Manifest, BENCH_FOLDER,
+};
 use polars::prelude::*;
 use polars_io::prelude::*;
 use sha2::{Digest, Sha256};
@@ -79,6 +81,8 @@ pub struct Results {
     pub summary: Vec<SummaryRecord>,
     /// Slices found in `poses.parquet` (empty when that file is absent).
     pub slices: Vec<SliceData>,
+    /// The bench command's records in `bench/`, by file name.
+    pub bench: Vec<BenchRecord>,
 }
 
 fn read_parquet(path: &Path, columns: Option<Vec<String>>) -> Result<DataFrame, ReportError> {
@@ -178,7 +182,43 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         manifest,
         summary,
         slices,
+        bench: load_bench(dir)?,
     })
+}
+
+/// The records of `dir/bench/*.json` in file-name order (none when the folder is absent); a
+/// record that does not parse is an error naming its file.
+pub fn load_bench(dir: &Path) -> Result<Vec<BenchRecord>, ReportError> {
+    let folder = dir.join(BENCH_FOLDER);
+    if !folder.is_dir() {
+        return Ok(Vec::new());
+    }
+    let read_error = |path: &Path, message: String| ReportError::Read {
+        path: path.to_path_buf(),
+        message,
+    };
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&folder)
+        .map_err(|e| read_error(&folder, e.to_string()))?
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension().is_some_and(|e| e == "json")
+                && !p
+                    .file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with('.'))
+        })
+        .collect();
+    paths.sort();
+    paths
+        .iter()
+        .map(|path| {
+            let text =
+                std::fs::read_to_string(path).map_err(|e| read_error(path, e.to_string()))?;
+            serde_json::from_str(&text).map_err(|e| ReportError::Format {
+                path: path.clone(),
+                message: format!("not a bench record: {e}"),
+            })
+        })
+        .collect()
 }
 
 /// Reads `manifest.json` and `summary.parquet` only (checked against the manifest; nothing of

@@ -2,6 +2,7 @@
 //! static-workspace test and every method, in parallel over poses (rayon), timing each solve,
 //! and writes `poses.parquet`, `summary.parquet` and `manifest.json` atomically.
 
+mod bench;
 mod encode;
 mod estimate;
 mod execute;
@@ -10,6 +11,7 @@ mod progress;
 mod summary;
 mod write;
 
+pub use bench::{bench_label, bench_record, write_bench_record};
 pub use cablebench_results::Manifest;
 pub use encode::poses_schema;
 pub use estimate::{estimate, Estimate, MethodCost, SAMPLE_POSES};
