@@ -89,3 +89,81 @@ fn the_readme_states_the_input_limits_the_code_enforces() {
         );
     }
 }
+
+/// The README's whitespace-insensitive form: the figures are checked in running text
+/// that may be re-wrapped.
+fn squeezed(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+#[test]
+fn the_readme_quotes_the_committed_workspace_speed_records() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = squeezed(&std::fs::read_to_string(root.join("README.md")).unwrap());
+    let results = root.join("results/wrench-workspaces");
+    // The bench records, by the method they time beside the test.
+    let mut records = std::collections::BTreeMap::new();
+    for entry in std::fs::read_dir(results.join("bench")).unwrap() {
+        let text = std::fs::read_to_string(entry.unwrap().path()).unwrap();
+        let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let last = r["methods"].as_array().unwrap().last().unwrap().clone();
+        records.insert(last.as_str().unwrap().to_string(), r);
+    }
+    let median = |m: &str| records[m]["median_seconds"].as_f64().unwrap();
+    let runs: Vec<f64> = records["wrench-feasible"]["runs_seconds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let (lo, hi) = runs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    let test = median("static-workspace");
+    for want in [
+        format!("factorization included, {test:.2} s"),
+        format!(
+            "the wrench-feasible workspace {:.2} s (runs {lo:.2}–{hi:.2} s)",
+            median("wrench-feasible")
+        ),
+        format!(
+            "the capacity margin of the box {:.2} s, that is {:.2} times",
+            median("capacity-margin"),
+            (median("capacity-margin") - test) / test
+        ),
+    ] {
+        assert!(readme.contains(&want), "README lacks `{want}`");
+    }
+    // Per solve, from the committed summary.
+    let df = ParquetReader::new(std::fs::File::open(results.join("summary.parquet")).unwrap())
+        .finish()
+        .unwrap();
+    let per_solve = |id: &str| {
+        let (method, robot, set) = (
+            df.column("method").unwrap().str().unwrap(),
+            df.column("robot").unwrap().str().unwrap(),
+            df.column("pose_set").unwrap().str().unwrap(),
+        );
+        let row = (0..df.height())
+            .find(|&r| {
+                method.get(r) == Some(id)
+                    && robot.get(r) == Some("cogiro-scaled")
+                    && set.get(r) == Some("grid")
+            })
+            .unwrap();
+        df.column("median_ns")
+            .unwrap()
+            .f64()
+            .unwrap()
+            .get(row)
+            .unwrap()
+    };
+    let (margin, alone) = (per_solve("capacity-margin"), per_solve("static-workspace"));
+    let want = format!(
+        "margin takes {margin:.0} ns (median), {:.1} times the {alone:.0} ns",
+        margin / alone
+    );
+    assert!(readme.contains(&want), "README lacks `{want}`");
+}
