@@ -10,6 +10,7 @@ mod error;
 mod grid;
 mod plan;
 mod schema;
+pub mod trajectory;
 
 pub use error::ExperimentError;
 pub use grid::{axis_values, Convention};

@@ -578,6 +578,7 @@ fn robot(
             .as_ref()
             .map_or(Vector3::new(0.0, 0.0, -1.0), v3),
         external_wrench: wrench,
+        inertia: inertia(&file, &file_path, &file_text)?,
     };
     let robot = Robot::new(spec).map_err(|e| {
         use cablebench_model::ModelError as M;
@@ -585,6 +586,7 @@ fn robot(
             M::InvertedLimits { .. } => "tension_min",
             M::NegativeMass(_) | M::NegligibleLoad { .. } => "mass:",
             M::LengthMismatch { what, .. } => what,
+            M::BadInertia(_) => "inertia:",
             _ => "anchors",
         };
         // A value the experiment overrides is reported where the experiment gives it.
@@ -605,6 +607,37 @@ fn robot(
         robot,
         wrench_set: None,
     })
+}
+
+/// The robot file's inertia block, `None` without one.
+fn inertia(
+    file: &RobotFile,
+    path: &Path,
+    text: &str,
+) -> Result<Option<cablebench_model::Inertia>, ExperimentError> {
+    let Some(spec) = &file.inertia else {
+        return Ok(None);
+    };
+    let tensor = match (&spec.tensor, &spec.diagonal) {
+        (Some(rows), None) => cablebench_model::Matrix3::from_fn(|i, j| rows[i][j].0),
+        (None, Some(d)) => {
+            cablebench_model::Matrix3::from_diagonal(&Vector3::new(d[0].0, d[1].0, d[2].0))
+        }
+        _ => {
+            return Err(ExperimentError::near(
+                path,
+                text,
+                "inertia:",
+                "`inertia` needs exactly one of `tensor` (three rows of three) and `diagonal` (three principal moments)",
+            ))
+        }
+    };
+    Ok(Some(cablebench_model::Inertia {
+        tensor,
+        gravity_acceleration: spec
+            .gravity_acceleration
+            .map_or(cablebench_model::STANDARD_GRAVITY, |g| g.0),
+    }))
 }
 
 /// The wrench set of `spec` for a robot whose external wrench is `external`.

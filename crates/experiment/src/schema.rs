@@ -234,6 +234,28 @@ pub struct RobotFile {
     /// Extra external wrench at P, `[fx, fy, fz, mx, my, mz]` (default zero).
     #[serde(default)]
     pub external_wrench: Option<[Finite; 6]>,
+    /// The platform's inertia (for the dynamic wrench along trajectories; default none: every
+    /// trajectory sample gets the static wrench).
+    #[serde(default)]
+    pub inertia: Option<InertiaSpec>,
+}
+
+/// The platform's inertia about its centre of mass, platform frame (mass × length², e.g.
+/// kg·m²): `tensor` (3 × 3, symmetric) or `diagonal` (principal moments along the platform
+/// axes).
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct InertiaSpec {
+    /// The full tensor, three rows of three.
+    #[serde(default)]
+    pub tensor: Option<[[Finite; 3]; 3]>,
+    /// The diagonal `[Ixx, Iyy, Izz]` (instead of `tensor`).
+    #[serde(default)]
+    pub diagonal: Option<[Finite; 3]>,
+    /// The physical acceleration of gravity in length/s² (default 9.80665): mass × acceleration
+    /// × |gravity| / gravity_acceleration is in the robot's force unit.
+    #[serde(default)]
+    pub gravity_acceleration: Option<Positive>,
 }
 
 /// The fields of a robot as written, each optional, so that every missing required field is
@@ -256,6 +278,8 @@ pub struct RobotFields {
     gravity: Option<[Finite; 3]>,
     #[serde(default)]
     external_wrench: Option<[Finite; 6]>,
+    #[serde(default)]
+    inertia: Option<InertiaSpec>,
 }
 
 /// Reads a robot, naming every missing required field in one error.
@@ -313,6 +337,7 @@ impl TryFrom<RobotFields> for RobotFile {
                 tension_max,
                 gravity: f.gravity,
                 external_wrench: f.external_wrench,
+                inertia: f.inertia,
             }),
             _ => Err(format!(
                 "the robot is missing {} {} (a robot needs `version`, `name`, `anchors`, \

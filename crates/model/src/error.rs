@@ -61,6 +61,9 @@ pub enum ModelError {
         /// Cable index, 1-based.
         cable: usize,
     },
+    /// The inertia data are not those of a rigid body.
+    #[error("inertia: {0}")]
+    BadInertia(String),
     /// A pose coordinate is not finite.
     #[error("pose {what} is not finite")]
     NonFinitePose {

@@ -8,16 +8,18 @@
 //!
 //! Units are the caller's: the paper works in kilogram-force with gravity `[0, 0, -1]`.
 
+mod dynamics;
 mod error;
 mod pose;
 pub mod presets;
 mod robot;
 mod statics;
 
+pub use dynamics::{dynamic_required_wrench, inertial_wrench, Inertia, Motion, STANDARD_GRAVITY};
 pub use error::ModelError;
 pub use pose::Pose;
 pub use robot::{Robot, RobotSpec, MAX_MAGNITUDE, MIN_RELATIVE_LOAD};
 pub use statics::{cable_lengths, required_wrench, wrench_matrix, WrenchMatrix};
 
 /// Re-exported so that downstream crates name the same vector types.
-pub use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
+pub use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};

@@ -43,6 +43,7 @@ pub fn scaled_cogiro() -> Robot {
         tension_max: vec![200.0; 8],
         gravity: Vector3::new(0.0, 0.0, -1.0),
         external_wrench: Vector6::zeros(),
+        inertia: None,
     })
     .expect("the preset robot is valid")
 }

@@ -1,6 +1,6 @@
 //! The robot description and its validation.
 
-use crate::ModelError;
+use crate::{Inertia, ModelError};
 use nalgebra::{Vector3, Vector6};
 
 /// Everything needed to build a [`Robot`]; validated by [`Robot::new`].
@@ -24,6 +24,8 @@ pub struct RobotSpec {
     pub gravity: Vector3<f64>,
     /// Additional external wrench applied at P (force; moment), world frame.
     pub external_wrench: Vector6<f64>,
+    /// The platform's inertia, for trajectories' dynamic wrench; `None`: static wrenches only.
+    pub inertia: Option<Inertia>,
 }
 
 /// A validated cable-driven parallel robot. Construct with [`Robot::new`].
@@ -113,6 +115,15 @@ impl Robot {
         }
         for k in 0..6 {
             check_finite(|| format!("external_wrench[{k}]"), spec.external_wrench[k])?;
+        }
+        if let Some(inertia) = &spec.inertia {
+            for (k, value) in inertia.tensor.iter().enumerate() {
+                check_finite(
+                    || format!("inertia.tensor[{}][{}]", k % 3 + 1, k / 3 + 1),
+                    *value,
+                )?;
+            }
+            inertia.validate()?;
         }
         let robot = Robot { spec };
         let (load, tensions) = (robot.load_scale(), robot.tension_scale());

@@ -36,6 +36,7 @@ fn twelve_cables() -> Robot {
         tension_max: vec![200.0; 12],
         gravity: Vector3::new(0.0, 0.0, -1.0),
         external_wrench: Vector6::zeros(),
+        inertia: None,
     })
     .unwrap()
 }

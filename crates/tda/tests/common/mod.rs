@@ -51,6 +51,7 @@ pub fn random_robot(n: usize, rng: &mut Rng) -> Robot {
         tension_max: (0..n).map(|_| rng.uniform(150.0, 250.0)).collect(),
         gravity: Vector3::new(0.0, 0.0, -1.0),
         external_wrench: Vector6::zeros(),
+        inertia: None,
     })
     .unwrap()
 }

@@ -1,0 +1,271 @@
+//! The platform's motion along a trajectory and the Newton–Euler wrench it requires.
+//!
+//! With the platform's inertia given, the cables must produce at P (world frame, moments about
+//! P) what holds gravity and the external wrench *and* accelerates the platform:
+//!
+//! ```text
+//!     a_C = a_P + α × c + ω × (ω × c)                     (c = Q c⁰, the centre of mass from P)
+//!     w   = w_static + s · [ m a_C ;  I α + ω × (I ω) + c × m a_C ] ,   I = Q I⁰ Qᵀ
+//! ```
+//!
+//! (Σ F = m a_C; Σ M_P = Ḣ_C + c × m a_C for moments about the accelerating point P.) Motion
+//! is in the robot's length unit per second (squared) and radians per second (squared); `s =
+//! ‖g‖ / g₀` turns mass × acceleration into the robot's force unit, with `g` the robot's
+//! `gravity` (weight per unit mass) and `g₀` the physical acceleration of gravity
+//! ([`Inertia::gravity_acceleration`], 9.80665 by default): accelerating at `g₀` weighs what
+//! gravity does. In kilogram-force (`g = [0, 0, −1]`), s = 1/9.80665.
+
+use crate::{required_wrench, ModelError, Pose, Robot};
+use nalgebra::{Matrix3, Vector3, Vector6};
+
+/// The standard acceleration of gravity, m/s².
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// The platform's inertia, for the dynamic wrench.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inertia {
+    /// Inertia tensor about the centre of mass, platform frame (mass × length²).
+    pub tensor: Matrix3<f64>,
+    /// The physical acceleration of gravity in length/s² (see the module documentation).
+    pub gravity_acceleration: f64,
+}
+
+impl Inertia {
+    /// Checks the tensor is a physical one: finite, symmetric (to 1e-9 of its largest entry),
+    /// positive semi-definite, and its principal moments satisfy the triangle inequality
+    /// `I₁ + I₂ ≥ I₃` (to the same tolerance); and `gravity_acceleration` positive.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let bad = |reason: String| Err(ModelError::BadInertia(reason));
+        if !self.tensor.iter().all(|v| v.is_finite()) {
+            return bad("the inertia tensor has a non-finite entry".into());
+        }
+        let scale = self.tensor.amax();
+        let tol = 1e-9 * scale;
+        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+            if (self.tensor[(i, j)] - self.tensor[(j, i)]).abs() > tol {
+                return bad(format!(
+                    "the inertia tensor is not symmetric: entry ({}, {}) is {} but ({}, {}) is {}",
+                    i + 1,
+                    j + 1,
+                    self.tensor[(i, j)],
+                    j + 1,
+                    i + 1,
+                    self.tensor[(j, i)]
+                ));
+            }
+        }
+        let mut moments: Vec<f64> = self
+            .tensor
+            .symmetric_eigenvalues()
+            .iter()
+            .copied()
+            .collect();
+        moments.sort_by(f64::total_cmp);
+        if moments[0] < -tol {
+            return bad(format!(
+                "the inertia tensor is not positive semi-definite (principal moment {:e})",
+                moments[0]
+            ));
+        }
+        if moments[0] + moments[1] < moments[2] - tol {
+            return bad(format!(
+                "principal moments {:e}, {:e}, {:e} violate I1 + I2 >= I3: no rigid body has them",
+                moments[0], moments[1], moments[2]
+            ));
+        }
+        if !(self.gravity_acceleration.is_finite() && self.gravity_acceleration > 0.0) {
+            return bad(format!(
+                "gravity_acceleration must be a positive number, not {}",
+                self.gravity_acceleration
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The motion of the platform at one sample of a trajectory, world frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Motion {
+    /// Time, seconds.
+    pub t: f64,
+    /// Velocity of P.
+    pub velocity: Vector3<f64>,
+    /// Angular velocity ω.
+    pub angular_velocity: Vector3<f64>,
+    /// Acceleration of P.
+    pub acceleration: Vector3<f64>,
+    /// Angular acceleration α.
+    pub angular_acceleration: Vector3<f64>,
+}
+
+/// The inertial part of the required wrench, `s · [m a_C ; I α + ω × (I ω) + c × m a_C]`
+/// (module documentation), zero without inertia data.
+pub fn inertial_wrench(robot: &Robot, pose: &Pose, motion: &Motion) -> Vector6<f64> {
+    let spec = robot.spec();
+    let Some(inertia) = &spec.inertia else {
+        return Vector6::zeros();
+    };
+    let scale = spec.gravity.norm() / inertia.gravity_acceleration;
+    let rotation = pose.orientation.to_rotation_matrix();
+    let c = rotation * spec.center_of_mass;
+    let (omega, alpha) = (motion.angular_velocity, motion.angular_acceleration);
+    let a_c = motion.acceleration + alpha.cross(&c) + omega.cross(&omega.cross(&c));
+    let world_inertia = rotation.matrix() * inertia.tensor * rotation.matrix().transpose();
+    let force = a_c * spec.mass;
+    let moment = world_inertia * alpha + omega.cross(&(world_inertia * omega)) + c.cross(&force);
+    let mut w = Vector6::zeros();
+    w.fixed_rows_mut::<3>(0).copy_from(&(force * scale));
+    w.fixed_rows_mut::<3>(3).copy_from(&(moment * scale));
+    w
+}
+
+/// The wrench the cables must produce at P during `motion`: [`required_wrench`] plus
+/// [`inertial_wrench`].
+pub fn dynamic_required_wrench(robot: &Robot, pose: &Pose, motion: &Motion) -> Vector6<f64> {
+    required_wrench(robot, pose) + inertial_wrench(robot, pose, motion)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets::scaled_cogiro;
+    use crate::RobotSpec;
+    use nalgebra::UnitQuaternion;
+
+    fn with_inertia(tensor: Matrix3<f64>, com: Vector3<f64>) -> Robot {
+        let mut spec: RobotSpec = scaled_cogiro().spec().clone();
+        spec.center_of_mass = com;
+        spec.inertia = Some(Inertia {
+            tensor,
+            gravity_acceleration: STANDARD_GRAVITY,
+        });
+        Robot::new(spec).unwrap()
+    }
+
+    #[test]
+    fn a_vertical_acceleration_adds_weight_as_gravity_does() {
+        // Hand-derived: accelerating upwards at a_z is gravity larger by a_z / g₀ (kgf units):
+        // the force is m (1 + a_z/g₀) kgf up, the moment that weight's about P.
+        let com = Vector3::new(0.1, -0.05, 0.2);
+        let robot = with_inertia(Matrix3::from_diagonal(&Vector3::new(2.0, 3.0, 4.0)), com);
+        let pose = Pose::from_rpy(Vector3::new(0.5, 0.2, 1.0), 0.1, -0.2, 0.3);
+        let a_z = 3.0;
+        let motion = Motion {
+            acceleration: Vector3::new(0.0, 0.0, a_z),
+            ..Motion::default()
+        };
+        let w = dynamic_required_wrench(&robot, &pose, &motion);
+        let factor = 1.0 + a_z / STANDARD_GRAVITY;
+        let c = pose.orientation * com;
+        let force = Vector3::new(0.0, 0.0, 40.0 * factor);
+        let moment = c.cross(&force);
+        for k in 0..3 {
+            assert!((w[k] - force[k]).abs() < 1e-12, "{w}");
+            assert!((w[3 + k] - moment[k]).abs() < 1e-12, "{w}");
+        }
+    }
+
+    #[test]
+    fn a_rotation_about_a_principal_axis_needs_only_its_moment() {
+        // Centre of mass at P, identity orientation, ω and α along the principal axis z:
+        // ω × Iω = 0, so the inertial wrench is [0; I_zz α] (scaled), whatever ω.
+        let robot = with_inertia(
+            Matrix3::from_diagonal(&Vector3::new(2.0, 3.0, 4.0)),
+            Vector3::zeros(),
+        );
+        let pose = Pose::at(Vector3::new(0.0, 0.0, 1.0));
+        let motion = Motion {
+            angular_velocity: Vector3::new(0.0, 0.0, 5.0),
+            angular_acceleration: Vector3::new(0.0, 0.0, 2.0),
+            ..Motion::default()
+        };
+        let w = inertial_wrench(&robot, &pose, &motion);
+        let expected = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 4.0 * 2.0 / STANDARD_GRAVITY);
+        assert!((w - expected).norm() < 1e-14, "{w}");
+        // About a non-principal axis the gyroscopic term appears: ω × Iω ≠ 0.
+        let motion = Motion {
+            angular_velocity: Vector3::new(1.0, 0.0, 1.0),
+            ..Motion::default()
+        };
+        let w = inertial_wrench(&robot, &pose, &motion);
+        // I ω = (2, 0, 4); ω × I ω = (0·4 − 1·0, 1·2 − 1·4, 1·0 − 0·2) = (0, −2, 0).
+        assert!((w[4] - (-2.0 / STANDARD_GRAVITY)).abs() < 1e-14, "{w}");
+    }
+
+    #[test]
+    fn it_is_the_rate_of_change_of_momentum_by_finite_differences() {
+        // An independent computation: linear momentum m v_C and angular momentum about the
+        // fixed world origin H_O = I ω + r_C × m v_C along an analytic motion, differentiated
+        // by central differences (h = 1e-5 s, error O(h²) ≈ 1e-9 relative); the moment about P
+        // is then Ḣ_O − p × F. Tolerance 1e-6 of the wrench's size.
+        let com = Vector3::new(0.15, -0.1, 0.25);
+        let tensor = Matrix3::new(2.0, 0.3, -0.2, 0.3, 3.0, 0.1, -0.2, 0.1, 4.0);
+        let robot = with_inertia(tensor, com);
+        let spec = robot.spec();
+        // p(t), and Q(t) = exp(t ω₀ × ...) composed: Q(t) = Rz(0.7 t²) · Rx(0.4 t).
+        let position = |t: f64| Vector3::new(0.3 * t * t, (1.5 * t).sin(), 1.0 + 0.2 * t.powi(3));
+        let orientation = |t: f64| {
+            UnitQuaternion::from_euler_angles(0.0, 0.0, 0.7 * t * t)
+                * UnitQuaternion::from_euler_angles(0.4 * t, 0.0, 0.0)
+        };
+        let t = 0.8;
+        let h = 1e-5;
+        let diff = |f: &dyn Fn(f64) -> Vector3<f64>| (f(t + h) - f(t - h)) / (2.0 * h);
+        let diff2 = |f: &dyn Fn(f64) -> Vector3<f64>| (f(t + h) - 2.0 * f(t) + f(t - h)) / (h * h);
+        // ω from Q̇ Qᵀ (skew part), α by differentiating ω.
+        let omega_at = |t: f64| {
+            let dq = (orientation(t + h).to_rotation_matrix().matrix()
+                - orientation(t - h).to_rotation_matrix().matrix())
+                / (2.0 * h);
+            let s = dq * orientation(t).to_rotation_matrix().matrix().transpose();
+            Vector3::new(
+                s[(2, 1)] - s[(1, 2)],
+                s[(0, 2)] - s[(2, 0)],
+                s[(1, 0)] - s[(0, 1)],
+            ) * 0.5
+        };
+        let motion = Motion {
+            t,
+            velocity: diff(&position),
+            angular_velocity: omega_at(t),
+            acceleration: diff2(&position),
+            angular_acceleration: (omega_at(t + 1e-4) - omega_at(t - 1e-4)) / 2e-4,
+        };
+        let pose = Pose {
+            position: position(t),
+            orientation: orientation(t),
+        };
+        let w = inertial_wrench(&robot, &pose, &motion);
+        let scale = spec.gravity.norm() / STANDARD_GRAVITY;
+        let m = spec.mass;
+        let r_c = |t: f64| position(t) + orientation(t) * com;
+        let momentum = |t: f64| {
+            let v_c = (r_c(t + h) - r_c(t - h)) / (2.0 * h);
+            v_c * m
+        };
+        let angular = |t: f64| {
+            let rot = orientation(t).to_rotation_matrix();
+            let world = rot.matrix() * tensor * rot.matrix().transpose();
+            world * omega_at(t) + r_c(t).cross(&momentum(t))
+        };
+        let big = 1e-3;
+        let force = (momentum(t + big) - momentum(t - big)) / (2.0 * big) * scale;
+        let moment_o = (angular(t + big) - angular(t - big)) / (2.0 * big) * scale;
+        let moment_p = moment_o - position(t).cross(&force);
+        let size = w.norm();
+        for k in 0..3 {
+            assert!(
+                (w[k] - force[k]).abs() < 1e-6 * size,
+                "force {k}: {} vs {}",
+                w[k],
+                force[k]
+            );
+            assert!(
+                (w[3 + k] - moment_p[k]).abs() < 1e-6 * size,
+                "moment {k}: {} vs {}",
+                w[3 + k],
+                moment_p[k]
+            );
+        }
+    }
+}
