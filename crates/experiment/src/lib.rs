@@ -15,7 +15,7 @@ pub mod trajectory;
 pub use error::ExperimentError;
 pub use grid::{axis_values, Convention};
 pub use plan::{
-    load, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, MAX_FILE_BYTES,
-    MAX_POSES,
+    load, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, TrajectoryInfo,
+    MAX_FILE_BYTES, MAX_POSES,
 };
 pub use schema::{json_schema, ExperimentFile, RobotFile};

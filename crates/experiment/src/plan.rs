@@ -2,11 +2,15 @@
 
 use crate::grid::{axis_count, axis_values, Convention};
 use crate::schema::{
-    Axis, ExperimentFile, Finite, Limits, Orientation, PoseSetSpec, RobotEntry, RobotFile,
-    SeriesSpec, WrenchSetKind, WrenchSetSpec,
+    Axis, DynamicsSpec, ExperimentFile, Finite, InertiaSpec, InterpolationSpec, Limits,
+    Orientation, PlaneSpec, PoseSetSpec, Rates, RobotEntry, RobotFile, SeriesSpec, WaypointSpec,
+    WrenchSetKind, WrenchSetSpec,
+};
+use crate::trajectory::{
+    sample_circle, sample_count, sample_waypoints, Interpolation, Plane, Sampled, Waypoint,
 };
 use crate::ExperimentError;
-use cablebench_model::{Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
+use cablebench_model::{Motion, Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
 use cablebench_results::is_safe_name;
 use cablebench_tda::{ParamMap, Settings, TensionDistribution, WrenchSet, DEFAULT_TOLERANCE};
 use std::collections::BTreeMap;
@@ -40,6 +44,20 @@ pub enum PoseSetKind {
     },
     /// Explicit poses.
     List,
+    /// Samples of a trajectory, in time order.
+    Trajectory,
+}
+
+/// What a trajectory pose set is, beyond its samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryInfo {
+    /// The trajectory's name in the experiment file: the pose sets of its rates share it.
+    pub path: String,
+    /// Samples per second.
+    pub rate: f64,
+    /// Whether samples require the Newton–Euler wrench (`dynamics: newton-euler`; robots
+    /// without inertia data then get the static wrench).
+    pub newton_euler: bool,
 }
 
 /// A named set of poses.
@@ -55,6 +73,10 @@ pub struct PoseSet {
     pub convention: Option<Convention>,
     /// The poses.
     pub poses: Vec<Pose>,
+    /// Per pose, its motion: trajectories only, empty for other kinds.
+    pub motions: Vec<Motion>,
+    /// The trajectory this set samples, when it is one.
+    pub trajectory: Option<TrajectoryInfo>,
 }
 
 /// A published value pair.
@@ -208,16 +230,17 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         if !is_safe_name(name) {
             return Err(ExperimentError::near(path, &text, &format!("name: {name}"), format!("pose set name `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names report files)", quoted(name))));
         }
-        let set = pose_set(path, &text, spec)?;
-        if pose_sets.iter().any(|s: &PoseSet| s.name == set.name) {
-            return Err(ExperimentError::near(
-                path,
-                &text,
-                &format!("name: {}", set.name),
-                format!("pose set `{}` is defined twice", set.name),
-            ));
+        for set in expand_pose_set(path, &text, spec)? {
+            if pose_sets.iter().any(|s: &PoseSet| s.name == set.name) {
+                return Err(ExperimentError::near(
+                    path,
+                    &text,
+                    &format!("name: {name}"),
+                    format!("pose set `{}` is defined twice", set.name),
+                ));
+            }
+            pose_sets.push(set);
         }
-        pose_sets.push(set);
     }
     let tolerance = file.tolerance.unwrap_or(DEFAULT_TOLERANCE);
     if !(tolerance.is_finite() && tolerance > 0.0 && tolerance <= cablebench_model::MAX_MAGNITUDE) {
@@ -578,7 +601,13 @@ fn robot(
             .as_ref()
             .map_or(Vector3::new(0.0, 0.0, -1.0), v3),
         external_wrench: wrench,
-        inertia: inertia(&file, &file_path, &file_text)?,
+        inertia: match &entry.inertia {
+            Some(spec) => inertia(spec, path, text)?,
+            None => match &file.inertia {
+                Some(spec) => inertia(spec, &file_path, &file_text)?,
+                None => None,
+            },
+        },
     };
     let robot = Robot::new(spec).map_err(|e| {
         use cablebench_model::ModelError as M;
@@ -592,6 +621,7 @@ fn robot(
         // A value the experiment overrides is reported where the experiment gives it.
         let overridden = match needle {
             "mass:" => entry.mass.is_some(),
+            "inertia:" => entry.inertia.is_some(),
             "tension_min" => entry.tension_min.is_some() || entry.tension_max.is_some(),
             _ => false,
         };
@@ -609,15 +639,12 @@ fn robot(
     })
 }
 
-/// The robot file's inertia block, `None` without one.
+/// An inertia block (of the robot file or the robot entry, in `text` of `path`).
 fn inertia(
-    file: &RobotFile,
+    spec: &InertiaSpec,
     path: &Path,
     text: &str,
 ) -> Result<Option<cablebench_model::Inertia>, ExperimentError> {
-    let Some(spec) = &file.inertia else {
-        return Ok(None);
-    };
     let tensor = match (&spec.tensor, &spec.diagonal) {
         (Some(rows), None) => cablebench_model::Matrix3::from_fn(|i, j| rows[i][j].0),
         (None, Some(d)) => {
@@ -877,6 +904,30 @@ fn planned_poses(spec: &PoseSetSpec) -> Option<u64> {
             axis(x, st, conv)?.checked_mul(axis(y, st, conv)?)
         }
         PoseSetSpec::List { poses, .. } => Some(poses.len() as u64),
+        _ => {
+            // Bad waypoints are reported when the set is built: count what is there.
+            let duration = match spec {
+                PoseSetSpec::Trajectory { waypoints, .. } => match waypoints.as_slice() {
+                    [first, .., last] => (last.t.0 - first.t.0).max(0.0),
+                    _ => 0.0,
+                },
+                PoseSetSpec::Line { duration, .. } => duration.0,
+                PoseSetSpec::Circle { period, turns, .. } => period.0 * turns.map_or(1.0, |t| t.0),
+                PoseSetSpec::Helix { period, turns, .. } => period.0 * turns.0,
+                _ => 0.0,
+            };
+            let (rates, _) = trajectory_common(spec);
+            // Capped before converting, so a huge duration × rate is over the limit, not wrapped.
+            let cap = 2.0 * MAX_POSES as f64;
+            rates.0.iter().try_fold(0u64, |total, r| {
+                let n = if duration * r.0 > cap {
+                    cap as u64
+                } else {
+                    sample_count(0.0, duration, r.0)
+                };
+                total.checked_add(n)
+            })
+        }
     }
 }
 
@@ -901,6 +952,223 @@ fn check_pose_count(
             Err(ExperimentError::near(path, text, "pose_sets:", format!("the plan has more poses than can be counted (a step tiny against its range, or an axis over the limit of {MAX_POSES}); the limit is {MAX_POSES} poses; use a coarser step")))
         }
     }
+}
+
+/// The pose sets of one entry: one, or for a trajectory one per rate.
+fn expand_pose_set(
+    path: &Path,
+    text: &str,
+    spec: &PoseSetSpec,
+) -> Result<Vec<PoseSet>, ExperimentError> {
+    match spec {
+        PoseSetSpec::Box { .. } | PoseSetSpec::Slice { .. } | PoseSetSpec::List { .. } => {
+            Ok(vec![pose_set(path, text, spec)?])
+        }
+        _ => trajectory_sets(path, text, spec),
+    }
+}
+
+/// The rates of a trajectory entry and its dynamics choice.
+fn trajectory_common(spec: &PoseSetSpec) -> (&Rates, Option<DynamicsSpec>) {
+    match spec {
+        PoseSetSpec::Trajectory { rate, dynamics, .. }
+        | PoseSetSpec::Line { rate, dynamics, .. }
+        | PoseSetSpec::Circle { rate, dynamics, .. }
+        | PoseSetSpec::Helix { rate, dynamics, .. } => (rate, *dynamics),
+        _ => unreachable!("only trajectory kinds have rates"),
+    }
+}
+
+/// The waypoints of a `trajectory` entry, checked: at least two, finite, times strictly
+/// increasing.
+fn waypoints(
+    path: &Path,
+    text: &str,
+    name: &str,
+    specs: &[WaypointSpec],
+) -> Result<Vec<Waypoint>, ExperimentError> {
+    if specs.len() < 2 {
+        return Err(ExperimentError::near(
+            path,
+            text,
+            &format!("name: {name}"),
+            format!(
+                "trajectory `{name}` has {} waypoint(s); it needs at least two",
+                specs.len()
+            ),
+        ));
+    }
+    let mut out: Vec<Waypoint> = Vec::with_capacity(specs.len());
+    for (k, w) in specs.iter().enumerate() {
+        if let Some(previous) = out.last() {
+            if !(w.t.0 > previous.t) {
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("t: {}", yaml_number(w.t.0)),
+                    format!(
+                        "trajectory `{name}`: waypoint {} has t = {}, not after waypoint {}'s t = {}; times must increase strictly",
+                        k + 1,
+                        w.t.0,
+                        k,
+                        previous.t
+                    ),
+                ));
+            }
+        }
+        out.push(Waypoint {
+            t: w.t.0,
+            position: v3(&w.position),
+            orientation: quaternion_of(path, text, w.rpy_deg, w.quaternion, name)?,
+        });
+    }
+    Ok(out)
+}
+
+/// How a number is most likely written in YAML (to find the line of an error).
+fn yaml_number(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{v:.1}")
+    } else {
+        v.to_string()
+    }
+}
+
+/// The pose sets of a trajectory entry (`trajectory`, `line`, `circle`, `helix`): one per rate.
+fn trajectory_sets(
+    path: &Path,
+    text: &str,
+    spec: &PoseSetSpec,
+) -> Result<Vec<PoseSet>, ExperimentError> {
+    let name = spec.name();
+    let (rates, dynamics) = trajectory_common(spec);
+    let law = |i: Option<InterpolationSpec>| match i.unwrap_or(InterpolationSpec::Quintic) {
+        InterpolationSpec::Linear => Interpolation::Linear,
+        InterpolationSpec::Quintic => Interpolation::Quintic,
+        InterpolationSpec::CubicSpline => Interpolation::CubicSpline,
+    };
+    let plane_of = |p: Option<PlaneSpec>| match p.unwrap_or(PlaneSpec::Xy) {
+        PlaneSpec::Xy => Plane::Xy,
+        PlaneSpec::Xz => Plane::Xz,
+        PlaneSpec::Yz => Plane::Yz,
+    };
+    let sample: Box<dyn Fn(f64) -> Sampled> = match spec {
+        PoseSetSpec::Trajectory {
+            interpolation,
+            waypoints: specs,
+            ..
+        } => {
+            let points = waypoints(path, text, name, specs)?;
+            let law = law(*interpolation);
+            Box::new(move |rate| sample_waypoints(&points, law, rate))
+        }
+        PoseSetSpec::Line {
+            from,
+            to,
+            duration,
+            interpolation,
+            orientation: o,
+            ..
+        } => {
+            if *interpolation == Some(InterpolationSpec::CubicSpline) {
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    "cubic-spline",
+                    format!("line `{name}`: a spline through two points is the quintic's cousin; use `linear` or `quintic`"),
+                ));
+            }
+            let q = orientation(path, text, o.as_ref(), name)?;
+            let points = [
+                Waypoint {
+                    t: 0.0,
+                    position: v3(from),
+                    orientation: q,
+                },
+                Waypoint {
+                    t: duration.0,
+                    position: v3(to),
+                    orientation: q,
+                },
+            ];
+            let law = law(*interpolation);
+            Box::new(move |rate| sample_waypoints(&points, law, rate))
+        }
+        PoseSetSpec::Circle {
+            center,
+            radius,
+            plane,
+            period,
+            turns,
+            start_deg,
+            orientation: o,
+            ..
+        } => {
+            let q = orientation(path, text, o.as_ref(), name)?;
+            let (c, r, plane) = (v3(center), radius.0, plane_of(*plane));
+            let (period, turns) = (period.0, turns.map_or(1.0, |t| t.0));
+            let start = start_deg.map_or(0.0, |d| d.0.to_radians());
+            Box::new(move |rate| sample_circle(c, r, plane, period, turns, start, 0.0, q, rate))
+        }
+        PoseSetSpec::Helix {
+            center,
+            radius,
+            plane,
+            pitch,
+            period,
+            turns,
+            start_deg,
+            orientation: o,
+            ..
+        } => {
+            let q = orientation(path, text, o.as_ref(), name)?;
+            let (c, r, plane) = (v3(center), radius.0, plane_of(*plane));
+            let (pitch, period, turns) = (pitch.0, period.0, turns.0);
+            let start = start_deg.map_or(0.0, |d| d.0.to_radians());
+            Box::new(move |rate| sample_circle(c, r, plane, period, turns, start, pitch, q, rate))
+        }
+        _ => unreachable!("only trajectory kinds reach here"),
+    };
+    let mut sets = Vec::new();
+    for rate in &rates.0 {
+        let set_name = if rates.0.len() == 1 {
+            name.to_string()
+        } else {
+            format!("{name}-{}hz", yaml_number(rate.0).trim_end_matches(".0"))
+        };
+        if !is_safe_name(&set_name) {
+            return Err(ExperimentError::near(
+                path,
+                text,
+                &format!("name: {name}"),
+                format!("pose set name `{set_name}` (the trajectory's name and its rate) is not a valid name: use rates that are whole or decimal numbers and a shorter name"),
+            ));
+        }
+        let sampled = sample(rate.0);
+        if sampled.poses.len() < 2 {
+            return Err(ExperimentError::near(
+                path,
+                text,
+                &format!("name: {name}"),
+                format!("trajectory `{name}` at {} samples/s has {} sample(s); it needs at least two: raise the rate or lengthen it", rate.0, sampled.poses.len()),
+            ));
+        }
+        sets.push(PoseSet {
+            name: set_name,
+            kind: PoseSetKind::Trajectory,
+            step: None,
+            convention: None,
+            poses: sampled.poses,
+            motions: sampled.motions,
+            trajectory: Some(TrajectoryInfo {
+                path: name.to_string(),
+                rate: rate.0,
+                newton_euler: dynamics.unwrap_or(DynamicsSpec::NewtonEuler)
+                    == DynamicsSpec::NewtonEuler,
+            }),
+        });
+    }
+    Ok(sets)
 }
 
 fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, ExperimentError> {
@@ -933,7 +1201,7 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                 PoseSetSpec::Box { z, .. } => {
                     (axis(path, text, name, "z", z, st, conv)?, PoseSetKind::Box)
                 }
-                PoseSetSpec::List { .. } => unreachable!("lists are handled below"),
+                _ => unreachable!("lists are handled below, trajectories elsewhere"),
             };
             let total = xs.len().saturating_mul(ys.len()).saturating_mul(zs.len());
             if total > MAX_POSES {
@@ -964,6 +1232,8 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                 step: st,
                 convention: Some(conv),
                 poses,
+                motions: Vec::new(),
+                trajectory: None,
             })
         }
         PoseSetSpec::List { name, poses } => {
@@ -989,7 +1259,10 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                 step: None,
                 convention: None,
                 poses: out,
+                motions: Vec::new(),
+                trajectory: None,
             })
         }
+        _ => unreachable!("trajectories are expanded by trajectory_sets"),
     }
 }

@@ -78,6 +78,61 @@ impl JsonSchema for Positive {
     }
 }
 
+/// A trajectory's sampling rate(s), samples per second: one number, or a list (one pose set per
+/// rate, for comparing how a method's steps scale with the rate).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rates(pub Vec<Positive>);
+
+impl<'de> Deserialize<'de> for Rates {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Rates;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a rate in samples per second (a number > 0) or a list of them")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Rates, E> {
+                if v.is_finite() && v > 0.0 && v <= MAX_MAGNITUDE {
+                    Ok(Rates(vec![Positive(v)]))
+                } else {
+                    Err(E::custom(format!(
+                        "a rate must be a finite number > 0 and at most 1e9, found {v}"
+                    )))
+                }
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Rates, E> {
+                self.visit_f64(v as f64)
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Rates, E> {
+                self.visit_f64(v as f64)
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<Rates, A::Error> {
+                let mut rates = Vec::new();
+                while let Some(r) = seq.next_element::<Positive>()? {
+                    rates.push(r);
+                }
+                if rates.is_empty() {
+                    return Err(de::Error::custom("the list of rates is empty"));
+                }
+                Ok(Rates(rates))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl JsonSchema for Rates {
+    fn schema_name() -> Cow<'static, str> {
+        "Rates".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({ "oneOf": [
+            { "type": "number", "exclusiveMinimum": 0 },
+            { "type": "array", "items": { "type": "number", "exclusiveMinimum": 0 }, "minItems": 1 }
+        ] })
+    }
+}
+
 /// The format version; only 1 exists.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Version;
@@ -381,6 +436,9 @@ pub struct RobotEntry {
     /// Overrides the experiment's required wrench set for this robot.
     #[serde(default)]
     pub wrench_set: Option<WrenchSetSpec>,
+    /// Overrides (or gives) the platform's inertia, for trajectories' dynamic wrench.
+    #[serde(default)]
+    pub inertia: Option<InertiaSpec>,
 }
 
 /// The set of external wrenches (at P, world frame, as `external_wrench`, which it replaces for
@@ -504,6 +562,100 @@ pub enum PoseSetSpec {
         /// The poses.
         poses: Vec<PoseEntry>,
     },
+    /// A timed path through waypoints, sampled at `rate` (one pose set per rate when a list).
+    Trajectory {
+        /// Name used in result files (with `-<rate>hz` appended per rate of a list).
+        name: String,
+        /// Position law between waypoints (default `quintic`).
+        #[serde(default)]
+        interpolation: Option<InterpolationSpec>,
+        /// Samples per second, or a list of rates.
+        rate: Rates,
+        /// At least two waypoints, times strictly increasing.
+        waypoints: Vec<WaypointSpec>,
+        /// Which wrench each sample requires (default `newton-euler`).
+        #[serde(default)]
+        dynamics: Option<DynamicsSpec>,
+    },
+    /// A straight move from `from` to `to` in `duration` seconds.
+    Line {
+        /// Name used in result files.
+        name: String,
+        /// Start position.
+        from: [Finite; 3],
+        /// End position.
+        to: [Finite; 3],
+        /// Seconds.
+        duration: Positive,
+        /// `linear` or `quintic` (default, rest to rest).
+        #[serde(default)]
+        interpolation: Option<InterpolationSpec>,
+        /// Samples per second, or a list of rates.
+        rate: Rates,
+        /// Fixed orientation (default identity).
+        #[serde(default)]
+        orientation: Option<Orientation>,
+        /// Which wrench each sample requires (default `newton-euler`).
+        #[serde(default)]
+        dynamics: Option<DynamicsSpec>,
+    },
+    /// A circle at constant angular speed.
+    Circle {
+        /// Name used in result files.
+        name: String,
+        /// Centre.
+        center: [Finite; 3],
+        /// Radius.
+        radius: Positive,
+        /// Plane (default `xy`).
+        #[serde(default)]
+        plane: Option<PlaneSpec>,
+        /// Seconds per turn.
+        period: Positive,
+        /// Turns (default 1).
+        #[serde(default)]
+        turns: Option<Positive>,
+        /// Start angle in degrees from the plane's first axis (default 0).
+        #[serde(default)]
+        start_deg: Option<Finite>,
+        /// Samples per second, or a list of rates.
+        rate: Rates,
+        /// Fixed orientation (default identity).
+        #[serde(default)]
+        orientation: Option<Orientation>,
+        /// Which wrench each sample requires (default `newton-euler`).
+        #[serde(default)]
+        dynamics: Option<DynamicsSpec>,
+    },
+    /// A helix: a circle rising `pitch` per turn along the plane's normal.
+    Helix {
+        /// Name used in result files.
+        name: String,
+        /// Centre of the first turn.
+        center: [Finite; 3],
+        /// Radius.
+        radius: Positive,
+        /// Plane (default `xy`: rising along z).
+        #[serde(default)]
+        plane: Option<PlaneSpec>,
+        /// Rise per turn (may be negative).
+        pitch: Finite,
+        /// Seconds per turn.
+        period: Positive,
+        /// Turns.
+        turns: Positive,
+        /// Start angle in degrees from the plane's first axis (default 0).
+        #[serde(default)]
+        start_deg: Option<Finite>,
+        /// Samples per second, or a list of rates.
+        rate: Rates,
+        /// Fixed orientation (default identity).
+        #[serde(default)]
+        orientation: Option<Orientation>,
+        /// Which wrench each sample requires (default `newton-euler`).
+        #[serde(default)]
+        dynamics: Option<DynamicsSpec>,
+    },
 }
 
 impl PoseSetSpec {
@@ -512,9 +664,64 @@ impl PoseSetSpec {
         match self {
             PoseSetSpec::Box { name, .. }
             | PoseSetSpec::Slice { name, .. }
-            | PoseSetSpec::List { name, .. } => name,
+            | PoseSetSpec::List { name, .. }
+            | PoseSetSpec::Trajectory { name, .. }
+            | PoseSetSpec::Line { name, .. }
+            | PoseSetSpec::Circle { name, .. }
+            | PoseSetSpec::Helix { name, .. } => name,
         }
     }
+}
+
+/// How a trajectory's positions move between waypoints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum InterpolationSpec {
+    /// Constant velocity per segment.
+    Linear,
+    /// Rest-to-rest quintic per segment (the default).
+    Quintic,
+    /// Clamped cubic spline through every waypoint.
+    CubicSpline,
+}
+
+/// Which wrench a trajectory sample requires.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum DynamicsSpec {
+    /// Gravity and the external wrench plus the Newton–Euler wrench of the motion (the default;
+    /// the static wrench for a robot file without `inertia`).
+    NewtonEuler,
+    /// Gravity and the external wrench only, at every sample.
+    Static,
+}
+
+/// The plane of a circle or helix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum PlaneSpec {
+    /// Horizontal (a helix rises along z).
+    Xy,
+    /// Vertical, through x.
+    Xz,
+    /// Vertical, through y.
+    Yz,
+}
+
+/// One timed waypoint of a trajectory.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WaypointSpec {
+    /// Time, seconds (strictly increasing along the list).
+    pub t: Finite,
+    /// Position of P.
+    pub position: [Finite; 3],
+    /// Roll, pitch, yaw in degrees (default identity).
+    #[serde(default)]
+    pub rpy_deg: Option<[Finite; 3]>,
+    /// Unit quaternion `[w, x, y, z]` (instead of `rpy_deg`).
+    #[serde(default)]
+    pub quaternion: Option<[Finite; 4]>,
 }
 
 /// A method family with parameters; list values expand to a cartesian product.

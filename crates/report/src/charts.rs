@@ -895,3 +895,100 @@ pub fn format_duration(ns: f64) -> String {
     let text = format!("{value:.1}");
     format!("{} {unit}", text.trim_end_matches(".0"))
 }
+
+/// One panel of [`tension_traces`]: a method's tensions over a trajectory.
+pub struct TracePanel<'a> {
+    /// Panel title (the method id).
+    pub title: &'a str,
+    /// Tensions, sample-major (`cables` per sample), NaN where the method has none.
+    pub tensions: &'a [f64],
+    /// Samples that end a jump (the step into them is one).
+    pub jumps: &'a [usize],
+}
+
+/// Samples drawn per line of a trace: every k-th, plus both ends of every jump, so a jump
+/// stays a vertical edge while the SVG stays small.
+const TRACE_POINTS: usize = 120;
+
+/// Small multiples of cable tensions against time along a trajectory, one panel per method:
+/// one line per cable, the tension limits as grey lines, jumps marked by red vertical lines.
+pub fn tension_traces<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    t: &[f64],
+    cables: usize,
+    (f_min, f_max): (f64, f64),
+    panels: &[TracePanel<'_>],
+    columns: usize,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (title_area, body) = root.split_vertically(40);
+    title_area.titled(title, ("sans-serif", 20))?;
+    let rows = panels.len().div_ceil(columns.max(1));
+    let areas = body.split_evenly((rows.max(1), columns.max(1)));
+    let (t0, t1) = (
+        t.first().copied().unwrap_or(0.0),
+        t.last().copied().unwrap_or(1.0),
+    );
+    let span = (f_max - f_min).max(1e-9);
+    let (y0, y1) = (f_min - 0.05 * span, f_max + 0.05 * span);
+    let stride = t.len().div_ceil(TRACE_POINTS).max(1);
+    for (area, panel) in areas.iter().zip(panels) {
+        let mut chart = ChartBuilder::on(area)
+            .caption(panel.title, ("sans-serif", 13))
+            .margin(6)
+            .x_label_area_size(22)
+            .y_label_area_size(40)
+            .build_cartesian_2d(t0..t1.max(t0 + 1e-9), y0..y1)?;
+        chart
+            .configure_mesh()
+            .x_labels(4)
+            .y_labels(3)
+            .disable_mesh()
+            .label_style(("sans-serif", 10))
+            .draw()?;
+        for limit in [f_min, f_max] {
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(t0, limit), (t1, limit)],
+                BLACK.mix(0.45).stroke_width(2),
+            )))?;
+        }
+        for &j in panel.jumps {
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(t[j], y0), (t[j], y1)],
+                RGBColor(213, 94, 0).stroke_width(1),
+            )))?;
+        }
+        let mut samples: Vec<usize> = (0..t.len()).step_by(stride).collect();
+        samples.extend(panel.jumps.iter().flat_map(|&j| [j.saturating_sub(1), j]));
+        samples.push(t.len().saturating_sub(1));
+        samples.sort_unstable();
+        samples.dedup();
+        for cable in 0..cables {
+            let colour = PALETTE[cable % PALETTE.len()];
+            // Gaps (no tensions) split the line.
+            let mut run: Vec<(f64, f64)> = Vec::new();
+            let mut runs = Vec::new();
+            for &k in &samples {
+                let v = panel
+                    .tensions
+                    .get(k * cables + cable)
+                    .copied()
+                    .unwrap_or(f64::NAN);
+                if v.is_finite() {
+                    run.push((t[k], v.clamp(y0, y1)));
+                } else if !run.is_empty() {
+                    runs.push(std::mem::take(&mut run));
+                }
+            }
+            runs.push(run);
+            for r in runs.into_iter().filter(|r| r.len() > 1) {
+                chart.draw_series(LineSeries::new(r, colour.stroke_width(1)))?;
+            }
+        }
+    }
+    Ok(())
+}

@@ -46,6 +46,27 @@ pub struct SummaryRecord {
     /// Per declared output with values on this row: its (min, median, max) over the poses
     /// where it is defined (results written before these columns existed have none).
     pub outputs: BTreeMap<String, [f64; 3]>,
+    /// p99 ns per solve (NaN in results written before the column existed).
+    pub p99_ns: f64,
+    /// Along a trajectory, the continuity columns ([`col::CONTINUITY`] order; NaN where null
+    /// or absent).
+    pub continuity: [f64; 6],
+}
+
+/// A trajectory pose set's samples as the methods answered them, for tension-time figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryTrace {
+    /// Robot id.
+    pub robot: String,
+    /// Pose set name.
+    pub pose_set: String,
+    /// Cables of the robot.
+    pub cables: usize,
+    /// Sample times, seconds, in sample order.
+    pub t: Vec<f64>,
+    /// Per method id (result order): tensions sample-major (`cables` per sample, NaN where a
+    /// row has none) and admissibility per sample.
+    pub methods: Vec<(String, Vec<f64>, Vec<bool>)>,
 }
 
 /// One 2-D slice: classes per method on a regular (x, y) grid.
@@ -83,6 +104,8 @@ pub struct Results {
     pub slices: Vec<SliceData>,
     /// The bench command's records in `bench/`, by file name.
     pub bench: Vec<BenchRecord>,
+    /// The trajectory pose sets' samples (empty without `poses.parquet` or trajectories).
+    pub trajectories: Vec<TrajectoryTrace>,
 }
 
 fn read_parquet(path: &Path, columns: Option<Vec<String>>) -> Result<DataFrame, ReportError> {
@@ -177,13 +200,110 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         }
         load_slices(&poses_path, &slice_sets, &workspace, &outputs)?
     };
+    let trajectories = if summary_only || !poses_path.exists() {
+        Vec::new()
+    } else {
+        load_trajectories(&poses_path, &manifest)?
+    };
     Ok(Results {
         dir: dir.to_path_buf(),
         manifest,
         summary,
         slices,
         bench: load_bench(dir)?,
+        trajectories,
     })
+}
+
+/// The samples of every trajectory pose set of `manifest` from `poses.parquet`, in pose order.
+fn load_trajectories(
+    path: &Path,
+    manifest: &Manifest,
+) -> Result<Vec<TrajectoryTrace>, ReportError> {
+    let sets: Vec<&str> = manifest
+        .pose_sets
+        .iter()
+        .filter(|s| s.kind == "trajectory")
+        .map(|s| s.name.as_str())
+        .collect();
+    if sets.is_empty() {
+        return Ok(Vec::new());
+    }
+    let width = manifest.robots.iter().map(|r| r.cables).max().unwrap_or(0);
+    let mut cols = [
+        pcol::ROBOT,
+        pcol::POSE_SET,
+        pcol::POSE_ID,
+        pcol::T,
+        pcol::METHOD,
+        pcol::ADMISSIBLE,
+    ]
+    .map(String::from)
+    .to_vec();
+    cols.extend((1..=width).map(pcol::tension));
+    let df = read_parquet(path, Some(cols))?;
+    let p = path;
+    let (robot, set, method) = (
+        strs(&df, pcol::ROBOT, p)?,
+        strs(&df, pcol::POSE_SET, p)?,
+        strs(&df, pcol::METHOD, p)?,
+    );
+    let (pose, t) = (floats(&df, pcol::POSE_ID, p)?, floats(&df, pcol::T, p)?);
+    let tensions: Vec<Vec<f64>> = (1..=width)
+        .map(|c| floats(&df, &pcol::tension(c), p))
+        .collect::<Result<_, _>>()?;
+    let admissible = df
+        .column(pcol::ADMISSIBLE)
+        .and_then(|c| c.bool().cloned())
+        .map_err(|e| ReportError::Format {
+            path: p.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    // (robot, set) → (pose id, method, row)
+    let mut rows: BTreeMap<(String, String), Vec<(u64, String, usize)>> = BTreeMap::new();
+    for i in 0..df.height() {
+        if sets.contains(&set[i].as_str()) {
+            rows.entry((robot[i].clone(), set[i].clone()))
+                .or_default()
+                .push((pose[i] as u64, method[i].clone(), i));
+        }
+    }
+    let order: Vec<&str> = manifest.methods.iter().map(|m| m.id.as_str()).collect();
+    let mut out = Vec::new();
+    for ((robot_id, set_name), mut list) in rows {
+        list.sort_by_key(|r| r.0);
+        let cables = manifest
+            .robots
+            .iter()
+            .find(|r| r.id == robot_id)
+            .map_or(width, |r| r.cables);
+        let mut times: Vec<(u64, f64)> = list.iter().map(|r| (r.0, t[r.2])).collect();
+        times.dedup_by_key(|r| r.0);
+        let mut methods = Vec::new();
+        for id in &order {
+            let mine: Vec<usize> = list.iter().filter(|r| r.1 == *id).map(|r| r.2).collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let mut flat = Vec::with_capacity(mine.len() * cables);
+            for &i in &mine {
+                flat.extend((0..cables).map(|c| tensions[c][i]));
+            }
+            let adm = mine
+                .iter()
+                .map(|&i| admissible.get(i).unwrap_or(false))
+                .collect();
+            methods.push((id.to_string(), flat, adm));
+        }
+        out.push(TrajectoryTrace {
+            robot: robot_id,
+            pose_set: set_name,
+            cables,
+            t: times.into_iter().map(|r| r.1).collect(),
+            methods,
+        });
+    }
+    Ok(out)
 }
 
 /// The records of `dir/bench/*.json` in file-name order (none when the folder is absent); a
@@ -279,6 +399,19 @@ fn read_summary(
         number(col::MEDIAN_ITERATIONS)?,
         number(col::MAX_ITERATIONS)?,
     );
+    // Columns added in later versions: NaN where the file predates them.
+    let optional = |name: &str| -> Result<Vec<f64>, ReportError> {
+        if df.column(name).is_ok() {
+            number(name)
+        } else {
+            Ok(vec![f64::NAN; df.height()])
+        }
+    };
+    let p99 = optional(col::P99_NS)?;
+    let continuity: Vec<Vec<f64>> = col::CONTINUITY
+        .iter()
+        .map(|c| optional(c))
+        .collect::<Result<_, _>>()?;
     let statuses: Vec<(String, Vec<f64>)> = manifest
         .statuses
         .iter()
@@ -333,6 +466,8 @@ fn read_summary(
                 .filter(|(_, [lo, _, _])| lo[i].is_finite())
                 .map(|(o, [lo, mid, hi])| (o.clone(), [lo[i], mid[i], hi[i]]))
                 .collect(),
+            p99_ns: p99[i],
+            continuity: std::array::from_fn(|k| continuity[k][i]),
         })
         .collect();
     Ok((manifest, summary))

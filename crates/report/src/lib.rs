@@ -12,6 +12,7 @@ mod data;
 mod performance;
 mod raster;
 mod render;
+mod trajectories;
 
 pub use data::{load, load_summary, Results, SliceData, SummaryRecord};
 pub use performance::{performance_report, read_history, Commit, History, Step, Thresholds};

@@ -38,22 +38,22 @@ enum Block {
 }
 
 /// The document under construction and the files written so far.
-struct Doc {
+pub(crate) struct Doc {
     out_dir: PathBuf,
     blocks: Vec<Block>,
     files: Vec<String>,
 }
 
 impl Doc {
-    fn heading(&mut self, level: u8, text: impl Into<String>) {
+    pub(crate) fn heading(&mut self, level: u8, text: impl Into<String>) {
         self.blocks.push(Block::Heading(level, text.into()));
     }
 
-    fn para(&mut self, text: impl Into<String>) {
+    pub(crate) fn para(&mut self, text: impl Into<String>) {
         self.blocks.push(Block::Para(text.into()));
     }
 
-    fn table(&mut self, header: Vec<String>, rows: Vec<Vec<String>>) {
+    pub(crate) fn table(&mut self, header: Vec<String>, rows: Vec<Vec<String>>) {
         self.blocks.push(Block::Table { header, rows });
     }
 
@@ -61,7 +61,7 @@ impl Doc {
         self.out_dir.join(format!("{stem}.png"))
     }
 
-    fn figure(
+    pub(crate) fn figure(
         &mut self,
         stem: &str,
         svg: Result<String, String>,
@@ -82,7 +82,7 @@ impl Doc {
     }
 }
 
-fn fmt(v: f64) -> String {
+pub(crate) fn fmt(v: f64) -> String {
     if v.is_nan() {
         "–".into()
     } else {
@@ -98,7 +98,7 @@ fn fmt_diff(v: f64) -> String {
     }
 }
 
-fn fmt_count(v: f64) -> String {
+pub(crate) fn fmt_count(v: f64) -> String {
     if v.is_nan() {
         "–".into()
     } else {
@@ -314,6 +314,7 @@ fn write_report(
         doc.para("Left out: this is a summary-only report, made without `poses.parquet`.");
     }
     slices(results, &mut doc)?;
+    crate::trajectories::trajectories(results, &mut doc)?;
     let md = markdown(&doc.blocks);
     let html = html(&m.experiment, &doc.blocks);
     for (file, text) in [("README.md", md), ("report.html", html)] {

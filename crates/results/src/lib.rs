@@ -10,6 +10,7 @@
 //! | `robot`, `pose_set` | String | robot id, pose set name |
 //! | `x`, `y`, `z` | Float64 | position of P (robot's length unit) |
 //! | `roll`, `pitch`, `yaw` | Float64 | orientation, radians (Z-Y-X convention) |
+//! | `t`, `vx` … `alpha_z` | Float64, nullable | only in runs with a trajectory pose set: a sample's time (s) and motion ([`poses::MOTION`]), null on other pose sets' rows |
 //! | `method` | String | method id (see [`MethodRecord::id`]) |
 //! | `status` | String | how the solve ended (see [`Manifest::statuses`]) |
 //! | `admissible` | Boolean | tensions within the limits ± tolerance and `W f = w` (workspace rows: the pose is inside) |
@@ -42,6 +43,14 @@ pub mod poses {
     pub const POSE_SET: &str = "pose_set";
     /// Position and orientation columns, in file order.
     pub const COORDINATES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+    /// Time (s) and motion of a trajectory sample, world frame: velocity of P, angular velocity,
+    /// acceleration of P, angular acceleration. Present when the run has a trajectory pose
+    /// set, null on the rows of other pose sets.
+    pub const MOTION: [&str; 13] = [
+        "t", "vx", "vy", "vz", "wx", "wy", "wz", "ax", "ay", "az", "alpha_x", "alpha_y", "alpha_z",
+    ];
+    /// Time of a trajectory sample, seconds.
+    pub const T: &str = "t";
     /// x of P.
     pub const X: &str = "x";
     /// y of P.
@@ -99,10 +108,39 @@ pub mod summary {
     pub const MEDIAN_ITERATIONS: &str = "median_iterations";
     /// Most iterations (UInt32, exact).
     pub const MAX_ITERATIONS: &str = "max_iterations";
+    /// 99th percentile time per solve, ns (Float64, same histogram as [`MEDIAN_NS`]).
+    pub const P99_NS: &str = "p99_ns";
+
+    /// Continuity along a trajectory (Float64 or UInt64, null for other pose sets and for rows
+    /// without tensions): a *step* is `‖f_k − f_{k−1}‖_∞` between consecutive samples that both
+    /// have tensions (steps are not measured across a sample without). The largest step.
+    pub const STEP_MAX: &str = "step_max";
+    /// The median step.
+    pub const STEP_MEDIAN: &str = "step_median";
+    /// The largest tension rate, `max ‖f_k − f_{k−1}‖_∞ / Δt` (tension units per second).
+    pub const RATE_MAX: &str = "rate_max";
+    /// The total variation `Σ_k ‖f_k − f_{k−1}‖_1` over the measured steps.
+    pub const TOTAL_VARIATION: &str = "total_variation";
+    /// Steps larger than [`JUMP_FACTOR`] times the median step (UInt64).
+    pub const JUMPS: &str = "jumps";
+    /// The longest run of consecutive samples that are not admissible (UInt64).
+    pub const INADMISSIBLE_LONGEST: &str = "inadmissible_longest";
+    /// A step is a jump when it exceeds this multiple of the method's median step on the
+    /// trajectory (and 1e-9 tension units).
+    pub const JUMP_FACTOR: f64 = 10.0;
+    /// The continuity columns, in file order.
+    pub const CONTINUITY: [&str; 6] = [
+        STEP_MAX,
+        STEP_MEDIAN,
+        RATE_MAX,
+        TOTAL_VARIATION,
+        JUMPS,
+        INADMISSIBLE_LONGEST,
+    ];
 
     /// The fixed columns: no family parameter may take one of these names (nor start with
     /// `status_`), since parameters are summary columns too.
-    pub const RESERVED: [&str; 14] = [
+    pub const RESERVED: [&str; 21] = [
         ROBOT,
         POSE_SET,
         METHOD,
@@ -117,6 +155,13 @@ pub mod summary {
         MAX_NS,
         MEDIAN_ITERATIONS,
         MAX_ITERATIONS,
+        P99_NS,
+        STEP_MAX,
+        STEP_MEDIAN,
+        RATE_MAX,
+        TOTAL_VARIATION,
+        JUMPS,
+        INADMISSIBLE_LONGEST,
     ];
 
     /// Whether `name` is a fixed column or a status count.
@@ -239,12 +284,30 @@ pub struct FamilyRecord {
     pub outputs: Vec<OutputRecord>,
 }
 
+/// A robot as run (overrides applied).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotRecord {
+    /// Its id in result files.
+    pub id: String,
+    /// Display name.
+    pub name: String,
+    /// Cables.
+    pub cables: usize,
+    /// Lower tension limits.
+    pub tension_min: Vec<f64>,
+    /// Upper tension limits.
+    pub tension_max: Vec<f64>,
+    /// Whether it has inertia data (trajectories with `newton-euler` dynamics then add the
+    /// motion's wrench).
+    pub inertia: bool,
+}
+
 /// A pose set as recorded in the manifest.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PoseSetInfo {
     /// Name.
     pub name: String,
-    /// `box`, `slice` or `list`.
+    /// `box`, `slice`, `list` or `trajectory`.
     pub kind: String,
     /// Height of a slice.
     pub z: Option<f64>,
@@ -254,6 +317,16 @@ pub struct PoseSetInfo {
     pub convention: Option<String>,
     /// Number of poses.
     pub poses: usize,
+    /// For a trajectory: its name in the experiment file (shared by the pose sets of its rates).
+    #[serde(default)]
+    pub trajectory: Option<String>,
+    /// For a trajectory: samples per second.
+    #[serde(default)]
+    pub rate: Option<f64>,
+    /// For a trajectory: `newton-euler` (the motion's wrench added, for robots with inertia
+    /// data) or `static`.
+    #[serde(default)]
+    pub dynamics: Option<String>,
 }
 
 /// A published label for the variants whose parameters match, e.g. the paper's "Table 3" for
@@ -393,6 +466,9 @@ pub struct Manifest {
     pub statuses: Vec<String>,
     /// The pose sets.
     pub pose_sets: Vec<PoseSetInfo>,
+    /// The robots, as run. Empty in manifests written before robots were recorded.
+    #[serde(default)]
+    pub robots: Vec<RobotRecord>,
     /// Published reference values declared by the experiment.
     pub published: Option<PublishedInfo>,
     /// The experiment's discussion text, for the report.

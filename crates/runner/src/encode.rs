@@ -30,9 +30,11 @@ use rayon::prelude::*;
 use std::io::Write;
 
 /// The schema of `poses.parquet` (documented in `cablebench_results`) for a plan whose widest
-/// robot has `width` cables and whose families declare the extra outputs `outputs`. Method
-/// parameters are not repeated per row: they are in the manifest and in `summary.parquet`.
-pub fn poses_schema(width: usize, outputs: &[&str]) -> Schema {
+/// robot has `width` cables, whose families declare the extra outputs `outputs`, and which has
+/// a trajectory pose set when `motion` (then the time and motion columns follow the
+/// coordinates). Method parameters are not repeated per row: they are in the manifest and in
+/// `summary.parquet`.
+pub fn poses_schema(width: usize, outputs: &[&str], motion: bool) -> Schema {
     let mut fields = vec![
         Field::new(col::POSE_ID.into(), DataType::UInt32),
         Field::new(col::ROBOT.into(), DataType::String),
@@ -40,6 +42,11 @@ pub fn poses_schema(width: usize, outputs: &[&str]) -> Schema {
     ];
     for name in col::COORDINATES {
         fields.push(Field::new(name.into(), DataType::Float64));
+    }
+    if motion {
+        for name in col::MOTION {
+            fields.push(Field::new(name.into(), DataType::Float64));
+        }
     }
     fields.extend([
         Field::new(col::METHOD.into(), DataType::String),
@@ -75,19 +82,27 @@ pub struct PosesWriter<W: Write> {
     options: WriteOptions,
     width: usize,
     outputs: usize,
+    motion: bool,
     methods: Utf8Array<i64>,
     statuses: Utf8Array<i64>,
 }
 
 impl<W: Write> PosesWriter<W> {
     /// A writer for robots of up to `width` cables, the result-file method ids `ids` (row
-    /// `r` of a batch holds method `ids[r % ids.len()]`) and the extra output columns `outputs`.
-    pub fn new(sink: W, width: usize, ids: &[String], outputs: &[&str]) -> Result<Self, String> {
+    /// `r` of a batch holds method `ids[r % ids.len()]`), the extra output columns `outputs`
+    /// and, when `motion`, the time and motion columns.
+    pub fn new(
+        sink: W,
+        width: usize,
+        ids: &[String],
+        outputs: &[&str],
+        motion: bool,
+    ) -> Result<Self, String> {
         let text = |e: polars::prelude::PolarsError| e.to_string();
         // The oldest Arrow form: strings are (large) UTF-8, which every reader's compute kernels
         // take. Utf8View (polars' newest form) reads back in pyarrow as `string_view`, which its
         // comparison kernels and dataset filters reject.
-        let schema = poses_schema(width, outputs).to_arrow(CompatLevel::oldest());
+        let schema = poses_schema(width, outputs, motion).to_arrow(CompatLevel::oldest());
         let fields = parquet_fields(&schema)?;
         // Full min/max statistics. Null counts alone are not an option with this writer: its
         // page index then marks every page as all-null (a page without a min value is a "null
@@ -106,6 +121,7 @@ impl<W: Write> PosesWriter<W> {
             options,
             width,
             outputs: outputs.len(),
+            motion,
             methods: Utf8Array::<i64>::from_slice(ids),
             statuses: Utf8Array::<i64>::from_slice(statuses),
         })
@@ -207,10 +223,33 @@ impl<W: Write> PosesWriter<W> {
             coordinate(&|i| rpy[i].0)?,
             coordinate(&|i| rpy[i].1)?,
             coordinate(&|i| rpy[i].2)?,
+        ];
+        if self.motion {
+            // Per-pose dictionaries whose values are null for poses without a motion.
+            let motion_column = |f: &dyn Fn(&cablebench_model::Motion) -> f64| {
+                let values: Vec<f64> = (0..batch.poses.len())
+                    .map(|i| batch.motions.map_or(f64::NAN, |m| f(&m[i])))
+                    .collect();
+                dictionary(&pose_keys, nan_as_null(values).boxed())
+            };
+            let vectors: [&dyn Fn(&cablebench_model::Motion) -> cablebench_model::Vector3<f64>; 4] = [
+                &|m| m.velocity,
+                &|m| m.angular_velocity,
+                &|m| m.acceleration,
+                &|m| m.angular_acceleration,
+            ];
+            out.push(motion_column(&|m| m.t)?);
+            for vector in vectors {
+                for k in 0..3 {
+                    out.push(motion_column(&|m| vector(m)[k])?);
+                }
+            }
+        }
+        out.extend([
             text(&method_keys, &self.methods)?,
             text(&status_keys, &self.statuses)?,
             plain(BooleanArray::from_slice(&batch.rows.admissible).boxed()),
-        ];
+        ]);
         let tensions = batch.rows.tensions;
         out.extend([
             nullable(batch.rows.mu),

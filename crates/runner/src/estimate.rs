@@ -3,7 +3,7 @@
 //! the run will (same problem, same clock), and its mean time is scaled to the set's size. The
 //! CLI uses it to say, before a long run, which methods will take the time.
 
-use crate::execute::{method_ids, solve_pose, supported_methods, OutputLayout, Rows};
+use crate::execute::{method_ids, set_motions, solve_pose, supported_methods, OutputLayout, Rows};
 use cablebench_experiment::Plan;
 use std::time::Duration;
 
@@ -81,6 +81,7 @@ pub fn estimate(plan: &Plan, per_set: usize) -> Estimate {
                     &r.robot,
                     r.wrench_set.as_ref(),
                     pose,
+                    set_motions(set).map(|m| &m[i * n / take]),
                     &mut rows,
                     &mut solved,
                 );

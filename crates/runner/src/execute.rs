@@ -1,8 +1,10 @@
 //! The parallel solve loop, writing every result straight into column buffers.
 
 use crate::progress::Progress;
-use cablebench_experiment::Plan;
-use cablebench_model::{required_wrench, wrench_matrix, Pose, Robot};
+use cablebench_experiment::{Plan, PoseSet};
+use cablebench_model::{
+    dynamic_required_wrench, required_wrench, wrench_matrix, Motion, Pose, Robot,
+};
 use cablebench_tda::{
     assess, static_workspace, FamilyRole, FeasibilityPath, OutputInfo, Problem, Solution, Status,
     WrenchSet,
@@ -195,6 +197,7 @@ pub(crate) fn solve_pose(
     robot: &Robot,
     wrench_set: Option<&WrenchSet>,
     pose: &Pose,
+    motion: Option<&Motion>,
     out: &mut Rows,
     solved: &mut Vec<(Solution, u64)>,
 ) {
@@ -205,7 +208,12 @@ pub(crate) fn solve_pose(
         out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
         out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
     };
-    let required = required_wrench(robot, pose);
+    // Along a trajectory with dynamics, the Newton–Euler wrench of the motion is part of what
+    // the cables must produce (zero for a robot without inertia data).
+    let required = match motion {
+        Some(motion) => dynamic_required_wrench(robot, pose, motion),
+        None => required_wrench(robot, pose),
+    };
     let problem = wrench_matrix(robot, pose).ok().and_then(|w| {
         let problem = Problem::with_settings(
             w,
@@ -317,8 +325,19 @@ pub struct Batch<'a> {
     pub first_pose: usize,
     /// The poses of the batch.
     pub poses: &'a [Pose],
+    /// Their motions, when the pose set is a trajectory.
+    pub motions: Option<&'a [Motion]>,
     /// Their result columns.
     pub rows: Rows,
+}
+
+/// The motions whose Newton–Euler wrench a pose set's samples require: a trajectory's with
+/// `dynamics: newton-euler`, else none.
+pub(crate) fn set_motions(set: &PoseSet) -> Option<&[Motion]> {
+    set.trajectory
+        .as_ref()
+        .filter(|t| t.newton_euler && set.motions.len() == set.poses.len())
+        .map(|_| set.motions.as_slice())
 }
 
 /// Method ids of `plan` as they appear in result files, static-workspace first.
@@ -349,14 +368,18 @@ pub fn execute_batches<'p, E>(
         let cables = r.robot.cable_count();
         let supported = &supported_methods(plan, cables);
         for set in &plan.pose_sets {
+            let motions = set_motions(set);
             for (b, poses) in set.poses.chunks(batch_poses.max(1)).enumerate() {
+                let first = b * batch_poses.max(1);
                 let chunks: Vec<Rows> = pool.install(|| {
                     poses
                         .par_chunks(CHUNK_POSES)
-                        .map(|poses| {
+                        .enumerate()
+                        .map(|(c, poses)| {
                             let mut rows = Rows::with_capacity(poses.len() * count, cables, width);
                             let mut solved = Vec::with_capacity(plan.methods.len());
-                            for pose in poses {
+                            let start = first + c * CHUNK_POSES;
+                            for (i, pose) in poses.iter().enumerate() {
                                 solve_pose(
                                     plan,
                                     layout,
@@ -364,6 +387,7 @@ pub fn execute_batches<'p, E>(
                                     &r.robot,
                                     r.wrench_set.as_ref(),
                                     pose,
+                                    motions.map(|m| &m[start + i]),
                                     &mut rows,
                                     &mut solved,
                                 );
@@ -381,8 +405,10 @@ pub fn execute_batches<'p, E>(
                     robot: &r.id,
                     pose_set: &set.name,
                     cables,
-                    first_pose: b * batch_poses.max(1),
+                    first_pose: first,
                     poses,
+                    motions: (set.motions.len() == set.poses.len())
+                        .then(|| &set.motions[first..first + poses.len()]),
                     rows,
                 })?;
             }

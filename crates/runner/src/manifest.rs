@@ -5,7 +5,7 @@ use crate::summary::WORKSPACE_FAMILY;
 use cablebench_experiment::{Plan, PoseSetKind};
 use cablebench_results::{
     FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord, ParamSpecRecord,
-    PoseSetInfo, PublishedInfo, Role, SeriesLabel, SettingRecord,
+    PoseSetInfo, PublishedInfo, RobotRecord, Role, SeriesLabel, SettingRecord,
 };
 use cablebench_tda::{FamilySpec, ParamKind, ParamValue, Settings};
 use sha2::{Digest, Sha256};
@@ -116,6 +116,7 @@ pub(crate) fn pose_set_records(plan: &Plan) -> Vec<PoseSetInfo> {
                 PoseSetKind::Box => "box",
                 PoseSetKind::Slice { .. } => "slice",
                 PoseSetKind::List => "list",
+                PoseSetKind::Trajectory => "trajectory",
             }
             .into(),
             z: match s.kind {
@@ -125,6 +126,31 @@ pub(crate) fn pose_set_records(plan: &Plan) -> Vec<PoseSetInfo> {
             step: s.step,
             convention: s.convention.map(|c| c.as_str().to_string()),
             poses: s.poses.len(),
+            trajectory: s.trajectory.as_ref().map(|t| t.path.clone()),
+            rate: s.trajectory.as_ref().map(|t| t.rate),
+            dynamics: s.trajectory.as_ref().map(|t| {
+                if t.newton_euler {
+                    "newton-euler"
+                } else {
+                    "static"
+                }
+                .to_string()
+            }),
+        })
+        .collect()
+}
+
+/// The robots of `plan`, as recorded.
+pub(crate) fn robot_records(plan: &Plan) -> Vec<RobotRecord> {
+    plan.robots
+        .iter()
+        .map(|r| RobotRecord {
+            id: r.id.clone(),
+            name: r.robot.name().to_string(),
+            cables: r.robot.cable_count(),
+            tension_min: r.robot.tension_min().to_vec(),
+            tension_max: r.robot.tension_max().to_vec(),
+            inertia: r.robot.spec().inertia.is_some(),
         })
         .collect()
 }

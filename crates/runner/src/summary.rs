@@ -86,6 +86,66 @@ struct Tally {
     statuses: [u64; RowStatus::COUNT],
     /// Per output column of the layout: its non-null values (for exact statistics).
     outputs: Vec<Vec<f64>>,
+    /// Along a trajectory: the steps between samples.
+    continuity: Option<Continuity>,
+}
+
+/// Steps between consecutive samples of a trajectory, accumulated in sample order.
+#[derive(Debug, Clone, Default)]
+struct Continuity {
+    /// The previous sample's tensions, if it had them.
+    last: Option<Vec<f64>>,
+    /// Every step `‖f_k − f_{k−1}‖_∞` (a trajectory's samples are few: kept for the median).
+    steps: Vec<f64>,
+    total_variation: f64,
+    /// The current and the longest run of samples that are not admissible.
+    run: u64,
+    longest: u64,
+    /// Samples per second.
+    rate: f64,
+}
+
+impl Continuity {
+    fn add(&mut self, tensions: &[f64], admissible: bool) {
+        let has = !tensions.is_empty() && tensions.iter().all(|v| v.is_finite());
+        if let (true, Some(last)) = (has, &self.last) {
+            let (mut inf, mut one) = (0.0f64, 0.0);
+            for (a, b) in tensions.iter().zip(last) {
+                let d = (a - b).abs();
+                inf = inf.max(d);
+                one += d;
+            }
+            self.steps.push(inf);
+            self.total_variation += one;
+        }
+        self.last = has.then(|| tensions.to_vec());
+        if admissible {
+            self.run = 0;
+        } else {
+            self.run += 1;
+            self.longest = self.longest.max(self.run);
+        }
+    }
+
+    /// `[max, median, rate max, total variation, jumps]`, `None` without a measured step.
+    fn statistics(&self) -> Option<[f64; 5]> {
+        let mut steps = self.steps.clone();
+        if steps.is_empty() {
+            return None;
+        }
+        steps.sort_by(f64::total_cmp);
+        let median = cablebench_results::median(&steps);
+        let max = steps[steps.len() - 1];
+        let threshold = (col::JUMP_FACTOR * median).max(1e-9);
+        let jumps = steps.iter().filter(|&&s| s > threshold).count();
+        Some([
+            max,
+            median,
+            max * self.rate,
+            self.total_variation,
+            jumps as f64,
+        ])
+    }
 }
 
 /// A summary column holding one parameter of the plan's families.
@@ -110,6 +170,8 @@ pub struct SummaryBuilder {
     outputs: Vec<String>,
     /// (robot, pose set, per method tallies).
     blocks: Vec<(String, String, Vec<Tally>)>,
+    /// The trajectory pose sets and their rates.
+    trajectories: Vec<(String, f64)>,
 }
 
 impl SummaryBuilder {
@@ -147,6 +209,11 @@ impl SummaryBuilder {
             .iter()
             .map(|o| o.name.to_string())
             .collect();
+        let trajectories = plan
+            .pose_sets
+            .iter()
+            .filter_map(|s| Some((s.name.clone(), s.trajectory.as_ref()?.rate)))
+            .collect();
         SummaryBuilder {
             ids,
             families,
@@ -154,6 +221,7 @@ impl SummaryBuilder {
             params,
             outputs,
             blocks: Vec::new(),
+            trajectories,
         }
     }
 
@@ -162,18 +230,28 @@ impl SummaryBuilder {
         let count = self.ids.len();
         // Batches of a robot × pose set arrive in order; the first starts at pose 0.
         if batch.first_pose == 0 || self.blocks.is_empty() {
+            let rate = self
+                .trajectories
+                .iter()
+                .find(|(name, _)| name == batch.pose_set)
+                .map(|t| t.1);
             self.blocks.push((
                 batch.robot.to_string(),
                 batch.pose_set.to_string(),
                 vec![
                     Tally {
                         outputs: vec![Vec::new(); self.outputs.len()],
+                        continuity: rate.map(|rate| Continuity {
+                            rate,
+                            ..Continuity::default()
+                        }),
                         ..Tally::default()
                     };
                     count
                 ],
             ));
         }
+        let n = batch.cables;
         let width = self.outputs.len();
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
         let rows = &batch.rows;
@@ -195,6 +273,9 @@ impl SummaryBuilder {
                 if v.is_finite() {
                     t.outputs[o].push(v);
                 }
+            }
+            if let Some(c) = &mut t.continuity {
+                c.add(&rows.tensions[r * n..(r + 1) * n], admissible);
             }
         }
     }
@@ -275,6 +356,12 @@ impl SummaryBuilder {
                     .collect::<Vec<_>>(),
             ),
             Column::new(
+                col::P99_NS.into(),
+                rows.iter()
+                    .map(|r| r.3.times.quantile(0.99))
+                    .collect::<Vec<_>>(),
+            ),
+            Column::new(
                 col::MAX_NS.into(),
                 rows.iter().map(|r| r.3.max_ns).collect::<Vec<_>>(),
             ),
@@ -296,6 +383,33 @@ impl SummaryBuilder {
                 rows.iter().map(|r| r.3.statuses[s]).collect::<Vec<_>>(),
             ));
         }
+        // Continuity along trajectories: null elsewhere and where no step was measured.
+        let continuity: Vec<Option<[f64; 5]>> = rows
+            .iter()
+            .map(|r| r.3.continuity.as_ref().and_then(Continuity::statistics))
+            .collect();
+        for (k, name) in col::CONTINUITY[..4].iter().enumerate() {
+            columns.push(Column::new(
+                (*name).into(),
+                continuity
+                    .iter()
+                    .map(|c| c.map(|c| c[k]))
+                    .collect::<Vec<_>>(),
+            ));
+        }
+        columns.push(Column::new(
+            col::JUMPS.into(),
+            continuity
+                .iter()
+                .map(|c| c.map(|c| c[4] as u64))
+                .collect::<Vec<_>>(),
+        ));
+        columns.push(Column::new(
+            col::INADMISSIBLE_LONGEST.into(),
+            rows.iter()
+                .map(|r| r.3.continuity.as_ref().map(|c| c.longest))
+                .collect::<Vec<_>>(),
+        ));
         // Exact statistics of each output over the poses where it is defined.
         let statistics: Vec<Vec<Option<[f64; 3]>>> = (0..self.outputs.len())
             .map(|o| {

@@ -128,7 +128,8 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         let sink = HashingWriter::new(std::io::BufWriter::new(file));
         let io = sink.io_errors();
         let stream = || -> Result<(), String> {
-            let mut writer = PosesWriter::new(sink, width, &ids, &output_names)?;
+            let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
+            let mut writer = PosesWriter::new(sink, width, &ids, &output_names, motion)?;
             // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
             // through a one-slot channel (at most three batches are alive at a time) and encodes
             // their columns as tasks on the same pool, so the cores stay busy with whichever work
@@ -226,6 +227,7 @@ fn describe_run(
         families,
         statuses: manifest::status_names(),
         pose_sets: manifest::pose_set_records(plan),
+        robots: manifest::robot_records(plan),
         published: manifest::published_record(plan),
         discussion: plan.discussion.clone(),
         files,

@@ -1,0 +1,373 @@
+//! The trajectory section: how every method's tensions move along each trajectory, at each of
+//! its rates, with a verdict from the numbers (does the largest step shrink as the rate grows,
+//! or is it a jump?) and tension-time figures. Driven by the manifest's pose sets; no method
+//! is named here.
+
+use crate::charts::{self, render_svg, TracePanel};
+use crate::data::{Results, SummaryRecord, TrajectoryTrace};
+use crate::render::{fmt, fmt_count, Doc};
+use crate::ReportError;
+use cablebench_results::summary::JUMP_FACTOR;
+use cablebench_results::{PoseSetInfo, Role};
+
+/// Indices into [`SummaryRecord::continuity`].
+const STEP_MAX: usize = 0;
+const RATE_MAX: usize = 2;
+const TOTAL_VARIATION: usize = 3;
+const JUMPS: usize = 4;
+const LONGEST: usize = 5;
+
+/// What the numbers say about a method on one trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Verdict {
+    /// No jump at the highest rate, and the largest step shrinks with the sample interval.
+    Continuous,
+    /// A jump at the highest rate whose size does not shrink with the sample interval.
+    Jumps,
+    /// Jumps by the median rule whose size still shrinks with the interval (steep, not
+    /// discontinuous), or only one rate to judge by.
+    Unclear,
+}
+
+impl Verdict {
+    fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Continuous => "continuous",
+            Verdict::Jumps => "jumps",
+            Verdict::Unclear => "unclear",
+        }
+    }
+}
+
+/// The verdict from the largest steps and jump counts at a low and a high rate: with the rate
+/// ratio `k = high / low`, a continuous method's largest step scales by about `1 / k` (growth
+/// factor `g = k · step_high / step_low ≈ 1`), a jump's stays (`g ≈ k`); the boundary is the
+/// midpoint `(1 + k) / 2`.
+pub(crate) fn verdict(low: (f64, f64, f64), high: (f64, f64, f64)) -> Verdict {
+    let ((rate_low, step_low, _), (rate_high, step_high, jumps_high)) = (low, high);
+    if !(step_low > 0.0 && step_high.is_finite() && rate_high > rate_low) {
+        return Verdict::Unclear;
+    }
+    let k = rate_high / rate_low;
+    let growth = k * step_high / step_low;
+    let boundary = 0.5 * (1.0 + k);
+    match (jumps_high > 0.0, growth > boundary) {
+        (false, false) => Verdict::Continuous,
+        (true, true) => Verdict::Jumps,
+        _ => Verdict::Unclear,
+    }
+}
+
+/// The samples that end a jump in `trace` (rows of `cables` tensions): steps between
+/// consecutive samples with tensions above `JUMP_FACTOR` times the median step, the rule of
+/// the summary's `jumps` column.
+fn jump_samples(tensions: &[f64], cables: usize) -> Vec<usize> {
+    let samples = tensions.len() / cables.max(1);
+    let row = |k: usize| &tensions[k * cables..(k + 1) * cables];
+    let has = |k: usize| row(k).iter().all(|v| v.is_finite());
+    let steps: Vec<(usize, f64)> = (1..samples)
+        .filter(|&k| has(k) && has(k - 1))
+        .map(|k| {
+            let step = row(k)
+                .iter()
+                .zip(row(k - 1))
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            (k, step)
+        })
+        .collect();
+    if steps.is_empty() {
+        return Vec::new();
+    }
+    let values: Vec<f64> = steps.iter().map(|s| s.1).collect();
+    let threshold = (JUMP_FACTOR * cablebench_results::median(&values)).max(1e-9);
+    steps
+        .into_iter()
+        .filter(|s| s.1 > threshold)
+        .map(|s| s.0)
+        .collect()
+}
+
+/// The trajectories of the run by name, each with its pose sets by ascending rate.
+fn paths(results: &Results) -> Vec<(String, Vec<&PoseSetInfo>)> {
+    let mut out: Vec<(String, Vec<&PoseSetInfo>)> = Vec::new();
+    for set in &results.manifest.pose_sets {
+        let Some(name) = &set.trajectory else {
+            continue;
+        };
+        match out.iter_mut().find(|(n, _)| n == name) {
+            Some((_, sets)) => sets.push(set),
+            None => out.push((name.clone(), vec![set])),
+        }
+    }
+    for (_, sets) in &mut out {
+        sets.sort_by(|a, b| a.rate.unwrap_or(0.0).total_cmp(&b.rate.unwrap_or(0.0)));
+    }
+    out
+}
+
+/// The section, when the run has trajectories.
+pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), ReportError> {
+    let paths = paths(results);
+    if paths.is_empty() {
+        return Ok(());
+    }
+    let m = &results.manifest;
+    doc.heading(2, "Trajectories");
+    doc.para(format!(
+        "Each method solved sample by sample along each trajectory, as a controller would. A step is ‖f_k − f_(k−1)‖_∞ between consecutive samples that both have tensions; a jump is a step above {JUMP_FACTOR} times the method's median step on that trajectory. Rates are samples per second; \"max step growth\" is k · (largest step at the highest rate) / (largest step at the lowest), k the ratio of the rates: about 1 where tensions move continuously (the step shrinks with the interval), about k where a jump stays a jump. Verdict: continuous (no jump at the highest rate, growth below (1 + k)/2), jumps (a jump at the highest rate, growth above it), unclear otherwise. Times are per solve, cold start, at the highest rate."
+    ));
+    let robots: Vec<&str> = {
+        let mut seen: Vec<&str> = Vec::new();
+        for r in &results.summary {
+            if !seen.contains(&r.robot.as_str()) {
+                seen.push(&r.robot);
+            }
+        }
+        seen
+    };
+    let distribution = |method: &str| {
+        m.method(method)
+            .is_some_and(|record| record.role == Role::Distribution)
+    };
+    for robot in robots {
+        for (path, sets) in &paths {
+            let rows_of = |set: &str| -> Vec<&SummaryRecord> {
+                results
+                    .summary
+                    .iter()
+                    .filter(|r| r.robot == robot && r.pose_set == set && distribution(&r.method))
+                    .filter(|r| !r.statuses.contains_key("unsupported"))
+                    .collect()
+            };
+            let (low, high) = (sets[0], sets[sets.len() - 1]);
+            let (low_rows, high_rows) = (rows_of(&low.name), rows_of(&high.name));
+            if high_rows.is_empty() {
+                continue;
+            }
+            let (r_low, r_high) = (low.rate.unwrap_or(f64::NAN), high.rate.unwrap_or(f64::NAN));
+            doc.heading(3, format!("Trajectory `{path}` on `{robot}`"));
+            let inertia = m
+                .robots
+                .iter()
+                .find(|r| r.id == robot)
+                .is_some_and(|r| r.inertia);
+            let dynamics = match high.dynamics.as_deref() {
+                Some("newton-euler") if inertia => {
+                    "the Newton–Euler wrench of the motion is added to gravity's".to_string()
+                }
+                Some("newton-euler") => {
+                    "static wrench at every sample (the robot has no inertia data)".to_string()
+                }
+                _ => "static wrench at every sample (`dynamics: static`)".to_string(),
+            };
+            let rates: Vec<String> = sets
+                .iter()
+                .map(|s| {
+                    format!(
+                        "{} ({} samples)",
+                        fmt_count(s.rate.unwrap_or(f64::NAN)),
+                        s.poses
+                    )
+                })
+                .collect();
+            doc.para(format!("Rates {}; {dynamics}.", rates.join(", ")));
+            let mut table = Vec::new();
+            let mut verdicts: Vec<(String, Verdict)> = Vec::new();
+            for h in &high_rows {
+                let l = low_rows.iter().find(|r| r.method == h.method);
+                let step =
+                    |r: Option<&&SummaryRecord>| r.map_or(f64::NAN, |r| r.continuity[STEP_MAX]);
+                let jumps =
+                    |r: Option<&&SummaryRecord>| r.map_or(f64::NAN, |r| r.continuity[JUMPS]);
+                let v = if sets.len() > 1 {
+                    verdict(
+                        (r_low, step(l), jumps(l)),
+                        (r_high, step(Some(h)), jumps(Some(h))),
+                    )
+                } else {
+                    Verdict::Unclear
+                };
+                verdicts.push((h.method.clone(), v));
+                let growth = if sets.len() > 1 {
+                    fmt(r_high / r_low * step(Some(h)) / step(l))
+                } else {
+                    "–".into()
+                };
+                table.push(vec![
+                    format!("`{}`", h.method),
+                    fmt(h.admissible_percent),
+                    fmt_count(h.continuity[LONGEST]),
+                    format!("{:.3}", step(l)),
+                    format!("{:.3}", step(Some(h))),
+                    growth,
+                    fmt_count(jumps(l)),
+                    fmt_count(jumps(Some(h))),
+                    fmt_count(h.continuity[RATE_MAX]),
+                    fmt(h.continuity[TOTAL_VARIATION]),
+                    format!(
+                        "{} / {} / {}",
+                        fmt_count(h.median_ns),
+                        fmt_count(h.p99_ns),
+                        fmt_count(h.max_ns)
+                    ),
+                    v.as_str().to_string(),
+                ]);
+            }
+            let (lo, hi) = (fmt_count(r_low), fmt_count(r_high));
+            doc.table(
+                vec![
+                    "method".into(),
+                    "admissible %".into(),
+                    "longest not admissible (samples)".into(),
+                    format!("max step at {lo}"),
+                    format!("max step at {hi}"),
+                    "max step growth".into(),
+                    format!("jumps at {lo}"),
+                    format!("jumps at {hi}"),
+                    format!("max rate at {hi} (per s)"),
+                    format!("total variation at {hi}"),
+                    "median / p99 / max ns".into(),
+                    "verdict".into(),
+                ],
+                table,
+            );
+            let named = |want: Verdict| {
+                let list: Vec<String> = verdicts
+                    .iter()
+                    .filter(|(_, v)| *v == want)
+                    .map(|(id, _)| format!("`{id}`"))
+                    .collect();
+                if list.is_empty() {
+                    "none".to_string()
+                } else {
+                    list.join(", ")
+                }
+            };
+            doc.para(format!(
+                "From these numbers: jumps on `{path}`: {}. Continuous: {}. Unclear: {}.",
+                named(Verdict::Jumps),
+                named(Verdict::Continuous),
+                named(Verdict::Unclear)
+            ));
+            if let Some(trace) = results
+                .trajectories
+                .iter()
+                .find(|t| t.robot == robot && t.pose_set == high.name)
+            {
+                trace_figure(results, trace, doc)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Tensions against time at one rate, one panel per tension-distribution method.
+fn trace_figure(
+    results: &Results,
+    trace: &TrajectoryTrace,
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
+    let m = &results.manifest;
+    let methods: Vec<&(String, Vec<f64>, Vec<bool>)> = trace
+        .methods
+        .iter()
+        .filter(|(id, tensions, _)| {
+            m.method(id).is_some_and(|r| r.role == Role::Distribution)
+                && tensions.iter().any(|v| v.is_finite())
+        })
+        .collect();
+    if methods.is_empty() {
+        return Ok(());
+    }
+    let jumps: Vec<Vec<usize>> = methods
+        .iter()
+        .map(|(_, tensions, _)| jump_samples(tensions, trace.cables))
+        .collect();
+    let panels: Vec<TracePanel<'_>> = methods
+        .iter()
+        .zip(&jumps)
+        .map(|((id, tensions, _), jumps)| TracePanel {
+            title: id,
+            tensions,
+            jumps,
+        })
+        .collect();
+    let robot = m.robots.iter().find(|r| r.id == trace.robot);
+    let limits = robot.map_or((0.0, 1.0), |r| {
+        (
+            r.tension_min.iter().copied().fold(f64::INFINITY, f64::min),
+            r.tension_max
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max),
+        )
+    });
+    let columns = 4;
+    let rows = panels.len().div_ceil(columns);
+    let size = (1400, 40 + 170 * rows as u32);
+    let title = format!(
+        "Cable tensions along `{}` ({})",
+        trace.pose_set, trace.robot
+    );
+    let svg = render_svg!(size, |root| {
+        charts::tension_traces(
+            &root,
+            &title,
+            &trace.t,
+            trace.cables,
+            limits,
+            &panels,
+            columns,
+        )
+    });
+    doc.figure(
+        &format!("trajectory-{}-{}", trace.robot, trace.pose_set),
+        svg,
+        format!(
+            "{title}: every cable's tension against time (s), one panel per method; grey: the tension limits; red lines: jumps (steps above {JUMP_FACTOR} times the median step). Lines break where a method has no tensions."
+        ),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_verdict_follows_how_the_largest_step_scales() {
+        // Doubling the rate: a continuous method's step halves, a jump's stays.
+        assert_eq!(
+            verdict((250.0, 0.2, 0.0), (500.0, 0.1, 0.0)),
+            Verdict::Continuous
+        );
+        assert_eq!(
+            verdict((250.0, 3.0, 1.0), (500.0, 3.0, 1.0)),
+            Verdict::Jumps
+        );
+        // Flagged by the median rule, but the step halves: steep, not a jump.
+        assert_eq!(
+            verdict((250.0, 0.4, 2.0), (500.0, 0.2, 2.0)),
+            Verdict::Unclear
+        );
+        assert_eq!(
+            verdict((250.0, f64::NAN, 0.0), (500.0, 0.1, 0.0)),
+            Verdict::Unclear
+        );
+    }
+
+    #[test]
+    fn jump_samples_follow_the_summary_rule() {
+        // Two cables, steps of 0.1 except one of 5 into sample 4; a gap at sample 7.
+        let mut tensions = Vec::new();
+        for k in 0..10 {
+            let v = if k >= 4 {
+                5.0 + 0.1 * k as f64
+            } else {
+                0.1 * k as f64
+            };
+            tensions.extend([v, 2.0 * v]);
+        }
+        tensions[14] = f64::NAN;
+        assert_eq!(jump_samples(&tensions, 2), vec![4]);
+    }
+}
