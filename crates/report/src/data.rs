@@ -215,6 +215,9 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
     })
 }
 
+/// One row of a trajectory in `poses.parquet`: pose id, method id, row index.
+type TraceRow = (u64, String, usize);
+
 /// The samples of every trajectory pose set of `manifest` from `poses.parquet`, in pose order.
 fn load_trajectories(
     path: &Path,
@@ -260,7 +263,7 @@ fn load_trajectories(
             message: e.to_string(),
         })?;
     // (robot, set) → (pose id, method, row)
-    let mut rows: BTreeMap<(String, String), Vec<(u64, String, usize)>> = BTreeMap::new();
+    let mut rows: BTreeMap<(String, String), Vec<TraceRow>> = BTreeMap::new();
     for i in 0..df.height() {
         if sets.contains(&set[i].as_str()) {
             rows.entry((robot[i].clone(), set[i].clone()))

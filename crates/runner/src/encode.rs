@@ -16,6 +16,7 @@
 //! full statistics).
 
 use crate::execute::{Batch, RowStatus};
+use cablebench_model::Motion;
 use cablebench_results::poses as col;
 use polars::prelude::{CompatLevel, DataFrame, DataType, Field, Schema, SchemaExt};
 use polars_arrow::array::{Array, BooleanArray, DictionaryArray, PrimitiveArray, Utf8Array};
@@ -226,17 +227,17 @@ impl<W: Write> PosesWriter<W> {
         ];
         if self.motion {
             // Per-pose dictionaries whose values are null for poses without a motion.
-            let motion_column = |f: &dyn Fn(&cablebench_model::Motion) -> f64| {
+            let motion_column = |f: &dyn Fn(&Motion) -> f64| {
                 let values: Vec<f64> = (0..batch.poses.len())
                     .map(|i| batch.motions.map_or(f64::NAN, |m| f(&m[i])))
                     .collect();
                 dictionary(&pose_keys, nan_as_null(values).boxed())
             };
-            let vectors: [&dyn Fn(&cablebench_model::Motion) -> cablebench_model::Vector3<f64>; 4] = [
-                &|m| m.velocity,
-                &|m| m.angular_velocity,
-                &|m| m.acceleration,
-                &|m| m.angular_acceleration,
+            let vectors = [
+                |m: &Motion| m.velocity,
+                |m: &Motion| m.angular_velocity,
+                |m: &Motion| m.acceleration,
+                |m: &Motion| m.angular_acceleration,
             ];
             out.push(motion_column(&|m| m.t)?);
             for vector in vectors {

@@ -52,7 +52,7 @@ fn batch_size_and_thread_count_do_not_change_the_results() {
     let (poses_many, summary_many) = &outputs[1];
     let strip = |df: &DataFrame, cols: &[&str]| df.drop_many(cols.iter().copied());
     assert!(strip(poses_one, &["time_ns"]).equals_missing(&strip(poses_many, &["time_ns"])));
-    let timing = ["median_ns", "p95_ns", "max_ns"];
+    let timing = ["median_ns", "p95_ns", "p99_ns", "max_ns"];
     assert!(strip(summary_one, &timing).equals_missing(&strip(summary_many, &timing)));
     let ids = poses_many.column("pose_id").unwrap().u32().unwrap();
     assert_eq!(ids.max(), Some(44));
