@@ -58,6 +58,8 @@ pub struct TrajectoryInfo {
     /// Whether samples require the Newton–Euler wrench (`dynamics: newton-euler`; robots
     /// without inertia data then get the static wrench).
     pub newton_euler: bool,
+    /// Whether the methods that warm-start are also solved from their previous answer.
+    pub warm_start: bool,
 }
 
 /// A named set of poses.
@@ -916,7 +918,7 @@ fn planned_poses(spec: &PoseSetSpec) -> Option<u64> {
                 PoseSetSpec::Helix { period, turns, .. } => period.0 * turns.0,
                 _ => 0.0,
             };
-            let (rates, _) = trajectory_common(spec);
+            let (rates, _, _) = trajectory_common(spec);
             // Capped before converting, so a huge duration × rate is over the limit, not wrapped.
             let cap = 2.0 * MAX_POSES as f64;
             rates.0.iter().try_fold(0u64, |total, r| {
@@ -968,13 +970,33 @@ fn expand_pose_set(
     }
 }
 
-/// The rates of a trajectory entry and its dynamics choice.
-fn trajectory_common(spec: &PoseSetSpec) -> (&Rates, Option<DynamicsSpec>) {
+/// The rates of a trajectory entry, its dynamics choice and its warm-start choice.
+fn trajectory_common(spec: &PoseSetSpec) -> (&Rates, Option<DynamicsSpec>, Option<bool>) {
     match spec {
-        PoseSetSpec::Trajectory { rate, dynamics, .. }
-        | PoseSetSpec::Line { rate, dynamics, .. }
-        | PoseSetSpec::Circle { rate, dynamics, .. }
-        | PoseSetSpec::Helix { rate, dynamics, .. } => (rate, *dynamics),
+        PoseSetSpec::Trajectory {
+            rate,
+            dynamics,
+            warm_start,
+            ..
+        }
+        | PoseSetSpec::Line {
+            rate,
+            dynamics,
+            warm_start,
+            ..
+        }
+        | PoseSetSpec::Circle {
+            rate,
+            dynamics,
+            warm_start,
+            ..
+        }
+        | PoseSetSpec::Helix {
+            rate,
+            dynamics,
+            warm_start,
+            ..
+        } => (rate, *dynamics, *warm_start),
         _ => unreachable!("only trajectory kinds have rates"),
     }
 }
@@ -1041,7 +1063,7 @@ fn trajectory_sets(
     spec: &PoseSetSpec,
 ) -> Result<Vec<PoseSet>, ExperimentError> {
     let name = spec.name();
-    let (rates, dynamics) = trajectory_common(spec);
+    let (rates, dynamics, warm_start) = trajectory_common(spec);
     let law = |i: Option<InterpolationSpec>| match i.unwrap_or(InterpolationSpec::Quintic) {
         InterpolationSpec::Linear => Interpolation::Linear,
         InterpolationSpec::Quintic => Interpolation::Quintic,
@@ -1165,6 +1187,7 @@ fn trajectory_sets(
                 rate: rate.0,
                 newton_euler: dynamics.unwrap_or(DynamicsSpec::NewtonEuler)
                     == DynamicsSpec::NewtonEuler,
+                warm_start: warm_start.unwrap_or(true),
             }),
         });
     }

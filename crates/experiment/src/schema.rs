@@ -576,6 +576,10 @@ pub enum PoseSetSpec {
         /// Which wrench each sample requires (default `newton-euler`).
         #[serde(default)]
         dynamics: Option<DynamicsSpec>,
+        /// Also solve each sample warm, from the method's previous answer, for the methods
+        /// that warm-start, and report the time beside the cold one (default true).
+        #[serde(default)]
+        warm_start: Option<bool>,
     },
     /// A straight move from `from` to `to` in `duration` seconds.
     Line {
@@ -598,6 +602,10 @@ pub enum PoseSetSpec {
         /// Which wrench each sample requires (default `newton-euler`).
         #[serde(default)]
         dynamics: Option<DynamicsSpec>,
+        /// Also solve each sample warm, from the method's previous answer, for the methods
+        /// that warm-start, and report the time beside the cold one (default true).
+        #[serde(default)]
+        warm_start: Option<bool>,
     },
     /// A circle at constant angular speed.
     Circle {
@@ -626,6 +634,10 @@ pub enum PoseSetSpec {
         /// Which wrench each sample requires (default `newton-euler`).
         #[serde(default)]
         dynamics: Option<DynamicsSpec>,
+        /// Also solve each sample warm, from the method's previous answer, for the methods
+        /// that warm-start, and report the time beside the cold one (default true).
+        #[serde(default)]
+        warm_start: Option<bool>,
     },
     /// A helix: a circle rising `pitch` per turn along the plane's normal.
     Helix {
@@ -655,6 +667,10 @@ pub enum PoseSetSpec {
         /// Which wrench each sample requires (default `newton-euler`).
         #[serde(default)]
         dynamics: Option<DynamicsSpec>,
+        /// Also solve each sample warm, from the method's previous answer, for the methods
+        /// that warm-start, and report the time beside the cold one (default true).
+        #[serde(default)]
+        warm_start: Option<bool>,
     },
 }
 

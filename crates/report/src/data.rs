@@ -51,6 +51,9 @@ pub struct SummaryRecord {
     /// Along a trajectory, the continuity columns ([`col::CONTINUITY`] order; NaN where null
     /// or absent).
     pub continuity: [f64; 6],
+    /// Warm solves along a trajectory: median, p99 and max ns, and the largest gap to the cold
+    /// answer (NaN where there were none).
+    pub warm: [f64; 4],
 }
 
 /// A trajectory pose set's samples as the methods answered them, for tension-time figures.
@@ -415,6 +418,15 @@ fn read_summary(
         .iter()
         .map(|c| optional(c))
         .collect::<Result<_, _>>()?;
+    let warm: Vec<Vec<f64>> = [
+        col::WARM_MEDIAN_NS,
+        col::WARM_P99_NS,
+        col::WARM_MAX_NS,
+        col::WARM_GAP_MAX,
+    ]
+    .iter()
+    .map(|c| optional(c))
+    .collect::<Result<_, _>>()?;
     let statuses: Vec<(String, Vec<f64>)> = manifest
         .statuses
         .iter()
@@ -471,6 +483,7 @@ fn read_summary(
                 .collect(),
             p99_ns: p99[i],
             continuity: std::array::from_fn(|k| continuity[k][i]),
+            warm: std::array::from_fn(|k| warm[k][i]),
         })
         .collect();
     Ok((manifest, summary))

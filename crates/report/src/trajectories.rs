@@ -114,7 +114,7 @@ pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), Repor
     let m = &results.manifest;
     doc.heading(2, "Trajectories");
     doc.para(format!(
-        "Each method solved sample by sample along each trajectory, as a controller would. A step is ‖f_k − f_(k−1)‖_∞ between consecutive samples that both have tensions; a jump is a step above {JUMP_FACTOR} times the method's median step on that trajectory. Rates are samples per second; \"max step growth\" is k · (largest step at the highest rate) / (largest step at the lowest), k the ratio of the rates: about 1 where tensions move continuously (the step shrinks with the interval), about k where a jump stays a jump. Verdict: continuous (no jump at the highest rate, growth below (1 + k)/2), jumps (a jump at the highest rate, growth above it), unclear otherwise. Times are per solve, cold start, at the highest rate."
+        "Each method solved sample by sample along each trajectory, as a controller would. A step is ‖f_k − f_(k−1)‖_∞ between consecutive samples that both have tensions; a jump is a step above {JUMP_FACTOR} times the method's median step on that trajectory. Rates are samples per second; \"max step growth\" is k · (largest step at the highest rate) / (largest step at the lowest), k the ratio of the rates: about 1 where tensions move continuously (the step shrinks with the interval), about k where a jump stays a jump. Verdict: continuous (no jump at the highest rate, growth below (1 + k)/2), jumps (a jump at the highest rate, growth above it), unclear otherwise. Times are per solve at the highest rate: cold (every sample from scratch, the row's answer) and, for the methods that warm-start, warm (started from the method's previous warm answer; \"warm − cold\" is the largest difference of the two answers over the samples)."
     ));
     let robots: Vec<&str> = {
         let mut seen: Vec<&str> = Vec::new();
@@ -210,6 +210,21 @@ pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), Repor
                         fmt_count(h.p99_ns),
                         fmt_count(h.max_ns)
                     ),
+                    if h.warm[2].is_nan() {
+                        "–".to_string()
+                    } else {
+                        format!(
+                            "{} / {} / {}",
+                            fmt_count(h.warm[0]),
+                            fmt_count(h.warm[1]),
+                            fmt_count(h.warm[2])
+                        )
+                    },
+                    if h.warm[3].is_nan() {
+                        "–".to_string()
+                    } else {
+                        format!("{:.1e}", h.warm[3])
+                    },
                     v.as_str().to_string(),
                 ]);
             }
@@ -226,7 +241,9 @@ pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), Repor
                     format!("jumps at {hi}"),
                     format!("max rate at {hi} (per s)"),
                     format!("total variation at {hi}"),
-                    "median / p99 / max ns".into(),
+                    "cold median / p99 / max ns".into(),
+                    "warm median / p99 / max ns".into(),
+                    "warm − cold, max ‖Δf‖_∞".into(),
                     "verdict".into(),
                 ],
                 table,

@@ -125,6 +125,16 @@ pub mod summary {
     pub const JUMPS: &str = "jumps";
     /// The longest run of consecutive samples that are not admissible (UInt64).
     pub const INADMISSIBLE_LONGEST: &str = "inadmissible_longest";
+    /// Along a trajectory with warm starts, for the methods that warm-start: median, p99 and
+    /// largest time of the warm solves, ns (Float64; null elsewhere), beside the cold ones.
+    pub const WARM_MEDIAN_NS: &str = "warm_median_ns";
+    /// p99 of the warm solves, ns.
+    pub const WARM_P99_NS: &str = "warm_p99_ns";
+    /// Longest warm solve, ns.
+    pub const WARM_MAX_NS: &str = "warm_max_ns";
+    /// The largest `|f_warm − f_cold|` over the samples (infinite where one had tensions and
+    /// the other not).
+    pub const WARM_GAP_MAX: &str = "warm_gap_max";
     /// A step is a jump when it exceeds this multiple of the method's median step on the
     /// trajectory (and 1e-9 tension units).
     pub const JUMP_FACTOR: f64 = 10.0;
@@ -140,7 +150,7 @@ pub mod summary {
 
     /// The fixed columns: no family parameter may take one of these names (nor start with
     /// `status_`), since parameters are summary columns too.
-    pub const RESERVED: [&str; 21] = [
+    pub const RESERVED: [&str; 25] = [
         ROBOT,
         POSE_SET,
         METHOD,
@@ -162,6 +172,10 @@ pub mod summary {
         TOTAL_VARIATION,
         JUMPS,
         INADMISSIBLE_LONGEST,
+        WARM_MEDIAN_NS,
+        WARM_P99_NS,
+        WARM_MAX_NS,
+        WARM_GAP_MAX,
     ];
 
     /// Whether `name` is a fixed column or a status count.

@@ -82,6 +82,7 @@ pub fn estimate(plan: &Plan, per_set: usize) -> Estimate {
                     r.wrench_set.as_ref(),
                     pose,
                     set_motions(set).map(|m| &m[i * n / take]),
+                    None,
                     &mut rows,
                     &mut solved,
                 );

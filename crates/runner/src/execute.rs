@@ -9,6 +9,7 @@ use cablebench_tda::{
     assess, static_workspace, FamilyRole, FeasibilityPath, OutputInfo, Problem, Solution, Status,
     WrenchSet,
 };
+use nalgebra::DVector;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -82,6 +83,12 @@ pub struct Rows {
     pub tensions: Vec<f64>,
     /// [`OutputLayout::names`]`.len()` declared outputs per row (NaN where a row has none).
     pub outputs: Vec<f64>,
+    /// Along a trajectory with warm starts: the wall time of the row's warm solve (0 where
+    /// none was made).
+    pub warm_ns: Vec<u64>,
+    /// The largest `|f_warm − f_cold|` of that solve (NaN where none was made or neither has
+    /// tensions; infinite where only one has).
+    pub warm_gap: Vec<f64>,
 }
 
 /// The union of the extra per-pose outputs the plan's families declare (one `poses.parquet`
@@ -137,6 +144,8 @@ impl Rows {
             time_ns: Vec::with_capacity(rows),
             tensions: Vec::with_capacity(rows * cables),
             outputs: Vec::with_capacity(rows * outputs),
+            warm_ns: Vec::with_capacity(rows),
+            warm_gap: Vec::with_capacity(rows),
         }
     }
 
@@ -159,6 +168,8 @@ impl Rows {
         self.time_ns.extend_from_slice(&other.time_ns);
         self.tensions.extend_from_slice(&other.tensions);
         self.outputs.extend_from_slice(&other.outputs);
+        self.warm_ns.extend_from_slice(&other.warm_ns);
+        self.warm_gap.extend_from_slice(&other.warm_gap);
     }
 
     fn push(
@@ -176,6 +187,8 @@ impl Rows {
         self.residual.push(residual);
         self.iterations.push(iterations);
         self.time_ns.push(time_ns);
+        self.warm_ns.push(0);
+        self.warm_gap.push(f64::NAN);
     }
 }
 
@@ -198,6 +211,7 @@ pub(crate) fn solve_pose(
     wrench_set: Option<&WrenchSet>,
     pose: &Pose,
     motion: Option<&Motion>,
+    warm: Option<&mut [Option<DVector<f64>>]>,
     out: &mut Rows,
     solved: &mut Vec<(Solution, u64)>,
 ) {
@@ -266,6 +280,32 @@ pub(crate) fn solve_pose(
         let time_ns = (lap() + s.reused_ns).saturating_sub(s.diagnostic_ns);
         solved.push((s, time_ns));
     }
+    // Warm solves after all cold ones (so no cold time includes them), each from the method's
+    // previous warm answer; the chain restarts cold after a sample without tensions.
+    let mut warm_rows: Vec<(u64, f64)> = Vec::new();
+    if let Some(previous) = warm {
+        for (k, method) in plan.methods.iter().enumerate() {
+            if !(supported[k] && method.warm_starts()) {
+                warm_rows.push((0, f64::NAN));
+                continue;
+            }
+            let start = Instant::now();
+            let w = match &previous[k] {
+                Some(f) => method.solve_from(&problem, f),
+                None => method.solve(&problem),
+            };
+            let ns =
+                (start.elapsed().as_nanos() as u64 + w.reused_ns).saturating_sub(w.diagnostic_ns);
+            let cold = &solved[k].0;
+            let gap = match (w.status.has_tensions(), cold.status.has_tensions()) {
+                (true, true) => (&w.tensions - &cold.tensions).amax(),
+                (false, false) => f64::NAN,
+                _ => f64::INFINITY,
+            };
+            previous[k] = w.status.has_tensions().then_some(w.tensions);
+            warm_rows.push((ns, gap));
+        }
+    }
     out.push(
         RowStatus::Solver(ws.status),
         ws.feasible(),
@@ -299,6 +339,11 @@ pub(crate) fn solve_pose(
             s.iterations,
             time_ns,
         );
+        if let Some(&(ns, gap)) = warm_rows.get(k) {
+            let last = out.warm_ns.len() - 1;
+            out.warm_ns[last] = ns;
+            out.warm_gap[last] = gap;
+        }
         if s.tensions.len() == n {
             out.tensions.extend_from_slice(s.tensions.as_slice());
         } else {
@@ -369,8 +414,46 @@ pub fn execute_batches<'p, E>(
         let supported = &supported_methods(plan, cables);
         for set in &plan.pose_sets {
             let motions = set_motions(set);
+            // Warm starts chain sample to sample: such a set is solved in order, one pose after
+            // another, carrying each method's previous warm answer across batches.
+            let sequential = set.trajectory.as_ref().is_some_and(|t| t.warm_start)
+                && plan.methods.iter().any(|m| m.warm_starts());
+            let mut warm: Vec<Option<DVector<f64>>> = vec![None; plan.methods.len()];
             for (b, poses) in set.poses.chunks(batch_poses.max(1)).enumerate() {
                 let first = b * batch_poses.max(1);
+                if sequential {
+                    let rows = pool.install(|| {
+                        let mut rows = Rows::with_capacity(poses.len() * count, cables, width);
+                        let mut solved = Vec::with_capacity(plan.methods.len());
+                        for (i, pose) in poses.iter().enumerate() {
+                            solve_pose(
+                                plan,
+                                layout,
+                                supported,
+                                &r.robot,
+                                r.wrench_set.as_ref(),
+                                pose,
+                                motions.map(|m| &m[first + i]),
+                                Some(&mut warm),
+                                &mut rows,
+                                &mut solved,
+                            );
+                            progress.tick();
+                        }
+                        rows
+                    });
+                    sink(Batch {
+                        robot: &r.id,
+                        pose_set: &set.name,
+                        cables,
+                        first_pose: first,
+                        poses,
+                        motions: (set.motions.len() == set.poses.len())
+                            .then(|| &set.motions[first..first + poses.len()]),
+                        rows,
+                    })?;
+                    continue;
+                }
                 let chunks: Vec<Rows> = pool.install(|| {
                     poses
                         .par_chunks(CHUNK_POSES)
@@ -388,6 +471,7 @@ pub fn execute_batches<'p, E>(
                                     r.wrench_set.as_ref(),
                                     pose,
                                     motions.map(|m| &m[start + i]),
+                                    None,
                                     &mut rows,
                                     &mut solved,
                                 );

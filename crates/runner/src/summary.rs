@@ -88,6 +88,10 @@ struct Tally {
     outputs: Vec<Vec<f64>>,
     /// Along a trajectory: the steps between samples.
     continuity: Option<Continuity>,
+    /// Warm solves: their times, the longest, and the largest gap to the cold answer.
+    warm_times: LogHistogram,
+    warm_max_ns: u64,
+    warm_gap_max: f64,
 }
 
 /// Steps between consecutive samples of a trajectory, accumulated in sample order.
@@ -277,6 +281,15 @@ impl SummaryBuilder {
             if let Some(c) = &mut t.continuity {
                 c.add(&rows.tensions[r * n..(r + 1) * n], admissible);
             }
+            let warm = rows.warm_ns[r];
+            if warm > 0 {
+                t.warm_times.add(warm);
+                t.warm_max_ns = t.warm_max_ns.max(warm);
+                let gap = rows.warm_gap[r];
+                if !gap.is_nan() {
+                    t.warm_gap_max = t.warm_gap_max.max(gap);
+                }
+            }
         }
     }
 
@@ -410,6 +423,24 @@ impl SummaryBuilder {
                 .map(|r| r.3.continuity.as_ref().map(|c| c.longest))
                 .collect::<Vec<_>>(),
         ));
+        // Warm solves, where any were made.
+        let warm = |f: &dyn Fn(&Tally) -> f64| {
+            rows.iter()
+                .map(|r| (r.3.warm_max_ns > 0).then(|| f(r.3)))
+                .collect::<Vec<_>>()
+        };
+        columns.extend([
+            Column::new(
+                col::WARM_MEDIAN_NS.into(),
+                warm(&|t| t.warm_times.quantile(0.5)),
+            ),
+            Column::new(
+                col::WARM_P99_NS.into(),
+                warm(&|t| t.warm_times.quantile(0.99)),
+            ),
+            Column::new(col::WARM_MAX_NS.into(), warm(&|t| t.warm_max_ns as f64)),
+            Column::new(col::WARM_GAP_MAX.into(), warm(&|t| t.warm_gap_max)),
+        ]);
         // Exact statistics of each output over the poses where it is defined.
         let statistics: Vec<Vec<Option<[f64; 3]>>> = (0..self.outputs.len())
             .map(|o| {

@@ -209,3 +209,48 @@ fn motion_columns_and_continuity_match_the_per_pose_file() {
     }
     assert!(checked >= 8, "{checked} rows checked");
 }
+
+#[test]
+fn warm_starts_are_timed_beside_cold_solves_and_give_their_answers() {
+    // Newton p-norms and the analytic centre warm-start; the 2-norm and the barycenter do not.
+    // Warm answers equal cold ones within 1e-7 of the 200 kg limits.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = run_experiment(
+        tmp.path(),
+        "  - {name: path, kind: line, from: [-2, 0, 1], to: [2, 0.5, 1.5], duration: 2, rate: 50}\n  - {name: cold, kind: line, from: [-2, 0, 1], to: [2, 0.5, 1.5], duration: 2, rate: 50, warm_start: false}",
+        "  - family: pnorm\n    p: [2, 4]\n    constraint: [none, lower]\n    reference: mid\n  - family: analytic-centre\n  - family: barycenter",
+    );
+    let summary = read(&out.join("summary.parquet"));
+    let method = summary.column("method").unwrap().str().unwrap().clone();
+    let set = summary.column("pose_set").unwrap().str().unwrap().clone();
+    let (median, gap) = (
+        column(&summary, "warm_median_ns"),
+        column(&summary, "warm_gap_max"),
+    );
+    let mut warm = 0;
+    for row in 0..summary.height() {
+        let (m, s) = (method.get(row).unwrap(), set.get(row).unwrap());
+        let warms = s == "path" && (m.starts_with("pnorm-p4") || m == "analytic-centre");
+        assert_eq!(!median[row].is_nan(), warms, "{s} {m}");
+        if warms {
+            assert!(gap[row] <= 1e-7 * 200.0, "{s} {m}: {}", gap[row]);
+            warm += 1;
+        }
+    }
+    assert_eq!(warm, 3);
+    // The cold rows are those of the run without warm starts, to the bit.
+    let poses = read(&out.join("poses.parquet"));
+    for m in ["pnorm-p4-none-mid", "analytic-centre"] {
+        let (a, b) = (rows(&poses, "path", m), rows(&poses, "cold", m));
+        for c in 1..=8 {
+            let name = format!("tension_{c}");
+            let (x, y) = (column(&a, &name), column(&b, &name));
+            assert!(
+                x.iter()
+                    .zip(&y)
+                    .all(|(p, q)| p == q || (p.is_nan() && q.is_nan())),
+                "{m} {name}"
+            );
+        }
+    }
+}

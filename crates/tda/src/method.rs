@@ -363,6 +363,18 @@ pub trait TensionDistribution: Send + Sync + fmt::Debug {
     /// The value the method minimizes at `f`, if it minimizes something; used by the
     /// conformance suite to check optimality against independent computations.
     fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64>;
+    /// Whether [`TensionDistribution::solve_from`] uses the previous answer (a warm start).
+    fn warm_starts(&self) -> bool {
+        false
+    }
+    /// Solves one pose starting from `previous`, this method's tensions at the previous sample
+    /// of a trajectory: an iterative method may start there. The answer must be
+    /// [`TensionDistribution::solve`]'s within the method's stated convergence tolerance (the
+    /// test suite checks it for every method that warm-starts). By default, `solve`.
+    fn solve_from(&self, problem: &Problem, previous: &DVector<f64>) -> Solution {
+        let _ = previous;
+        self.solve(problem)
+    }
 }
 
 /// A parameter value as written in an experiment file.

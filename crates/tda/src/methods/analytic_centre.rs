@@ -194,12 +194,53 @@ impl TensionDistribution for AnalyticCentre {
     }
 
     fn solve(&self, problem: &Problem) -> Solution {
+        self.solve_warm(problem, None)
+    }
+
+    fn warm_starts(&self) -> bool {
+        true
+    }
+
+    fn solve_from(&self, problem: &Problem, previous: &DVector<f64>) -> Solution {
+        self.solve_warm(problem, Some(previous))
+    }
+
+    fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
+        self.barrier_value(problem, f)
+    }
+}
+
+impl AnalyticCentre {
+    /// [`TensionDistribution::solve`]; with `previous`, Newton starts at its projection onto
+    /// this pose's `W f = w` when that point is strictly inside the limits (by more than the
+    /// tolerance), skipping phase one: the barrier's minimizer is unique, so the answer is the
+    /// same to Newton's stopping rule. Otherwise the cold path.
+    fn solve_warm(&self, problem: &Problem, previous: Option<&DVector<f64>>) -> Solution {
         let n = problem.cable_count();
         let Some(ns) = problem.nullspace() else {
             return Solution::failed(n, Status::RankDeficient, 0);
         };
         let settings = problem.settings();
         let (f_min, f_max) = (&problem.f_min, &problem.f_max);
+        let tol = problem.tolerance;
+        let warm = previous
+            .filter(|f| f.len() == n && f.iter().all(|v| v.is_finite()))
+            .map(|f| ns.basis.tr_mul(&(f - &ns.particular)))
+            .filter(|lambda| {
+                let f = ns.tensions(lambda);
+                (0..n).all(|i| f[i] - f_min[i] > tol && f_max[i] - f[i] > tol)
+            });
+        if let Some(start) = warm {
+            let barrier = Barrier {
+                particular: &ns.particular,
+                basis: &ns.basis,
+                f_min,
+                f_max,
+            };
+            if let (lambda, Status::Solved, steps) = damped_newton(&barrier, start, settings) {
+                return Solution::solved(ns.tensions(&lambda), steps);
+            }
+        }
         let Some((start, margin, pivots)) =
             nullspace::max_margin(&ns.particular, &ns.basis, f_min, f_max, 1.0, settings)
         else {
@@ -226,7 +267,8 @@ impl TensionDistribution for AnalyticCentre {
         }
     }
 
-    fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
+    /// The barrier at `f` (to minimize); +∞ outside the open box.
+    fn barrier_value(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
         // The barrier (to minimize); +∞ outside the open box.
         let mut value = 0.0;
         for i in 0..f.len() {

@@ -22,7 +22,7 @@ use crate::shared::{PolygonKey, SharedKey};
 use crate::solvers::nullspace::{self, Limits};
 use crate::solvers::planar::{self, Planar, PlanarLimits, PlanarOutcome, Power};
 use crate::solvers::{cadzow, general};
-use crate::{Constraint, Problem, Reference, Solution, Status, TensionDistribution};
+use crate::{Constraint, Problem, Reference, Settings, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
 /// The `pnorm` family.
@@ -183,7 +183,12 @@ impl PNorm {
 
     /// The redundancy-2 fast paths on fixed-size arrays; `None` where none applies (p < 2
     /// except p = 1 is left to the n-cable paths).
-    fn solve_planar(&self, pl: &Planar, problem: &Problem) -> Option<Solution> {
+    fn solve_planar(
+        &self,
+        pl: &Planar,
+        problem: &Problem,
+        warm: Option<[f64; 2]>,
+    ) -> Option<Solution> {
         let (shared, settings) = (problem.shared(), problem.settings());
         let a = pl.offset(match self.reference {
             Reference::Zero => None,
@@ -219,24 +224,35 @@ impl PNorm {
                 p_bits: p.to_bits(),
                 reference,
             };
-            let (free, reused_ns) = shared.get_or_compute(key, || {
-                let (start, reused_ns) = if p > settings.newton_large_p {
-                    let (inf, reused_ns) = free_inf();
-                    if inf.status != Status::Solved {
-                        // No start: a numerical failure, which hands the pose to Clarabel.
-                        let failed = PlanarOutcome::failed(Status::NumericalError, 0);
-                        return (failed, reused_ns);
-                    }
-                    (inf.lambda, reused_ns)
-                } else {
-                    // The 2-norm minimizer, as the paper's initial estimate.
-                    (pl.least_squares(&a), 0)
-                };
-                (
-                    planar::pnorm_free(&a, &pl.basis, power, start, settings),
-                    reused_ns,
-                )
-            });
+            let cold = || {
+                shared.get_or_compute(key, || {
+                    let (start, reused_ns) = if p > settings.newton_large_p {
+                        let (inf, reused_ns) = free_inf();
+                        if inf.status != Status::Solved {
+                            // No start: a numerical failure, which hands the pose to Clarabel.
+                            let failed = PlanarOutcome::failed(Status::NumericalError, 0);
+                            return (failed, reused_ns);
+                        }
+                        (inf.lambda, reused_ns)
+                    } else {
+                        // The 2-norm minimizer, as the paper's initial estimate.
+                        (pl.least_squares(&a), 0)
+                    };
+                    (
+                        planar::pnorm_free(&a, &pl.basis, power, start, settings),
+                        reused_ns,
+                    )
+                })
+            };
+            // A warm start replaces the start, not the answer: Newton converges to the same
+            // unique minimizer (and its own result is not shared with other methods).
+            let (free, reused_ns) = match warm {
+                Some(start) => match planar::pnorm_free(&a, &pl.basis, power, start, settings) {
+                    outcome if outcome.status == Status::Solved => (outcome, 0),
+                    _ => cold(),
+                },
+                None => cold(),
+            };
             if limits.is_empty() {
                 (free, reused_ns)
             } else {
@@ -285,6 +301,7 @@ impl PNorm {
         problem: &Problem,
         ns: &crate::Nullspace,
         c: &DVector<f64>,
+        warm: Option<&DVector<f64>>,
     ) -> Option<Solution> {
         let p = self.p;
         let n = problem.cable_count();
@@ -311,7 +328,9 @@ impl PNorm {
         } else if p == 1.0 {
             nullspace::one_norm(&a, &ns.basis, &limits, settings)
         } else if p >= 2.0 && limits.is_empty() {
-            let start = if p > settings.newton_large_p {
+            let start = if let Some(start) = warm {
+                start.clone()
+            } else if p > settings.newton_large_p {
                 let inf = nullspace::inf_norm(&a, &ns.basis, &Limits::default(), settings);
                 if inf.status != Status::Solved {
                     return None;
@@ -390,15 +409,58 @@ impl TensionDistribution for PNorm {
     }
 
     fn solve(&self, problem: &Problem) -> Solution {
+        self.solve_warm(problem, None)
+    }
+
+    fn warm_starts(&self) -> bool {
+        // Newton's paths from the 2-norm start (2 < p ≤ the large-p threshold); above it Newton
+        // starts at the ∞-norm answer, since from elsewhere its stopping rule on a nearly flat
+        // objective can stop far from the minimizer. The rest are closed forms or pivots.
+        !self.general && self.p > 2.0 && self.p <= Settings::default().newton_large_p
+    }
+
+    fn solve_from(&self, problem: &Problem, previous: &DVector<f64>) -> Solution {
+        let usable =
+            previous.len() == problem.cable_count() && previous.iter().all(|v| v.is_finite());
+        if !self.warm_starts() || self.p > problem.settings().newton_large_p || !usable {
+            return self.solve(problem);
+        }
+        self.solve_warm(problem, Some(previous))
+    }
+
+    fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
+        Some(nullspace::pnorm(
+            &(f - self.reference.vector(problem)),
+            self.p,
+        ))
+    }
+}
+
+impl PNorm {
+    /// [`TensionDistribution::solve`], Newton started at the nullspace coordinates of
+    /// `previous` (its projection onto this pose's `W f = w`) when given.
+    fn solve_warm(&self, problem: &Problem, previous: Option<&DVector<f64>>) -> Solution {
         if !self.general {
             // The array paths where they apply (8 cables), else the n-cable paths: the same
             // algorithms, so when the first fails the second is not tried.
             let planar = problem.planar();
-            let fast = match planar.and_then(|pl| self.solve_planar(pl, problem)) {
+            let warm_planar = previous.and_then(|f| {
+                planar.map(|pl| {
+                    let mut lambda = [0.0; 2];
+                    for i in 0..planar::CABLES {
+                        let d = f[i] - pl.particular[i];
+                        lambda[0] += pl.basis[i][0] * d;
+                        lambda[1] += pl.basis[i][1] * d;
+                    }
+                    lambda
+                })
+            });
+            let fast = match planar.and_then(|pl| self.solve_planar(pl, problem, warm_planar)) {
                 Some(solution) => Some(solution),
-                None => problem
-                    .nullspace()
-                    .and_then(|ns| self.solve_fast(problem, ns, &self.reference.vector(problem))),
+                None => problem.nullspace().and_then(|ns| {
+                    let warm = previous.map(|f| ns.basis.tr_mul(&(f - &ns.particular)));
+                    self.solve_fast(problem, ns, &self.reference.vector(problem), warm.as_ref())
+                }),
             };
             // A fast path that fails numerically (rare degenerate pivots) hands the pose to the
             // general solver rather than reporting a failure.
@@ -417,13 +479,6 @@ impl TensionDistribution for PNorm {
             self.constraint,
             &self.reference.vector(problem),
         )
-    }
-
-    fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
-        Some(nullspace::pnorm(
-            &(f - self.reference.vector(problem)),
-            self.p,
-        ))
     }
 }
 
@@ -452,8 +507,10 @@ mod tests {
                             continue;
                         };
                         let c = reference.vector(problem);
-                        let fast = method.solve_planar(pl, problem).expect("p >= 2 has one");
-                        let Some(generic) = method.solve_fast(problem, ns, &c) else {
+                        let fast = method
+                            .solve_planar(pl, problem, None)
+                            .expect("p >= 2 has one");
+                        let Some(generic) = method.solve_fast(problem, ns, &c, None) else {
                             assert!(
                                 constraint != Constraint::None && p.is_finite(),
                                 "{}: the n-cable path declined",
