@@ -183,6 +183,22 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
             ),
         });
     }
+    let trajectory_sets: Vec<&str> = manifest
+        .pose_sets
+        .iter()
+        .filter(|s| s.kind == "trajectory")
+        .map(|s| s.name.as_str())
+        .collect();
+    if !summary_only && !trajectory_sets.is_empty() && !poses_path.exists() {
+        return Err(ReportError::Read {
+            path: poses_path,
+            message: format!(
+                "missing: the tension-time figures of {} trajectory pose set(s) ({}) are drawn from it; run the experiment again, or pass --summary-only for a report of summary.parquet alone",
+                trajectory_sets.len(),
+                trajectory_sets.join(", ")
+            ),
+        });
+    }
     let slices = if slice_sets.is_empty() || summary_only {
         vec![]
     } else {
@@ -203,7 +219,7 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         }
         load_slices(&poses_path, &slice_sets, &workspace, &outputs)?
     };
-    let trajectories = if summary_only || !poses_path.exists() {
+    let trajectories = if summary_only {
         Vec::new()
     } else {
         load_trajectories(&poses_path, &manifest)?
