@@ -1,8 +1,8 @@
 # Every registered method family on three robots: the paper's scaled CoGiRo (8 cables,
 # redundancy 2), the same without cable 8 (7 cables, redundancy 1) and with four lower cables
-# (12 cables, redundancy 6, fully constrained). A method that applies to only some robots (the
-# barycenter needs redundancy 1 or 2) runs on those; its rows elsewhere are `unsupported` and the
-# report leaves it out of that robot's section.
+# (12 cables, redundancy 6, fully constrained). A method that applies to only some robots (a
+# p-norm with one weight per cable of the 8-cable robot) runs on those; its rows elsewhere are
+# `unsupported` and the report leaves it out of that robot's section.
 version: 1
 name: methods
 description: Every method family, compared on three robots of different redundancy.
@@ -32,6 +32,13 @@ methods:
     p: [2, 4, inf]
     constraint: [none, lower]
     reference: [zero, mid]
+  # Per-cable weights, min ||D (f - f_mid)||_p: the four cables attached at the top of the
+  # platform (2, 4, 6, 8) count twice, pulling their tensions nearer mid-range.
+  - family: pnorm
+    p: [2, 4]
+    constraint: box
+    reference: mid
+    weights: [1, 2, 1, 2, 1, 2, 1, 2]
   - family: barycenter
     variant: [centroid, vertex-mean]
   - family: closed-form

@@ -762,6 +762,22 @@ fn scalar<E: de::Error>(v: &serde_yaml::Value) -> Result<ParamValue, E> {
     }
 }
 
+/// One list-of-numbers parameter value; every item must be a finite number.
+fn numbers<E: de::Error>(key: &str, items: &[serde_yaml::Value]) -> Result<ParamValue, E> {
+    items
+        .iter()
+        .map(|item| {
+            item.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                E::custom(format!(
+                    "parameter `{key}` is a list of numbers; `{}` is not a finite number",
+                    serde_yaml::to_string(item).unwrap_or_default().trim()
+                ))
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(ParamValue::Numbers)
+}
+
 impl<'de> Deserialize<'de> for MethodEntry {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct V;
@@ -772,10 +788,10 @@ impl<'de> Deserialize<'de> for MethodEntry {
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<MethodEntry, A::Error> {
                 let mut family: Option<String> = None;
-                let mut lists: BTreeMap<String, Vec<ParamValue>> = BTreeMap::new();
+                let mut raw: Vec<(String, serde_yaml::Value)> = Vec::new();
                 while let Some(key) = map.next_key::<String>()? {
                     let value: serde_yaml::Value = map.next_value()?;
-                    if (key == "family" && family.is_some()) || lists.contains_key(&key) {
+                    if (key == "family" && family.is_some()) || raw.iter().any(|(k, _)| *k == key) {
                         return Err(de::Error::custom(format!(
                             "duplicate key `{key}` in a method entry"
                         )));
@@ -789,21 +805,47 @@ impl<'de> Deserialize<'de> for MethodEntry {
                         );
                         continue;
                     }
+                    raw.push((key, value));
+                }
+                let family = family.ok_or_else(|| de::Error::missing_field("family"))?;
+                let fam = cablebench_tda::family(&family).map_err(de::Error::custom)?;
+                // A list is a sweep, except for a parameter whose one value is a list of
+                // numbers: there a list of numbers is one value and a list of lists the sweep.
+                let mut lists: BTreeMap<String, Vec<ParamValue>> = BTreeMap::new();
+                for (key, value) in raw {
+                    let takes_list = fam
+                        .spec()
+                        .param(&key)
+                        .is_some_and(|p| matches!(p.kind, cablebench_tda::ParamKind::Numbers));
                     let values = match &value {
+                        serde_yaml::Value::Sequence(items) if items.is_empty() => {
+                            return Err(de::Error::custom(format!(
+                                "parameter `{key}` is an empty list"
+                            )));
+                        }
+                        serde_yaml::Value::Sequence(items)
+                            if takes_list && !items[0].is_sequence() =>
+                        {
+                            vec![numbers(&key, items)?]
+                        }
+                        serde_yaml::Value::Sequence(items) if takes_list => items
+                            .iter()
+                            .map(|item| match item {
+                                serde_yaml::Value::Sequence(inner) if !inner.is_empty() => {
+                                    numbers(&key, inner)
+                                }
+                                _ => Err(de::Error::custom(format!(
+                                    "parameter `{key}` takes a list of numbers, or a list of such lists to sweep"
+                                ))),
+                            })
+                            .collect::<Result<Vec<_>, _>>()?,
                         serde_yaml::Value::Sequence(items) => {
-                            if items.is_empty() {
-                                return Err(de::Error::custom(format!(
-                                    "parameter `{key}` is an empty list"
-                                )));
-                            }
                             items.iter().map(scalar).collect::<Result<Vec<_>, _>>()?
                         }
                         other => vec![scalar(other)?],
                     };
                     lists.insert(key, values);
                 }
-                let family = family.ok_or_else(|| de::Error::missing_field("family"))?;
-                let fam = cablebench_tda::family(&family).map_err(de::Error::custom)?;
                 let mut variants = vec![ParamMap::new()];
                 for (key, values) in &lists {
                     variants = variants
@@ -841,7 +883,10 @@ impl JsonSchema for MethodEntry {
                 let mut one =
                     serde_json::json!({ "description": format!("{}: {}", fam.name(), p.summary) });
                 let choices = p.choices();
-                if !choices.is_empty() {
+                if matches!(p.kind, cablebench_tda::ParamKind::Numbers) {
+                    let list = json_schema!({ "type": "array", "items": { "type": "number" }, "minItems": 1 });
+                    one["anyOf"] = serde_json::json!([ { "type": "string" }, list, { "type": "array", "items": list } ]);
+                } else if !choices.is_empty() {
                     one["anyOf"] = serde_json::json!([ { "enum": choices }, { "type": "array", "items": { "enum": choices } } ]);
                 } else {
                     one["anyOf"] =

@@ -14,6 +14,8 @@ use std::time::{SystemTime, UNIX_EPOCH};
 fn param_record(v: &ParamValue) -> ParamRecord {
     match v {
         ParamValue::Number(x) if x.is_finite() => ParamRecord::Number(*x),
+        // A list as the experiment file writes it, `[1, 1, 2]`.
+        ParamValue::Numbers(_) => ParamRecord::Text(v.to_string()),
         other => ParamRecord::Text(other.to_id_text()),
     }
 }
@@ -31,6 +33,7 @@ fn family_record(spec: &FamilySpec) -> FamilyRecord {
                 kind: match p.kind {
                     ParamKind::Number => "number",
                     ParamKind::Word(_) => "word",
+                    ParamKind::Numbers => "numbers",
                 }
                 .into(),
                 summary: p.summary.into(),

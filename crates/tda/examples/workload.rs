@@ -3,7 +3,7 @@
 //! `CABLEBENCH_WORKLOAD_REPEAT=k` runs it k times: a deliberate slowdown, with which the gate's
 //! self-test (`.ci/perf-gate-selftest`) checks that the gate fails.
 
-use cablebench_tda::workloads::{is_general, paper_poses, paper_problems, run, WORKLOADS};
+use cablebench_tda::workloads::{is_general, paper_poses, run, workload_problems, WORKLOADS};
 
 fn main() -> std::process::ExitCode {
     let name = std::env::args().nth(1).unwrap_or_default();
@@ -19,7 +19,7 @@ fn main() -> std::process::ExitCode {
     } else {
         paper_poses(12, 6, 5)
     };
-    let problems = paper_problems(&poses);
+    let problems = workload_problems(&name, &poses);
     let repeat: usize = std::env::var("CABLEBENCH_WORKLOAD_REPEAT")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -117,6 +117,10 @@ pub enum ParamKind {
     Number,
     /// One word of a fixed list. Stored as a String result column.
     Word(&'static [Choice]),
+    /// A list of real numbers given as one value (`weights: [1, 1, 2]`; a list of such lists
+    /// is a sweep), validated by the family; its default, if any, is a word (`uniform`).
+    /// Stored as a String result column (`[1, 1, 2]`).
+    Numbers,
 }
 
 /// One allowed word of a [`ParamKind::Word`] parameter.
@@ -205,14 +209,14 @@ impl ParamInfo {
         match (self.kind, default.as_number(), value.as_number()) {
             (ParamKind::Number, Some(d), Some(v)) => d == v,
             (ParamKind::Number, None, Some(v)) => default.to_string().parse::<f64>() == Ok(v),
-            _ => default.to_string() == value.to_string(),
+            _ => default == *value,
         }
     }
 
     /// The allowed words (empty for numbers).
     pub fn choices(&self) -> Vec<&'static str> {
         match self.kind {
-            ParamKind::Number => Vec::new(),
+            ParamKind::Number | ParamKind::Numbers => Vec::new(),
             ParamKind::Word(choices) => choices.iter().map(|c| c.value).collect(),
         }
     }
@@ -384,6 +388,8 @@ pub enum ParamValue {
     Number(f64),
     /// A word (`constraint: lower`, `p: inf`).
     Text(String),
+    /// A list of numbers given as one value (`weights: [1, 1, 2]`).
+    Numbers(Vec<f64>),
 }
 
 impl ParamValue {
@@ -394,20 +400,31 @@ impl ParamValue {
             ParamValue::Text(t) if matches!(t.as_str(), "inf" | "infinity" | "∞") => {
                 Some(f64::INFINITY)
             }
-            ParamValue::Text(_) => None,
+            ParamValue::Text(_) | ParamValue::Numbers(_) => None,
         }
     }
 
-    /// The spelling in ids: `3`, `2.5`, `inf`, or the word.
+    /// The spelling in ids: `3`, `2.5`, `inf`, the word, or a list's numbers joined by `_`.
     pub fn to_id_text(&self) -> String {
+        if let ParamValue::Numbers(values) = self {
+            return values
+                .iter()
+                .map(|v| format_number(*v))
+                .collect::<Vec<_>>()
+                .join("_");
+        }
         match self.as_number() {
             Some(v) => format_number(v),
             None => self.to_string(),
         }
     }
 
-    /// The spelling in labels: as in ids, with `∞` for infinity.
+    /// The spelling in labels: as in ids, with `∞` for infinity and lists in parentheses.
     pub fn to_label_text(&self) -> String {
+        if let ParamValue::Numbers(values) = self {
+            let parts: Vec<String> = values.iter().map(|v| format_number(*v)).collect();
+            return format!("({})", parts.join(", "));
+        }
         match self.as_number() {
             Some(v) if v.is_infinite() => "∞".into(),
             _ => self.to_id_text(),
@@ -431,11 +448,15 @@ impl fmt::Display for ParamValue {
         match self {
             ParamValue::Number(v) => write!(f, "{v}"),
             ParamValue::Text(t) => write!(f, "{t}"),
+            ParamValue::Numbers(values) => {
+                let parts: Vec<String> = values.iter().map(|v| format_number(*v)).collect();
+                write!(f, "[{}]", parts.join(", "))
+            }
         }
     }
 }
 
-/// Scalar parameters of one method variant, by name.
+/// The parameters of one method variant, by name (after list expansion).
 pub type ParamMap = BTreeMap<String, ParamValue>;
 
 /// A bad parameter set for a family; messages name the valid choices.
@@ -548,14 +569,38 @@ pub fn resolve_params(
                 name: info.name,
             });
         };
-        if let ParamKind::Word(choices) = info.kind {
-            let ok = matches!(&value, ParamValue::Text(t) if choices.iter().any(|c| c.value == t));
-            if !ok {
-                return Err(ParamError::BadValue {
-                    family: spec.name,
-                    name: info.name,
-                    message: format!("`{value}` is not one of: {}", info.choices().join(", ")),
-                });
+        match info.kind {
+            ParamKind::Word(choices) => {
+                let ok =
+                    matches!(&value, ParamValue::Text(t) if choices.iter().any(|c| c.value == t));
+                if !ok {
+                    return Err(ParamError::BadValue {
+                        family: spec.name,
+                        name: info.name,
+                        message: format!("`{value}` is not one of: {}", info.choices().join(", ")),
+                    });
+                }
+            }
+            ParamKind::Numbers => {
+                let ok = matches!(&value, ParamValue::Numbers(v) if !v.is_empty())
+                    || info.is_default(&value);
+                if !ok {
+                    let default = info.default.map_or(String::new(), |d| format!(" or `{d}`"));
+                    return Err(ParamError::BadValue {
+                        family: spec.name,
+                        name: info.name,
+                        message: format!("`{value}` is not a list of numbers{default}"),
+                    });
+                }
+            }
+            ParamKind::Number => {
+                if let ParamValue::Numbers(_) = value {
+                    return Err(ParamError::BadValue {
+                        family: spec.name,
+                        name: info.name,
+                        message: format!("`{value}` is a list, not one number"),
+                    });
+                }
             }
         }
         out.push(value);

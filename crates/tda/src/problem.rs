@@ -3,6 +3,7 @@
 use crate::settings::Settings;
 use crate::shared::SharedResults;
 use crate::solvers::planar::{Planar, CABLES};
+use crate::solvers::segment::{self, Segment};
 use crate::wrench_set::WrenchSet;
 use cablebench_model::{Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector, Matrix6, SMatrix};
@@ -77,6 +78,7 @@ pub struct Problem {
     wrench_set: Option<WrenchSet>,
     nullspace: Option<Nullspace>,
     planar: Option<Planar>,
+    segment: Option<Segment>,
     shared: SharedResults,
 }
 
@@ -129,6 +131,10 @@ impl Problem {
             .as_ref()
             .filter(|ns| ns.basis.nrows() == CABLES)
             .map(|ns| Planar::from_factorization(ns, &w, &wrench, f_min, f_max));
+        let segment = nullspace
+            .as_ref()
+            .filter(|ns| ns.basis.nrows() == segment::CABLES)
+            .map(|ns| Segment::from_factorization(ns, f_min, f_max));
         Ok(Problem {
             w,
             wrench,
@@ -139,6 +145,7 @@ impl Problem {
             wrench_set: None,
             nullspace,
             planar,
+            segment,
             shared: SharedResults::default(),
         })
     }
@@ -197,6 +204,12 @@ impl Problem {
     /// the allocation-free fast paths; `None` otherwise or when W does not have rank 6.
     pub fn planar(&self) -> Option<&Planar> {
         self.planar.as_ref()
+    }
+
+    /// The shared factorization as fixed-size arrays when the redundancy is 1 (7 cables), for
+    /// the exact one-dimensional paths; `None` otherwise or when W does not have rank 6.
+    pub fn segment(&self) -> Option<&Segment> {
+        self.segment.as_ref()
     }
 
     /// This problem with sharing of sub-results between the methods solved on it turned on

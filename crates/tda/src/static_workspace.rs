@@ -3,10 +3,11 @@
 //!
 //! The limits are relaxed by the problem's tolerance, matching the admissibility test of
 //! [`crate::is_admissible`], so that "admissible with some method" implies "inside W_S".
-//! The fast path clips the 2-D polygon of the nullspace (redundancy 2, on the stack) or runs the exact
+//! The fast path intersects the limits' intervals on the line of solutions (redundancy 1),
+//! clips the 2-D polygon of the nullspace (redundancy 2, on the stack) or runs the exact
 //! simplex (other redundancy); the general path is a Clarabel LP.
 
-use crate::solvers::{general, nullspace, planar};
+use crate::solvers::{general, nullspace, planar, segment};
 use crate::{Problem, Status};
 
 /// Which implementation decides feasibility.
@@ -52,6 +53,11 @@ pub fn feasible_within(problem: &Problem, path: FeasibilityPath, slack: f64) -> 
         iterations,
     };
     if path == FeasibilityPath::Auto {
+        if let Some(segment) = problem.segment() {
+            // One interval of λ: the limits' seven ratio tests.
+            let feasible = segment.interval(true, tol).is_some();
+            return decided(feasible, segment::CABLES as u32);
+        }
         if let Some(pl) = problem.planar() {
             let (feasible, iterations) = planar::feasible(&pl.limits(true, tol));
             return decided(feasible, iterations);

@@ -1,5 +1,7 @@
-//! Fixed, deterministic workloads per method family on the paper robot, shared by the criterion
-//! benches and the instruction-count gate (`examples/workload.rs`, `.ci/perf-gate`).
+//! Fixed, deterministic workloads per method family, shared by the criterion benches and the
+//! instruction-count gate (`examples/workload.rs`, `.ci/perf-gate`): on the paper robot, and for
+//! the paths of other redundancies on the paper robot without cable 8 (`segment-*`, 7 cables)
+//! and with four floor cables added (`polytope-*`, 12 cables), on the same pose lattice.
 
 use crate::methods::pnorm::PNorm;
 use crate::{
@@ -7,7 +9,8 @@ use crate::{
     Reference, TensionDistribution, WrenchSet, DEFAULT_TOLERANCE,
 };
 use cablebench_model::{
-    presets::scaled_cogiro, required_wrench, wrench_matrix, Pose, Vector3, Vector6,
+    presets::{scaled_cogiro, SCALED_COGIRO_ANCHORS, SCALED_COGIRO_ATTACHMENTS},
+    required_wrench, wrench_matrix, Pose, Robot, RobotSpec, Vector3, Vector6,
 };
 
 /// A deterministic lattice of `nx × ny × nz` poses over the paper's box (inside C, edges
@@ -37,7 +40,63 @@ pub fn paper_poses(nx: usize, ny: usize, nz: usize) -> Vec<Pose> {
 
 /// The problems of the paper robot at `poses` (poses with a degenerate cable are skipped).
 pub fn paper_problems(poses: &[Pose]) -> Vec<Problem> {
-    let robot = scaled_cogiro();
+    problems_of(&scaled_cogiro(), poses)
+}
+
+/// The paper robot without cable 8 (`experiments/robots/cogiro-scaled-7.yaml`) when `cables` is
+/// 7, with four cables from the floor corners (`cogiro-scaled-12.yaml`) when 12.
+pub fn cogiro_variant(cables: usize) -> Robot {
+    let mut anchors: Vec<[f64; 3]> = SCALED_COGIRO_ANCHORS.to_vec();
+    let mut attachments: Vec<[f64; 3]> = SCALED_COGIRO_ATTACHMENTS.to_vec();
+    if cables == 7 {
+        anchors.pop();
+        attachments.pop();
+    } else {
+        anchors.extend([
+            [-4.6, -1.8, 0.0],
+            [-4.6, 1.8, 0.0],
+            [4.6, 1.8, 0.0],
+            [4.6, -1.8, 0.0],
+        ]);
+        attachments.extend([
+            [-0.25, -0.25, 0.0],
+            [-0.25, 0.25, 0.0],
+            [0.25, 0.25, 0.0],
+            [0.25, -0.25, 0.0],
+        ]);
+    }
+    let n = anchors.len();
+    let v = |p: &[f64; 3]| Vector3::new(p[0], p[1], p[2]);
+    Robot::new(RobotSpec {
+        name: format!("cogiro-scaled-{n}"),
+        anchors: anchors.iter().map(v).collect(),
+        attachments: attachments.iter().map(v).collect(),
+        mass: 40.0,
+        center_of_mass: Vector3::zeros(),
+        tension_min: vec![0.0; n],
+        tension_max: vec![200.0; n],
+        gravity: Vector3::new(0.0, 0.0, -1.0),
+        external_wrench: Vector6::zeros(),
+        inertia: None,
+    })
+    .expect("the paper robot's variants are valid")
+}
+
+/// The problems workload `name` solves at `poses`: those of the robot its prefix names
+/// (`segment-`: 7 cables, `polytope-`: 12), else the paper robot's.
+pub fn workload_problems(name: &str, poses: &[Pose]) -> Vec<Problem> {
+    if name.starts_with("segment-") {
+        problems_of(&cogiro_variant(7), poses)
+    } else if name.starts_with("polytope-") {
+        problems_of(&cogiro_variant(12), poses)
+    } else {
+        paper_problems(poses)
+    }
+}
+
+/// The problems of `robot` at `poses` (poses with a degenerate cable are skipped).
+pub fn problems_of(robot: &Robot, poses: &[Pose]) -> Vec<Problem> {
+    let robot = robot.clone();
     poses
         .iter()
         .filter_map(|pose| {
@@ -61,8 +120,9 @@ pub type MethodParams = (&'static str, &'static [(&'static str, &'static str)]);
 /// The named workloads: (name, the method variant), plus `factorize`, `static-workspace` and
 /// `paper-pose` (all 44 p-norm variants of the paper at each pose, in the paper experiment's
 /// order, sharing sub-results as a run does), `wrench-feasible-box` and `capacity-margin-box`
-/// (the two analyses of a 64-vertex box of wrenches), which are not single methods. Only `paper-pose`
-/// shares sub-results between methods.
+/// (the two analyses of a 64-vertex box of wrenches), which are not single methods, and
+/// `segment-static-workspace` (the test on 7 cables). Only `paper-pose` shares sub-results
+/// between methods. The problems of each come from [`workload_problems`].
 pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("factorize", None),
     ("static-workspace", None),
@@ -200,6 +260,38 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
         "alternating-projection",
         Some(("alternating-projection", &[("reference", "mid")])),
     ),
+    (
+        "weighted-p4-box",
+        Some((
+            "pnorm",
+            &[
+                ("p", "4"),
+                ("constraint", "box"),
+                ("reference", "mid"),
+                ("weights", "[1, 2, 1, 2, 1, 2, 1, 2]"),
+            ],
+        )),
+    ),
+    ("segment-static-workspace", None),
+    (
+        "segment-p4-lower",
+        Some((
+            "pnorm",
+            &[("p", "4"), ("constraint", "lower"), ("reference", "mid")],
+        )),
+    ),
+    (
+        "segment-inf-lower",
+        Some((
+            "pnorm",
+            &[("p", "inf"), ("constraint", "lower"), ("reference", "zero")],
+        )),
+    ),
+    (
+        "segment-optimally-safe",
+        Some(("optimally-safe", &[("alpha", "1")])),
+    ),
+    ("polytope-barycenter", Some(("barycenter", &[]))),
 ];
 
 /// Runs workload `name` once on `problems` (`poses` for `factorize`) and returns a checksum that
@@ -246,10 +338,19 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
             let params: ParamMap = pairs
                 .iter()
                 .map(|(k, v)| {
-                    let value = v
-                        .parse::<f64>()
-                        .map(ParamValue::Number)
-                        .unwrap_or(ParamValue::Text(v.to_string()));
+                    let list = v.strip_prefix('[').and_then(|v| v.strip_suffix(']'));
+                    let value = match list {
+                        Some(items) => ParamValue::Numbers(
+                            items
+                                .split(',')
+                                .filter_map(|x| x.trim().parse().ok())
+                                .collect(),
+                        ),
+                        None => v
+                            .parse::<f64>()
+                            .map(ParamValue::Number)
+                            .unwrap_or(ParamValue::Text(v.to_string())),
+                    };
                     (k.to_string(), value)
                 })
                 .collect();
@@ -278,7 +379,8 @@ pub fn paper_methods() -> Vec<Box<dyn TensionDistribution>> {
     out
 }
 
-/// Workloads whose solves cost about a hundred times more run on fewer poses.
+/// Workloads whose solves cost about a hundred times more run on fewer poses: Clarabel's and
+/// the 12-cable vertex enumeration.
 pub fn is_general(name: &str) -> bool {
-    name.starts_with("general")
+    name.starts_with("general") || name.starts_with("polytope-")
 }

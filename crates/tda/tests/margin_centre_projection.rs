@@ -225,21 +225,18 @@ fn dykstra_computes_the_projection_and_alternating_projection_does_not() {
 
 #[test]
 fn the_barycenters_are_admissible_exactly_on_the_static_workspace_and_centred() {
-    // For 7 and 8 cables the feasible set P is a segment or a polygon; both variants return a
-    // point of P whenever P is non-empty, which the static-workspace test (run on the general
-    // path, Clarabel's LP) decides independently. For 7 cables the answer is P's midpoint:
+    // For 7, 8, 10 and 12 cables the feasible set P is a segment, a polygon or a polytope of
+    // dimension 4 or 6; both variants return a point of P whenever P is non-empty, which the
+    // static-workspace test (run on the general path, Clarabel's LP) decides independently. For 7 cables the answer is P's midpoint:
     // from it, the distance to the nearest limit along +N and along −N, measured on the
     // tensions by ratio tests, is the same (to 1e-9 relative).
     let variants: Vec<_> = ["centroid", "vertex-mean"]
         .iter()
         .map(|v| build_method("barycenter", &params(&[("variant", text(v))])).unwrap())
         .collect();
-    let mut checked = [0usize; 2];
+    let mut checked = [0usize; 4];
     for (robot, problems) in suite(60) {
         let n = robot.cable_count();
-        if n != 7 && n != 8 {
-            continue;
-        }
         for problem in &problems {
             let ws = static_workspace(problem, FeasibilityPath::General).feasible();
             for m in &variants {
@@ -278,8 +275,8 @@ fn the_barycenters_are_admissible_exactly_on_the_static_workspace_and_centred() 
                 );
                 assert!((s.outputs[1] - (up + down)).abs() <= 1e-9 * (1.0 + up + down));
             }
-            checked[(n == 8) as usize] += 1;
+            checked[[7, 8, 10, 12].iter().position(|&c| c == n).unwrap()] += 1;
         }
     }
-    assert!(checked[0] > 20 && checked[1] > 20, "{checked:?}");
+    assert!(checked.iter().all(|&c| c > 20), "{checked:?}");
 }

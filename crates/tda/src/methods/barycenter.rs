@@ -1,28 +1,35 @@
 //! The barycenter of the feasible set `P = {λ : f_min ≤ f_p + N λ ≤ f_max}` (Gouttefarde,
 //! Lamaury, Reichert & Bruckmann, "A versatile tension distribution algorithm for n-DOF
 //! parallel robots driven by n + 2 cables", *IEEE Transactions on Robotics* 31(6), 2015, for
-//! redundancy 2), for redundancy 1 and 2:
+//! redundancy 2; Lamaury & Gouttefarde, CableCon 2012, for the vertex construction), for any
+//! redundancy r from 1 to [`polytope::MAX_REDUNDANCY`] (7 to 12 cables):
 //!
 //! - `variant: centroid` (default): the centroid of P: for r = 1 P is a segment and this is
-//!   its midpoint; for r = 2 P is a convex polygon and this is its area centroid.
+//!   its midpoint; for r = 2 P is a convex polygon and this is its area centroid; for r ≥ 3 it
+//!   is P's volume centroid.
 //! - `variant: vertex-mean`: the mean of P's vertices (Mikelsons, Bruckmann, Hiller & Schramm,
-//!   ICRA 2008; WireX's "weightedSum"): the same point for r = 1, another interior point of the
-//!   polygon for r = 2.
+//!   ICRA 2008; WireX's "weightedSum"): the same point for r = 1, another interior point of P
+//!   otherwise.
 //!
 //! Both are exact (no iteration), unique, continuous in the pose where P keeps its vertex
-//! count, and admissible exactly where the pose is in the static workspace (P non-empty),
-//! which the test suite checks against the static-workspace test. Per-pose outputs: P's vertex
-//! count and its measure (length for r = 1, area for r = 2).
+//! count (the vertex mean jumps when a vertex appears or vanishes; the centroid does not),
+//! and admissible exactly where the pose is in the static workspace (P non-empty), which the
+//! test suite checks against the static-workspace test. Per-pose outputs: P's vertex count and
+//! its measure (length for r = 1, area for r = 2, r-volume above).
 //!
-//! Redundancy 3 and more is not supported: the volume centroid needs an exact enumeration of
-//! P's vertices and faces and a triangulation, whose cost grows combinatorially with the number
-//! of limits; it is left for a later version rather than approximated.
+//! Paths: r = 1 the interval of λ in closed form; r = 2 the clipped polygon of
+//! `solvers::planar` on arrays; r ≥ 3 the exact vertex enumeration and cone decomposition of
+//! `solvers::polytope`, whose cost `C(2n, r)`-like growth sets the largest redundancy (its
+//! module says why 6). A P of lower dimension than r (a pose on the static workspace's
+//! boundary) has measure 0, and its vertex mean is the centre. The tests hold each path to
+//! another: the polygon and the segment to the enumeration, the enumeration to known shapes
+//! and to Monte-Carlo integration.
 
 use crate::method::{
     resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
     ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
-use crate::solvers::planar;
+use crate::solvers::{planar, polytope};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::DVector;
 
@@ -33,10 +40,10 @@ pub struct BarycenterFamily;
 pub static SPEC: FamilySpec = FamilySpec {
     name: "barycenter",
     title: "barycenter",
-    summary: "centroid (or vertex mean) of the feasible set f_min <= f_p + N lambda <= f_max: a segment's midpoint for 7 cables, a polygon's for 8",
+    summary: "centroid (or vertex mean) of the feasible set f_min <= f_p + N lambda <= f_max: a segment's midpoint for 7 cables, a polygon's area centroid for 8, a polytope's volume centroid for 9 to 12",
     params: &[ParamInfo {
         name: "variant",
-        summary: "centroid: the segment's midpoint or the polygon's area centroid; vertex-mean: the mean of the vertices",
+        summary: "centroid: the segment's midpoint, the polygon's area centroid or the polytope's volume centroid; vertex-mean: the mean of the vertices",
         kind: ParamKind::Word(&[
             Choice {
                 value: "centroid",
@@ -61,7 +68,7 @@ pub static SPEC: FamilySpec = FamilySpec {
         OutputInfo {
             name: "feasible_measure",
             unit: "force^r",
-            summary: "length (r = 1) or area (r = 2) of P in the nullspace coordinates λ (an orthonormal basis, so they are those of the set of admissible tensions); null when it is empty",
+            summary: "length (r = 1), area (r = 2) or r-volume of P in the nullspace coordinates λ (an orthonormal basis, so they are those of the set of admissible tensions); null when it is empty",
         },
     ],
 };
@@ -164,9 +171,9 @@ impl TensionDistribution for Barycenter {
 
     fn describe(&self) -> String {
         if self.vertex_mean {
-            "tensions at the mean of the feasible set's vertices (7 or 8 cables)".into()
+            "tensions at the mean of the feasible set's vertices (7 to 12 cables)".into()
         } else {
-            "tensions at the centroid of the feasible set: segment midpoint or polygon area centroid (7 or 8 cables)".into()
+            "tensions at the centroid of the feasible set: segment midpoint, polygon area centroid or polytope volume centroid (7 to 12 cables)".into()
         }
     }
 
@@ -175,11 +182,13 @@ impl TensionDistribution for Barycenter {
     }
 
     fn supports(&self, cables: usize) -> Result<(), String> {
-        if cables == 7 || cables == 8 {
+        let most = 6 + polytope::MAX_REDUNDANCY;
+        if (7..=most).contains(&cables) {
             Ok(())
         } else {
             Err(format!(
-                "the barycenter needs redundancy 1 or 2 (7 or 8 cables), this robot has {cables}"
+                "the barycenter needs redundancy 1 to {} (7 to {most} cables), this robot has {cables}",
+                polytope::MAX_REDUNDANCY
             ))
         }
     }
@@ -204,6 +213,9 @@ impl TensionDistribution for Barycenter {
                     s
                 }
             };
+        }
+        if ns.redundancy() > 2 {
+            return self.solve_polytope(problem, ns);
         }
         // Redundancy 2 is exactly the 8-cable case, which always has the array form.
         let Some(pl) = problem.planar() else {
@@ -244,6 +256,49 @@ impl TensionDistribution for Barycenter {
 
     fn objective(&self, _problem: &Problem, _f: &DVector<f64>) -> Option<f64> {
         None
+    }
+}
+
+impl Barycenter {
+    /// Redundancy 3 and above: the explicit polytope's volume centroid or vertex mean.
+    fn solve_polytope(&self, problem: &Problem, ns: &crate::Nullspace) -> Solution {
+        let n = problem.cable_count();
+        // The enumeration examines every r-subset of cables even when P is empty; the exact
+        // feasibility simplex (microseconds) settles those poses first.
+        let test =
+            crate::static_workspace::feasible_within(problem, crate::FeasibilityPath::Auto, 0.0);
+        if test.status == Status::Infeasible {
+            let mut s = Solution::failed(n, Status::Infeasible, test.iterations);
+            s.outputs = vec![f64::NAN, f64::NAN];
+            return s;
+        }
+        let polytope = polytope::Polytope::new(
+            ns.particular.as_slice(),
+            &ns.basis,
+            problem.f_min.as_slice(),
+            problem.f_max.as_slice(),
+        );
+        match polytope {
+            Err(_) => Solution::failed(n, Status::Unsupported, 0),
+            Ok(None) => {
+                let mut s = Solution::failed(n, Status::Infeasible, 0);
+                s.outputs = vec![f64::NAN, f64::NAN];
+                s
+            }
+            Ok(Some(p)) => {
+                let (volume, centroid) = p.volume_and_centroid();
+                let centre = if self.vertex_mean {
+                    p.vertex_mean()
+                } else {
+                    centroid
+                };
+                let lambda = DVector::from_vec(centre);
+                let iterations = u32::try_from(p.subsets_examined()).unwrap_or(u32::MAX);
+                let mut s = Solution::solved(ns.tensions(&lambda), iterations);
+                s.outputs = vec![p.vertex_count() as f64, volume];
+                s
+            }
+        }
     }
 }
 

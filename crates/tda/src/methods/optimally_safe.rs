@@ -19,14 +19,15 @@
 //! s*, never by tensions. Exact (a finite simplex), any redundancy.
 //!
 //! `solver: auto` solves the LP in the nullspace, `(λ, s)` with `f = f_p + N λ`, by the exact
-//! simplex; rank-deficient poses and a simplex without a verdict go to Clarabel, which
+//! simplex (for 7 cables, on the line of solutions: the lowest point of an envelope of lines,
+//! `solvers::segment::max_margin`); rank-deficient poses and a simplex without a verdict go to Clarabel, which
 //! `solver: general` forces.
 
 use crate::method::{
     other_solver, resolve_params, solver_param, FamilyRole, FamilySpec, IdStyle, MethodFamily,
     MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
-use crate::solvers::{general, nullspace};
+use crate::solvers::{general, nullspace, segment};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::DVector;
 
@@ -149,6 +150,14 @@ impl TensionDistribution for OptimallySafe {
 
     fn solve(&self, problem: &Problem) -> Solution {
         if !self.general {
+            if let Some(seg) = problem.segment() {
+                if let Some((lambda, s)) = segment::max_margin(seg, self.alpha) {
+                    let tensions = DVector::from_row_slice(&seg.tensions(lambda));
+                    let mut solution = Solution::solved(tensions, 0);
+                    solution.outputs = vec![s];
+                    return solution;
+                }
+            }
             if let Some(ns) = problem.nullspace() {
                 let settings = problem.settings();
                 let (f_min, f_max) = (&problem.f_min, &problem.f_max);

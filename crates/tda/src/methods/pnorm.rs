@@ -1,14 +1,25 @@
-//! p-norm tension minimization: `min ‖f − c‖_p s.t. W f = w` with optional limits.
+//! p-norm tension minimization: `min ‖D (f − c)‖_p s.t. W f = w` with optional limits.
 //!
 //! Covers all variants of Birglen & Gouttefarde (Tables 3–7): p ∈ [1, ∞], c = 0 ("absolute")
 //! or c = f_mid ("relative", Gosselin & Grenier 2011), unconstrained, `f ≥ f_min`
-//! ("sign-constrained") or `f_min ≤ f ≤ f_max`.
+//! ("sign-constrained") or `f_min ≤ f ≤ f_max`; D = diag(weights) is the identity unless
+//! `weights` gives one positive weight per cable.
+//!
+//! Weights are a change of variables, so every path below serves them unchanged: with
+//! `g = D f`, the problem is `min ‖g − D c‖_p s.t. (W D⁻¹) g = w, D f_min ≤ g ≤ D f_max`, an
+//! unweighted problem of the same kind (D f_mid is its mid-range), whose answer maps back as
+//! `f = D⁻¹ g`. The scaled pose is factorized once per solve (its own QR of (W D⁻¹)ᵀ), which is
+//! the whole extra cost of weights. The conformance suite checks weighted variants against
+//! Clarabel and a scan of λ, and a dedicated test checks the weighted stationarity
+//! `Nᵀ D ∇‖·‖_p(D (f − c)) = 0` on the original W.
 //!
 //! `solver: auto` picks an exact path per variant: the pseudo-inverse (Eq. 10) for p = 2
 //! unconstrained; Cadzow's algorithm for p = ∞ unconstrained (relative included: the shift
 //! `x = f − c` turns it into a plain minimum-effort problem for `w − W c`); Newton in the
 //! nullspace for 2 ≤ p < ∞ (with limits when the redundancy is 2); the exact simplex in the
-//! nullspace for p = 1 and p = ∞ with limits. Anything else, and any rank-deficient pose,
+//! nullspace for p = 1 and p = ∞ with limits. For 7 cables (redundancy 1) every variant has an
+//! exact one-dimensional path on arrays instead (`solvers::segment`: the free minimizer along
+//! the line of solutions clamped to the limits' interval). Anything else, and any rank-deficient pose,
 //! falls back to the general Clarabel path, which `solver: general` forces.
 //!
 //! On a problem built `with_shared_results`, the redundancy-2 paths take the free minimizers and
@@ -21,6 +32,7 @@ use crate::method::{
 use crate::shared::{PolygonKey, SharedKey};
 use crate::solvers::nullspace::{self, Limits};
 use crate::solvers::planar::{self, Planar, PlanarLimits, PlanarOutcome, Power};
+use crate::solvers::segment::{self, Segment};
 use crate::solvers::{cadzow, general};
 use crate::{Constraint, Problem, Reference, Settings, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
@@ -62,6 +74,13 @@ pub static SPEC: FamilySpec = FamilySpec {
             default: Some("zero"),
             id_style: IdStyle::Value,
         },
+        ParamInfo {
+            name: "weights",
+            summary: "per-cable weights D > 0 of ||D (f - c)||_p, one per cable (a list); uniform is D = I",
+            kind: ParamKind::Numbers,
+            default: Some("uniform"),
+            id_style: IdStyle::NameValueUnlessDefault,
+        },
         solver_param("auto uses exact fast paths where they apply; general always uses Clarabel"),
     ],
     role: FamilyRole::Distribution,
@@ -97,8 +116,21 @@ impl MethodFamily for PNormFamily {
         let word = |k: usize| values[k].to_string();
         let constraint = Constraint::parse(&word(1)).expect("resolve_params checked the choices");
         let reference = Reference::parse(&word(2)).expect("resolve_params checked the choices");
-        let general = word(3) == "general";
-        Ok(Box::new(PNorm::new(p, constraint, reference, general)))
+        let general = word(4) == "general";
+        let method = PNorm::new(p, constraint, reference, general);
+        Ok(Box::new(match &values[3] {
+            ParamValue::Numbers(weights) => {
+                if let Some(bad) = weights.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
+                    return Err(ParamError::BadValue {
+                        family,
+                        name: "weights",
+                        message: format!("weight {bad} is not a finite number > 0"),
+                    });
+                }
+                method.with_weights(weights.clone())
+            }
+            _ => method,
+        }))
     }
 
     fn counterpart(&self, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
@@ -132,6 +164,17 @@ impl MethodFamily for PNormFamily {
                         m.insert("constraint".into(), ParamValue::Text(constraint.into()));
                         m.insert("reference".into(), ParamValue::Text(reference.into()));
                         m.insert("solver".into(), ParamValue::Text(solver.into()));
+                        // Weighted variants for the 8-cable robots of the suite, on the paths
+                        // of p = 2, a Newton p and the ∞-norm.
+                        if matches!(p.as_number(), Some(v) if v == 2.0 || v == 4.0 || v.is_infinite())
+                        {
+                            let mut weighted = m.clone();
+                            weighted.insert(
+                                "weights".into(),
+                                ParamValue::Numbers(vec![1.0, 2.0, 0.5, 1.0, 3.0, 1.0, 1.5, 0.8]),
+                            );
+                            out.push(weighted);
+                        }
                         out.push(m);
                     }
                 }
@@ -151,6 +194,8 @@ pub struct PNorm {
     general: bool,
     /// `|u|^(p−2)` for the redundancy-2 Newton paths, when 2 ≤ p < ∞.
     power: Option<Power>,
+    /// The diagonal of D, one weight per cable; `None` for D = I.
+    weights: Option<DVector<f64>>,
 }
 
 impl PNorm {
@@ -168,6 +213,7 @@ impl PNorm {
                 p_value,
                 text(constraint.as_str()),
                 text(reference.as_str()),
+                text("uniform"),
                 text(if general { "general" } else { "auto" }),
             ],
         );
@@ -178,7 +224,57 @@ impl PNorm {
             reference,
             general,
             power: (p >= 2.0 && p.is_finite()).then(|| Power::new(p)),
+            weights: None,
         }
+    }
+
+    /// This variant minimizing `‖D (f − c)‖_p` with `D = diag(weights)` (each finite and > 0;
+    /// the family's `build` checks it).
+    pub fn with_weights(mut self, weights: Vec<f64>) -> PNorm {
+        let mut values = self.meta.values.clone();
+        values[3] = ParamValue::Numbers(weights.clone());
+        self.meta = MethodMeta::new(&SPEC, values);
+        self.weights = Some(DVector::from_vec(weights));
+        self
+    }
+
+    /// The pose in the weighted variables `g = D f`: `W D⁻¹`, the same wrench, `D f_min` and
+    /// `D f_max` (the tolerance scaled by the smallest weight, so that it is no looser on f).
+    fn scaled_problem(problem: &Problem, d: &DVector<f64>) -> Option<Problem> {
+        let mut w = problem.w.clone();
+        for (i, mut column) in w.column_iter_mut().enumerate() {
+            column /= d[i];
+        }
+        let f_min = problem.f_min.component_mul(d);
+        let f_max = problem.f_max.component_mul(d);
+        Problem::with_settings(
+            w,
+            problem.wrench,
+            f_min.as_slice(),
+            f_max.as_slice(),
+            problem.tolerance * d.min(),
+            *problem.settings(),
+        )
+        .ok()
+    }
+
+    /// Solves the weighted problem through its unweighted form in `g = D f` (see the module),
+    /// or the problem itself without weights.
+    fn solve_weighted(&self, problem: &Problem, previous: Option<&DVector<f64>>) -> Solution {
+        let Some(d) = &self.weights else {
+            return self.solve_warm(problem, previous);
+        };
+        let n = problem.cable_count();
+        if d.len() != n {
+            return Solution::failed(n, Status::Unsupported, 0);
+        }
+        let Some(scaled) = Self::scaled_problem(problem, d) else {
+            return Solution::failed(n, Status::NumericalError, 0);
+        };
+        let previous = previous.map(|f| f.component_mul(d));
+        let mut solution = self.solve_warm(&scaled, previous.as_ref());
+        solution.tensions = solution.tensions.component_div(d);
+        solution
     }
 
     /// The redundancy-2 fast paths on fixed-size arrays; `None` where none applies (p < 2
@@ -285,6 +381,36 @@ impl PNorm {
         Some(solution)
     }
 
+    /// The redundancy-1 paths (7 cables): the free minimizer along the line of solutions in
+    /// closed form (p = 1, 2, ∞) or by safeguarded Newton, clamped to the limits' interval.
+    fn solve_segment(&self, seg: &Segment) -> Solution {
+        let a = seg.offset(self.reference == Reference::Mid);
+        let d = &seg.direction;
+        let p = self.p;
+        let (free, iterations) = if p == 2.0 {
+            (segment::least_squares(&a, d), 0)
+        } else if p.is_infinite() {
+            (segment::inf_norm_free(&a, d), 0)
+        } else if p == 1.0 {
+            (segment::one_norm_free(&a, d), 0)
+        } else {
+            segment::pnorm_free(&a, d, p)
+        };
+        let interval = match self.constraint {
+            Constraint::None => Some((f64::NEG_INFINITY, f64::INFINITY)),
+            Constraint::Lower => seg.interval(false, 0.0),
+            Constraint::Box => seg.interval(true, 0.0),
+        };
+        match interval {
+            None => Solution::failed(segment::CABLES, Status::Infeasible, iterations),
+            Some((lo, hi)) => {
+                // The minimizer of a convex function of λ on [lo, hi].
+                let lambda = free.max(lo).min(hi);
+                Solution::solved(DVector::from_row_slice(&seg.tensions(lambda)), iterations)
+            }
+        }
+    }
+
     fn limits(&self, problem: &Problem, ns: &crate::Nullspace) -> Limits {
         let mut limits = Limits::default();
         if self.constraint != Constraint::None {
@@ -374,9 +500,11 @@ impl TensionDistribution for PNorm {
     }
 
     fn describe(&self) -> String {
-        let target = match self.reference {
-            Reference::Zero => "f",
-            Reference::Mid => "f - f_mid",
+        let target = match (self.reference, self.weights.is_some()) {
+            (Reference::Zero, false) => "f",
+            (Reference::Mid, false) => "f - f_mid",
+            (Reference::Zero, true) => "D f",
+            (Reference::Mid, true) => "D (f - f_mid)",
         };
         let limits = match self.constraint {
             Constraint::None => "",
@@ -399,6 +527,14 @@ impl TensionDistribution for PNorm {
     }
 
     fn supports(&self, cables: usize) -> Result<(), String> {
+        if let Some(d) = &self.weights {
+            if d.len() != cables {
+                return Err(format!(
+                    "`weights` has {} entries, one per cable is needed and this robot has {cables}",
+                    d.len()
+                ));
+            }
+        }
         if cables < 6 {
             Err(format!(
                 "{cables} cables cannot balance a 6-D wrench: at least 6 are needed"
@@ -409,7 +545,7 @@ impl TensionDistribution for PNorm {
     }
 
     fn solve(&self, problem: &Problem) -> Solution {
-        self.solve_warm(problem, None)
+        self.solve_weighted(problem, None)
     }
 
     fn warm_starts(&self) -> bool {
@@ -425,12 +561,16 @@ impl TensionDistribution for PNorm {
         if !self.warm_starts() || self.p > problem.settings().newton_large_p || !usable {
             return self.solve(problem);
         }
-        self.solve_warm(problem, Some(previous))
+        self.solve_weighted(problem, Some(previous))
     }
 
     fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
+        let deviation = f - self.reference.vector(problem);
         Some(nullspace::pnorm(
-            &(f - self.reference.vector(problem)),
+            &match &self.weights {
+                Some(d) => deviation.component_mul(d),
+                None => deviation,
+            },
             self.p,
         ))
     }
@@ -457,6 +597,9 @@ impl PNorm {
             });
             let fast = match planar.and_then(|pl| self.solve_planar(pl, problem, warm_planar)) {
                 Some(solution) => Some(solution),
+                None if problem.segment().is_some() => {
+                    problem.segment().map(|s| self.solve_segment(s))
+                }
                 None => problem.nullspace().and_then(|ns| {
                     let warm = previous.map(|f| ns.basis.tr_mul(&(f - &ns.particular)));
                     self.solve_fast(problem, ns, &self.reference.vector(problem), warm.as_ref())

@@ -1,7 +1,9 @@
 //! Numerical building blocks shared by the methods: exact small LPs, damped Newton (one
 //! implementation for every point type), the nullspace paths for any redundancy and their
-//! allocation-free redundancy-2 form with its feasible polygon, the Cadzow minimum-effort
-//! algorithm, and the Clarabel general path.
+//! allocation-free forms for redundancy 1 (`segment`: one λ) and 2 (`planar`, with the
+//! feasible polygon), the Cadzow minimum-effort algorithm, the explicit feasible polytope of
+//! any redundancy up to 6 (`polytope`: vertices, volume, centroid), and the Clarabel general
+//! path.
 
 pub mod cadzow;
 pub mod general;
@@ -9,3 +11,5 @@ pub mod lp;
 pub mod newton;
 pub mod nullspace;
 pub mod planar;
+pub mod polytope;
+pub mod segment;

@@ -1,0 +1,196 @@
+//! Per-cable weights of the p-norm family, `min ‖D (f − c)‖_p`, against computations that do not
+//! go through the method's change of variables: the weighted pseudo-inverse in closed form, the
+//! weighted stationarity condition on the original W, and two properties of weighted least
+//! squares.
+
+mod common;
+
+use cablebench_tda::{build_method, ParamMap, ParamValue, Problem, Status, TensionDistribution};
+use common::{problem, random_pose, random_robot, Rng};
+use nalgebra::{DMatrix, DVector};
+
+fn weighted(
+    p: ParamValue,
+    constraint: &str,
+    reference: &str,
+    weights: &[f64],
+) -> Box<dyn TensionDistribution> {
+    let params = ParamMap::from([
+        ("p".to_string(), p),
+        (
+            "constraint".to_string(),
+            ParamValue::Text(constraint.into()),
+        ),
+        ("reference".to_string(), ParamValue::Text(reference.into())),
+        ("weights".to_string(), ParamValue::Numbers(weights.to_vec())),
+    ]);
+    build_method("pnorm", &params).unwrap()
+}
+
+/// Random robots of 7, 8, 10 and 12 cables, each with random weights in [0.2, 5] and poses.
+fn cases(poses: usize) -> Vec<(Vec<f64>, Vec<Problem>)> {
+    let mut rng = Rng(31);
+    [7, 8, 10, 12]
+        .into_iter()
+        .map(|n| {
+            let robot = random_robot(n, &mut rng);
+            let weights = (0..n).map(|_| rng.uniform(0.2, 5.0)).collect();
+            let problems = (0..poses)
+                .map(|_| problem(&robot, &random_pose(&mut rng, true)))
+                .collect();
+            (weights, problems)
+        })
+        .collect()
+}
+
+fn reference(problem: &Problem, mid: bool) -> DVector<f64> {
+    if mid {
+        problem.f_mid()
+    } else {
+        DVector::zeros(problem.cable_count())
+    }
+}
+
+#[test]
+fn weighted_two_norm_is_the_weighted_pseudo_inverse() {
+    // f = c + D⁻² Wᵀ (W D⁻² Wᵀ)⁻¹ (w − W c), by an LU of the 6 × 6 system (the method goes
+    // through a QR of (W D⁻¹)ᵀ instead). Tolerance 1e-8 kg.
+    for (weights, problems) in cases(20) {
+        let d = DVector::from_column_slice(&weights);
+        let d_inv2 = d.map(|x| 1.0 / (x * x));
+        for mid in [false, true] {
+            let method = weighted(
+                ParamValue::Number(2.0),
+                "none",
+                if mid { "mid" } else { "zero" },
+                &weights,
+            );
+            for problem in &problems {
+                let n = problem.cable_count();
+                let w = DMatrix::from_column_slice(6, n, problem.w.as_slice());
+                let scaled = &w * DMatrix::from_diagonal(&d_inv2);
+                let gram = &scaled * w.transpose();
+                let c = reference(problem, mid);
+                let rhs = DVector::from_column_slice(problem.wrench.as_slice()) - &w * &c;
+                let mu = gram.lu().solve(&rhs).unwrap();
+                let expected = &c + scaled.transpose() * mu;
+                let s = method.solve(problem);
+                assert_eq!(s.status, Status::Solved);
+                let gap = (&s.tensions - &expected).amax();
+                assert!(gap < 1e-8, "{} on {n} cables: {gap}", method.id());
+            }
+        }
+    }
+}
+
+#[test]
+fn weighted_p_norms_are_stationary_on_the_original_nullspace() {
+    // At the unconstrained minimizer of ‖D (f − c)‖_p over W f = w, with u = D (f − c), the
+    // gradient D sign(u) |u|^(p−1) is orthogonal to ker W: ‖Nᵀ D sign(u)(|u|/‖u‖_p)^(p−1)‖
+    // ≤ 1e-6 (normalized so that it is O(1)), N from an SVD of W (not the method's QR).
+    let mut checked = 0;
+    for (weights, problems) in cases(12) {
+        let d = DVector::from_column_slice(&weights);
+        for p in [3.0, 4.0, 7.0] {
+            for mid in [false, true] {
+                let method = weighted(
+                    ParamValue::Number(p),
+                    "none",
+                    if mid { "mid" } else { "zero" },
+                    &weights,
+                );
+                for problem in &problems {
+                    let n = problem.cable_count();
+                    let s = method.solve(problem);
+                    assert_eq!(s.status, Status::Solved, "{}", method.id());
+                    let u = (&s.tensions - reference(problem, mid)).component_mul(&d);
+                    let norm = u.iter().map(|x| x.abs().powf(p)).sum::<f64>().powf(1.0 / p);
+                    let g = DVector::from_fn(n, |i, _| {
+                        d[i] * u[i].signum() * (u[i].abs() / norm).powf(p - 1.0)
+                    });
+                    let w = DMatrix::from_column_slice(6, n, problem.w.as_slice());
+                    let svd = w.transpose().svd(true, false);
+                    // U of the thin SVD of Wᵀ spans range Wᵀ, so I − U Uᵀ projects onto ker W.
+                    let range = svd.u.unwrap();
+                    let projector = DMatrix::identity(n, n) - &range * range.transpose();
+                    let residual = (&projector * &g).norm();
+                    assert!(residual < 1e-6, "{} on {n} cables: {residual}", method.id());
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked >= 250, "{checked}");
+}
+
+#[test]
+fn weights_are_scale_free_and_a_heavier_weight_pulls_its_cable_in() {
+    // ‖k D x‖ = k ‖D x‖: scaling every weight changes nothing, on every path with limits too. And for weighted least squares, raising cable i's weight never increases
+    // |f_i − c_i| (the optimal value is concave in the weights, with derivative (f_i − c_i)² in
+    // w_i); checked to 1e-9 kg.
+    for (weights, problems) in cases(10) {
+        let n = weights.len();
+        let scaled: Vec<f64> = weights.iter().map(|w| 7.0 * w).collect();
+        for (p, constraint) in [
+            (ParamValue::Number(2.0), "box"),
+            (ParamValue::Number(4.0), "lower"),
+            (ParamValue::Text("inf".into()), "none"),
+        ] {
+            let a = weighted(p.clone(), constraint, "mid", &weights);
+            let b = weighted(p, constraint, "mid", &scaled);
+            for problem in &problems {
+                let (sa, sb) = (a.solve(problem), b.solve(problem));
+                assert_eq!(sa.status, sb.status);
+                if sa.status == Status::Solved {
+                    // The objective scales by 7 exactly; Clarabel's paths (limits with r ≠ 2)
+                    // stop at its relative gap, so they are compared by objective to 1e-6
+                    // relative, the exact paths (7 and 8 cables) also by tensions.
+                    let (oa, ob) = (
+                        a.objective(problem, &sa.tensions).unwrap(),
+                        b.objective(problem, &sb.tensions).unwrap(),
+                    );
+                    assert!(
+                        (7.0 * oa - ob).abs() <= 1e-6 * ob.max(1.0),
+                        "{}: {oa} vs {ob}",
+                        a.id()
+                    );
+                    if n <= 8 {
+                        let gap = (&sa.tensions - &sb.tensions).amax();
+                        assert!(gap < 1e-9 * (1.0 + sa.tensions.amax()), "{}: {gap}", a.id());
+                    }
+                }
+            }
+        }
+        for problem in &problems {
+            let base = weighted(ParamValue::Number(2.0), "none", "mid", &weights).solve(problem);
+            for i in 0..n {
+                let mut heavier = weights.clone();
+                heavier[i] *= 4.0;
+                let s = weighted(ParamValue::Number(2.0), "none", "mid", &heavier).solve(problem);
+                let (before, after) = (
+                    (base.tensions[i] - problem.f_mid()[i]).abs(),
+                    (s.tensions[i] - problem.f_mid()[i]).abs(),
+                );
+                assert!(after <= before + 1e-9, "cable {i}: {before} -> {after}");
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_weights_are_refused_with_the_reason() {
+    let build = |weights: Vec<f64>| {
+        let params = ParamMap::from([
+            ("p".to_string(), ParamValue::Number(2.0)),
+            ("weights".to_string(), ParamValue::Numbers(weights)),
+        ]);
+        build_method("pnorm", &params)
+    };
+    let err = build(vec![1.0, 0.0, 1.0]).unwrap_err().to_string();
+    assert!(err.contains("weights") && err.contains("> 0"), "{err}");
+    assert!(build(vec![1.0, f64::NAN]).is_err());
+    let method = build(vec![1.0; 7]).unwrap();
+    assert!(method.supports(7).is_ok());
+    let why = method.supports(8).unwrap_err();
+    assert!(why.contains("7 entries") && why.contains('8'), "{why}");
+}
