@@ -1219,6 +1219,27 @@ fn discrepancy(results: &Results, set: &str, doc: &mut Doc) {
 type Panels = Vec<(String, String)>;
 
 /// The slice figures of one family: (series label, stem suffix, panels).
+/// Whether parameter `name` of `family` is a list parameter (`numbers`) at its default.
+fn is_default_list(family: &FamilyRecord, name: &str, value: &ParamRecord) -> bool {
+    family.params.iter().any(|p| {
+        p.name == name
+            && p.kind == "numbers"
+            && matches!(value, ParamRecord::Text(t) if p.default.as_deref() == Some(t.as_str()))
+    })
+}
+
+/// A parameter value as part of a file name: letters, digits, `.`, `-` and `_` kept, a list's
+/// commas as `_`, anything else dropped (`[1, 2.5]` becomes `1_2.5`).
+fn file_part(text: &str) -> String {
+    text.chars()
+        .filter_map(|c| match c {
+            c if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') => Some(c),
+            ',' => Some('_'),
+            _ => None,
+        })
+        .collect()
+}
+
 fn slice_groups(
     m: &Manifest,
     family: &FamilyRecord,
@@ -1241,14 +1262,16 @@ fn slice_groups(
                         .iter()
                         .map(|(v, r)| (format!("{axis} = {}", sweep_label(*v)), r.method.clone()))
                         .collect();
-                    // The stem names the series by its first method's id without the sweep part.
+                    // The stem names the series by its parameters other than the sweep axis,
+                    // in file-name characters; a list parameter at its default is left out, so
+                    // that adding one to a family keeps the names of existing figures.
                     let suffix = method
                         .params
                         .iter()
-                        .filter(|(k, _)| k.as_str() != axis)
+                        .filter(|(k, v)| k.as_str() != axis && !is_default_list(family, k, v))
                         .map(|(_, v)| match v {
                             ParamRecord::Number(x) => sweep_label(*x),
-                            ParamRecord::Text(t) => t.clone(),
+                            ParamRecord::Text(t) => file_part(t),
                         })
                         .collect::<Vec<_>>()
                         .join("-");
@@ -1541,4 +1564,16 @@ fn html(name: &str, blocks: &[Block]) -> String {
     }
     out.push_str("</body></html>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::file_part;
+
+    #[test]
+    fn list_values_become_safe_file_name_parts() {
+        assert_eq!(file_part("[1, 2.5, 1]"), "1_2.5_1");
+        assert_eq!(file_part("lower"), "lower");
+        assert!(cablebench_results::is_safe_name(&file_part("[1e-3, 2/3, ../x]")));
+    }
 }

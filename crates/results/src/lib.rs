@@ -260,7 +260,7 @@ pub struct MethodRecord {
 pub struct ParamSpecRecord {
     /// Name (the summary column).
     pub name: String,
-    /// `number` or `word`.
+    /// `number`, `word` or `numbers` (one list of numbers, written as text `[1, 2]`).
     pub kind: String,
     /// Meaning.
     pub summary: String,

@@ -258,12 +258,15 @@ impl PNorm {
         .ok()
     }
 
-    /// Solves the weighted problem through its unweighted form in `g = D f` (see the module),
-    /// or the problem itself without weights.
-    fn solve_weighted(&self, problem: &Problem, previous: Option<&DVector<f64>>) -> Solution {
-        let Some(d) = &self.weights else {
-            return self.solve_warm(problem, previous);
-        };
+    /// Solves the weighted problem through its unweighted form in `g = D f` (see the module).
+    /// Kept out of line, so that the unweighted path (the paper's) inlines as before.
+    #[inline(never)]
+    fn solve_weighted(
+        &self,
+        problem: &Problem,
+        d: &DVector<f64>,
+        previous: Option<&DVector<f64>>,
+    ) -> Solution {
         let n = problem.cable_count();
         if d.len() != n {
             return Solution::failed(n, Status::Unsupported, 0);
@@ -383,6 +386,8 @@ impl PNorm {
 
     /// The redundancy-1 paths (7 cables): the free minimizer along the line of solutions in
     /// closed form (p = 1, 2, ∞) or by safeguarded Newton, clamped to the limits' interval.
+    /// Out of line: inlined, it enlarged the 8-cable path's frame.
+    #[inline(never)]
     fn solve_segment(&self, seg: &Segment) -> Solution {
         let a = seg.offset(self.reference == Reference::Mid);
         let d = &seg.direction;
@@ -545,7 +550,10 @@ impl TensionDistribution for PNorm {
     }
 
     fn solve(&self, problem: &Problem) -> Solution {
-        self.solve_weighted(problem, None)
+        match &self.weights {
+            None => self.solve_warm(problem, None),
+            Some(d) => self.solve_weighted(problem, d, None),
+        }
     }
 
     fn warm_starts(&self) -> bool {
@@ -561,7 +569,10 @@ impl TensionDistribution for PNorm {
         if !self.warm_starts() || self.p > problem.settings().newton_large_p || !usable {
             return self.solve(problem);
         }
-        self.solve_weighted(problem, Some(previous))
+        match &self.weights {
+            None => self.solve_warm(problem, Some(previous)),
+            Some(d) => self.solve_weighted(problem, d, Some(previous)),
+        }
     }
 
     fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
