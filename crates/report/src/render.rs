@@ -1574,6 +1574,8 @@ mod tests {
     fn list_values_become_safe_file_name_parts() {
         assert_eq!(file_part("[1, 2.5, 1]"), "1_2.5_1");
         assert_eq!(file_part("lower"), "lower");
-        assert!(cablebench_results::is_safe_name(&file_part("[1e-3, 2/3, ../x]")));
+        assert!(cablebench_results::is_safe_name(&file_part(
+            "[1e-3, 2/3, ../x]"
+        )));
     }
 }

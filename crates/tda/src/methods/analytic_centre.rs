@@ -17,7 +17,9 @@
 //! `φ(λ) = −Σ log(f_i − f_min,i) − Σ log(f_max,i − f_i)`, whose backtracking rejects points
 //! outside the box (φ = +∞ there). The barrier is self-concordant, so Newton's squared decrement
 //! bounds the suboptimality in absolute terms and is the stopping test. Iterations count the
-//! phase-one pivots plus the Newton steps.
+//! phase-one pivots plus the Newton steps. For 7 cables (redundancy 1) the same steps run on
+//! arrays along the line of solutions: the margin in closed form, then Newton safeguarded by
+//! bisection on the barrier's derivative.
 //!
 //! Statuses: `solved` when the phase-one margin s* exceeds the problem's tolerance (an interior
 //! exists); `no-interior` when 0 ≤ s* within the tolerance (the feasible set is a face or a
@@ -31,7 +33,7 @@ use crate::method::{
     resolve_params, FamilyRole, FamilySpec, MethodFamily, MethodMeta, ParamError, ParamMap,
 };
 use crate::solvers::newton::{damped_newton, Evaluation, NewtonObjective};
-use crate::solvers::nullspace;
+use crate::solvers::{nullspace, segment};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector};
 
@@ -220,6 +222,10 @@ impl AnalyticCentre {
         let Some(ns) = problem.nullspace() else {
             return Solution::failed(n, Status::RankDeficient, 0);
         };
+        // Seven cables: exact margin and 1-D Newton on arrays (a warm start buys nothing).
+        if let Some(seg) = problem.segment() {
+            return Self::solve_segment(seg, problem.tolerance);
+        }
         let settings = problem.settings();
         let (f_min, f_max) = (&problem.f_min, &problem.f_max);
         let tol = problem.tolerance;
@@ -264,6 +270,27 @@ impl AnalyticCentre {
                 Solution::solved(ns.tensions(&lambda), pivots + steps)
             }
             (_, status, steps) => Solution::failed(n, status, pivots + steps),
+        }
+    }
+
+    /// Redundancy 1 on arrays: the margin in closed form (`segment::max_margin`) decides the
+    /// status as phase one does, then Newton on the barrier along the line of solutions.
+    fn solve_segment(seg: &segment::Segment, tol: f64) -> Solution {
+        let n = segment::CABLES;
+        let Some((_, margin)) = segment::max_margin(seg, 1.0) else {
+            return Solution::failed(n, Status::NumericalError, 0);
+        };
+        if margin < -tol {
+            return Solution::failed(n, Status::Infeasible, 0);
+        }
+        if margin <= tol {
+            return Solution::failed(n, Status::NoInterior, 0);
+        }
+        match segment::analytic_centre(seg) {
+            Some((lambda, evaluations)) => {
+                Solution::solved(DVector::from_row_slice(&seg.tensions(lambda)), evaluations)
+            }
+            None => Solution::failed(n, Status::NoInterior, 0),
         }
     }
 

@@ -147,6 +147,30 @@ pub fn max_margin(seg: &Segment, alpha: f64) -> Option<(f64, f64)> {
     Some((lambda, -worst))
 }
 
+/// The analytic centre on the line: the minimizer of the barrier
+/// `φ(λ) = −Σ log(f_i − f_min,i) − Σ log(f_max,i − f_i)` on the open interval where every
+/// tension is strictly inside its limits, by [`safeguarded_newton`] on φ′ (which runs from −∞
+/// to +∞ across the interval, φ being strictly convex there). `None` when the interval has no
+/// interior (the caller reports why, from the margin).
+pub fn analytic_centre(seg: &Segment) -> Option<(f64, u32)> {
+    let (lo, hi) = seg.interval(true, 0.0)?;
+    if !(lo < hi) || !lo.is_finite() || !hi.is_finite() {
+        return None;
+    }
+    let derivs = |lambda: f64| {
+        let (mut g, mut h) = (0.0, 0.0);
+        for i in 0..CABLES {
+            let d = seg.direction[i];
+            let f = seg.particular[i] + lambda * d;
+            let (below, above) = (f - seg.f_min[i], seg.f_max[i] - f);
+            g += -d / below + d / above;
+            h += d * d / (below * below) + d * d / (above * above);
+        }
+        (g, h)
+    };
+    Some(safeguarded_newton(derivs, lo, hi))
+}
+
 /// The minimizer of `‖a + λ d‖₂`: `−aᵀd / dᵀd`.
 pub fn least_squares(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
     let (ad, dd) = (0..CABLES).fold((0.0, 0.0), |(x, y), i| (x + a[i] * d[i], y + d[i] * d[i]));
