@@ -5,8 +5,8 @@
 //! Exact 1-D answers, no iteration except Newton for 1 < p < ∞:
 //! - p = 2: `λ = −aᵀd / dᵀd` (with `a = f_p − c`);
 //! - p = 1: a weighted median of the breakpoints `−a_i / d_i` (weights `|d_i|`);
-//! - p = ∞: the lowest point of the upper envelope of the 14 lines `±(a_i + λ d_i)`, at the
-//!   crossing of a rising and a falling line ([`minimize_max_of_lines`]);
+//! - p = ∞: the lowest point of the upper envelope of the 14 lines `±(a_i + λ d_i)`, the
+//!   highest crossing of a rising and a falling line ([`minimize_max_of_lines`]);
 //! - 1 < p < ∞: Newton safeguarded by bisection on the bracket of breakpoints, outside which
 //!   every term grows;
 //! - with limits: the minimizer of a convex function of λ on an interval is the free minimizer
@@ -177,17 +177,14 @@ pub fn least_squares(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
     -ad / dd
 }
 
-/// A minimizer of `max_k (c_k + λ m_k)` over λ ∈ ℝ: the crossing of a rising and a falling
-/// line where the envelope is lowest (the envelope's minimum is at such a crossing when both
-/// kinds exist). `+∞` when no line rises (the envelope never stops falling, or is flat: then
-/// any λ minimizes it and `0` is returned), `−∞` when none falls.
+/// A minimizer of `max_k (c_k + λ m_k)` over λ ∈ ℝ: the crossing of the rising line and the
+/// falling line whose crossing is highest. For any rising r and falling f, `max(r, f)` is
+/// lowest at their crossing, so no λ does better than the highest crossing value v*; and at
+/// that crossing every other rising line is at most v* (one above it would cross f higher) and
+/// so is every falling one, so the envelope of the sloped lines equals v* there. Flat lines only
+/// raise the value, not the place. `+∞` when no line rises (the envelope never stops falling,
+/// or is flat: then any λ minimizes it and `0` is returned), `−∞` when none falls.
 pub fn minimize_max_of_lines(c: &[f64], m: &[f64]) -> f64 {
-    let envelope = |x: f64| {
-        c.iter()
-            .zip(m)
-            .map(|(c, m)| c + m * x)
-            .fold(f64::NEG_INFINITY, f64::max)
-    };
     let rising = m.iter().any(|&s| s > 0.0);
     let falling = m.iter().any(|&s| s < 0.0);
     match (rising, falling) {
@@ -196,18 +193,18 @@ pub fn minimize_max_of_lines(c: &[f64], m: &[f64]) -> f64 {
         (true, false) => return f64::NEG_INFINITY,
         (true, true) => {}
     }
-    let (mut best, mut best_value) = (0.0, f64::INFINITY);
-    for (i, (&ci, &mi)) in c.iter().zip(m).enumerate() {
+    let (mut best, mut best_value) = (0.0, f64::NEG_INFINITY);
+    for (&ci, &mi) in c.iter().zip(m) {
         if mi <= 0.0 {
             continue;
         }
-        for (j, (&cj, &mj)) in c.iter().zip(m).enumerate() {
-            if mj >= 0.0 || i == j {
+        for (&cj, &mj) in c.iter().zip(m) {
+            if mj >= 0.0 {
                 continue;
             }
             let x = (cj - ci) / (mi - mj);
-            let value = envelope(x);
-            if value < best_value {
+            let value = ci + mi * x;
+            if value > best_value {
                 best_value = value;
                 best = x;
             }
@@ -409,6 +406,36 @@ mod tests {
                     "seed {seed}, p {p}: {mine} at {lambda} vs scan {best}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_highest_crossing_is_the_lowest_point_of_random_envelopes() {
+        // Random sets of 3 to 14 lines with both slopes: the envelope at the returned λ is no
+        // higher than a 400,001-point scan over the crossings' range (1e-9 relative).
+        for seed in 0..60 {
+            let k = 3 + (seed as usize % 12);
+            let v = numbers(1000 + seed, 2 * k);
+            let c: Vec<f64> = v[..k].iter().map(|x| 10.0 * x).collect();
+            let mut m: Vec<f64> = v[k..].to_vec();
+            m[0] = m[0].abs() + 0.1;
+            m[1] = -(m[1].abs() + 0.1);
+            let envelope = |x: f64| {
+                c.iter()
+                    .zip(&m)
+                    .map(|(c, m)| c + m * x)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            };
+            let x = minimize_max_of_lines(&c, &m);
+            let scan = (0..=400_000)
+                .map(|i| -500.0 + 1000.0 * i as f64 / 400_000.0)
+                .map(envelope)
+                .fold(f64::INFINITY, f64::min);
+            let mine = envelope(x);
+            assert!(
+                mine <= scan + 1e-9 * scan.abs().max(1.0),
+                "seed {seed}: {mine} vs {scan}"
+            );
         }
     }
 
