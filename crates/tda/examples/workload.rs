@@ -8,8 +8,14 @@ use cablebench_tda::workloads::{is_general, paper_poses, run, workload_problems,
 fn main() -> std::process::ExitCode {
     let name = std::env::args().nth(1).unwrap_or_default();
     if name == "--list" || name.is_empty() {
+        // Written, not `println!`ed: a reader that stops early (`| grep -q`) closes the pipe,
+        // and the list must end quietly then instead of panicking.
+        use std::io::Write;
+        let mut out = std::io::stdout().lock();
         for (w, _) in WORKLOADS {
-            println!("{w}");
+            if writeln!(out, "{w}").is_err() {
+                break;
+            }
         }
         return std::process::ExitCode::SUCCESS;
     }
