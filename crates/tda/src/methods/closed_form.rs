@@ -25,17 +25,17 @@
 //!   (a box is convex). Same claims as `icf`.
 //!
 //! With every cable free, the closed form is the projection `f_p + N Nᵀ (c − f_p)` on the
-//! pose's shared factorization (`f = f_p + N λ`). Once cables are fixed, it is computed from a
-//! QR factorization of the transposed reduced matrix `Aᵀ = Q R` (`A⁺ = Q R⁻ᵀ`), with the same
-//! relative rank threshold on R as the pose's factorization.
+//! pose's shared factorization (`f = f_p + N λ`). Once cables are fixed, it is the projection
+//! of that λ onto the fixed cables' equations `N_F λ = β_F` (see [`improved_closed_form`]): an
+//! |F| × |F| solve, |F| ≤ r, with no refactorization of W. The tests hold it, step by step, to
+//! the published column-removal form on an SVD pseudo-inverse.
 
 use crate::method::{
     resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, ParamError,
     ParamInfo, ParamKind, ParamMap, ParamValue,
 };
-use crate::problem::has_full_rank;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 /// The `closed-form` family.
 pub struct ClosedFormFamily;
@@ -140,36 +140,6 @@ pub struct IcfOutcome {
     pub fixed: Vec<(usize, bool)>,
 }
 
-/// `c + A⁺ (b − A c)` for the columns `free` of W (A = W[:, free]), or `None` when they do
-/// not span the wrench space.
-fn closed_form_on(
-    problem: &Problem,
-    free: &[usize],
-    b: &DVector<f64>,
-    c: &DVector<f64>,
-) -> Option<DVector<f64>> {
-    let k = free.len();
-    if k < 6 {
-        return None;
-    }
-    let at = DMatrix::from_fn(k, 6, |i, r| problem.w[(r, free[i])]);
-    let qr = at.qr();
-    let r = qr.r();
-    // The same rank test as the pose's own factorization.
-    if !has_full_rank(|d| r[(d, d)], problem.settings().rank_tolerance) {
-        return None;
-    }
-    // b − A c, then Rᵀ z = (b − A c) and x = c + Q z.
-    let mut rhs = b.clone();
-    for (i, &j) in free.iter().enumerate() {
-        for row in 0..6 {
-            rhs[row] -= problem.w[(row, j)] * c[i];
-        }
-    }
-    let z = r.transpose().solve_lower_triangular(&rhs)?;
-    Some(c + qr.q() * z)
-}
-
 /// `c + W⁺ (w − W c)` with every cable free, from the pose's shared factorization: the point
 /// of the solution set `f_p + N λ` nearest `c` is `f_p + N Nᵀ (c − f_p)` (the same point, as
 /// `W⁺` projects onto the row space and `N` spans its complement).
@@ -185,71 +155,150 @@ pub fn closed_form(problem: &Problem) -> Option<DVector<f64>> {
 }
 
 /// The improved closed-form method, with the sequence of cables it fixed.
+///
+/// Computed in the nullspace: with `f = f_p + N λ` and N orthonormal,
+/// `‖f − f_m‖² = ‖λ − λ_cf‖² + const` where `λ_cf = Nᵀ (f_m − f_p)`, so the closed form of the
+/// cables left free once the set F is fixed at its limits (the published `c + A⁺ (b − A c)` on
+/// the remaining columns A) is the projection of `λ_cf` onto `{λ : N_F λ = β_F}`, `β_F` the
+/// limits minus `f_p` on F: `λ = λ_cf + N_Fᵀ G⁻¹ (β_F − N_F λ_cf)` with `G = N_F N_Fᵀ`, an
+/// |F| × |F| system instead of a QR of the n − |F| remaining columns. The remaining columns
+/// span the wrench space iff N_F has full row rank (rank A = 6 − |F| + rank N_F), so more than
+/// r fixed cables, or a Cholesky pivot of G at or below `rank_tolerance²` (N's rows have norm
+/// at most 1), is the published failure.
 pub fn improved_closed_form(problem: &Problem) -> IcfOutcome {
+    let Some(ns) = problem.nullspace() else {
+        return IcfOutcome {
+            tensions: None,
+            fixed: Vec::new(),
+        };
+    };
     let n = problem.cable_count();
+    let r = ns.redundancy();
+    // Column-major n × r: N_ik at k n + i.
+    let (basis, particular) = (ns.basis.as_slice(), ns.particular.as_slice());
     let tol = problem.tolerance;
-    let f_mid = problem.f_mid();
-    let mut f = DVector::from_element(n, f64::NAN);
-    let mut free: Vec<usize> = (0..n).collect();
-    let mut b = DVector::from_column_slice(problem.wrench.as_slice());
-    let mut fixed = Vec::new();
+    let tie = problem.settings().tie_tolerance;
+    let rank_floor = problem.settings().rank_tolerance.powi(2);
+    let (f_min, f_max) = (problem.f_min.as_slice(), problem.f_max.as_slice());
+    let limit_of = |j: usize, upper: bool| if upper { f_max[j] } else { f_min[j] };
+    // One scratch buffer: λ_cf, λ, the Cholesky factor (r × r at most) and μ.
+    let mut scratch = vec![0.0; 3 * r + r * r];
+    let (lambda_cf, rest) = scratch.split_at_mut(r);
+    let (lambda, rest) = rest.split_at_mut(r);
+    let (factor, mu) = rest.split_at_mut(r * r);
+    for k in 0..r {
+        let column = &basis[k * n..(k + 1) * n];
+        lambda_cf[k] = (0..n)
+            .map(|i| column[i] * (0.5 * (f_min[i] + f_max[i]) - particular[i]))
+            .sum();
+    }
+    lambda.copy_from_slice(lambda_cf);
+    let mut f = vec![0.0; n];
+    let mut fixed: Vec<(usize, bool)> = Vec::with_capacity(r + 1);
     loop {
-        let c = DVector::from_iterator(free.len(), free.iter().map(|&j| f_mid[j]));
-        let x = if fixed.is_empty() {
-            closed_form_all(problem, &c)
-        } else {
-            closed_form_on(problem, &free, &b, &c)
-        };
-        let Some(x) = x else {
-            return IcfOutcome {
-                tensions: None,
-                fixed,
-            };
-        };
+        f.copy_from_slice(particular);
+        for (k, &l) in lambda.iter().enumerate() {
+            for (fi, &b) in f.iter_mut().zip(&basis[k * n..(k + 1) * n]) {
+                *fi += b * l;
+            }
+        }
         // The most violating free cable, if any violation exceeds the tolerance. Violations
         // equal to rounding (symmetric robots and poses tie exactly in exact arithmetic) go to
         // the lowest cable index, so the choice does not depend on rounding noise.
-        let violation = |i: usize| {
-            let j = free[i];
-            let (below, above) = (problem.f_min[j] - x[i], x[i] - problem.f_max[j]);
+        let violation = |j: usize| {
+            let (below, above) = (f_min[j] - f[j], f[j] - f_max[j]);
             if above > below {
                 (above, true)
             } else {
                 (below, false)
             }
         };
-        let largest = (0..free.len())
-            .map(|i| violation(i).0)
+        let is_free = |j: &usize| !fixed.iter().any(|&(k, _)| k == *j);
+        let largest = (0..n)
+            .filter(is_free)
+            .map(|j| violation(j).0)
             .fold(f64::NEG_INFINITY, f64::max);
         let worst = (largest > tol)
             .then(|| {
-                let tie = problem.settings().tie_tolerance;
                 let cutoff = largest - tie * largest.abs().max(1.0);
-                (0..free.len()).find(|&i| violation(i).0 >= cutoff)
+                (0..n).filter(is_free).find(|&j| violation(j).0 >= cutoff)
             })
-            .flatten()
-            .map(|i| (i, violation(i).1, violation(i).0));
-        let Some((i, upper, _)) = worst else {
-            for (i, &j) in free.iter().enumerate() {
-                f[j] = x[i];
+            .flatten();
+        let Some(j) = worst else {
+            for &(j, upper) in &fixed {
+                f[j] = limit_of(j, upper);
             }
             return IcfOutcome {
-                tensions: Some(f),
+                tensions: Some(DVector::from_vec(f)),
                 fixed,
             };
         };
-        let j = free.remove(i);
-        let limit = if upper {
-            problem.f_max[j]
-        } else {
-            problem.f_min[j]
-        };
-        f[j] = limit;
-        for row in 0..6 {
-            b[row] -= problem.w[(row, j)] * limit;
+        fixed.push((j, violation(j).1));
+        let projected = fixed.len() <= r
+            && project_onto_fixed(
+                basis, particular, &fixed, lambda_cf, rank_floor, &limit_of, factor, mu, lambda,
+            );
+        if !projected {
+            return IcfOutcome {
+                tensions: None,
+                fixed,
+            };
         }
-        fixed.push((j, upper));
     }
+}
+
+/// Writes `λ_cf + N_Fᵀ G⁻¹ (β_F − N_F λ_cf)` to `lambda`, with `G = N_F N_Fᵀ` factorized by
+/// Cholesky into `factor` (k × k, k = |F|) and `μ = G⁻¹ (…)` in `mu`; false when a pivot of G
+/// is at or below `rank_floor` (the fixed rows of N are dependent). `basis` is column-major.
+#[allow(clippy::too_many_arguments)]
+fn project_onto_fixed(
+    basis: &[f64],
+    particular: &[f64],
+    fixed: &[(usize, bool)],
+    lambda_cf: &[f64],
+    rank_floor: f64,
+    limit_of: &impl Fn(usize, bool) -> f64,
+    factor: &mut [f64],
+    mu: &mut [f64],
+    lambda: &mut [f64],
+) -> bool {
+    let (k, r) = (fixed.len(), lambda_cf.len());
+    let n = particular.len();
+    let row = |a: usize, c: usize| basis[c * n + fixed[a].0];
+    for a in 0..k {
+        for b in 0..=a {
+            let mut g: f64 = (0..r).map(|c| row(a, c) * row(b, c)).sum();
+            g -= (0..b)
+                .map(|c| factor[a * k + c] * factor[b * k + c])
+                .sum::<f64>();
+            if a == b {
+                if g <= rank_floor {
+                    return false;
+                }
+                factor[a * k + a] = g.sqrt();
+            } else {
+                factor[a * k + b] = g / factor[b * k + b];
+            }
+        }
+    }
+    // μ = G⁻¹ (β_F − N_F λ_cf) by the two triangular solves.
+    for a in 0..k {
+        let (j, upper) = fixed[a];
+        let on_row: f64 = (0..r).map(|c| row(a, c) * lambda_cf[c]).sum();
+        mu[a] = limit_of(j, upper) - particular[j] - on_row;
+    }
+    for a in 0..k {
+        let s: f64 = (0..a).map(|c| factor[a * k + c] * mu[c]).sum();
+        mu[a] = (mu[a] - s) / factor[a * k + a];
+    }
+    for a in (0..k).rev() {
+        let s: f64 = (a + 1..k).map(|c| factor[c * k + a] * mu[c]).sum();
+        mu[a] = (mu[a] - s) / factor[a * k + a];
+    }
+    for c in 0..r {
+        lambda[c] = lambda_cf[c] + (0..k).map(|a| row(a, c) * mu[a]).sum::<f64>();
+    }
+    true
 }
 
 /// The puncture method: the admissible point of the segment from `W⁺ w` to the `icf` answer
