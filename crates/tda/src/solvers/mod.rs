@@ -1,4 +1,5 @@
-//! Numerical building blocks shared by the methods: exact small LPs, damped Newton (one
+//! Numerical building blocks shared by the methods: exact small LPs (a dual simplex for any
+//! size, a primal edge walk for the three-variable LPs of 8 cables), damped Newton (one
 //! implementation for every point type), the nullspace paths for any redundancy and their
 //! allocation-free forms for redundancy 1 (`segment`: one λ) and 2 (`planar`, with the
 //! feasible polygon), the Cadzow minimum-effort algorithm, the explicit feasible polytope of
@@ -8,6 +9,7 @@
 pub mod cadzow;
 pub mod general;
 pub mod lp;
+pub mod minimax;
 pub mod newton;
 pub mod nullspace;
 pub mod planar;

@@ -627,9 +627,96 @@ fn minimize_on_segment(
     minimize_on_unit_interval(derivs)
 }
 
-/// Minimizes ‖a + N λ‖_∞ subject to `limits`, as the LP `min τ s.t. |a + Nλ| ≤ τ, limits`,
-/// by the exact simplex in stack storage.
+/// Minimizes ‖a + N λ‖_∞ subject to `limits`, as the LP `min τ s.t. |a + Nλ| ≤ τ, limits`:
+/// by the primal edge walk of [`super::minimax`] from the 2-norm answer (after a first walk to
+/// a point within the limits, when there are limits), and by the exact dual simplex when a walk
+/// ends without a certified answer.
 pub fn inf_norm(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    limits: &PlanarLimits,
+    settings: &Settings,
+) -> PlanarOutcome {
+    walk_inf_norm(a, n, limits, settings)
+        .unwrap_or_else(|| simplex_inf_norm(a, n, limits, settings))
+}
+
+/// Largest magnitude among `values` and 1: the scale of absolute tolerances.
+fn scale_of<'a>(values: impl IntoIterator<Item = &'a f64>) -> f64 {
+    values.into_iter().fold(1.0f64, |s, v| s.max(v.abs()))
+}
+
+/// A point within `limits` (relaxed by rounding), by minimizing the largest violation (floored
+/// at 0): `Ok(point)`, `Err(true)` when the limits admit none, `Err(false)` when the walk did
+/// not certify an answer.
+pub(crate) fn walk_to_limits(
+    limits: &PlanarLimits,
+    start: [f64; 2],
+    settings: &Settings,
+) -> Result<([f64; 2], f64, u32), bool> {
+    const M: usize = MAX_LIMITS + 1;
+    let (mut rows, mut rhs) = ([[0.0; 3]; M], [0.0; M]);
+    let scale = scale_of(&limits.h[..limits.len]);
+    let feasibility = settings.simplex_feasibility_tolerance * scale;
+    let pieces = (0..limits.len)
+        .map(|i| (limits.g[i], -limits.h[i]))
+        .chain(std::iter::once(([0.0, 0.0], 0.0)));
+    match super::minimax::minimize_max_of_affine(
+        pieces,
+        [],
+        start,
+        feasibility,
+        &mut rows,
+        &mut rhs,
+    ) {
+        Ok((point, worst, steps)) if worst <= feasibility => Ok((point, worst.max(0.0), steps)),
+        Ok(_) => Err(true),
+        Err(_) => Err(false),
+    }
+}
+
+fn walk_inf_norm(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    limits: &PlanarLimits,
+    settings: &Settings,
+) -> Option<PlanarOutcome> {
+    const M: usize = 2 * CABLES + MAX_LIMITS;
+    let (mut rows, mut rhs) = ([[0.0; 3]; M], [0.0; M]);
+    let scale = scale_of(a.iter().chain(&limits.h[..limits.len]));
+    let feasibility = settings.simplex_feasibility_tolerance * scale;
+    // The unconstrained 2-norm minimizer λ = −Nᵀa (N orthonormal), a start near the optimum.
+    let mut start = [0.0; 2];
+    for i in 0..CABLES {
+        start[0] -= n[i][0] * a[i];
+        start[1] -= n[i][1] * a[i];
+    }
+    let (mut steps, mut relax) = (0, 0.0);
+    if !limits.is_empty() && (0..limits.len).any(|i| limits.violation(i, start) > 0.0) {
+        match walk_to_limits(limits, start, settings) {
+            Ok((point, worst, first)) => {
+                (start, relax, steps) = (point, worst, first);
+            }
+            Err(true) => return Some(PlanarOutcome::failed(Status::Infeasible, 0)),
+            Err(false) => return None,
+        }
+    }
+    let pieces = (0..CABLES).flat_map(|i| [(n[i], a[i]), ([-n[i][0], -n[i][1]], -a[i])]);
+    let walls = (0..limits.len).map(|i| (limits.g[i], limits.h[i] + relax));
+    let (lambda, _, more) = super::minimax::minimize_max_of_affine(
+        pieces,
+        walls,
+        start,
+        feasibility + relax,
+        &mut rows,
+        &mut rhs,
+    )
+    .ok()?;
+    Some(PlanarOutcome::solved(lambda, steps + more))
+}
+
+/// [`inf_norm`] by the exact dual simplex of [`super::lp`] in stack storage.
+fn simplex_inf_norm(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
     limits: &PlanarLimits,
