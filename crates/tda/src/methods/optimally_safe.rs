@@ -20,14 +20,15 @@
 //!
 //! `solver: auto` solves the LP in the nullspace, `(λ, s)` with `f = f_p + N λ`, by the exact
 //! simplex (for 7 cables, on the line of solutions: the lowest point of an envelope of lines,
-//! `solvers::segment::max_margin`); rank-deficient poses and a simplex without a verdict go to Clarabel, which
-//! `solver: general` forces.
+//! `solvers::segment::max_margin`; for 8 cables, by the primal edge walk of
+//! `solvers::planar::max_margin`, certified by its KKT conditions); rank-deficient poses and a
+//! path without a verdict go to Clarabel, which `solver: general` forces.
 
 use crate::method::{
     other_solver, resolve_params, solver_param, FamilyRole, FamilySpec, IdStyle, MethodFamily,
     MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
-use crate::solvers::{general, nullspace, segment};
+use crate::solvers::{general, nullspace, planar, segment};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::DVector;
 
@@ -154,6 +155,16 @@ impl TensionDistribution for OptimallySafe {
                 if let Some((lambda, s)) = segment::max_margin(seg, self.alpha) {
                     let tensions = DVector::from_row_slice(&seg.tensions(lambda));
                     let mut solution = Solution::solved(tensions, 0);
+                    solution.outputs = vec![s];
+                    return solution;
+                }
+            }
+            if let Some(pl) = problem.planar() {
+                if let Some((lambda, s, steps)) =
+                    planar::max_margin(pl, self.alpha, problem.settings())
+                {
+                    let tensions = DVector::from_row_slice(&pl.tensions(lambda));
+                    let mut solution = Solution::solved(tensions, steps);
                     solution.outputs = vec![s];
                     return solution;
                 }

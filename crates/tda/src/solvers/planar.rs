@@ -715,6 +715,65 @@ fn walk_inf_norm(
     Some(PlanarOutcome::solved(lambda, steps + more))
 }
 
+/// The optimally-safe LP for 8 cables, `max s s.t. f_min + s ≤ f_p + N λ ≤ f_max − α s`, as
+/// `min_λ max_i max(f_min,i − f_i, (f_i − f_max,i)/α)` by the edge walk of [`super::minimax`]
+/// from the closed-form λ (with α = 0 the upper limits are walls, reached first by a walk to
+/// them): `(λ, s*, steps)`, `None` when a walk did not certify an answer, the margin is
+/// unbounded or, with α = 0, the upper limits admit no λ (the caller's LP decides those).
+pub fn max_margin(pl: &Planar, alpha: f64, settings: &Settings) -> Option<([f64; 2], f64, u32)> {
+    const M: usize = 2 * CABLES;
+    let (mut rows, mut rhs) = ([[0.0; 3]; M], [0.0; M]);
+    let a = pl.offset(Some(&pl.f_mid));
+    let mut start = pl.least_squares(&a);
+    let scale = scale_of(pl.particular.iter().chain(&pl.f_min).chain(&pl.f_max));
+    let feasibility = settings.simplex_feasibility_tolerance * scale;
+    // f_min,i − f_i = −N_i λ + (f_min,i − f_p,i) for every cable.
+    let lower = (0..CABLES).map(|i| {
+        (
+            [-pl.basis[i][0], -pl.basis[i][1]],
+            pl.f_min[i] - pl.particular[i],
+        )
+    });
+    let (lambda, tau, steps) = if alpha > 0.0 {
+        let upper = (0..CABLES).map(|i| {
+            (
+                [pl.basis[i][0] / alpha, pl.basis[i][1] / alpha],
+                (pl.particular[i] - pl.f_max[i]) / alpha,
+            )
+        });
+        super::minimax::minimize_max_of_affine(
+            lower.chain(upper),
+            [],
+            start,
+            feasibility,
+            &mut rows,
+            &mut rhs,
+        )
+        .ok()?
+    } else {
+        let mut walls = PlanarLimits::default();
+        for i in 0..CABLES {
+            walls.push(pl.basis[i], pl.f_max[i] - pl.particular[i]);
+        }
+        let (mut relax, mut first) = (0.0, 0);
+        if (0..CABLES).any(|i| walls.violation(i, start) > 0.0) {
+            (start, relax, first) = walk_to_limits(&walls, start, settings).ok()?;
+        }
+        let walls = (0..CABLES).map(|i| (walls.g[i], walls.h[i] + relax));
+        let (lambda, tau, more) = super::minimax::minimize_max_of_affine(
+            lower,
+            walls,
+            start,
+            feasibility + relax,
+            &mut rows,
+            &mut rhs,
+        )
+        .ok()?;
+        (lambda, tau, first + more)
+    };
+    Some((lambda, -tau, steps))
+}
+
 /// [`inf_norm`] by the exact dual simplex of [`super::lp`] in stack storage.
 fn simplex_inf_norm(
     a: &[f64; CABLES],
