@@ -224,6 +224,68 @@ impl Problem {
         &self.shared
     }
 
+    /// The same pose in the scaled tensions `g = D f`, `D = diag(scales)` (each finite and
+    /// > 0): `W D⁻¹`, the same wrench, limits `D f_min` and `D f_max`, and the tolerance times
+    /// the smallest scale (no looser on f). Its factorization comes from this one's without a
+    /// new QR: `ker(W D⁻¹) = D ker W`, so the basis is `D N` orthonormalized (modified
+    /// Gram–Schmidt, twice), and the minimum-norm solution is `D f_p` minus its part in that
+    /// kernel. `None` when `scales` has the wrong length or a bad entry.
+    pub fn scaled(&self, scales: &[f64]) -> Option<Problem> {
+        let n = self.cable_count();
+        if scales.len() != n || !scales.iter().all(|d| d.is_finite() && *d > 0.0) {
+            return None;
+        }
+        let mut w = self.w.clone();
+        for (mut column, d) in w.column_iter_mut().zip(scales) {
+            column /= *d;
+        }
+        let f_min: Vec<f64> = self.f_min.iter().zip(scales).map(|(f, d)| f * d).collect();
+        let f_max: Vec<f64> = self.f_max.iter().zip(scales).map(|(f, d)| f * d).collect();
+        let d = DVector::from_column_slice(scales);
+        let nullspace = self.nullspace.as_ref().map(|ns| {
+            let mut basis = ns.basis.clone();
+            for mut column in basis.column_iter_mut() {
+                column.component_mul_assign(&d);
+            }
+            for k in 0..basis.ncols() {
+                for _ in 0..2 {
+                    for j in 0..k {
+                        let along = basis.column(j).dot(&basis.column(k));
+                        let previous = basis.column(j).into_owned();
+                        basis.column_mut(k).axpy(-along, &previous, 1.0);
+                    }
+                }
+                let length = basis.column(k).norm();
+                basis.column_mut(k).unscale_mut(length);
+            }
+            let mut particular = ns.particular.component_mul(&d);
+            let along = basis.tr_mul(&particular);
+            particular -= &basis * along;
+            Nullspace { particular, basis }
+        });
+        let planar = nullspace
+            .as_ref()
+            .filter(|ns| ns.basis.nrows() == CABLES)
+            .map(|ns| Planar::from_factorization(ns, &w, &self.wrench, &f_min, &f_max));
+        let segment = nullspace
+            .as_ref()
+            .filter(|ns| ns.basis.nrows() == segment::CABLES)
+            .map(|ns| Segment::from_factorization(ns, &f_min, &f_max));
+        Some(Problem {
+            w,
+            wrench: self.wrench,
+            f_min: DVector::from_vec(f_min),
+            f_max: DVector::from_vec(f_max),
+            tolerance: self.tolerance * d.min(),
+            settings: self.settings,
+            wrench_set: None,
+            nullspace,
+            planar,
+            segment,
+            shared: SharedResults::default(),
+        })
+    }
+
     /// Mid-range tensions `(f_min + f_max) / 2`.
     pub fn f_mid(&self) -> DVector<f64> {
         (&self.f_min + &self.f_max) * 0.5

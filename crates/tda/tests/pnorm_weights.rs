@@ -194,3 +194,53 @@ fn bad_weights_are_refused_with_the_reason() {
     let why = method.supports(8).unwrap_err();
     assert!(why.contains("7 entries") && why.contains('8'), "{why}");
 }
+
+#[test]
+fn the_scaled_pose_has_the_factorization_of_a_fresh_qr() {
+    // Problem::scaled derives the factorization of W D⁻¹ from the pose's own; a fresh QR of
+    // W D⁻¹ must give the same minimum-norm solution (unique) and the same kernel (the
+    // projector N Nᵀ, basis-independent), with an orthonormal basis. Tolerances: 1e-9 relative
+    // on the particular solution (tensions up to hundreds), 1e-10 on projector and NᵀN entries
+    // (weights within [0.2, 5] keep D N well conditioned).
+    let mut compared = 0;
+    for (weights, problems) in cases(10) {
+        for original in &problems {
+            let scaled = original.scaled(&weights).expect("valid weights");
+            let mut w = original.w.clone();
+            for (mut column, d) in w.column_iter_mut().zip(&weights) {
+                column /= *d;
+            }
+            let f_min: Vec<f64> = original
+                .f_min
+                .iter()
+                .zip(&weights)
+                .map(|(f, d)| f * d)
+                .collect();
+            let f_max: Vec<f64> = original
+                .f_max
+                .iter()
+                .zip(&weights)
+                .map(|(f, d)| f * d)
+                .collect();
+            let fresh =
+                Problem::new(w, original.wrench, &f_min, &f_max, original.tolerance).unwrap();
+            let (a, b) = (scaled.nullspace().unwrap(), fresh.nullspace().unwrap());
+            let scale = b.particular.amax().max(1.0);
+            assert!((&a.particular - &b.particular).amax() < 1e-9 * scale);
+            let projector = |n: &DMatrix<f64>| n * n.transpose();
+            assert!((projector(&a.basis) - projector(&b.basis)).amax() < 1e-10);
+            let r = a.basis.ncols();
+            assert!((a.basis.tr_mul(&a.basis) - DMatrix::<f64>::identity(r, r)).amax() < 1e-10);
+            assert_eq!(scaled.planar().is_some(), fresh.planar().is_some());
+            assert_eq!(scaled.segment().is_some(), fresh.segment().is_some());
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 40);
+    // Wrong length and a non-positive scale are refused.
+    let (weights, problems) = &cases(1)[0];
+    assert!(problems[0].scaled(&weights[1..]).is_none());
+    let mut bad = weights.clone();
+    bad[0] = 0.0;
+    assert!(problems[0].scaled(&bad).is_none());
+}

@@ -8,8 +8,9 @@
 //! Weights are a change of variables, so every path below serves them unchanged: with
 //! `g = D f`, the problem is `min ‖g − D c‖_p s.t. (W D⁻¹) g = w, D f_min ≤ g ≤ D f_max`, an
 //! unweighted problem of the same kind (D f_mid is its mid-range), whose answer maps back as
-//! `f = D⁻¹ g`. The scaled pose is factorized once per solve (its own QR of (W D⁻¹)ᵀ), which is
-//! the whole extra cost of weights. The conformance suite checks weighted variants against
+//! `f = D⁻¹ g`. The scaled pose's factorization is derived from the pose's own per solve
+//! ([`Problem::scaled`]: `D N` orthonormalized, no new QR), which is the whole extra cost of
+//! weights. The conformance suite checks weighted variants against
 //! Clarabel and a scan of λ, and a dedicated test checks the weighted stationarity
 //! `Nᵀ D ∇‖·‖_p(D (f − c)) = 0` on the original W.
 //!
@@ -238,26 +239,6 @@ impl PNorm {
         self
     }
 
-    /// The pose in the weighted variables `g = D f`: `W D⁻¹`, the same wrench, `D f_min` and
-    /// `D f_max` (the tolerance scaled by the smallest weight, so that it is no looser on f).
-    fn scaled_problem(problem: &Problem, d: &DVector<f64>) -> Option<Problem> {
-        let mut w = problem.w.clone();
-        for (i, mut column) in w.column_iter_mut().enumerate() {
-            column /= d[i];
-        }
-        let f_min = problem.f_min.component_mul(d);
-        let f_max = problem.f_max.component_mul(d);
-        Problem::with_settings(
-            w,
-            problem.wrench,
-            f_min.as_slice(),
-            f_max.as_slice(),
-            problem.tolerance * d.min(),
-            *problem.settings(),
-        )
-        .ok()
-    }
-
     /// Solves the weighted problem through its unweighted form in `g = D f` (see the module).
     /// Kept out of line, so that the unweighted path (the paper's) inlines as before.
     #[inline(never)]
@@ -271,7 +252,7 @@ impl PNorm {
         if d.len() != n {
             return Solution::failed(n, Status::Unsupported, 0);
         }
-        let Some(scaled) = Self::scaled_problem(problem, d) else {
+        let Some(scaled) = problem.scaled(d.as_slice()) else {
             return Solution::failed(n, Status::NumericalError, 0);
         };
         let previous = previous.map(|f| f.component_mul(d));
