@@ -225,7 +225,7 @@ impl Problem {
     }
 
     /// The same pose in the scaled tensions `g = D f`, `D = diag(scales)` (each finite and
-    /// > 0): `W D⁻¹`, the same wrench, limits `D f_min` and `D f_max`, and the tolerance times
+    /// positive): `W D⁻¹`, the same wrench, limits `D f_min` and `D f_max`, and the tolerance times
     /// the smallest scale (no looser on f). Its factorization comes from this one's without a
     /// new QR: `ker(W D⁻¹) = D ker W`, so the basis is `D N` orthonormalized (modified
     /// Gram–Schmidt, twice), and the minimum-norm solution is `D f_p` minus its part in that
