@@ -130,40 +130,6 @@ thread_local! {
     static VERTICES: std::cell::RefCell<Vec<[f64; 2]>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// The feasible interval `[lo, hi]` of λ for redundancy 1, `None` when it is empty (beyond a
-/// rounding slack of 1e-12 of the tension scale, within which it is a point).
-fn feasible_interval(problem: &Problem, ns: &crate::Nullspace) -> Option<(f64, f64)> {
-    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    let scale = problem.f_max.amax().max(problem.f_min.amax()).max(1.0);
-    for i in 0..problem.cable_count() {
-        let (p, d) = (ns.particular[i], ns.basis[(i, 0)]);
-        let (a, b) = (problem.f_min[i] - p, problem.f_max[i] - p);
-        if d.abs() <= 1e-14 {
-            // This cable's tension does not move along the segment.
-            if a > 1e-12 * scale || b < -1e-12 * scale {
-                return None;
-            }
-            continue;
-        }
-        let (t0, t1) = if d > 0.0 {
-            (a / d, b / d)
-        } else {
-            (b / d, a / d)
-        };
-        lo = lo.max(t0);
-        hi = hi.min(t1);
-    }
-    if lo > hi {
-        // Equal up to rounding: a single point.
-        if lo - hi <= 1e-12 * (1.0 + lo.abs()) {
-            let mid = 0.5 * (lo + hi);
-            return Some((mid, mid));
-        }
-        return None;
-    }
-    Some((lo, hi))
-}
-
 impl TensionDistribution for Barycenter {
     fn meta(&self) -> &MethodMeta {
         &self.meta
@@ -198,16 +164,17 @@ impl TensionDistribution for Barycenter {
         let Some(ns) = problem.nullspace() else {
             return Solution::failed(n, Status::RankDeficient, 0);
         };
-        if ns.redundancy() == 1 {
-            return match feasible_interval(problem, ns) {
+        // Redundancy 1 is exactly the 7-cable case, which always has the array form.
+        if let Some(seg) = problem.segment() {
+            return match seg.interval(true, 0.0) {
                 None => {
                     let mut s = Solution::failed(n, Status::Infeasible, n as u32);
                     s.outputs = vec![f64::NAN, f64::NAN];
                     s
                 }
                 Some((lo, hi)) => {
-                    let lambda = DVector::from_element(1, 0.5 * (lo + hi));
-                    let mut s = Solution::solved(ns.tensions(&lambda), n as u32);
+                    let tensions = DVector::from_row_slice(&seg.tensions(0.5 * (lo + hi)));
+                    let mut s = Solution::solved(tensions, n as u32);
                     let vertices = if hi > lo { 2.0 } else { 1.0 };
                     s.outputs = vec![vertices, hi - lo];
                     s

@@ -196,8 +196,8 @@ fn integer_power(mut x: f64, mut k: u32) -> f64 {
     acc
 }
 
-/// Minimizes a convex φ on t ∈ [0, 1] from `derivs(t) = (φ′(t), φ″(t))` by Newton safeguarded
-/// with bisection; returns t and the number of derivative evaluations.
+/// Minimizes a convex φ on t ∈ [0, 1] from `derivs(t) = (φ′(t), φ″(t))`: an end where φ′ does
+/// not change sign, else [`minimize_on_bracket`]; returns t and the derivative evaluations.
 pub fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (f64, u32) {
     let (g0, _) = derivs(0.0);
     if g0 >= 0.0 {
@@ -207,33 +207,49 @@ pub fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (f64, u3
     if g1 <= 0.0 {
         return (1.0, 2);
     }
-    let (mut lo, mut hi) = (0.0, 1.0);
-    let mut t = 0.5;
-    for it in 0..200u32 {
+    let (t, evaluations) = minimize_on_bracket(derivs, 0.0, 1.0);
+    (t, evaluations + 2)
+}
+
+/// The root of φ′ on `[lo, hi]` for a convex φ with `φ′(lo) ≤ 0 ≤ φ′(hi)`, from `derivs(λ) =
+/// (φ′, φ″)`: Newton's step where it stays in the bracket and at least halves the previous
+/// step, bisection otherwise (so the bracket shrinks at least geometrically even where Newton
+/// crawls, as it does on the nearly piecewise-linear φ of p = 1000). Stops when the step is at
+/// rounding level of the bracket; returns λ and the evaluations.
+pub fn minimize_on_bracket(
+    derivs: impl Fn(f64) -> (f64, f64),
+    mut lo: f64,
+    mut hi: f64,
+) -> (f64, u32) {
+    let mut t = 0.5 * (lo + hi);
+    let (mut step, mut previous_step) = (hi - lo, hi - lo);
+    for evaluations in 1..=300u32 {
         let (g, h) = derivs(t);
         if g == 0.0 {
-            return (t, it + 3);
+            return (t, evaluations);
         }
         if g < 0.0 {
             lo = t;
         } else {
             hi = t;
         }
-        if hi - lo <= 1e-15 {
-            return (0.5 * (lo + hi), it + 3);
-        }
         let newton = t - g / h;
-        t = if h > 0.0 && newton > lo && newton < hi {
-            newton
+        let usable =
+            h > 0.0 && newton > lo && newton < hi && (2.0 * g).abs() <= (previous_step * h).abs();
+        previous_step = step;
+        if usable {
+            step = g / h;
+            t = newton;
         } else {
-            0.5 * (lo + hi)
-        };
-        // Newton converged when the step is at rounding level.
-        if (newton - t).abs() < f64::EPSILON && (g / h).abs() <= 1e-15 * (1.0 + t.abs()) {
-            return (t, it + 3);
+            step = 0.5 * (hi - lo);
+            t = lo + step;
+        }
+        let rounding = 4.0 * f64::EPSILON * (lo.abs().max(hi.abs()) + (hi - lo));
+        if step.abs() <= rounding || hi - lo <= rounding {
+            return (t, evaluations);
         }
     }
-    (t, 203)
+    (t, 300)
 }
 
 #[cfg(test)]

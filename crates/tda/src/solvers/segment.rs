@@ -17,7 +17,7 @@
 //! envelope to a brute-force scan.
 
 use crate::problem::Nullspace;
-use crate::solvers::newton::Power;
+use crate::solvers::newton::{minimize_on_bracket, Power};
 
 /// The number of cables of redundancy 1.
 pub const CABLES: usize = 7;
@@ -168,7 +168,7 @@ pub fn analytic_centre(seg: &Segment) -> Option<(f64, u32)> {
         }
         (g, h)
     };
-    Some(safeguarded_newton(derivs, lo, hi))
+    Some(minimize_on_bracket(derivs, lo, hi))
 }
 
 /// The minimizer of `‖a + λ d‖₂`: `−aᵀd / dᵀd`.
@@ -300,44 +300,7 @@ pub fn pnorm_free(a: &[f64; CABLES], d: &[f64; CABLES], p: f64) -> (f64, u32) {
         // the search bisect there.
         (g, if h.is_finite() { h } else { 0.0 })
     };
-    safeguarded_newton(derivs, lo, hi)
-}
-
-/// The root of φ′ on `[lo, hi]` for a convex φ with `φ′(lo) ≤ 0 ≤ φ′(hi)`, from `derivs(λ) =
-/// (φ′, φ″)`: Newton's step where it stays in the bracket and at least halves the previous
-/// step, bisection otherwise (so the bracket shrinks at least geometrically even where Newton
-/// crawls, as it does on the nearly piecewise-linear φ of p = 1000). Stops when the step is at
-/// rounding level of the bracket; returns λ and the evaluations.
-fn safeguarded_newton(derivs: impl Fn(f64) -> (f64, f64), mut lo: f64, mut hi: f64) -> (f64, u32) {
-    let mut t = 0.5 * (lo + hi);
-    let (mut step, mut previous_step) = (hi - lo, hi - lo);
-    for evaluations in 1..=300u32 {
-        let (g, h) = derivs(t);
-        if g == 0.0 {
-            return (t, evaluations);
-        }
-        if g < 0.0 {
-            lo = t;
-        } else {
-            hi = t;
-        }
-        let newton = t - g / h;
-        let usable =
-            h > 0.0 && newton > lo && newton < hi && (2.0 * g).abs() <= (previous_step * h).abs();
-        previous_step = step;
-        if usable {
-            step = g / h;
-            t = newton;
-        } else {
-            step = 0.5 * (hi - lo);
-            t = lo + step;
-        }
-        let rounding = 4.0 * f64::EPSILON * (lo.abs().max(hi.abs()) + (hi - lo));
-        if step.abs() <= rounding || hi - lo <= rounding {
-            return (t, evaluations);
-        }
-    }
-    (t, 300)
+    minimize_on_bracket(derivs, lo, hi)
 }
 
 #[cfg(test)]
