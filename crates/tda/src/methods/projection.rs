@@ -206,19 +206,20 @@ pub struct Projection {
     dykstra: bool,
 }
 
-/// `P_A(x) = f_p + N Nᵀ (x − f_p)` into `out`, with `work` of length r.
-fn project_equilibrium(
-    ns: &Nullspace,
-    x: &DVector<f64>,
-    work: &mut DVector<f64>,
-    out: &mut DVector<f64>,
-) {
-    out.copy_from(x);
-    *out -= &ns.particular;
-    ns.basis.tr_mul_to(&*out, work);
-    ns.basis.mul_to(&*work, out);
-    *out += &ns.particular;
+/// `P_A(x) = f_p + N Nᵀ (x − f_p)` into `out`; `basis` is N column-major (n × r).
+fn project_equilibrium(particular: &[f64], basis: &[f64], x: &[f64], out: &mut [f64]) {
+    let n = particular.len();
+    out.copy_from_slice(particular);
+    for column in basis.chunks_exact(n) {
+        let along: f64 = (0..n).map(|i| column[i] * (x[i] - particular[i])).sum();
+        for (o, &c) in out.iter_mut().zip(column) {
+            *o += c * along;
+        }
+    }
 }
+
+/// Cables up to which the iteration keeps its vectors on the stack.
+const STACK_CABLES: usize = 16;
 
 /// How the iteration ended: the answer `P_A(x)`, the status and the iterations.
 pub struct Iterated {
@@ -231,52 +232,60 @@ pub struct Iterated {
 }
 
 impl Projection {
-    /// Runs the iteration on a pose with a factorization.
+    /// Runs the iteration on a pose with a factorization. Its five vectors (x, q, y, the
+    /// previous y and the next x) live on the stack up to 16 cables: no allocation per
+    /// iteration, and none per solve but the answer's.
     pub fn iterate(&self, problem: &Problem, ns: &Nullspace) -> Iterated {
         let n = problem.cable_count();
-        let scale = problem
-            .f_min
+        let mut stack = [0.0; 5 * STACK_CABLES];
+        let mut heap = Vec::new();
+        let storage: &mut [f64] = if n <= STACK_CABLES {
+            &mut stack[..5 * n]
+        } else {
+            heap.resize(5 * n, 0.0);
+            &mut heap
+        };
+        let (x, rest) = storage.split_at_mut(n);
+        let (q, rest) = rest.split_at_mut(n);
+        let (y, rest) = rest.split_at_mut(n);
+        let (y_previous, next) = rest.split_at_mut(n);
+        let (mut x, mut next, mut y, mut y_previous) = (x, next, y, y_previous);
+        let (f_min, f_max) = (problem.f_min.as_slice(), problem.f_max.as_slice());
+        let (particular, basis) = (ns.particular.as_slice(), ns.basis.as_slice());
+        let scale = f_min
             .iter()
-            .chain(problem.f_max.iter())
+            .chain(f_max)
             .fold(0.0f64, |acc, v| acc.max(v.abs()))
             .max(f64::MIN_POSITIVE);
         let tol = self.tolerance * scale;
-        let clip = |v: &mut DVector<f64>| {
-            for i in 0..n {
-                v[i] = v[i].clamp(problem.f_min[i], problem.f_max[i]);
-            }
-        };
-        let mut x = self.reference.vector(problem);
-        let mut q = DVector::zeros(n);
-        let mut y = DVector::zeros(n);
-        let mut next = DVector::zeros(n);
-        let mut work = DVector::zeros(ns.redundancy());
-        let mut y_previous = DVector::from_element(n, f64::INFINITY);
+        x.copy_from_slice(self.reference.vector(problem).as_slice());
+        y_previous.fill(f64::INFINITY);
         for it in 1..=self.max_iterations {
-            project_equilibrium(ns, &x, &mut work, &mut y);
-            next.copy_from(&y);
-            if self.dykstra {
-                next += &q;
+            project_equilibrium(particular, basis, x, y);
+            let mut moved = 0.0f64;
+            for i in 0..n {
+                let shifted = if self.dykstra { y[i] + q[i] } else { y[i] };
+                next[i] = shifted.clamp(f_min[i], f_max[i]);
+                if self.dykstra {
+                    // q ← y + q − x_{k+1}
+                    q[i] = shifted - next[i];
+                }
+                moved = moved
+                    .max((next[i] - x[i]).abs())
+                    .max((y[i] - y_previous[i]).abs());
             }
-            clip(&mut next);
-            if self.dykstra {
-                // q ← y + q − x_{k+1}
-                q += &y;
-                q -= &next;
-            }
-            let moved = (&next - &x).amax().max((&y - &y_previous).amax());
             std::mem::swap(&mut x, &mut next);
             std::mem::swap(&mut y, &mut y_previous);
             if moved <= tol {
                 // x is in the box; its projection on A is the answer once it is near the box
                 // (small steps alone are not convergence: Dykstra can crawl).
-                project_equilibrium(ns, &x, &mut work, &mut next);
+                project_equilibrium(particular, basis, x, next);
                 let outside = (0..n)
-                    .map(|i| (problem.f_min[i] - next[i]).max(next[i] - problem.f_max[i]))
+                    .map(|i| (f_min[i] - next[i]).max(next[i] - f_max[i]))
                     .fold(0.0f64, f64::max);
                 if outside <= tol {
                     return Iterated {
-                        tensions: next,
+                        tensions: DVector::from_column_slice(next),
                         status: Status::Solved,
                         iterations: it,
                     };
