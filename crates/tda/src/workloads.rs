@@ -178,6 +178,18 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
         )),
     ),
     (
+        "simplex-inf-box",
+        Some((
+            "pnorm",
+            &[
+                ("p", "inf"),
+                ("constraint", "box"),
+                ("reference", "zero"),
+                ("solver", "auto"),
+            ],
+        )),
+    ),
+    (
         "polygon-p3",
         Some((
             "pnorm",

@@ -296,6 +296,8 @@ impl PNorm {
         } else if p.is_infinite() {
             if limits.is_empty() {
                 free_inf()
+            } else if self.constraint == Constraint::Box {
+                (planar::inf_norm_box(pl, &a, settings), 0)
             } else {
                 (planar::inf_norm(&a, &pl.basis, &limits, settings), 0)
             }

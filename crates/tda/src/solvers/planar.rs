@@ -641,6 +641,27 @@ pub fn inf_norm(
         .unwrap_or_else(|| simplex_inf_norm(a, n, limits, settings))
 }
 
+/// [`inf_norm`] within `f_min ≤ f ≤ f_max`, relaxed first to the lower limits alone: an optimum
+/// of the relaxation that satisfies the upper limits is an optimum with them (the feasible set
+/// only shrank), and upper limits are often inactive (never on the paper's robot), so the walk
+/// then has half the limit rows. When the relaxation is infeasible so is the box; when its
+/// optimum breaks an upper limit, the box problem is solved in full.
+pub fn inf_norm_box(pl: &Planar, a: &[f64; CABLES], settings: &Settings) -> PlanarOutcome {
+    let relaxed = inf_norm(a, &pl.basis, &pl.limits(false, 0.0), settings);
+    match relaxed.status {
+        Status::Solved => {
+            let f = pl.tensions(relaxed.lambda);
+            let slack = settings.simplex_feasibility_tolerance * scale_of(&pl.f_max);
+            if (0..CABLES).all(|i| f[i] <= pl.f_max[i] + slack) {
+                return relaxed;
+            }
+        }
+        Status::Infeasible => return relaxed,
+        _ => {}
+    }
+    inf_norm(a, &pl.basis, &pl.limits(true, 0.0), settings)
+}
+
 /// Largest magnitude among `values` and 1: the scale of absolute tolerances.
 fn scale_of<'a>(values: impl IntoIterator<Item = &'a f64>) -> f64 {
     values.into_iter().fold(1.0f64, |s, v| s.max(v.abs()))
