@@ -241,26 +241,47 @@ impl Problem {
         }
         let f_min: Vec<f64> = self.f_min.iter().zip(scales).map(|(f, d)| f * d).collect();
         let f_max: Vec<f64> = self.f_max.iter().zip(scales).map(|(f, d)| f * d).collect();
-        let d = DVector::from_column_slice(scales);
+        let smallest = scales.iter().fold(f64::INFINITY, |a, &d| a.min(d));
         let nullspace = self.nullspace.as_ref().map(|ns| {
+            let r = ns.basis.ncols();
             let mut basis = ns.basis.clone();
-            for mut column in basis.column_iter_mut() {
-                column.component_mul_assign(&d);
+            // Column-major: column k is values[k n..(k + 1) n].
+            let values = basis.as_mut_slice();
+            for column in values.chunks_exact_mut(n) {
+                for (v, d) in column.iter_mut().zip(scales) {
+                    *v *= d;
+                }
             }
-            for k in 0..basis.ncols() {
+            for k in 0..r {
+                let (done, rest) = values.split_at_mut(k * n);
+                let column = &mut rest[..n];
                 for _ in 0..2 {
-                    for j in 0..k {
-                        let along = basis.column(j).dot(&basis.column(k));
-                        let previous = basis.column(j).into_owned();
-                        basis.column_mut(k).axpy(-along, &previous, 1.0);
+                    for previous in done.chunks_exact(n) {
+                        let along: f64 = previous.iter().zip(&*column).map(|(a, b)| a * b).sum();
+                        for (c, p) in column.iter_mut().zip(previous) {
+                            *c -= along * p;
+                        }
                     }
                 }
-                let length = basis.column(k).norm();
-                basis.column_mut(k).unscale_mut(length);
+                let length = column.iter().map(|c| c * c).sum::<f64>().sqrt();
+                for c in column.iter_mut() {
+                    *c /= length;
+                }
             }
-            let mut particular = ns.particular.component_mul(&d);
-            let along = basis.tr_mul(&particular);
-            particular -= &basis * along;
+            let mut particular = ns.particular.clone();
+            for (p, d) in particular.iter_mut().zip(scales) {
+                *p *= d;
+            }
+            for column in basis.as_slice().chunks_exact(n) {
+                let along: f64 = column
+                    .iter()
+                    .zip(particular.iter())
+                    .map(|(a, b)| a * b)
+                    .sum();
+                for (p, c) in particular.iter_mut().zip(column) {
+                    *p -= along * c;
+                }
+            }
             Nullspace { particular, basis }
         });
         let planar = nullspace
@@ -276,7 +297,7 @@ impl Problem {
             wrench: self.wrench,
             f_min: DVector::from_vec(f_min),
             f_max: DVector::from_vec(f_max),
-            tolerance: self.tolerance * d.min(),
+            tolerance: self.tolerance * smallest,
             settings: self.settings,
             wrench_set: None,
             nullspace,
