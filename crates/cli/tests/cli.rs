@@ -792,3 +792,61 @@ fn bench_records_what_it_timed_and_the_report_states_it() {
         "{stderr}"
     );
 }
+
+#[test]
+fn orientation_workspaces_count_the_positions_admissible_at_every_and_some_orientation() {
+    // The report groups rows by their exact position; here positions are recovered another way,
+    // from the documented pose order (positions outer, the 9 orientations inner: position =
+    // pose_id / 9), and counted from the Parquet file read by polars.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let out_s = out.to_str().unwrap();
+    let (code, _, stderr) = cablebench(&[
+        "run",
+        "tests/fixtures/good/orientations.yaml",
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let results = cablebench_report::load(&out, false).unwrap();
+    assert_eq!(results.orientation_workspaces.len(), 1);
+    let ow = &results.orientation_workspaces[0];
+    assert_eq!((ow.positions, ow.orientations), (20, 9));
+    let df = ParquetReader::new(std::fs::File::open(out.join("poses.parquet")).unwrap())
+        .finish()
+        .unwrap();
+    let method = df.column("method").unwrap().str().unwrap().clone();
+    let pose = df
+        .column("pose_id")
+        .unwrap()
+        .cast(&DataType::UInt64)
+        .unwrap();
+    let pose = pose.u64().unwrap().clone();
+    let admissible = df.column("admissible").unwrap().bool().unwrap().clone();
+    for (id, every, some) in &ow.methods {
+        let mut per_position = [0usize; 20];
+        for i in 0..df.height() {
+            if method.get(i) == Some(id.as_str()) && admissible.get(i) == Some(true) {
+                per_position[pose.get(i).unwrap() as usize / 9] += 1;
+            }
+        }
+        let want_every = per_position.iter().filter(|&&k| k == 9).count();
+        let want_some = per_position.iter().filter(|&&k| k > 0).count();
+        assert_eq!((*every, *some), (want_every, want_some), "{id}");
+    }
+    // The grid reaches past the workspace: some positions are admissible at some orientations
+    // only, so the two counts differ and the test can tell them apart.
+    let (_, every, some) = ow
+        .methods
+        .iter()
+        .find(|m| m.0 == "static-workspace")
+        .unwrap();
+    assert!(every < some && *some < 20, "every {every}, some {some}");
+    // The report shows them, and gives no per-cell volume for the pose set as a whole.
+    let report = dir.path().join("report");
+    let (code, _, stderr) = cablebench(&["report", out_s, "--out", report.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(report.join("README.md")).unwrap();
+    assert!(text.contains("### Orientation workspaces"), "{text}");
+    assert!(text.contains("20 positions × 9 orientations"), "{text}");
+}

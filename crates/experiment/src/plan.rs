@@ -2,9 +2,9 @@
 
 use crate::grid::{axis_count, axis_values, Convention};
 use crate::schema::{
-    Axis, DynamicsSpec, ExperimentFile, Finite, InertiaSpec, InterpolationSpec, Limits,
-    Orientation, PlaneSpec, PoseSetSpec, Rates, RobotEntry, RobotFile, SeriesSpec, WaypointSpec,
-    WrenchSetKind, WrenchSetSpec,
+    AngleRange, Axis, DynamicsSpec, ExperimentFile, Finite, InertiaSpec, InterpolationSpec, Limits,
+    Orientation, OrientationGrid, PlaneSpec, PoseSetSpec, Rates, RobotEntry, RobotFile, SeriesSpec,
+    WaypointSpec, WrenchSetKind, WrenchSetSpec,
 };
 use crate::trajectory::{
     sample_circle, sample_count, sample_waypoints, Interpolation, Plane, Sampled, Waypoint,
@@ -77,6 +77,9 @@ pub struct PoseSet {
     pub poses: Vec<Pose>,
     /// Per pose, its motion: trajectories only, empty for other kinds.
     pub motions: Vec<Motion>,
+    /// Orientations per position, for a box crossed with an orientation grid (its poses are
+    /// then not one per grid cell); `None` for one orientation.
+    pub orientations: Option<usize>,
     /// The trajectory this set samples, when it is one.
     pub trajectory: Option<TrajectoryInfo>,
 }
@@ -805,6 +808,85 @@ fn quaternion_of(
     }
 }
 
+/// The number of orientations of a grid, computed without building them (0 for a range the
+/// set's validation will refuse); `None` past `u64`.
+fn orientation_count(grid: &OrientationGrid) -> Option<u64> {
+    let one = |range: &Option<AngleRange>| match range {
+        None => Some(1),
+        Some(r) => match (r.step, r.count) {
+            (Some(step), None) => axis_count(r.min.0, r.max.0, step.0, 0, Convention::Colon),
+            (None, Some(count)) => Some(count as u64),
+            (None, None) => Some(u64::from(r.min.0 == r.max.0)),
+            (Some(_), Some(_)) => Some(0),
+        },
+    };
+    one(&grid.roll)?
+        .checked_mul(one(&grid.pitch)?)?
+        .checked_mul(one(&grid.yaw)?)
+}
+
+/// The orientations of a grid, roll slowest and yaw fastest, with errors naming the pose set
+/// and the angle.
+fn orientation_grid(
+    path: &Path,
+    text: &str,
+    name: &str,
+    grid: &OrientationGrid,
+) -> Result<Vec<UnitQuaternion<f64>>, ExperimentError> {
+    let refuse =
+        |message: String| ExperimentError::near(path, text, &format!("name: {name}"), message);
+    let angles = |label: &str, range: &Option<AngleRange>| -> Result<Vec<f64>, ExperimentError> {
+        let Some(r) = range else {
+            return Ok(vec![0.0]);
+        };
+        let (lo, hi) = (r.min.0, r.max.0);
+        if lo > hi {
+            return Err(refuse(format!(
+                "pose set `{name}`: orientations.{label}.min = {lo} exceeds orientations.{label}.max = {hi}"
+            )));
+        }
+        let values = match (r.step, r.count) {
+            (Some(_), Some(_)) => {
+                return Err(refuse(format!(
+                    "pose set `{name}`: orientations.{label} gives both `step` and `count`; give one"
+                )))
+            }
+            (Some(step), None) => axis_values(lo, hi, step.0, 0, Convention::Colon),
+            (None, Some(0)) => {
+                return Err(refuse(format!(
+                    "pose set `{name}`: orientations.{label}.count must be at least 1"
+                )))
+            }
+            (None, Some(count)) => axis_values(lo, hi, 0.0, count, Convention::Linspace),
+            (None, None) if lo == hi => vec![lo],
+            (None, None) => {
+                return Err(refuse(format!(
+                    "pose set `{name}`: orientations.{label} spans {lo} to {hi} degrees and needs `step` or `count`"
+                )))
+            }
+        };
+        Ok(values)
+    };
+    let (rolls, pitches, yaws) = (
+        angles("roll", &grid.roll)?,
+        angles("pitch", &grid.pitch)?,
+        angles("yaw", &grid.yaw)?,
+    );
+    let mut out = Vec::with_capacity(rolls.len() * pitches.len() * yaws.len());
+    for &roll in &rolls {
+        for &pitch in &pitches {
+            for &yaw in &yaws {
+                out.push(UnitQuaternion::from_euler_angles(
+                    roll.to_radians(),
+                    pitch.to_radians(),
+                    yaw.to_radians(),
+                ));
+            }
+        }
+    }
+    Ok(out)
+}
+
 fn axis(
     path: &Path,
     text: &str,
@@ -888,12 +970,14 @@ fn planned_poses(spec: &PoseSetSpec) -> Option<u64> {
             z,
             step,
             convention,
+            orientations,
             ..
         } => {
             let (st, conv) = (step.map(|s| s.0), convention.unwrap_or(Convention::Colon));
             axis(x, st, conv)?
                 .checked_mul(axis(y, st, conv)?)?
-                .checked_mul(axis(z, st, conv)?)
+                .checked_mul(axis(z, st, conv)?)?
+                .checked_mul(orientations.as_ref().map_or(Some(1), orientation_count)?)
         }
         PoseSetSpec::Slice {
             x,
@@ -1182,6 +1266,7 @@ fn trajectory_sets(
             convention: None,
             poses: sampled.poses,
             motions: sampled.motions,
+            orientations: None,
             trajectory: Some(TrajectoryInfo {
                 path: name.to_string(),
                 rate: rate.0,
@@ -1216,7 +1301,25 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
         } => {
             let conv = convention.unwrap_or(Convention::Colon);
             let st = step.map(|s| s.0);
-            let q = orientation(path, text, o.as_ref(), name)?;
+            let orientations = match spec {
+                PoseSetSpec::Box {
+                    orientations: Some(grid),
+                    ..
+                } => {
+                    if o.is_some() {
+                        return Err(ExperimentError::near(
+                            path,
+                            text,
+                            &format!("name: {name}"),
+                            format!(
+                                "pose set `{name}` gives `orientation` and `orientations`; give one"
+                            ),
+                        ));
+                    }
+                    orientation_grid(path, text, name, grid)?
+                }
+                _ => vec![orientation(path, text, o.as_ref(), name)?],
+            };
             let xs = axis(path, text, name, "x", x, st, conv)?;
             let ys = axis(path, text, name, "y", y, st, conv)?;
             let (zs, kind) = match spec {
@@ -1226,7 +1329,11 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                 }
                 _ => unreachable!("lists are handled below, trajectories elsewhere"),
             };
-            let total = xs.len().saturating_mul(ys.len()).saturating_mul(zs.len());
+            let total = xs
+                .len()
+                .saturating_mul(ys.len())
+                .saturating_mul(zs.len())
+                .saturating_mul(orientations.len());
             if total > MAX_POSES {
                 return Err(ExperimentError::near(
                     path,
@@ -1238,17 +1345,21 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                 ));
             }
             let mut poses = Vec::with_capacity(total);
-            // x slowest, z fastest: pose ids follow MATLAB-style nested loops over x, y, z.
+            // x slowest, z fastest: pose ids follow MATLAB-style nested loops over x, y, z (and
+            // then the orientations, yaw fastest).
             for &xv in &xs {
                 for &yv in &ys {
                     for &zv in &zs {
-                        poses.push(Pose {
-                            position: Vector3::new(xv, yv, zv),
-                            orientation: q,
-                        });
+                        for &q in &orientations {
+                            poses.push(Pose {
+                                position: Vector3::new(xv, yv, zv),
+                                orientation: q,
+                            });
+                        }
                     }
                 }
             }
+            let per_position = orientations.len();
             Ok(PoseSet {
                 name: name.clone(),
                 kind,
@@ -1256,6 +1367,7 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                 convention: Some(conv),
                 poses,
                 motions: Vec::new(),
+                orientations: (per_position > 1).then_some(per_position),
                 trajectory: None,
             })
         }
@@ -1283,6 +1395,7 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                 convention: None,
                 poses: out,
                 motions: Vec::new(),
+                orientations: None,
                 trajectory: None,
             })
         }

@@ -497,6 +497,40 @@ pub struct Orientation {
     pub quaternion: Option<[Finite; 4]>,
 }
 
+/// Orientations crossed with a box's positions: every position is solved at every combination
+/// of the three angles, Q = Rz(yaw) Ry(pitch) Rx(roll) (degrees; a missing angle is 0).
+#[derive(Debug, Clone, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OrientationGrid {
+    /// Roll range (about x), degrees.
+    #[serde(default)]
+    pub roll: Option<AngleRange>,
+    /// Pitch range (about y), degrees.
+    #[serde(default)]
+    pub pitch: Option<AngleRange>,
+    /// Yaw range (about z), degrees.
+    #[serde(default)]
+    pub yaw: Option<AngleRange>,
+}
+
+/// Angles from `min` to `max` degrees: by `step` (`min:step:max`, both ends included when the
+/// step divides the range) or `count` evenly spaced values (both ends included); a single angle
+/// when `min = max` and neither is given.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AngleRange {
+    /// First angle, degrees.
+    pub min: Finite,
+    /// Last angle, degrees (≥ min).
+    pub max: Finite,
+    /// Spacing, degrees (> 0).
+    #[serde(default)]
+    pub step: Option<Positive>,
+    /// Number of angles (≥ 1), instead of `step`.
+    #[serde(default)]
+    pub count: Option<usize>,
+}
+
 /// One explicit pose.
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -534,6 +568,10 @@ pub enum PoseSetSpec {
         /// Fixed orientation (default identity).
         #[serde(default)]
         orientation: Option<Orientation>,
+        /// Orientations crossed with the positions, instead of one `orientation`: a
+        /// total-orientation study (poses ordered x, y, z, then roll, pitch, yaw fastest).
+        #[serde(default)]
+        orientations: Option<OrientationGrid>,
     },
     /// A 2-D grid at fixed height z, for workspace figures.
     Slice {

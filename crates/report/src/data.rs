@@ -94,6 +94,23 @@ pub struct SliceData {
     pub values: BTreeMap<String, BTreeMap<String, Vec<f64>>>,
 }
 
+/// A box crossed with an orientation grid, per method: how many positions it admits at every
+/// orientation (the total-orientation workspace) and at some orientation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrientationWorkspace {
+    /// Robot id.
+    pub robot: String,
+    /// Pose set name.
+    pub pose_set: String,
+    /// Distinct positions of the grid.
+    pub positions: usize,
+    /// Orientations per position.
+    pub orientations: usize,
+    /// Method id → (positions admissible at every orientation, at some orientation), in
+    /// manifest order.
+    pub methods: Vec<(String, usize, usize)>,
+}
+
 /// Everything a report needs.
 #[derive(Debug, Clone)]
 pub struct Results {
@@ -109,6 +126,8 @@ pub struct Results {
     pub bench: Vec<BenchRecord>,
     /// The trajectory pose sets' samples (empty without `poses.parquet` or trajectories).
     pub trajectories: Vec<TrajectoryTrace>,
+    /// Boxes crossed with orientation grids, by position (empty without `poses.parquet`).
+    pub orientation_workspaces: Vec<OrientationWorkspace>,
 }
 
 fn read_parquet(path: &Path, columns: Option<Vec<String>>) -> Result<DataFrame, ReportError> {
@@ -224,11 +243,17 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
     } else {
         load_trajectories(&poses_path, &manifest)?
     };
+    let orientation_workspaces = if summary_only {
+        Vec::new()
+    } else {
+        load_orientation_workspaces(&poses_path, &manifest)?
+    };
     Ok(Results {
         dir: dir.to_path_buf(),
         manifest,
         summary,
         slices,
+        orientation_workspaces,
         bench: load_bench(dir)?,
         trajectories,
     })
@@ -238,6 +263,93 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
 type TraceRow = (u64, String, usize);
 
 /// The samples of every trajectory pose set of `manifest` from `poses.parquet`, in pose order.
+/// Per robot × orientation-grid box × method, the positions admissible at every orientation and
+/// at some orientation, grouping the rows by their exact position.
+fn load_orientation_workspaces(
+    path: &Path,
+    manifest: &Manifest,
+) -> Result<Vec<OrientationWorkspace>, ReportError> {
+    let sets: Vec<(&str, usize)> = manifest
+        .pose_sets
+        .iter()
+        .filter_map(|s| Some((s.name.as_str(), s.orientations?)))
+        .collect();
+    if sets.is_empty() {
+        return Ok(Vec::new());
+    }
+    let cols = [
+        pcol::ROBOT,
+        pcol::POSE_SET,
+        pcol::X,
+        pcol::Y,
+        pcol::Z,
+        pcol::METHOD,
+        pcol::ADMISSIBLE,
+    ]
+    .map(String::from)
+    .to_vec();
+    let df = read_parquet(path, Some(cols))?;
+    let p = path;
+    let (robot, set, method) = (
+        strs(&df, pcol::ROBOT, p)?,
+        strs(&df, pcol::POSE_SET, p)?,
+        strs(&df, pcol::METHOD, p)?,
+    );
+    let (x, y, z) = (
+        floats(&df, pcol::X, p)?,
+        floats(&df, pcol::Y, p)?,
+        floats(&df, pcol::Z, p)?,
+    );
+    let admissible = df
+        .column(pcol::ADMISSIBLE)
+        .and_then(|c| c.bool().cloned())
+        .map_err(|e| ReportError::Format {
+            path: p.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    // (robot, set) → method → position bits → (admissible rows, rows)
+    type Counts = BTreeMap<String, BTreeMap<[u64; 3], (usize, usize)>>;
+    let mut groups: BTreeMap<(String, String), Counts> = BTreeMap::new();
+    for i in 0..df.height() {
+        if !sets.iter().any(|(s, _)| *s == set[i]) {
+            continue;
+        }
+        let key = [x[i].to_bits(), y[i].to_bits(), z[i].to_bits()];
+        let entry = groups
+            .entry((robot[i].clone(), set[i].clone()))
+            .or_default()
+            .entry(method[i].clone())
+            .or_default()
+            .entry(key)
+            .or_default();
+        entry.0 += usize::from(admissible.get(i).unwrap_or(false));
+        entry.1 += 1;
+    }
+    let mut out = Vec::new();
+    for ((robot_id, set_name), by_method) in groups {
+        let orientations = sets.iter().find(|(s, _)| *s == set_name).map_or(1, |s| s.1);
+        let positions = by_method.values().map(|m| m.len()).max().unwrap_or(0);
+        let methods = manifest
+            .methods
+            .iter()
+            .filter_map(|m| {
+                let counts = by_method.get(&m.id)?;
+                let every = counts.values().filter(|(a, n)| *a == *n && *n > 0).count();
+                let some = counts.values().filter(|(a, _)| *a > 0).count();
+                Some((m.id.clone(), every, some))
+            })
+            .collect();
+        out.push(OrientationWorkspace {
+            robot: robot_id,
+            pose_set: set_name,
+            positions,
+            orientations,
+            methods,
+        });
+    }
+    Ok(out)
+}
+
 fn load_trajectories(
     path: &Path,
     manifest: &Manifest,

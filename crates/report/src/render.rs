@@ -414,6 +414,7 @@ fn robot_section(
         ));
     }
     workspaces(m, set, workspace.copied(), rows, doc);
+    orientation_workspaces(results, robot, set, doc);
     let families = families_of(m, rows);
     comparison(results, robot, set, rows, &families, doc)?;
     if let Some(ws) = workspace {
@@ -428,6 +429,73 @@ fn robot_section(
         family_section(results, robot, set, family, &fam_rows, ws_pct, doc)?;
     }
     timing(results, robot, set, rows, doc)
+}
+
+/// For a box crossed with an orientation grid: per method, the positions it admits at every
+/// orientation (the total-orientation workspace) and at some orientation, with their volumes.
+fn orientation_workspaces(results: &Results, robot: &str, set: &str, doc: &mut Doc) {
+    let Some(ow) = results
+        .orientation_workspaces
+        .iter()
+        .find(|o| o.robot == robot && o.pose_set == set)
+    else {
+        return;
+    };
+    let m = &results.manifest;
+    let step = m
+        .pose_sets
+        .iter()
+        .find(|p| p.name == set)
+        .and_then(|p| p.step);
+    doc.heading(3, "Orientation workspaces");
+    doc.para(format!(
+        "This box is crossed with {} orientations: {} positions × {} orientations. Per method, the positions where it is admissible at every orientation (the total-orientation workspace) and at some orientation{}.",
+        ow.orientations,
+        ow.positions,
+        ow.orientations,
+        match step {
+            Some(_) => ", with their volumes (positions times the grid cell, step³, in the robot's length unit³)",
+            None => "",
+        }
+    ));
+    let pct = |k: usize| fmt(100.0 * k as f64 / ow.positions.max(1) as f64);
+    let volume = |k: usize| {
+        step.map_or("–".to_string(), |h| {
+            format!("{:.3}", k as f64 * h * h * h)
+        })
+    };
+    let table: Vec<Vec<String>> = ow
+        .methods
+        .iter()
+        .map(|(id, every, some)| {
+            let label = m.method(id).map_or(id.clone(), |x| x.label.clone());
+            vec![
+                label,
+                format!("`{id}`"),
+                every.to_string(),
+                pct(*every),
+                volume(*every),
+                some.to_string(),
+                pct(*some),
+                volume(*some),
+            ]
+        })
+        .collect();
+    doc.table(
+        [
+            "method",
+            "id",
+            "every orientation",
+            "% of positions",
+            "volume",
+            "some orientation",
+            "% of positions",
+            "volume",
+        ]
+        .map(String::from)
+        .to_vec(),
+        table,
+    );
 }
 
 /// The workspace analyses other than the static workspace (the wrench-feasible workspace...):
@@ -452,13 +520,15 @@ fn workspaces(
         return;
     }
     // The measure of one grid cell: a box's cell is a cube of the step, a slice's a square;
-    // a list of poses has none.
+    // a list of poses has none, nor has a box crossed with orientations (a pose is not a cell).
     let info = m.pose_sets.iter().find(|p| p.name == set);
-    let cell = info.and_then(|p| match (p.kind.as_str(), p.step) {
-        ("box", Some(h)) => Some((h * h * h, "volume", "³")),
-        ("slice", Some(h)) => Some((h * h, "area", "²")),
-        _ => None,
-    });
+    let cell =
+        info.filter(|p| p.orientations.is_none())
+            .and_then(|p| match (p.kind.as_str(), p.step) {
+                ("box", Some(h)) => Some((h * h * h, "volume", "³")),
+                ("slice", Some(h)) => Some((h * h, "area", "²")),
+                _ => None,
+            });
     doc.heading(3, "Workspaces");
     let measure_note = match cell {
         Some((_, what, power)) => format!(

@@ -55,6 +55,8 @@ pub mod poses {
     pub const X: &str = "x";
     /// y of P.
     pub const Y: &str = "y";
+    /// z of P.
+    pub const Z: &str = "z";
     /// Method id.
     pub const METHOD: &str = "method";
     /// Status name.
@@ -331,6 +333,10 @@ pub struct PoseSetInfo {
     pub convention: Option<String>,
     /// Number of poses.
     pub poses: usize,
+    /// For a box crossed with an orientation grid: orientations per position (poses are then
+    /// positions × orientations, not grid cells).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientations: Option<usize>,
     /// For a trajectory: its name in the experiment file (shared by the pose sets of its rates).
     #[serde(default)]
     pub trajectory: Option<String>,

@@ -129,6 +129,7 @@ pub(crate) fn pose_set_records(plan: &Plan) -> Vec<PoseSetInfo> {
             step: s.step,
             convention: s.convention.map(|c| c.as_str().to_string()),
             poses: s.poses.len(),
+            orientations: s.orientations,
             trajectory: s.trajectory.as_ref().map(|t| t.path.clone()),
             rate: s.trajectory.as_ref().map(|t| t.rate),
             dynamics: s.trajectory.as_ref().map(|t| {
