@@ -100,6 +100,20 @@ enum Command {
         #[arg(long, value_name = "RESULTS")]
         record: Option<PathBuf>,
     },
+    /// Estimate a run without running it: poses, rows, the solving time from a short timed
+    /// sample of the experiment's own methods on this machine, the size of poses.parquet from
+    /// the sample's rows encoded by the run's writer, and with --task-time the number of
+    /// shards (tasks of that wall time) the run needs.
+    Estimate {
+        /// Experiment file.
+        file: PathBuf,
+        /// Threads per task, at most 1024; 0 uses every core of this machine.
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Wall time per task, HH:MM:SS (as Slurm's --time): how many such tasks the run needs.
+        #[arg(long, value_name = "HH:MM:SS")]
+        task_time: Option<String>,
+    },
     /// Draw the performance history (`.ci/perf-history.tsv`, from `.ci/perf-history`): one
     /// chart per workload over commits with its steps marked, and tables of the latest changes.
     PerfReport {
@@ -210,6 +224,111 @@ fn counts(results: &std::path::Path) -> Option<Counts> {
             })
             .collect(),
     )
+}
+
+/// `HH:MM:SS` (or `MM:SS`, or seconds) as a duration, refusing anything else and zero.
+fn parse_hms(text: &str) -> anyhow::Result<Duration> {
+    let bad = || anyhow::anyhow!("--task-time `{text}`: expected HH:MM:SS, for example 02:00:00");
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.is_empty() || parts.len() > 3 {
+        return Err(bad());
+    }
+    let mut seconds: u64 = 0;
+    for (i, part) in parts.iter().enumerate() {
+        let v: u64 = part.parse().map_err(|_| bad())?;
+        if i > 0 && v >= 60 {
+            return Err(bad());
+        }
+        seconds = seconds
+            .checked_mul(60)
+            .and_then(|s| s.checked_add(v))
+            .ok_or_else(bad)?;
+    }
+    if seconds == 0 {
+        return Err(anyhow::anyhow!(
+            "--task-time `{text}`: must be longer than zero"
+        ));
+    }
+    Ok(Duration::from_secs(seconds))
+}
+
+/// Bytes with a unit (kB, MB, GB: powers of 1000).
+fn bytes_text(bytes: f64) -> String {
+    match bytes {
+        b if b >= 1e9 => format!("{:.1} GB", b / 1e9),
+        b if b >= 1e6 => format!("{:.1} MB", b / 1e6),
+        b if b >= 1e3 => format!("{:.1} kB", b / 1e3),
+        b => format!("{b:.0} B"),
+    }
+}
+
+/// What `estimate` prints.
+fn estimate_text(
+    file: &std::path::Path,
+    plan: &cablebench_experiment::Plan,
+    estimate: &cablebench_runner::Estimate,
+    threads: usize,
+    task: Option<Duration>,
+) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let methods = plan.methods.len() + 1;
+    let _ = writeln!(
+        out,
+        "{}: {} robot(s) × {} pose set(s) × {methods} methods (static-workspace included)",
+        file.display(),
+        plan.robots.len(),
+        plan.pose_sets.len()
+    );
+    for set in &plan.pose_sets {
+        let _ = writeln!(
+            out,
+            "  pose set `{}`: {} poses",
+            set.name,
+            cablebench_runner::grouped(set.poses.len())
+        );
+    }
+    let _ = writeln!(
+        out,
+        "rows of poses.parquet (poses × robots × methods): {}",
+        cablebench_runner::grouped(estimate.rows as usize)
+    );
+    let total = estimate.total();
+    let wall = estimate.per_pose_work.div_f64(threads as f64);
+    let _ = writeln!(
+        out,
+        "solving: about {:.1} s of CPU from {} timed poses (every method, W and its factorization, the admissibility of each row), about {:.1} s on {threads} thread(s) if they scale perfectly",
+        estimate.per_pose_work.as_secs_f64(),
+        estimate.sampled_poses,
+        wall.as_secs_f64()
+    );
+    for m in estimate.slowest().into_iter().take(3) {
+        let share = m.time.as_secs_f64() / total.as_secs_f64().max(1e-12);
+        let _ = writeln!(
+            out,
+            "  {} on {} poses: {:.0} % of the solving",
+            m.method,
+            cablebench_runner::grouped(m.poses),
+            100.0 * share
+        );
+    }
+    if let (Some(bytes), Some(per_row)) = (estimate.poses_parquet_bytes(), estimate.bytes_per_row) {
+        let _ = writeln!(
+            out,
+            "poses.parquet: about {} ({per_row:.0} bytes per row, from the sampled rows encoded by the run's writer; small samples compress less, so this errs high)",
+            bytes_text(bytes)
+        );
+    }
+    if let Some(task) = task {
+        let shards = (wall.as_secs_f64() / task.as_secs_f64()).ceil().max(1.0) as u64;
+        let _ = writeln!(
+            out,
+            "tasks of {} s wall time on {threads} thread(s) each: {shards} (about {:.1} s of solving per task)",
+            task.as_secs(),
+            wall.as_secs_f64() / shards as f64
+        );
+    }
+    out
 }
 
 /// Shortest estimated run that is announced: shorter runs start without a word.
@@ -470,6 +589,27 @@ fn dispatch(cli: Cli) -> Result<()> {
                     plan.methods.len()
                 );
             }
+            Ok(())
+        }
+        Command::Estimate {
+            file,
+            threads,
+            task_time,
+        } => {
+            let task = task_time.as_deref().map(parse_hms).transpose()?;
+            let plan = cablebench_experiment::load(&file)?;
+            let threads = match threads {
+                0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+                t if t > cablebench_runner::MAX_THREADS => anyhow::bail!(
+                    "--threads {t}: at most {} threads",
+                    cablebench_runner::MAX_THREADS
+                ),
+                t => t,
+            };
+            let estimate =
+                cablebench_runner::estimate_with_size(&plan, cablebench_runner::SAMPLE_POSES)
+                    .map_err(|e| anyhow::anyhow!("encoding the sample: {e}"))?;
+            print!("{}", estimate_text(&file, &plan, &estimate, threads, task));
             Ok(())
         }
         Command::Run {

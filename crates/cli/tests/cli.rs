@@ -850,3 +850,77 @@ fn orientation_workspaces_count_the_positions_admissible_at_every_and_some_orien
     assert!(text.contains("### Orientation workspaces"), "{text}");
     assert!(text.contains("20 positions × 9 orientations"), "{text}");
 }
+
+#[test]
+fn estimate_counts_the_rows_and_sizes_the_file_a_run_writes() {
+    let (code, stdout, stderr) = cablebench(&[
+        "estimate",
+        "tests/fixtures/good/tiny.yaml",
+        "--threads",
+        "1",
+        "--task-time",
+        "00:00:01",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t");
+    let (code, _, stderr) = cablebench(&[
+        "run",
+        "tests/fixtures/good/tiny.yaml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    // The row count is exact: the run's manifest says how many rows it wrote.
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let rows = manifest["rows"].as_u64().unwrap();
+    assert!(
+        stdout.contains(&format!(
+            "rows of poses.parquet (poses × robots × methods): {rows}\n"
+        )),
+        "{stdout}"
+    );
+    // The size is an estimate from 24 sampled poses of 45: within a factor of 2 of the file,
+    // and not below it by more than a tenth (it is meant to err high).
+    let actual = std::fs::metadata(out.join("poses.parquet")).unwrap().len() as f64;
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("poses.parquet: about "))
+        .unwrap();
+    let number: f64 = line["poses.parquet: about ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let estimated = if line.contains(" kB ") {
+        number * 1e3
+    } else if line.contains(" MB ") {
+        number * 1e6
+    } else {
+        number
+    };
+    assert!(
+        estimated >= 0.9 * actual && estimated <= 2.0 * actual,
+        "estimated {estimated} B, written {actual} B"
+    );
+    assert!(
+        stdout.contains("tasks of 1 s wall time on 1 thread(s) each: 1"),
+        "{stdout}"
+    );
+    // A malformed task time is refused before anything runs.
+    for bad in ["1:99", "abc", "0", "1:2:3:4"] {
+        let (code, _, stderr) = cablebench(&[
+            "estimate",
+            "tests/fixtures/good/tiny.yaml",
+            "--task-time",
+            bad,
+        ]);
+        assert_ne!(code, 0, "{bad}");
+        assert!(
+            stderr.contains(&format!("--task-time `{bad}`")),
+            "{bad}: {stderr}"
+        );
+    }
+}
