@@ -331,17 +331,21 @@ fn estimate_text(
     out
 }
 
+/// The workers `--threads N` means: N, or one per core for 0.
+fn worker_count(threads: usize) -> usize {
+    match threads {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        t => t,
+    }
+}
+
 /// Shortest estimated run that is announced: shorter runs start without a word.
 const ANNOUNCE_FROM: Duration = Duration::from_secs(3);
 
 /// Before a run: its cost from a short timed sample of its own poses, and the methods that
 /// take most of it, when the run is long enough for that to matter.
 fn announce_cost(plan: &cablebench_experiment::Plan, threads: usize) {
-    let threads = if threads == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        threads
-    };
+    let threads = worker_count(threads);
     let estimate = cablebench_runner::estimate(plan, cablebench_runner::SAMPLE_POSES);
     let total = estimate.total();
     let wall = total.div_f64(threads as f64);
@@ -598,14 +602,11 @@ fn dispatch(cli: Cli) -> Result<()> {
         } => {
             let task = task_time.as_deref().map(parse_hms).transpose()?;
             let plan = cablebench_experiment::load(&file)?;
-            let threads = match threads {
-                0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
-                t if t > cablebench_runner::MAX_THREADS => anyhow::bail!(
-                    "--threads {t}: at most {} threads",
-                    cablebench_runner::MAX_THREADS
-                ),
-                t => t,
-            };
+            // The run's own refusal of a thread count, so both commands say the same.
+            if threads > cablebench_runner::MAX_THREADS {
+                return Err(cablebench_runner::RunnerError::Threads(threads).into());
+            }
+            let threads = worker_count(threads);
             let estimate =
                 cablebench_runner::estimate_with_size(&plan, cablebench_runner::SAMPLE_POSES)
                     .map_err(|e| anyhow::anyhow!("encoding the sample: {e}"))?;

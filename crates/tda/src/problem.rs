@@ -127,14 +127,7 @@ impl Problem {
             return Err(ProblemError::BadTolerance(tolerance));
         }
         let nullspace = factorize(&w, &wrench, settings.rank_tolerance);
-        let planar = nullspace
-            .as_ref()
-            .filter(|ns| ns.basis.nrows() == CABLES)
-            .map(|ns| Planar::from_factorization(ns, &w, &wrench, f_min, f_max));
-        let segment = nullspace
-            .as_ref()
-            .filter(|ns| ns.basis.nrows() == segment::CABLES)
-            .map(|ns| Segment::from_factorization(ns, f_min, f_max));
+        let (planar, segment) = array_forms(nullspace.as_ref(), &w, &wrench, f_min, f_max);
         Ok(Problem {
             w,
             wrench,
@@ -284,14 +277,7 @@ impl Problem {
             }
             Nullspace { particular, basis }
         });
-        let planar = nullspace
-            .as_ref()
-            .filter(|ns| ns.basis.nrows() == CABLES)
-            .map(|ns| Planar::from_factorization(ns, &w, &self.wrench, &f_min, &f_max));
-        let segment = nullspace
-            .as_ref()
-            .filter(|ns| ns.basis.nrows() == segment::CABLES)
-            .map(|ns| Segment::from_factorization(ns, &f_min, &f_max));
+        let (planar, segment) = array_forms(nullspace.as_ref(), &w, &self.wrench, &f_min, &f_max);
         Some(Problem {
             w,
             wrench: self.wrench,
@@ -337,6 +323,24 @@ fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>, rank_tolerance: f64) -> Op
     let z = rt.solve_lower_triangular(&DVector::from_column_slice(wrench.as_slice()))?;
     let particular = q.columns(0, 6) * z;
     Some(Nullspace { particular, basis })
+}
+
+/// The factorization as fixed-size arrays where the redundancy has them: 8 cables (`Planar`),
+/// 7 cables (`Segment`).
+fn array_forms(
+    nullspace: Option<&Nullspace>,
+    w: &WrenchMatrix,
+    wrench: &Vector6<f64>,
+    f_min: &[f64],
+    f_max: &[f64],
+) -> (Option<Planar>, Option<Segment>) {
+    let planar = nullspace
+        .filter(|ns| ns.basis.nrows() == CABLES)
+        .map(|ns| Planar::from_factorization(ns, w, wrench, f_min, f_max));
+    let segment = nullspace
+        .filter(|ns| ns.basis.nrows() == segment::CABLES)
+        .map(|ns| Segment::from_factorization(ns, f_min, f_max));
+    (planar, segment)
 }
 
 /// Whether R of the QR of Wᵀ (diagonal entry k given by `diag(k)`) has rank 6: every diagonal

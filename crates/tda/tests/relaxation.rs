@@ -24,7 +24,7 @@ fn the_relaxed_box_infinity_norm_has_the_full_optimum() {
             let a = pl.offset(mid.then_some(&pl.f_mid));
             let full = inf_norm(&a, &pl.basis, &pl.limits(true, 0.0), &settings);
             let relaxed = inf_norm(&a, &pl.basis, &pl.limits(false, 0.0), &settings);
-            let ours = inf_norm_box(pl, &a, &settings);
+            let ours = inf_norm_box(pl, &a, &pl.limits(true, 0.0), &settings);
             assert_eq!(ours.status, full.status, "pose {k}");
             if full.status != Status::Solved {
                 infeasible += 1;

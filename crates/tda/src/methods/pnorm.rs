@@ -297,7 +297,7 @@ impl PNorm {
             if limits.is_empty() {
                 free_inf()
             } else if self.constraint == Constraint::Box {
-                (planar::inf_norm_box(pl, &a, settings), 0)
+                (planar::inf_norm_box(pl, &a, &limits, settings), 0)
             } else {
                 (planar::inf_norm(&a, &pl.basis, &limits, settings), 0)
             }

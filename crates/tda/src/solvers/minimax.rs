@@ -81,8 +81,8 @@ pub fn minimize_from(
                 let s = dot(a, c) / dot(a, a);
                 let d = [s * a[0] - c[0], s * a[1] - c[1], s * a[2] - c[2]];
                 if norm(&d) <= EPS * c_norm {
-                    // c = −y a: optimal iff y ≥ 0.
-                    return certify(c, rows, rhs, x, &active[..1], steps, feasibility);
+                    // c = −y a with y = −s: optimal iff y ≥ 0.
+                    return certify(c, rows, rhs, x, &active[..1], &[-s], steps, feasibility);
                 }
                 d
             }
@@ -95,7 +95,16 @@ pub fn minimize_from(
                     // nonnegative, else leave the one that is negative.
                     match two_multipliers(c, a1, a2) {
                         Some([y1, y2]) if y1 >= -EPS && y2 >= -EPS => {
-                            return certify(c, rows, rhs, x, &active[..2], steps, feasibility)
+                            return certify(
+                                c,
+                                rows,
+                                rhs,
+                                x,
+                                &active[..2],
+                                &[y1, y2],
+                                steps,
+                                feasibility,
+                            )
                         }
                         Some([y1, _]) => {
                             if y1 < -EPS {
@@ -132,7 +141,7 @@ pub fn minimize_from(
                     .filter(|&q| y[q] < -EPS * y_scale)
                     .min_by_key(|&q| active[q]);
                 let Some(q) = leave else {
-                    return certify(c, rows, rhs, x, &active, steps, feasibility);
+                    return certify(c, rows, rhs, x, &active, &y, steps, feasibility);
                 };
                 let kept: [usize; 2] = match q {
                     0 => [j, k],
@@ -214,15 +223,17 @@ fn two_multipliers(c: &[f64; 3], a1: &[f64; 3], a2: &[f64; 3]) -> Option<[f64; 2
     Some([(r1 * g22 - r2 * g12) / det, (g11 * r2 - g12 * r1) / det])
 }
 
-/// Checks the optimality certificate at `x` with the `active` rows: primal feasibility within
-/// `feasibility`, and nonnegative multipliers of the active rows whose combination is −c
-/// (within rounding).
+/// Checks the optimality certificate at `x`: primal feasibility within `feasibility`, and the
+/// multipliers `y` of the `active` rows (as the walk solved for them) nonnegative with
+/// `c + Σ y_i a_i = 0` (within rounding), recomputed here from the rows.
+#[allow(clippy::too_many_arguments)]
 fn certify(
     c: &[f64; 3],
     rows: &[[f64; 3]],
     rhs: &[f64],
     x: [f64; 3],
     active: &[usize],
+    y: &[f64],
     steps: u32,
     feasibility: f64,
 ) -> Walk {
@@ -233,34 +244,13 @@ fn certify(
     {
         return Walk::Stalled;
     }
-    let y: [f64; 3] = match active.len() {
-        0 => [0.0; 3],
-        1 => {
-            let a = &rows[active[0]];
-            [-dot(a, c) / dot(a, a), 0.0, 0.0]
-        }
-        2 => match two_multipliers(c, &rows[active[0]], &rows[active[1]]) {
-            Some([y1, y2]) => [y1, y2, 0.0],
-            None => return Walk::Stalled,
-        },
-        _ => {
-            let (a1, a2, a3) = (&rows[active[0]], &rows[active[1]], &rows[active[2]]);
-            let det = dot(a1, &cross(a2, a3));
-            let minus_c = [-c[0], -c[1], -c[2]];
-            [
-                dot(&minus_c, &cross(a2, a3)) / det,
-                dot(a1, &cross(&minus_c, a3)) / det,
-                dot(a1, &cross(a2, &minus_c)) / det,
-            ]
-        }
-    };
     let y_scale = y.iter().fold(1.0f64, |s, v| s.max(v.abs()));
     if y.iter().any(|&v| v < -1e-9 * y_scale) {
         return Walk::Stalled;
     }
     // Stationarity: c + Σ y_i a_i = 0.
     let mut residual = *c;
-    for (&q, &yq) in active.iter().zip(&y) {
+    for (&q, &yq) in active.iter().zip(y) {
         for (r, a) in residual.iter_mut().zip(&rows[q]) {
             *r += yq * a;
         }

@@ -141,13 +141,18 @@ impl Planar {
 
     /// The 2-norm minimizer of `‖a + N λ‖` (N is orthonormal): `λ = −Nᵀ a`.
     pub fn least_squares(&self, a: &[f64; CABLES]) -> [f64; 2] {
-        let mut l = [0.0; 2];
-        for i in 0..CABLES {
-            l[0] -= self.basis[i][0] * a[i];
-            l[1] -= self.basis[i][1] * a[i];
-        }
-        l
+        least_squares(a, &self.basis)
     }
+}
+
+/// `λ = −Nᵀ a`, the minimizer of `‖a + N λ‖₂` for an orthonormal N.
+fn least_squares(a: &[f64; CABLES], n: &[[f64; 2]; CABLES]) -> [f64; 2] {
+    let mut l = [0.0; 2];
+    for i in 0..CABLES {
+        l[0] -= n[i][0] * a[i];
+        l[1] -= n[i][1] * a[i];
+    }
+    l
 }
 
 /// Linear limits `g_i · λ ≤ h_i` (at most 16).
@@ -646,7 +651,13 @@ pub fn inf_norm(
 /// only shrank), and upper limits are often inactive (never on the paper's robot), so the walk
 /// then has half the limit rows. When the relaxation is infeasible so is the box; when its
 /// optimum breaks an upper limit, the box problem is solved in full.
-pub fn inf_norm_box(pl: &Planar, a: &[f64; CABLES], settings: &Settings) -> PlanarOutcome {
+/// `limits` are the box's own (`pl.limits(true, 0.0)`), solved when the relaxation is not enough.
+pub fn inf_norm_box(
+    pl: &Planar,
+    a: &[f64; CABLES],
+    limits: &PlanarLimits,
+    settings: &Settings,
+) -> PlanarOutcome {
     let relaxed = inf_norm(a, &pl.basis, &pl.limits(false, 0.0), settings);
     match relaxed.status {
         Status::Solved => {
@@ -659,7 +670,7 @@ pub fn inf_norm_box(pl: &Planar, a: &[f64; CABLES], settings: &Settings) -> Plan
         Status::Infeasible => return relaxed,
         _ => {}
     }
-    inf_norm(a, &pl.basis, &pl.limits(true, 0.0), settings)
+    inf_norm(a, &pl.basis, limits, settings)
 }
 
 /// Largest magnitude among `values` and 1: the scale of absolute tolerances.
@@ -696,6 +707,35 @@ pub(crate) fn walk_to_limits(
     }
 }
 
+/// `min_λ max_j (g_j·λ + h_j)` within `limits` by the edge walk from `start`, after a first walk
+/// to the limits when `start` breaks one (the limits are then relaxed by that walk's rounding-level
+/// violation, so its point is a feasible start): `(λ, τ, steps)`, or `Err` as [`walk_to_limits`].
+fn minimize_within(
+    pieces: impl IntoIterator<Item = ([f64; 2], f64)>,
+    limits: &PlanarLimits,
+    mut start: [f64; 2],
+    feasibility: f64,
+    settings: &Settings,
+    rows: &mut [[f64; 3]],
+    rhs: &mut [f64],
+) -> Result<([f64; 2], f64, u32), bool> {
+    let (mut steps, mut relax) = (0, 0.0);
+    if (0..limits.len).any(|i| limits.violation(i, start) > 0.0) {
+        (start, relax, steps) = walk_to_limits(limits, start, settings)?;
+    }
+    let walls = (0..limits.len).map(|i| (limits.g[i], limits.h[i] + relax));
+    let (lambda, tau, more) = super::minimax::minimize_max_of_affine(
+        pieces,
+        walls,
+        start,
+        feasibility + relax,
+        rows,
+        rhs,
+    )
+    .map_err(|_| false)?;
+    Ok((lambda, tau, steps + more))
+}
+
 fn walk_inf_norm(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
@@ -706,34 +746,21 @@ fn walk_inf_norm(
     let (mut rows, mut rhs) = ([[0.0; 3]; M], [0.0; M]);
     let scale = scale_of(a.iter().chain(&limits.h[..limits.len]));
     let feasibility = settings.simplex_feasibility_tolerance * scale;
-    // The unconstrained 2-norm minimizer λ = −Nᵀa (N orthonormal), a start near the optimum.
-    let mut start = [0.0; 2];
-    for i in 0..CABLES {
-        start[0] -= n[i][0] * a[i];
-        start[1] -= n[i][1] * a[i];
-    }
-    let (mut steps, mut relax) = (0, 0.0);
-    if !limits.is_empty() && (0..limits.len).any(|i| limits.violation(i, start) > 0.0) {
-        match walk_to_limits(limits, start, settings) {
-            Ok((point, worst, first)) => {
-                (start, relax, steps) = (point, worst, first);
-            }
-            Err(true) => return Some(PlanarOutcome::failed(Status::Infeasible, 0)),
-            Err(false) => return None,
-        }
-    }
     let pieces = (0..CABLES).flat_map(|i| [(n[i], a[i]), ([-n[i][0], -n[i][1]], -a[i])]);
-    let walls = (0..limits.len).map(|i| (limits.g[i], limits.h[i] + relax));
-    let (lambda, _, more) = super::minimax::minimize_max_of_affine(
+    // From the 2-norm minimizer, a start near the optimum.
+    match minimize_within(
         pieces,
-        walls,
-        start,
-        feasibility + relax,
+        limits,
+        least_squares(a, n),
+        feasibility,
+        settings,
         &mut rows,
         &mut rhs,
-    )
-    .ok()?;
-    Some(PlanarOutcome::solved(lambda, steps + more))
+    ) {
+        Ok((lambda, _, steps)) => Some(PlanarOutcome::solved(lambda, steps)),
+        Err(true) => Some(PlanarOutcome::failed(Status::Infeasible, 0)),
+        Err(false) => None,
+    }
 }
 
 /// The optimally-safe LP for 8 cables, `max s s.t. f_min + s ≤ f_p + N λ ≤ f_max − α s`, as
@@ -745,7 +772,7 @@ pub fn max_margin(pl: &Planar, alpha: f64, settings: &Settings) -> Option<([f64;
     const M: usize = 2 * CABLES;
     let (mut rows, mut rhs) = ([[0.0; 3]; M], [0.0; M]);
     let a = pl.offset(Some(&pl.f_mid));
-    let mut start = pl.least_squares(&a);
+    let start = pl.least_squares(&a);
     let scale = scale_of(pl.particular.iter().chain(&pl.f_min).chain(&pl.f_max));
     let feasibility = settings.simplex_feasibility_tolerance * scale;
     // f_min,i − f_i = −N_i λ + (f_min,i − f_p,i) for every cable.
@@ -772,25 +799,21 @@ pub fn max_margin(pl: &Planar, alpha: f64, settings: &Settings) -> Option<([f64;
         )
         .ok()?
     } else {
+        // α = 0: the upper limits are hard, f_p + N λ ≤ f_max.
         let mut walls = PlanarLimits::default();
         for i in 0..CABLES {
             walls.push(pl.basis[i], pl.f_max[i] - pl.particular[i]);
         }
-        let (mut relax, mut first) = (0.0, 0);
-        if (0..CABLES).any(|i| walls.violation(i, start) > 0.0) {
-            (start, relax, first) = walk_to_limits(&walls, start, settings).ok()?;
-        }
-        let walls = (0..CABLES).map(|i| (walls.g[i], walls.h[i] + relax));
-        let (lambda, tau, more) = super::minimax::minimize_max_of_affine(
+        minimize_within(
             lower,
-            walls,
+            &walls,
             start,
-            feasibility + relax,
+            feasibility,
+            settings,
             &mut rows,
             &mut rhs,
         )
-        .ok()?;
-        (lambda, tau, first + more)
+        .ok()?
     };
     Some((lambda, -tau, steps))
 }
