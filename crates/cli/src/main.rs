@@ -9,6 +9,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
+mod cluster;
+
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
@@ -47,6 +49,46 @@ enum Command {
         /// Poses per batch, i.e. per row group of poses.parquet (results do not depend on it).
         #[arg(long, default_value_t = cablebench_runner::DEFAULT_BATCH_POSES as u32, value_parser = clap::value_parser!(u32).range(1..))]
         batch_poses: u32,
+        /// Run only shard K of N (K/N, 1 <= K <= N) of the experiment's poses, into
+        /// <out>/shards/K-of-N/; `auto` takes K and N from a Slurm job array
+        /// (SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT; the array must be 1-N).
+        /// `cablebench merge` combines the shards.
+        #[arg(long, value_name = "K/N|auto")]
+        shard: Option<String>,
+    },
+    /// Merge the shards of a sharded run (RESULTS/shards/K-of-N/) into RESULTS/summary.parquet
+    /// and manifest.json; poses.parquet stays in the shards' folders. Refuses missing or
+    /// incomplete shards, and shards of another experiment file or cablebench build.
+    Merge {
+        /// Results folder holding shards/ (e.g. results/NAME).
+        results: PathBuf,
+        /// The experiment file (default: the one the shards' manifests name).
+        #[arg(long)]
+        experiment: Option<PathBuf>,
+        /// Overwrite existing merged results.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Write Slurm scripts for a sharded run: a job array of N shards and a merge job that
+    /// depends on it, into RESULTS/slurm/; prints the two sbatch commands.
+    Slurm {
+        /// Experiment file.
+        file: PathBuf,
+        /// Number of shards (array tasks); `estimate --task-time` suggests one.
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        shards: u32,
+        /// Partition (default: the cluster's default partition).
+        #[arg(long)]
+        partition: Option<String>,
+        /// Wall time per task, HH:MM:SS.
+        #[arg(long, default_value = "01:00:00", value_name = "HH:MM:SS")]
+        time: String,
+        /// CPUs per task (the run's threads).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1024))]
+        cpus_per_task: u32,
+        /// Results folder (default: results/<experiment name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Write reports/<name>/ (README.md, report.html, SVG and PNG figures) from a results folder.
     Report {
@@ -186,6 +228,96 @@ fn report(results: &std::path::Path, out: Option<PathBuf>, summary_only: bool) -
         "report: {} files -> {}",
         written.files.len(),
         written.dir.display()
+    );
+    Ok(())
+}
+
+fn merge(results: &std::path::Path, experiment: Option<PathBuf>, force: bool) -> Result<()> {
+    let file = match experiment {
+        Some(file) => file,
+        None => {
+            // The experiment file the shards name (they all name the same one, or the merge
+            // refuses them for their SHA-256).
+            let shards = results.join(cablebench_results::SHARDS_FOLDER);
+            let manifest = std::fs::read_dir(&shards)
+                .with_context(|| {
+                    format!(
+                        "no shards: cannot read {}; run `cablebench run FILE --shard K/N` first",
+                        shards.display()
+                    )
+                })?
+                .flatten()
+                .map(|e| e.path().join("manifest.json"))
+                .find(|p| p.is_file())
+                .with_context(|| format!("no complete shard in {}", shards.display()))?;
+            let text = std::fs::read_to_string(&manifest)
+                .with_context(|| format!("cannot read {}", manifest.display()))?;
+            let m: cablebench_results::Manifest = serde_json::from_str(&text)
+                .with_context(|| format!("{}: not a manifest", manifest.display()))?;
+            PathBuf::from(m.experiment_file)
+        }
+    };
+    let plan = cablebench_experiment::load(&file)?;
+    let manifest = cablebench_runner::merge(&plan, results, force)?;
+    println!(
+        "{}: merged {} shards: {} poses, {} rows -> {}",
+        plan.name,
+        manifest.merged_shards.unwrap_or(0),
+        manifest.poses,
+        manifest.rows,
+        results.display()
+    );
+    Ok(())
+}
+
+fn slurm(
+    file: &std::path::Path,
+    shards: usize,
+    partition: Option<&str>,
+    time: &str,
+    cpus: usize,
+    out: Option<PathBuf>,
+) -> Result<()> {
+    parse_hms(time)
+        .map_err(|e| anyhow::anyhow!("{}", e.to_string().replace("--task-time", "--time")))?;
+    let plan = cablebench_experiment::load(file)?;
+    let results = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
+    if shards > plan.pose_count().max(1) {
+        anyhow::bail!(
+            "--shards {shards}: the experiment has {} poses; at most one shard per pose",
+            plan.pose_count()
+        );
+    }
+    let binary = std::env::current_exe().context("cannot locate the cablebench binary")?;
+    let workdir = std::env::current_dir().context("cannot read the current folder")?;
+    let job = cluster::SlurmJob {
+        file,
+        name: &plan.name,
+        results: &results,
+        shards,
+        partition,
+        time,
+        cpus,
+    };
+    let (run, merge) = cluster::scripts(&job, &binary, &workdir);
+    let dir = results.join("slurm");
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let (run_path, merge_path) = (dir.join("run.sbatch"), dir.join("merge.sbatch"));
+    cluster::write_script(&run_path, &run)?;
+    cluster::write_script(&merge_path, &merge)?;
+    println!(
+        "wrote {} ({shards} tasks of {time} on {cpus} CPU(s)) and {}; submit both with:",
+        run_path.display(),
+        merge_path.display()
+    );
+    println!("  jobid=$(sbatch --parsable {})", run_path.display());
+    println!(
+        "  sbatch --dependency=afterok:${{jobid}} {}",
+        merge_path.display()
+    );
+    println!(
+        "a failed task K reruns alone with `sbatch --array=K {}`, then submit the merge again",
+        run_path.display()
     );
     Ok(())
 }
@@ -385,6 +517,7 @@ fn reproduce_paper(threads: usize) -> Result<()> {
         progress: true,
         batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
         cancel: interrupt_flag(),
+        shard: None,
     };
     announce_cost(&plan, threads);
     let manifest = cablebench_runner::run(&plan, &options)?;
@@ -499,6 +632,7 @@ fn bench(
                 progress: false,
                 batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
                 cancel: cancel.clone(),
+                shard: None,
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             let total = start.elapsed().as_secs_f64();
@@ -619,9 +753,20 @@ fn dispatch(cli: Cli) -> Result<()> {
             threads,
             force,
             batch_poses,
+            shard,
         } => {
+            let shard = shard
+                .as_deref()
+                .map(|s| cluster::shard_from(s, |name| std::env::var(name).ok()))
+                .transpose()?;
             let plan = cablebench_experiment::load(&file)?;
-            let out_dir = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
+            let results = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
+            let out_dir = match shard {
+                Some(s) => results
+                    .join(cablebench_results::SHARDS_FOLDER)
+                    .join(s.folder_name()),
+                None => results,
+            };
             let options = cablebench_runner::RunOptions {
                 out_dir: out_dir.clone(),
                 threads,
@@ -629,8 +774,11 @@ fn dispatch(cli: Cli) -> Result<()> {
                 progress: true,
                 batch_poses: batch_poses as usize,
                 cancel: interrupt_flag(),
+                shard,
             };
-            announce_cost(&plan, threads);
+            if shard.is_none() {
+                announce_cost(&plan, threads);
+            }
             let manifest = cablebench_runner::run(&plan, &options)?;
             println!(
                 "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
@@ -650,6 +798,26 @@ fn dispatch(cli: Cli) -> Result<()> {
             out,
             summary_only,
         } => report(&results, out, summary_only),
+        Command::Merge {
+            results,
+            experiment,
+            force,
+        } => merge(&results, experiment, force),
+        Command::Slurm {
+            file,
+            shards,
+            partition,
+            time,
+            cpus_per_task,
+            out,
+        } => slurm(
+            &file,
+            shards as usize,
+            partition.as_deref(),
+            &time,
+            cpus_per_task as usize,
+            out,
+        ),
         Command::ReproducePaper { threads } => reproduce_paper(threads),
         Command::PerfReport {
             history,

@@ -10,6 +10,7 @@ mod error;
 mod grid;
 mod plan;
 mod schema;
+mod shard;
 pub mod trajectory;
 
 pub use error::ExperimentError;
@@ -19,3 +20,4 @@ pub use plan::{
     MAX_FILE_BYTES, MAX_POSES,
 };
 pub use schema::{json_schema, ExperimentFile, RobotFile};
+pub use shard::{Shard, ShardError};

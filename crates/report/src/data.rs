@@ -144,6 +144,28 @@ fn read_parquet(path: &Path, columns: Option<Vec<String>>) -> Result<DataFrame, 
         })
 }
 
+/// The selected columns of a result's `poses.parquet` files (one, or a merged run's shards),
+/// concatenated in pose order. `files` is never empty.
+fn read_poses(files: &[PathBuf], columns: Vec<String>) -> Result<DataFrame, ReportError> {
+    let mut all: Option<DataFrame> = None;
+    for file in files {
+        let df = read_parquet(file, Some(columns.clone()))?;
+        match &mut all {
+            None => all = Some(df),
+            Some(all) => {
+                all.vstack_mut(&df).map_err(|e| ReportError::Format {
+                    path: file.clone(),
+                    message: format!("its columns differ from the other shards': {e}"),
+                })?;
+            }
+        }
+    }
+    all.ok_or_else(|| ReportError::Format {
+        path: PathBuf::new(),
+        message: "no poses.parquet file".into(),
+    })
+}
+
 fn strs(df: &DataFrame, name: &str, path: &Path) -> Result<Vec<String>, ReportError> {
     let fmt = |m: String| ReportError::Format {
         path: path.to_path_buf(),
@@ -187,8 +209,11 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         .workspace_method()
         .map(|m| m.id.clone())
         .unwrap_or_default();
-    let poses_path = dir.join("poses.parquet");
-    if !summary_only && !slice_sets.is_empty() && !poses_path.exists() {
+    // One file, or a merged run's shards (in pose order).
+    let poses_files: Vec<PathBuf> = manifest.poses_files().iter().map(|f| dir.join(f)).collect();
+    let absent = poses_files.iter().find(|f| !f.exists()).cloned();
+    let poses_path = absent.clone().unwrap_or_else(|| dir.join("poses.parquet"));
+    if !summary_only && !slice_sets.is_empty() && absent.is_some() {
         return Err(ReportError::Read {
             path: poses_path,
             message: format!(
@@ -208,7 +233,7 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         .filter(|s| s.kind == "trajectory")
         .map(|s| s.name.as_str())
         .collect();
-    if !summary_only && !trajectory_sets.is_empty() && !poses_path.exists() {
+    if !summary_only && !trajectory_sets.is_empty() && absent.is_some() {
         return Err(ReportError::Read {
             path: poses_path,
             message: format!(
@@ -236,17 +261,17 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
                 }
             }
         }
-        load_slices(&poses_path, &slice_sets, &workspace, &outputs)?
+        load_slices(&poses_files, &slice_sets, &workspace, &outputs)?
     };
     let trajectories = if summary_only {
         Vec::new()
     } else {
-        load_trajectories(&poses_path, &manifest)?
+        load_trajectories(&poses_files, &manifest)?
     };
     let orientation_workspaces = if summary_only {
         Vec::new()
     } else {
-        load_orientation_workspaces(&poses_path, &manifest)?
+        load_orientation_workspaces(&poses_files, &manifest)?
     };
     Ok(Results {
         dir: dir.to_path_buf(),
@@ -266,7 +291,7 @@ type TraceRow = (u64, String, usize);
 /// Per robot × orientation-grid box × method, the positions admissible at every orientation and
 /// at some orientation, grouping the rows by their exact position.
 fn load_orientation_workspaces(
-    path: &Path,
+    files: &[PathBuf],
     manifest: &Manifest,
 ) -> Result<Vec<OrientationWorkspace>, ReportError> {
     let sets: Vec<(&str, usize)> = manifest
@@ -288,7 +313,8 @@ fn load_orientation_workspaces(
     ]
     .map(String::from)
     .to_vec();
-    let df = read_parquet(path, Some(cols))?;
+    let df = read_poses(files, cols)?;
+    let path = files[0].as_path();
     let p = path;
     let (robot, set, method) = (
         strs(&df, pcol::ROBOT, p)?,
@@ -351,7 +377,7 @@ fn load_orientation_workspaces(
 }
 
 fn load_trajectories(
-    path: &Path,
+    files: &[PathBuf],
     manifest: &Manifest,
 ) -> Result<Vec<TrajectoryTrace>, ReportError> {
     let sets: Vec<&str> = manifest
@@ -375,7 +401,8 @@ fn load_trajectories(
     .map(String::from)
     .to_vec();
     cols.extend((1..=width).map(pcol::tension));
-    let df = read_parquet(path, Some(cols))?;
+    let df = read_poses(files, cols)?;
+    let path = files[0].as_path();
     let p = path;
     let (robot, set, method) = (
         strs(&df, pcol::ROBOT, p)?,
@@ -496,6 +523,15 @@ fn read_summary(
         path: manifest_path.clone(),
         message: e.to_string(),
     })?;
+    if let Some(shard) = &manifest.shard {
+        return Err(ReportError::Format {
+            path: manifest_path,
+            message: format!(
+                "this folder is shard {} of {} of a sharded run, not a whole result: merge the shards with `cablebench merge` on the folder holding shards/ and report that folder",
+                shard.index, shard.count
+            ),
+        });
+    }
     verify_files(dir, &manifest, with_poses)?;
     // Names become report file names: refuse any that could leave the report folder.
     let names = std::iter::once(manifest.experiment.as_str())
@@ -617,6 +653,11 @@ fn read_summary(
     Ok((manifest, summary))
 }
 
+/// Whether a manifest's file record is a `poses.parquet` (the run's, or a shard's).
+fn is_poses_file(name: &str) -> bool {
+    name == "poses.parquet" || name.ends_with("/poses.parquet")
+}
+
 /// Refuses a folder whose files are not the ones its manifest vouches for (a run interrupted
 /// while overwriting, or files of two runs mixed). `poses.parquet` may be absent (it is not
 /// committed); present, it must match. Manifests written before files were recorded vouch for
@@ -625,11 +666,11 @@ fn verify_files(dir: &Path, manifest: &Manifest, with_poses: bool) -> Result<(),
     let checked = manifest
         .files
         .iter()
-        .filter(|r| with_poses || r.name != "poses.parquet");
+        .filter(|r| with_poses || !is_poses_file(&r.name));
     for record in checked {
         let path = dir.join(&record.name);
         let Ok(meta) = std::fs::metadata(&path) else {
-            if record.name == "poses.parquet" {
+            if is_poses_file(&record.name) {
                 continue;
             }
             return Err(ReportError::Format {
@@ -683,7 +724,7 @@ fn verify_files(dir: &Path, manifest: &Manifest, with_poses: bool) -> Result<(),
 type SliceRow = (f64, f64, String, bool, Vec<f64>);
 
 fn load_slices(
-    path: &Path,
+    files: &[PathBuf],
     sets: &[(String, f64)],
     workspace: &str,
     outputs: &[String],
@@ -699,7 +740,8 @@ fn load_slices(
     .map(String::from)
     .to_vec();
     cols.extend(outputs.iter().cloned());
-    let df = read_parquet(path, Some(cols))?;
+    let df = read_poses(files, cols)?;
+    let path = files[0].as_path();
     let fmt = |m: String| ReportError::Format {
         path: path.to_path_buf(),
         message: m,

@@ -140,6 +140,7 @@ published:
             progress: false,
             batch_poses: DEFAULT_BATCH_POSES,
             cancel: None,
+            shard: None,
         },
     )
     .unwrap();

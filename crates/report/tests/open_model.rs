@@ -107,6 +107,7 @@ fn a_family_defined_in_a_test_appears_in_every_table_and_chart() {
             progress: false,
             batch_poses: DEFAULT_BATCH_POSES,
             cancel: None,
+            shard: None,
         },
     )
     .unwrap();

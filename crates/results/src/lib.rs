@@ -496,6 +496,48 @@ pub struct Manifest {
     /// The result files of this run, with their sizes and SHA-256.
     #[serde(default)]
     pub files: Vec<FileRecord>,
+    /// In a shard's folder: which slice of the experiment's poses it holds. Such a folder is
+    /// not a complete result: `cablebench merge` combines the shards.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardRecord>,
+    /// In a merged result: the number of shards it was merged from; its `poses.parquet` stays
+    /// in the shards' folders ([`Manifest::poses_files`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub merged_shards: Option<usize>,
+}
+
+/// What slice of an experiment a shard's folder holds.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardRecord {
+    /// 1-based position K.
+    pub index: usize,
+    /// Number of shards N.
+    pub count: usize,
+    /// Poses of this shard (over all robots and pose sets).
+    pub poses: usize,
+}
+
+/// Folder of the shards of a sharded run, inside the experiment's results folder.
+pub const SHARDS_FOLDER: &str = "shards";
+
+/// File of a shard's mergeable summary state (exact sums, histograms, output values), beside
+/// its `summary.parquet`.
+pub const TALLIES_FILE: &str = "tallies.json";
+
+/// The folder name of shard `index` of `count`: `K-of-N`.
+pub fn shard_folder_name(index: usize, count: usize) -> String {
+    format!("{index}-of-{count}")
+}
+
+/// The inverse of [`shard_folder_name`]: `(K, N)` of a `K-of-N` folder name.
+pub fn parse_shard_folder_name(name: &str) -> Option<(usize, usize)> {
+    let (k, n) = name.split_once("-of-")?;
+    let digits = |t: &str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
+    if !(digits(k) && digits(n)) {
+        return None;
+    }
+    let (k, n) = (k.parse().ok()?, n.parse().ok()?);
+    (k >= 1 && k <= n).then_some((k, n))
 }
 
 /// One solver setting of a run.
@@ -512,6 +554,20 @@ pub struct SettingRecord {
 }
 
 impl Manifest {
+    /// The `poses.parquet` files of this result, relative to its folder, in pose order:
+    /// `poses.parquet`, or for a merged result each shard's.
+    pub fn poses_files(&self) -> Vec<String> {
+        match self.merged_shards {
+            Some(_) => self
+                .files
+                .iter()
+                .filter(|f| f.name.starts_with(SHARDS_FOLDER) && f.name.ends_with("/poses.parquet"))
+                .map(|f| f.name.clone())
+                .collect(),
+            None => vec!["poses.parquet".to_string()],
+        }
+    }
+
     /// The method with id `id`.
     pub fn method(&self, id: &str) -> Option<&MethodRecord> {
         self.methods.iter().find(|m| m.id == id)

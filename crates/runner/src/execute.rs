@@ -1,7 +1,7 @@
 //! The parallel solve loop, writing every result straight into column buffers.
 
 use crate::progress::Progress;
-use cablebench_experiment::{Plan, PoseSet};
+use cablebench_experiment::{Plan, PoseSet, Shard};
 use cablebench_model::{
     dynamic_required_wrench, required_wrench, wrench_matrix, Motion, Pose, Robot,
 };
@@ -403,24 +403,43 @@ pub fn execute_batches<'p, E>(
     pool: &rayon::ThreadPool,
     show_progress: bool,
     batch_poses: usize,
+    sink: impl FnMut(Batch<'p>) -> Result<(), E>,
+) -> Result<(), E> {
+    execute_shard(plan, None, pool, show_progress, batch_poses, sink)
+}
+
+/// [`execute_batches`] on the poses of one shard of `plan` only ([`Plan::shard_ranges`];
+/// `None`: every pose). Batches start at the shard's first pose of each pose set.
+pub fn execute_shard<'p, E>(
+    plan: &'p Plan,
+    shard: Option<Shard>,
+    pool: &rayon::ThreadPool,
+    show_progress: bool,
+    batch_poses: usize,
     mut sink: impl FnMut(Batch<'p>) -> Result<(), E>,
 ) -> Result<(), E> {
-    let progress = Progress::start(plan.pose_count(), show_progress);
+    let ranges = plan.shard_ranges(shard);
+    let progress = Progress::start(ranges.iter().map(|r| r.len()).sum(), show_progress);
     let count = plan.methods.len() + 1;
     let layout = &OutputLayout::of(plan);
     let width = layout.len();
+    let mut ranges = ranges.into_iter();
     for r in &plan.robots {
         let cables = r.robot.cable_count();
         let supported = &supported_methods(plan, cables);
         for set in &plan.pose_sets {
+            let range = ranges.next().unwrap_or(0..0);
             let motions = set_motions(set);
             // Warm starts chain sample to sample: such a set is solved in order, one pose after
             // another, carrying each method's previous warm answer across batches.
             let sequential = set.trajectory.as_ref().is_some_and(|t| t.warm_start)
                 && plan.methods.iter().any(|m| m.warm_starts());
             let mut warm: Vec<Option<DVector<f64>>> = vec![None; plan.methods.len()];
-            for (b, poses) in set.poses.chunks(batch_poses.max(1)).enumerate() {
-                let first = b * batch_poses.max(1);
+            for (b, poses) in set.poses[range.clone()]
+                .chunks(batch_poses.max(1))
+                .enumerate()
+            {
+                let first = range.start + b * batch_poses.max(1);
                 if sequential {
                     let rows = pool.install(|| {
                         let mut rows = Rows::with_capacity(poses.len() * count, cables, width);

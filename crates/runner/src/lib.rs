@@ -5,8 +5,10 @@
 mod bench;
 mod encode;
 mod estimate;
+mod exact_sum;
 mod execute;
 mod manifest;
+mod merge;
 mod progress;
 mod summary;
 mod write;
@@ -16,10 +18,12 @@ pub use cablebench_results::Manifest;
 pub use encode::poses_schema;
 pub use estimate::{estimate, estimate_with_size, Estimate, MethodCost, SAMPLE_POSES};
 pub use execute::{
-    execute_batches, method_ids, Batch, OutputLayout, RowStatus, Rows, STATIC_WORKSPACE,
+    execute_batches, execute_shard, method_ids, Batch, OutputLayout, RowStatus, Rows,
+    STATIC_WORKSPACE,
 };
+pub use merge::merge;
 pub use progress::{grouped, PLAIN_INTERVAL};
-pub use summary::{LogHistogram, WORKSPACE_FAMILY};
+pub use summary::{LogHistogram, SummaryState, WORKSPACE_FAMILY};
 pub use write::{lock_folder, run, thread_pool, RunOptions, DEFAULT_BATCH_POSES, MAX_THREADS};
 
 use std::path::PathBuf;
@@ -54,6 +58,14 @@ pub enum RunnerError {
     /// The run was interrupted (a signal); its temporary files are removed.
     #[error("interrupted: {0} holds no results of this run")]
     Interrupted(PathBuf),
+    /// The shards of a run cannot be merged (missing, incomplete or mismatched).
+    #[error("cannot merge the shards in {dir}: {message}")]
+    Merge {
+        /// The results folder.
+        dir: PathBuf,
+        /// What is wrong, naming the shards.
+        message: String,
+    },
     /// The thread pool could not be built.
     #[error("cannot start {0} worker threads (at most 1024, and as many as the system allows)")]
     Threads(usize),

@@ -3,11 +3,13 @@
 //! nullable column per parameter name of the plan's families. Column names come from
 //! `cablebench_results::summary`.
 
+use crate::exact_sum::ExactSum;
 use crate::execute::{Batch, RowStatus};
 use cablebench_experiment::Plan;
 use cablebench_results::summary as col;
 use cablebench_tda::{ParamKind, ParamValue};
 use polars::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Family name of the static-workspace rows.
 pub const WORKSPACE_FAMILY: &str = "static-workspace";
@@ -18,10 +20,45 @@ const SUB_BUCKETS: u64 = 64;
 
 /// A histogram of non-negative integers with exact buckets below 64 and 64 buckets per power
 /// of two above: quantiles within 0.79 % relative error in at most 3,776 counters.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(from = "SparseCounts", into = "SparseCounts")]
 pub struct LogHistogram {
     counts: Vec<u64>,
     total: u64,
+}
+
+/// A [`LogHistogram`] as stored in a shard's tallies: `(bucket, count)` of its non-empty
+/// buckets.
+#[derive(Serialize, Deserialize)]
+struct SparseCounts(Vec<(usize, u64)>);
+
+impl From<LogHistogram> for SparseCounts {
+    fn from(h: LogHistogram) -> Self {
+        SparseCounts(
+            h.counts
+                .iter()
+                .enumerate()
+                .filter(|(_, &c)| c > 0)
+                .map(|(b, &c)| (b, c))
+                .collect(),
+        )
+    }
+}
+
+impl From<SparseCounts> for LogHistogram {
+    fn from(sparse: SparseCounts) -> Self {
+        let mut h = LogHistogram::default();
+        for (b, c) in sparse.0 {
+            // Bucket indices come from a file: bounded by the largest bucket of a u64.
+            let b = b.min(LogHistogram::bucket(u64::MAX));
+            if b >= h.counts.len() {
+                h.counts.resize(b + 1, 0);
+            }
+            h.counts[b] += c;
+            h.total += c;
+        }
+        h
+    }
 }
 
 impl LogHistogram {
@@ -54,6 +91,17 @@ impl LogHistogram {
         self.total += 1;
     }
 
+    /// Adds every count of `other`: the histogram of the union of both value sets.
+    pub fn merge(&mut self, other: &LogHistogram) {
+        if other.counts.len() > self.counts.len() {
+            self.counts.resize(other.counts.len(), 0);
+        }
+        for (mine, theirs) in self.counts.iter_mut().zip(&other.counts) {
+            *mine += theirs;
+        }
+        self.total += other.total;
+    }
+
     /// The value of rank `⌊q · (count − 1)⌋` (0-based, ascending), to within the bucket
     /// precision; NaN when empty.
     pub fn quantile(&self, q: f64) -> f64 {
@@ -72,12 +120,18 @@ impl LogHistogram {
     }
 }
 
-/// Per robot × pose set × method.
-#[derive(Debug, Clone, Default)]
+/// Per robot × pose set × method. Every field merges exactly (counts add, histograms add,
+/// the μ sum is exact, output values concatenate), so the tallies of shards give the summary
+/// of the whole run to the bit.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 struct Tally {
     poses: u64,
     admissible: u64,
-    mu_sum: f64,
+    /// The exact sum of μ over the admissible rows where it is finite.
+    mu_sum: ExactSum,
+    /// Admissible rows without a finite μ (rows without tensions): the mean μ is then
+    /// undefined.
+    mu_undefined: u64,
     times: LogHistogram,
     max_ns: u64,
     /// Iterations: exact below 64, within the histogram's precision above.
@@ -91,13 +145,84 @@ struct Tally {
     /// Warm solves: their times, the longest, and the largest gap to the cold answer.
     warm_times: LogHistogram,
     warm_max_ns: u64,
+    #[serde(with = "any_float")]
     warm_gap_max: f64,
 }
 
+impl Tally {
+    /// Folds `other`, the same robot × pose set × method over later poses, in.
+    fn merge(&mut self, other: &Tally) -> Result<(), String> {
+        if self.outputs.len() != other.outputs.len() {
+            return Err("tallies with different output columns".into());
+        }
+        // Steps between samples follow the samples in order: a trajectory is never split.
+        if self.continuity.is_some() || other.continuity.is_some() {
+            return Err("a trajectory's samples in two shards".into());
+        }
+        self.poses += other.poses;
+        self.admissible += other.admissible;
+        self.mu_sum.merge(&other.mu_sum);
+        self.mu_undefined += other.mu_undefined;
+        self.times.merge(&other.times);
+        self.max_ns = self.max_ns.max(other.max_ns);
+        self.iterations.merge(&other.iterations);
+        self.max_iterations = self.max_iterations.max(other.max_iterations);
+        for (mine, theirs) in self.statuses.iter_mut().zip(&other.statuses) {
+            *mine += theirs;
+        }
+        for (mine, theirs) in self.outputs.iter_mut().zip(&other.outputs) {
+            mine.extend_from_slice(theirs);
+        }
+        self.warm_times.merge(&other.warm_times);
+        self.warm_max_ns = self.warm_max_ns.max(other.warm_max_ns);
+        self.warm_gap_max = self.warm_gap_max.max(other.warm_gap_max);
+        Ok(())
+    }
+}
+
+/// Serde for a float that may be infinite or NaN (JSON has no such numbers): finite values as
+/// numbers, the others as the strings `inf`, `-inf`, `nan`.
+mod any_float {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    enum Stored {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        match *v {
+            v if v.is_finite() => Stored::Number(v),
+            v if v.is_nan() => Stored::Text("nan".into()),
+            v if v > 0.0 => Stored::Text("inf".into()),
+            _ => Stored::Text("-inf".into()),
+        }
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match Stored::deserialize(d)? {
+            Stored::Number(v) => Ok(v),
+            Stored::Text(t) => match t.as_str() {
+                "nan" => Ok(f64::NAN),
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                other => Err(serde::de::Error::custom(format!(
+                    "`{other}` is not a number"
+                ))),
+            },
+        }
+    }
+}
+
 /// Steps between consecutive samples of a trajectory, accumulated in sample order.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 struct Continuity {
-    /// The previous sample's tensions, if it had them.
+    /// The previous sample's tensions, if it had them (not stored: a trajectory is never split
+    /// between shards, so a stored tally never continues).
+    #[serde(skip)]
     last: Option<Vec<f64>>,
     /// Every step `‖f_k − f_{k−1}‖_∞` (a trajectory's samples are few: kept for the median).
     steps: Vec<f64>,
@@ -150,6 +275,28 @@ impl Continuity {
             jumps as f64,
         ])
     }
+}
+
+/// What a shard stores of its summary so that shards merge exactly: per robot × pose set (in
+/// plan order) the tally of every method (static-workspace first).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SummaryState {
+    /// Method ids, static-workspace first.
+    methods: Vec<String>,
+    /// The per-pose output columns.
+    outputs: Vec<String>,
+    /// The blocks.
+    blocks: Vec<BlockState>,
+}
+
+/// One robot × pose set of a [`SummaryState`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BlockState {
+    robot: String,
+    pose_set: String,
+    tallies: Vec<Tally>,
 }
 
 /// A summary column holding one parameter of the plan's families.
@@ -232,8 +379,13 @@ impl SummaryBuilder {
     /// Folds one solved batch in.
     pub fn add(&mut self, batch: &Batch<'_>) {
         let count = self.ids.len();
-        // Batches of a robot × pose set arrive in order; the first starts at pose 0.
-        if batch.first_pose == 0 || self.blocks.is_empty() {
+        // Batches of a robot × pose set arrive in order, one block after another (a shard's
+        // first batch of a block need not start at pose 0).
+        let new_block = self
+            .blocks
+            .last()
+            .is_none_or(|(robot, set, _)| robot != batch.robot || set != batch.pose_set);
+        if new_block {
             let rate = self
                 .trajectories
                 .iter()
@@ -264,7 +416,12 @@ impl SummaryBuilder {
             t.poses += 1;
             if admissible {
                 t.admissible += 1;
-                t.mu_sum += rows.mu[r];
+                let mu = rows.mu[r];
+                if mu.is_finite() {
+                    t.mu_sum.add(mu);
+                } else {
+                    t.mu_undefined += 1;
+                }
             }
             let time = rows.time_ns[r];
             t.times.add(time);
@@ -291,6 +448,62 @@ impl SummaryBuilder {
                 }
             }
         }
+    }
+
+    /// The mergeable state of what was folded in: a shard's `tallies.json`.
+    pub fn state(&self) -> SummaryState {
+        SummaryState {
+            methods: self.ids.clone(),
+            outputs: self.outputs.clone(),
+            blocks: self
+                .blocks
+                .iter()
+                .map(|(robot, pose_set, tallies)| BlockState {
+                    robot: robot.clone(),
+                    pose_set: pose_set.clone(),
+                    tallies: tallies.clone(),
+                })
+                .collect(),
+        }
+    }
+
+    /// Folds the state of a later shard in: a block continuing the last one merges with it,
+    /// others follow. The state must come from the same plan (methods and outputs).
+    pub fn merge(&mut self, state: SummaryState) -> Result<(), String> {
+        if state.methods != self.ids || state.outputs != self.outputs {
+            return Err("its methods or outputs are not this experiment's".into());
+        }
+        for block in state.blocks {
+            if block.tallies.len() != self.ids.len() {
+                return Err(format!(
+                    "{} × {}: {} tallies for {} methods",
+                    block.robot,
+                    block.pose_set,
+                    block.tallies.len(),
+                    self.ids.len()
+                ));
+            }
+            match self.blocks.last_mut() {
+                Some((robot, set, tallies)) if *robot == block.robot && *set == block.pose_set => {
+                    for (mine, theirs) in tallies.iter_mut().zip(&block.tallies) {
+                        mine.merge(theirs)
+                            .map_err(|e| format!("{} × {}: {e}", block.robot, block.pose_set))?;
+                    }
+                }
+                _ => self
+                    .blocks
+                    .push((block.robot, block.pose_set, block.tallies)),
+            }
+        }
+        Ok(())
+    }
+
+    /// Poses folded in per robot × pose set, in order.
+    pub fn block_poses(&self) -> Vec<(String, String, u64)> {
+        self.blocks
+            .iter()
+            .map(|(r, s, t)| (r.clone(), s.clone(), t.first().map_or(0, |t| t.poses)))
+            .collect()
     }
 
     /// The summary table.
@@ -350,8 +563,8 @@ impl SummaryBuilder {
                     .map(|r| {
                         // Null, never NaN, where there is no μ: the workspace test, no
                         // admissible pose, or a workspace analysis (rows without tensions).
-                        (!is_workspace(r.0) && r.3.admissible > 0)
-                            .then(|| r.3.mu_sum / r.3.admissible as f64)
+                        (!is_workspace(r.0) && r.3.admissible > 0 && r.3.mu_undefined == 0)
+                            .then(|| r.3.mu_sum.value() / r.3.admissible as f64)
                             .filter(|mu| mu.is_finite())
                     })
                     .collect::<Vec<_>>(),
@@ -479,7 +692,68 @@ impl SummaryBuilder {
 
 #[cfg(test)]
 mod tests {
-    use super::LogHistogram;
+    use super::{LogHistogram, SummaryBuilder, SummaryState};
+
+    /// One run's batches folded by one builder, and the same batches folded by three builders
+    /// (split inside pose sets, never inside a trajectory) whose states go through JSON and are
+    /// merged: the same summary table, timing quantiles, maxima and output medians included,
+    /// to the bit.
+    #[test]
+    fn merged_states_give_the_summary_of_one_builder_exactly() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/fixtures/good/sharded.yaml"
+        );
+        let plan = cablebench_experiment::load(std::path::Path::new(path)).unwrap();
+        let pool = crate::thread_pool(2).unwrap();
+        let mut batches = Vec::new();
+        let done: Result<(), ()> = crate::execute_batches(&plan, &pool, false, 9, |b| {
+            batches.push(b);
+            Ok(())
+        });
+        done.unwrap();
+        let mut one = SummaryBuilder::new(&plan);
+        batches.iter().for_each(|b| one.add(b));
+        let trajectory = |b: &crate::Batch<'_>| {
+            plan.pose_sets
+                .iter()
+                .any(|s| s.name == b.pose_set && s.trajectory.is_some())
+        };
+        // Cut points inside non-trajectory pose sets (a batch continuing its block).
+        let cuts: Vec<usize> = (1..batches.len())
+            .filter(|&i| {
+                let (a, b) = (&batches[i - 1], &batches[i]);
+                a.pose_set == b.pose_set && a.robot == b.robot && !trajectory(b)
+            })
+            .collect();
+        assert!(cuts.len() >= 4, "the fixture has too few batches to cut");
+        let (c1, c2) = (cuts[1], cuts[cuts.len() - 2]);
+        let mut merged = SummaryBuilder::new(&plan);
+        for part in [&batches[..c1], &batches[c1..c2], &batches[c2..]] {
+            let mut shard = SummaryBuilder::new(&plan);
+            part.iter().for_each(|b| shard.add(b));
+            let json = serde_json::to_string(&shard.state()).unwrap();
+            let state: SummaryState = serde_json::from_str(&json).unwrap();
+            // What is stored reads back to the bit (the last sample's tensions of a
+            // trajectory are not stored: a stored tally never continues).
+            assert_eq!(
+                serde_json::to_string(&state).unwrap(),
+                json,
+                "JSON round trip"
+            );
+            merged.merge(state).unwrap();
+        }
+        let (one, merged) = (one.finish().unwrap(), merged.finish().unwrap());
+        assert_eq!(one.shape(), merged.shape());
+        assert!(one.equals_missing(&merged), "{one}\n{merged}");
+        // Merging a trajectory's tallies from two parts is refused, not silently wrong.
+        let first_trajectory = batches.iter().position(trajectory).unwrap();
+        let mut a = SummaryBuilder::new(&plan);
+        a.add(&batches[first_trajectory]);
+        let mut b = SummaryBuilder::new(&plan);
+        b.add(&batches[first_trajectory]);
+        assert!(a.merge(b.state()).unwrap_err().contains("trajectory"));
+    }
 
     #[test]
     fn no_registered_parameter_takes_a_fixed_summary_column_name() {

@@ -1,12 +1,12 @@
 //! Streaming solved batches into Parquet and writing all three files atomically.
 
 use crate::encode::PosesWriter;
-use crate::execute::{execute_batches, method_ids, Batch, OutputLayout};
+use crate::execute::{execute_shard, method_ids, Batch, OutputLayout};
 use crate::manifest::{self, HashingWriter};
 use crate::summary::SummaryBuilder;
 use crate::RunnerError;
-use cablebench_experiment::Plan;
-use cablebench_results::{FileRecord, LockError, Manifest};
+use cablebench_experiment::{Plan, Shard};
+use cablebench_results::{FileRecord, LockError, Manifest, ShardRecord, TALLIES_FILE};
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -30,13 +30,23 @@ pub struct RunOptions {
     /// Set (by a signal handler) to stop the run after the batch in progress: the run then
     /// removes its temporary file and fails with [`RunnerError::Interrupted`].
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Run one shard of the plan only ([`Plan::shard_ranges`]); the folder then also holds
+    /// the shard's mergeable summary state (`tallies.json`) and its manifest says which shard
+    /// it is. `None` runs every pose.
+    pub shard: Option<Shard>,
 }
 
 /// Poses solved and written per batch (one Parquet row group): bounds memory to a few tens of
 /// MB whatever the grid, while keeping row groups large enough to read fast.
 pub const DEFAULT_BATCH_POSES: usize = 4096;
 
-const FILES: [&str; 3] = ["poses.parquet", "summary.parquet", "manifest.json"];
+/// The files a run writes (a shard also writes [`TALLIES_FILE`]).
+pub(crate) const FILES: [&str; 4] = [
+    "poses.parquet",
+    "summary.parquet",
+    TALLIES_FILE,
+    "manifest.json",
+];
 
 /// A rayon pool with `threads` workers (0: one per core).
 pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RunnerError> {
@@ -64,7 +74,7 @@ pub fn lock_folder(dir: &Path) -> Result<std::fs::File, RunnerError> {
 /// Refuses existing results without `force`, checks the folder (created by [`lock_folder`]) is
 /// writable and removes an old manifest (so an interrupted overwrite never looks complete).
 /// Call with the folder's lock held.
-fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
+pub(crate) fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError> {
     remove_stale_temporaries(out);
     if !force {
         if let Some(existing) = FILES.iter().map(|f| out.join(f)).find(|p| p.exists()) {
@@ -146,8 +156,13 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
                 });
                 // This thread is no pool worker: while it waits for the writer to take a batch,
                 // every worker can encode.
-                let solved =
-                    execute_batches(plan, pool, options.progress, options.batch_poses, |batch| {
+                let solved = execute_shard(
+                    plan,
+                    options.shard,
+                    pool,
+                    options.progress,
+                    options.batch_poses,
+                    |batch| {
                         if cancelled() {
                             return Err(());
                         }
@@ -155,7 +170,8 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
                         rows += batch.rows.len();
                         // A closed channel means the writer failed; its error is reported below.
                         send.send(batch).map_err(|_| ())
-                    });
+                    },
+                );
                 drop(send);
                 solve_seconds = t0.elapsed().as_secs_f64();
                 let writer = encoder
@@ -174,12 +190,19 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         return Err(RunnerError::Interrupted(out.to_path_buf()));
     }
     streamed?;
+    if options.shard.is_some() {
+        let json = serde_json::to_vec(&summary.state()).map_err(|e| RunnerError::Parquet {
+            path: out.join(TALLIES_FILE),
+            message: e.to_string(),
+        })?;
+        files.push(write_bytes(&out.join(TALLIES_FILE), &json)?);
+    }
     let summary_df = summary
         .finish()
         .map_err(|e| parquet_err(out, "summary.parquet", e))?;
     files.push(write_parquet(&summary_df, &out.join("summary.parquet"))?);
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
-    let manifest = describe_run(
+    let mut manifest = describe_run(
         plan,
         threads,
         started,
@@ -187,6 +210,14 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         rows,
         files,
     );
+    if let Some(shard) = options.shard {
+        manifest.poses = plan.shard_pose_count(Some(shard));
+        manifest.shard = Some(ShardRecord {
+            index: shard.index,
+            count: shard.count,
+            poses: manifest.poses,
+        });
+    }
     let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     write_atomic(&out.join("manifest.json"), |path| {
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
@@ -194,8 +225,8 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     Ok(manifest)
 }
 
-/// The manifest of a finished run of `plan`.
-fn describe_run(
+/// The manifest of a finished run of `plan` (every pose; a shard's sets its own count).
+pub(crate) fn describe_run(
     plan: &Plan,
     threads: usize,
     started: String,
@@ -231,6 +262,8 @@ fn describe_run(
         published: manifest::published_record(plan),
         discussion: plan.discussion.clone(),
         files,
+        shard: None,
+        merged_shards: None,
     }
 }
 
@@ -258,8 +291,24 @@ fn remove_stale_temporaries(out: &Path) {
     }
 }
 
+/// Writes `bytes` to `path` atomically, returning its record.
+pub(crate) fn write_bytes(path: &Path, bytes: &[u8]) -> Result<FileRecord, RunnerError> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
+    write_atomic(path, |tmp| {
+        std::fs::write(tmp, bytes).map_err(|e| e.to_string())
+    })?;
+    Ok(FileRecord {
+        name,
+        bytes: bytes.len() as u64,
+        sha256: manifest::sha256_hex(bytes),
+    })
+}
+
 /// Writes through a temporary sibling and renames, so a failure leaves no complete-looking file.
-fn write_atomic(
+pub(crate) fn write_atomic(
     path: &Path,
     write: impl FnOnce(&Path) -> Result<(), String>,
 ) -> Result<(), RunnerError> {
@@ -281,7 +330,7 @@ fn write_atomic(
     })
 }
 
-fn write_parquet(df: &DataFrame, path: &Path) -> Result<FileRecord, RunnerError> {
+pub(crate) fn write_parquet(df: &DataFrame, path: &Path) -> Result<FileRecord, RunnerError> {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().to_string())

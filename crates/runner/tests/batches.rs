@@ -31,6 +31,7 @@ fn batch_size_and_thread_count_do_not_change_the_results() {
                 progress: false,
                 batch_poses,
                 cancel: None,
+                shard: None,
             };
             let (done, finished) = std::sync::mpsc::channel();
             std::thread::spawn(move || {
@@ -76,6 +77,7 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
         progress: false,
         batch_poses: 10,
         cancel: None,
+        shard: None,
     };
     run(&plan, &options).unwrap();
     let df = read(&tmp.path().join("poses.parquet"));

@@ -200,6 +200,7 @@ fn random_documents_never_panic_and_accepted_ones_run() {
                     progress: false,
                     batch_poses: 2,
                     cancel: None,
+                    shard: None,
                 };
                 cablebench_runner::run(&plan, &options).map_err(|e| {
                     TestCaseError::fail(format!("an accepted document failed to run: {e}"))

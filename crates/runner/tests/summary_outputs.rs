@@ -28,6 +28,7 @@ fn output_statistics_equal_those_of_the_per_pose_file() {
             progress: false,
             batch_poses: 7,
             cancel: None,
+            shard: None,
         },
     )
     .unwrap();

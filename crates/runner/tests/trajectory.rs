@@ -34,6 +34,7 @@ fn run_experiment(dir: &Path, pose_sets: &str, methods: &str) -> PathBuf {
             progress: false,
             batch_poses: 37,
             cancel: None,
+            shard: None,
         },
     )
     .unwrap();

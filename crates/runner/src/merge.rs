@@ -1,0 +1,249 @@
+//! Merging the shards of a sharded run (`results/<name>/shards/K-of-N/`) into the ordinary
+//! `summary.parquet` and `manifest.json` of `results/<name>/`.
+//!
+//! The merged summary is computed from the shards' mergeable state (`tallies.json`: counts,
+//! exact μ sums, timing histograms, output values), never from their finished summaries, so
+//! it equals the summary of the same experiment run on one machine (timings aside, which are
+//! measured). `poses.parquet` stays in the shards' folders; the merged manifest vouches for
+//! each of them by size and SHA-256, in pose order.
+
+use crate::manifest::{self, sha256_hex};
+use crate::summary::{SummaryBuilder, SummaryState};
+use crate::write::{describe_run, lock_folder, prepare_output, write_atomic, write_parquet};
+use crate::RunnerError;
+use cablebench_experiment::{Plan, Shard};
+use cablebench_results::{
+    parse_shard_folder_name, FileRecord, Manifest, SHARDS_FOLDER, TALLIES_FILE,
+};
+use std::path::{Path, PathBuf};
+
+/// The shards found in `dir/shards/`: `(K, N, folder)` of every `K-of-N` folder, sorted.
+fn shard_folders(dir: &Path) -> Result<Vec<(usize, usize, PathBuf)>, RunnerError> {
+    let shards = dir.join(SHARDS_FOLDER);
+    let entries = std::fs::read_dir(&shards).map_err(|cause| RunnerError::Merge {
+        dir: dir.to_path_buf(),
+        message: format!(
+            "no shards: cannot read {} ({cause}); run `cablebench run FILE --shard K/N` first",
+            shards.display()
+        ),
+    })?;
+    let mut found = Vec::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        if let Some((k, n)) = parse_shard_folder_name(&name) {
+            found.push((k, n, entry.path()));
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
+/// Reads `path`, returning its bytes and its record as `name`.
+fn read_with_record(path: &Path, name: &str) -> Result<(Vec<u8>, FileRecord), String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let record = FileRecord {
+        name: name.to_string(),
+        bytes: bytes.len() as u64,
+        sha256: sha256_hex(&bytes),
+    };
+    Ok((bytes, record))
+}
+
+/// Merges the shards of `plan` in `dir` (`dir/shards/K-of-N/`) into `dir/summary.parquet`
+/// and `dir/manifest.json`. Refuses, naming them, missing or incomplete shards, shards of
+/// another shard count, of another experiment file or of another cablebench build; refuses
+/// existing results in `dir` without `force`.
+pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerError> {
+    let fail = |message: String| RunnerError::Merge {
+        dir: dir.to_path_buf(),
+        message,
+    };
+    let found = shard_folders(dir)?;
+    let Some(&(_, count, _)) = found.first() else {
+        return Err(fail(format!(
+            "no shards in {}: run `cablebench run FILE --shard K/N` first",
+            dir.join(SHARDS_FOLDER).display()
+        )));
+    };
+    let counts: std::collections::BTreeSet<usize> = found.iter().map(|f| f.1).collect();
+    if counts.len() > 1 {
+        return Err(fail(format!(
+            "shards of {} different shard counts ({}): remove the folders of the runs you do not want to merge",
+            counts.len(),
+            counts.iter().map(|n| format!("N = {n}")).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    let missing: Vec<String> = (1..=count)
+        .filter(|k| {
+            !found
+                .iter()
+                .any(|(i, _, folder)| i == k && folder.join("manifest.json").is_file())
+        })
+        .map(|k| cablebench_results::shard_folder_name(k, count))
+        .collect();
+    if !missing.is_empty() {
+        return Err(fail(format!(
+            "{} of {count} shards missing or incomplete (no manifest.json: not run, still running, or killed): {}; rerun them with `cablebench run FILE --shard K/{count} --force`",
+            missing.len(),
+            missing.join(", ")
+        )));
+    }
+    let experiment_sha = sha256_hex(plan.source_text.as_bytes());
+    let build = (
+        manifest::build_commit(),
+        env!("CARGO_PKG_VERSION").to_string(),
+    );
+    let describe_build = |b: &(Option<String>, String)| {
+        format!(
+            "cablebench {} built from {}",
+            b.1,
+            b.0.as_deref().unwrap_or("an unknown commit")
+        )
+    };
+    let _lock = lock_folder(dir)?;
+    let mut summary = SummaryBuilder::new(plan);
+    let mut shard_manifests = Vec::with_capacity(count);
+    let mut poses_files = Vec::with_capacity(count);
+    let mut rows = 0usize;
+    for (k, _, folder) in &found {
+        let shard = Shard::new(*k, count).map_err(|e| fail(e.to_string()))?;
+        let name = shard.folder_name();
+        let manifest_path = folder.join("manifest.json");
+        let text = std::fs::read_to_string(&manifest_path)
+            .map_err(|e| fail(format!("cannot read {}: {e}", manifest_path.display())))?;
+        let m: Manifest = serde_json::from_str(&text)
+            .map_err(|e| fail(format!("{}: not a manifest: {e}", manifest_path.display())))?;
+        let record = m.shard.as_ref().ok_or_else(|| {
+            fail(format!(
+                "{}: not a shard's manifest (no shard record)",
+                manifest_path.display()
+            ))
+        })?;
+        if (record.index, record.count) != (shard.index, shard.count) {
+            return Err(fail(format!(
+                "{}: the folder is shard {name} but its manifest says {}/{}",
+                manifest_path.display(),
+                record.index,
+                record.count
+            )));
+        }
+        if m.experiment_sha256 != experiment_sha {
+            return Err(fail(format!(
+                "shard {name} ran another experiment file (SHA-256 {}, {} has {}): rerun it from this file",
+                m.experiment_sha256,
+                plan.source_path.display(),
+                experiment_sha
+            )));
+        }
+        let theirs = (m.build_commit.clone(), m.cablebench_version.clone());
+        if theirs != build {
+            return Err(fail(format!(
+                "shard {name} was run by {}, this merge is {}: run every shard and the merge with one build",
+                describe_build(&theirs),
+                describe_build(&build)
+            )));
+        }
+        let expected = plan.shard_pose_count(Some(shard));
+        if record.poses != expected || m.poses != expected {
+            return Err(fail(format!(
+                "shard {name} holds {} poses, shard {shard} of this experiment has {expected}",
+                record.poses
+            )));
+        }
+        let vouched = |file: &str| m.files.iter().find(|f| f.name == file);
+        let tallies_path = folder.join(TALLIES_FILE);
+        let (bytes, tallies) = read_with_record(&tallies_path, TALLIES_FILE).map_err(&fail)?;
+        if vouched(TALLIES_FILE) != Some(&tallies) {
+            return Err(fail(format!(
+                "{} does not match its manifest: the shard folder holds files of different runs; rerun shard {name} with --force",
+                tallies_path.display()
+            )));
+        }
+        let state: SummaryState = serde_json::from_slice(&bytes)
+            .map_err(|e| fail(format!("{}: {e}", tallies_path.display())))?;
+        summary
+            .merge(state)
+            .map_err(|e| fail(format!("shard {name}: {e}")))?;
+        if let Some(poses) = vouched("poses.parquet") {
+            let path = folder.join("poses.parquet");
+            let size = std::fs::metadata(&path).map(|m| m.len()).ok();
+            if size != Some(poses.bytes) {
+                return Err(fail(format!(
+                    "{} is missing or not the file its manifest vouches for ({} bytes expected): rerun shard {name} with --force",
+                    path.display(),
+                    poses.bytes
+                )));
+            }
+            poses_files.push(FileRecord {
+                name: format!("{SHARDS_FOLDER}/{name}/poses.parquet"),
+                ..poses.clone()
+            });
+        }
+        rows += m.rows;
+        shard_manifests.push(m);
+    }
+    // Every pose of every robot × pose set, exactly once.
+    let expected: Vec<u64> = plan
+        .robots
+        .iter()
+        .flat_map(|_| plan.pose_sets.iter().map(|s| s.poses.len() as u64))
+        .collect();
+    let merged: Vec<u64> = summary.block_poses().iter().map(|b| b.2).collect();
+    if merged != expected {
+        return Err(fail(format!(
+            "the shards hold {} poses per robot × pose set where the experiment has {expected:?}: they are not the shards of one run",
+            format_args!("{merged:?}")
+        )));
+    }
+    prepare_output(dir, force)?;
+    // A poses.parquet of an earlier one-machine run would be vouched for by nothing.
+    let stale = dir.join("poses.parquet");
+    if stale.exists() {
+        std::fs::remove_file(&stale).map_err(|cause| RunnerError::Io {
+            path: stale.clone(),
+            cause,
+        })?;
+    }
+    let summary_df = summary.finish().map_err(|e| RunnerError::Parquet {
+        path: dir.join("summary.parquet"),
+        message: e.to_string(),
+    })?;
+    let mut files = vec![write_parquet(&summary_df, &dir.join("summary.parquet"))?];
+    files.extend(poses_files);
+    let first = &shard_manifests[0];
+    let joined = |f: &dyn Fn(&Manifest) -> &str| {
+        let mut seen: Vec<&str> = Vec::new();
+        for m in &shard_manifests {
+            if !seen.contains(&f(m)) {
+                seen.push(f(m));
+            }
+        }
+        seen.join(", ")
+    };
+    let started = shard_manifests
+        .iter()
+        .map(|m| m.started.clone())
+        .min()
+        .unwrap_or_default();
+    let mut merged = describe_run(
+        plan,
+        shard_manifests.iter().map(|m| m.threads).max().unwrap_or(1),
+        started,
+        (
+            shard_manifests.iter().map(|m| m.solve_seconds).sum(),
+            shard_manifests.iter().map(|m| m.write_seconds).sum(),
+        ),
+        rows,
+        files,
+    );
+    merged.host = joined(&|m| m.host.as_str());
+    merged.cpu = joined(&|m| m.cpu.as_str());
+    merged.experiment_file = first.experiment_file.clone();
+    merged.experiment_commit = first.experiment_commit.clone();
+    merged.merged_shards = Some(count);
+    let json = serde_json::to_string_pretty(&merged).unwrap_or_default();
+    write_atomic(&dir.join("manifest.json"), |path| {
+        std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
+    })?;
+    Ok(merged)
+}

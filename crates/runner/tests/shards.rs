@@ -1,0 +1,178 @@
+//! Sharded runs: N shards merged give the one-machine results (timings aside, which are
+//! measured), whatever N and the batch size; merging refuses incomplete or mismatched shards,
+//! naming them.
+
+use cablebench_experiment::{Plan, Shard};
+use cablebench_runner::{merge, run, RunOptions, RunnerError};
+use polars::prelude::*;
+use polars_io::prelude::*;
+use std::path::{Path, PathBuf};
+
+const SHARDED: &str = "../../tests/fixtures/good/sharded.yaml";
+
+/// Columns that hold measured times: different in every run.
+const TIMING_POSES: [&str; 2] = ["time_ns", "warm_ns"];
+const TIMING_SUMMARY: [&str; 7] = [
+    "median_ns",
+    "p95_ns",
+    "p99_ns",
+    "max_ns",
+    "warm_median_ns",
+    "warm_p99_ns",
+    "warm_max_ns",
+];
+
+fn plan() -> Plan {
+    cablebench_experiment::load(Path::new(SHARDED)).unwrap()
+}
+
+fn read(path: &Path) -> DataFrame {
+    ParquetReader::new(std::fs::File::open(path).unwrap())
+        .finish()
+        .unwrap()
+}
+
+fn options(out_dir: PathBuf, batch_poses: usize, shard: Option<Shard>) -> RunOptions {
+    RunOptions {
+        out_dir,
+        threads: 2,
+        force: false,
+        progress: false,
+        batch_poses,
+        cancel: None,
+        shard,
+    }
+}
+
+/// Runs the `count` shards of the fixture into `dir/shards/`.
+fn run_shards(plan: &Plan, dir: &Path, count: usize, batch_poses: usize) {
+    for k in 1..=count {
+        let shard = Shard::new(k, count).unwrap();
+        let out = dir.join("shards").join(shard.folder_name());
+        let m = run(plan, &options(out, batch_poses, Some(shard))).unwrap();
+        assert_eq!(m.shard.as_ref().unwrap().index, k);
+        assert_eq!(m.poses, plan.shard_pose_count(Some(shard)));
+    }
+}
+
+fn strip(df: &DataFrame, cols: &[&str]) -> DataFrame {
+    let present: Vec<&str> = cols
+        .iter()
+        .copied()
+        .filter(|c| df.column(c).is_ok())
+        .collect();
+    df.drop_many(present)
+}
+
+#[test]
+fn merged_shards_equal_the_one_machine_run() {
+    let plan = plan();
+    let tmp = tempfile::tempdir().unwrap();
+    let one = tmp.path().join("one");
+    run(&plan, &options(one.clone(), 4096, None)).unwrap();
+    let summary_one = strip(&read(&one.join("summary.parquet")), &TIMING_SUMMARY);
+    let poses_one = strip(&read(&one.join("poses.parquet")), &TIMING_POSES);
+    // One shard, a few, and more shards than some pose sets have poses; odd batch sizes.
+    for (count, batch) in [(1, 4096), (3, 7), (7, 5), (40, 3)] {
+        let dir = tmp.path().join(format!("n{count}"));
+        run_shards(&plan, &dir, count, batch);
+        let manifest = merge(&plan, &dir, false).unwrap();
+        assert_eq!(manifest.merged_shards, Some(count));
+        assert_eq!(manifest.poses, plan.pose_count());
+        let summary = strip(&read(&dir.join("summary.parquet")), &TIMING_SUMMARY);
+        assert!(
+            summary.equals_missing(&summary_one),
+            "{count} shards:\n{summary}\n{summary_one}"
+        );
+        // The shards' poses, concatenated in shard order, are the run's rows in plan order.
+        let files = manifest.poses_files();
+        assert_eq!(files.len(), count);
+        let mut poses = read(&dir.join(&files[0]));
+        for f in &files[1..] {
+            poses.vstack_mut(&read(&dir.join(f))).unwrap();
+        }
+        assert!(
+            strip(&poses, &TIMING_POSES).equals_missing(&poses_one),
+            "{count} shards"
+        );
+    }
+}
+
+#[test]
+fn shards_split_pose_sets_but_never_a_trajectory() {
+    let plan = plan();
+    let total = plan.pose_count();
+    for count in [2usize, 3, 5, 16] {
+        let mut seen = vec![0usize; plan.robots.len() * plan.pose_sets.len()];
+        for k in 1..=count {
+            let ranges = plan.shard_ranges(Some(Shard::new(k, count).unwrap()));
+            for (b, r) in ranges.iter().enumerate() {
+                let set = &plan.pose_sets[b % plan.pose_sets.len()];
+                if set.trajectory.is_some() {
+                    assert!(r.is_empty() || *r == (0..set.poses.len()), "{count}: {r:?}");
+                }
+                // Ranges of one block follow each other over the shards.
+                assert!(
+                    r.is_empty() || r.start == seen[b],
+                    "{count} shards, block {b}"
+                );
+                seen[b] += r.len();
+            }
+        }
+        let covered: usize = seen.iter().sum();
+        assert_eq!(covered, total, "{count} shards cover every pose once");
+    }
+}
+
+#[test]
+fn merge_refuses_missing_mixed_and_foreign_shards_naming_them() {
+    let plan = plan();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("r");
+    let message = |e: RunnerError| e.to_string();
+    // No shards at all.
+    std::fs::create_dir_all(&dir).unwrap();
+    assert!(message(merge(&plan, &dir, false).unwrap_err()).contains("no shards"));
+    run_shards(&plan, &dir, 4, 4096);
+    // A killed task: no manifest.
+    let third = dir.join("shards/3-of-4");
+    std::fs::rename(third.join("manifest.json"), tmp.path().join("m3")).unwrap();
+    let e = message(merge(&plan, &dir, false).unwrap_err());
+    assert!(
+        e.contains("3-of-4") && e.contains("missing or incomplete"),
+        "{e}"
+    );
+    std::fs::rename(tmp.path().join("m3"), third.join("manifest.json")).unwrap();
+    // A stray shard of another count.
+    let stray = dir.join("shards/1-of-2");
+    std::fs::create_dir_all(&stray).unwrap();
+    let e = message(merge(&plan, &dir, false).unwrap_err());
+    assert!(e.contains("N = 2") && e.contains("N = 4"), "{e}");
+    std::fs::remove_dir_all(&stray).unwrap();
+    // Tallies that are not the ones the manifest vouches for.
+    let tallies = dir.join("shards/2-of-4/tallies.json");
+    let original = std::fs::read(&tallies).unwrap();
+    let mut tampered = original.clone();
+    tampered.push(b' ');
+    std::fs::write(&tallies, &tampered).unwrap();
+    let e = message(merge(&plan, &dir, false).unwrap_err());
+    assert!(e.contains("2-of-4") && e.contains("does not match"), "{e}");
+    std::fs::write(&tallies, &original).unwrap();
+    // Another experiment file (one changed character: another SHA-256), its robot files
+    // named by absolute paths.
+    let robots = std::fs::canonicalize("../../experiments/robots").unwrap();
+    let text = std::fs::read_to_string(SHARDED)
+        .unwrap()
+        .replace("sharded runs", "sharded  runs")
+        .replace("../../../experiments/robots", &robots.display().to_string());
+    let edited = tmp.path().join("edited.yaml");
+    std::fs::write(&edited, text).unwrap();
+    let other = cablebench_experiment::load(&edited).unwrap();
+    let e = message(merge(&other, &dir, false).unwrap_err());
+    assert!(e.contains("another experiment file"), "{e}");
+    // All well: merged; a second merge needs --force.
+    merge(&plan, &dir, false).unwrap();
+    let e = message(merge(&plan, &dir, false).unwrap_err());
+    assert!(e.contains("already holds results"), "{e}");
+    merge(&plan, &dir, true).unwrap();
+}
