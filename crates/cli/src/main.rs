@@ -459,6 +459,15 @@ fn estimate_text(
             task.as_secs(),
             wall.as_secs_f64() / shards as f64
         );
+        let s = task.as_secs();
+        let _ = writeln!(
+            out,
+            "  as a Slurm job array: cablebench slurm {} --shards {shards} --time {:02}:{:02}:{:02} --cpus-per-task {threads}",
+            file.display(),
+            s / 3600,
+            s / 60 % 60,
+            s % 60
+        );
     }
     out
 }

@@ -924,3 +924,84 @@ fn estimate_counts_the_rows_and_sizes_the_file_a_run_writes() {
         );
     }
 }
+
+/// The cluster workflow by hand: four shards, a merge, a report of the merged folder; a
+/// shard's folder is not reportable; `--shard auto` outside a job array says what is missing;
+/// `slurm` writes the two scripts and prints the sbatch commands.
+#[test]
+fn shards_merge_and_report_and_slurm_writes_its_scripts() {
+    let dir = tempfile::tempdir().unwrap();
+    let results = dir.path().join("r");
+    let file = "tests/fixtures/good/sharded.yaml";
+    for k in 1..=4 {
+        let shard = format!("{k}/4");
+        let (code, _, stderr) = cablebench(&[
+            "run",
+            file,
+            "--out",
+            results.to_str().unwrap(),
+            "--shard",
+            &shard,
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(results
+            .join(format!("shards/{k}-of-4/tallies.json"))
+            .is_file());
+    }
+    let shard_folder = results.join("shards/2-of-4");
+    let (code, _, stderr) = cablebench(&["report", shard_folder.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("shard 2 of 4") && stderr.contains("cablebench merge"),
+        "{stderr}"
+    );
+    let (code, stdout, stderr) = cablebench(&["merge", results.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("merged 4 shards"), "{stdout}");
+    let report = dir.path().join("report");
+    let (code, _, stderr) = cablebench(&[
+        "report",
+        results.to_str().unwrap(),
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(report.join("README.md")).unwrap();
+    assert!(text.contains("merged from 4 shards"), "{text}");
+    // The slices come from the shards' poses.
+    assert!(std::fs::read_dir(&report)
+        .unwrap()
+        .flatten()
+        .any(|e| e.file_name().to_string_lossy().contains("floor")));
+    let (code, _, stderr) = cablebench(&["run", file, "--shard", "auto"]);
+    assert_eq!(code, 1);
+    assert!(
+        stderr.contains("SLURM_ARRAY_TASK_ID is not set"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = cablebench(&["run", file, "--shard", "5/4"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("between 1 and N"), "{stderr}");
+    let (code, stdout, stderr) = cablebench(&[
+        "slurm",
+        file,
+        "--shards",
+        "4",
+        "--out",
+        results.to_str().unwrap(),
+        "--partition",
+        "short",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let run = std::fs::read_to_string(results.join("slurm/run.sbatch")).unwrap();
+    assert!(
+        run.contains("#SBATCH --array=1-4") && run.contains("--partition=short"),
+        "{run}"
+    );
+    let merge = std::fs::read_to_string(results.join("slurm/merge.sbatch")).unwrap();
+    assert!(merge.contains(" merge "), "{merge}");
+    assert!(stdout.contains("sbatch --dependency=afterok:"), "{stdout}");
+    let (code, _, stderr) = cablebench(&["slurm", file, "--shards", "4", "--time", "soon"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("--time"), "{stderr}");
+}

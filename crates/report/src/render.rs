@@ -329,12 +329,20 @@ fn write_report(
 }
 
 fn provenance(m: &Manifest) -> String {
-    let stage = format!(
-        "run stage {:.1} s (solving {:.1} s, Parquet writing overlapped with it and {:.1} s after)",
-        m.solve_seconds + m.write_seconds,
-        m.solve_seconds,
-        m.write_seconds
-    );
+    let stage = match m.merged_shards {
+        Some(n) => format!(
+            "merged from {n} shards (run stages summed over the shards: {:.1} s, solving {:.1} s, Parquet writing {:.1} s after it; threads per shard at most)",
+            m.solve_seconds + m.write_seconds,
+            m.solve_seconds,
+            m.write_seconds
+        ),
+        None => format!(
+            "run stage {:.1} s (solving {:.1} s, Parquet writing overlapped with it and {:.1} s after)",
+            m.solve_seconds + m.write_seconds,
+            m.solve_seconds,
+            m.write_seconds
+        ),
+    };
     let commit = |c: &Option<String>| {
         c.as_deref()
             .map_or("unknown".into(), |c| match c.strip_suffix("-dirty") {
