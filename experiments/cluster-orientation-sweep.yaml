@@ -1,8 +1,9 @@
 # Sized for a cluster: the paper's box at 150 mm, every position at 9 x 9 x 9 = 729
-# orientations (roll, pitch and yaw from -20 to 20 degrees in steps of 5), with the standard
-# methods. Run it as a Slurm job array (README, "Running on a cluster"):
-#   cablebench estimate experiments/cluster-orientation-sweep.yaml --threads 4 --task-time 00:30:00
-#   cablebench slurm experiments/cluster-orientation-sweep.yaml --shards N --time 00:30:00 --cpus-per-task 4
+# orientations (roll, pitch and yaw from -20 to 20 degrees in steps of 5), with every p-norm
+# variant of the paper and the standard methods. Run it as a
+# Slurm job array (README, "Running on a cluster"):
+#   cablebench estimate experiments/cluster-orientation-sweep.yaml --threads 1 --task-time 00:05:00
+#   cablebench slurm experiments/cluster-orientation-sweep.yaml --shards N --time 00:05:00 --cpus-per-task 1
 # It is not run in CI, and its results are not committed.
 version: 1
 name: cluster-orientation-sweep
@@ -24,11 +25,13 @@ pose_sets:
       yaw: {min: -20, max: 20, step: 5}
 methods:
   - family: pnorm
-    p: [2, inf]
+    p: [2, 3, 4, 5, 6, 7, 8, 9, 10, 1000, inf]
     constraint: [none, lower]
-    reference: mid
+    reference: [zero, mid]
   - family: barycenter
   - family: closed-form
     variant: icf
   - family: optimally-safe
+  - family: analytic-centre
+  - family: dykstra
 tolerance: 1.0e-6

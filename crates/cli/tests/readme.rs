@@ -167,3 +167,30 @@ fn the_readme_quotes_the_committed_workspace_speed_records() {
     );
     assert!(readme.contains(&want), "README lacks `{want}`");
 }
+
+/// The README's estimate of the cluster example states the experiment's exact pose and row
+/// counts (the times and the size in that block are a measurement).
+#[test]
+fn the_readme_states_the_cluster_example_s_poses_and_rows() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let plan =
+        cablebench_experiment::load(&root.join("experiments/cluster-orientation-sweep.yaml"))
+            .unwrap();
+    let grouped = cablebench_runner::grouped;
+    for set in &plan.pose_sets {
+        let line = format!(
+            "  pose set `{}`: {} poses\n",
+            set.name,
+            grouped(set.poses.len())
+        );
+        assert!(readme.contains(&line), "README lacks {line:?}");
+    }
+    let rows = plan.pose_count() * (plan.methods.len() + 1);
+    let line = format!(
+        "rows of poses.parquet (poses × robots × methods): {}\n",
+        grouped(rows)
+    );
+    assert!(readme.contains(&line), "README lacks {line:?}");
+    assert!(readme.contains("slurm experiments/cluster-orientation-sweep.yaml --shards "));
+}

@@ -226,12 +226,21 @@ impl<W: Write> PosesWriter<W> {
             coordinate(&|i| rpy[i].2)?,
         ];
         if self.motion {
-            // Per-pose dictionaries whose values are null for poses without a motion.
+            // Per-pose dictionaries, null on the rows of poses without a motion. The nulls are
+            // in the keys: Parquet stores a dictionary's nulls as the rows' definition levels,
+            // and a null *value* in the dictionary is written as its NaN payload, which
+            // readers (pyarrow, DuckDB) then return as NaN.
+            let motion_keys = match batch.motions {
+                Some(_) => pose_keys.clone(),
+                None => pose_keys
+                    .clone()
+                    .with_validity(Some(Bitmap::new_zeroed(n_rows))),
+            };
             let motion_column = |f: &dyn Fn(&Motion) -> f64| {
                 let values: Vec<f64> = (0..batch.poses.len())
-                    .map(|i| batch.motions.map_or(f64::NAN, |m| f(&m[i])))
+                    .map(|i| batch.motions.map_or(0.0, |m| f(&m[i])))
                     .collect();
-                dictionary(&pose_keys, nan_as_null(values).boxed())
+                dictionary(&motion_keys, PrimitiveArray::from_vec(values).boxed())
             };
             let vectors = [
                 |m: &Motion| m.velocity,

@@ -106,7 +106,7 @@ mod tests {
             for _ in 0..(1 + trial * 5) {
                 // At most 53 significant bits: each term is exactly a double.
                 let magnitude = (next(&mut state) >> 11) as i64 >> (next(&mut state) % 40);
-                let units = if next(&mut state) % 3 == 0 {
+                let units = if next(&mut state).is_multiple_of(3) {
                     -magnitude
                 } else {
                     magnitude
