@@ -1,13 +1,12 @@
-# Sized for a cluster: the paper's box at 150 mm, every position at 9 x 9 x 9 = 729
+# Sized for a cluster: the paper's grid (75 mm), every position at 9 x 9 x 9 = 729
 # orientations (roll, pitch and yaw from -20 to 20 degrees in steps of 5), with every p-norm
-# variant of the paper and the standard methods. Run it as a
-# Slurm job array (README, "Running on a cluster"):
-#   cablebench estimate experiments/cluster-orientation-sweep.yaml --threads 1 --task-time 00:05:00
-#   cablebench slurm experiments/cluster-orientation-sweep.yaml --shards N --time 00:05:00 --cpus-per-task 1
+# variant of the paper. Run it as a Slurm job array (README, "Running on a cluster"):
+#   cablebench estimate experiments/cluster-orientation-sweep.yaml --threads 2 --task-time 00:10:00
+#   cablebench slurm experiments/cluster-orientation-sweep.yaml --shards N --time 00:10:00 --cpus-per-task 2
 # It is not run in CI, and its results are not committed.
 version: 1
 name: cluster-orientation-sweep
-description: The paper robot's box at 150 mm, 729 orientations per position, for a Slurm job array.
+description: The paper's grid at 729 orientations per position, for a Slurm job array.
 robots:
   - id: cogiro-scaled
     file: robots/cogiro-scaled.yaml
@@ -17,7 +16,7 @@ pose_sets:
     x: {min: -4.6, max: 4.6}
     y: {min: -1.8, max: 1.8}
     z: {min: 0.0, max: 2.5}
-    step: 0.15
+    step: 0.075
     convention: colon
     orientations:
       roll: {min: -20, max: 20, step: 5}
@@ -28,10 +27,4 @@ methods:
     p: [2, 3, 4, 5, 6, 7, 8, 9, 10, 1000, inf]
     constraint: [none, lower]
     reference: [zero, mid]
-  - family: barycenter
-  - family: closed-form
-    variant: icf
-  - family: optimally-safe
-  - family: analytic-centre
-  - family: dykstra
 tolerance: 1.0e-6

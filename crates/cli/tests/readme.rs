@@ -81,6 +81,17 @@ fn the_readme_states_the_input_limits_the_code_enforces() {
             format!("at most {}", cablebench_runner::MAX_THREADS),
             "MAX_THREADS",
         ),
+        (
+            format!("at most {} poses", cablebench_experiment::MAX_POSES),
+            "MAX_POSES",
+        ),
+        (
+            format!(
+                "at most {} stored samples",
+                cablebench_experiment::MAX_STORED_POSES
+            ),
+            "MAX_STORED_POSES",
+        ),
     ];
     for (text, constant) in limits {
         assert!(

@@ -9,6 +9,7 @@
 mod error;
 mod grid;
 mod plan;
+mod poses;
 mod schema;
 mod shard;
 pub mod trajectory;
@@ -17,7 +18,8 @@ pub use error::ExperimentError;
 pub use grid::{axis_values, Convention};
 pub use plan::{
     load, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, TrajectoryInfo,
-    MAX_FILE_BYTES, MAX_POSES,
+    MAX_FILE_BYTES, MAX_POSES, MAX_STORED_POSES,
 };
+pub use poses::Poses;
 pub use schema::{json_schema, ExperimentFile, RobotFile};
 pub use shard::{Shard, ShardError};

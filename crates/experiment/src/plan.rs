@@ -1,6 +1,7 @@
 //! Loading an experiment file and expanding it into a [`Plan`].
 
 use crate::grid::{axis_count, axis_values, Convention};
+use crate::poses::Poses;
 use crate::schema::{
     AngleRange, Axis, DynamicsSpec, ExperimentFile, Finite, InertiaSpec, InterpolationSpec, Limits,
     Orientation, OrientationGrid, PlaneSpec, PoseSetSpec, Rates, RobotEntry, RobotFile, SeriesSpec,
@@ -16,9 +17,15 @@ use cablebench_tda::{ParamMap, Settings, TensionDistribution, WrenchSet, DEFAULT
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Largest number of poses (over all robots and pose sets) a plan may hold; beyond it the
-/// results would not fit comfortably in memory.
-pub const MAX_POSES: usize = 20_000_000;
+/// Largest number of poses (over all robots and pose sets) a plan may hold. Grid poses are
+/// computed from their index, never stored, and a run holds a batch at a time; what grows
+/// with the count is the summary's per-pose output values (8 bytes per pose × method
+/// declaring an output) and a shard's `tallies.json`. Run plans near the limit as shards.
+pub const MAX_POSES: usize = 500_000_000;
+
+/// Largest number of stored poses (explicit lists and trajectory samples, with their motions)
+/// over the plan's pose sets: these are held in memory.
+pub const MAX_STORED_POSES: usize = 20_000_000;
 
 /// A robot ready to run.
 #[derive(Debug, Clone)]
@@ -73,8 +80,8 @@ pub struct PoseSet {
     pub step: Option<f64>,
     /// Grid convention, when a grid.
     pub convention: Option<Convention>,
-    /// The poses.
-    pub poses: Vec<Pose>,
+    /// The poses, by index (a grid is computed, not stored).
+    pub poses: Poses,
     /// Per pose, its motion: trajectories only, empty for other kinds.
     pub motions: Vec<Motion>,
     /// Orientations per position, for a box crossed with an orientation grid (its poses are
@@ -820,9 +827,11 @@ fn orientation_count(grid: &OrientationGrid) -> Option<u64> {
             (Some(_), Some(_)) => Some(0),
         },
     };
-    one(&grid.roll)?
+    let n = one(&grid.roll)?
         .checked_mul(one(&grid.pitch)?)?
-        .checked_mul(one(&grid.yaw)?)
+        .checked_mul(one(&grid.yaw)?)?;
+    // The orientations are stored: beyond the stored limit they count as too many.
+    (n <= MAX_STORED_POSES as u64).then_some(n)
 }
 
 /// The orientations of a grid, roll slowest and yaw fastest, with errors naming the pose set
@@ -952,8 +961,9 @@ fn quoted(text: &str) -> String {
     }
 }
 
-/// Poses of one pose set, computed without building them; `None` past `u64`. An axis beyond
-/// [`MAX_POSES`] counts as too many even when another axis is empty.
+/// Poses of one pose set, computed without building them; `None` past `u64`. An axis of more
+/// than [`MAX_STORED_POSES`] values (its values are stored) counts as too many even when
+/// another axis is empty.
 fn planned_poses(spec: &PoseSetSpec) -> Option<u64> {
     let axis = |a: &Axis, step: Option<f64>, conv: Convention| {
         // A missing step is reported when the set is built, with its own message.
@@ -961,7 +971,7 @@ fn planned_poses(spec: &PoseSetSpec) -> Option<u64> {
             return Some(0);
         };
         let n = axis_count(a.min.0, a.max.0, step, a.count.unwrap_or(0), conv)?;
-        (n <= MAX_POSES as u64).then_some(n)
+        (n <= MAX_STORED_POSES as u64).then_some(n)
     };
     match spec {
         PoseSetSpec::Box {
@@ -1026,16 +1036,26 @@ fn check_pose_count(
     robots: usize,
 ) -> Result<(), ExperimentError> {
     let mut total: Option<u64> = Some(0);
+    let mut stored: Option<u64> = Some(0);
     for spec in specs {
         let n = planned_poses(spec);
         total = total.zip(n).and_then(|(t, n)| t.checked_add(n));
+        if !matches!(spec, PoseSetSpec::Box { .. } | PoseSetSpec::Slice { .. }) {
+            stored = stored.zip(n).and_then(|(t, n)| t.checked_add(n));
+        }
+    }
+    match stored {
+        Some(t) if t <= MAX_STORED_POSES as u64 => {}
+        _ => {
+            return Err(ExperimentError::near(path, text, "pose_sets:", format!("the lists and trajectories have {} samples, more than the limit of {MAX_STORED_POSES} stored poses (they are held in memory; grids are not); lower a rate or shorten a trajectory", stored.map_or("uncountably many".into(), |t| t.to_string()))));
+        }
     }
     let total = total.and_then(|t| t.checked_mul(robots as u64));
     match total {
         Some(t) if t <= MAX_POSES as u64 => Ok(()),
-        Some(t) => Err(ExperimentError::near(path, text, "pose_sets:", format!("the plan has {t} poses ({robots} robot(s) × the pose sets), more than the limit of {MAX_POSES} this version holds in memory; use a coarser step or split the experiment"))),
+        Some(t) => Err(ExperimentError::near(path, text, "pose_sets:", format!("the plan has {t} poses ({robots} robot(s) × the pose sets), more than the limit of {MAX_POSES}; use a coarser step or split the experiment"))),
         None => {
-            Err(ExperimentError::near(path, text, "pose_sets:", format!("the plan has more poses than can be counted (a step tiny against its range, or an axis over the limit of {MAX_POSES}); the limit is {MAX_POSES} poses; use a coarser step")))
+            Err(ExperimentError::near(path, text, "pose_sets:", format!("the plan has more poses than can be counted (a step tiny against its range, or an axis of more than {MAX_STORED_POSES} values); the limit is {MAX_POSES} poses; use a coarser step")))
         }
     }
 }
@@ -1264,7 +1284,7 @@ fn trajectory_sets(
             kind: PoseSetKind::Trajectory,
             step: None,
             convention: None,
-            poses: sampled.poses,
+            poses: Poses::Listed(sampled.poses),
             motions: sampled.motions,
             orientations: None,
             trajectory: Some(TrajectoryInfo {
@@ -1344,22 +1364,15 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                     ),
                 ));
             }
-            let mut poses = Vec::with_capacity(total);
-            // x slowest, z fastest: pose ids follow MATLAB-style nested loops over x, y, z (and
-            // then the orientations, yaw fastest).
-            for &xv in &xs {
-                for &yv in &ys {
-                    for &zv in &zs {
-                        for &q in &orientations {
-                            poses.push(Pose {
-                                position: Vector3::new(xv, yv, zv),
-                                orientation: q,
-                            });
-                        }
-                    }
-                }
-            }
             let per_position = orientations.len();
+            // x slowest, z fastest: pose ids follow MATLAB-style nested loops over x, y, z (and
+            // then the orientations, yaw fastest); computed from the index when solved.
+            let poses = Poses::Grid {
+                xs,
+                ys,
+                zs,
+                orientations,
+            };
             Ok(PoseSet {
                 name: name.clone(),
                 kind,
@@ -1393,7 +1406,7 @@ fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, Expe
                 kind: PoseSetKind::List,
                 step: None,
                 convention: None,
-                poses: out,
+                poses: Poses::Listed(out),
                 motions: Vec::new(),
                 orientations: None,
                 trajectory: None,

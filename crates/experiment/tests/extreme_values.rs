@@ -34,7 +34,7 @@ fn a_quaternion_with_huge_components_is_the_rotation_it_denotes() {
         "[1, 1, 0, 0]",
     ] {
         let plan = plan_with_quaternion(q).unwrap();
-        let rotation = plan.pose_sets[0].poses[0].orientation;
+        let rotation = plan.pose_sets[0].poses.get(0).orientation;
         let (axis, angle) = rotation.axis_angle().expect("not the identity");
         assert!(
             (angle - std::f64::consts::FRAC_PI_2).abs() < 1e-12,

@@ -39,7 +39,7 @@ fn every_position_is_solved_at_every_orientation_in_order() {
         for z in [1.0, 1.1] {
             for roll in [-10.0f64, 0.0, 10.0] {
                 for pitch in [0.0f64, 5.0] {
-                    let pose = &poses[k];
+                    let pose = &poses.get(k);
                     assert!(
                         (pose.position - Vector3::new(x, 0.0, z)).norm() < 1e-12,
                         "pose {k}"

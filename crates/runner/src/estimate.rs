@@ -132,7 +132,7 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
                     &supported,
                     &r.robot,
                     r.wrench_set.as_ref(),
-                    &set.poses[k],
+                    &set.poses.get(k),
                     set_motions(set).map(|m| &m[k]),
                     None,
                     &mut rows,
@@ -148,7 +148,7 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
                 cost.time += Duration::from_secs_f64(mean * n as f64 * 1e-9);
             }
             if let Some(encoder) = encoder.as_mut() {
-                let poses: Vec<Pose> = picked.iter().map(|&k| set.poses[k]).collect();
+                let poses: Vec<Pose> = picked.iter().map(|&k| set.poses.get(k)).collect();
                 let motions: Option<Vec<Motion>> = (set.motions.len() == set.poses.len()
                     && !set.motions.is_empty())
                 .then(|| picked.iter().map(|&k| set.motions[k]).collect());
@@ -158,7 +158,7 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
                     pose_set: &set.name,
                     cables,
                     first_pose: 0,
-                    poses: &poses,
+                    poses: std::borrow::Cow::Borrowed(&poses),
                     motions: motions.as_deref(),
                     rows,
                 })?;

@@ -11,6 +11,7 @@ use cablebench_tda::{
 };
 use nalgebra::DVector;
 use rayon::prelude::*;
+use std::borrow::Cow;
 use std::time::Instant;
 
 /// Method id of the static-workspace test in result files.
@@ -368,8 +369,8 @@ pub struct Batch<'a> {
     pub cables: usize,
     /// Index of the first pose of the batch in its pose set.
     pub first_pose: usize,
-    /// The poses of the batch.
-    pub poses: &'a [Pose],
+    /// The poses of the batch (borrowed from a stored pose set, computed for a grid).
+    pub poses: Cow<'a, [Pose]>,
     /// Their motions, when the pose set is a trajectory.
     pub motions: Option<&'a [Motion]>,
     /// Their result columns.
@@ -435,11 +436,11 @@ pub fn execute_shard<'p, E>(
             let sequential = set.trajectory.as_ref().is_some_and(|t| t.warm_start)
                 && plan.methods.iter().any(|m| m.warm_starts());
             let mut warm: Vec<Option<DVector<f64>>> = vec![None; plan.methods.len()];
-            for (b, poses) in set.poses[range.clone()]
-                .chunks(batch_poses.max(1))
-                .enumerate()
-            {
-                let first = range.start + b * batch_poses.max(1);
+            let step = batch_poses.max(1);
+            for first in range.clone().step_by(step) {
+                // A grid's poses are computed here, a batch at a time.
+                let last = (first + step).min(range.end);
+                let poses = set.poses.slice(first..last);
                 if sequential {
                     let rows = pool.install(|| {
                         let mut rows = Rows::with_capacity(poses.len() * count, cables, width);
@@ -468,7 +469,7 @@ pub fn execute_shard<'p, E>(
                         first_pose: first,
                         poses,
                         motions: (set.motions.len() == set.poses.len())
-                            .then(|| &set.motions[first..first + poses.len()]),
+                            .then(|| &set.motions[first..last]),
                         rows,
                     })?;
                     continue;
@@ -511,7 +512,7 @@ pub fn execute_shard<'p, E>(
                     first_pose: first,
                     poses,
                     motions: (set.motions.len() == set.poses.len())
-                        .then(|| &set.motions[first..first + poses.len()]),
+                        .then(|| &set.motions[first..last]),
                     rows,
                 })?;
             }

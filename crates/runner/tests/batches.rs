@@ -110,7 +110,7 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
         .flat_map(|i| (0..ids.len()).map(move |k| (i, k)))
         .enumerate()
     {
-        let pose = &poses[pose_index];
+        let pose = &poses.get(pose_index);
         assert_eq!(pose_id.u32().unwrap().get(r), Some(pose_index as u32));
         assert_eq!(
             robot_col.str().unwrap().get(r),
