@@ -7,9 +7,12 @@ and the shards' poses.parquet files, read as one dataset with a glob, must hold 
 (measured times aside) as the one-machine poses.parquet.
 """
 
+import glob
 import sys
 
 import duckdb
+import polars as pl
+import pyarrow.dataset as ds
 
 TIMING = {"median_ns", "p95_ns", "p99_ns", "max_ns", "warm_median_ns", "warm_p99_ns", "warm_max_ns",
           "time_ns", "warm_ns"}
@@ -44,6 +47,15 @@ def main():
             failures.append(f"{name}: {diff} of {len(rows_b)} rows differ")
         else:
             print(f"{name}: {len(rows_a)} rows x {len(cols_a)} columns equal (measured times aside)")
+    # The sharded poses read as one dataset by pyarrow and polars too (the README's recipes).
+    files = sorted(glob.glob(f"{merged}/shards/*/poses.parquet"))
+    expected = con.execute(f"SELECT count(*) FROM read_parquet('{one}/poses.parquet')").fetchone()[0]
+    arrow_rows = ds.dataset(files, format="parquet").count_rows()
+    polars_rows = pl.scan_parquet(f"{merged}/shards/*/poses.parquet").select(pl.len()).collect().item()
+    if arrow_rows != expected or polars_rows != expected:
+        failures.append(f"sharded poses: pyarrow {arrow_rows}, polars {polars_rows} rows, expected {expected}")
+    else:
+        print(f"sharded poses: pyarrow and polars read {expected} rows as one dataset")
     if failures:
         print("\n".join(failures), file=sys.stderr)
         sys.exit(1)
