@@ -107,15 +107,39 @@ fn bad_orientation_grids_are_refused_with_the_pose_set_named() {
 }
 
 #[test]
-fn an_orientation_sweep_past_the_pose_limit_is_refused_before_it_is_built() {
-    // 123 × 49 × 34 positions (the paper's grid) × 9³ orientations ≈ 149 M poses: refused
-    // by the in-memory limit, from the counts alone.
+fn an_orientation_sweep_of_the_paper_s_grid_loads_without_building_its_poses() {
+    // 123 × 49 × 34 positions (the paper's grid) × 9³ orientations ≈ 149 M poses: a grid is
+    // computed from the pose index, so the plan loads at once (a second is a hang; storing
+    // the poses would take 8 GB and many seconds).
     let paper = "  - name: sweep\n    kind: box\n    x: {min: -4.6, max: 4.6}\n    y: {min: -1.8, max: 1.8}\n    z: {min: 0.0, max: 2.5}\n    step: 0.075\n";
     let angles = "{min: -20, max: 20, step: 5}";
-    let err = plan_with(&format!(
+    let clock = std::time::Instant::now();
+    let plan = plan_with(&format!(
         "{paper}    orientations:\n      roll: {angles}\n      pitch: {angles}\n      yaw: {angles}\n"
     ))
+    .unwrap();
+    assert!(clock.elapsed() < std::time::Duration::from_secs(1));
+    let poses = &plan.pose_sets[0].poses;
+    // 204,918 positions × 729 orientations.
+    assert_eq!(poses.len(), 149_385_222);
+    let last = poses.get(poses.len() - 1);
+    // The colon convention's last values: min + (count − 1) · step on each axis.
+    let expected = Vector3::new(-4.6 + 122.0 * 0.075, -1.8 + 48.0 * 0.075, 33.0 * 0.075);
+    assert!(
+        (last.position - expected).norm() < 1e-9,
+        "{}",
+        last.position
+    );
+    let (roll, pitch, yaw) = last.rpy();
+    for angle in [roll, pitch, yaw] {
+        assert!((angle - 20f64.to_radians()).abs() < 1e-12);
+    }
+    // Past the limit: 17³ orientations per position, about 1.0e9 poses, refused from the
+    // counts alone.
+    let wide = "{min: -40, max: 40, step: 5}";
+    let err = plan_with(&format!(
+        "{paper}    orientations:\n      roll: {wide}\n      pitch: {wide}\n      yaw: {wide}\n"
+    ))
     .unwrap_err();
-    // 204,918 positions × 729 orientations, counted without building them.
-    assert!(err.contains("149385222 poses"), "{err}");
+    assert!(err.contains("1006762134 poses"), "{err}");
 }
