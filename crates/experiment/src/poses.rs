@@ -84,11 +84,6 @@ impl Poses {
             }
         }
     }
-
-    /// Every pose, in order (computed one by one for a grid).
-    pub fn iter(&self) -> impl Iterator<Item = Pose> + '_ {
-        (0..self.len()).map(|i| self.get(i))
-    }
 }
 
 #[cfg(test)]
@@ -127,7 +122,10 @@ mod tests {
             orientations,
         };
         assert_eq!(grid.len(), looped.len());
-        assert_eq!(grid.iter().collect::<Vec<_>>(), looped);
+        assert_eq!(
+            (0..grid.len()).map(|i| grid.get(i)).collect::<Vec<_>>(),
+            looped
+        );
         assert_eq!(grid.slice(5..17).as_ref(), &looped[5..17]);
         let listed = Poses::Listed(looped.clone());
         assert!(matches!(listed.slice(3..9), Cow::Borrowed(_)));

@@ -9,7 +9,9 @@
 
 use crate::manifest::{self, sha256_hex};
 use crate::summary::{SummaryBuilder, SummaryState};
-use crate::write::{describe_run, lock_folder, prepare_output, write_atomic, write_parquet};
+use crate::write::{
+    describe_run, lock_folder, prepare_output, remove_if_present, write_atomic, write_parquet,
+};
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
@@ -191,19 +193,12 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     let merged: Vec<u64> = summary.block_poses().iter().map(|b| b.2).collect();
     if merged != expected {
         return Err(fail(format!(
-            "the shards hold {} poses per robot × pose set where the experiment has {expected:?}: they are not the shards of one run",
-            format_args!("{merged:?}")
+            "the shards hold {merged:?} poses per robot × pose set where the experiment has {expected:?}: they are not the shards of one run"
         )));
     }
     prepare_output(dir, force)?;
     // A poses.parquet of an earlier one-machine run would be vouched for by nothing.
-    let stale = dir.join("poses.parquet");
-    if stale.exists() {
-        std::fs::remove_file(&stale).map_err(|cause| RunnerError::Io {
-            path: stale.clone(),
-            cause,
-        })?;
-    }
+    remove_if_present(&dir.join("poses.parquet"))?;
     let summary_df = summary.finish().map_err(|e| RunnerError::Parquet {
         path: dir.join("summary.parquet"),
         message: e.to_string(),

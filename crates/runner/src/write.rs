@@ -92,10 +92,14 @@ pub(crate) fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError>
     let _ = std::fs::remove_file(&probe);
     // The manifest marks a complete run: remove the old one first so an interrupted overwrite
     // never looks complete.
-    let old_manifest = out.join("manifest.json");
-    if old_manifest.exists() {
-        std::fs::remove_file(&old_manifest).map_err(|cause| RunnerError::Io {
-            path: old_manifest.clone(),
+    remove_if_present(&out.join("manifest.json"))
+}
+
+/// Removes `path` if it exists.
+pub(crate) fn remove_if_present(path: &Path) -> Result<(), RunnerError> {
+    if path.exists() {
+        std::fs::remove_file(path).map_err(|cause| RunnerError::Io {
+            path: path.to_path_buf(),
             cause,
         })?;
     }
