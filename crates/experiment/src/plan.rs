@@ -142,6 +142,8 @@ pub struct Plan {
     pub published: Option<Published>,
     /// Discussion text for the report.
     pub discussion: Option<String>,
+    /// What each pose keeps in the results folder.
+    pub outputs: cablebench_results::Outputs,
 }
 
 impl Plan {
@@ -279,6 +281,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         settings,
         published,
         discussion: file.discussion.clone(),
+        outputs: file.outputs.resolve(),
     })
 }
 

@@ -74,6 +74,20 @@ impl Poses {
         }
     }
 
+    /// The z levels of a grid, ascending and distinct (its workspace profile's levels);
+    /// `None` for stored poses.
+    pub fn z_levels(&self) -> Option<Vec<f64>> {
+        match self {
+            Poses::Listed(_) => None,
+            Poses::Grid { zs, .. } => {
+                let mut levels = zs.clone();
+                levels.sort_by(f64::total_cmp);
+                levels.dedup();
+                Some(levels)
+            }
+        }
+    }
+
     /// Keeps the first `n` poses (a grid becomes the list of them).
     pub fn truncate(&mut self, n: usize) {
         match self {

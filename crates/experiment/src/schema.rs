@@ -1019,6 +1019,73 @@ pub struct PublishedSpec {
     pub figures: FigureLabels,
 }
 
+/// What each pose keeps in the results folder (the `outputs:` block); every key is optional
+/// and the defaults keep everything, as runs did before the block existed.
+#[derive(Debug, Clone, Copy, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OutputsSpec {
+    /// Whether `poses.parquet` has the `tension_*` columns (default true).
+    #[serde(default)]
+    pub tensions: Option<bool>,
+    /// `per-solve` (default): `poses.parquet` has each solve's `time_ns`; `summary-only`: only
+    /// the summary's time quantiles.
+    #[serde(default)]
+    pub timing: Option<TimingSpec>,
+    /// Which rows `poses.parquet` keeps: `all` (default), `admissible-only` (rows whose tensions
+    /// are admissible, workspace rows of poses inside) or `none` (no `poses.parquet`).
+    #[serde(default)]
+    pub per_pose: Option<PerPoseSpec>,
+    /// Whether to write `admissibility.parquet`: one row per pose with one bit-packed Boolean
+    /// column per method, enough for the report's slices and coverage (default false).
+    #[serde(default)]
+    pub admissibility: Option<bool>,
+}
+
+/// `outputs: timing:`.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum TimingSpec {
+    /// Each solve's time in `poses.parquet`.
+    PerSolve,
+    /// The summary's quantiles only.
+    SummaryOnly,
+}
+
+/// `outputs: per_pose:`.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum PerPoseSpec {
+    /// Every pose × method row.
+    All,
+    /// Rows whose tensions are admissible.
+    AdmissibleOnly,
+    /// No `poses.parquet`.
+    None,
+}
+
+impl OutputsSpec {
+    /// The choices with defaults applied.
+    pub fn resolve(&self) -> cablebench_results::Outputs {
+        use cablebench_results::{Outputs, PerPose, Timing};
+        let defaults = Outputs::default();
+        Outputs {
+            tensions: self.tensions.unwrap_or(defaults.tensions),
+            timing: match self.timing {
+                None => defaults.timing,
+                Some(TimingSpec::PerSolve) => Timing::PerSolve,
+                Some(TimingSpec::SummaryOnly) => Timing::SummaryOnly,
+            },
+            per_pose: match self.per_pose {
+                None => defaults.per_pose,
+                Some(PerPoseSpec::All) => PerPose::All,
+                Some(PerPoseSpec::AdmissibleOnly) => PerPose::AdmissibleOnly,
+                Some(PerPoseSpec::None) => PerPose::None,
+            },
+            admissibility: self.admissibility.unwrap_or(defaults.admissibility),
+        }
+    }
+}
+
 /// An experiment file (`experiments/*.yaml`).
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -1054,6 +1121,9 @@ pub struct ExperimentFile {
     /// Markdown paragraph(s) the report prints in its discussion section.
     #[serde(default)]
     pub discussion: Option<String>,
+    /// What each pose keeps in the results folder (default: every row, tensions and times).
+    #[serde(default)]
+    pub outputs: OutputsSpec,
 }
 
 /// The JSON Schema of experiment files, generated from these types.

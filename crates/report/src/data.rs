@@ -2,7 +2,8 @@
 
 use crate::ReportError;
 use cablebench_results::{
-    is_safe_name, poses as pcol, summary as col, BenchRecord, Manifest, BENCH_FOLDER,
+    is_safe_name, poses as pcol, summary as col, BenchRecord, Manifest, ADMISSIBILITY_FILE,
+    BENCH_FOLDER, PROFILE_FILE,
 };
 use polars::prelude::*;
 use polars_io::prelude::*;
@@ -128,6 +129,57 @@ pub struct Results {
     pub trajectories: Vec<TrajectoryTrace>,
     /// Boxes crossed with orientation grids, by position (empty without `poses.parquet`).
     pub orientation_workspaces: Vec<OrientationWorkspace>,
+    /// The workspace profile by height (`profile.parquet`; empty when the run has no grid or
+    /// the file is absent).
+    pub profile: Vec<ProfileRow>,
+}
+
+/// One robot × pose set × method × z level of `profile.parquet`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileRow {
+    /// Robot id.
+    pub robot: String,
+    /// Pose set name.
+    pub pose_set: String,
+    /// Method id.
+    pub method: String,
+    /// The z level.
+    pub z: f64,
+    /// Poses at that level.
+    pub poses: u64,
+    /// Admissible poses at that level.
+    pub admissible: u64,
+}
+
+/// The rows of `profile.parquet`, empty when the run wrote none (older runs, no grid).
+fn load_profile(dir: &Path, manifest: &Manifest) -> Result<Vec<ProfileRow>, ReportError> {
+    if !manifest.files.iter().any(|f| f.name == PROFILE_FILE) {
+        return Ok(Vec::new());
+    }
+    let path = dir.join(PROFILE_FILE);
+    let df = read_parquet(&path, None)?;
+    let p = path.as_path();
+    use cablebench_results::profile as col;
+    let (robot, set, method) = (
+        strs(&df, col::ROBOT, p)?,
+        strs(&df, col::POSE_SET, p)?,
+        strs(&df, col::METHOD, p)?,
+    );
+    let (z, poses, admissible) = (
+        floats(&df, col::Z, p)?,
+        floats(&df, col::POSES, p)?,
+        floats(&df, col::ADMISSIBLE_POSES, p)?,
+    );
+    Ok((0..df.height())
+        .map(|i| ProfileRow {
+            robot: robot[i].clone(),
+            pose_set: set[i].clone(),
+            method: method[i].clone(),
+            z: z[i],
+            poses: poses[i] as u64,
+            admissible: admissible[i] as u64,
+        })
+        .collect())
 }
 
 fn read_parquet(path: &Path, columns: Option<Vec<String>>) -> Result<DataFrame, ReportError> {
@@ -142,6 +194,78 @@ fn read_parquet(path: &Path, columns: Option<Vec<String>>) -> Result<DataFrame, 
             path: path.to_path_buf(),
             message: e.to_string(),
         })
+}
+
+/// Where the report reads per-pose admissibility from: `poses.parquet` (every row kept), or
+/// the compact `admissibility.parquet` (one row per pose, one Boolean column per method),
+/// read as the same long rows (`robot`, `pose_set`, `pose_id`, coordinates, `method`,
+/// `admissible`; any other requested column null).
+#[derive(Debug, Clone)]
+enum PoseSource {
+    /// The `poses.parquet` files (one, or a merged run's shards).
+    Rows(Vec<PathBuf>),
+    /// The `admissibility.parquet` files and the method ids of their columns.
+    Compact(Vec<PathBuf>, Vec<String>),
+}
+
+impl PoseSource {
+    fn files(&self) -> &[PathBuf] {
+        match self {
+            PoseSource::Rows(f) | PoseSource::Compact(f, _) => f,
+        }
+    }
+
+    /// The selected columns, as rows of pose × method.
+    fn read(&self, columns: Vec<String>) -> Result<DataFrame, ReportError> {
+        let (files, ids) = match self {
+            PoseSource::Rows(files) => return read_poses(files, columns),
+            PoseSource::Compact(files, ids) => (files, ids),
+        };
+        let fixed: Vec<String> = [pcol::POSE_ID, pcol::ROBOT, pcol::POSE_SET]
+            .into_iter()
+            .chain(pcol::COORDINATES)
+            .map(String::from)
+            .collect();
+        let base: Vec<String> = columns
+            .iter()
+            .filter(|c| fixed.contains(c))
+            .cloned()
+            .collect();
+        let mut wanted = base.clone();
+        wanted.extend(ids.iter().cloned());
+        let wide = read_poses(files, wanted)?;
+        let path = files[0].clone();
+        let fmt = |e: PolarsError| ReportError::Format {
+            path: path.clone(),
+            message: e.to_string(),
+        };
+        let height = wide.height();
+        let mut parts = Vec::with_capacity(ids.len());
+        for id in ids {
+            let mut part = wide.select(base.iter().cloned()).map_err(fmt)?;
+            for c in &columns {
+                let column = if c == pcol::METHOD {
+                    Column::new(c.as_str().into(), vec![id.as_str(); height])
+                } else if c == pcol::ADMISSIBLE {
+                    wide.column(id)
+                        .map_err(fmt)?
+                        .clone()
+                        .with_name(c.as_str().into())
+                } else if fixed.contains(c) {
+                    continue;
+                } else {
+                    Column::full_null(c.as_str().into(), height, &DataType::Float64)
+                };
+                part.with_column(column).map_err(fmt)?;
+            }
+            parts.push(part);
+        }
+        let mut all = parts.pop().unwrap_or_default();
+        for part in parts {
+            all.vstack_mut(&part).map_err(fmt)?;
+        }
+        Ok(all)
+    }
 }
 
 /// The selected columns of a result's `poses.parquet` files (one, or a merged run's shards),
@@ -209,11 +333,26 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         .workspace_method()
         .map(|m| m.id.clone())
         .unwrap_or_default();
-    // One file, or a merged run's shards (in pose order).
-    let poses_files: Vec<PathBuf> = manifest.poses_files().iter().map(|f| dir.join(f)).collect();
-    let absent = poses_files.iter().find(|f| !f.exists()).cloned();
-    let poses_path = absent.clone().unwrap_or_else(|| dir.join("poses.parquet"));
-    if !summary_only && !slice_sets.is_empty() && absent.is_some() {
+    // One file, or a merged run's shards (in pose order); the compact admissibility file
+    // when the run wrote it (it has every pose), else `poses.parquet` when it has every row.
+    let keep = manifest.outputs;
+    let compact: Vec<PathBuf> = manifest
+        .admissibility_files()
+        .iter()
+        .map(|f| dir.join(f))
+        .collect();
+    let (source, files_kept) = if keep.admissibility {
+        let ids = manifest.methods.iter().map(|m| m.id.clone()).collect();
+        (PoseSource::Compact(compact, ids), true)
+    } else {
+        let files = manifest.poses_files().iter().map(|f| dir.join(f)).collect();
+        (PoseSource::Rows(files), keep.all_rows())
+    };
+    let absent = source.files().iter().find(|f| !f.exists()).cloned();
+    let poses_path = absent
+        .clone()
+        .unwrap_or_else(|| source.files().first().cloned().unwrap_or_default());
+    if !summary_only && files_kept && !slice_sets.is_empty() && absent.is_some() {
         return Err(ReportError::Read {
             path: poses_path,
             message: format!(
@@ -233,7 +372,14 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         .filter(|s| s.kind == "trajectory")
         .map(|s| s.name.as_str())
         .collect();
-    if !summary_only && !trajectory_sets.is_empty() && absent.is_some() {
+    // Tension-time figures need every row's tensions.
+    let traces_kept = keep.all_rows() && keep.tensions;
+    let traces_absent = manifest
+        .poses_files()
+        .iter()
+        .map(|f| dir.join(f))
+        .find(|f| !f.exists());
+    if !summary_only && traces_kept && !trajectory_sets.is_empty() && traces_absent.is_some() {
         return Err(ReportError::Read {
             path: poses_path,
             message: format!(
@@ -243,7 +389,7 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
             ),
         });
     }
-    let slices = if slice_sets.is_empty() || summary_only {
+    let slices = if slice_sets.is_empty() || summary_only || !files_kept {
         vec![]
     } else {
         // The per-pose outputs of the workspace analyses (margins, factors), drawn as maps.
@@ -261,17 +407,23 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
                 }
             }
         }
-        load_slices(&poses_files, &slice_sets, &workspace, &outputs)?
+        load_slices(&source, &slice_sets, &workspace, &outputs)?
     };
-    let trajectories = if summary_only {
+    let trajectories = if summary_only || !traces_kept {
         Vec::new()
     } else {
-        load_trajectories(&poses_files, &manifest)?
+        let files: Vec<PathBuf> = manifest.poses_files().iter().map(|f| dir.join(f)).collect();
+        load_trajectories(&files, &manifest)?
     };
-    let orientation_workspaces = if summary_only {
+    let orientation_workspaces = if summary_only || !files_kept {
         Vec::new()
     } else {
-        load_orientation_workspaces(&poses_files, &manifest)?
+        load_orientation_workspaces(&source, &manifest)?
+    };
+    let profile = if summary_only {
+        Vec::new()
+    } else {
+        load_profile(dir, &manifest)?
     };
     Ok(Results {
         dir: dir.to_path_buf(),
@@ -281,6 +433,7 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         orientation_workspaces,
         bench: load_bench(dir)?,
         trajectories,
+        profile,
     })
 }
 
@@ -291,7 +444,7 @@ type TraceRow = (u64, String, usize);
 /// Per robot × orientation-grid box × method, the positions admissible at every orientation and
 /// at some orientation, grouping the rows by their exact position.
 fn load_orientation_workspaces(
-    files: &[PathBuf],
+    source: &PoseSource,
     manifest: &Manifest,
 ) -> Result<Vec<OrientationWorkspace>, ReportError> {
     let sets: Vec<(&str, usize)> = manifest
@@ -313,9 +466,8 @@ fn load_orientation_workspaces(
     ]
     .map(String::from)
     .to_vec();
-    let df = read_poses(files, cols)?;
-    let path = files[0].as_path();
-    let p = path;
+    let df = source.read(cols)?;
+    let p = source.files()[0].as_path();
     let (robot, set, method) = (
         strs(&df, pcol::ROBOT, p)?,
         strs(&df, pcol::POSE_SET, p)?,
@@ -653,9 +805,12 @@ fn read_summary(
     Ok((manifest, summary))
 }
 
-/// Whether a manifest's file record is a `poses.parquet` (the run's, or a shard's).
+/// Whether a manifest's file record is a per-pose file, `poses.parquet` or
+/// `admissibility.parquet` (the run's, or a shard's): large, so it may be absent.
 fn is_poses_file(name: &str) -> bool {
-    name == "poses.parquet" || name.ends_with("/poses.parquet")
+    ["poses.parquet", ADMISSIBILITY_FILE]
+        .iter()
+        .any(|f| name == *f || name.ends_with(&format!("/{f}")))
 }
 
 /// Refuses a folder whose files are not the ones its manifest vouches for (a run interrupted
@@ -724,7 +879,7 @@ fn verify_files(dir: &Path, manifest: &Manifest, with_poses: bool) -> Result<(),
 type SliceRow = (f64, f64, String, bool, Vec<f64>);
 
 fn load_slices(
-    files: &[PathBuf],
+    source: &PoseSource,
     sets: &[(String, f64)],
     workspace: &str,
     outputs: &[String],
@@ -740,8 +895,8 @@ fn load_slices(
     .map(String::from)
     .to_vec();
     cols.extend(outputs.iter().cloned());
-    let df = read_poses(files, cols)?;
-    let path = files[0].as_path();
+    let df = source.read(cols)?;
+    let path = source.files()[0].as_path();
     let fmt = |m: String| ReportError::Format {
         path: path.to_path_buf(),
         message: m,

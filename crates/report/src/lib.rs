@@ -14,7 +14,9 @@ mod raster;
 mod render;
 mod trajectories;
 
-pub use data::{load, load_summary, OrientationWorkspace, Results, SliceData, SummaryRecord};
+pub use data::{
+    load, load_summary, OrientationWorkspace, ProfileRow, Results, SliceData, SummaryRecord,
+};
 pub use performance::{performance_report, read_history, Commit, History, Step, Thresholds};
 pub use render::{generate, generate_with, ReportFiles};
 

@@ -5,10 +5,13 @@
 //! here; paper-specific words come only from the experiment's `published:` block.
 
 use crate::charts::{self, render_svg, Point};
-use crate::data::{load, Results, SliceData, SummaryRecord};
+use crate::data::{load, ProfileRow, Results, SliceData, SummaryRecord};
 use crate::raster;
 use crate::ReportError;
-use cablebench_results::{FamilyRecord, Manifest, MethodRecord, OutputRecord, ParamRecord, Role};
+use cablebench_results::{
+    FamilyRecord, Manifest, MethodRecord, OutputRecord, ParamRecord, Role, ADMISSIBILITY_FILE,
+    PROFILE_FILE,
+};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -309,9 +312,16 @@ fn write_report(
             doc.para(para.replace('\n', " "));
         }
     }
+    let keep = m.outputs;
     if summary_only && m.pose_sets.iter().any(|s| s.kind == "slice") {
         doc.heading(2, "Workspace slices");
         doc.para("Left out: this is a summary-only report, made without `poses.parquet`.");
+    } else if !keep.admissibility
+        && !keep.all_rows()
+        && m.pose_sets.iter().any(|s| s.kind == "slice")
+    {
+        doc.heading(2, "Workspace slices");
+        doc.para("Left out: this run kept neither every row of `poses.parquet` nor the compact admissibility file (`outputs:` `per_pose: all` or `admissibility: true` draws them).");
     }
     slices(results, &mut doc)?;
     crate::trajectories::trajectories(results, &mut doc)?;
@@ -364,6 +374,35 @@ fn provenance(m: &Manifest) -> String {
         m.methods.len(),
         m.tolerance,
     ) + &format!(" {}", settings_sentence(m))
+        + &outputs_sentence(m)
+}
+
+/// What each pose kept, when the experiment chose less than everything (`outputs:`).
+fn outputs_sentence(m: &Manifest) -> String {
+    let keep = m.outputs;
+    if keep == cablebench_results::Outputs::default() {
+        return String::new();
+    }
+    let rows = match keep.per_pose {
+        cablebench_results::PerPose::All => "every pose × method row",
+        cablebench_results::PerPose::AdmissibleOnly => "only the admissible rows",
+        cablebench_results::PerPose::None => "no per-pose rows",
+    };
+    let mut kept = vec![format!("`poses.parquet` keeps {rows}")];
+    if keep.writes_poses() {
+        if !keep.tensions {
+            kept.push("without tensions".into());
+        }
+        if keep.timing == cablebench_results::Timing::SummaryOnly {
+            kept.push("without per-solve times (the summary has their quantiles)".into());
+        }
+    }
+    if keep.admissibility {
+        kept.push(format!(
+            "`{ADMISSIBILITY_FILE}` keeps one bit per pose × method, from which the slices and orientation workspaces below are drawn"
+        ));
+    }
+    format!(" Outputs: {}.", kept.join("; "))
 }
 
 /// The run's solver settings as a sentence: the ones that differ from their defaults.
@@ -423,6 +462,7 @@ fn robot_section(
     }
     workspaces(m, set, workspace.copied(), rows, doc);
     orientation_workspaces(results, robot, set, doc);
+    profile(results, robot, set, doc);
     let families = families_of(m, rows);
     comparison(results, robot, set, rows, &families, doc)?;
     if let Some(ws) = workspace {
@@ -499,6 +539,83 @@ fn orientation_workspaces(results: &Results, robot: &str, set: &str, doc: &mut D
             "some orientation",
             "% of positions",
             "volume",
+        ]
+        .map(String::from)
+        .to_vec(),
+        table,
+    );
+}
+
+/// The workspace profile by height (`profile.parquet`): per z level of the grid, the share of
+/// its poses in W_S and the range of the methods' coverage, with the methods at both ends.
+fn profile(results: &Results, robot: &str, set: &str, doc: &mut Doc) {
+    let rows: Vec<&ProfileRow> = results
+        .profile
+        .iter()
+        .filter(|p| p.robot == robot && p.pose_set == set)
+        .collect();
+    let mut levels: Vec<f64> = rows.iter().map(|p| p.z).collect();
+    levels.sort_by(f64::total_cmp);
+    levels.dedup();
+    if levels.len() < 2 {
+        return;
+    }
+    let m = &results.manifest;
+    let workspace = m.workspace_method().map(|w| w.id.as_str());
+    let label = |id: &str| m.method(id).map_or(id.to_string(), |x| x.label.clone());
+    let pct = |p: &ProfileRow| 100.0 * p.admissible as f64 / p.poses.max(1) as f64;
+    doc.heading(3, "Workspace profile by height");
+    doc.para(format!(
+        "Per z level of the grid ({} levels, from `{PROFILE_FILE}`): the share of the level's poses in W_S, and the lowest and highest share admissible over the {} distribution methods, with the method at each end (the first in result order on ties).",
+        levels.len(),
+        m.methods.iter().filter(|x| x.role == Role::Distribution).count()
+    ));
+    let table: Vec<Vec<String>> = levels
+        .iter()
+        .map(|&z| {
+            let at: Vec<&&ProfileRow> = rows.iter().filter(|p| p.z == z).collect();
+            let ws = at.iter().find(|p| Some(p.method.as_str()) == workspace);
+            let methods: Vec<&&&ProfileRow> = at
+                .iter()
+                .filter(|p| {
+                    m.method(&p.method)
+                        .is_some_and(|x| x.role == Role::Distribution)
+                })
+                .collect();
+            let low = methods
+                .iter()
+                .copied()
+                .reduce(|a, b| if pct(b) < pct(a) { b } else { a });
+            let high = methods
+                .iter()
+                .copied()
+                .reduce(|a, b| if pct(b) > pct(a) { b } else { a });
+            let end = |p: Option<&&&ProfileRow>| {
+                p.map_or(("–".into(), "–".into()), |p| {
+                    (fmt(pct(p)), label(&p.method))
+                })
+            };
+            let ((low_pct, low_label), (high_pct, high_label)) = (end(low), end(high));
+            vec![
+                fmt(z),
+                ws.map_or("–".into(), |p| p.poses.to_string()),
+                ws.map_or("–".into(), |p| fmt(pct(p))),
+                low_pct,
+                low_label,
+                high_pct,
+                high_label,
+            ]
+        })
+        .collect();
+    doc.table(
+        [
+            "z",
+            "poses",
+            "W_S %",
+            "lowest %",
+            "method",
+            "highest %",
+            "method",
         ]
         .map(String::from)
         .to_vec(),

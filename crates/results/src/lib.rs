@@ -78,6 +78,22 @@ pub mod poses {
     }
 }
 
+/// Column names of [`PROFILE_FILE`].
+pub mod profile {
+    /// Robot id.
+    pub const ROBOT: &str = "robot";
+    /// Pose set name.
+    pub const POSE_SET: &str = "pose_set";
+    /// Method id.
+    pub const METHOD: &str = "method";
+    /// The z level (a value of the grid's z axis).
+    pub const Z: &str = "z";
+    /// Poses at that level (UInt64; orientations included).
+    pub const POSES: &str = "poses";
+    /// Admissible poses at that level (UInt64).
+    pub const ADMISSIBLE_POSES: &str = "admissible_poses";
+}
+
 /// Column names of `summary.parquet` after the parameter columns.
 pub mod summary {
     /// Robot id.
@@ -152,7 +168,12 @@ pub mod summary {
 
     /// The fixed columns: no family parameter may take one of these names (nor start with
     /// `status_`), since parameters are summary columns too.
-    pub const RESERVED: [&str; 25] = [
+    pub const RESERVED: [&str; 30] = [
+        MU_MIN,
+        MU_MEDIAN,
+        MU_P95,
+        MU_MAX,
+        EXACT_QUANTILES,
         ROBOT,
         POSE_SET,
         METHOD,
@@ -185,6 +206,22 @@ pub mod summary {
         RESERVED.contains(&name) || name.starts_with("status_")
     }
 
+    /// μ over the admissible rows where it is defined (Float64, nullable): the smallest.
+    pub const MU_MIN: &str = "mu_min";
+    /// The median μ ([`EXACT_QUANTILES`] says whether exact).
+    pub const MU_MEDIAN: &str = "mu_median";
+    /// The 95th percentile of μ (rank `⌊0.95 (k − 1)⌋`, 0-based, of the k values).
+    pub const MU_P95: &str = "mu_p95";
+    /// The largest μ.
+    pub const MU_MAX: &str = "mu_max";
+    /// Whether the row's medians and percentiles (μ and the per-pose outputs) are exact
+    /// (Boolean): they are while a row has at most [`super::EXACT_QUANTILE_LIMIT`] values of a
+    /// quantity, and within [`super::SKETCH_RELATIVE_ERROR`] (relative) beyond. Minima,
+    /// maxima and the mean are always exact.
+    pub const EXACT_QUANTILES: &str = "exact_quantiles";
+    /// The μ columns, in file order (after the timing columns).
+    pub const MU_STATISTICS: [&str; 4] = [MU_MIN, MU_MEDIAN, MU_P95, MU_MAX];
+
     /// The statistics of each per-pose output, in column order.
     pub const OUTPUT_STATISTICS: [&str; 3] = ["min", "median", "max"];
 
@@ -205,6 +242,15 @@ pub mod summary {
 /// a log-bucket histogram (64 buckets per power of two), not one by one, so memory stays
 /// bounded whatever the number of poses.
 pub const TIME_QUANTILE_RELATIVE_ERROR: f64 = 0.0079;
+
+/// A summary row keeps the values of a quantity (μ, a per-pose output) one by one, for exact
+/// medians, up to this many; beyond, it keeps a log-bucket sketch (counts per bucket), whose
+/// quantiles are within [`SKETCH_RELATIVE_ERROR`]. Which one a row has depends only on how
+/// many values it has, so shards merge to the one-machine answer either way.
+pub const EXACT_QUANTILE_LIMIT: usize = 65_536;
+
+/// Bound on the relative error of a sketched quantile: `|q̂ − q| ≤ 0.001 |q|`.
+pub const SKETCH_RELATIVE_ERROR: f64 = 0.001;
 
 /// What a method row is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -504,7 +550,86 @@ pub struct Manifest {
     /// in the shards' folders ([`Manifest::poses_files`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub merged_shards: Option<usize>,
+    /// What each pose kept (the experiment's `outputs:`; manifests written before the block
+    /// existed kept everything).
+    #[serde(default)]
+    pub outputs: Outputs,
 }
+
+/// What each pose keeps in a results folder: the experiment's `outputs:` block. The default is
+/// every row with its tensions and time (`poses.parquet` in full) and no compact file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// Whether `poses.parquet` has the `tension_*` columns.
+    pub tensions: bool,
+    /// Whether `poses.parquet` has the `time_ns` column (the summary's timing columns are
+    /// always there).
+    pub timing: Timing,
+    /// Which rows `poses.parquet` keeps.
+    pub per_pose: PerPose,
+    /// Whether the run writes [`ADMISSIBILITY_FILE`]: one row per pose, one Boolean column per
+    /// method.
+    pub admissibility: bool,
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Outputs {
+            tensions: true,
+            timing: Timing::PerSolve,
+            per_pose: PerPose::All,
+            admissibility: false,
+        }
+    }
+}
+
+impl Outputs {
+    /// Whether `poses.parquet` has every pose × method row (the report's slices, orientation
+    /// workspaces and tension-time figures can come from it).
+    pub fn all_rows(&self) -> bool {
+        self.per_pose == PerPose::All
+    }
+
+    /// Whether a run writes `poses.parquet` at all.
+    pub fn writes_poses(&self) -> bool {
+        self.per_pose != PerPose::None
+    }
+}
+
+/// Where per-solve times are kept.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Timing {
+    /// `poses.parquet` has each solve's `time_ns`.
+    PerSolve,
+    /// Only the summary's time quantiles.
+    SummaryOnly,
+}
+
+/// Which rows `poses.parquet` keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PerPose {
+    /// Every pose × method.
+    All,
+    /// Only the rows whose tensions are admissible (workspace rows: poses inside).
+    AdmissibleOnly,
+    /// None: no `poses.parquet` is written.
+    None,
+}
+
+/// The compact admissibility file: per robot × pose set, one row per pose (`pose_id`,
+/// `robot`, `pose_set`, the six coordinates) and one Boolean column per method, named by its
+/// id, true where the method's tensions are admissible (workspace analyses: the pose is
+/// inside). Parquet stores Booleans bit-packed: a pose costs one bit per method besides its
+/// coordinates, which are dictionary-encoded per batch.
+pub const ADMISSIBILITY_FILE: &str = "admissibility.parquet";
+
+/// The workspace profile by height: one row per robot × pose set × method × z level of the
+/// grid pose sets (boxes and slices): `robot`, `pose_set`, `method` (String), `z` (Float64),
+/// `poses`, `admissible_poses` (UInt64). Counts, so it merges exactly across shards.
+pub const PROFILE_FILE: &str = "profile.parquet";
 
 /// What slice of an experiment a shard's folder holds.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -565,6 +690,26 @@ impl Manifest {
                 .map(|f| f.name.clone())
                 .collect(),
             None => vec!["poses.parquet".to_string()],
+        }
+    }
+
+    /// The [`ADMISSIBILITY_FILE`]s of this result, relative to its folder, in pose order
+    /// (empty when the run did not write it).
+    pub fn admissibility_files(&self) -> Vec<String> {
+        if !self.outputs.admissibility {
+            return Vec::new();
+        }
+        match self.merged_shards {
+            Some(_) => self
+                .files
+                .iter()
+                .filter(|f| {
+                    f.name.starts_with(SHARDS_FOLDER)
+                        && f.name.ends_with(&format!("/{ADMISSIBILITY_FILE}"))
+                })
+                .map(|f| f.name.clone())
+                .collect(),
+            None => vec![ADMISSIBILITY_FILE.to_string()],
         }
     }
 

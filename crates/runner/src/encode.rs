@@ -17,7 +17,7 @@
 
 use crate::execute::{Batch, RowStatus};
 use cablebench_model::Motion;
-use cablebench_results::poses as col;
+use cablebench_results::{poses as col, Outputs, PerPose, Timing};
 use polars::prelude::{CompatLevel, DataFrame, DataType, Field, Schema, SchemaExt};
 use polars_arrow::array::{Array, BooleanArray, DictionaryArray, PrimitiveArray, Utf8Array};
 use polars_arrow::bitmap::Bitmap;
@@ -33,9 +33,10 @@ use std::io::Write;
 /// The schema of `poses.parquet` (documented in `cablebench_results`) for a plan whose widest
 /// robot has `width` cables, whose families declare the extra outputs `outputs`, and which has
 /// a trajectory pose set when `motion` (then the time and motion columns follow the
-/// coordinates). Method parameters are not repeated per row: they are in the manifest and in
-/// `summary.parquet`.
-pub fn poses_schema(width: usize, outputs: &[&str], motion: bool) -> Schema {
+/// coordinates), keeping the columns `keep` chooses (no `time_ns` with `timing: summary-only`,
+/// no tensions with `tensions: false`). Method parameters are not repeated per row: they are in
+/// the manifest and in `summary.parquet`.
+pub fn poses_schema(width: usize, outputs: &[&str], motion: bool, keep: &Outputs) -> Schema {
     let mut fields = vec![
         Field::new(col::POSE_ID.into(), DataType::UInt32),
         Field::new(col::ROBOT.into(), DataType::String),
@@ -56,9 +57,13 @@ pub fn poses_schema(width: usize, outputs: &[&str], motion: bool) -> Schema {
         Field::new(col::MU.into(), DataType::Float64),
         Field::new(col::RESIDUAL.into(), DataType::Float64),
         Field::new(col::ITERATIONS.into(), DataType::UInt32),
-        Field::new(col::TIME_NS.into(), DataType::UInt64),
     ]);
-    fields.extend((1..=width).map(|c| Field::new(col::tension(c).into(), DataType::Float64)));
+    if keep.timing == Timing::PerSolve {
+        fields.push(Field::new(col::TIME_NS.into(), DataType::UInt64));
+    }
+    if keep.tensions {
+        fields.extend((1..=width).map(|c| Field::new(col::tension(c).into(), DataType::Float64)));
+    }
     fields.extend(
         outputs
             .iter()
@@ -84,6 +89,7 @@ pub struct PosesWriter<W: Write> {
     width: usize,
     outputs: usize,
     motion: bool,
+    keep: Outputs,
     methods: Utf8Array<i64>,
     statuses: Utf8Array<i64>,
 }
@@ -91,19 +97,20 @@ pub struct PosesWriter<W: Write> {
 impl<W: Write> PosesWriter<W> {
     /// A writer for robots of up to `width` cables, the result-file method ids `ids` (row
     /// `r` of a batch holds method `ids[r % ids.len()]`), the extra output columns `outputs`
-    /// and, when `motion`, the time and motion columns.
+    /// and, when `motion`, the time and motion columns; `keep` chooses the rows and columns.
     pub fn new(
         sink: W,
         width: usize,
         ids: &[String],
         outputs: &[&str],
         motion: bool,
+        keep: Outputs,
     ) -> Result<Self, String> {
         let text = |e: polars::prelude::PolarsError| e.to_string();
         // The oldest Arrow form: strings are (large) UTF-8, which every reader's compute kernels
         // take. Utf8View (polars' newest form) reads back in pyarrow as `string_view`, which its
         // comparison kernels and dataset filters reject.
-        let schema = poses_schema(width, outputs, motion).to_arrow(CompatLevel::oldest());
+        let schema = poses_schema(width, outputs, motion, &keep).to_arrow(CompatLevel::oldest());
         let fields = parquet_fields(&schema)?;
         // Full min/max statistics. Null counts alone are not an option with this writer: its
         // page index then marks every page as all-null (a page without a min value is a "null
@@ -123,6 +130,7 @@ impl<W: Write> PosesWriter<W> {
             width,
             outputs: outputs.len(),
             motion,
+            keep,
             methods: Utf8Array::<i64>::from_slice(ids),
             statuses: Utf8Array::<i64>::from_slice(statuses),
         })
@@ -131,41 +139,13 @@ impl<W: Write> PosesWriter<W> {
     /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool. Needs
     /// only `&self`, so it can run while the previous group is being written.
     pub fn encode(&self, batch: Batch<'_>) -> Result<EncodedGroup, String> {
-        let arrays = self.arrays(batch)?;
-        let rows = arrays.first().map_or(0, |a| a.0.len()) as u64;
-        let options = self.options;
-        let columns = arrays
-            .into_par_iter()
-            .zip(self.fields.par_iter())
-            .map(|((array, encoding), field)| {
-                let mut pages = Vec::new();
-                let encoded = array_to_columns(array, field.clone(), options, &[encoding])
-                    .map_err(|e| e.to_string())?;
-                for column in encoded {
-                    for page in column {
-                        let page = page.map_err(|e| e.to_string())?;
-                        pages.push(
-                            compress(page, Vec::new(), options.compression)
-                                .map_err(|e| e.to_string())?,
-                        );
-                    }
-                }
-                Ok(pages)
-            })
-            .collect::<Result<Vec<_>, String>>()?;
-        Ok(EncodedGroup { rows, columns })
+        encode_columns(self.arrays(batch)?, &self.fields, self.options)
     }
 
-    /// Appends an encoded group to the file as one row group.
+    /// Appends an encoded group to the file as one row group (none for a group without rows:
+    /// a batch without an admissible row under `per_pose: admissible-only`).
     pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
-        let columns = DynIter::new(group.columns.iter().map(|pages| {
-            Ok(DynStreamingIterator::new(
-                fallible_streaming_iterator::convert(pages.iter().map(Ok)),
-            ))
-        }));
-        self.file
-            .write(group.rows, columns)
-            .map_err(|e| e.to_string())
+        write_group(&mut self.file, group)
     }
 
     /// Writes the footer (with the Arrow schema) and returns the sink.
@@ -177,8 +157,17 @@ impl<W: Write> PosesWriter<W> {
     /// The arrays of `batch` in schema order, each with its encoding.
     fn arrays(&self, batch: Batch<'_>) -> Result<Vec<ColumnValues>, String> {
         let count = self.methods.len();
-        let n_rows = batch.rows.len();
         let n = batch.cables;
+        // `per_pose: admissible-only` keeps the admissible rows; every other column is gathered
+        // from the same rows. Keeping every row moves the columns as they are.
+        let kept: Option<Vec<usize>> = (self.keep.per_pose == PerPose::AdmissibleOnly).then(|| {
+            (0..batch.rows.len())
+                .filter(|&r| batch.rows.admissible[r])
+                .collect()
+        });
+        let kept = kept.as_deref();
+        let row = |i: usize| kept.map_or(i, |k| k[i]);
+        let n_rows = kept.map_or(batch.rows.len(), <[usize]>::len);
         // Keys are shared buffers: cloning an array does not copy its values.
         let dictionary =
             |keys: &PrimitiveArray<u32>, values: Box<dyn Array>| -> Result<_, String> {
@@ -194,7 +183,7 @@ impl<W: Write> PosesWriter<W> {
         // Per-pose columns: a dictionary of the batch's poses, keyed by pose (runs of `count`).
         let keys =
             |key: &dyn Fn(usize) -> u32| PrimitiveArray::from_vec((0..n_rows).map(key).collect());
-        let pose_keys = keys(&|r| (r / count) as u32);
+        let pose_keys = keys(&|i| (row(i) / count) as u32);
         let per_pose =
             |values: Vec<f64>| dictionary(&pose_keys, PrimitiveArray::from_vec(values).boxed());
         let text = |keys: &PrimitiveArray<u32>, values: &Utf8Array<i64>| {
@@ -212,8 +201,8 @@ impl<W: Write> PosesWriter<W> {
         let rpy: Vec<(f64, f64, f64)> = batch.poses.iter().map(|p| p.rpy()).collect();
         let coordinate =
             |f: &dyn Fn(usize) -> f64| per_pose((0..batch.poses.len()).map(f).collect());
-        let method_keys = keys(&|r| (r % count) as u32);
-        let status_keys = keys(&|r| batch.rows.status[r].index() as u32);
+        let method_keys = keys(&|i| (row(i) % count) as u32);
+        let status_keys = keys(&|i| batch.rows.status[row(i)].index() as u32);
         let mut out = vec![
             dictionary(&pose_keys, PrimitiveArray::from_vec(ids).boxed())?,
             single(batch.robot)?,
@@ -255,35 +244,202 @@ impl<W: Write> PosesWriter<W> {
                 }
             }
         }
+        let rows = batch.rows;
         out.extend([
             text(&method_keys, &self.methods)?,
             text(&status_keys, &self.statuses)?,
-            plain(BooleanArray::from_slice(&batch.rows.admissible).boxed()),
+            plain(BooleanArray::from_slice(gather(rows.admissible, kept)).boxed()),
+            nullable(gather(rows.mu, kept)),
+            nullable(gather(rows.residual, kept)),
+            plain(PrimitiveArray::from_vec(gather(rows.iterations, kept)).boxed()),
         ]);
-        let tensions = batch.rows.tensions;
-        out.extend([
-            nullable(batch.rows.mu),
-            nullable(batch.rows.residual),
-            plain(PrimitiveArray::from_vec(batch.rows.iterations).boxed()),
-            plain(PrimitiveArray::from_vec(batch.rows.time_ns).boxed()),
-        ]);
-        for c in 0..self.width {
-            let values: Vec<f64> = if c < n {
-                tensions.chunks_exact(n).map(|row| row[c]).collect()
-            } else {
-                vec![f64::NAN; n_rows]
-            };
-            out.push(nullable(values));
+        if self.keep.timing == Timing::PerSolve {
+            out.push(plain(
+                PrimitiveArray::from_vec(gather(rows.time_ns, kept)).boxed(),
+            ));
         }
-        let outputs = batch.rows.outputs;
+        if self.keep.tensions {
+            let tensions = rows.tensions;
+            for c in 0..self.width {
+                let values: Vec<f64> = if c < n {
+                    (0..n_rows).map(|i| tensions[row(i) * n + c]).collect()
+                } else {
+                    vec![f64::NAN; n_rows]
+                };
+                out.push(nullable(values));
+            }
+        }
+        let outputs = rows.outputs;
         for k in 0..self.outputs {
-            let values = outputs
-                .chunks_exact(self.outputs)
-                .map(|row| row[k])
+            let values = (0..n_rows)
+                .map(|i| outputs[row(i) * self.outputs + k])
                 .collect();
             out.push(nullable(values));
         }
         Ok(out)
+    }
+}
+
+/// `values` at the rows `kept`, or all of them (moved, not copied) when `kept` is `None`.
+fn gather<T: Copy>(values: Vec<T>, kept: Option<&[usize]>) -> Vec<T> {
+    match kept {
+        None => values,
+        Some(rows) => rows.iter().map(|&r| values[r]).collect(),
+    }
+}
+
+/// Encodes and compresses `arrays` (one per field of `fields`), one parallel task per column
+/// on the current rayon pool.
+fn encode_columns(
+    arrays: Vec<ColumnValues>,
+    fields: &[ParquetType],
+    options: WriteOptions,
+) -> Result<EncodedGroup, String> {
+    let rows = arrays.first().map_or(0, |a| a.0.len()) as u64;
+    let columns = arrays
+        .into_par_iter()
+        .zip(fields.par_iter())
+        .map(|((array, encoding), field)| {
+            let mut pages = Vec::new();
+            let encoded = array_to_columns(array, field.clone(), options, &[encoding])
+                .map_err(|e| e.to_string())?;
+            for column in encoded {
+                for page in column {
+                    let page = page.map_err(|e| e.to_string())?;
+                    pages.push(
+                        compress(page, Vec::new(), options.compression)
+                            .map_err(|e| e.to_string())?,
+                    );
+                }
+            }
+            Ok(pages)
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(EncodedGroup { rows, columns })
+}
+
+/// Appends `group` to `file` as one row group, none when it has no rows.
+fn write_group<W: Write>(file: &mut FileWriter<W>, group: EncodedGroup) -> Result<(), String> {
+    if group.rows == 0 {
+        return Ok(());
+    }
+    let columns = DynIter::new(group.columns.iter().map(|pages| {
+        Ok(DynStreamingIterator::new(
+            fallible_streaming_iterator::convert(pages.iter().map(Ok)),
+        ))
+    }));
+    file.write(group.rows, columns).map_err(|e| e.to_string())
+}
+
+/// The schema of [`ADMISSIBILITY_FILE`](cablebench_results::ADMISSIBILITY_FILE): pose id,
+/// robot, pose set, the six coordinates, then one Boolean column per method id of `ids`.
+pub fn admissibility_schema(ids: &[String]) -> Schema {
+    let mut fields = vec![
+        Field::new(col::POSE_ID.into(), DataType::UInt32),
+        Field::new(col::ROBOT.into(), DataType::String),
+        Field::new(col::POSE_SET.into(), DataType::String),
+    ];
+    for name in col::COORDINATES {
+        fields.push(Field::new(name.into(), DataType::Float64));
+    }
+    fields.extend(
+        ids.iter()
+            .map(|id| Field::new(id.as_str().into(), DataType::Boolean)),
+    );
+    Schema::from_iter(fields)
+}
+
+/// Streams row groups into an `admissibility.parquet` file: one row per pose, one Boolean
+/// column per method (Parquet bit-packs them: one bit per pose × method).
+pub struct AdmissibilityWriter<W: Write> {
+    file: FileWriter<W>,
+    fields: Vec<ParquetType>,
+    options: WriteOptions,
+    methods: usize,
+}
+
+impl<W: Write> AdmissibilityWriter<W> {
+    /// A writer for the result-file method ids `ids` (row `r` of a batch holds method
+    /// `ids[r % ids.len()]`). A method id equal to a fixed column's name is refused.
+    pub fn new(sink: W, ids: &[String]) -> Result<Self, String> {
+        let fixed = [col::POSE_ID, col::ROBOT, col::POSE_SET];
+        if let Some(id) = ids
+            .iter()
+            .find(|id| fixed.contains(&id.as_str()) || col::COORDINATES.contains(&id.as_str()))
+        {
+            return Err(format!(
+                "method id `{id}` is also a fixed column of the admissibility file"
+            ));
+        }
+        let schema = admissibility_schema(ids).to_arrow(CompatLevel::oldest());
+        let fields = parquet_fields(&schema)?;
+        let options = write_options();
+        let file = FileWriter::try_new(sink, schema, options).map_err(|e| e.to_string())?;
+        Ok(AdmissibilityWriter {
+            file,
+            fields,
+            options,
+            methods: ids.len(),
+        })
+    }
+
+    /// Builds and encodes the rows of `batch`'s poses, in parallel on the current rayon pool.
+    pub fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
+        let poses = batch.poses.len();
+        let count = self.methods;
+        let single = |value: &str| -> Result<ColumnValues, String> {
+            let dtype = ArrowDataType::Dictionary(
+                IntegerType::UInt32,
+                Box::new(ArrowDataType::LargeUtf8),
+                false,
+            );
+            let keys = PrimitiveArray::from_vec(vec![0u32; poses]);
+            let array = DictionaryArray::try_new(
+                dtype,
+                keys,
+                Utf8Array::<i64>::from_slice([value]).boxed(),
+            )
+            .map_err(|e| e.to_string())?;
+            Ok((array.boxed(), Encoding::RleDictionary))
+        };
+        let ids: Vec<u32> = (0..poses).map(|i| (batch.first_pose + i) as u32).collect();
+        let rpy: Vec<(f64, f64, f64)> = batch.poses.iter().map(|p| p.rpy()).collect();
+        // Grid coordinates repeat within a batch: the writer's dictionary (tried per column,
+        // plain when it does not pay) stores each once.
+        let coordinate = |f: &dyn Fn(usize) -> f64| -> ColumnValues {
+            (
+                PrimitiveArray::from_vec((0..poses).map(f).collect::<Vec<f64>>()).boxed(),
+                Encoding::RleDictionary,
+            )
+        };
+        let mut out = vec![
+            (PrimitiveArray::from_vec(ids).boxed(), Encoding::Plain),
+            single(batch.robot)?,
+            single(batch.pose_set)?,
+            coordinate(&|i| batch.poses[i].position.x),
+            coordinate(&|i| batch.poses[i].position.y),
+            coordinate(&|i| batch.poses[i].position.z),
+            coordinate(&|i| rpy[i].0),
+            coordinate(&|i| rpy[i].1),
+            coordinate(&|i| rpy[i].2),
+        ];
+        let admissible = &batch.rows.admissible;
+        for k in 0..count {
+            let column: Vec<bool> = (0..poses).map(|i| admissible[i * count + k]).collect();
+            out.push((BooleanArray::from_slice(column).boxed(), Encoding::Plain));
+        }
+        encode_columns(out, &self.fields, self.options)
+    }
+
+    /// Appends an encoded group to the file as one row group.
+    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
+        write_group(&mut self.file, group)
+    }
+
+    /// Writes the footer (with the Arrow schema) and returns the sink.
+    pub fn finish(mut self) -> Result<W, String> {
+        self.file.end(None).map_err(|e| e.to_string())?;
+        Ok(self.file.into_inner())
     }
 }
 

@@ -12,6 +12,7 @@ use crate::execute::{
 };
 use cablebench_experiment::Plan;
 use cablebench_model::{Motion, Pose};
+use cablebench_results::Outputs;
 use std::time::{Duration, Instant};
 
 /// Poses timed per robot × pose set: enough for a mean within tens of percent on these
@@ -92,7 +93,16 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
         .max()
         .unwrap_or(0);
     let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
-    let writer = || PosesWriter::new(Vec::new(), width, &ids, &output_names, motion);
+    let writer = || {
+        PosesWriter::new(
+            Vec::new(),
+            width,
+            &ids,
+            &output_names,
+            motion,
+            Outputs::default(),
+        )
+    };
     let fixed_bytes = if size {
         Some(writer()?.finish()?.len() as u64)
     } else {

@@ -10,6 +10,7 @@ mod execute;
 mod manifest;
 mod merge;
 mod progress;
+mod quantiles;
 mod summary;
 mod write;
 

@@ -9,13 +9,12 @@
 
 use crate::manifest::{self, sha256_hex};
 use crate::summary::{SummaryBuilder, SummaryState};
-use crate::write::{
-    describe_run, lock_folder, prepare_output, remove_if_present, write_atomic, write_parquet,
-};
+use crate::write::{describe_run, lock_folder, prepare_output, remove_if_present, write_atomic};
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
-    parse_shard_folder_name, FileRecord, Manifest, SHARDS_FOLDER, TALLIES_FILE,
+    parse_shard_folder_name, FileRecord, Manifest, ADMISSIBILITY_FILE, PROFILE_FILE, SHARDS_FOLDER,
+    TALLIES_FILE,
 };
 use std::path::{Path, PathBuf};
 
@@ -166,19 +165,23 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
         summary
             .merge(state)
             .map_err(|e| fail(format!("shard {name}: {e}")))?;
-        if let Some(poses) = vouched("poses.parquet") {
-            let path = folder.join("poses.parquet");
+        // The per-pose files stay in the shard's folder, vouched for by size.
+        for file in ["poses.parquet", ADMISSIBILITY_FILE] {
+            let Some(record) = vouched(file) else {
+                continue;
+            };
+            let path = folder.join(file);
             let size = std::fs::metadata(&path).map(|m| m.len()).ok();
-            if size != Some(poses.bytes) {
+            if size != Some(record.bytes) {
                 return Err(fail(format!(
                     "{} is missing or not the file its manifest vouches for ({} bytes expected): rerun shard {name} with --force",
                     path.display(),
-                    poses.bytes
+                    record.bytes
                 )));
             }
             poses_files.push(FileRecord {
-                name: format!("{SHARDS_FOLDER}/{name}/poses.parquet"),
-                ..poses.clone()
+                name: format!("{SHARDS_FOLDER}/{name}/{file}"),
+                ..record.clone()
             });
         }
         rows += m.rows;
@@ -197,13 +200,11 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
         )));
     }
     prepare_output(dir, force)?;
-    // A poses.parquet of an earlier one-machine run would be vouched for by nothing.
-    remove_if_present(&dir.join("poses.parquet"))?;
-    let summary_df = summary.finish().map_err(|e| RunnerError::Parquet {
-        path: dir.join("summary.parquet"),
-        message: e.to_string(),
-    })?;
-    let mut files = vec![write_parquet(&summary_df, &dir.join("summary.parquet"))?];
+    // Per-pose files of an earlier one-machine run would be vouched for by nothing.
+    for file in ["poses.parquet", ADMISSIBILITY_FILE, PROFILE_FILE] {
+        remove_if_present(&dir.join(file))?;
+    }
+    let mut files = crate::write::write_summary(summary, dir)?;
     files.extend(poses_files);
     let first = &shard_manifests[0];
     let joined = |f: &dyn Fn(&Manifest) -> &str| {

@@ -5,6 +5,7 @@
 
 use crate::exact_sum::ExactSum;
 use crate::execute::{Batch, RowStatus};
+use crate::quantiles::Quantiles;
 use cablebench_experiment::Plan;
 use cablebench_results::summary as col;
 use cablebench_tda::{ParamKind, ParamValue};
@@ -132,14 +133,18 @@ struct Tally {
     /// Admissible rows without a finite μ (rows without tensions): the mean μ is then
     /// undefined.
     mu_undefined: u64,
+    /// μ over the admissible rows where it is finite.
+    mu: Quantiles,
     times: LogHistogram,
     max_ns: u64,
     /// Iterations: exact below 64, within the histogram's precision above.
     iterations: LogHistogram,
     max_iterations: u32,
     statuses: [u64; RowStatus::COUNT],
-    /// Per output column of the layout: its non-null values (for exact statistics).
-    outputs: Vec<Vec<f64>>,
+    /// Per output column of the layout: its non-null values.
+    outputs: Vec<Quantiles>,
+    /// On a grid pose set, per z level of its axis (ascending): poses and admissible poses.
+    levels: Vec<[u64; 2]>,
     /// Along a trajectory: the steps between samples.
     continuity: Option<Continuity>,
     /// Warm solves: their times, the longest, and the largest gap to the cold answer.
@@ -152,8 +157,8 @@ struct Tally {
 impl Tally {
     /// Folds `other`, the same robot × pose set × method over later poses, in.
     fn merge(&mut self, other: &Tally) -> Result<(), String> {
-        if self.outputs.len() != other.outputs.len() {
-            return Err("tallies with different output columns".into());
+        if self.outputs.len() != other.outputs.len() || self.levels.len() != other.levels.len() {
+            return Err("tallies with different output columns or z levels".into());
         }
         // Steps between samples follow the samples in order: a trajectory is never split.
         if self.continuity.is_some() || other.continuity.is_some() {
@@ -163,6 +168,7 @@ impl Tally {
         self.admissible += other.admissible;
         self.mu_sum.merge(&other.mu_sum);
         self.mu_undefined += other.mu_undefined;
+        self.mu.merge(&other.mu);
         self.times.merge(&other.times);
         self.max_ns = self.max_ns.max(other.max_ns);
         self.iterations.merge(&other.iterations);
@@ -171,7 +177,11 @@ impl Tally {
             *mine += theirs;
         }
         for (mine, theirs) in self.outputs.iter_mut().zip(&other.outputs) {
-            mine.extend_from_slice(theirs);
+            mine.merge(theirs);
+        }
+        for (mine, theirs) in self.levels.iter_mut().zip(&other.levels) {
+            mine[0] += theirs[0];
+            mine[1] += theirs[1];
         }
         self.warm_times.merge(&other.warm_times);
         self.warm_max_ns = self.warm_max_ns.max(other.warm_max_ns);
@@ -323,6 +333,8 @@ pub struct SummaryBuilder {
     blocks: Vec<(String, String, Vec<Tally>)>,
     /// The trajectory pose sets and their rates.
     trajectories: Vec<(String, f64)>,
+    /// The z axis (ascending) of every grid pose set, by name: its workspace profile's levels.
+    z_levels: Vec<(String, Vec<f64>)>,
 }
 
 impl SummaryBuilder {
@@ -365,6 +377,11 @@ impl SummaryBuilder {
             .iter()
             .filter_map(|s| Some((s.name.clone(), s.trajectory.as_ref()?.rate)))
             .collect();
+        let z_levels = plan
+            .pose_sets
+            .iter()
+            .filter_map(|s| Some((s.name.clone(), s.poses.z_levels()?)))
+            .collect();
         SummaryBuilder {
             ids,
             families,
@@ -373,6 +390,7 @@ impl SummaryBuilder {
             outputs,
             blocks: Vec::new(),
             trajectories,
+            z_levels,
         }
     }
 
@@ -391,12 +409,18 @@ impl SummaryBuilder {
                 .iter()
                 .find(|(name, _)| name == batch.pose_set)
                 .map(|t| t.1);
+            let levels = self
+                .z_levels
+                .iter()
+                .find(|(name, _)| name == batch.pose_set)
+                .map_or(0, |z| z.1.len());
             self.blocks.push((
                 batch.robot.to_string(),
                 batch.pose_set.to_string(),
                 vec![
                     Tally {
-                        outputs: vec![Vec::new(); self.outputs.len()],
+                        outputs: vec![Quantiles::default(); self.outputs.len()],
+                        levels: vec![[0, 0]; levels],
                         continuity: rate.map(|rate| Continuity {
                             rate,
                             ..Continuity::default()
@@ -409,16 +433,38 @@ impl SummaryBuilder {
         }
         let n = batch.cables;
         let width = self.outputs.len();
+        // Each pose's z level, on grid pose sets (a binary search of the axis, once per pose).
+        let axis = self
+            .z_levels
+            .iter()
+            .find(|(name, _)| name == batch.pose_set)
+            .map(|z| z.1.as_slice());
+        let level_of_pose: Vec<usize> = match axis {
+            Some(axis) => batch
+                .poses
+                .iter()
+                .map(|p| {
+                    let z = p.position.z;
+                    axis.partition_point(|&level| level < z).min(axis.len() - 1)
+                })
+                .collect(),
+            None => Vec::new(),
+        };
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
         let rows = &batch.rows;
         for (r, &admissible) in rows.admissible.iter().enumerate() {
             let t = &mut tallies[r % count];
             t.poses += 1;
+            if let Some(&level) = level_of_pose.get(r / count) {
+                t.levels[level][0] += 1;
+                t.levels[level][1] += u64::from(admissible);
+            }
             if admissible {
                 t.admissible += 1;
                 let mu = rows.mu[r];
                 if mu.is_finite() {
                     t.mu_sum.add(mu);
+                    t.mu.add(mu);
                 } else {
                     t.mu_undefined += 1;
                 }
@@ -432,7 +478,7 @@ impl SummaryBuilder {
             t.statuses[rows.status[r].index()] += 1;
             for (o, &v) in rows.outputs[r * width..(r + 1) * width].iter().enumerate() {
                 if v.is_finite() {
-                    t.outputs[o].push(v);
+                    t.outputs[o].add(v);
                 }
             }
             if let Some(c) = &mut t.continuity {
@@ -504,6 +550,45 @@ impl SummaryBuilder {
             .iter()
             .map(|(r, s, t)| (r.clone(), s.clone(), t.first().map_or(0, |t| t.poses)))
             .collect()
+    }
+
+    /// The workspace profile by height ([`cablebench_results::PROFILE_FILE`]): per robot ×
+    /// grid pose set × method × z level, poses and admissible poses; `None` without a grid.
+    pub fn profile(&self) -> PolarsResult<Option<DataFrame>> {
+        let mut robot = Vec::new();
+        let mut pose_set = Vec::new();
+        let mut method = Vec::new();
+        let mut z = Vec::new();
+        let mut poses = Vec::new();
+        let mut admissible = Vec::new();
+        for (r, set, tallies) in &self.blocks {
+            let Some((_, axis)) = self.z_levels.iter().find(|(name, _)| name == set) else {
+                continue;
+            };
+            for (k, t) in tallies.iter().enumerate() {
+                for (level, counts) in axis.iter().zip(&t.levels) {
+                    robot.push(r.clone());
+                    pose_set.push(set.clone());
+                    method.push(self.ids[k].clone());
+                    z.push(*level);
+                    poses.push(counts[0]);
+                    admissible.push(counts[1]);
+                }
+            }
+        }
+        if robot.is_empty() {
+            return Ok(None);
+        }
+        use cablebench_results::profile as p;
+        DataFrame::new_infer_height(vec![
+            Column::new(p::ROBOT.into(), robot),
+            Column::new(p::POSE_SET.into(), pose_set),
+            Column::new(p::METHOD.into(), method),
+            Column::new(p::Z.into(), z),
+            Column::new(p::POSES.into(), poses),
+            Column::new(p::ADMISSIBLE_POSES.into(), admissible),
+        ])
+        .map(Some)
     }
 
     /// The summary table.
@@ -654,34 +739,40 @@ impl SummaryBuilder {
             Column::new(col::WARM_MAX_NS.into(), warm(&|t| t.warm_max_ns as f64)),
             Column::new(col::WARM_GAP_MAX.into(), warm(&|t| t.warm_gap_max)),
         ]);
-        // Exact statistics of each output over the poses where it is defined.
-        let statistics: Vec<Vec<Option<[f64; 3]>>> = (0..self.outputs.len())
-            .map(|o| {
+        // μ over the admissible rows where it is defined; null where there is none (the
+        // workspace test, workspace analyses, no admissible pose).
+        let mu = |f: &dyn Fn(&Quantiles) -> f64| {
+            rows.iter()
+                .map(|r| {
+                    let q = &r.3.mu;
+                    (!is_workspace(r.0) && q.count() > 0 && r.3.mu_undefined == 0).then(|| f(q))
+                })
+                .collect::<Vec<_>>()
+        };
+        columns.extend([
+            Column::new(col::MU_MIN.into(), mu(&Quantiles::min)),
+            Column::new(col::MU_MEDIAN.into(), mu(&Quantiles::median)),
+            Column::new(col::MU_P95.into(), mu(&|q| q.quantile(0.95))),
+            Column::new(col::MU_MAX.into(), mu(&Quantiles::max)),
+            Column::new(
+                col::EXACT_QUANTILES.into(),
                 rows.iter()
-                    .map(|r| {
-                        let mut v = r.3.outputs[o].clone();
-                        if v.is_empty() {
-                            return None;
-                        }
-                        v.sort_by(f64::total_cmp);
-                        let n = v.len();
-                        let median = if n % 2 == 1 {
-                            v[n / 2]
-                        } else {
-                            0.5 * (v[n / 2 - 1] + v[n / 2])
-                        };
-                        Some([v[0], median, v[n - 1]])
-                    })
-                    .collect()
-            })
-            .collect();
+                    .map(|r| r.3.mu.is_exact() && r.3.outputs.iter().all(Quantiles::is_exact))
+                    .collect::<Vec<_>>(),
+            ),
+        ]);
+        // Statistics of each output over the poses where it is defined.
         for (o, name) in self.outputs.iter().enumerate() {
-            for (k, statistic) in col::OUTPUT_STATISTICS.iter().enumerate() {
+            let statistics: [&dyn Fn(&Quantiles) -> f64; 3] =
+                [&Quantiles::min, &Quantiles::median, &Quantiles::max];
+            for (statistic, f) in col::OUTPUT_STATISTICS.iter().zip(statistics) {
                 columns.push(Column::new(
                     col::output_statistic(name, statistic).into(),
-                    statistics[o]
-                        .iter()
-                        .map(|s| s.map(|s| s[k]))
+                    rows.iter()
+                        .map(|r| {
+                            let q = &r.3.outputs[o];
+                            (q.count() > 0).then(|| f(q))
+                        })
                         .collect::<Vec<_>>(),
                 ));
             }

@@ -1,12 +1,14 @@
 //! Streaming solved batches into Parquet and writing all three files atomically.
 
-use crate::encode::PosesWriter;
+use crate::encode::{AdmissibilityWriter, PosesWriter};
 use crate::execute::{execute_shard, method_ids, Batch, OutputLayout};
 use crate::manifest::{self, HashingWriter};
 use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
-use cablebench_results::{FileRecord, LockError, Manifest, ShardRecord, TALLIES_FILE};
+use cablebench_results::{
+    FileRecord, LockError, Manifest, ShardRecord, ADMISSIBILITY_FILE, PROFILE_FILE, TALLIES_FILE,
+};
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -41,9 +43,11 @@ pub struct RunOptions {
 pub const DEFAULT_BATCH_POSES: usize = 4096;
 
 /// The files a run writes (a shard also writes [`TALLIES_FILE`]).
-pub(crate) const FILES: [&str; 4] = [
+pub(crate) const FILES: [&str; 6] = [
     "poses.parquet",
+    ADMISSIBILITY_FILE,
     "summary.parquet",
+    PROFILE_FILE,
     TALLIES_FILE,
     "manifest.json",
 ];
@@ -130,70 +134,133 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
     let poses_path = out.join("poses.parquet");
     let t0 = Instant::now();
     let mut solve_seconds = 0.0;
-    let mut files = Vec::new();
+    let mut files: Vec<FileRecord> = Vec::new();
     let cancelled = || {
         options
             .cancel
             .as_ref()
             .is_some_and(|c| c.load(Ordering::Relaxed))
     };
-    let streamed = write_atomic(&poses_path, |tmp| {
-        let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-        let sink = HashingWriter::new(std::io::BufWriter::new(file));
-        let io = sink.io_errors();
-        let stream = || -> Result<(), String> {
-            let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
-            let mut writer = PosesWriter::new(sink, width, &ids, &output_names, motion)?;
-            // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
-            // through a one-slot channel (at most three batches are alive at a time) and encodes
-            // their columns as tasks on the same pool, so the cores stay busy with whichever work
-            // is ready.
-            std::thread::scope(|scope| {
-                let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
-                let pool = &pool;
-                let encoder = scope.spawn(move || -> Result<_, String> {
-                    for batch in receive {
-                        let group = pool.install(|| writer.encode(batch))?;
-                        writer.write(group)?;
-                    }
-                    Ok(writer)
-                });
-                // This thread is no pool worker: while it waits for the writer to take a batch,
-                // every worker can encode.
-                let solved = execute_shard(
-                    plan,
-                    options.shard,
-                    pool,
-                    options.progress,
-                    options.batch_poses,
-                    |batch| {
-                        if cancelled() {
-                            return Err(());
-                        }
-                        summary.add(&batch);
-                        rows += batch.rows.len();
-                        // A closed channel means the writer failed; its error is reported below.
-                        send.send(batch).map_err(|_| ())
-                    },
-                );
-                drop(send);
-                solve_seconds = t0.elapsed().as_secs_f64();
-                let writer = encoder
-                    .join()
-                    .map_err(|_| "the Parquet writer thread panicked".to_string())??;
-                solved.map_err(|()| "the Parquet writer stopped".to_string())?;
-                let file = writer.finish()?;
-                files.push(file.finish("poses.parquet").map_err(|e| e.to_string())?);
-                Ok(())
-            })
+    let keep = plan.outputs;
+    // Each file is written to a temporary sibling, renamed only when every batch is in: a
+    // failed or interrupted run leaves neither.
+    let poses_file = keep
+        .writes_poses()
+        .then(|| TempFile::new(out.join("poses.parquet")));
+    let admissibility_file = keep
+        .admissibility
+        .then(|| TempFile::new(out.join(ADMISSIBILITY_FILE)));
+    let mut streamed = || -> Result<Vec<FileRecord>, (PathBuf, String)> {
+        let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
+        let open = |t: &TempFile| -> Result<_, (PathBuf, String)> {
+            let file = t.create().map_err(|e| (t.path.clone(), e.to_string()))?;
+            Ok(HashingWriter::new(std::io::BufWriter::new(file)))
         };
-        stream().map_err(|m| io.explain(m))
-    });
+        let poses_sink = poses_file.as_ref().map(open).transpose()?;
+        let admissibility_sink = admissibility_file.as_ref().map(open).transpose()?;
+        let poses_io = poses_sink.as_ref().map(HashingWriter::io_errors);
+        let admissibility_io = admissibility_sink.as_ref().map(HashingWriter::io_errors);
+        let poses_err = |m: String| {
+            let io = poses_io.as_ref().expect("poses are written");
+            (poses_path.clone(), io.explain(m))
+        };
+        let admissibility_path = out.join(ADMISSIBILITY_FILE);
+        let admissibility_err = |m: String| {
+            let io = admissibility_io.as_ref().expect("admissibility is written");
+            (admissibility_path.clone(), io.explain(m))
+        };
+        let mut poses_writer = poses_sink
+            .map(|sink| PosesWriter::new(sink, width, &ids, &output_names, motion, keep))
+            .transpose()
+            .map_err(poses_err)?;
+        let mut admissibility_writer = admissibility_sink
+            .map(|sink| AdmissibilityWriter::new(sink, &ids))
+            .transpose()
+            .map_err(admissibility_err)?;
+        // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
+        // through a one-slot channel (at most three batches are alive at a time) and encodes
+        // their columns as tasks on the same pool, so the cores stay busy with whichever work
+        // is ready.
+        std::thread::scope(|scope| {
+            let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
+            let pool = &pool;
+            let encoder = scope.spawn(move || -> Result<_, (PathBuf, String)> {
+                for batch in receive {
+                    if let Some(writer) = &mut admissibility_writer {
+                        let group = pool
+                            .install(|| writer.encode(&batch))
+                            .map_err(admissibility_err)?;
+                        writer.write(group).map_err(admissibility_err)?;
+                    }
+                    if let Some(writer) = &mut poses_writer {
+                        let group = pool.install(|| writer.encode(batch)).map_err(poses_err)?;
+                        writer.write(group).map_err(poses_err)?;
+                    }
+                }
+                Ok((poses_writer, admissibility_writer))
+            });
+            // This thread is no pool worker: while it waits for the writer to take a batch,
+            // every worker can encode.
+            let solved = execute_shard(
+                plan,
+                options.shard,
+                pool,
+                options.progress,
+                options.batch_poses,
+                |batch| {
+                    if cancelled() {
+                        return Err(());
+                    }
+                    summary.add(&batch);
+                    rows += batch.rows.len();
+                    // A closed channel means the writer failed; its error is reported below.
+                    send.send(batch).map_err(|_| ())
+                },
+            );
+            drop(send);
+            solve_seconds = t0.elapsed().as_secs_f64();
+            let (poses_writer, admissibility_writer) = encoder.join().map_err(|_| {
+                (
+                    poses_path.clone(),
+                    "the Parquet writer thread panicked".to_string(),
+                )
+            })??;
+            solved.map_err(|()| (poses_path.clone(), "the Parquet writer stopped".to_string()))?;
+            let mut records = Vec::new();
+            if let Some(writer) = admissibility_writer {
+                let sink = writer.finish().map_err(admissibility_err)?;
+                records.push(
+                    sink.finish(ADMISSIBILITY_FILE)
+                        .map_err(|e| admissibility_err(e.to_string()))?,
+                );
+            }
+            if let Some(writer) = poses_writer {
+                let sink = writer.finish().map_err(poses_err)?;
+                records.push(
+                    sink.finish("poses.parquet")
+                        .map_err(|e| poses_err(e.to_string()))?,
+                );
+            }
+            Ok(records)
+        })
+    };
+    let streamed = streamed();
     if cancelled() {
-        // The temporary file is gone (write_atomic removes it on error); nothing else exists.
+        // The temporary files are removed when dropped; nothing else exists.
         return Err(RunnerError::Interrupted(out.to_path_buf()));
     }
-    streamed?;
+    let records = streamed.map_err(|(path, message)| RunnerError::Parquet { path, message })?;
+    for file in [poses_file, admissibility_file].into_iter().flatten() {
+        file.commit()?;
+    }
+    // A rerun with other outputs must not leave the previous run's files beside the new ones.
+    if !keep.writes_poses() {
+        remove_if_present(&poses_path)?;
+    }
+    if !keep.admissibility {
+        remove_if_present(&out.join(ADMISSIBILITY_FILE))?;
+    }
+    files.extend(records);
     if options.shard.is_some() {
         let json = serde_json::to_vec(&summary.state()).map_err(|e| RunnerError::Parquet {
             path: out.join(TALLIES_FILE),
@@ -201,10 +268,10 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         })?;
         files.push(write_bytes(&out.join(TALLIES_FILE), &json)?);
     }
-    let summary_df = summary
-        .finish()
-        .map_err(|e| parquet_err(out, "summary.parquet", e))?;
-    files.push(write_parquet(&summary_df, &out.join("summary.parquet"))?);
+    if plan.pose_sets.iter().all(|s| s.poses.z_levels().is_none()) {
+        remove_if_present(&out.join(PROFILE_FILE))?;
+    }
+    files.extend(write_summary(summary, out)?);
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
     let mut manifest = describe_run(
         plan,
@@ -227,6 +294,26 @@ pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
     })?;
     Ok(manifest)
+}
+
+/// Writes `summary.parquet` and, when the plan has a grid pose set, [`PROFILE_FILE`] into
+/// `out`, returning their records.
+pub(crate) fn write_summary(
+    summary: SummaryBuilder,
+    out: &Path,
+) -> Result<Vec<FileRecord>, RunnerError> {
+    let mut files = Vec::new();
+    let profile = summary
+        .profile()
+        .map_err(|e| parquet_err(out, PROFILE_FILE, e))?;
+    if let Some(profile) = profile {
+        files.push(write_parquet(&profile, &out.join(PROFILE_FILE))?);
+    }
+    let summary_df = summary
+        .finish()
+        .map_err(|e| parquet_err(out, "summary.parquet", e))?;
+    files.push(write_parquet(&summary_df, &out.join("summary.parquet"))?);
+    Ok(files)
 }
 
 /// The manifest of a finished run of `plan` (every pose; a shard's sets its own count).
@@ -268,6 +355,7 @@ pub(crate) fn describe_run(
         files,
         shard: None,
         merged_shards: None,
+        outputs: plan.outputs,
     }
 }
 
@@ -309,6 +397,49 @@ pub(crate) fn write_bytes(path: &Path, bytes: &[u8]) -> Result<FileRecord, Runne
         bytes: bytes.len() as u64,
         sha256: manifest::sha256_hex(bytes),
     })
+}
+
+/// A file written through a temporary sibling (`.NAME.tmp-PID`): [`TempFile::commit`] renames
+/// it into place; dropped uncommitted, the temporary file is removed.
+pub(crate) struct TempFile {
+    path: PathBuf,
+    tmp: PathBuf,
+    committed: bool,
+}
+
+impl TempFile {
+    fn new(path: PathBuf) -> Self {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+        TempFile {
+            path,
+            tmp,
+            committed: false,
+        }
+    }
+
+    fn create(&self) -> std::io::Result<std::fs::File> {
+        std::fs::File::create(&self.tmp)
+    }
+
+    fn commit(mut self) -> Result<(), RunnerError> {
+        self.committed = true;
+        std::fs::rename(&self.tmp, &self.path).map_err(|cause| RunnerError::Io {
+            path: self.path.clone(),
+            cause,
+        })
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
 }
 
 /// Writes through a temporary sibling and renames, so a failure leaves no complete-looking file.

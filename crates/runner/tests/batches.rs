@@ -86,7 +86,12 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
     let layout = cablebench_runner::OutputLayout::of(&plan);
     let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
     assert_eq!(output_names, ["feasible_vertices", "feasible_measure"]);
-    let expected = poses_schema(n, &output_names, false);
+    let expected = poses_schema(
+        n,
+        &output_names,
+        false,
+        &cablebench_results::Outputs::default(),
+    );
     let got: Vec<_> = df
         .schema()
         .iter()
