@@ -451,6 +451,35 @@ fn estimate_text(
             bytes_text(bytes)
         );
     }
+    if !estimate.output_sizes.is_empty() {
+        let _ = writeln!(
+            out,
+            "size of the per-pose files by `outputs:` choice (upper bounds: samples compress less than a run; the summary and profile are small):"
+        );
+        let mine = plan.outputs;
+        for size in &estimate.output_sizes {
+            let _ = writeln!(
+                out,
+                "  {:<48} {:>10}  {}",
+                size.choice,
+                bytes_text(size.bytes),
+                size.file
+            );
+        }
+        if let Some(bytes) = estimate.experiment_bytes {
+            let files = match (mine.writes_poses(), mine.admissibility) {
+                (true, true) => "poses.parquet and admissibility.parquet",
+                (true, false) => "poses.parquet",
+                (false, true) => "admissibility.parquet",
+                (false, false) => "no per-pose file",
+            };
+            let _ = writeln!(
+                out,
+                "  this experiment's `outputs:` write {files}: about {}",
+                bytes_text(bytes)
+            );
+        }
+    }
     if let Some(task) = task {
         let shards = (wall.as_secs_f64() / task.as_secs_f64()).ceil().max(1.0) as u64;
         let _ = writeln!(
@@ -620,11 +649,18 @@ fn bench(
     let cancel = interrupt_flag();
     let mut totals = Vec::with_capacity(repeat);
     let mut solve_times = Vec::with_capacity(repeat);
+    let mut written_bytes: Vec<(String, u64)> = Vec::new();
     for run in 1..=repeat {
         if write {
             // Each repetition writes new files, as a first run does: deleting the previous
             // repetition's 0.5 GB outside the timing also drops its unwritten pages.
-            for name in ["poses.parquet", "summary.parquet", "manifest.json"] {
+            for name in [
+                "poses.parquet",
+                cablebench_results::ADMISSIBILITY_FILE,
+                "summary.parquet",
+                cablebench_results::PROFILE_FILE,
+                "manifest.json",
+            ] {
                 let path = dir.join(name);
                 if path.exists() {
                     std::fs::remove_file(&path)
@@ -645,6 +681,11 @@ fn bench(
             };
             let manifest = cablebench_runner::run(&plan, &options)?;
             let total = start.elapsed().as_secs_f64();
+            written_bytes = manifest
+                .files
+                .iter()
+                .map(|f| (f.name.clone(), f.bytes))
+                .collect();
             (manifest.solve_seconds, manifest.write_seconds, total)
         } else {
             // The same batched loop as `run`, each solved batch dropped instead of written.
@@ -679,8 +720,16 @@ fn bench(
         plan.pose_count() as f64 / total,
         solves as f64 / total
     );
+    if !written_bytes.is_empty() {
+        let files: Vec<String> = written_bytes
+            .iter()
+            .map(|(name, bytes)| format!("{name} {}", bytes_text(*bytes as f64)))
+            .collect();
+        println!("files written: {}", files.join(", "));
+    }
     if let Some(results) = &target.record {
-        let record = cablebench_runner::bench_record(&plan, threads, write, &totals);
+        let mut record = cablebench_runner::bench_record(&plan, threads, write, &totals);
+        record.written_bytes = written_bytes;
         let label = cablebench_runner::bench_label(
             &target.robots,
             &target.pose_sets,

@@ -101,6 +101,17 @@ fn fmt_diff(v: f64) -> String {
     }
 }
 
+/// A size in bytes, in the largest unit (decimal: kB, MB, GB) that keeps it at least 1.
+fn fmt_bytes(bytes: u64) -> String {
+    let v = bytes as f64;
+    match v {
+        _ if v >= 1e9 => format!("{:.2} GB", v / 1e9),
+        _ if v >= 1e6 => format!("{:.1} MB", v / 1e6),
+        _ if v >= 1e3 => format!("{:.1} kB", v / 1e3),
+        _ => format!("{bytes} B"),
+    }
+}
+
 pub(crate) fn fmt_count(v: f64) -> String {
     if v.is_nan() {
         "–".into()
@@ -1315,6 +1326,19 @@ fn measured_speed(results: &Results, doc: &mut Doc) {
         .to_vec(),
         rows,
     );
+    for b in results.bench.iter().filter(|b| !b.written_bytes.is_empty()) {
+        let files: Vec<String> = b
+            .written_bytes
+            .iter()
+            .map(|(name, bytes)| format!("`{name}` {}", fmt_bytes(*bytes)))
+            .collect();
+        doc.para(format!(
+            "Files written by the solve + write record of {} poses on {} thread(s): {}.",
+            fmt_count(b.poses as f64),
+            b.threads,
+            files.join(", ")
+        ));
+    }
 }
 
 fn pose_set_overview(results: &Results, doc: &mut Doc) {

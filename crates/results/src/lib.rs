@@ -821,6 +821,10 @@ pub struct BenchRecord {
     pub cpu: String,
     /// When it was measured, UTC, RFC 3339.
     pub recorded: String,
+    /// With `write`: the files the last repetition wrote and their sizes, bytes (the per-pose
+    /// files a run's `outputs:` chooses, the summary, the profile, the manifest).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub written_bytes: Vec<(String, u64)>,
 }
 
 /// The median of `values` (the mean of the two middle ones for an even count), NaN when empty.

@@ -28,6 +28,7 @@ pub fn bench_record(plan: &Plan, threads: usize, write: bool, runs_seconds: &[f6
         cablebench_version: env!("CARGO_PKG_VERSION").to_string(),
         cpu: cpu(),
         recorded: now_rfc3339(),
+        written_bytes: Vec::new(),
     }
 }
 

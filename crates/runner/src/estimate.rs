@@ -6,13 +6,13 @@
 //! writer ([`PosesWriter`]), and their bytes per row (beyond an empty file's) scaled to the run's
 //! rows.
 
-use crate::encode::PosesWriter;
+use crate::encode::{AdmissibilityWriter, PosesWriter};
 use crate::execute::{
     method_ids, set_motions, solve_pose, supported_methods, Batch, OutputLayout, Rows,
 };
 use cablebench_experiment::Plan;
 use cablebench_model::{Motion, Pose};
-use cablebench_results::Outputs;
+use cablebench_results::{Outputs, PerPose, Timing};
 use std::time::{Duration, Instant};
 
 /// Poses timed per robot × pose set: enough for a mean within tens of percent on these
@@ -48,7 +48,56 @@ pub struct Estimate {
     pub bytes_per_row: Option<f64>,
     /// Bytes of an empty `poses.parquet` of this run (schema and footer); `None` likewise.
     pub fixed_bytes: Option<u64>,
+    /// The size of each `outputs:` choice (empty unless the size was asked for).
+    pub output_sizes: Vec<OutputSize>,
+    /// The per-pose files of the experiment's own `outputs:` choice, bytes (`None` unless the
+    /// size was asked for).
+    pub experiment_bytes: Option<f64>,
 }
+
+/// The estimated size of the files of one `outputs:` choice.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputSize {
+    /// The choice, as written in an experiment's `outputs:` block.
+    pub choice: &'static str,
+    /// The files it writes besides the summary: `poses.parquet` or `admissibility.parquet`.
+    pub file: &'static str,
+    /// Estimated bytes.
+    pub bytes: f64,
+}
+
+/// The `poses.parquet` choices `estimate` sizes, as `outputs:` text and the writer's options.
+fn poses_choices() -> [(&'static str, Outputs); 4] {
+    let all = Outputs::default();
+    [
+        ("(default: every row, tensions, per-solve times)", all),
+        (
+            "tensions: false",
+            Outputs {
+                tensions: false,
+                ..all
+            },
+        ),
+        (
+            "tensions: false, timing: summary-only",
+            Outputs {
+                tensions: false,
+                timing: Timing::SummaryOnly,
+                ..all
+            },
+        ),
+        (
+            "per_pose: admissible-only",
+            Outputs {
+                per_pose: PerPose::AdmissibleOnly,
+                ..all
+            },
+        ),
+    ]
+}
+
+/// The compact file's choice.
+const COMPACT_CHOICE: &str = "per_pose: none, admissibility: true";
 
 impl Estimate {
     /// Total estimated CPU time of the solves.
@@ -93,22 +142,24 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
         .max()
         .unwrap_or(0);
     let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
-    let writer = || {
-        PosesWriter::new(
-            Vec::new(),
-            width,
-            &ids,
-            &output_names,
-            motion,
-            Outputs::default(),
-        )
-    };
-    let fixed_bytes = if size {
-        Some(writer()?.finish()?.len() as u64)
+    let writer =
+        |keep: Outputs| PosesWriter::new(Vec::new(), width, &ids, &output_names, motion, keep);
+    // One encoder per `poses.parquet` choice, each with the bytes of its empty file.
+    let mut encoders = Vec::new();
+    if size {
+        let mine = ("the experiment's outputs", plan.outputs);
+        for (choice, keep) in poses_choices().into_iter().chain([mine]) {
+            let fixed = writer(keep)?.finish()?.len() as u64;
+            encoders.push((choice, writer(keep)?, fixed));
+        }
+    }
+    let fixed_bytes = encoders.first().map(|e| e.2);
+    let compact_fixed = if size {
+        AdmissibilityWriter::new(Vec::new(), &ids)?.finish()?.len() as f64
     } else {
-        None
+        0.0
     };
-    let mut encoder = if size { Some(writer()?) } else { None };
+    let mut compact_bytes = compact_fixed;
     let mut sampled_rows = 0u64;
     let mut per_pose_work = Duration::ZERO;
     let mut costs: Vec<MethodCost> = ids
@@ -157,22 +208,25 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
                 cost.poses += n;
                 cost.time += Duration::from_secs_f64(mean * n as f64 * 1e-9);
             }
-            if let Some(encoder) = encoder.as_mut() {
+            if size {
+                compact_bytes += compact_size(&r.id, set, &rows.admissible, count)?;
                 let poses: Vec<Pose> = picked.iter().map(|&k| set.poses.get(k)).collect();
                 let motions: Option<Vec<Motion>> = (set.motions.len() == set.poses.len()
                     && !set.motions.is_empty())
                 .then(|| picked.iter().map(|&k| set.motions[k]).collect());
                 sampled_rows += (take * count) as u64;
-                let group = encoder.encode(Batch {
-                    robot: &r.id,
-                    pose_set: &set.name,
-                    cables,
-                    first_pose: 0,
-                    poses: std::borrow::Cow::Borrowed(&poses),
-                    motions: motions.as_deref(),
-                    rows,
-                })?;
-                encoder.write(group)?;
+                for (_, encoder, _) in &mut encoders {
+                    let group = encoder.encode(Batch {
+                        robot: &r.id,
+                        pose_set: &set.name,
+                        cables,
+                        first_pose: 0,
+                        poses: std::borrow::Cow::Borrowed(&poses),
+                        motions: motions.as_deref(),
+                        rows: rows.clone(),
+                    })?;
+                    encoder.write(group)?;
+                }
             }
         }
     }
@@ -183,19 +237,100 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
         .sum::<u64>()
         * plan.robots.len() as u64
         * ids.len() as u64;
-    let bytes_per_row = match (encoder, fixed_bytes) {
-        (Some(encoder), Some(fixed)) if sampled_rows > 0 => {
-            let total = encoder.finish()?.len() as u64;
-            Some(total.saturating_sub(fixed) as f64 / sampled_rows as f64)
-        }
-        _ => None,
-    };
+    let mut output_sizes = Vec::new();
+    let mut bytes_per_row = None;
+    // The last encoder is the experiment's own choice.
+    let mine = encoders.pop();
+    for (choice, encoder, fixed) in encoders {
+        let total = encoder.finish()?.len() as u64;
+        let per_row = total.saturating_sub(fixed) as f64 / sampled_rows.max(1) as f64;
+        bytes_per_row = bytes_per_row.or(Some(per_row));
+        output_sizes.push(OutputSize {
+            choice,
+            file: "poses.parquet",
+            bytes: fixed as f64 + per_row * rows as f64,
+        });
+    }
+    let mut experiment_bytes = None;
+    if let Some((_, encoder, fixed)) = mine {
+        let total = encoder.finish()?.len() as u64;
+        let per_row = total.saturating_sub(fixed) as f64 / sampled_rows.max(1) as f64;
+        let poses = fixed as f64 + per_row * rows as f64;
+        let keep = plan.outputs;
+        experiment_bytes = Some(
+            if keep.writes_poses() { poses } else { 0.0 }
+                + if keep.admissibility {
+                    compact_bytes
+                } else {
+                    0.0
+                },
+        );
+        output_sizes.push(OutputSize {
+            choice: COMPACT_CHOICE,
+            file: cablebench_results::ADMISSIBILITY_FILE,
+            bytes: compact_bytes,
+        });
+    }
     Ok(Estimate {
         sampled_poses: sampled,
         methods: costs,
         per_pose_work,
         rows,
-        bytes_per_row,
+        bytes_per_row: bytes_per_row.filter(|_| sampled_rows > 0),
         fixed_bytes,
+        output_sizes,
+        experiment_bytes,
     })
+}
+
+/// Poses per batch of the compact file's size estimate: the run's batch size, so that its
+/// row groups (and the coordinates' dictionaries) are the run's.
+const COMPACT_SAMPLE_POSES: usize = crate::DEFAULT_BATCH_POSES;
+
+/// The estimated bytes of `set`'s rows in `admissibility.parquet` for robot `robot`: the
+/// set's first poses (up to a batch) encoded with admissibility bits drawn at random with each
+/// method's admissible share in the timed sample `admissible` (`count` methods per pose), and
+/// scaled to the set. Random bits do not compress, real workspaces (regions) do: an upper bound.
+fn compact_size(
+    robot: &str,
+    set: &cablebench_experiment::PoseSet,
+    admissible: &[bool],
+    count: usize,
+) -> Result<f64, String> {
+    let n = set.poses.len();
+    let m = n.min(COMPACT_SAMPLE_POSES);
+    let sampled = admissible.len() / count.max(1);
+    let share: Vec<f64> = (0..count)
+        .map(|k| {
+            let yes = (0..sampled).filter(|&i| admissible[i * count + k]).count();
+            yes as f64 / sampled.max(1) as f64
+        })
+        .collect();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let bits: Vec<bool> = (0..m * count)
+        .map(|r| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) < share[r % count]
+        })
+        .collect();
+    let ids: Vec<String> = (0..count).map(|k| format!("m{k}")).collect();
+    let empty = AdmissibilityWriter::new(Vec::new(), &ids)?.finish()?.len();
+    let mut writer = AdmissibilityWriter::new(Vec::new(), &ids)?;
+    let group = writer.encode(&Batch {
+        robot,
+        pose_set: &set.name,
+        cables: 0,
+        first_pose: 0,
+        poses: set.poses.slice(0..m),
+        motions: None,
+        rows: Rows {
+            admissible: bits,
+            ..Rows::default()
+        },
+    })?;
+    writer.write(group)?;
+    let bytes = writer.finish()?.len().saturating_sub(empty);
+    Ok(bytes as f64 * n as f64 / m.max(1) as f64)
 }

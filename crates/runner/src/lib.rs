@@ -17,7 +17,7 @@ mod write;
 pub use bench::{bench_label, bench_record, write_bench_record};
 pub use cablebench_results::Manifest;
 pub use encode::poses_schema;
-pub use estimate::{estimate, estimate_with_size, Estimate, MethodCost, SAMPLE_POSES};
+pub use estimate::{estimate, estimate_with_size, Estimate, MethodCost, OutputSize, SAMPLE_POSES};
 pub use execute::{
     execute_batches, execute_shard, method_ids, Batch, OutputLayout, RowStatus, Rows,
     STATIC_WORKSPACE,
