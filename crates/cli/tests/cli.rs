@@ -265,7 +265,11 @@ fn a_folder_in_use_is_refused_and_mixed_files_are_not_reported() {
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     let files = manifest["files"].as_array().unwrap();
-    assert_eq!(files.len(), 2);
+    let names: Vec<&str> = files.iter().map(|f| f["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        ["poses.parquet", "profile.parquet", "summary.parquet"]
+    );
     for f in files {
         let path = out.join(f["name"].as_str().unwrap());
         assert_eq!(f["bytes"], std::fs::metadata(&path).unwrap().len());

@@ -92,6 +92,20 @@ fn the_readme_states_the_input_limits_the_code_enforces() {
             ),
             "MAX_STORED_POSES",
         ),
+        (
+            format!(
+                "at most {} values",
+                cablebench_runner::grouped(cablebench_results::EXACT_QUANTILE_LIMIT)
+            ),
+            "EXACT_QUANTILE_LIMIT",
+        ),
+        (
+            format!(
+                "within {} % of the exact one",
+                100.0 * cablebench_results::SKETCH_RELATIVE_ERROR
+            ),
+            "SKETCH_RELATIVE_ERROR",
+        ),
     ];
     for (text, constant) in limits {
         assert!(

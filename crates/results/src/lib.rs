@@ -28,7 +28,14 @@
 //! each declared per-pose output `o` of the families present, `o_min`, `o_median` and `o_max`
 //! (Float64, nullable; [`summary::output_statistic`]): the exact minimum, median (the mean of
 //! the two middle values for an even count) and maximum of `o` over the poses where it is not
-//! null, null for methods that do not declare `o` or where it is null at every pose.
+//! null, null for methods that do not declare `o` or where it is null at every pose. Medians
+//! and percentiles (of outputs and of μ, [`summary::MU_STATISTICS`]) are exact up to
+//! [`EXACT_QUANTILE_LIMIT`] values, sketched beyond ([`summary::EXACT_QUANTILES`]).
+//!
+//! # Files chosen by the experiment's `outputs:` ([`Outputs`])
+//! `poses.parquet` may keep only admissible rows, or drop its tension or `time_ns` columns, or
+//! be absent; [`ADMISSIBILITY_FILE`] holds one bit per pose × method; [`PROFILE_FILE`], the
+//! coverage per z level of the grid pose sets, is written by every run with a grid.
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
