@@ -8,7 +8,7 @@ use cablebench_results::{
 use polars::prelude::*;
 use polars_io::prelude::*;
 use sha2::{Digest, Sha256};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 /// One row of `summary.parquet` (column names from `cablebench_results::summary`).
@@ -215,8 +215,9 @@ impl PoseSource {
         }
     }
 
-    /// The selected columns, as rows of pose × method.
-    fn read(&self, columns: Vec<String>) -> Result<DataFrame, ReportError> {
+    /// The selected columns, as rows of pose × method; from the compact file, only the rows of
+    /// the pose sets `sets` (all when empty) are expanded.
+    fn read(&self, columns: Vec<String>, sets: &[&str]) -> Result<DataFrame, ReportError> {
         let (files, ids) = match self {
             PoseSource::Rows(files) => return read_poses(files, columns),
             PoseSource::Compact(files, ids) => (files, ids),
@@ -233,12 +234,20 @@ impl PoseSource {
             .collect();
         let mut wanted = base.clone();
         wanted.extend(ids.iter().cloned());
-        let wide = read_poses(files, wanted)?;
+        if !sets.is_empty() && !wanted.iter().any(|c| c == pcol::POSE_SET) {
+            wanted.push(pcol::POSE_SET.to_string());
+        }
+        let mut wide = read_poses(files, wanted)?;
         let path = files[0].clone();
         let fmt = |e: PolarsError| ReportError::Format {
             path: path.clone(),
             message: e.to_string(),
         };
+        if !sets.is_empty() {
+            let names = strs(&wide, pcol::POSE_SET, &path)?;
+            let keep: BooleanChunked = names.iter().map(|n| sets.contains(&n.as_str())).collect();
+            wide = wide.filter(&keep).map_err(fmt)?;
+        }
         let height = wide.height();
         let mut parts = Vec::with_capacity(ids.len());
         for id in ids {
@@ -284,10 +293,14 @@ fn read_poses(files: &[PathBuf], columns: Vec<String>) -> Result<DataFrame, Repo
             }
         }
     }
-    all.ok_or_else(|| ReportError::Format {
+    let mut all = all.ok_or_else(|| ReportError::Format {
         path: PathBuf::new(),
         message: "no poses.parquet file".into(),
-    })
+    })?;
+    // One chunk per column: indexing a column of many chunks (one per row group) searches the
+    // chunks on every access.
+    all.rechunk_mut_par();
+    Ok(all)
 }
 
 fn strs(df: &DataFrame, name: &str, path: &Path) -> Result<Vec<String>, ReportError> {
@@ -455,54 +468,10 @@ fn load_orientation_workspaces(
     if sets.is_empty() {
         return Ok(Vec::new());
     }
-    let cols = [
-        pcol::ROBOT,
-        pcol::POSE_SET,
-        pcol::X,
-        pcol::Y,
-        pcol::Z,
-        pcol::METHOD,
-        pcol::ADMISSIBLE,
-    ]
-    .map(String::from)
-    .to_vec();
-    let df = source.read(cols)?;
-    let p = source.files()[0].as_path();
-    let (robot, set, method) = (
-        strs(&df, pcol::ROBOT, p)?,
-        strs(&df, pcol::POSE_SET, p)?,
-        strs(&df, pcol::METHOD, p)?,
-    );
-    let (x, y, z) = (
-        floats(&df, pcol::X, p)?,
-        floats(&df, pcol::Y, p)?,
-        floats(&df, pcol::Z, p)?,
-    );
-    let admissible = df
-        .column(pcol::ADMISSIBLE)
-        .and_then(|c| c.bool().cloned())
-        .map_err(|e| ReportError::Format {
-            path: p.to_path_buf(),
-            message: e.to_string(),
-        })?;
-    // (robot, set) → method → position bits → (admissible rows, rows)
-    type Counts = BTreeMap<String, BTreeMap<[u64; 3], (usize, usize)>>;
-    let mut groups: BTreeMap<(String, String), Counts> = BTreeMap::new();
-    for i in 0..df.height() {
-        if !sets.iter().any(|(s, _)| *s == set[i]) {
-            continue;
-        }
-        let key = [x[i].to_bits(), y[i].to_bits(), z[i].to_bits()];
-        let entry = groups
-            .entry((robot[i].clone(), set[i].clone()))
-            .or_default()
-            .entry(method[i].clone())
-            .or_default()
-            .entry(key)
-            .or_default();
-        entry.0 += usize::from(admissible.get(i).unwrap_or(false));
-        entry.1 += 1;
-    }
+    let groups = match source {
+        PoseSource::Compact(files, ids) => compact_position_counts(files, ids, &sets)?,
+        PoseSource::Rows(_) => row_position_counts(source, &sets)?,
+    };
     let mut out = Vec::new();
     for ((robot_id, set_name), by_method) in groups {
         let orientations = sets.iter().find(|(s, _)| *s == set_name).map_or(1, |s| s.1);
@@ -526,6 +495,131 @@ fn load_orientation_workspaces(
         });
     }
     Ok(out)
+}
+
+/// (robot, set) → method → position bits → (admissible rows, rows).
+type PositionCounts =
+    BTreeMap<(String, String), BTreeMap<String, BTreeMap<[u64; 3], (usize, usize)>>>;
+
+/// [`PositionCounts`] of the orientation-grid pose sets `sets` from `poses.parquet` rows.
+fn row_position_counts(
+    source: &PoseSource,
+    sets: &[(&str, usize)],
+) -> Result<PositionCounts, ReportError> {
+    let cols = [
+        pcol::ROBOT,
+        pcol::POSE_SET,
+        pcol::X,
+        pcol::Y,
+        pcol::Z,
+        pcol::METHOD,
+        pcol::ADMISSIBLE,
+    ]
+    .map(String::from)
+    .to_vec();
+    let df = source.read(cols, &[])?;
+    let p = source.files()[0].as_path();
+    let (robot, set, method) = (
+        strs(&df, pcol::ROBOT, p)?,
+        strs(&df, pcol::POSE_SET, p)?,
+        strs(&df, pcol::METHOD, p)?,
+    );
+    let (x, y, z) = (
+        floats(&df, pcol::X, p)?,
+        floats(&df, pcol::Y, p)?,
+        floats(&df, pcol::Z, p)?,
+    );
+    let admissible = df
+        .column(pcol::ADMISSIBLE)
+        .and_then(|c| c.bool().cloned())
+        .map_err(|e| ReportError::Format {
+            path: p.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    let mut groups: PositionCounts = BTreeMap::new();
+    for i in 0..df.height() {
+        if !sets.iter().any(|(s, _)| *s == set[i]) {
+            continue;
+        }
+        let key = [x[i].to_bits(), y[i].to_bits(), z[i].to_bits()];
+        let entry = groups
+            .entry((robot[i].clone(), set[i].clone()))
+            .or_default()
+            .entry(method[i].clone())
+            .or_default()
+            .entry(key)
+            .or_default();
+        entry.0 += usize::from(admissible.get(i).unwrap_or(false));
+        entry.1 += 1;
+    }
+    Ok(groups)
+}
+
+/// [`PositionCounts`] of the orientation-grid pose sets `sets` from the compact file, read
+/// wide: each pose's position is looked up once, then every method's bit of the row counted.
+fn compact_position_counts(
+    files: &[PathBuf],
+    ids: &[String],
+    sets: &[(&str, usize)],
+) -> Result<PositionCounts, ReportError> {
+    let mut cols: Vec<String> = [pcol::ROBOT, pcol::POSE_SET, pcol::X, pcol::Y, pcol::Z]
+        .map(String::from)
+        .to_vec();
+    cols.extend(ids.iter().cloned());
+    let df = read_poses(files, cols)?;
+    let p = files[0].as_path();
+    let fmt = |e: PolarsError| ReportError::Format {
+        path: p.to_path_buf(),
+        message: e.to_string(),
+    };
+    let (robot, set) = (strs(&df, pcol::ROBOT, p)?, strs(&df, pcol::POSE_SET, p)?);
+    let (x, y, z) = (
+        floats(&df, pcol::X, p)?,
+        floats(&df, pcol::Y, p)?,
+        floats(&df, pcol::Z, p)?,
+    );
+    let bits: Vec<BooleanChunked> = ids
+        .iter()
+        .map(|id| df.column(id).and_then(|c| c.bool().cloned()).map_err(fmt))
+        .collect::<Result<_, _>>()?;
+    // (robot, set) → (position → index, per method per position (admissible, rows)).
+    type Dense = (HashMap<[u64; 3], usize>, Vec<Vec<(usize, usize)>>);
+    let mut dense: BTreeMap<(String, String), Dense> = BTreeMap::new();
+    for i in 0..df.height() {
+        if !sets.iter().any(|(s, _)| *s == set[i]) {
+            continue;
+        }
+        let (positions, counts) = dense
+            .entry((robot[i].clone(), set[i].clone()))
+            .or_insert_with(|| (HashMap::new(), vec![Vec::new(); ids.len()]));
+        let key = [x[i].to_bits(), y[i].to_bits(), z[i].to_bits()];
+        let next = positions.len();
+        let k = *positions.entry(key).or_insert(next);
+        for (m, column) in bits.iter().enumerate() {
+            if counts[m].len() <= k {
+                counts[m].resize(k + 1, (0, 0));
+            }
+            counts[m][k].0 += usize::from(column.get(i).unwrap_or(false));
+            counts[m][k].1 += 1;
+        }
+    }
+    Ok(dense
+        .into_iter()
+        .map(|(group, (positions, counts))| {
+            let by_method = ids
+                .iter()
+                .zip(counts)
+                .map(|(id, per_position)| {
+                    let by_position = positions
+                        .iter()
+                        .map(|(key, &k)| (*key, per_position[k]))
+                        .collect();
+                    (id.clone(), by_position)
+                })
+                .collect();
+            (group, by_method)
+        })
+        .collect())
 }
 
 fn load_trajectories(
@@ -895,7 +989,8 @@ fn load_slices(
     .map(String::from)
     .to_vec();
     cols.extend(outputs.iter().cloned());
-    let df = source.read(cols)?;
+    let names: Vec<&str> = sets.iter().map(|s| s.0.as_str()).collect();
+    let df = source.read(cols, &names)?;
     let path = source.files()[0].as_path();
     let fmt = |m: String| ReportError::Format {
         path: path.to_path_buf(),

@@ -522,7 +522,8 @@ pub struct Manifest {
     pub write_seconds: f64,
     /// Total poses.
     pub poses: usize,
-    /// Rows of `poses.parquet`.
+    /// Pose × method rows solved (all of them are in `poses.parquet` unless the experiment's
+    /// `outputs:` keeps fewer).
     pub rows: usize,
     /// Admissibility tolerance.
     pub tolerance: f64,
