@@ -49,6 +49,9 @@ pub struct SummaryRecord {
     pub outputs: BTreeMap<String, [f64; 3]>,
     /// p99 ns per solve (NaN in results written before the column existed).
     pub p99_ns: f64,
+    /// Median and 95th percentile of μ over the admissible poses (NaN where null, and in
+    /// results written before the columns existed).
+    pub mu_quantiles: [f64; 2],
     /// Along a trajectory, the continuity columns ([`col::CONTINUITY`] order; NaN where null
     /// or absent).
     pub continuity: [f64; 6],
@@ -824,6 +827,7 @@ fn read_summary(
         }
     };
     let p99 = optional(col::P99_NS)?;
+    let (mu_median, mu_p95) = (optional(col::MU_MEDIAN)?, optional(col::MU_P95)?);
     let continuity: Vec<Vec<f64>> = col::CONTINUITY
         .iter()
         .map(|c| optional(c))
@@ -892,6 +896,7 @@ fn read_summary(
                 .map(|(o, [lo, mid, hi])| (o.clone(), [lo[i], mid[i], hi[i]]))
                 .collect(),
             p99_ns: p99[i],
+            mu_quantiles: [mu_median[i], mu_p95[i]],
             continuity: std::array::from_fn(|k| continuity[k][i]),
             warm: std::array::from_fn(|k| warm[k][i]),
         })

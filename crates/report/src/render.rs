@@ -831,25 +831,33 @@ fn comparison(
         return Ok(());
     }
     doc.heading(3, "All methods compared");
-    doc.para("One row per method: the share of the pose set where its tensions are admissible, the force-distribution index μ (mean over those poses of ‖f − f_mid‖_∞, in the robot's force unit; lower is better balanced) and the median time per solve.");
+    // Results written before the μ quantiles existed have none: their columns are left out.
+    let quantiles = distribution
+        .iter()
+        .any(|r| r.mu_quantiles.iter().any(|q| q.is_finite()));
+    doc.para(format!("One row per method: the share of the pose set where its tensions are admissible, the force-distribution index μ (mean over those poses of ‖f − f_mid‖_∞, in the robot's force unit; lower is better balanced){} and the median time per solve.", if quantiles { ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses" } else { "" }));
     let table = distribution
         .iter()
         .map(|r| {
-            vec![
+            let mut row = vec![
                 r.label.clone(),
                 format!("`{}`", r.method),
                 fmt(r.admissible_percent),
                 fmt(r.mean_mu),
-                charts::format_duration(r.median_ns),
-            ]
+            ];
+            if quantiles {
+                row.extend(r.mu_quantiles.iter().map(|&q| fmt(q)));
+            }
+            row.push(charts::format_duration(r.median_ns));
+            row
         })
         .collect();
-    doc.table(
-        ["method", "id", "admissible %", "mean μ", "median time"]
-            .map(String::from)
-            .to_vec(),
-        table,
-    );
+    let mut header = vec!["method", "id", "admissible %", "mean μ"];
+    if quantiles {
+        header.extend(["median μ", "p95 μ"]);
+    }
+    header.push("median time");
+    doc.table(header.into_iter().map(String::from).collect(), table);
     let groups: Vec<String> = families.iter().map(|f| f.title.clone()).collect();
     let group_of = |r: &SummaryRecord| {
         families

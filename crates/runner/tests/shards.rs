@@ -176,3 +176,41 @@ fn merge_refuses_missing_mixed_and_foreign_shards_naming_them() {
     assert!(e.contains("already holds results"), "{e}");
     merge(&plan, &dir, true).unwrap();
 }
+
+/// Compact outputs (no per-pose rows, the admissibility file) through shards: the merged
+/// summary and profile equal the one-machine ones, and the shards' admissibility files,
+/// concatenated in shard order, are the one-machine file.
+#[test]
+fn merged_compact_shards_equal_the_one_machine_run() {
+    let mut plan = plan();
+    plan.outputs = cablebench_results::Outputs {
+        per_pose: cablebench_results::PerPose::None,
+        admissibility: true,
+        ..cablebench_results::Outputs::default()
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let one = tmp.path().join("one");
+    run(&plan, &options(one.clone(), 4096, None)).unwrap();
+    assert!(!one.join("poses.parquet").exists());
+    let dir = tmp.path().join("n3");
+    run_shards(&plan, &dir, 3, 7);
+    let manifest = merge(&plan, &dir, false).unwrap();
+    assert!(manifest.poses_files().iter().all(|f| !dir.join(f).exists()));
+    for file in ["summary.parquet", "profile.parquet"] {
+        let (merged, single) = (read(&dir.join(file)), read(&one.join(file)));
+        let (merged, single) = (
+            strip(&merged, &TIMING_SUMMARY),
+            strip(&single, &TIMING_SUMMARY),
+        );
+        assert!(merged.equals_missing(&single), "{file}");
+    }
+    let files = manifest.admissibility_files();
+    assert_eq!(files.len(), 3);
+    let mut compact = read(&dir.join(&files[0]));
+    for f in &files[1..] {
+        compact.vstack_mut(&read(&dir.join(f))).unwrap();
+    }
+    let single = read(&one.join("admissibility.parquet"));
+    assert_eq!(single.height(), plan.pose_count());
+    assert!(compact.equals_missing(&single));
+}
