@@ -52,6 +52,9 @@ pub struct SummaryRecord {
     /// Median and 95th percentile of μ over the admissible poses (NaN where null, and in
     /// results written before the columns existed).
     pub mu_quantiles: [f64; 2],
+    /// Whether those quantiles (and the outputs' medians) are exact; false where they come
+    /// from the sketch (`exact_quantiles`; true in results written before the column).
+    pub exact_quantiles: bool,
     /// Along a trajectory, the continuity columns ([`col::CONTINUITY`] order; NaN where null
     /// or absent).
     pub continuity: [f64; 6],
@@ -828,6 +831,18 @@ fn read_summary(
     };
     let p99 = optional(col::P99_NS)?;
     let (mu_median, mu_p95) = (optional(col::MU_MEDIAN)?, optional(col::MU_P95)?);
+    let exact: Vec<bool> = match df.column(col::EXACT_QUANTILES) {
+        Ok(c) => c
+            .bool()
+            .map_err(|e| ReportError::Format {
+                path: p.to_path_buf(),
+                message: format!("column `{}`: {e}", col::EXACT_QUANTILES),
+            })?
+            .iter()
+            .map(|v| v.unwrap_or(true))
+            .collect(),
+        Err(_) => vec![true; df.height()],
+    };
     let continuity: Vec<Vec<f64>> = col::CONTINUITY
         .iter()
         .map(|c| optional(c))
@@ -897,6 +912,7 @@ fn read_summary(
                 .collect(),
             p99_ns: p99[i],
             mu_quantiles: [mu_median[i], mu_p95[i]],
+            exact_quantiles: exact[i],
             continuity: std::array::from_fn(|k| continuity[k][i]),
             warm: std::array::from_fn(|k| warm[k][i]),
         })

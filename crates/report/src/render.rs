@@ -835,7 +835,12 @@ fn comparison(
     let quantiles = distribution
         .iter()
         .any(|r| r.mu_quantiles.iter().any(|q| q.is_finite()));
-    doc.para(format!("One row per method: the share of the pose set where its tensions are admissible, the force-distribution index μ (mean over those poses of ‖f − f_mid‖_∞, in the robot's force unit; lower is better balanced){} and the median time per solve.", if quantiles { ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses" } else { "" }));
+    let sketched = format!(
+        ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses (from the summary's logarithmic sketch where a method has more than {} such poses: within {} % of the exact values)",
+        cablebench_results::EXACT_QUANTILE_LIMIT,
+        100.0 * cablebench_results::SKETCH_RELATIVE_ERROR
+    );
+    doc.para(format!("One row per method: the share of the pose set where its tensions are admissible, the force-distribution index μ (mean over those poses of ‖f − f_mid‖_∞, in the robot's force unit; lower is better balanced){} and the median time per solve.", if !quantiles { "" } else if distribution.iter().all(|r| r.exact_quantiles) { ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses" } else { &sketched }));
     let table = distribution
         .iter()
         .map(|r| {
