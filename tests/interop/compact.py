@@ -58,6 +58,28 @@ def main(results: Path) -> int:
             WHERE f.poses IS DISTINCT FROM g.n OR f.admissible_poses IS DISTINCT FROM g.a"""
     ).fetchone()[0]
     check("profile rows differing from the poses' counts", wrong, 0)
+    # The histograms: each row's mu values counted once, every value inside one of its buckets
+    # (edges compared with a relative slack of 1e-12: they are powers computed apart).
+    histograms = results / "histograms.parquet"
+    wrong = con.execute(
+        f"""SELECT count(*) FROM (
+                SELECT robot, pose_set, method, count(*) AS n FROM '{poses}'
+                WHERE admissible AND mu IS NOT NULL AND method != 'static-workspace' GROUP BY ALL) v
+            FULL JOIN (
+                SELECT robot, pose_set, method, sum(count) AS n FROM '{histograms}'
+                WHERE quantity = 'mu' GROUP BY ALL) h USING (robot, pose_set, method)
+            WHERE v.n IS DISTINCT FROM h.n"""
+    ).fetchone()[0]
+    check("rows whose mu histogram does not count their admissible poses", wrong, 0)
+    outside = con.execute(
+        f"""SELECT count(*) FROM '{poses}' p
+            WHERE admissible AND mu IS NOT NULL AND method != 'static-workspace' AND NOT EXISTS (
+                SELECT 1 FROM '{histograms}' h
+                WHERE h.robot = p.robot AND h.pose_set = p.pose_set AND h.method = p.method
+                  AND h.quantity = 'mu'
+                  AND p.mu BETWEEN h.lower * (1 - 1e-12) AND h.upper * (1 + 1e-12))"""
+    ).fetchone()[0]
+    check("mu values outside every bucket of their histogram", outside, 0)
     # The mu statistics.
     stats = con.execute(
         f"""SELECT s.robot, s.pose_set, s.method, s.mu_min, s.mu_median, s.mu_p95, s.mu_max,
@@ -85,7 +107,7 @@ def main(results: Path) -> int:
     for f in failures:
         print(f, file=sys.stderr)
     if not failures:
-        print(f"{results}: admissibility.parquet ({rows} poses x {len(methods)} methods), profile and "
+        print(f"{results}: admissibility.parquet ({rows} poses x {len(methods)} methods), profile, histograms and "
               f"mu statistics of {compared} rows agree with poses.parquet in DuckDB, pyarrow and polars")
     return 1 if failures else 0
 

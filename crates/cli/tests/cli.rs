@@ -268,7 +268,12 @@ fn a_folder_in_use_is_refused_and_mixed_files_are_not_reported() {
     let names: Vec<&str> = files.iter().map(|f| f["name"].as_str().unwrap()).collect();
     assert_eq!(
         names,
-        ["poses.parquet", "profile.parquet", "summary.parquet"]
+        [
+            "poses.parquet",
+            "profile.parquet",
+            "histograms.parquet",
+            "summary.parquet"
+        ]
     );
     for f in files {
         let path = out.join(f["name"].as_str().unwrap());

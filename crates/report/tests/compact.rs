@@ -115,12 +115,11 @@ fn compact_outputs_give_the_report_of_full_outputs() {
         summary_without_times(&compact),
     );
     assert!(a.equals_missing(&b), "{a}\n{b}");
-    // So is the height profile.
-    let (a, b) = (
-        read(&full.join("profile.parquet")),
-        read(&compact.join("profile.parquet")),
-    );
-    assert!(a.equals_missing(&b));
+    // So are the height profile and the histograms.
+    for file in ["profile.parquet", "histograms.parquet"] {
+        let (a, b) = (read(&full.join(file)), read(&compact.join(file)));
+        assert!(a.equals_missing(&b), "{file}");
+    }
 
     // What the report draws: slices (admissibility per cell and W_S), orientation workspaces.
     let f = cablebench_report::load(&full, false).unwrap();

@@ -101,6 +101,26 @@ pub mod profile {
     pub const ADMISSIBLE_POSES: &str = "admissible_poses";
 }
 
+/// Column names of [`HISTOGRAM_FILE`].
+pub mod histogram {
+    /// Robot id.
+    pub const ROBOT: &str = "robot";
+    /// Pose set name.
+    pub const POSE_SET: &str = "pose_set";
+    /// Method id.
+    pub const METHOD: &str = "method";
+    /// The quantity: [`MU`] or a per-pose output's name.
+    pub const QUANTITY: &str = "quantity";
+    /// The quantity μ (over admissible poses).
+    pub const MU: &str = "mu";
+    /// Lower edge of the bucket (Float64; see [`super::HISTOGRAM_FILE`] for which edge is in).
+    pub const LOWER: &str = "lower";
+    /// Upper edge (Float64).
+    pub const UPPER: &str = "upper";
+    /// Values in the bucket (UInt64).
+    pub const COUNT: &str = "count";
+}
+
 /// Column names of `summary.parquet` after the parameter columns.
 pub mod summary {
     /// Robot id.
@@ -638,6 +658,13 @@ pub const ADMISSIBILITY_FILE: &str = "admissibility.parquet";
 /// grid pose sets (boxes and slices): `robot`, `pose_set`, `method` (String), `z` (Float64),
 /// `poses`, `admissible_poses` (UInt64). Counts, so it merges exactly across shards.
 pub const PROFILE_FILE: &str = "profile.parquet";
+
+/// The histograms of μ and of each per-pose output: per robot × pose set × method × quantity,
+/// the non-empty buckets of the summary's logarithmic sketch (edges ±γⁱ, γ = (1 + α)/(1 − α),
+/// α = [`SKETCH_RELATIVE_ERROR`]; positive buckets hold `(lower, upper]`, negative ones
+/// `[lower, upper)`, zeros `[0, 0]`), the same whether a row's values were kept exactly or
+/// sketched. Counts, so it merges exactly across shards; re-bin with a `GROUP BY`.
+pub const HISTOGRAM_FILE: &str = "histograms.parquet";
 
 /// What slice of an experiment a shard's folder holds.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

@@ -13,8 +13,8 @@ use crate::write::{describe_run, lock_folder, prepare_output, remove_if_present,
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
-    parse_shard_folder_name, FileRecord, Manifest, ADMISSIBILITY_FILE, PROFILE_FILE, SHARDS_FOLDER,
-    TALLIES_FILE,
+    parse_shard_folder_name, FileRecord, Manifest, ADMISSIBILITY_FILE, HISTOGRAM_FILE,
+    PROFILE_FILE, SHARDS_FOLDER, TALLIES_FILE,
 };
 use std::path::{Path, PathBuf};
 
@@ -201,7 +201,12 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     }
     prepare_output(dir, force)?;
     // Per-pose files of an earlier one-machine run would be vouched for by nothing.
-    for file in ["poses.parquet", ADMISSIBILITY_FILE, PROFILE_FILE] {
+    for file in [
+        "poses.parquet",
+        ADMISSIBILITY_FILE,
+        PROFILE_FILE,
+        HISTOGRAM_FILE,
+    ] {
         remove_if_present(&dir.join(file))?;
     }
     let mut files = crate::write::write_summary(summary, dir)?;

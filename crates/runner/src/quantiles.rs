@@ -147,6 +147,27 @@ impl Sketch {
         self.zeros += other.zeros;
     }
 
+    /// `(lower, upper, count)` of the non-empty buckets, ascending: negative values in
+    /// `[−γⁱ, −γⁱ⁻¹)`, zeros in `[0, 0]`, positive values in `(γⁱ⁻¹, γⁱ]`.
+    fn buckets(&self) -> Vec<(f64, f64, u64)> {
+        let gamma = ln_gamma().exp();
+        let mut out: Vec<(f64, f64, u64)> = self
+            .negative
+            .iter()
+            .rev()
+            .map(|(i, c)| (-gamma.powi(i), -gamma.powi(i - 1), c))
+            .collect();
+        if self.zeros > 0 {
+            out.push((0.0, 0.0, self.zeros));
+        }
+        out.extend(
+            self.positive
+                .iter()
+                .map(|(i, c)| (gamma.powi(i - 1), gamma.powi(i), c)),
+        );
+        out
+    }
+
     /// The representative of the value of 0-based ascending rank `rank`.
     fn value_of_rank(&self, rank: u64) -> f64 {
         let gamma = ln_gamma().exp();
@@ -272,6 +293,16 @@ impl Quantiles {
         }
     }
 
+    /// The histogram of the values on the sketch's logarithmic buckets (relative width
+    /// about 2 [`SKETCH_RELATIVE_ERROR`]), `(lower, upper, count)` ascending, the same whether
+    /// the values are kept exactly or sketched (the buckets depend on the values alone).
+    pub fn histogram(&self) -> Vec<(f64, f64, u64)> {
+        match &self.sketch {
+            Some(s) => s.buckets(),
+            None => sketch_of(&self.values).buckets(),
+        }
+    }
+
     /// The value of 0-based ascending rank `⌊q (count − 1)⌋`, NaN when empty.
     pub fn quantile(&self, q: f64) -> f64 {
         if self.count == 0 {
@@ -391,6 +422,51 @@ mod tests {
                 assert_eq!((merged.min(), merged.max()), (whole.min(), whole.max()));
             }
         }
+    }
+
+    /// Every value lies in its bucket (counted independently from the bucket edges), the
+    /// counts add to the values, and the histogram is the same exact or sketched.
+    #[test]
+    fn every_value_lies_in_its_histogram_bucket() {
+        let v = values(5000, 4);
+        let mut q = Quantiles::default();
+        v.iter().for_each(|&x| q.add(x));
+        let h = q.histogram();
+        assert_eq!(h.iter().map(|b| b.2).sum::<u64>(), v.len() as u64);
+        for &(lower, upper, count) in &h {
+            let inside = |x: f64| {
+                if lower == 0.0 && upper == 0.0 {
+                    x == 0.0
+                } else if upper <= 0.0 {
+                    // Negative buckets are closed at the bottom.
+                    lower * (1.0 + 1e-12) <= x && x < upper * (1.0 - 1e-12)
+                } else {
+                    lower * (1.0 + 1e-12) < x && x <= upper * (1.0 + 1e-12)
+                }
+            };
+            let n = v.iter().filter(|&&x| inside(x)).count() as u64;
+            assert_eq!(n, count, "[{lower}, {upper}]");
+            assert!(
+                lower <= upper
+                    && (upper - lower)
+                        <= 2.1 * SKETCH_RELATIVE_ERROR * upper.abs().max(lower.abs())
+            );
+        }
+        let mut sketched = Quantiles::default();
+        values(EXACT_QUANTILE_LIMIT + 10, 5)
+            .iter()
+            .for_each(|&x| sketched.add(x));
+        let mut exact = Quantiles::default();
+        values(EXACT_QUANTILE_LIMIT + 10, 5)[..EXACT_QUANTILE_LIMIT]
+            .iter()
+            .for_each(|&x| exact.add(x));
+        assert!(!sketched.is_exact() && exact.is_exact());
+        let total = |h: &[(f64, f64, u64)]| h.iter().map(|b| b.2).sum::<u64>();
+        assert_eq!(
+            total(&sketched.histogram()),
+            (EXACT_QUANTILE_LIMIT + 10) as u64
+        );
+        assert_eq!(total(&exact.histogram()), EXACT_QUANTILE_LIMIT as u64);
     }
 
     #[test]

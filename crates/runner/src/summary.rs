@@ -591,6 +591,45 @@ impl SummaryBuilder {
         .map(Some)
     }
 
+    /// The histograms ([`cablebench_results::HISTOGRAM_FILE`]): per robot × pose set × method
+    /// × quantity (`mu`, then each declared output), the non-empty logarithmic buckets of its
+    /// values; `None` when no quantity has a value.
+    pub fn histograms(&self) -> PolarsResult<Option<DataFrame>> {
+        let (mut robot, mut pose_set, mut method, mut quantity) = (vec![], vec![], vec![], vec![]);
+        let (mut lower, mut upper, mut count) = (vec![], vec![], vec![]);
+        for (r, set, tallies) in &self.blocks {
+            for (k, t) in tallies.iter().enumerate() {
+                let quantities = std::iter::once((cablebench_results::histogram::MU, &t.mu))
+                    .chain(self.outputs.iter().map(String::as_str).zip(&t.outputs));
+                for (name, values) in quantities {
+                    for (lo, hi, n) in values.histogram() {
+                        robot.push(r.clone());
+                        pose_set.push(set.clone());
+                        method.push(self.ids[k].clone());
+                        quantity.push(name.to_string());
+                        lower.push(lo);
+                        upper.push(hi);
+                        count.push(n);
+                    }
+                }
+            }
+        }
+        if robot.is_empty() {
+            return Ok(None);
+        }
+        use cablebench_results::histogram as h;
+        DataFrame::new_infer_height(vec![
+            Column::new(h::ROBOT.into(), robot),
+            Column::new(h::POSE_SET.into(), pose_set),
+            Column::new(h::METHOD.into(), method),
+            Column::new(h::QUANTITY.into(), quantity),
+            Column::new(h::LOWER.into(), lower),
+            Column::new(h::UPPER.into(), upper),
+            Column::new(h::COUNT.into(), count),
+        ])
+        .map(Some)
+    }
+
     /// The summary table.
     pub fn finish(self) -> PolarsResult<DataFrame> {
         let count = self.ids.len();

@@ -7,7 +7,8 @@ use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
-    FileRecord, LockError, Manifest, ShardRecord, ADMISSIBILITY_FILE, PROFILE_FILE, TALLIES_FILE,
+    FileRecord, LockError, Manifest, ShardRecord, ADMISSIBILITY_FILE, HISTOGRAM_FILE, PROFILE_FILE,
+    TALLIES_FILE,
 };
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
@@ -43,11 +44,12 @@ pub struct RunOptions {
 pub const DEFAULT_BATCH_POSES: usize = 4096;
 
 /// The files a run writes (a shard also writes [`TALLIES_FILE`]).
-pub(crate) const FILES: [&str; 6] = [
+pub(crate) const FILES: [&str; 7] = [
     "poses.parquet",
     ADMISSIBILITY_FILE,
     "summary.parquet",
     PROFILE_FILE,
+    HISTOGRAM_FILE,
     TALLIES_FILE,
     "manifest.json",
 ];
@@ -308,6 +310,13 @@ pub(crate) fn write_summary(
         .map_err(|e| parquet_err(out, PROFILE_FILE, e))?;
     if let Some(profile) = profile {
         files.push(write_parquet(&profile, &out.join(PROFILE_FILE))?);
+    }
+    let histograms = summary
+        .histograms()
+        .map_err(|e| parquet_err(out, HISTOGRAM_FILE, e))?;
+    match histograms {
+        Some(h) => files.push(write_parquet(&h, &out.join(HISTOGRAM_FILE))?),
+        None => remove_if_present(&out.join(HISTOGRAM_FILE))?,
     }
     let summary_df = summary
         .finish()
