@@ -4,7 +4,8 @@
 //! CLI uses it to say, before a long run, which methods will take the time, and `estimate`
 //! prints it with the size of `poses.parquet`: the sampled rows are encoded by the run's own
 //! writer ([`PosesWriter`]), and their bytes per row (beyond an empty file's) scaled to the run's
-//! rows.
+//! rows, once per `outputs:` choice ([`OutputSize`]), and the compact file's size from a batch
+//! of each pose set's poses through [`AdmissibilityWriter`].
 
 use crate::encode::{AdmissibilityWriter, PosesWriter};
 use crate::execute::{
