@@ -717,15 +717,7 @@ impl Manifest {
     /// The `poses.parquet` files of this result, relative to its folder, in pose order:
     /// `poses.parquet`, or for a merged result each shard's.
     pub fn poses_files(&self) -> Vec<String> {
-        match self.merged_shards {
-            Some(_) => self
-                .files
-                .iter()
-                .filter(|f| f.name.starts_with(SHARDS_FOLDER) && f.name.ends_with("/poses.parquet"))
-                .map(|f| f.name.clone())
-                .collect(),
-            None => vec!["poses.parquet".to_string()],
-        }
+        self.per_pose_files("poses.parquet")
     }
 
     /// The [`ADMISSIBILITY_FILE`]s of this result, relative to its folder, in pose order
@@ -734,17 +726,22 @@ impl Manifest {
         if !self.outputs.admissibility {
             return Vec::new();
         }
+        self.per_pose_files(ADMISSIBILITY_FILE)
+    }
+
+    /// The per-pose file `name` of this result: `name` itself, or for a merged result each
+    /// shard's, in the order the manifest lists them (pose order).
+    fn per_pose_files(&self, name: &str) -> Vec<String> {
         match self.merged_shards {
             Some(_) => self
                 .files
                 .iter()
                 .filter(|f| {
-                    f.name.starts_with(SHARDS_FOLDER)
-                        && f.name.ends_with(&format!("/{ADMISSIBILITY_FILE}"))
+                    f.name.starts_with(SHARDS_FOLDER) && f.name.ends_with(&format!("/{name}"))
                 })
                 .map(|f| f.name.clone())
                 .collect(),
-            None => vec![ADMISSIBILITY_FILE.to_string()],
+            None => vec![name.to_string()],
         }
     }
 

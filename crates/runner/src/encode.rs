@@ -189,8 +189,7 @@ impl<W: Write> PosesWriter<W> {
         let text = |keys: &PrimitiveArray<u32>, values: &Utf8Array<i64>| {
             dictionary(keys, values.clone().boxed())
         };
-        let zeros = keys(&|_| 0);
-        let single = |value: &str| text(&zeros, &Utf8Array::<i64>::from_slice([value]));
+        let single = |value: &str| constant_text(value, n_rows);
         let plain = |array: Box<dyn Array>| (array, Encoding::Plain);
         // Missing values (no tensions, no μ) are Parquet NULLs, not NaN: SQL aggregates skip
         // NULLs, while one NaN turns an `avg` into NaN.
@@ -278,6 +277,20 @@ impl<W: Write> PosesWriter<W> {
         }
         Ok(out)
     }
+}
+
+/// A string column holding `value` on all `rows`: a one-entry dictionary.
+fn constant_text(value: &str, rows: usize) -> Result<ColumnValues, String> {
+    let dtype = ArrowDataType::Dictionary(
+        IntegerType::UInt32,
+        Box::new(ArrowDataType::LargeUtf8),
+        false,
+    );
+    let keys = PrimitiveArray::from_vec(vec![0u32; rows]);
+    let array =
+        DictionaryArray::try_new(dtype, keys, Utf8Array::<i64>::from_slice([value]).boxed())
+            .map_err(|e| e.to_string())?;
+    Ok((array.boxed(), Encoding::RleDictionary))
 }
 
 /// `values` at the rows `kept`, or all of them (moved, not copied) when `kept` is `None`.
@@ -387,21 +400,7 @@ impl<W: Write> AdmissibilityWriter<W> {
     pub fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
         let poses = batch.poses.len();
         let count = self.methods;
-        let single = |value: &str| -> Result<ColumnValues, String> {
-            let dtype = ArrowDataType::Dictionary(
-                IntegerType::UInt32,
-                Box::new(ArrowDataType::LargeUtf8),
-                false,
-            );
-            let keys = PrimitiveArray::from_vec(vec![0u32; poses]);
-            let array = DictionaryArray::try_new(
-                dtype,
-                keys,
-                Utf8Array::<i64>::from_slice([value]).boxed(),
-            )
-            .map_err(|e| e.to_string())?;
-            Ok((array.boxed(), Encoding::RleDictionary))
-        };
+        let single = |value: &str| constant_text(value, poses);
         let ids: Vec<u32> = (0..poses).map(|i| (batch.first_pose + i) as u32).collect();
         let rpy: Vec<(f64, f64, f64)> = batch.poses.iter().map(|p| p.rpy()).collect();
         // Grid coordinates repeat within a batch: the writer's dictionary (tried per column,

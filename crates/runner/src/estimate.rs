@@ -238,40 +238,38 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
         .sum::<u64>()
         * plan.robots.len() as u64
         * ids.len() as u64;
-    let mut output_sizes = Vec::new();
-    let mut bytes_per_row = None;
-    // The last encoder is the experiment's own choice.
-    let mine = encoders.pop();
+    // Each encoder's file scaled to the run's rows; the last is the experiment's own choice.
+    let mut sizes = Vec::with_capacity(encoders.len());
     for (choice, encoder, fixed) in encoders {
         let total = encoder.finish()?.len() as u64;
         let per_row = total.saturating_sub(fixed) as f64 / sampled_rows.max(1) as f64;
-        bytes_per_row = bytes_per_row.or(Some(per_row));
-        output_sizes.push(OutputSize {
+        sizes.push((choice, per_row, fixed as f64 + per_row * rows as f64));
+    }
+    let bytes_per_row = sizes.first().map(|s| s.1);
+    let mine = sizes.pop();
+    let mut output_sizes: Vec<OutputSize> = sizes
+        .into_iter()
+        .map(|(choice, _, bytes)| OutputSize {
             choice,
             file: "poses.parquet",
-            bytes: fixed as f64 + per_row * rows as f64,
-        });
-    }
-    let mut experiment_bytes = None;
-    if let Some((_, encoder, fixed)) = mine {
-        let total = encoder.finish()?.len() as u64;
-        let per_row = total.saturating_sub(fixed) as f64 / sampled_rows.max(1) as f64;
-        let poses = fixed as f64 + per_row * rows as f64;
+            bytes,
+        })
+        .collect();
+    let experiment_bytes = mine.map(|(_, _, poses)| {
         let keep = plan.outputs;
-        experiment_bytes = Some(
-            if keep.writes_poses() { poses } else { 0.0 }
-                + if keep.admissibility {
-                    compact_bytes
-                } else {
-                    0.0
-                },
-        );
         output_sizes.push(OutputSize {
             choice: COMPACT_CHOICE,
             file: cablebench_results::ADMISSIBILITY_FILE,
             bytes: compact_bytes,
         });
-    }
+        let poses = if keep.writes_poses() { poses } else { 0.0 };
+        poses
+            + if keep.admissibility {
+                compact_bytes
+            } else {
+                0.0
+            }
+    });
     Ok(Estimate {
         sampled_poses: sampled,
         methods: costs,

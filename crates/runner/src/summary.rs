@@ -397,6 +397,13 @@ impl SummaryBuilder {
     /// Folds one solved batch in.
     pub fn add(&mut self, batch: &Batch<'_>) {
         let count = self.ids.len();
+        // The z axis of a grid pose set: each pose's level is a binary search of it.
+        let axis = self
+            .z_levels
+            .iter()
+            .find(|(name, _)| name == batch.pose_set)
+            .map(|z| z.1.clone());
+        let axis = axis.as_deref();
         // Batches of a robot × pose set arrive in order, one block after another (a shard's
         // first batch of a block need not start at pose 0).
         let new_block = self
@@ -409,18 +416,13 @@ impl SummaryBuilder {
                 .iter()
                 .find(|(name, _)| name == batch.pose_set)
                 .map(|t| t.1);
-            let levels = self
-                .z_levels
-                .iter()
-                .find(|(name, _)| name == batch.pose_set)
-                .map_or(0, |z| z.1.len());
             self.blocks.push((
                 batch.robot.to_string(),
                 batch.pose_set.to_string(),
                 vec![
                     Tally {
                         outputs: vec![Quantiles::default(); self.outputs.len()],
-                        levels: vec![[0, 0]; levels],
+                        levels: vec![[0, 0]; axis.map_or(0, <[f64]>::len)],
                         continuity: rate.map(|rate| Continuity {
                             rate,
                             ..Continuity::default()
@@ -433,12 +435,6 @@ impl SummaryBuilder {
         }
         let n = batch.cables;
         let width = self.outputs.len();
-        // Each pose's z level, on grid pose sets (a binary search of the axis, once per pose).
-        let axis = self
-            .z_levels
-            .iter()
-            .find(|(name, _)| name == batch.pose_set)
-            .map(|z| z.1.as_slice());
         let level_of_pose: Vec<usize> = match axis {
             Some(axis) => batch
                 .poses
