@@ -9,8 +9,9 @@
 //! `g = D f`, the problem is `min ‖g − D c‖_p s.t. (W D⁻¹) g = w, D f_min ≤ g ≤ D f_max`, an
 //! unweighted problem of the same kind (D f_mid is its mid-range), whose answer maps back as
 //! `f = D⁻¹ g`. The scaled pose's factorization is derived from the pose's own per solve
-//! ([`Problem::scaled`]: `D N` orthonormalized, no new QR), which is the whole extra cost of
-//! weights. The conformance suite checks weighted variants against
+//! (`D N` orthonormalized, no new QR: on arrays for 8 cables, [`Planar::scaled`], else
+//! [`Problem::scaled`]), which is the whole extra cost of weights, besides the sub-results the
+//! scaled pose cannot share with unweighted variants. The conformance suite checks weighted variants against
 //! Clarabel and a scan of λ, and a dedicated test checks the weighted stationarity
 //! `Nᵀ D ∇‖·‖_p(D (f − c)) = 0` on the original W.
 //!
@@ -30,7 +31,7 @@ use crate::method::{
     format_number, other_solver, resolve_params, solver_param, Choice, FamilyRole, FamilySpec,
     IdStyle, MethodFamily, MethodMeta, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
-use crate::shared::{PolygonKey, SharedKey};
+use crate::shared::{PolygonKey, SharedKey, SharedResults};
 use crate::solvers::nullspace::{self, Limits};
 use crate::solvers::planar::{self, Planar, PlanarLimits, PlanarOutcome, Power};
 use crate::solvers::segment::{self, Segment};
@@ -252,6 +253,30 @@ impl PNorm {
         if d.len() != n {
             return Solution::failed(n, Status::Unsupported, 0);
         }
+        if let (Some(pl), false) = (problem.planar(), self.general) {
+            // 8 cables: the scaled pose on arrays. Its sub-results are not the unweighted
+            // variants', so nothing is shared (a disabled store computes every lookup).
+            let mut scales = [0.0; planar::CABLES];
+            scales.copy_from_slice(d.as_slice());
+            let scaled = pl.scaled(&scales);
+            let warm = previous.map(|f| {
+                let g: [f64; planar::CABLES] = std::array::from_fn(|i| f[i] * scales[i]);
+                nullspace_coordinates(&scaled, &g)
+            });
+            let disabled = SharedResults::default();
+            if let Some(mut solution) =
+                self.solve_planar(&scaled, &disabled, problem.settings(), warm)
+            {
+                // As in `solve_warm`: a numerical failure goes on to the general path below.
+                if !matches!(
+                    solution.status,
+                    Status::NumericalError | Status::MaxIterations
+                ) {
+                    solution.tensions = solution.tensions.component_div(d);
+                    return solution;
+                }
+            }
+        }
         let Some(scaled) = problem.scaled(d.as_slice()) else {
             return Solution::failed(n, Status::NumericalError, 0);
         };
@@ -266,10 +291,10 @@ impl PNorm {
     fn solve_planar(
         &self,
         pl: &Planar,
-        problem: &Problem,
+        shared: &SharedResults,
+        settings: &Settings,
         warm: Option<[f64; 2]>,
     ) -> Option<Solution> {
-        let (shared, settings) = (problem.shared(), problem.settings());
         let a = pl.offset(match self.reference {
             Reference::Zero => None,
             Reference::Mid => Some(&pl.f_mid),
@@ -468,6 +493,18 @@ impl PNorm {
     }
 }
 
+/// The nullspace coordinates `λ = Nᵀ (f − f_p)` of tensions `f` (their projection onto the
+/// pose's solutions of `W f = w`): where a warm start enters the redundancy-2 paths.
+fn nullspace_coordinates(pl: &Planar, f: &[f64]) -> [f64; 2] {
+    let mut lambda = [0.0; 2];
+    for i in 0..planar::CABLES {
+        let d = f[i] - pl.particular[i];
+        lambda[0] += pl.basis[i][0] * d;
+        lambda[1] += pl.basis[i][1] * d;
+    }
+    lambda
+}
+
 /// Eq. (10) relative to c: `f = c + Wᵀ (W Wᵀ)⁻¹ (w − W c)`, via a Cholesky factorization of
 /// the 6 × 6 Gram matrix (independent of the QR used by the nullspace paths).
 pub fn pseudo_inverse(problem: &Problem, c: &DVector<f64>) -> Solution {
@@ -578,18 +615,11 @@ impl PNorm {
             // The array paths where they apply (8 cables), else the n-cable paths: the same
             // algorithms, so when the first fails the second is not tried.
             let planar = problem.planar();
-            let warm_planar = previous.and_then(|f| {
-                planar.map(|pl| {
-                    let mut lambda = [0.0; 2];
-                    for i in 0..planar::CABLES {
-                        let d = f[i] - pl.particular[i];
-                        lambda[0] += pl.basis[i][0] * d;
-                        lambda[1] += pl.basis[i][1] * d;
-                    }
-                    lambda
-                })
-            });
-            let fast = match planar.and_then(|pl| self.solve_planar(pl, problem, warm_planar)) {
+            let warm_planar =
+                previous.and_then(|f| planar.map(|pl| nullspace_coordinates(pl, f.as_slice())));
+            let fast = match planar.and_then(|pl| {
+                self.solve_planar(pl, problem.shared(), problem.settings(), warm_planar)
+            }) {
                 Some(solution) => Some(solution),
                 None if problem.segment().is_some() => {
                     problem.segment().map(|s| self.solve_segment(s))
@@ -645,7 +675,7 @@ mod tests {
                         };
                         let c = reference.vector(problem);
                         let fast = method
-                            .solve_planar(pl, problem, None)
+                            .solve_planar(pl, problem.shared(), problem.settings(), None)
                             .expect("p >= 2 has one");
                         let Some(generic) = method.solve_fast(problem, ns, &c, None) else {
                             assert!(

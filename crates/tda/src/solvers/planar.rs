@@ -77,6 +77,52 @@ impl Planar {
         pl
     }
 
+    /// The same pose in the scaled tensions `g = D f`, `D = diag(scales)` (each finite and
+    /// > 0): `W D⁻¹ g = w` with limits `D f_min ≤ g ≤ D f_max`. Its nullspace basis is `D N`
+    /// orthonormalized (modified Gram–Schmidt, twice) and its particular solution `D f_p` with
+    /// the part along that basis removed (the minimum-norm one), as [`crate::Problem::scaled`]
+    /// derives them for any n; on arrays, so a weighted p-norm solve allocates nothing.
+    pub fn scaled(&self, scales: &[f64; CABLES]) -> Planar {
+        let mut out = *self;
+        for i in 0..CABLES {
+            let d = scales[i];
+            out.basis[i] = [self.basis[i][0] * d, self.basis[i][1] * d];
+            out.particular[i] = self.particular[i] * d;
+            out.f_min[i] = self.f_min[i] * d;
+            out.f_max[i] = self.f_max[i] * d;
+            out.f_mid[i] = 0.5 * (out.f_min[i] + out.f_max[i]);
+            for k in 0..6 {
+                out.w_columns[i][k] = self.w_columns[i][k] / d;
+            }
+        }
+        let dot = |b: &[[f64; 2]; CABLES], j: usize, k: usize| -> f64 {
+            (0..CABLES).map(|i| b[i][j] * b[i][k]).sum()
+        };
+        for k in 0..2 {
+            for _ in 0..2 {
+                for j in 0..k {
+                    let along = dot(&out.basis, j, k);
+                    for i in 0..CABLES {
+                        out.basis[i][k] -= along * out.basis[i][j];
+                    }
+                }
+            }
+            let length = dot(&out.basis, k, k).sqrt();
+            for row in out.basis.iter_mut() {
+                row[k] /= length;
+            }
+        }
+        for k in 0..2 {
+            let along: f64 = (0..CABLES)
+                .map(|i| out.basis[i][k] * out.particular[i])
+                .sum();
+            for i in 0..CABLES {
+                out.particular[i] -= along * out.basis[i][k];
+            }
+        }
+        out
+    }
+
     /// `f_p + N λ`.
     pub fn tensions(&self, lambda: [f64; 2]) -> [f64; CABLES] {
         let mut f = [0.0; CABLES];
@@ -867,6 +913,50 @@ fn simplex_inf_norm(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::workloads::{paper_poses, paper_problems};
+
+    /// The scaled pose against the equations that define it, not against how it is built: for
+    /// `g = D f`, `W D⁻¹ N' = 0` with N' orthonormal, `W D⁻¹ g_p = w` with `g_p ⊥ N'`, and the
+    /// limits and mid-range scaled per cable. Tolerance 1e-9 (relative to the entries' scale):
+    /// rounding of a Householder QR and two Gram–Schmidt passes on O(100) numbers.
+    #[test]
+    fn a_scaled_pose_solves_the_scaled_equations() {
+        let scales = [0.5, 2.0, 1.0, 3.0, 0.25, 1.5, 4.0, 0.8];
+        let mut checked = 0;
+        for problem in paper_problems(&paper_poses(4, 3, 3)) {
+            let Some(pl) = problem.planar() else { continue };
+            let s = pl.scaled(&scales);
+            let w_times = |x: &dyn Fn(usize) -> f64| -> [f64; 6] {
+                std::array::from_fn(|k| (0..CABLES).map(|i| s.w_columns[i][k] * x(i)).sum())
+            };
+            for k in 0..2 {
+                let wn = w_times(&|i| s.basis[i][k]);
+                assert!(wn.iter().all(|v| v.abs() < 1e-9), "W D⁻¹ N' = {wn:?}");
+                for j in 0..2 {
+                    let dot: f64 = (0..CABLES).map(|i| s.basis[i][j] * s.basis[i][k]).sum();
+                    let expected = if j == k { 1.0 } else { 0.0 };
+                    assert!((dot - expected).abs() < 1e-12, "N'ᵀN' [{j}][{k}] = {dot}");
+                }
+                let along: f64 = (0..CABLES).map(|i| s.basis[i][k] * s.particular[i]).sum();
+                assert!(
+                    along.abs() < 1e-9 * scale_of(&s.particular),
+                    "g_p · N'_{k} = {along}"
+                );
+            }
+            let wg = w_times(&|i| s.particular[i]);
+            for k in 0..6 {
+                assert!((wg[k] - pl.wrench[k]).abs() < 1e-9 * scale_of(&pl.wrench));
+                assert_eq!(s.wrench[k], pl.wrench[k]);
+            }
+            for i in 0..CABLES {
+                assert_eq!(s.f_min[i], pl.f_min[i] * scales[i]);
+                assert_eq!(s.f_max[i], pl.f_max[i] * scales[i]);
+                assert!((s.f_mid[i] - pl.f_mid[i] * scales[i]).abs() < 1e-12 * s.f_max[i]);
+            }
+            checked += 1;
+        }
+        assert!(checked > 20, "only {checked} poses had the 8-cable form");
+    }
 
     #[test]
     fn clipping_a_square_keeps_labels_and_can_empty_it() {
