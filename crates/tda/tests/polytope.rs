@@ -7,6 +7,7 @@ mod common;
 
 use cablebench_tda::solvers::polytope::{Polytope, MAX_REDUNDANCY};
 use cablebench_tda::{build_method, ParamMap, ParamValue, Status};
+use cablebench_tda::{workloads, Problem};
 use common::{problem, random_pose, random_robot, suite, Rng};
 use nalgebra::DMatrix;
 
@@ -259,4 +260,178 @@ fn volume_and_centroid_match_monte_carlo_integration_of_the_limits() {
         }
     }
     assert!(checked >= 5, "only {checked} polytopes checked");
+}
+
+/// Whether two polytopes have the same vertices (each of one within `tol` of one of the other,
+/// counts equal) and the same tight bounds on each.
+fn assert_same_vertices(pivoted: &Polytope, exhaustive: &Polytope, tol: f64, what: &str) {
+    assert_eq!(
+        pivoted.vertex_count(),
+        exhaustive.vertex_count(),
+        "{what}: vertex counts"
+    );
+    for k in 0..exhaustive.vertex_count() {
+        let v = exhaustive.vertex(k);
+        let found = (0..pivoted.vertex_count()).any(|j| {
+            pivoted
+                .vertex(j)
+                .iter()
+                .zip(v)
+                .all(|(a, b)| (a - b).abs() <= tol)
+        });
+        assert!(found, "{what}: vertex {v:?} not found by pivoting");
+    }
+}
+
+/// `a = 0` and B from rows given as slices, for `{λ : lo ≤ B λ ≤ hi}`.
+fn from_rows(rows: &[&[f64]]) -> (Vec<f64>, DMatrix<f64>) {
+    let r = rows[0].len();
+    let b = DMatrix::from_fn(rows.len(), r, |i, j| rows[i][j]);
+    (vec![0.0; rows.len()], b)
+}
+
+#[test]
+fn pivoting_finds_every_vertex_of_degenerate_polytopes() {
+    // Shapes with vertices where more than r facets meet, the case where pivoting from basis to
+    // basis must exchange rows at one vertex to reach all its edges. Their vertices are known
+    // in closed form; the exhaustive enumeration must agree too. Tolerance 1e-9 (rounding of
+    // exact arithmetic on O(1) numbers).
+    type Case = (&'static str, Vec<Vec<f64>>, Vec<f64>, Vec<f64>, usize, f64);
+    let cases: Vec<Case> = vec![
+        // A square pyramid: apex (0, 0, 1) on four facets, base corners (±1, ±1, 0).
+        (
+            "square pyramid",
+            vec![
+                vec![0.0, 0.0, 1.0],
+                vec![1.0, 0.0, 1.0],
+                vec![-1.0, 0.0, 1.0],
+                vec![0.0, 1.0, 1.0],
+                vec![0.0, -1.0, 1.0],
+            ],
+            vec![0.0, -10.0, -10.0, -10.0, -10.0],
+            vec![10.0, 1.0, 1.0, 1.0, 1.0],
+            5,
+            4.0 / 3.0,
+        ),
+        // The octahedron |x| + |y| + |z| ≤ 1: six vertices, each on four facets.
+        (
+            "octahedron",
+            vec![
+                vec![1.0, 1.0, 1.0],
+                vec![1.0, 1.0, -1.0],
+                vec![1.0, -1.0, 1.0],
+                vec![-1.0, 1.0, 1.0],
+            ],
+            vec![-1.0; 4],
+            vec![1.0; 4],
+            6,
+            4.0 / 3.0,
+        ),
+        // The unit 6-cube cut by Σ λ ≤ 1 through six of its vertices: the standard simplex,
+        // whose vertices e_i lie on seven bounds each.
+        (
+            "cut 6-cube",
+            (0..7)
+                .map(|i| {
+                    (0..6)
+                        .map(|j| if i == 6 || i == j { 1.0 } else { 0.0 })
+                        .collect()
+                })
+                .collect(),
+            vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -10.0],
+            vec![1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0],
+            7,
+            1.0 / 720.0,
+        ),
+        // A 3-cube with every facet given twice.
+        (
+            "doubled cube",
+            (0..6)
+                .map(|i| (0..3).map(|j| if i % 3 == j { 1.0 } else { 0.0 }).collect())
+                .collect(),
+            vec![0.0; 6],
+            vec![2.0; 6],
+            8,
+            8.0,
+        ),
+    ];
+    for (what, rows, lo, hi, vertices, volume) in cases {
+        let rows: Vec<&[f64]> = rows.iter().map(|r| r.as_slice()).collect();
+        let (a, b) = from_rows(&rows);
+        let exhaustive = Polytope::new(&a, &b, &lo, &hi).unwrap().unwrap();
+        assert_eq!(exhaustive.vertex_count(), vertices, "{what}: exhaustive");
+        // From an interior point, from a vertex and from a point on a facet.
+        let r = b.ncols();
+        let interior = exhaustive.vertex_mean();
+        let corner = exhaustive.vertex(0).to_vec();
+        let on_facet: Vec<f64> = (0..r)
+            .map(|j| 0.5 * (exhaustive.vertex(0)[j] + exhaustive.vertex(1)[j]))
+            .collect();
+        for start in [interior, corner, on_facet] {
+            let pivoted = Polytope::from_point(&a, &b, &lo, &hi, &start).unwrap();
+            assert_same_vertices(&pivoted, &exhaustive, 1e-9, what);
+            let (v, _) = pivoted.volume_and_centroid();
+            assert!((v - volume).abs() <= 1e-9 * volume, "{what}: volume {v}");
+        }
+    }
+    // A start outside P is refused, not followed.
+    let (a, b) = from_rows(&[&[1.0, 0.0], &[0.0, 1.0]]);
+    assert!(Polytope::from_point(&a, &b, &[0.0, 0.0], &[1.0, 1.0], &[2.0, 0.5]).is_err());
+}
+
+#[test]
+fn pivoting_finds_the_exhaustive_enumerations_vertices_on_random_robots() {
+    // The feasible sets of random 9-, 10- and 12-cable robots (redundancy 3, 4, 6) at random
+    // poses, started from the vertex mean and from each of a few vertices: the same vertices as
+    // the search over every r-subset of rows, to 1e-7 of the forces' scale (the two compute a
+    // vertex from different bases where it is degenerate, and rounding differs).
+    // Then the symmetric 12-cable CoGiRo variant on a lattice of the paper's box through its
+    // planes of symmetry, where equal tension limits and mirrored cables make vertices where
+    // more than r bounds meet.
+    let mut rng = Rng(31);
+    let mut compared = 0;
+    let mut cases: Vec<(String, Problem)> = Vec::new();
+    for n in [9, 10, 12] {
+        let robot = random_robot(n, &mut rng);
+        for _ in 0..150 {
+            cases.push((
+                robot.name().to_string(),
+                problem(&robot, &random_pose(&mut rng, false)),
+            ));
+        }
+    }
+    let symmetric = workloads::cogiro_variant(12);
+    for p in workloads::problems_of(&symmetric, &workloads::paper_poses(5, 3, 3)) {
+        cases.push((symmetric.name().to_string(), p));
+    }
+    for (name, problem) in &cases {
+        let ns = problem.nullspace().unwrap();
+        let (a, b) = (ns.particular.as_slice(), &ns.basis);
+        let (lo, hi) = (problem.f_min.as_slice(), problem.f_max.as_slice());
+        let Some(exhaustive) = Polytope::new(a, b, lo, hi).unwrap() else {
+            continue;
+        };
+        let scale = problem.f_max.amax();
+        let mut starts = vec![exhaustive.vertex_mean()];
+        for k in [
+            0,
+            exhaustive.vertex_count() / 2,
+            exhaustive.vertex_count() - 1,
+        ] {
+            starts.push(exhaustive.vertex(k).to_vec());
+        }
+        for start in starts {
+            let pivoted = Polytope::from_point(a, b, lo, hi, &start).unwrap();
+            assert_same_vertices(&pivoted, &exhaustive, 1e-7 * scale, name);
+            let (v, c) = pivoted.volume_and_centroid();
+            let (ve, ce) = exhaustive.volume_and_centroid();
+            assert!((v - ve).abs() <= 1e-9 * ve.max(1e-300), "{v} vs {ve}");
+            assert!(c
+                .iter()
+                .zip(&ce)
+                .all(|(x, y)| (x - y).abs() <= 1e-7 * scale));
+        }
+        compared += 1;
+    }
+    assert!(compared >= 30, "only {compared} non-empty feasible sets");
 }

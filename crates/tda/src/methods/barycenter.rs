@@ -18,18 +18,20 @@
 //! its measure (length for r = 1, area for r = 2, r-volume above).
 //!
 //! Paths: r = 1 the interval of λ in closed form; r = 2 the clipped polygon of
-//! `solvers::planar` on arrays; r ≥ 3 the exact vertex enumeration and cone decomposition of
-//! `solvers::polytope`, whose cost `C(2n, r)`-like growth sets the largest redundancy (its
-//! module says why 6). A P of lower dimension than r (a pose on the static workspace's
-//! boundary) has measure 0, and its vertex mean is the centre. The tests hold each path to
-//! another: the polygon and the segment to the enumeration, the enumeration to known shapes
-//! and to Monte-Carlo integration.
+//! `solvers::planar` on arrays; r ≥ 3 the feasibility simplex for a point of P (or the verdict
+//! that P is empty), the exact vertex enumeration by pivoting from it and the cone
+//! decomposition of `solvers::polytope`, whose growth with r sets the largest redundancy (its
+//! module says why 6); the iterations reported are the bases the pivoting visited. A P of
+//! lower dimension than r (a pose on the static workspace's boundary) has measure 0, and its
+//! vertex mean is the centre. The tests hold each path to another: the polygon and the segment
+//! to the enumeration, the pivoting to the exhaustive enumeration, both to known shapes and
+//! the volumes to Monte-Carlo integration.
 
 use crate::method::{
     resolve_params, Choice, FamilyRole, FamilySpec, IdStyle, MethodFamily, MethodMeta, OutputInfo,
     ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
 };
-use crate::solvers::{planar, polytope};
+use crate::solvers::{nullspace, planar, polytope};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::DVector;
 
@@ -230,21 +232,27 @@ impl Barycenter {
     /// Redundancy 3 and above: the explicit polytope's volume centroid or vertex mean.
     fn solve_polytope(&self, problem: &Problem, ns: &crate::Nullspace) -> Solution {
         let n = problem.cable_count();
-        // The enumeration examines every r-subset of cables even when P is empty; the exact
-        // feasibility simplex (microseconds) settles those poses first.
-        let test =
-            crate::static_workspace::feasible_within(problem, crate::FeasibilityPath::Auto, 0.0);
-        if test.status == Status::Infeasible {
-            let mut s = Solution::failed(n, Status::Infeasible, test.iterations);
-            s.outputs = vec![f64::NAN, f64::NAN];
-            return s;
-        }
-        let polytope = polytope::Polytope::new(
-            ns.particular.as_slice(),
-            &ns.basis,
-            problem.f_min.as_slice(),
-            problem.f_max.as_slice(),
-        );
+        // A point of P from the exact feasibility simplex (microseconds): an empty P is
+        // settled there, and the vertex enumeration pivots from that point along P's edges.
+        // Should the simplex or the pivoting not conclude, the exhaustive enumeration decides.
+        let mut limits = nullspace::Limits::default();
+        limits.push_lower(&ns.particular, &ns.basis, &problem.f_min, 0.0);
+        limits.push_upper(&ns.particular, &ns.basis, &problem.f_max, 0.0);
+        let (a, b) = (ns.particular.as_slice(), &ns.basis);
+        let (lo, hi) = (problem.f_min.as_slice(), problem.f_max.as_slice());
+        let polytope = match nullspace::feasible_point(&limits, ns.redundancy(), problem.settings())
+        {
+            Some(Err(pivots)) => {
+                let mut s = Solution::failed(n, Status::Infeasible, pivots);
+                s.outputs = vec![f64::NAN, f64::NAN];
+                return s;
+            }
+            Some(Ok((start, _))) => match polytope::Polytope::from_point(a, b, lo, hi, &start) {
+                Ok(p) => Ok(Some(p)),
+                Err(_) => polytope::Polytope::new(a, b, lo, hi),
+            },
+            None => polytope::Polytope::new(a, b, lo, hi),
+        };
         match polytope {
             Err(_) => Solution::failed(n, Status::Unsupported, 0),
             Ok(None) => {
@@ -260,7 +268,7 @@ impl Barycenter {
                     centroid
                 };
                 let lambda = DVector::from_vec(centre);
-                let iterations = u32::try_from(p.subsets_examined()).unwrap_or(u32::MAX);
+                let iterations = u32::try_from(p.candidates_examined()).unwrap_or(u32::MAX);
                 let mut s = Solution::solved(ns.tensions(&lambda), iterations);
                 s.outputs = vec![p.vertex_count() as f64, volume];
                 s

@@ -307,6 +307,21 @@ pub fn feasible(limits: &Limits, r: usize, settings: &Settings) -> Option<(bool,
     }
 }
 
+/// [`feasible`] with its point: `Some(Ok((λ, pivots)))` with λ within `limits` (up to the
+/// simplex's feasibility slack), `Some(Err(pivots))` when they admit none, `None` when the
+/// simplex stopped without a verdict.
+pub fn feasible_point(
+    limits: &Limits,
+    r: usize,
+    settings: &Settings,
+) -> Option<Result<(Vec<f64>, u32), u32>> {
+    match lp::minimize(&vec![0.0; r], &limits.g, &limits.h, settings) {
+        LpOutcome::Optimal { x, pivots } => Some(Ok((x, pivots))),
+        LpOutcome::Infeasible { pivots } => Some(Err(pivots)),
+        LpOutcome::IterationLimit | LpOutcome::Numerical => None,
+    }
+}
+
 fn from_lp(outcome: LpOutcome, r: usize) -> LambdaOutcome {
     match outcome {
         LpOutcome::Optimal { x, pivots } => LambdaOutcome {

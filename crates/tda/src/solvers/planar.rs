@@ -78,10 +78,11 @@ impl Planar {
     }
 
     /// The same pose in the scaled tensions `g = D f`, `D = diag(scales)` (each finite and
-    /// > 0): `W D⁻¹ g = w` with limits `D f_min ≤ g ≤ D f_max`. Its nullspace basis is `D N`
-    /// orthonormalized (modified Gram–Schmidt, twice) and its particular solution `D f_p` with
-    /// the part along that basis removed (the minimum-norm one), as [`crate::Problem::scaled`]
-    /// derives them for any n; on arrays, so a weighted p-norm solve allocates nothing.
+    /// positive): `W D⁻¹ g = w` with limits `D f_min ≤ g ≤ D f_max`. Its nullspace basis is
+    /// `D N` orthonormalized (modified Gram–Schmidt, twice) and its particular solution `D f_p`
+    /// with the part along that basis removed (the minimum-norm one), as
+    /// [`crate::Problem::scaled`] derives them for any n; on arrays, so a weighted p-norm solve
+    /// allocates nothing.
     pub fn scaled(&self, scales: &[f64; CABLES]) -> Planar {
         let mut out = *self;
         for i in 0..CABLES {
