@@ -535,7 +535,7 @@ impl Polytope {
 
     /// The dimension of the affine hull of the vertices in `set`.
     pub fn affine_dimension(&self, set: &[u32]) -> usize {
-        self.affine_basis(set).len()
+        self.affine_basis(set).len
     }
 
     /// An orthonormal basis of the directions of the affine hull of `set`: Gram–Schmidt with
@@ -545,22 +545,25 @@ impl Polytope {
     /// order let two nearly coincident vertices set a first direction whose rounding
     /// (relative 1e-9 / their distance) left a real facet looking one dimension too large,
     /// and the cone decomposition then skipped it.
-    fn affine_basis(&self, set: &[u32]) -> Vec<Vec<f64>> {
+    fn affine_basis(&self, set: &[u32]) -> Basis {
         let r = self.dim;
         let origin = self.vertex(set[0] as usize);
-        let mut residual: Vec<f64> = set
-            .iter()
-            .flat_map(|&k| {
+        let mut residual: Vec<f64> = Vec::with_capacity(set.len() * r);
+        for &k in set {
+            residual.extend(
                 self.vertex(k as usize)
                     .iter()
                     .zip(origin)
-                    .map(|(v, o)| v - o)
-            })
-            .collect();
+                    .map(|(v, o)| v - o),
+            );
+        }
         let spread = residual.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let tiny = (1e-9 * spread).max(self.slack);
-        let mut basis: Vec<Vec<f64>> = Vec::new();
-        while basis.len() < r {
+        let mut basis = Basis {
+            e: [[0.0; MAX_REDUNDANCY]; MAX_REDUNDANCY],
+            len: 0,
+        };
+        while basis.len < r {
             let (mut far, mut far_norm) = (0, 0.0);
             for (x, d) in residual.chunks_exact(r).enumerate() {
                 let norm = d.iter().map(|v| v * v).sum::<f64>();
@@ -571,15 +574,11 @@ impl Polytope {
             if far_norm.sqrt() <= tiny {
                 break;
             }
-            let mut e = residual[far * r..(far + 1) * r].to_vec();
-            for prev in &basis {
-                let dot: f64 = e.iter().zip(prev).map(|(x, y)| x * y).sum();
-                for (x, y) in e.iter_mut().zip(prev) {
-                    *x -= dot * y;
-                }
-            }
-            let norm = e.iter().map(|x| x * x).sum::<f64>().sqrt();
-            for x in &mut e {
+            let mut e = [0.0; MAX_REDUNDANCY];
+            e[..r].copy_from_slice(&residual[far * r..(far + 1) * r]);
+            basis.remove_from(&mut e[..r]);
+            let norm = e[..r].iter().map(|x| x * x).sum::<f64>().sqrt();
+            for x in &mut e[..r] {
                 *x /= norm;
             }
             for d in residual.chunks_exact_mut(r) {
@@ -588,7 +587,8 @@ impl Polytope {
                     *x -= dot * y;
                 }
             }
-            basis.push(e);
+            basis.e[basis.len] = e;
+            basis.len += 1;
         }
         basis
     }
@@ -601,18 +601,20 @@ impl Polytope {
             return (0.0, self.vertex_mean());
         }
         let mut memo = HashMap::new();
-        self.face(&all, self.dim, &mut memo)
+        let (volume, centroid) = self.face(&all, self.dim, &mut memo);
+        (volume, centroid[..self.dim].to_vec())
     }
 
-    /// d-volume and centroid of the d-dimensional face with vertices `set`.
-    fn face(
-        &self,
-        set: &[u32],
-        d: usize,
-        memo: &mut HashMap<Vec<u32>, (f64, Vec<f64>)>,
-    ) -> (f64, Vec<f64>) {
+    /// d-volume and centroid of the d-dimensional face with vertices `set`. `memo` keeps, per
+    /// vertex set met as a candidate facet, its affine basis and, once computed, its measure:
+    /// every (d − 2)-face is shared by two facets, and each candidate set is met from every
+    /// face above it.
+    fn face(&self, set: &[u32], d: usize, memo: &mut HashMap<Vec<u32>, Face>) -> (f64, Point) {
+        let r = self.dim;
+        let mut point = [0.0; MAX_REDUNDANCY];
         if d == 0 {
-            return (1.0, self.vertex(set[0] as usize).to_vec());
+            point[..r].copy_from_slice(self.vertex(set[0] as usize));
+            return (1.0, point);
         }
         if d == 1 {
             // A segment: its two extreme vertices are the farthest pair.
@@ -626,10 +628,17 @@ impl Polytope {
                     }
                 }
             }
-            return (best.max(0.0), self.mean(&[ends.0, ends.1]));
+            let (a, b) = (self.vertex(ends.0 as usize), self.vertex(ends.1 as usize));
+            for j in 0..r {
+                point[j] = 0.5 * (a[j] + b[j]);
+            }
+            return (best.max(0.0), point);
         }
-        if let Some(hit) = memo.get(set) {
-            return hit.clone();
+        if let Some(Face {
+            measure: Some(hit), ..
+        }) = memo.get(set)
+        {
+            return *hit;
         }
         let common = set
             .iter()
@@ -637,8 +646,9 @@ impl Polytope {
         let touched = set
             .iter()
             .fold(0u64, |acc, &k| acc | self.active[k as usize]);
-        let apex = self.mean(set);
-        let (mut volume, mut moment) = (0.0, vec![0.0; self.dim]);
+        let mut apex = [0.0; MAX_REDUNDANCY];
+        apex[..r].copy_from_slice(&self.mean(set));
+        let (mut volume, mut moment) = (0.0, [0.0; MAX_REDUNDANCY]);
         let mut seen: Vec<Vec<u32>> = Vec::new();
         let mut bits = touched & !common;
         while bits != 0 {
@@ -652,40 +662,88 @@ impl Polytope {
             if facet.len() < d || seen.contains(&facet) {
                 continue;
             }
-            let basis = self.affine_basis(&facet);
-            if basis.len() != d - 1 {
+            let basis = match memo.get(&facet) {
+                Some(face) => face.basis,
+                None => {
+                    let basis = self.affine_basis(&facet);
+                    memo.insert(
+                        facet.clone(),
+                        Face {
+                            basis,
+                            measure: None,
+                        },
+                    );
+                    basis
+                }
+            };
+            if basis.len != d - 1 {
                 continue;
             }
             // The apex's distance to aff(facet).
-            let mut off: Vec<f64> = apex
-                .iter()
-                .zip(self.vertex(facet[0] as usize))
-                .map(|(x, y)| x - y)
-                .collect();
-            for e in &basis {
-                let dot: f64 = off.iter().zip(e).map(|(x, y)| x * y).sum();
-                for (x, y) in off.iter_mut().zip(e) {
-                    *x -= dot * y;
-                }
+            let mut off = [0.0; MAX_REDUNDANCY];
+            let v0 = self.vertex(facet[0] as usize);
+            for x in 0..r {
+                off[x] = apex[x] - v0[x];
             }
-            let height = off.iter().map(|x| x * x).sum::<f64>().sqrt();
+            basis.remove_from(&mut off[..r]);
+            let height = off[..r].iter().map(|x| x * x).sum::<f64>().sqrt();
             let (base, centre) = self.face(&facet, d - 1, memo);
             seen.push(facet);
             let piece = base * height / d as f64;
             let ratio = d as f64 / (d as f64 + 1.0);
             volume += piece;
-            for ((mo, c), a) in moment.iter_mut().zip(&centre).zip(&apex) {
-                *mo += piece * (a + ratio * (c - a));
+            for x in 0..r {
+                moment[x] += piece * (apex[x] + ratio * (centre[x] - apex[x]));
             }
         }
         let centroid = if volume > 0.0 {
-            moment.iter().map(|x| x / volume).collect()
+            let mut c = [0.0; MAX_REDUNDANCY];
+            for x in 0..r {
+                c[x] = moment[x] / volume;
+            }
+            c
         } else {
             apex
         };
-        memo.insert(set.to_vec(), (volume, centroid.clone()));
+        let measure = Some((volume, centroid));
+        // Every set but P's own was entered by the face above it.
+        if let Some(face) = memo.get_mut(set) {
+            face.measure = measure;
+        }
         (volume, centroid)
     }
+}
+
+/// A point of the r-dimensional space (entries beyond r unused).
+type Point = [f64; MAX_REDUNDANCY];
+
+/// An orthonormal basis of up to r directions (the first `len` rows of `e`).
+#[derive(Debug, Clone, Copy)]
+struct Basis {
+    e: [[f64; MAX_REDUNDANCY]; MAX_REDUNDANCY],
+    len: usize,
+}
+
+impl Basis {
+    /// Removes from `x` its part in the span (twice: re-orthogonalization).
+    fn remove_from(&self, x: &mut [f64]) {
+        for _ in 0..2 {
+            for e in &self.e[..self.len] {
+                let dot: f64 = x.iter().zip(e).map(|(a, b)| a * b).sum();
+                for (a, b) in x.iter_mut().zip(e) {
+                    *a -= dot * b;
+                }
+            }
+        }
+    }
+}
+
+/// What the cone decomposition knows of one vertex set: its affine basis, and its measure and
+/// centroid once computed.
+#[derive(Debug, Clone, Copy)]
+struct Face {
+    basis: Basis,
+    measure: Option<(f64, Point)>,
 }
 
 /// The depth-first choice of bounds for one subset of rows (see [`Polytope::new`]).
