@@ -287,7 +287,10 @@ impl PNorm {
     }
 
     /// The redundancy-2 fast paths on fixed-size arrays; `None` where none applies (p < 2
-    /// except p = 1 is left to the n-cable paths).
+    /// except p = 1 is left to the n-cable paths). Inlined into both callers: called from two
+    /// places it was no longer inlined into the unweighted path, which cost that path 5 % of
+    /// its instructions (the performance gate's `projection-p2`).
+    #[inline(always)]
     fn solve_planar(
         &self,
         pl: &Planar,
