@@ -1586,6 +1586,19 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
             if !analysis {
                 continue;
             }
+            let valued = panels.iter().any(|p| slice.values.contains_key(&p.1));
+            if !valued && !family.outputs.is_empty() && !m.outputs.all_rows() {
+                let names: Vec<String> = family
+                    .outputs
+                    .iter()
+                    .map(|o| format!("`{}`", o.name))
+                    .collect();
+                doc.para(format!(
+                    "The maps of {label}'s per-pose outputs ({}) are left out: this run did not keep every row of `poses.parquet` (`outputs:` `per_pose: all` draws them).",
+                    names.join(", ")
+                ));
+                continue;
+            }
             for output in &family.outputs {
                 let mapped: Panels = panels
                     .iter()

@@ -272,6 +272,10 @@ pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), Repor
                 .find(|t| t.robot == robot && t.pose_set == high.name)
             {
                 trace_figure(results, trace, doc)?;
+            } else if !(m.outputs.all_rows() && m.outputs.tensions) {
+                doc.para(
+                    "The tension-time figure is left out: this run did not keep every row's tensions (`outputs:` `per_pose: all` with `tensions: true` draws it).",
+                );
             }
         }
     }

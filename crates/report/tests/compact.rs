@@ -40,12 +40,19 @@ pose_sets:
     y: {min: -1.5, max: 1.5}
     z: {min: 0.0, max: 2.5}
     step: 0.5
+  - name: crossing
+    kind: line
+    from: [-1.75, -1.7, 1.3]
+    to: [-1.75, 1.7, 1.3]
+    duration: 1
+    rate: 50
 methods:
   - family: pnorm
     p: [2, 4, inf]
     constraint: [none, box]
   - family: barycenter
   - family: optimally-safe
+  - family: capacity-margin
 OUTPUTS"#;
 
 fn robots() -> PathBuf {
@@ -139,7 +146,9 @@ fn compact_outputs_give_the_report_of_full_outputs() {
     assert_eq!(f.orientation_workspaces, c.orientation_workspaces);
     assert_eq!(f.profile, c.profile);
 
-    // The report itself is written from the compact folder, slices included.
+    // The report itself is written from the compact folder, slices included. What needs every
+    // row (the capacity margin's value maps, the trajectory's tension-time figure) is drawn
+    // from the full folder and, from the compact one, left out with a sentence saying why.
     let report = tmp.path().join("report");
     let files = cablebench_report::generate(&compact, &report).unwrap();
     assert!(
@@ -147,6 +156,22 @@ fn compact_outputs_give_the_report_of_full_outputs() {
         "{:?}",
         files.files
     );
+    let full_report = tmp.path().join("full-report");
+    let full_files = cablebench_report::generate(&full, &full_report).unwrap();
+    let drawn = |files: &[String], what: &str| files.iter().any(|f| f.contains(what));
+    let (map, trace) = ("capacity_margin", "trajectory-");
+    assert!(drawn(&full_files.files, map), "{:?}", full_files.files);
+    assert!(drawn(&full_files.files, trace), "{:?}", full_files.files);
+    assert!(!drawn(&files.files, map) && !drawn(&files.files, trace));
+    let text = std::fs::read_to_string(report.join("README.md")).unwrap();
+    let full_text = std::fs::read_to_string(full_report.join("README.md")).unwrap();
+    for sentence in [
+        "per-pose outputs (`capacity_margin`",
+        "The tension-time figure is left out",
+    ] {
+        assert!(text.contains(sentence), "{sentence}");
+        assert!(!full_text.contains(sentence), "{sentence}");
+    }
 }
 
 /// The compact file against the full run's rows: every pose × method's admissibility, by

@@ -492,6 +492,11 @@ pub enum LockError {
 
 /// Creates `dir` and takes the exclusive lock of its [`LOCK_FILE`], held until the returned file
 /// is dropped (or the process ends, however it ends); another holder is an error, not a wait.
+///
+/// A lock found taken is tried again for [`LOCK_RETRY`]: the lock belongs to the open file,
+/// which a child process forked by another thread shares until it executes its program (the
+/// descriptor is close-on-exec), so a folder just released by this process can look busy for
+/// that moment. A run that really holds the folder holds it for far longer.
 pub fn lock_folder(dir: &std::path::Path) -> Result<std::fs::File, LockError> {
     std::fs::create_dir_all(dir).map_err(|e| LockError::Io(dir.to_path_buf(), e))?;
     let path = dir.join(LOCK_FILE);
@@ -501,12 +506,21 @@ pub fn lock_folder(dir: &std::path::Path) -> Result<std::fs::File, LockError> {
         .write(true)
         .open(&path)
         .map_err(|e| LockError::Io(path.clone(), e))?;
-    match file.try_lock() {
-        Ok(()) => Ok(file),
-        Err(std::fs::TryLockError::WouldBlock) => Err(LockError::Busy),
-        Err(std::fs::TryLockError::Error(e)) => Err(LockError::Io(path, e)),
+    let deadline = std::time::Instant::now() + LOCK_RETRY;
+    loop {
+        match file.try_lock() {
+            Ok(()) => return Ok(file),
+            Err(std::fs::TryLockError::WouldBlock) if std::time::Instant::now() < deadline => {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+            }
+            Err(std::fs::TryLockError::WouldBlock) => return Err(LockError::Busy),
+            Err(std::fs::TryLockError::Error(e)) => return Err(LockError::Io(path, e)),
+        }
     }
 }
+
+/// How long [`lock_folder`] tries again a lock it finds taken before calling the folder busy.
+pub const LOCK_RETRY: std::time::Duration = std::time::Duration::from_millis(250);
 
 /// Provenance and description of a run: `manifest.json`, written last.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
