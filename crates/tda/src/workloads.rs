@@ -304,6 +304,13 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
         Some(("optimally-safe", &[("alpha", "1")])),
     ),
     ("polytope-barycenter", Some(("barycenter", &[]))),
+    (
+        "polytope-p2-box",
+        Some((
+            "pnorm",
+            &[("p", "2"), ("constraint", "box"), ("reference", "mid")],
+        )),
+    ),
 ];
 
 /// Runs workload `name` once on `problems` (`poses` for `factorize`) and returns a checksum that

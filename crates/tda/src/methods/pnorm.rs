@@ -19,7 +19,8 @@
 //! unconstrained; Cadzow's algorithm for p = ∞ unconstrained (relative included: the shift
 //! `x = f − c` turns it into a plain minimum-effort problem for `w − W c`); Newton in the
 //! nullspace for 2 ≤ p < ∞ (with limits when the redundancy is 2); the exact simplex in the
-//! nullspace for p = 1 and p = ∞ with limits. For 7 cables (redundancy 1) every variant has an
+//! nullspace for p = 1 and p = ∞ with limits; for p = 2 with limits and any redundancy, the
+//! nearest point of the feasible polytope by a dual active-set method (`solvers::nearest`). For 7 cables (redundancy 1) every variant has an
 //! exact one-dimensional path on arrays instead (`solvers::segment`: the free minimizer along
 //! the line of solutions clamped to the limits' interval). Anything else, and any rank-deficient pose,
 //! falls back to the general Clarabel path, which `solver: general` forces.
@@ -483,8 +484,11 @@ impl PNorm {
                 -ns.basis.tr_mul(&a)
             };
             nullspace::pnorm_unconstrained(&a, &ns.basis, p, &start, settings)
+        } else if p == 2.0 {
+            // The nearest point of the feasible polytope, any r.
+            nullspace::two_norm(&a, &ns.basis, &limits, settings)
         } else {
-            // Limits with 2 ≤ p < ∞ have an exact path for r = 2 only (the planar edge search,
+            // Limits with 2 < p < ∞ have an exact path for r = 2 only (the planar edge search,
             // tried before this); other r go to Clarabel.
             return None;
         };

@@ -3,13 +3,15 @@
 //! implementation for every point type), the nullspace paths for any redundancy and their
 //! allocation-free forms for redundancy 1 (`segment`: one λ) and 2 (`planar`, with the
 //! feasible polygon), the Cadzow minimum-effort algorithm, the explicit feasible polytope of
-//! any redundancy up to 6 (`polytope`: vertices, volume, centroid), and the Clarabel general
+//! any redundancy up to 6 (`polytope`: vertices, volume, centroid), the nearest point of a
+//! polytope (`nearest`: the 2-norm with limits for any redundancy), and the Clarabel general
 //! path.
 
 pub mod cadzow;
 pub mod general;
 pub mod lp;
 pub mod minimax;
+pub mod nearest;
 pub mod newton;
 pub mod nullspace;
 pub mod planar;

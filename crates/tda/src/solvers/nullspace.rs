@@ -7,7 +7,10 @@
 //!   [`super::lp`], any r;
 //! - the feasibility of linear limits on λ, by the same simplex.
 //!
-//! With limits and 2 ≤ p < ∞ an exact path exists for r = 2 only, the feasible polygon's edge
+//! - p = 2 with limits: the nearest point of the feasible polytope to `−Nᵀa` by the dual
+//!   active-set method of [`super::nearest`], any r.
+//!
+//! With limits and 2 < p < ∞ an exact path exists for r = 2 only, the feasible polygon's edge
 //! search; it lives in [`super::planar`], since r = 2 is exactly the 8-cable case, which always
 //! has the array form.
 
@@ -304,6 +307,32 @@ pub fn feasible(limits: &Limits, r: usize, settings: &Settings) -> Option<(bool,
         LpOutcome::Optimal { pivots, .. } => Some((true, pivots)),
         LpOutcome::Infeasible { pivots } => Some((false, pivots)),
         LpOutcome::IterationLimit | LpOutcome::Numerical => None,
+    }
+}
+
+/// `min ‖a + N λ‖₂` within `limits` for an orthonormal N: since `‖a + N λ‖² = ‖λ + Nᵀa‖² +
+/// ‖a − N Nᵀa‖²`, the nearest point of the limits' polytope to `−Nᵀa`
+/// ([`super::nearest::nearest_point`]); the steps are its active-set changes.
+pub fn two_norm(
+    a: &DVector<f64>,
+    n: &DMatrix<f64>,
+    limits: &Limits,
+    settings: &Settings,
+) -> LambdaOutcome {
+    let r = n.ncols();
+    let start: Vec<f64> = (-n.tr_mul(a)).iter().copied().collect();
+    match super::nearest::nearest_point(&start, &limits.g, &limits.h, settings) {
+        super::nearest::NearestOutcome::Solved { x, steps, .. } => LambdaOutcome {
+            lambda: DVector::from_vec(x),
+            status: Status::Solved,
+            iterations: steps,
+        },
+        super::nearest::NearestOutcome::Infeasible { steps } => {
+            LambdaOutcome::failed(r, Status::Infeasible, steps)
+        }
+        super::nearest::NearestOutcome::Failed => {
+            LambdaOutcome::failed(r, Status::NumericalError, 0)
+        }
     }
 }
 
