@@ -191,7 +191,7 @@ where
             }
         })
         .disable_y_mesh()
-        .x_label_formatter(&|v| format_duration(*v))
+        .x_label_formatter(&|v| decade_label(*v))
         .x_desc("time per solve (log scale; bars start at the left axis)")
         .label_style(("sans-serif", 12))
         .draw()?;
@@ -747,7 +747,7 @@ where
         chart
             .configure_mesh()
             .light_line_style(TRANSPARENT)
-            .x_label_formatter(&|v| format_duration(*v))
+            .x_label_formatter(&|v| decade_label(*v))
             .y_label_formatter(&|v| format!("{v:.0}"))
             .x_desc(axes.0)
             .y_desc(axes.1)
@@ -896,6 +896,18 @@ pub fn format_duration(ns: f64) -> String {
     format!("{} {unit}", text.trim_end_matches(".0"))
 }
 
+/// A log-scale time axis' tick label: the duration at whole decades, nothing between them
+/// (the axis' library places ticks at 2×, 3×, … when the data span a single decade, and
+/// labelled those would read as a linear axis).
+pub fn decade_label(ns: f64) -> String {
+    let exponent = ns.log10();
+    if ns > 0.0 && (exponent - exponent.round()).abs() < 1e-9 {
+        format_duration(ns)
+    } else {
+        String::new()
+    }
+}
+
 /// One panel of [`tension_traces`]: a method's tensions over a trajectory.
 pub struct TracePanel<'a> {
     /// Panel title (the method id).
@@ -991,4 +1003,41 @@ where
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{decade_label, register_font, timing_bars};
+    use plotters::prelude::*;
+
+    #[test]
+    fn a_time_axis_within_one_decade_is_labelled_at_its_decades_only() {
+        assert_eq!(decade_label(100.0), "100 ns");
+        assert_eq!(decade_label(1e3), "1 µs");
+        assert_eq!(decade_label(200.0), "");
+        assert_eq!(decade_label(0.0), "");
+        // Every time between 150 and 800 ns: the axis runs from 100 ns to 1 µs, and the
+        // library's ticks at 200, 300, … ns carry no label.
+        let rows = vec![("a".to_string(), 150.0, 300.0), ("b".into(), 400.0, 800.0)];
+        register_font();
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (640, 240)).into_drawing_area();
+            timing_bars(&root, "t", &rows).unwrap();
+            root.present().unwrap();
+        }
+        let labels: Vec<&str> = svg
+            .lines()
+            .map(str::trim)
+            .filter(|l| l.ends_with(" ns") || l.ends_with(" µs"))
+            .collect();
+        assert!(
+            labels.contains(&"100 ns") && labels.contains(&"1 µs"),
+            "{labels:?}"
+        );
+        assert!(
+            labels.iter().all(|l| ["100 ns", "1 µs"].contains(l)),
+            "{labels:?}"
+        );
+    }
 }

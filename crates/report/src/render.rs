@@ -727,6 +727,19 @@ fn workspaces(
     output_table(&outputs, &others, doc);
 }
 
+/// The largest share of the static workspace's poses a method may miss and still be counted,
+/// in the findings, among those that fall short of it by a few poses rather than by a region.
+const NEAR_MISS: f64 = 1e-3;
+
+/// A small percentage with three significant digits (0.000657 → "0.000657", 0.073 → "0.0730").
+fn fmt_share(percent: f64) -> String {
+    if percent == 0.0 {
+        return "0".into();
+    }
+    let digits = (2 - percent.abs().log10().floor() as i32).max(0) as usize;
+    format!("{percent:.digits$}")
+}
+
 /// The section's conclusions, generated from its rows so that they cannot go stale: which
 /// methods are admissible on the whole static workspace, which of those balance tensions best,
 /// and what they cost per solve.
@@ -761,17 +774,7 @@ fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut
             full.iter().map(|r| named(r)).collect::<Vec<_>>().join(", ")
         ));
     }
-    if let Some(worst) = partial
-        .iter()
-        .min_by(|a, b| a.admissible_percent.total_cmp(&b.admissible_percent))
-    {
-        text.push_str(&format!(
-            "The other {} fall short of it, down to {} % for {}. ",
-            partial.len(),
-            fmt(worst.admissible_percent),
-            named(worst)
-        ));
-    }
+    text.push_str(&shortfall(ws, &partial));
     let pool = if full.is_empty() { &methods } else { &full };
     let balanced = pool
         .iter()
@@ -807,6 +810,55 @@ fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut
         ));
     }
     doc.para(text);
+}
+
+/// The findings' sentence on the methods admissible on less than the static workspace `ws`:
+/// how many, those that miss only a sliver of it (at most [`NEAR_MISS`] of its poses, usually
+/// poses where the limits can be met just within the admissibility tolerance) told apart from
+/// those that miss a region of it, and the lowest share. Empty when `partial` is.
+fn shortfall(ws: &SummaryRecord, partial: &[&SummaryRecord]) -> String {
+    let named = |r: &SummaryRecord| format!("{} (`{}`)", r.label, r.method);
+    let missed = |r: &SummaryRecord| ws.admissible_poses.saturating_sub(r.admissible_poses);
+    let (near, far): (Vec<&SummaryRecord>, Vec<&SummaryRecord>) = partial
+        .iter()
+        .copied()
+        .partition(|r| (missed(r) as f64) <= NEAR_MISS * ws.admissible_poses as f64);
+    let mut text = String::new();
+    if partial.is_empty() {
+        return text;
+    }
+    text.push_str(&format!("The other {} fall short of it", partial.len()));
+    if let Some(most) = near.iter().map(|r| missed(r)).max() {
+        let share = 100.0 * most as f64 / ws.admissible_poses.max(1) as f64;
+        let by = format!(
+            "by at most {} of its {} poses ({} %)",
+            most,
+            ws.admissible_poses,
+            fmt_share(share)
+        );
+        match (far.is_empty(), near.len()) {
+            (true, _) => text.push_str(&format!(" {by}")),
+            (false, 1) => text.push_str(&format!(": {} {by}", named(near[0]))),
+            (false, n) => text.push_str(&format!(": {n} of them {by}")),
+        }
+    }
+    if let Some(worst) = far
+        .iter()
+        .min_by(|a, b| a.admissible_percent.total_cmp(&b.admissible_percent))
+    {
+        let others = match (near.is_empty(), far.len()) {
+            (true, _) => String::new(),
+            (false, 1) => " the other one".to_string(),
+            (false, n) => format!(" the other {n}"),
+        };
+        text.push_str(&format!(
+            ",{others} down to {} % for {}",
+            fmt(worst.admissible_percent),
+            named(worst)
+        ));
+    }
+    text.push_str(". ");
+    text
 }
 
 /// Across families: one table, coverage against mean μ and coverage against time.
@@ -1813,7 +1865,8 @@ fn html(name: &str, blocks: &[Block]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::file_part;
+    use super::{file_part, fmt_share, shortfall};
+    use crate::data::SummaryRecord;
 
     #[test]
     fn list_values_become_safe_file_name_parts() {
@@ -1822,5 +1875,69 @@ mod tests {
         assert!(cablebench_results::is_safe_name(&file_part(
             "[1e-3, 2/3, ../x]"
         )));
+    }
+
+    #[test]
+    fn small_shares_keep_three_significant_digits() {
+        assert_eq!(fmt_share(0.0), "0");
+        assert_eq!(fmt_share(0.000_657_2), "0.000657");
+        assert_eq!(fmt_share(0.073), "0.0730");
+        assert_eq!(fmt_share(12.34), "12.3");
+    }
+
+    /// A summary row with only what the findings read.
+    fn row(method: &str, admissible_poses: u64, poses: u64) -> SummaryRecord {
+        SummaryRecord {
+            robot: "r".into(),
+            pose_set: "grid".into(),
+            method: method.into(),
+            family: "f".into(),
+            label: method.to_uppercase(),
+            poses,
+            admissible_poses,
+            admissible_percent: 100.0 * admissible_poses as f64 / poses as f64,
+            mean_mu: 1.0,
+            median_ns: 1.0,
+            p95_ns: 1.0,
+            max_ns: 1.0,
+            median_iterations: 0.0,
+            max_iterations: 0.0,
+            statuses: Default::default(),
+            outputs: Default::default(),
+            p99_ns: f64::NAN,
+            mu_quantiles: [f64::NAN; 2],
+            exact_quantiles: true,
+            continuity: [f64::NAN; 6],
+            warm: [f64::NAN; 4],
+        }
+    }
+
+    #[test]
+    fn the_findings_tell_a_few_missed_poses_from_a_missed_region() {
+        // W_S: 10000 of 20000 poses; a near miss is at most 10 of them (0.1 %).
+        let ws = row("ws", 10_000, 20_000);
+        let one = row("one", 9_999, 20_000);
+        let ten = row("ten", 9_990, 20_000);
+        let region = row("region", 9_989, 20_000);
+        let half = row("half", 5_000, 20_000);
+        assert_eq!(shortfall(&ws, &[]), "");
+        assert_eq!(
+            shortfall(&ws, &[&one, &ten]),
+            "The other 2 fall short of it by at most 10 of its 10000 poses (0.100 %). "
+        );
+        assert_eq!(
+            shortfall(&ws, &[&one, &half]),
+            "The other 2 fall short of it: ONE (`one`) by at most 1 of its 10000 poses \
+             (0.0100 %), the other one down to 25.00 % for HALF (`half`). "
+        );
+        assert_eq!(
+            shortfall(&ws, &[&one, &ten, &region, &half]),
+            "The other 4 fall short of it: 2 of them by at most 10 of its 10000 poses (0.100 %), \
+             the other 2 down to 25.00 % for HALF (`half`). "
+        );
+        assert_eq!(
+            shortfall(&ws, &[&region, &half]),
+            "The other 2 fall short of it, down to 25.00 % for HALF (`half`). "
+        );
     }
 }
