@@ -19,11 +19,12 @@
 //! unconstrained; Cadzow's algorithm for p = ∞ unconstrained (relative included: the shift
 //! `x = f − c` turns it into a plain minimum-effort problem for `w − W c`); Newton in the
 //! nullspace for 2 ≤ p < ∞ (with limits when the redundancy is 2); the exact simplex in the
-//! nullspace for p = 1 and p = ∞ with limits; for p = 2 with limits and any redundancy, the
-//! nearest point of the feasible polytope by a dual active-set method (`solvers::nearest`). For 7 cables (redundancy 1) every variant has an
-//! exact one-dimensional path on arrays instead (`solvers::segment`: the free minimizer along
-//! the line of solutions clamped to the limits' interval). Anything else, and any rank-deficient pose,
-//! falls back to the general Clarabel path, which `solver: general` forces.
+//! nullspace for p = 1 and p = ∞ with limits; for p = 2 with limits and a redundancy other
+//! than 2, the nearest point of the feasible polytope by a dual active-set method
+//! (`solvers::nearest`). For 7 cables (redundancy 1) every variant has an exact
+//! one-dimensional path on arrays instead (`solvers::segment`: the free minimizer along the
+//! line of solutions clamped to the limits' interval). Anything else, and any rank-deficient
+//! pose, falls back to the general Clarabel path, which `solver: general` forces.
 //!
 //! On a problem built `with_shared_results`, the redundancy-2 paths take the free minimizers and
 //! feasible polygons that other variants of the same pose already computed (`crate::shared`).
