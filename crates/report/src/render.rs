@@ -731,13 +731,9 @@ fn workspaces(
 /// in the findings, among those that fall short of it by a few poses rather than by a region.
 const NEAR_MISS: f64 = 1e-3;
 
-/// A small percentage with three significant digits (0.000657 → "0.000657", 0.073 → "0.0730").
-fn fmt_share(percent: f64) -> String {
-    if percent == 0.0 {
-        return "0".into();
-    }
-    let digits = (2 - percent.abs().log10().floor() as i32).max(0) as usize;
-    format!("{percent:.digits$}")
+/// A method as the findings name it: its label and, in code, its id.
+fn named(r: &SummaryRecord) -> String {
+    format!("{} (`{}`)", r.label, r.method)
 }
 
 /// The section's conclusions, generated from its rows so that they cannot go stale: which
@@ -757,7 +753,6 @@ fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut
         return;
     }
     methods.sort_by(|a, b| a.label.cmp(&b.label));
-    let named = |r: &SummaryRecord| format!("{} (`{}`)", r.label, r.method);
     let (full, partial): (Vec<&SummaryRecord>, Vec<&SummaryRecord>) = methods
         .iter()
         .copied()
@@ -817,24 +812,22 @@ fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut
 /// poses where the limits can be met just within the admissibility tolerance) told apart from
 /// those that miss a region of it, and the lowest share. Empty when `partial` is.
 fn shortfall(ws: &SummaryRecord, partial: &[&SummaryRecord]) -> String {
-    let named = |r: &SummaryRecord| format!("{} (`{}`)", r.label, r.method);
+    if partial.is_empty() {
+        return String::new();
+    }
     let missed = |r: &SummaryRecord| ws.admissible_poses.saturating_sub(r.admissible_poses);
     let (near, far): (Vec<&SummaryRecord>, Vec<&SummaryRecord>) = partial
         .iter()
         .copied()
         .partition(|r| (missed(r) as f64) <= NEAR_MISS * ws.admissible_poses as f64);
-    let mut text = String::new();
-    if partial.is_empty() {
-        return text;
-    }
-    text.push_str(&format!("The other {} fall short of it", partial.len()));
+    let mut text = format!("The other {} fall short of it", partial.len());
     if let Some(most) = near.iter().map(|r| missed(r)).max() {
         let share = 100.0 * most as f64 / ws.admissible_poses.max(1) as f64;
         let by = format!(
             "by at most {} of its {} poses ({} %)",
             most,
             ws.admissible_poses,
-            fmt_share(share)
+            charts::significant(share, 3)
         );
         match (far.is_empty(), near.len()) {
             (true, _) => text.push_str(&format!(" {by}")),
@@ -1865,7 +1858,8 @@ fn html(name: &str, blocks: &[Block]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{file_part, fmt_share, shortfall};
+    use super::{file_part, shortfall};
+    use crate::charts::significant;
     use crate::data::SummaryRecord;
 
     #[test]
@@ -1879,10 +1873,11 @@ mod tests {
 
     #[test]
     fn small_shares_keep_three_significant_digits() {
-        assert_eq!(fmt_share(0.0), "0");
-        assert_eq!(fmt_share(0.000_657_2), "0.000657");
-        assert_eq!(fmt_share(0.073), "0.0730");
-        assert_eq!(fmt_share(12.34), "12.3");
+        // The findings' shares of W_S, with the formatter they use.
+        assert_eq!(significant(0.0, 3), "0");
+        assert_eq!(significant(0.000_657_2, 3), "0.000657");
+        assert_eq!(significant(0.073, 3), "0.0730");
+        assert_eq!(significant(12.34, 3), "12.3");
     }
 
     /// A summary row with only what the findings read.
