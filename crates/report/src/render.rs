@@ -808,8 +808,8 @@ fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut
 }
 
 /// The findings' sentence on the methods admissible on less than the static workspace `ws`:
-/// how many, those that miss only a sliver of it (at most [`NEAR_MISS`] of its poses, usually
-/// poses where the limits can be met just within the admissibility tolerance) told apart from
+/// how many, those that miss only a sliver of it (at most [`NEAR_MISS`] of its poses, such as
+/// poses where the limits can be met only within the admissibility tolerance) told apart from
 /// those that miss a region of it, and the lowest share. Empty when `partial` is.
 fn shortfall(ws: &SummaryRecord, partial: &[&SummaryRecord]) -> String {
     if partial.is_empty() {
