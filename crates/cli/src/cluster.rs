@@ -8,33 +8,57 @@ use std::path::{Path, PathBuf};
 /// The index Slurm job arrays must start at: shard K runs as array task K.
 pub const FIRST_ARRAY_INDEX: usize = 1;
 
+/// The job-array variables `--shard auto` reads, all of which Slurm sets in every task of an
+/// array (`sbatch --array=1-N`).
+pub const ARRAY_VARIABLES: [&str; 4] = [
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_COUNT",
+    "SLURM_ARRAY_TASK_MIN",
+    "SLURM_ARRAY_TASK_MAX",
+];
+
 /// The shard `--shard` names: `K/N`, or `auto` from the job array's variables (read through
-/// `var`, the environment in the binary).
+/// `var`, the environment in the binary). Every missing or malformed variable is named at once.
 pub fn shard_from(text: &str, var: impl Fn(&str) -> Option<String>) -> Result<Shard> {
     if text != "auto" {
         return Shard::parse(text).map_err(|e| anyhow::anyhow!("--shard: {e}"));
     }
-    let number = |name: &str| -> Result<usize> {
-        let value = var(name).with_context(|| {
-            format!(
-                "--shard auto: {name} is not set; run inside a Slurm job array (sbatch --array={FIRST_ARRAY_INDEX}-N) or pass --shard K/N"
-            )
-        })?;
-        value
-            .trim()
-            .parse()
-            .with_context(|| format!("--shard auto: {name}=`{value}` is not a number"))
-    };
-    let index = number("SLURM_ARRAY_TASK_ID")?;
-    let count = number("SLURM_ARRAY_TASK_COUNT")?;
-    let min = number("SLURM_ARRAY_TASK_MIN")?;
-    let max = number("SLURM_ARRAY_TASK_MAX")?;
+    let mut values = [0usize; 4];
+    let mut missing = Vec::new();
+    let mut malformed = Vec::new();
+    for (name, slot) in ARRAY_VARIABLES.iter().zip(&mut values) {
+        match var(name) {
+            None => missing.push(*name),
+            Some(value) => match value.trim().parse::<usize>() {
+                Ok(v) => *slot = v,
+                Err(_) => malformed.push(format!("{name}=`{}`", value.escape_debug())),
+            },
+        }
+    }
+    if !missing.is_empty() || !malformed.is_empty() {
+        let mut problems = Vec::new();
+        if !missing.is_empty() {
+            problems.push(format!("{} not set", missing.join(", ")));
+        }
+        if !malformed.is_empty() {
+            problems.push(format!("not a number: {}", malformed.join(", ")));
+        }
+        bail!(
+            "--shard auto needs {} from a Slurm job array (sbatch --array={FIRST_ARRAY_INDEX}-N): {}; run inside such an array or pass --shard K/N",
+            ARRAY_VARIABLES.join(", "),
+            problems.join("; ")
+        );
+    }
+    let [index, count, min, max] = values;
     if min != FIRST_ARRAY_INDEX {
         bail!(
             "--shard auto: this job array starts at {min}; shards are numbered from {FIRST_ARRAY_INDEX}, so submit it with --array={FIRST_ARRAY_INDEX}-N (or pass --shard K/N)"
         );
     }
-    if max != min + count - 1 {
+    // `min + count − 1` in checked arithmetic: a count near usize::MAX must not wrap into a
+    // match.
+    let last = min.checked_add(count).and_then(|end| end.checked_sub(1));
+    if count == 0 || last != Some(max) {
         bail!(
             "--shard auto: this job array ({count} tasks from {min} to {max}) is not {FIRST_ARRAY_INDEX}-N with step 1; submit it with --array={FIRST_ARRAY_INDEX}-N (or pass --shard K/N)"
         );
@@ -60,8 +84,31 @@ pub struct SlurmJob<'a> {
     pub cpus: usize,
 }
 
-/// Quotes `text` for a POSIX shell.
-fn quoted(text: &str) -> String {
+/// Refuses a value that cannot be written into a script safely: a control character (a
+/// newline above all) would end a `#SBATCH` or comment line and make the rest of the value a
+/// command the script runs, quoting or not.
+pub fn script_value<'t>(what: &str, text: &'t str) -> Result<&'t str> {
+    if let Some(c) = text.chars().find(|c| c.is_control()) {
+        bail!(
+            "{what} `{}` holds the control character {:?}, which a script cannot carry; rename it",
+            text.escape_debug(),
+            c
+        );
+    }
+    Ok(text)
+}
+
+/// [`script_value`] of a path, which must also be UTF-8 (the script is text).
+pub fn script_path<'t>(what: &str, path: &'t Path) -> Result<&'t str> {
+    let text = path
+        .to_str()
+        .with_context(|| format!("{what} `{}` is not UTF-8", path.display()))?;
+    script_value(what, text)
+}
+
+/// Quotes `text` for a POSIX shell (and for sbatch's reading of `#SBATCH` lines, which
+/// takes the same single quotes).
+pub fn quoted(text: &str) -> String {
     let plain = |c: char| c.is_ascii_alphanumeric() || "/._-+:=@%,".contains(c);
     if !text.is_empty() && text.chars().all(plain) {
         text.to_string()
@@ -70,13 +117,27 @@ fn quoted(text: &str) -> String {
     }
 }
 
-/// The two scripts: the job array (one shard per task) and the merge job.
-pub fn scripts(job: &SlurmJob<'_>, binary: &Path, workdir: &Path) -> (String, String) {
+/// The two scripts: the job array (one shard per task) and the merge job. Every value written
+/// into them is quoted, and one with a control character is refused ([`script_value`]).
+pub fn scripts(job: &SlurmJob<'_>, binary: &Path, workdir: &Path) -> Result<(String, String)> {
+    script_path("the experiment file", job.file)?;
+    script_value("the experiment name", job.name)?;
+    script_path("the results folder", job.results)?;
+    script_path("the cablebench binary", binary)?;
+    script_path("the current folder", workdir)?;
+    if let Some(p) = job.partition {
+        script_value("--partition", p)?;
+        if p.is_empty() {
+            bail!("--partition is empty; leave it out for the cluster's default partition");
+        }
+    }
+    script_value("--time", job.time)?;
     let logs = job.results.join("slurm");
     let header = |name: &str, time: &str, cpus: usize| {
         let mut h = format!(
-            "#!/bin/bash\n#SBATCH --job-name={}\n#SBATCH --time={time}\n#SBATCH --cpus-per-task={cpus}\n#SBATCH --ntasks=1\n",
-            quoted(name)
+            "#!/bin/bash\n#SBATCH --job-name={}\n#SBATCH --time={}\n#SBATCH --cpus-per-task={cpus}\n#SBATCH --ntasks=1\n",
+            quoted(name),
+            quoted(time)
         );
         if let Some(p) = job.partition {
             h.push_str(&format!("#SBATCH --partition={}\n", quoted(p)));
@@ -111,7 +172,7 @@ exec {bin} merge {results} --experiment {file} --force\n",
         log = quoted(&logs.display().to_string()),
         dir = quoted(&workdir.display().to_string()),
     );
-    (run, merge)
+    Ok((run, merge))
 }
 
 /// Writes `text` to `path` through a temporary file and a rename, executable.
@@ -155,7 +216,7 @@ mod tests {
         );
         let missing = shard_from("auto", env(&[])).unwrap_err().to_string();
         assert!(
-            missing.contains("SLURM_ARRAY_TASK_ID is not set"),
+            missing.contains("SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT, SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_MAX not set"),
             "{missing}"
         );
         let from_zero = [
@@ -195,7 +256,8 @@ mod tests {
             &job,
             Path::new("/opt/cb/cablebench"),
             Path::new("/home/u/w"),
-        );
+        )
+        .unwrap();
         assert!(run.contains("#SBATCH --array=1-8\n"), "{run}");
         assert!(run.contains("#SBATCH --partition=short\n"));
         assert!(run.contains("--shard \"${SLURM_ARRAY_TASK_ID}/8\""));
@@ -203,5 +265,166 @@ mod tests {
         assert!(run.contains("cd /home/u/w\n"));
         assert!(merge.contains("merge results/sweep --experiment 'experiments/my sweep.yaml'"));
         assert_eq!(quoted("it's"), r"'it'\''s'");
+    }
+
+    fn job<'a>(file: &'a Path, results: &'a Path, partition: Option<&'a str>) -> SlurmJob<'a> {
+        SlurmJob {
+            file,
+            name: "sweep",
+            results,
+            shards: 2,
+            partition,
+            time: "01:00:00",
+            cpus: 1,
+        }
+    }
+
+    #[test]
+    fn a_control_character_in_any_value_written_into_a_script_is_refused() {
+        let (file, results) = (Path::new("x.yaml"), Path::new("out"));
+        let (bin, dir) = (Path::new("/opt/cablebench"), Path::new("/home/u"));
+        let hostile = "short\ntouch pwned\n#";
+        let cases: Vec<(&str, SlurmJob, &Path, &Path)> = vec![
+            ("--partition", job(file, results, Some(hostile)), bin, dir),
+            (
+                "the results folder",
+                job(file, Path::new(hostile), None),
+                bin,
+                dir,
+            ),
+            (
+                "the experiment file",
+                job(Path::new(hostile), results, None),
+                bin,
+                dir,
+            ),
+            (
+                "the cablebench binary",
+                job(file, results, None),
+                Path::new(hostile),
+                dir,
+            ),
+            (
+                "the current folder",
+                job(file, results, None),
+                bin,
+                Path::new(hostile),
+            ),
+            (
+                "the experiment name",
+                SlurmJob {
+                    name: hostile,
+                    ..job(file, results, None)
+                },
+                bin,
+                dir,
+            ),
+            (
+                "--time",
+                SlurmJob {
+                    time: "01:00:00\rtouch pwned",
+                    ..job(file, results, None)
+                },
+                bin,
+                dir,
+            ),
+        ];
+        for (what, job, bin, dir) in cases {
+            let e = scripts(&job, bin, dir).unwrap_err().to_string();
+            assert!(
+                e.starts_with(what) && e.contains("control character"),
+                "{what}: {e}"
+            );
+        }
+        let tab = job(file, results, Some("a\tb"));
+        assert!(scripts(&tab, bin, dir).is_err());
+        assert!(scripts(&job(file, results, Some("")), bin, dir).is_err());
+    }
+
+    /// The scripts run by bash with shell metacharacters in every value: the values arrive as
+    /// single arguments and nothing in them runs. (`printf` stands in for the binary.)
+    #[test]
+    fn metacharacters_in_values_arrive_as_arguments_and_never_run() {
+        let root = std::env::temp_dir().join(format!("cablebench-sbatch-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        let workdir = root.join("w $(touch pwned-dir) `touch pwned-tick` 'q\"");
+        std::fs::create_dir_all(&workdir).unwrap();
+        let file = PathBuf::from("e $(touch pwned-file);touch pwned-semi 'x'.yaml");
+        let results = PathBuf::from("o u$(touch pwned-out)t");
+        let printf = PathBuf::from("/usr/bin/printf");
+        let job = SlurmJob {
+            partition: Some("p;touch pwned-partition"),
+            ..job(&file, &results, None)
+        };
+        let (run, merge) = scripts(&job, &printf, &workdir).unwrap();
+        for (name, text) in [("run", run), ("merge", merge)] {
+            // printf's format is the first argument: prefix one that prints each argument.
+            let text = text.replace(
+                &format!("exec {} ", quoted(&printf.display().to_string())),
+                "exec /usr/bin/printf '[%s]\\n' ",
+            );
+            let script = root.join(format!("{name}.sh"));
+            std::fs::write(&script, &text).unwrap();
+            let out = std::process::Command::new("bash")
+                .arg(&script)
+                .current_dir(&root)
+                .env("SLURM_ARRAY_TASK_ID", "1")
+                .output()
+                .unwrap();
+            assert!(out.status.success(), "{name}: {out:?}\n{text}");
+            let printed = String::from_utf8(out.stdout).unwrap();
+            assert!(
+                printed.contains(&format!("[{}]", file.display())),
+                "{printed}"
+            );
+            assert!(
+                printed.contains(&format!("[{}]", results.display())),
+                "{printed}"
+            );
+            for folder in [&root, &workdir] {
+                let planted: Vec<_> = std::fs::read_dir(folder)
+                    .unwrap()
+                    .flatten()
+                    .filter(|e| e.file_name().to_string_lossy().starts_with("pwned"))
+                    .collect();
+                assert!(planted.is_empty(), "{name}: {planted:?}");
+            }
+        }
+        let _ = std::fs::remove_dir_all(&root);
+    }
+
+    #[test]
+    fn auto_names_every_missing_variable_at_once_and_never_wraps() {
+        let e = shard_from(
+            "auto",
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "1"),
+                ("SLURM_ARRAY_TASK_COUNT", "2"),
+            ]),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_MAX not set"),
+            "{e}"
+        );
+        let e = shard_from("auto", env(&[("SLURM_ARRAY_TASK_ID", "x")]))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(
+                "SLURM_ARRAY_TASK_COUNT, SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_MAX not set"
+            ) && e.contains("SLURM_ARRAY_TASK_ID=`x`"),
+            "{e}"
+        );
+        let huge = usize::MAX.to_string();
+        let wrapping = [
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", huge.as_str()),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_MAX", huge.as_str()),
+        ];
+        let e = shard_from("auto", env(&wrapping)).unwrap_err().to_string();
+        assert!(e.contains("step 1"), "{e}");
     }
 }

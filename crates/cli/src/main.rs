@@ -11,6 +11,16 @@ use std::time::Duration;
 
 mod cluster;
 
+/// `println!` that returns the write's error instead of panicking, for `?`: a reader that
+/// closes the pipe (`cablebench list-methods | head -1`) ends the command quietly (see
+/// [`closed_pipe`]), never with a panic.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*)?
+    }};
+}
+
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
@@ -94,7 +104,8 @@ enum Command {
     Report {
         /// Results folder written by `run` (e.g. results/paper).
         results: PathBuf,
-        /// Report folder (default: reports/<experiment name>).
+        /// Report folder (default: reports/ and the results folder's name, e.g.
+        /// results/frame8-sharded -> reports/frame8-sharded).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Report from manifest.json and summary.parquet alone (no workspace slices); without
@@ -159,12 +170,12 @@ enum Command {
     /// Draw the performance history (`.ci/perf-history.tsv`, from `.ci/perf-history`): one
     /// chart per workload over commits with its steps marked, and tables of the latest changes.
     PerfReport {
-        /// History file.
-        #[arg(default_value = ".ci/perf-history.tsv")]
-        history: PathBuf,
-        /// Output folder.
-        #[arg(long, default_value = "reports/performance")]
-        out: PathBuf,
+        /// History file (default: .ci/perf-history.tsv of the current folder, else of the
+        /// repository this binary was built from).
+        history: Option<PathBuf>,
+        /// Output folder (default: reports/performance beside the history's .ci folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Step threshold in percent (the gate's default).
         #[arg(long, default_value_t = 3.0)]
         threshold: f64,
@@ -184,6 +195,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader went away: what it read was printed, the rest is nobody's.
+        Err(err) if closed_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
             if let Some(e) = err.downcast_ref::<ExperimentError>() {
                 eprintln!("error: {e}");
@@ -194,6 +207,40 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+/// Whether `err` is a `say!` to a pipe whose reader has closed it: a bare IO error (every
+/// other IO error reaches `main` inside a typed error or with context, so a broken pipe while
+/// writing result files is still a failure).
+fn closed_pipe(err: &anyhow::Error) -> bool {
+    err.downcast_ref::<std::io::Error>()
+        .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+}
+
+/// The report folder `report RESULTS` writes by default: `reports/` and the results folder's
+/// own name, so that the reports of two results folders of one experiment (a sharded run
+/// beside an unsharded one) never replace each other. A results folder whose name is not a
+/// safe folder name (`.`, say) falls back to the experiment's name.
+fn default_report_dir(results: &std::path::Path, experiment: &str) -> Result<PathBuf> {
+    let own = std::path::absolute(results)
+        .ok()
+        .and_then(|p| {
+            p.components()
+                .rfind(|c| matches!(c, std::path::Component::Normal(_)))
+                .map(|c| c.as_os_str().to_string_lossy().to_string())
+        })
+        .filter(|n| cablebench_results::is_safe_name(n));
+    let name = match own {
+        Some(name) => name,
+        // The experiment's name is a folder name only when safe: never a path.
+        None if cablebench_results::is_safe_name(experiment) => experiment.to_string(),
+        None => anyhow::bail!(
+            "{}: neither the folder's name nor the experiment's (`{}`) is a safe report folder name; pass --out",
+            results.display(),
+            experiment.chars().take(200).collect::<String>()
+        ),
+    };
+    Ok(PathBuf::from("reports").join(name))
 }
 
 fn report(results: &std::path::Path, out: Option<PathBuf>, summary_only: bool) -> Result<()> {
@@ -209,22 +256,23 @@ fn report(results: &std::path::Path, out: Option<PathBuf>, summary_only: bool) -
         .as_str()
         .unwrap_or("experiment")
         .to_string();
-    // The default report folder is named after the experiment: never a path.
-    if !cablebench_results::is_safe_name(&name) {
-        anyhow::bail!(
-            "{}: experiment name `{}` is not a safe folder name",
-            results.join("manifest.json").display(),
-            name.chars().take(200).collect::<String>()
-        );
-    }
-    let out_dir = out.unwrap_or_else(|| PathBuf::from("reports").join(name));
+    let out_dir = match out {
+        Some(dir) => dir,
+        None => default_report_dir(results, &name)?,
+    };
     // What the report stage does (the folder it writes is named when it is done).
     eprintln!(
         "report: reading {}, drawing its tables, charts and workspace slices",
         results.display()
     );
-    let written = cablebench_report::generate_with(results, &out_dir, summary_only)?;
-    println!(
+    let cancel = interrupt_flag();
+    let written = cablebench_report::generate_interruptible(
+        results,
+        &out_dir,
+        summary_only,
+        cancel.as_deref(),
+    )?;
+    say!(
         "report: {} files -> {}",
         written.files.len(),
         written.dir.display()
@@ -259,7 +307,7 @@ fn merge(results: &std::path::Path, experiment: Option<PathBuf>, force: bool) ->
     };
     let plan = cablebench_experiment::load(&file)?;
     let manifest = cablebench_runner::merge(&plan, results, force)?;
-    println!(
+    say!(
         "{}: merged {} shards: {} poses, {} rows -> {}",
         plan.name,
         manifest.merged_shards.unwrap_or(0),
@@ -278,8 +326,12 @@ fn slurm(
     cpus: usize,
     out: Option<PathBuf>,
 ) -> Result<()> {
-    parse_hms(time)
-        .map_err(|e| anyhow::anyhow!("{}", e.to_string().replace("--task-time", "--time")))?;
+    // Written into the script in its canonical form, whatever form was given.
+    let time = hms_text(
+        parse_hms(time)
+            .map_err(|e| anyhow::anyhow!("{}", e.to_string().replace("--task-time", "--time")))?,
+    );
+    let time = time.as_str();
     let plan = cablebench_experiment::load(file)?;
     let results = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
     if shards > plan.pose_count().max(1) {
@@ -299,27 +351,61 @@ fn slurm(
         time,
         cpus,
     };
-    let (run, merge) = cluster::scripts(&job, &binary, &workdir);
+    let (run, merge) = cluster::scripts(&job, &binary, &workdir)?;
     let dir = results.join("slurm");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let (run_path, merge_path) = (dir.join("run.sbatch"), dir.join("merge.sbatch"));
     cluster::write_script(&run_path, &run)?;
     cluster::write_script(&merge_path, &merge)?;
-    println!(
+    say!(
         "wrote {} ({shards} tasks of {time} on {cpus} CPU(s)) and {}; submit both with:",
         run_path.display(),
         merge_path.display()
     );
-    println!("  jobid=$(sbatch --parsable {})", run_path.display());
-    println!(
-        "  sbatch --dependency=afterok:${{jobid}} {}",
-        merge_path.display()
+    // Quoted for pasting: the scripts' paths hold whatever the results folder's name holds.
+    let (run_arg, merge_arg) = (
+        cluster::quoted(&run_path.display().to_string()),
+        cluster::quoted(&merge_path.display().to_string()),
     );
-    println!(
-        "a failed task K reruns alone with `sbatch --array=K {}`, then submit the merge again",
-        run_path.display()
+    say!("  jobid=$(sbatch --parsable {run_arg})");
+    say!("  sbatch --dependency=afterok:${{jobid}} {merge_arg}");
+    say!(
+        "a failed task K reruns alone with `sbatch --array=K {run_arg}`, then submit the merge again"
     );
     Ok(())
+}
+
+/// The history and output folder of `perf-report`: as given, or the history of the current
+/// folder's repository, else of the one this binary was built from (as `reproduce-paper`), and
+/// its `reports/performance`.
+fn perf_paths(history: Option<PathBuf>, out: Option<PathBuf>) -> Result<(PathBuf, PathBuf)> {
+    const HISTORY: &str = ".ci/perf-history.tsv";
+    let repo = match &history {
+        Some(_) => PathBuf::from("."),
+        None => {
+            let built_from = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+            [PathBuf::from("."), built_from.clone()]
+                .into_iter()
+                .find(|r| r.join(HISTORY).is_file())
+                .with_context(|| {
+                    format!(
+                        "{HISTORY} is neither in the current folder nor in the repository this binary was built from ({}); pass the history file: cablebench perf-report PATH/{HISTORY}",
+                        built_from.display()
+                    )
+                })?
+        }
+    };
+    let history = history.unwrap_or_else(|| repo.join(HISTORY));
+    if !history.is_file() {
+        anyhow::bail!(
+            "cannot read {}: no such file; pass the history file (the repository's {HISTORY}, written by .ci/perf-history)",
+            history.display()
+        );
+    }
+    Ok((
+        history,
+        out.unwrap_or_else(|| repo.join("reports/performance")),
+    ))
 }
 
 /// The repository whose `experiments/paper.yaml` `reproduce-paper` runs: the current folder
@@ -358,15 +444,31 @@ fn counts(results: &std::path::Path) -> Option<Counts> {
     )
 }
 
-/// `HH:MM:SS` (or `MM:SS`, or seconds) as a duration, refusing anything else and zero.
+/// A duration as `HH:MM:SS` (hours may exceed 99), the form Slurm's `--time` takes.
+fn hms_text(duration: Duration) -> String {
+    let s = duration.as_secs();
+    format!("{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+}
+
+/// `HH:MM:SS` (or `MM:SS`, or seconds; ASCII digits only) as a duration, refusing anything
+/// else and zero.
 fn parse_hms(text: &str) -> anyhow::Result<Duration> {
-    let bad = || anyhow::anyhow!("--task-time `{text}`: expected HH:MM:SS, for example 02:00:00");
+    let bad = || {
+        anyhow::anyhow!(
+            "--task-time `{}`: expected HH:MM:SS, for example 02:00:00",
+            text.escape_debug()
+        )
+    };
     let parts: Vec<&str> = text.split(':').collect();
     if parts.is_empty() || parts.len() > 3 {
         return Err(bad());
     }
     let mut seconds: u64 = 0;
     for (i, part) in parts.iter().enumerate() {
+        // `u64::from_str` takes a leading `+`, which Slurm does not.
+        if part.is_empty() || part.len() > 12 || !part.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(bad());
+        }
         let v: u64 = part.parse().map_err(|_| bad())?;
         if i > 0 && v >= 60 {
             return Err(bad());
@@ -378,7 +480,8 @@ fn parse_hms(text: &str) -> anyhow::Result<Duration> {
     }
     if seconds == 0 {
         return Err(anyhow::anyhow!(
-            "--task-time `{text}`: must be longer than zero"
+            "--task-time `{}`: must be longer than zero",
+            text.escape_debug()
         ));
     }
     Ok(Duration::from_secs(seconds))
@@ -488,14 +591,11 @@ fn estimate_text(
             task.as_secs(),
             wall.as_secs_f64() / shards as f64
         );
-        let s = task.as_secs();
         let _ = writeln!(
             out,
-            "  as a Slurm job array: cablebench slurm {} --shards {shards} --time {:02}:{:02}:{:02} --cpus-per-task {threads}",
-            file.display(),
-            s / 3600,
-            s / 60 % 60,
-            s % 60
+            "  as a Slurm job array: cablebench slurm {} --shards {shards} --time {} --cpus-per-task {threads}",
+            cluster::quoted(&file.display().to_string()),
+            hms_text(task)
         );
     }
     out
@@ -559,7 +659,7 @@ fn reproduce_paper(threads: usize) -> Result<()> {
     };
     announce_cost(&plan, threads);
     let manifest = cablebench_runner::run(&plan, &options)?;
-    println!(
+    say!(
         "{}: {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
         plan.name,
         manifest.rows,
@@ -573,7 +673,7 @@ fn reproduce_paper(threads: usize) -> Result<()> {
     // Did the rerun reproduce the numbers that were there (admissible counts and mean μ, to the
     // bit; timing, host and commit always change)?
     match (committed, counts(&out_dir)) {
-        (Some(before), Some(after)) if before == after => println!(
+        (Some(before), Some(after)) if before == after => say!(
             "the reproduced numbers equal the previous results ({} summary rows, admissible counts and mean μ to the bit)",
             after.len()
         ),
@@ -582,15 +682,15 @@ fn reproduce_paper(threads: usize) -> Result<()> {
                 .iter()
                 .filter(|(k, v)| before.get(*k) != Some(*v))
                 .count();
-            println!(
+            say!(
                 "the reproduced numbers DIFFER from the previous results in {changed} of {} summary rows (see git diff {})",
                 after.len(),
                 out_dir.join("summary.parquet").display()
             );
         }
-        _ => println!("no previous results to compare with"),
+        _ => say!("no previous results to compare with"),
     }
-    println!(
+    say!(
         "wrote {} and {}",
         report_dir.join("README.md").display(),
         report_dir.join("report.html").display()
@@ -633,7 +733,7 @@ fn bench(
     let pool = cablebench_runner::thread_pool(threads)?;
     let threads = pool.current_num_threads();
     let solves = plan.pose_count() * (plan.methods.len() + 1);
-    println!(
+    say!(
         "{}: {} poses x {} methods (static-workspace included) = {solves} solves, {threads} threads, {}",
         plan.name,
         plan.pose_count(),
@@ -700,7 +800,7 @@ fn bench(
             let total = start.elapsed().as_secs_f64();
             (total, 0.0, total)
         };
-        println!(
+        say!(
             "  run {run}: {total:.2} s wall (solve {solve:.2} s{}): {:.0} poses/s, {:.0} solves/s",
             if write {
                 format!(", write {written:.2} s")
@@ -714,7 +814,7 @@ fn bench(
         solve_times.push(solve);
     }
     let total = cablebench_results::median(&totals);
-    println!(
+    say!(
         "median of {repeat}: {total:.2} s wall (solve {:.2} s): {:.0} poses/s, {:.0} solves/s",
         cablebench_results::median(&solve_times),
         plan.pose_count() as f64 / total,
@@ -725,7 +825,7 @@ fn bench(
             .iter()
             .map(|(name, bytes)| format!("{name} {}", bytes_text(*bytes as f64)))
             .collect();
-        println!("files written: {}", files.join(", "));
+        say!("files written: {}", files.join(", "));
     }
     if let Some(results) = &target.record {
         let mut record = cablebench_runner::bench_record(&plan, threads, write, &totals);
@@ -738,7 +838,7 @@ fn bench(
             write,
         );
         let path = cablebench_runner::write_bench_record(results, &label, &record)?;
-        println!("recorded -> {}", path.display());
+        say!("recorded -> {}", path.display());
     }
     Ok(())
 }
@@ -776,7 +876,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::Validate { files } => {
             for file in files {
                 let plan = cablebench_experiment::load(&file)?;
-                println!(
+                say!(
                     "{}: ok ({} robot(s), {} pose set(s), {} poses, {} methods + static-workspace)",
                     file.display(),
                     plan.robots.len(),
@@ -802,7 +902,10 @@ fn dispatch(cli: Cli) -> Result<()> {
             let estimate =
                 cablebench_runner::estimate_with_size(&plan, cablebench_runner::SAMPLE_POSES)
                     .map_err(|e| anyhow::anyhow!("encoding the sample: {e}"))?;
-            print!("{}", estimate_text(&file, &plan, &estimate, threads, task));
+            say!(
+                "{}",
+                estimate_text(&file, &plan, &estimate, threads, task).trim_end()
+            );
             Ok(())
         }
         Command::Run {
@@ -818,6 +921,15 @@ fn dispatch(cli: Cli) -> Result<()> {
                 .map(|s| cluster::shard_from(s, |name| std::env::var(name).ok()))
                 .transpose()?;
             let plan = cablebench_experiment::load(&file)?;
+            if let Some(s) = shard {
+                // As `slurm` refuses: a shard with no pose could never be merged.
+                if s.count > plan.pose_count().max(1) {
+                    anyhow::bail!(
+                        "--shard {s}: the experiment has {} poses; at most one shard per pose",
+                        plan.pose_count()
+                    );
+                }
+            }
             let results = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
             let out_dir = match shard {
                 Some(s) => results
@@ -834,11 +946,14 @@ fn dispatch(cli: Cli) -> Result<()> {
                 cancel: interrupt_flag(),
                 shard,
             };
-            if shard.is_none() {
-                announce_cost(&plan, threads);
-            }
-            let manifest = cablebench_runner::run(&plan, &options)?;
-            println!(
+            // The estimate is printed once the folder is locked and checked, never before a
+            // refusal of it.
+            let manifest = cablebench_runner::run_with(&plan, &options, || {
+                if shard.is_none() {
+                    announce_cost(&plan, threads);
+                }
+            })?;
+            say!(
                 "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
                 plan.name,
                 manifest.poses,
@@ -892,8 +1007,9 @@ fn dispatch(cli: Cli) -> Result<()> {
                 default: threshold,
                 general: threshold_general,
             };
+            let (history, out) = perf_paths(history, out)?;
             let written = cablebench_report::performance_report(&history, &out, thresholds)?;
-            println!(
+            say!(
                 "performance report: {} files -> {}",
                 written.files.len(),
                 written.dir.display()
@@ -925,22 +1041,22 @@ fn dispatch(cli: Cli) -> Result<()> {
         ),
         Command::ListMethods => {
             for fam in cablebench_tda::REGISTRY {
-                println!("{}\n    {}", fam.name(), fam.summary());
+                say!("{}\n    {}", fam.name(), fam.summary());
                 for p in fam.params() {
+                    // A parameter without a default must be given in every method entry.
                     let default = p
                         .default
-                        .map(|d| format!(" (default {d})"))
-                        .unwrap_or_default();
-                    println!("    {}: {}{default}", p.name, p.summary);
+                        .map_or(" (required)".to_string(), |d| format!(" (default {d})"));
+                    say!("    {}: {}{default}", p.name, p.summary);
                 }
                 if let Some(axis) = fam.spec().sweep {
-                    println!("    (reports chart along {axis})");
+                    say!("    (reports chart along {axis})");
                 }
                 for o in fam.spec().outputs {
-                    println!("    output column {} [{}]: {}", o.name, o.unit, o.summary);
+                    say!("    output column {} [{}]: {}", o.name, o.unit, o.summary);
                 }
             }
-            println!("static-workspace\n    always run: is there any f with f_min <= f <= f_max and W f = w (Eq. 9)?");
+            say!("static-workspace\n    always run: is there any f with f_min <= f <= f_max and W f = w (Eq. 9)?");
             Ok(())
         }
         Command::ListSettings => {
@@ -951,13 +1067,13 @@ fn dispatch(cli: Cli) -> Result<()> {
                     cablebench_tda::SettingKind::Count => format!("{value}"),
                     cablebench_tda::SettingKind::Positive => format!("{value:e}"),
                 };
-                println!("{} (default {value})", info.name);
-                println!("    {}", info.summary.trim());
+                say!("{} (default {value})", info.name);
+                say!("    {}", info.summary.trim());
             }
             Ok(())
         }
         Command::Schema => {
-            println!(
+            say!(
                 "{}",
                 serde_json::to_string_pretty(&cablebench_experiment::json_schema())?
             );

@@ -985,7 +985,7 @@ fn shards_merge_and_report_and_slurm_writes_its_scripts() {
     let (code, _, stderr) = cablebench(&["run", file, "--shard", "auto"]);
     assert_eq!(code, 1);
     assert!(
-        stderr.contains("SLURM_ARRAY_TASK_ID is not set"),
+        stderr.contains("SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT, SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_MAX not set"),
         "{stderr}"
     );
     let (code, _, stderr) = cablebench(&["run", file, "--shard", "5/4"]);

@@ -1,4 +1,10 @@
 //! Grid conventions along one axis.
+//!
+//! A colon, centered or open axis's values are computed in decimal: `min + i·step` with `min`
+//! and `step` as the decimals the user wrote (the shortest decimals that read back as the
+//! doubles given), then rounded once to the nearest double. So a coordinate is the double
+//! nearest `0.075` or `-0.375`, never `0.07500000000000001` (the float sum's rounding), and
+//! equality filters on result files work in every reader. (Counts are unchanged: only values.)
 
 use serde::{Deserialize, Serialize};
 
@@ -76,14 +82,35 @@ pub fn axis_values(
                 return vec![];
             }
             let k = ((max - min) / step + SLACK).floor() as usize + 1;
-            let offset = if convention == Convention::Centered {
+            let centered = convention == Convention::Centered;
+            let offset = if centered {
                 0.5 * (max - min - (k - 1) as f64 * step)
             } else {
                 0.0
             };
-            (0..k).map(|i| min + offset + i as f64 * step).collect()
+            // The decimal first value (the offset is half a decimal: one more digit) and step.
+            let exact = (|| {
+                let (lo, st) = (Decimal::of(min)?, Decimal::of(step)?);
+                if !centered {
+                    return Some((lo, st));
+                }
+                let span = Decimal::of(max)?.sub(lo)?.sub(st.times((k - 1) as i128)?)?;
+                let half = Decimal {
+                    mantissa: span.mantissa.checked_mul(5)?,
+                    exponent: span.exponent - 1,
+                };
+                Some((lo.add(half)?, st))
+            })();
+            (0..k)
+                .map(|i| {
+                    exact
+                        .and_then(|(first, st)| first.add(st.times(i as i128)?))
+                        .map_or(min + offset + i as f64 * step, Decimal::nearest)
+                })
+                .collect()
         }
         Convention::Open => {
+            let exact = Decimal::of(min).zip(Decimal::of(step));
             let mut out = Vec::new();
             let mut i = 1usize;
             loop {
@@ -91,11 +118,73 @@ pub fn axis_values(
                 if v >= max - SLACK * step {
                     break;
                 }
-                out.push(v);
+                let decimal = exact.and_then(|(lo, st)| lo.add(st.times(i as i128)?));
+                out.push(decimal.map_or(v, Decimal::nearest));
                 i += 1;
             }
             out
         }
+    }
+}
+
+/// A decimal `mantissa × 10^exponent`, exact (checked: `None` on overflow, where an axis falls
+/// back to floating-point sums).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Decimal {
+    mantissa: i128,
+    exponent: i32,
+}
+
+impl Decimal {
+    /// The shortest decimal that reads back as `v` (what `{v:e}` prints); `None` if not finite.
+    fn of(v: f64) -> Option<Decimal> {
+        if !v.is_finite() {
+            return None;
+        }
+        let text = format!("{v:e}");
+        let (digits, exponent) = text.split_once('e')?;
+        let exponent: i32 = exponent.parse().ok()?;
+        let (whole, fraction) = digits.split_once('.').unwrap_or((digits, ""));
+        let mantissa: i128 = format!("{whole}{fraction}").parse().ok()?;
+        Some(Decimal {
+            mantissa,
+            exponent: exponent - fraction.len() as i32,
+        })
+    }
+
+    /// `self` with the mantissa scaled to `exponent` (≤ its own).
+    fn at(self, exponent: i32) -> Option<i128> {
+        let shift = u32::try_from(self.exponent - exponent).ok()?;
+        self.mantissa.checked_mul(10i128.checked_pow(shift)?)
+    }
+
+    fn add(self, other: Decimal) -> Option<Decimal> {
+        let exponent = self.exponent.min(other.exponent);
+        Some(Decimal {
+            mantissa: self.at(exponent)?.checked_add(other.at(exponent)?)?,
+            exponent,
+        })
+    }
+
+    fn sub(self, other: Decimal) -> Option<Decimal> {
+        self.add(Decimal {
+            mantissa: other.mantissa.checked_neg()?,
+            exponent: other.exponent,
+        })
+    }
+
+    fn times(self, k: i128) -> Option<Decimal> {
+        Some(Decimal {
+            mantissa: self.mantissa.checked_mul(k)?,
+            exponent: self.exponent,
+        })
+    }
+
+    /// The double nearest this decimal (Rust's parser rounds correctly).
+    fn nearest(self) -> f64 {
+        format!("{}e{}", self.mantissa, self.exponent)
+            .parse()
+            .unwrap_or(f64::NAN)
     }
 }
 
@@ -135,6 +224,39 @@ mod tests {
         assert_eq!(axis_count(-1e308, 1e308, 1.0, 0, Convention::Open), None);
         // A billion points are counted without being built.
         assert!(axis_count(0.0, 1.0, 1e-9, 0, Convention::Colon).is_some_and(|n| n >= 999_999_999));
+    }
+
+    /// Each value is the double nearest the decimal `min + i·step`, checked against the
+    /// decimal computed independently in integer units of the step's last digit and printed.
+    #[test]
+    fn values_are_the_doubles_nearest_the_decimals_written() {
+        let z = axis_values(0.0, 2.5, 0.075, 0, Convention::Colon);
+        assert_eq!(z[1], 0.075);
+        assert_eq!(z[5], 0.375);
+        let y = axis_values(-1.8, 1.8, 0.075, 0, Convention::Colon);
+        assert_eq!(y[19], -0.375);
+        // In thousandths: min = -1800, step = 75, so y_i = (-1800 + 75 i) / 1000 exactly.
+        for (i, v) in y.iter().enumerate() {
+            let thousandths = -1800 + 75 * i as i64;
+            let text = format!("{}.{:03}", thousandths / 1000, (thousandths % 1000).abs());
+            let text = if thousandths < 0 && thousandths > -1000 {
+                format!("-{text}")
+            } else {
+                text
+            };
+            assert_eq!(*v, text.parse::<f64>().unwrap(), "y[{i}] vs {text}");
+        }
+        // The float sums this replaces did carry noise on these axes.
+        assert!((0..49).any(|i| -1.8 + i as f64 * 0.075 != y[i]));
+        // Centered: the half offset in decimal (0.05 exactly here), and open.
+        let c = axis_values(0.0, 1.0, 0.3, 0, Convention::Centered);
+        assert_eq!(c, vec![0.05, 0.35, 0.65, 0.95]);
+        let o = axis_values(-0.3, 0.3, 0.1, 0, Convention::Open);
+        assert_eq!(o, vec![-0.2, -0.1, 0.0, 0.1, 0.2]);
+        // Decimals too wide for the mantissa (1e-300 and 0.25 in one unit) fall back to the
+        // float sums.
+        let wide = axis_values(1e-300, 1.0, 0.25, 0, Convention::Colon);
+        assert_eq!(wide, vec![1e-300, 0.25, 0.5, 0.75, 1.0]);
     }
 
     #[test]

@@ -23,9 +23,17 @@ use std::path::{Path, PathBuf};
 /// declaring an output) and a shard's `tallies.json`. Run plans near the limit as shards.
 pub const MAX_POSES: usize = 500_000_000;
 
-/// Largest number of stored poses (explicit lists and trajectory samples, with their motions)
-/// over the plan's pose sets: these are held in memory.
-pub const MAX_STORED_POSES: usize = 20_000_000;
+/// The memory the stored poses of a plan (explicit lists and trajectory samples, with their
+/// motions) may take: they are held for the whole run.
+pub const MAX_STORED_BYTES: usize = 1 << 30;
+
+/// Largest number of stored poses over the plan's pose sets: [`MAX_STORED_BYTES`] over the
+/// memory of one sample (its pose and its motion), so that a plan within the limit never fails
+/// to allocate on a machine with a few GB (20 million samples, the earlier limit, took 3 GB
+/// and aborted under a 4 GB limit).
+pub const MAX_STORED_POSES: usize = MAX_STORED_BYTES
+    / (std::mem::size_of::<cablebench_model::Pose>()
+        + std::mem::size_of::<cablebench_model::Motion>());
 
 /// A robot ready to run.
 #[derive(Debug, Clone)]
@@ -262,7 +270,10 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
             path,
             &text,
             "tolerance:",
-            format!("`tolerance` must be a finite number > 0 and at most 1e9, found {tolerance}"),
+            format!(
+                "`tolerance` must be a finite number > 0 and at most 1e9, found {}",
+                crate::schema::shown(tolerance)
+            ),
         ));
     }
     check_tolerance(path, &text, tolerance, &robots)?;

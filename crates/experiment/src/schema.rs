@@ -96,7 +96,8 @@ impl<'de> Deserialize<'de> for Rates {
                     Ok(Rates(vec![Positive(v)]))
                 } else {
                     Err(E::custom(format!(
-                        "a rate must be a finite number > 0 and at most 1e9, found {v}"
+                        "a rate must be a finite number > 0 and at most 1e9, found {}",
+                        shown(v)
                     )))
                 }
             }
@@ -157,14 +158,10 @@ impl JsonSchema for Version {
     }
 }
 
-/// A number as an error message shows it: plainly when short, in exponent form when huge or
-/// tiny (a 1e308 printed plainly is 309 digits).
-fn shown(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
+/// A number as an error message shows it: the ids' short form (exponent form when huge or
+/// tiny: a 1e308 printed plainly is 309 digits).
+pub(crate) fn shown(v: f64) -> String {
+    cablebench_tda::format_number(v)
 }
 
 /// A map that refuses a key given twice (serde's own maps keep the last silently).

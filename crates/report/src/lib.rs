@@ -18,7 +18,7 @@ pub use data::{
     load, load_summary, OrientationWorkspace, ProfileRow, Results, SliceData, SummaryRecord,
 };
 pub use performance::{performance_report, read_history, Commit, History, Step, Thresholds};
-pub use render::{generate, generate_with, ReportFiles};
+pub use render::{generate, generate_interruptible, generate_with, ReportFiles};
 
 use std::path::PathBuf;
 use thiserror::Error;
@@ -50,4 +50,7 @@ pub enum ReportError {
         /// Why.
         message: String,
     },
+    /// A signal stopped the report before it was published; the previous report is intact.
+    #[error("interrupted: the report into {0} was not written (the previous report, if any, is as it was)")]
+    Interrupted(PathBuf),
 }

@@ -176,7 +176,7 @@ pub fn performance_report(
         });
     }
     let steps = h.steps(thresholds);
-    let files = write_staged(out_dir, |dir| write_page(&h, &steps, thresholds, dir))?;
+    let files = write_staged(out_dir, None, |dir| write_page(&h, &steps, thresholds, dir))?;
     Ok(ReportFiles {
         dir: out_dir.to_path_buf(),
         files,

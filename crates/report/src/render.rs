@@ -195,8 +195,19 @@ pub fn generate_with(
     out_dir: &Path,
     summary_only: bool,
 ) -> Result<ReportFiles, ReportError> {
+    generate_interruptible(results_dir, out_dir, summary_only, None)
+}
+
+/// [`generate_with`], stopping with [`ReportError::Interrupted`] and leaving the previous
+/// report as it was when `cancel` is set (by a signal handler) before the report is published.
+pub fn generate_interruptible(
+    results_dir: &Path,
+    out_dir: &Path,
+    summary_only: bool,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<ReportFiles, ReportError> {
     let results = load(results_dir, summary_only)?;
-    let files = write_staged(out_dir, |staging| {
+    let files = write_staged(out_dir, cancel, |staging| {
         write_report(&results, staging, summary_only)
     })?;
     Ok(ReportFiles {
@@ -207,10 +218,13 @@ pub fn generate_with(
 
 /// Writes a report into `out_dir` through a staging folder: `write` fills the staging folder
 /// and names its files, which then replace those of the previous report one rename each (the
-/// previous report's other files are removed). A report that fails half-way leaves the
-/// previous one as it was; the folder is locked meanwhile, so two reports cannot interleave.
+/// previous report's other files are removed). A report that fails half-way, or is
+/// cancelled before it is published, leaves the previous one as it was; the folder is locked
+/// meanwhile, so two reports cannot interleave, and staging folders a killed report left are
+/// removed (with the lock held, none can be live).
 pub(crate) fn write_staged(
     out_dir: &Path,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
     write: impl FnOnce(&Path) -> Result<Vec<String>, ReportError>,
 ) -> Result<Vec<String>, ReportError> {
     let _lock = cablebench_results::lock_folder(out_dir).map_err(|e| match e {
@@ -224,13 +238,18 @@ pub(crate) fn write_staged(
             message: e.to_string(),
         },
     })?;
-    let staging = out_dir.join(format!(".report.tmp-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&staging);
+    remove_stale_staging(out_dir);
+    let staging = out_dir.join(format!("{STAGING_PREFIX}{}", std::process::id()));
     std::fs::create_dir(&staging).map_err(|e| ReportError::Write {
         path: staging.clone(),
         message: e.to_string(),
     })?;
+    let cancelled = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::SeqCst));
     let files = match write(&staging) {
+        Ok(_) if cancelled() => {
+            let _ = std::fs::remove_dir_all(&staging);
+            return Err(ReportError::Interrupted(out_dir.to_path_buf()));
+        }
         Ok(files) => files,
         Err(e) => {
             let _ = std::fs::remove_dir_all(&staging);
@@ -241,6 +260,27 @@ pub(crate) fn write_staged(
     let _ = std::fs::remove_dir_all(&staging);
     published?;
     Ok(files)
+}
+
+/// The name of a report's staging folder in its output folder, before the process id.
+const STAGING_PREFIX: &str = ".report.tmp-";
+
+/// Removes the staging folders of earlier reports into `out_dir` (a killed report's, or one
+/// interrupted a second time). Call with the folder's lock held.
+fn remove_stale_staging(out_dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(out_dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let stale = entry
+            .file_name()
+            .to_string_lossy()
+            .starts_with(STAGING_PREFIX);
+        // Only folders this code makes: a symbolic link named like one is not followed.
+        if stale && entry.file_type().is_ok_and(|t| t.is_dir()) {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
 }
 
 /// Whether `name` is a file a report writes (what [`publish`] may replace or remove).

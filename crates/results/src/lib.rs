@@ -500,12 +500,43 @@ pub enum LockError {
 pub fn lock_folder(dir: &std::path::Path) -> Result<std::fs::File, LockError> {
     std::fs::create_dir_all(dir).map_err(|e| LockError::Io(dir.to_path_buf(), e))?;
     let path = dir.join(LOCK_FILE);
+    // A lock file planted as a symbolic link (or anything but a regular file) is refused, not
+    // followed: opening it would create or lock a file wherever it points.
+    let not_regular = || {
+        LockError::Io(
+            path.clone(),
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "the lock file is not a regular file (a symbolic link?); remove it",
+            ),
+        )
+    };
+    if let Ok(meta) = std::fs::symlink_metadata(&path) {
+        if !meta.file_type().is_file() {
+            return Err(not_regular());
+        }
+    }
     let file = std::fs::OpenOptions::new()
         .create(true)
         .truncate(false)
         .write(true)
         .open(&path)
         .map_err(|e| LockError::Io(path.clone(), e))?;
+    // The file opened is the one the folder holds: a link planted between the check and the
+    // open is caught here (it was followed, but nothing is written through it).
+    {
+        use std::os::unix::fs::MetadataExt;
+        let opened = file
+            .metadata()
+            .map_err(|e| LockError::Io(path.clone(), e))?;
+        match std::fs::symlink_metadata(&path) {
+            Ok(m)
+                if m.file_type().is_file()
+                    && m.ino() == opened.ino()
+                    && m.dev() == opened.dev() => {}
+            _ => return Err(not_regular()),
+        }
+    }
     let deadline = std::time::Instant::now() + LOCK_RETRY;
     loop {
         match file.try_lock() {
@@ -778,6 +809,22 @@ impl Manifest {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_lock_file_planted_as_a_symbolic_link_is_refused_not_followed() {
+        let dir = std::env::temp_dir().join(format!("cablebench-lock-link-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("target-file");
+        std::os::unix::fs::symlink(&target, dir.join(LOCK_FILE)).unwrap();
+        let e = lock_folder(&dir).unwrap_err();
+        assert!(
+            matches!(&e, LockError::Io(_, cause) if cause.to_string().contains("not a regular file")),
+            "{e:?}"
+        );
+        assert!(!target.exists(), "the link was followed");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn a_locked_folder_refuses_a_second_lock_until_released() {

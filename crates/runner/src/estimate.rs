@@ -20,6 +20,11 @@ use std::time::{Duration, Instant};
 /// workloads, few enough that even milliseconds-per-solve methods sample in well under a second.
 pub const SAMPLE_POSES: usize = 24;
 
+/// Times the sample is solved: each row's time is its fastest of these (see [`sample`]).
+/// Across repeated estimates of one file on a shared machine this keeps the total within a
+/// factor of about 1.5 (the unrepeated sample varied 7-fold).
+pub const TIMED_PASSES: usize = 3;
+
 /// The estimated single-thread cost of one method over the whole run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MethodCost {
@@ -183,25 +188,42 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
             if take == 0 {
                 continue;
             }
-            let mut rows = Rows::with_capacity(take * count, cables, layout.len());
             // Evenly spaced, so a grid's sample spans its whole box.
             let picked: Vec<usize> = (0..take).map(|i| i * n / take).collect();
-            let started = Instant::now();
-            for &k in &picked {
-                solve_pose(
-                    plan,
-                    &layout,
-                    &supported,
-                    &r.robot,
-                    r.wrench_set.as_ref(),
-                    &set.poses.get(k),
-                    set_motions(set).map(|m| &m[k]),
-                    None,
-                    &mut rows,
-                    &mut solved,
-                );
+            let pass = |rows: &mut Rows, solved: &mut Vec<_>, poses: &[usize]| {
+                let started = Instant::now();
+                for &k in poses {
+                    solve_pose(
+                        plan,
+                        &layout,
+                        &supported,
+                        &r.robot,
+                        r.wrench_set.as_ref(),
+                        &set.poses.get(k),
+                        set_motions(set).map(|m| &m[k]),
+                        None,
+                        rows,
+                        solved,
+                    );
+                }
+                started.elapsed()
+            };
+            // A warm-up solve first (first calls fault in code and data, and were timed as
+            // most of a run), then the sample [`TIMED_PASSES`] times: each row keeps its
+            // fastest time, so a pass slowed by another process does not scale into the
+            // estimate, while a pose that is slow every time (iterations) does.
+            let mut scratch = Rows::with_capacity(count, cables, layout.len());
+            pass(&mut scratch, &mut solved, &picked[..1]);
+            let mut rows = Rows::with_capacity(take * count, cables, layout.len());
+            let mut fastest = pass(&mut rows, &mut solved, &picked);
+            for _ in 1..TIMED_PASSES {
+                let mut again = Rows::with_capacity(take * count, cables, layout.len());
+                fastest = fastest.min(pass(&mut again, &mut solved, &picked));
+                for (mine, theirs) in rows.time_ns.iter_mut().zip(&again.time_ns) {
+                    *mine = (*mine).min(*theirs);
+                }
             }
-            per_pose_work += started.elapsed().mul_f64(n as f64 / take as f64);
+            per_pose_work += fastest.mul_f64(n as f64 / take as f64);
             sampled += take;
             for (k, cost) in costs.iter_mut().enumerate() {
                 let ns: u64 = (0..take).map(|i| rows.time_ns[i * count + k]).sum();

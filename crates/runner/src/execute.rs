@@ -330,7 +330,15 @@ pub(crate) fn solve_pose(
                 mu: f64::NAN,
             }
         } else {
-            assess(&problem, &s)
+            let quality = assess(&problem, &s);
+            // A `solved` claim its tensions do not hold is not stored as `solved`.
+            s.status = cablebench_tda::checked_status(
+                &problem,
+                plan.methods[k].guarantees(),
+                &s,
+                &quality,
+            );
+            quality
         };
         out.push(
             RowStatus::Solver(s.status),

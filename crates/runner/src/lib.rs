@@ -25,7 +25,9 @@ pub use execute::{
 pub use merge::merge;
 pub use progress::{grouped, PLAIN_INTERVAL};
 pub use summary::{LogHistogram, SummaryState, WORKSPACE_FAMILY};
-pub use write::{lock_folder, run, thread_pool, RunOptions, DEFAULT_BATCH_POSES, MAX_THREADS};
+pub use write::{
+    lock_folder, run, run_with, thread_pool, RunOptions, DEFAULT_BATCH_POSES, MAX_THREADS,
+};
 
 use std::path::PathBuf;
 use thiserror::Error;

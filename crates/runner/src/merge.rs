@@ -162,6 +162,25 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
         }
         let state: SummaryState = serde_json::from_slice(&bytes)
             .map_err(|e| fail(format!("{}: {e}", tallies_path.display())))?;
+        // The tallies count exactly the poses of this shard, block by block (so no count can
+        // exceed the experiment's, nor a sum overflow).
+        let ranges = plan.shard_ranges(Some(shard));
+        let blocks = plan.robots.iter().flat_map(|r| {
+            plan.pose_sets
+                .iter()
+                .map(move |s| (r.id.as_str(), s.name.as_str()))
+        });
+        let expected: Vec<(String, String, u64)> = blocks
+            .zip(&ranges)
+            .filter(|(_, range)| !range.is_empty())
+            .map(|((robot, set), range)| (robot.to_string(), set.to_string(), range.len() as u64))
+            .collect();
+        if state.block_poses() != expected {
+            return Err(fail(format!(
+                "{}: its counts are not those of shard {name} of this experiment (the tallies are corrupt or edited): rerun shard {name} with --force",
+                tallies_path.display()
+            )));
+        }
         summary
             .merge(state)
             .map_err(|e| fail(format!("shard {name}: {e}")))?;

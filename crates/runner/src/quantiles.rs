@@ -105,7 +105,7 @@ impl Buckets {
         if k >= self.counts.len() {
             self.counts.resize(k + 1, 0);
         }
-        self.counts[k] += count;
+        self.counts[k] = self.counts[k].saturating_add(count);
     }
 
     fn merge(&mut self, other: &Buckets) {
@@ -247,6 +247,46 @@ impl Quantiles {
             self.sketch = Some(sketch_of(&self.values));
             self.values = Vec::new();
         }
+    }
+
+    /// Checks a state read from a file: the count equal to the values kept or to the sketch's
+    /// counts, and the form the one a run gives for that count.
+    pub(crate) fn check(&self) -> Result<(), String> {
+        let count = self.count;
+        match &self.sketch {
+            None => {
+                if self.values.len() as u64 != count || self.values.len() > EXACT_QUANTILE_LIMIT {
+                    return Err(format!(
+                        "{} values kept for a count of {count}",
+                        self.values.len()
+                    ));
+                }
+                if !self.values.iter().all(|v| v.is_finite()) {
+                    return Err("a kept value is not finite".into());
+                }
+            }
+            Some(sketch) => {
+                let counted = sketch
+                    .positive
+                    .iter()
+                    .chain(sketch.negative.iter())
+                    .try_fold(sketch.zeros, |a, (_, c)| a.checked_add(c));
+                if counted != Some(count) || !self.values.is_empty() {
+                    return Err(format!(
+                        "a sketch counting {counted:?} for a count of {count}"
+                    ));
+                }
+                if count as usize <= EXACT_QUANTILE_LIMIT {
+                    return Err(format!(
+                        "a sketch for {count} values, which a run keeps one by one"
+                    ));
+                }
+            }
+        }
+        if count > 0 && !(self.min.is_finite() && self.max.is_finite() && self.min <= self.max) {
+            return Err(format!("minimum {} and maximum {}", self.min, self.max));
+        }
+        Ok(())
     }
 
     /// Values counted.

@@ -22,7 +22,7 @@ const SUB_BUCKETS: u64 = 64;
 /// A histogram of non-negative integers with exact buckets below 64 and 64 buckets per power
 /// of two above: quantiles within 0.79 % relative error in at most 3,776 counters.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(from = "SparseCounts", into = "SparseCounts")]
+#[serde(try_from = "SparseCounts", into = "SparseCounts")]
 pub struct LogHistogram {
     counts: Vec<u64>,
     total: u64,
@@ -46,8 +46,10 @@ impl From<LogHistogram> for SparseCounts {
     }
 }
 
-impl From<SparseCounts> for LogHistogram {
-    fn from(sparse: SparseCounts) -> Self {
+impl TryFrom<SparseCounts> for LogHistogram {
+    type Error = String;
+
+    fn try_from(sparse: SparseCounts) -> Result<Self, String> {
         let mut h = LogHistogram::default();
         for (b, c) in sparse.0 {
             // Bucket indices come from a file: bounded by the largest bucket of a u64.
@@ -55,10 +57,12 @@ impl From<SparseCounts> for LogHistogram {
             if b >= h.counts.len() {
                 h.counts.resize(b + 1, 0);
             }
-            h.counts[b] += c;
-            h.total += c;
+            // Counts come from a file too: a sum past u64 is corrupt, never wrapped.
+            let overflow = || "a histogram's counts overflow".to_string();
+            h.counts[b] = h.counts[b].checked_add(c).ok_or_else(overflow)?;
+            h.total = h.total.checked_add(c).ok_or_else(overflow)?;
         }
-        h
+        Ok(h)
     }
 }
 
@@ -155,6 +159,66 @@ struct Tally {
 }
 
 impl Tally {
+    /// Checks a tally read from a file against the counts a run can produce: every count
+    /// bounded by the poses and the histograms' totals equal to them (a row is timed and
+    /// counted once, with one status), the levels adding up to the poses. A tally that fails
+    /// is corrupt or edited, and is refused rather than merged into a percentage above 100.
+    fn check(&self) -> Result<(), String> {
+        let poses = self.poses;
+        let bad = |what: String| Err(format!("{what} (the tallies are corrupt or edited)"));
+        if self.admissible > poses {
+            return bad(format!("{} admissible of {poses} poses", self.admissible));
+        }
+        let statuses = self
+            .statuses
+            .iter()
+            .try_fold(0u64, |a, &c| a.checked_add(c));
+        if statuses != Some(poses) {
+            return bad(format!(
+                "statuses count {statuses:?} rows for {poses} poses"
+            ));
+        }
+        if self.times.total != poses || self.iterations.total != poses {
+            return bad(format!(
+                "{} timed and {} iteration counts for {poses} poses",
+                self.times.total, self.iterations.total
+            ));
+        }
+        if self.mu.count().checked_add(self.mu_undefined) != Some(self.admissible) {
+            return bad(format!(
+                "{} μ values and {} undefined for {} admissible poses",
+                self.mu.count(),
+                self.mu_undefined,
+                self.admissible
+            ));
+        }
+        if self.warm_times.total > poses || self.outputs.iter().any(|o| o.count() > poses) {
+            return bad(format!(
+                "more warm solves or output values than {poses} poses"
+            ));
+        }
+        if !self.levels.is_empty() {
+            let (mut all, mut admissible) = (0u64, 0u64);
+            for [level_poses, level_admissible] in &self.levels {
+                if level_admissible > level_poses {
+                    return bad("a z level with more admissible poses than poses".into());
+                }
+                all = all.saturating_add(*level_poses);
+                admissible = admissible.saturating_add(*level_admissible);
+            }
+            if (all, admissible) != (poses, self.admissible) {
+                return bad(format!(
+                    "z levels with {all} poses and {admissible} admissible for {poses} and {}",
+                    self.admissible
+                ));
+            }
+        }
+        for q in std::iter::once(&self.mu).chain(&self.outputs) {
+            q.check().or_else(&bad)?;
+        }
+        Ok(())
+    }
+
     /// Folds `other`, the same robot × pose set × method over later poses, in.
     fn merge(&mut self, other: &Tally) -> Result<(), String> {
         if self.outputs.len() != other.outputs.len() || self.levels.len() != other.levels.len() {
@@ -298,6 +362,41 @@ pub struct SummaryState {
     outputs: Vec<String>,
     /// The blocks.
     blocks: Vec<BlockState>,
+}
+
+impl SummaryState {
+    /// Every tally consistent ([`Tally::check`]), and every method of a block counting the
+    /// same poses.
+    fn check(&self) -> Result<(), String> {
+        for block in &self.blocks {
+            let poses = block.tallies.first().map_or(0, |t| t.poses);
+            for (t, method) in block.tallies.iter().zip(&self.methods) {
+                if t.poses != poses {
+                    return Err(format!(
+                        "{} × {}: `{method}` counts {} poses where the block has {poses} (the tallies are corrupt or edited)",
+                        block.robot, block.pose_set, t.poses
+                    ));
+                }
+                t.check()
+                    .map_err(|e| format!("{} × {} × {method}: {e}", block.robot, block.pose_set))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Poses per robot × pose set block, in order: what the state says it counted.
+    pub fn block_poses(&self) -> Vec<(String, String, u64)> {
+        self.blocks
+            .iter()
+            .map(|b| {
+                (
+                    b.robot.clone(),
+                    b.pose_set.clone(),
+                    b.tallies.first().map_or(0, |t| t.poses),
+                )
+            })
+            .collect()
+    }
 }
 
 /// One robot × pose set of a [`SummaryState`].
@@ -515,6 +614,7 @@ impl SummaryBuilder {
         if state.methods != self.ids || state.outputs != self.outputs {
             return Err("its methods or outputs are not this experiment's".into());
         }
+        state.check()?;
         for block in state.blocks {
             if block.tallies.len() != self.ids.len() {
                 return Err(format!(

@@ -114,12 +114,23 @@ pub(crate) fn remove_if_present(path: &Path) -> Result<(), RunnerError> {
 
 /// Runs `plan` and writes its results into `options.out_dir`.
 pub fn run(plan: &Plan, options: &RunOptions) -> Result<Manifest, RunnerError> {
+    run_with(plan, options, || {})
+}
+
+/// [`run`], calling `before_solving` once the output folder is locked and checked (so that
+/// what it prints, such as a cost estimate, never precedes a refusal of the folder).
+pub fn run_with(
+    plan: &Plan,
+    options: &RunOptions,
+    before_solving: impl FnOnce(),
+) -> Result<Manifest, RunnerError> {
     let out = &options.out_dir;
     // Before the folder exists: a refused thread count leaves nothing behind.
     let pool = thread_pool(options.threads)?;
     // Held until the manifest is written: a second run into this folder fails at once.
     let _lock = lock_folder(out)?;
     prepare_output(out, options.force)?;
+    before_solving();
     let started = manifest::now_rfc3339();
     let threads = pool.current_num_threads();
     let ids = method_ids(plan);

@@ -214,3 +214,73 @@ fn merged_compact_shards_equal_the_one_machine_run() {
     assert_eq!(single.height(), plan.pose_count());
     assert!(compact.equals_missing(&single));
 }
+
+/// Writes `value` as the shard's `tallies.json` and recomputes the size and SHA-256 its
+/// manifest vouches for, as an editor covering their tracks would.
+fn forge_tallies(shard: &Path, value: &serde_json::Value) {
+    use sha2::Digest;
+    let bytes = serde_json::to_vec(value).unwrap();
+    std::fs::write(shard.join("tallies.json"), &bytes).unwrap();
+    let manifest_path = shard.join("manifest.json");
+    let mut manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&manifest_path).unwrap()).unwrap();
+    let hex: String = sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    for file in manifest["files"].as_array_mut().unwrap() {
+        if file["name"] == "tallies.json" {
+            file["bytes"] = serde_json::json!(bytes.len());
+            file["sha256"] = serde_json::json!(hex);
+        }
+    }
+    std::fs::write(&manifest_path, serde_json::to_vec(&manifest).unwrap()).unwrap();
+}
+
+/// Tallies edited with their manifest's hash recomputed: counts beyond the poses (once an
+/// admissible share of 740,796 %), counts that would overflow when added (u64::MAX in two
+/// shards wrapped to 1.8e19) and poses that are not the shard's are refused, naming the file.
+#[test]
+fn merge_refuses_edited_tallies_whose_hash_was_recomputed() {
+    let plan = plan();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("r");
+    run_shards(&plan, &dir, 2, 4096);
+    let shard = dir.join("shards/1-of-2");
+    let original: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shard.join("tallies.json")).unwrap())
+            .unwrap();
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit); 4] = [
+        ("more admissible poses than poses", |t| {
+            let poses = t["poses"].as_u64().unwrap();
+            t["admissible"] = serde_json::json!(poses * 7408);
+        }),
+        ("u64::MAX poses", |t| {
+            t["poses"] = serde_json::json!(u64::MAX)
+        }),
+        ("u64::MAX admissible", |t| {
+            t["admissible"] = serde_json::json!(u64::MAX)
+        }),
+        ("a status count changed", |t| {
+            t["statuses"][0] = serde_json::json!(t["statuses"][0].as_u64().unwrap() + 1)
+        }),
+    ];
+    for (what, edit) in edits {
+        let mut forged = original.clone();
+        // The second method's tally of the first block (the first is the workspace test).
+        edit(&mut forged["blocks"][0]["tallies"][1]);
+        forge_tallies(&shard, &forged);
+        let e = merge(&plan, &dir, true).unwrap_err().to_string();
+        assert!(
+            e.contains("1-of-2") && e.contains("corrupt or edited"),
+            "{what}: {e}"
+        );
+        assert!(
+            !dir.join("summary.parquet").exists(),
+            "{what}: a summary was written"
+        );
+    }
+    forge_tallies(&shard, &original);
+    merge(&plan, &dir, false).unwrap();
+}

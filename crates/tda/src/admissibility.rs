@@ -53,6 +53,40 @@ pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
     }
 }
 
+/// The status a row is stored with: `solved` is a claim that the tensions meet the method's
+/// own guarantees (`W f = w` within the tolerance, and the limits it `guarantees`), and a
+/// claim the tensions do not hold is stored as `almost-solved` (tensions kept, never
+/// admissible, since admissibility checks the same conditions). Any other status is kept.
+/// `assessment` is [`assess`] of the same solution.
+pub fn checked_status(
+    problem: &Problem,
+    guarantees: crate::Constraint,
+    solution: &Solution,
+    assessment: &Assessment,
+) -> crate::Status {
+    use crate::{Constraint, Status};
+    if solution.status != Status::Solved {
+        return solution.status;
+    }
+    let tol = problem.tolerance;
+    // NaN (no tensions of the right length) fails both comparisons: not a held claim.
+    let balanced = assessment.residual <= tol;
+    let f = &solution.tensions;
+    let within = f.len() == problem.cable_count()
+        && match guarantees {
+            Constraint::None => true,
+            Constraint::Lower => with_limits(problem, f).all(|(fi, lo, _)| fi >= lo - tol),
+            Constraint::Box => {
+                with_limits(problem, f).all(|(fi, lo, hi)| fi >= lo - tol && fi <= hi + tol)
+            }
+        };
+    if balanced && within {
+        Status::Solved
+    } else {
+        Status::AlmostSolved
+    }
+}
+
 /// Admissible: the status carries tensions, `f_min − tol ≤ f ≤ f_max + tol` and
 /// `‖W f − w‖ ≤ tol`, with `tol = problem.tolerance`.
 pub fn is_admissible(problem: &Problem, solution: &Solution) -> bool {

@@ -21,7 +21,8 @@ pub mod workloads;
 pub mod wrench_set;
 
 pub use admissibility::{
-    assess, force_distribution, is_admissible, residual, Assessment, DEFAULT_TOLERANCE,
+    assess, checked_status, force_distribution, is_admissible, residual, Assessment,
+    DEFAULT_TOLERANCE,
 };
 pub use method::{
     format_number, resolve_params, Choice, Constraint, FamilyRole, FamilySpec, IdStyle,

@@ -302,7 +302,7 @@ impl MethodMeta {
             label: join(false),
             series: join(true),
             values,
-            id,
+            id: bounded_id(id),
         }
     }
 
@@ -432,21 +432,49 @@ impl ParamValue {
     }
 }
 
-/// `3`, `2.5` or `inf`: numbers as they appear in ids.
+/// `3`, `2.5`, `1e-7`, `8e307` or `inf`: numbers as they appear in ids and messages, in the
+/// shortest form that reads back to the same double. Magnitudes from 1e-4 to below 1e15 are
+/// written out; others in scientific form, so that no number takes hundreds of digits.
 pub fn format_number(v: f64) -> String {
     if v.is_infinite() {
         if v > 0.0 { "inf" } else { "-inf" }.into()
-    } else if v.fract() == 0.0 && v.abs() < 1e15 {
+    } else if v.abs() >= 1e15 || (v != 0.0 && v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else if v.fract() == 0.0 {
         format!("{}", v as i64)
     } else {
         format!("{v}")
     }
 }
 
+/// The longest method id kept as built; a longer one (long weight lists) keeps its first
+/// [`MAX_ID_LEN`] − 17 characters and a hash of the whole, so ids stay distinct and short
+/// enough to name files.
+pub const MAX_ID_LEN: usize = 96;
+
+/// `id` bounded to [`MAX_ID_LEN`] characters (ids are ASCII).
+fn bounded_id(id: String) -> String {
+    if id.len() <= MAX_ID_LEN {
+        return id;
+    }
+    // FNV-1a, 64 bits: stable across builds and platforms, unlike `DefaultHasher`.
+    let hash = id.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    });
+    let mut cut = MAX_ID_LEN - 17;
+    while !id.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    format!(
+        "{}-{hash:016x}",
+        id[..cut].trim_end_matches(['-', '_', '.'])
+    )
+}
+
 impl fmt::Display for ParamValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ParamValue::Number(v) => write!(f, "{v}"),
+            ParamValue::Number(v) => write!(f, "{}", format_number(*v)),
             ParamValue::Text(t) => write!(f, "{t}"),
             ParamValue::Numbers(values) => {
                 let parts: Vec<String> = values.iter().map(|v| format_number(*v)).collect();

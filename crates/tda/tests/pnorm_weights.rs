@@ -244,3 +244,167 @@ fn the_scaled_pose_has_the_factorization_of_a_fresh_qr() {
     bad[0] = 0.0;
     assert!(problems[0].scaled(&bad).is_none());
 }
+
+/// The unweighted variant of the same p, constraint and reference.
+fn unweighted(p: ParamValue, constraint: &str, reference: &str) -> Box<dyn TensionDistribution> {
+    let params = ParamMap::from([
+        ("p".to_string(), p),
+        (
+            "constraint".to_string(),
+            ParamValue::Text(constraint.into()),
+        ),
+        ("reference".to_string(), ParamValue::Text(reference.into())),
+    ]);
+    build_method("pnorm", &params).unwrap()
+}
+
+/// The minimizer of ‖D (f − c)‖_p does not change when D is scaled: uniform weights c·[1 … 1]
+/// are no weights, to the bit, at every scale a double holds (1e-14 and 1e80 used to lose
+/// poses, 1e300 to return f ≈ 0 marked solved); non-uniform weights scaled by c give the
+/// answer of the unscaled ones to rounding (1e-9 kg) on the exact paths (7 and 8 cables), and
+/// its objective to Clarabel's accuracy (1e-6 relative) on the others.
+#[test]
+fn weights_are_scale_invariant_at_every_scale() {
+    let scales = [1e-300, 1e-14, 1e-3, 7.0, 1e80, 1e155, 1e300];
+    let ps = [
+        ParamValue::Number(2.0),
+        ParamValue::Number(3.0),
+        ParamValue::Text("inf".into()),
+    ];
+    for (weights, problems) in cases(8) {
+        let n = weights.len();
+        for p in &ps {
+            for constraint in ["none", "lower", "box"] {
+                for reference in ["zero", "mid"] {
+                    let plain = unweighted(p.clone(), constraint, reference);
+                    let base = weighted(p.clone(), constraint, reference, &weights);
+                    for c in scales {
+                        let uniform = weighted(p.clone(), constraint, reference, &vec![c; n]);
+                        let scaled: Vec<f64> = weights.iter().map(|w| w * c).collect();
+                        let scaled = weighted(p.clone(), constraint, reference, &scaled);
+                        for problem in &problems {
+                            let (a, b) = (plain.solve(problem), uniform.solve(problem));
+                            assert_eq!(a.status, b.status, "{} ×{c:e}", uniform.id());
+                            let same = a
+                                .tensions
+                                .iter()
+                                .zip(b.tensions.iter())
+                                .all(|(x, y)| x.to_bits() == y.to_bits());
+                            assert!(
+                                same,
+                                "{} ×{c:e}: {} vs {}",
+                                uniform.id(),
+                                a.tensions,
+                                b.tensions
+                            );
+                            let (a, b) = (base.solve(problem), scaled.solve(problem));
+                            // Clarabel (n > 8) may stop at `solved` or `almost-solved` on
+                            // inputs an ulp apart: both carry tensions, compared below.
+                            let same_kind = a.status == b.status
+                                || (n > 8 && a.status.has_tensions() && b.status.has_tensions());
+                            assert!(
+                                same_kind,
+                                "{} ×{c:e}: {:?} vs {:?}",
+                                base.id(),
+                                a.status,
+                                b.status
+                            );
+                            if !a.status.has_tensions() {
+                                continue;
+                            }
+                            if n <= 8 {
+                                // The exact paths: the same tensions to rounding.
+                                let gap = (&a.tensions - &b.tensions).amax();
+                                assert!(gap < 1e-9, "{} ×{c:e} on {n} cables: {gap}", base.id());
+                            } else {
+                                // Clarabel's paths stop at its relative gap: the objectives
+                                // (scaled by c) agree to 1e-6 relative.
+                                let oa = c * base.objective(problem, &a.tensions).unwrap();
+                                let ob = scaled.objective(problem, &b.tensions).unwrap();
+                                assert!(
+                                    (oa - ob).abs() <= 1e-6 * oa.abs().max(ob.abs()),
+                                    "{} ×{c:e} on {n} cables: {oa} vs {ob}",
+                                    base.id()
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Weights whose ratio exceeds what a double resolves to the admissibility tolerance are
+/// refused when the method is built, naming the ratio and the limit.
+#[test]
+fn weights_beyond_the_resolvable_ratio_are_refused() {
+    let params = |weights: Vec<f64>| {
+        ParamMap::from([
+            ("p".to_string(), ParamValue::Number(2.0)),
+            ("constraint".to_string(), ParamValue::Text("lower".into())),
+            ("weights".to_string(), ParamValue::Numbers(weights)),
+        ])
+    };
+    let limit = cablebench_tda::methods::pnorm::MAX_WEIGHT_RATIO;
+    assert!(build_method(
+        "pnorm",
+        &params(vec![1.0, limit, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0])
+    )
+    .is_ok());
+    let Err(e) = build_method(
+        "pnorm",
+        &params(vec![1.0, 1e7, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]),
+    ) else {
+        panic!("a ratio of 1e7 was accepted");
+    };
+    let e = e.to_string();
+    assert!(
+        e.contains("10000000 times the smallest") && e.contains("1000000"),
+        "{e}"
+    );
+}
+
+/// A `solved` claim is stored as such only when the tensions hold it: the residual within
+/// the tolerance and the limits the method guarantees; perturbations just past the tolerance
+/// (2e-6 kg against 1e-6) make it `almost-solved`, and limits a method does not guarantee
+/// never do.
+#[test]
+fn a_solved_claim_the_tensions_do_not_hold_is_not_stored_as_solved() {
+    use cablebench_tda::{assess, checked_status, Constraint, Solution};
+    let robot = cablebench_model::presets::scaled_cogiro();
+    let problem = problem(
+        &robot,
+        &cablebench_model::Pose::at(nalgebra::Vector3::new(0.0, 0.0, 1.0)),
+    );
+    let good = unweighted(ParamValue::Number(2.0), "box", "mid").solve(&problem);
+    assert_eq!(good.status, Status::Solved);
+    let check = |s: &Solution, c: Constraint| checked_status(&problem, c, s, &assess(&problem, s));
+    for c in [Constraint::None, Constraint::Lower, Constraint::Box] {
+        assert_eq!(check(&good, c), Status::Solved);
+    }
+    // Off equilibrium by 2e-6 along the nullspace's complement: a row of W scaled.
+    let mut unbalanced = good.clone();
+    unbalanced.tensions[0] += 2e-6 * 8.0;
+    assert!(cablebench_tda::residual(&problem, &unbalanced.tensions) > 1e-6);
+    assert_eq!(check(&unbalanced, Constraint::None), Status::AlmostSolved);
+    // Below f_min by 2e-6 (the limits only; equilibrium is not rechecked here).
+    let lower = Solution::solved(
+        DVector::from_iterator(8, (0..8).map(|i| if i == 3 { -2e-6 } else { 50.0 })),
+        0,
+    );
+    let below = |c| {
+        // Only the limits are under test: take the residual as met.
+        let q = cablebench_tda::Assessment {
+            residual: 0.0,
+            ..assess(&problem, &lower)
+        };
+        checked_status(&problem, c, &lower, &q)
+    };
+    assert_eq!(below(Constraint::None), Status::Solved);
+    assert_eq!(below(Constraint::Lower), Status::AlmostSolved);
+    assert_eq!(below(Constraint::Box), Status::AlmostSolved);
+    // Other statuses are kept.
+    let failed = Solution::failed(8, Status::Infeasible, 3);
+    assert_eq!(check(&failed, Constraint::Box), Status::Infeasible);
+}

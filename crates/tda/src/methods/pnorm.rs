@@ -41,6 +41,12 @@ use crate::solvers::{cadzow, general};
 use crate::{Constraint, Problem, Reference, Settings, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
+/// The largest ratio of the largest to the smallest weight `pnorm` accepts. With weights
+/// normalized to a smallest of 1, the weighted tensions `D f` reach this ratio times the
+/// largest limit; at 1e6 and limits of 1e3, rounding (≈ 1e9 · 2⁻⁵² ≈ 2e-7) stays below the
+/// default admissibility tolerance of 1e-6, which larger ratios would not.
+pub const MAX_WEIGHT_RATIO: f64 = 1e6;
+
 /// The `pnorm` family.
 pub struct PNormFamily;
 
@@ -128,7 +134,26 @@ impl MethodFamily for PNormFamily {
                     return Err(ParamError::BadValue {
                         family,
                         name: "weights",
-                        message: format!("weight {bad} is not a finite number > 0"),
+                        message: format!(
+                            "weight {} is not a finite number > 0",
+                            format_number(*bad)
+                        ),
+                    });
+                }
+                let (lo, hi) = weights
+                    .iter()
+                    .fold((f64::INFINITY, 0.0f64), |(lo, hi), &w| {
+                        (lo.min(w), hi.max(w))
+                    });
+                if hi / lo > MAX_WEIGHT_RATIO {
+                    return Err(ParamError::BadValue {
+                        family,
+                        name: "weights",
+                        message: format!(
+                            "the largest weight is {} times the smallest; at most {} is resolved (beyond, the weighted tensions span more than a double resolves to the admissibility tolerance)",
+                            format_number(hi / lo),
+                            format_number(MAX_WEIGHT_RATIO)
+                        ),
                     });
                 }
                 method.with_weights(weights.clone())
@@ -198,8 +223,12 @@ pub struct PNorm {
     general: bool,
     /// `|u|^(p−2)` for the redundancy-2 Newton paths, when 2 ≤ p < ∞.
     power: Option<Power>,
-    /// The diagonal of D, one weight per cable; `None` for D = I.
+    /// The diagonal of D divided by its smallest entry, one weight per cable, which the
+    /// solve uses; `None` for D = I (or equal weights).
     weights: Option<DVector<f64>>,
+    /// The weights as written, for the objective's value and the robot's cable count;
+    /// `None` without weights.
+    written: Option<DVector<f64>>,
 }
 
 impl PNorm {
@@ -229,16 +258,31 @@ impl PNorm {
             general,
             power: (p >= 2.0 && p.is_finite()).then(|| Power::new(p)),
             weights: None,
+            written: None,
         }
     }
 
     /// This variant minimizing `‖D (f − c)‖_p` with `D = diag(weights)` (each finite and > 0;
-    /// the family's `build` checks it).
+    /// the family's `build` checks it, and that their ratio is at most [`MAX_WEIGHT_RATIO`]).
+    ///
+    /// The minimizer does not change when D is scaled, so D is solved divided by its smallest
+    /// weight: the scaled problem's tensions and tolerance stay those of the robot, whatever
+    /// the scale of the weights the user wrote (1e-14 or 1e80 times uniform weights used to
+    /// underflow or overflow the tolerance). Weights that are all equal are D = I, solved as
+    /// the unweighted variant, bit for bit. The method's id and parameters keep the weights
+    /// as written.
     pub fn with_weights(mut self, weights: Vec<f64>) -> PNorm {
         let mut values = self.meta.values.clone();
         values[3] = ParamValue::Numbers(weights.clone());
         self.meta = MethodMeta::new(&SPEC, values);
-        self.weights = Some(DVector::from_vec(weights));
+        let smallest = weights.iter().fold(f64::INFINITY, |a, &w| a.min(w));
+        let written = DVector::from_vec(weights);
+        self.weights = if written.iter().all(|&w| w == smallest) {
+            None
+        } else {
+            Some(written.map(|w| w / smallest))
+        };
+        self.written = Some(written);
         self
     }
 
@@ -533,7 +577,7 @@ impl TensionDistribution for PNorm {
     }
 
     fn describe(&self) -> String {
-        let target = match (self.reference, self.weights.is_some()) {
+        let target = match (self.reference, self.written.is_some()) {
             (Reference::Zero, false) => "f",
             (Reference::Mid, false) => "f - f_mid",
             (Reference::Zero, true) => "D f",
@@ -560,7 +604,7 @@ impl TensionDistribution for PNorm {
     }
 
     fn supports(&self, cables: usize) -> Result<(), String> {
-        if let Some(d) = &self.weights {
+        if let Some(d) = &self.written {
             if d.len() != cables {
                 return Err(format!(
                     "`weights` has {} entries, one per cable is needed and this robot has {cables}",
@@ -606,7 +650,7 @@ impl TensionDistribution for PNorm {
     fn objective(&self, problem: &Problem, f: &DVector<f64>) -> Option<f64> {
         let deviation = f - self.reference.vector(problem);
         Some(nullspace::pnorm(
-            &match &self.weights {
+            &match &self.written {
                 Some(d) => deviation.component_mul(d),
                 None => deviation,
             },
