@@ -393,6 +393,85 @@ mod tests {
         let _ = std::fs::remove_dir_all(&root);
     }
 
+    /// Random values with shell metacharacters, quotes, control characters and non-ASCII text
+    /// in the partition, the experiment file and the results folder: a script is refused
+    /// (a control character) or, run by bash, passes every value as one argument, verbatim,
+    /// and runs nothing else. Fixed seed, 120 cases.
+    #[test]
+    fn random_values_are_refused_or_arrive_verbatim() {
+        use proptest::prelude::*;
+        use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+        let root =
+            std::env::temp_dir().join(format!("cablebench-sbatch-prop-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).unwrap();
+        // Metacharacters, quotes, spaces and non-ASCII text (U+2028 is a line separator but
+        // not a control character); a control character is put into one value in a fifth of
+        // the cases.
+        let value = "[a-z$`'\";|&<>(){}*?! \\\\\u{e9}\u{2028}-]{1,16}";
+        let control = prop_oneof![
+            4 => Just(None),
+            1 => (
+                0usize..3,
+                0usize..16,
+                prop::sample::select(vec!['\n', '\r', '\t', '\u{7f}', '\u{1b}'])
+            )
+                .prop_map(Some),
+        ];
+        let config = Config {
+            cases: 120,
+            failure_persistence: None,
+            ..Config::default()
+        };
+        let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]);
+        let mut runner = TestRunner::new_with_rng(config, rng);
+        runner
+            .run(
+                &(value, value, value, control),
+                |(partition, file, results, control)| {
+                    let mut values = [partition, file, results];
+                    if let Some((which, at, c)) = control {
+                        let v = &mut values[which];
+                        let at = v.char_indices().nth(at).map_or(v.len(), |(i, _)| i);
+                        v.insert(at, c);
+                    }
+                    let [partition, file, results] = values;
+                    let (file_path, results_path) = (PathBuf::from(&file), PathBuf::from(&results));
+                    let job = SlurmJob {
+                        partition: Some(&partition),
+                        ..job(&file_path, &results_path, None)
+                    };
+                    let printf = Path::new("/usr/bin/printf");
+                    let hostile = [&partition, &file, &results]
+                        .iter()
+                        .any(|v| v.chars().any(|c| c.is_control()));
+                    let Ok((run, _)) = scripts(&job, printf, &root) else {
+                        prop_assert!(hostile, "refused without a control character");
+                        return Ok(());
+                    };
+                    prop_assert!(!hostile, "a control character was written");
+                    let text =
+                        run.replace("exec /usr/bin/printf ", "exec /usr/bin/printf '[%s]\\n' ");
+                    let out = std::process::Command::new("bash")
+                        .arg("-c")
+                        .arg(&text)
+                        .current_dir(&root)
+                        .env("SLURM_ARRAY_TASK_ID", "1")
+                        .output()
+                        .unwrap();
+                    prop_assert!(out.status.success(), "{out:?}\n{text}");
+                    let printed = String::from_utf8(out.stdout).unwrap();
+                    prop_assert!(printed.contains(&format!("[{file}]\n")), "{printed}");
+                    prop_assert!(printed.contains(&format!("[{results}]\n")), "{printed}");
+                    let planted = std::fs::read_dir(&root).unwrap().count();
+                    prop_assert_eq!(planted, 0, "a command in a value ran");
+                    Ok(())
+                },
+            )
+            .unwrap();
+        let _ = std::fs::remove_dir_all(&root);
+    }
+
     #[test]
     fn auto_names_every_missing_variable_at_once_and_never_wraps() {
         let e = shard_from(

@@ -219,3 +219,44 @@ fn the_readme_states_the_cluster_example_s_poses_and_rows() {
     assert!(readme.contains(&line), "README lacks {line:?}");
     assert!(readme.contains("slurm experiments/cluster-orientation-sweep.yaml --shards "));
 }
+
+/// The README's sentence on the sign-constrained variants: how many of them there are, how
+/// many poses of the static workspace each misses and how many poses it has, from the
+/// committed summary.
+#[test]
+fn the_readme_says_how_much_of_the_static_workspace_the_sign_constrained_variants_miss() {
+    let readme = squeezed(
+        &std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"))
+            .unwrap(),
+    );
+    let df = summary();
+    let method = df.column("method").unwrap().str().unwrap();
+    let set = df.column("pose_set").unwrap().str().unwrap();
+    let admitted = df.column("admissible_poses").unwrap().u64().unwrap();
+    let on_grid = |r: usize| set.get(r) == Some("grid");
+    let ws = (0..df.height())
+        .find(|&r| on_grid(r) && method.get(r) == Some("static-workspace"))
+        .and_then(|r| admitted.get(r))
+        .unwrap();
+    let lower: Vec<u64> = (0..df.height())
+        .filter(|&r| {
+            on_grid(r)
+                && method
+                    .get(r)
+                    .is_some_and(|m| m.starts_with("pnorm-") && m.contains("-lower-"))
+        })
+        .map(|r| admitted.get(r).unwrap())
+        .collect();
+    let missed: std::collections::BTreeSet<u64> = lower.iter().map(|a| ws - a).collect();
+    assert_eq!(
+        missed.len(),
+        1,
+        "the variants miss different counts: {missed:?}"
+    );
+    let missed = missed.first().unwrap();
+    let want = format!(
+        "but for {missed} of its {ws} poses: all {} of them report",
+        lower.len()
+    );
+    assert!(readme.contains(&want), "the README lacks `{want}`");
+}

@@ -1290,7 +1290,7 @@ fn trajectory_sets(
                 path,
                 text,
                 &format!("name: {name}"),
-                format!("trajectory `{name}` at {} samples/s has {} sample(s); it needs at least two: raise the rate or lengthen it", rate.0, sampled.poses.len()),
+                format!("trajectory `{name}` at {} samples/s has {} sample(s); it needs at least two: raise the rate or lengthen it", crate::schema::shown(rate.0), sampled.poses.len()),
             ));
         }
         sets.push(PoseSet {

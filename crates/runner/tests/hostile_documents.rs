@@ -1,7 +1,9 @@
 //! Property test of hostile input: random experiment documents, valid ones and mutations of
 //! them (lines dropped, duplicated or swapped, values replaced by extreme numbers, junk or
 //! other types), must never make `load` panic or hang, and every document `load` accepts must
-//! run on a few poses without a panic. Fixed seed and a bounded number of cases, so CI is
+//! run on a few poses without a panic, some of them also as two shards that merge. The
+//! template has every section of the format: robot files and inline robots, grids, lists,
+//! a trajectory at two rates with warm starts, weights, a wrench set, settings and `outputs:`. Fixed seed and a bounded number of cases, so CI is
 //! reproducible.
 
 use proptest::prelude::*;
@@ -50,10 +52,22 @@ pose_sets:
         rpy_deg: [0, 0, 10]
       - position: [0.5, 0, 1]
         quaternion: [1, 0, 0.1, 0]
+  - name: move
+    kind: trajectory
+    interpolation: quintic
+    rate: [20, 40]
+    warm_start: true
+    waypoints:
+      - {{t: 0.0, position: [-0.5, 0.0, 1.0]}}
+      - {{t: 0.2, position: [0.5, 0.2, 1.2], rpy_deg: [0, 0, 5]}}
 methods:
   - family: pnorm
     p: [2, inf]
     constraint: [none, lower]
+  - family: pnorm
+    p: 4
+    constraint: box
+    weights: [1, 2, 1, 2, 1, 2, 1, 2]
   - family: closed-form
     variant: [cf, icf]
   - family: optimally-safe
@@ -65,6 +79,9 @@ wrench_set:
 settings:
   newton_max_iterations: 50
 tolerance: 1.0e-6
+outputs:
+  per_pose: all
+  admissibility: true
 ",
         robot.display()
     )
@@ -161,6 +178,12 @@ fn random_documents_never_panic_and_accepted_ones_run() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/robots/cogiro-scaled.yaml");
     let base = template(&robot);
     let tmp = tempfile::tempdir().unwrap();
+    // The template itself is valid: the mutations start from a document that runs.
+    let template_file = tmp.path().join("template.yaml");
+    std::fs::write(&template_file, base.join("\n")).unwrap();
+    if let Err(e) = cablebench_experiment::load(&template_file) {
+        panic!("the template does not load: {e}");
+    }
     let config = Config {
         cases: 300,
         failure_persistence: None,
@@ -205,6 +228,26 @@ fn random_documents_never_panic_and_accepted_ones_run() {
                 cablebench_runner::run(&plan, &options).map_err(|e| {
                     TestCaseError::fail(format!("an accepted document failed to run: {e}"))
                 })?;
+                // Every fourth accepted document also runs as two shards and merges.
+                if accepted.get() % 4 == 1 && plan.pose_count() >= 2 {
+                    let dir = tmp.path().join(format!("sharded-{k}"));
+                    for index in 1..=2 {
+                        let shard = cablebench_experiment::Shard::new(index, 2).unwrap();
+                        let shard_options = cablebench_runner::RunOptions {
+                            out_dir: dir.join("shards").join(shard.folder_name()),
+                            shard: Some(shard),
+                            ..options.clone()
+                        };
+                        cablebench_runner::run(&plan, &shard_options).map_err(|e| {
+                            TestCaseError::fail(format!(
+                                "a shard of an accepted document failed: {e}"
+                            ))
+                        })?;
+                    }
+                    cablebench_runner::merge(&plan, &dir, false).map_err(|e| {
+                        TestCaseError::fail(format!("its shards did not merge: {e}"))
+                    })?;
+                }
             }
             Ok(())
         })
