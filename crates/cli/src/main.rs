@@ -547,6 +547,7 @@ fn estimate_text(
             100.0 * share
         );
     }
+    out.push_str(&heavy_tails_text(estimate));
     if let (Some(bytes), Some(per_row)) = (estimate.poses_parquet_bytes(), estimate.bytes_per_row) {
         let _ = writeln!(
             out,
@@ -601,6 +602,54 @@ fn estimate_text(
     out
 }
 
+/// The methods whose sampled iterations are heavy-tailed, with what a long pose costs: their
+/// share above rests on the few poses of the run that iterate long, which the sample may miss.
+fn heavy_tails_text(estimate: &cablebench_runner::Estimate) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    for m in estimate.methods.iter().filter(|m| m.heavy_tailed()) {
+        let (median, max) = m.iterations;
+        let limit = if m.at_limit > 0 {
+            format!(", {} sampled pose(s) at its iteration limit", m.at_limit)
+        } else {
+            String::new()
+        };
+        let cost = m.per_iteration.map_or(String::new(), |t| {
+            format!(
+                "; about {} per iteration, so {} iterations cost {}",
+                duration_text(t),
+                cablebench_runner::grouped(max as usize),
+                duration_text(t * max)
+            )
+        });
+        let _ = writeln!(
+            out,
+            "  heavy tail: {} iterates {} times on the median sampled pose and up to {}{limit}{cost}: its time above may be low if more poses of the run iterate that long",
+            m.method,
+            cablebench_runner::grouped(median as usize),
+            cablebench_runner::grouped(max as usize)
+        );
+    }
+    out
+}
+
+/// A duration in ns, µs, ms or s, to about three significant digits.
+fn duration_text(t: Duration) -> String {
+    let s = t.as_secs_f64();
+    let (value, unit) = match s {
+        s if s >= 1.0 => (s, "s"),
+        s if s >= 1e-3 => (s * 1e3, "ms"),
+        s if s >= 1e-6 => (s * 1e6, "µs"),
+        s => (s * 1e9, "ns"),
+    };
+    let digits = match value {
+        v if v >= 100.0 => 0,
+        v if v >= 10.0 => 1,
+        _ => 2,
+    };
+    format!("{value:.digits$} {unit}")
+}
+
 /// The workers `--threads N` means: N, or one per core for 0.
 fn worker_count(threads: usize) -> usize {
     match threads {
@@ -640,6 +689,7 @@ fn announce_cost(plan: &cablebench_experiment::Plan, threads: usize) {
             100.0 * share
         );
     }
+    eprint!("{}", heavy_tails_text(&estimate));
 }
 
 fn reproduce_paper(threads: usize) -> Result<()> {

@@ -20,9 +20,10 @@ use std::time::{Duration, Instant};
 /// workloads, few enough that even milliseconds-per-solve methods sample in well under a second.
 pub const SAMPLE_POSES: usize = 24;
 
-/// Times the sample is solved: each row's time is its fastest of these (see [`sample`]).
-/// Across repeated estimates of one file on a shared machine this keeps the total within a
-/// factor of about 1.5 (the unrepeated sample varied 7-fold).
+/// Times the sample is solved: each row's time is its fastest of these, after one untimed
+/// warm-up solve (see [`sample`]). Four estimates of `experiments/methods.yaml` in a row on
+/// a shared 2-core machine gave 168 to 174 s of CPU (within 4 %), where one untimed pass
+/// had varied 7-fold on another file.
 pub const TIMED_PASSES: usize = 3;
 
 /// The estimated single-thread cost of one method over the whole run.
@@ -34,6 +35,25 @@ pub struct MethodCost {
     pub poses: usize,
     /// Estimated CPU time of those solves.
     pub time: Duration,
+    /// Iterations over the sampled rows: median and largest.
+    pub iterations: (u32, u32),
+    /// Sampled rows that stopped at the iteration limit (status `max-iterations`).
+    pub at_limit: usize,
+    /// Median time per iteration over the sampled rows that iterated (`None` for methods
+    /// that never iterate in the sample).
+    pub per_iteration: Option<Duration>,
+}
+
+impl MethodCost {
+    /// Whether the sample shows a heavy tail of iterations: a row at the iteration limit, or
+    /// a largest count at least 10 times the median and 100 or more. Its mean time then rests
+    /// on how many poses of the run iterate long, which a sample of a few tens of poses per
+    /// pose set can miss (14 poses of 200,000 at a limit of 100,000 iterations were most of a
+    /// run): the estimate says so rather than trust the mean.
+    pub fn heavy_tailed(&self) -> bool {
+        let (median, max) = self.iterations;
+        self.at_limit > 0 || (max >= 100 && u64::from(max) >= 10 * u64::from(median.max(1)))
+    }
 }
 
 /// The estimated cost of a run, per method.
@@ -174,8 +194,14 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
             method: id.clone(),
             poses: 0,
             time: Duration::ZERO,
+            iterations: (0, 0),
+            at_limit: 0,
+            per_iteration: None,
         })
         .collect();
+    // Per method: the sampled rows' iterations and times per iteration.
+    let mut iterations: Vec<Vec<u32>> = vec![Vec::new(); ids.len()];
+    let mut per_iteration: Vec<Vec<f64>> = vec![Vec::new(); ids.len()];
     let count = ids.len();
     let mut sampled = 0;
     let mut solved = Vec::new();
@@ -226,6 +252,19 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
             per_pose_work += fastest.mul_f64(n as f64 / take as f64);
             sampled += take;
             for (k, cost) in costs.iter_mut().enumerate() {
+                for i in 0..take {
+                    let row = i * count + k;
+                    let n_iter = rows.iterations[row];
+                    iterations[k].push(n_iter);
+                    if n_iter > 0 {
+                        per_iteration[k].push(rows.time_ns[row] as f64 / f64::from(n_iter));
+                    }
+                    if rows.status[row]
+                        == crate::execute::RowStatus::Solver(cablebench_tda::Status::MaxIterations)
+                    {
+                        cost.at_limit += 1;
+                    }
+                }
                 let ns: u64 = (0..take).map(|i| rows.time_ns[i * count + k]).sum();
                 let mean = ns as f64 / take as f64;
                 cost.poses += n;
@@ -251,6 +290,17 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
                     encoder.write(group)?;
                 }
             }
+        }
+    }
+    for ((cost, mut counts), mut times) in costs.iter_mut().zip(iterations).zip(per_iteration) {
+        counts.sort_unstable();
+        if let (Some(&max), false) = (counts.last(), counts.is_empty()) {
+            cost.iterations = (counts[(counts.len() - 1) / 2], max);
+        }
+        if !times.is_empty() {
+            times.sort_by(f64::total_cmp);
+            let median = cablebench_results::median(&times);
+            cost.per_iteration = Some(Duration::from_secs_f64(median * 1e-9));
         }
     }
     let rows: u64 = plan

@@ -24,3 +24,48 @@ fn the_estimate_covers_every_method_and_every_pose_from_a_bounded_sample() {
         assert!(slowest.windows(2).all(|w| w[0].time >= w[1].time));
     }
 }
+
+/// Methods whose sampled poses iterate to their limit, or far beyond the median, are flagged
+/// as heavy-tailed with their iteration counts and time per iteration; closed forms are not.
+#[test]
+fn iteration_limits_in_the_sample_flag_a_heavy_tail() {
+    let robots = std::fs::canonicalize("../../experiments/robots").unwrap();
+    let text = format!(
+        "version: 1
+name: tails
+robots:
+  - id: cogiro
+    file: {}/cogiro-scaled.yaml
+pose_sets:
+  - name: grid
+    kind: box
+    x: {{min: -4.0, max: 4.0}}
+    y: {{min: -1.5, max: 1.5}}
+    z: {{min: 0.2, max: 2.2}}
+    step: 0.5
+methods:
+  - family: pnorm
+    p: 2
+    constraint: none
+  - family: dykstra
+    reference: zero
+    iteration_limit: 3
+",
+        robots.display()
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("tails.yaml");
+    std::fs::write(&file, text).unwrap();
+    let plan = cablebench_experiment::load(&file).unwrap();
+    let e = estimate(&plan, 24);
+    let cost = |id: &str| e.methods.iter().find(|m| m.method == id).unwrap();
+    let dykstra = cost(plan.methods[1].id());
+    assert!(dykstra.at_limit > 0, "{dykstra:?}");
+    assert!(dykstra.heavy_tailed());
+    // At least the limit (infeasible poses report the feasibility test's pivots instead).
+    assert!(dykstra.iterations.1 >= 3, "{dykstra:?}");
+    assert!(dykstra.per_iteration.is_some());
+    let closed = cost("pnorm-p2-none-zero");
+    assert!(!closed.heavy_tailed(), "{closed:?}");
+    assert_eq!((closed.iterations, closed.at_limit), ((0, 0), 0));
+}
