@@ -335,3 +335,22 @@ fn huge_and_tiny_numbers_are_printed_short_and_ids_are_bounded() {
     assert!(ids.contains(&"pnorm-p1e308-none-zero"), "{ids:?}");
     assert!(ids.iter().all(|id| id.len() <= 96), "{ids:?}");
 }
+
+#[test]
+fn a_byte_order_mark_before_the_first_key_or_in_a_robot_file_is_ignored() {
+    let tmp = tempfile::tempdir().unwrap();
+    let robot =
+        std::fs::read_to_string(repo().join("experiments/robots/cogiro-scaled.yaml")).unwrap();
+    let robot_file = tmp.path().join("robot.yaml");
+    std::fs::write(&robot_file, format!("\u{feff}{robot}")).unwrap();
+    // The first key right after the mark (no comment line first), and the robot with one.
+    let text = format!(
+        "\u{feff}version: 1\nname: bom\nrobots:\n  - id: r\n    file: {}\npose_sets:\n  - name: few\n    kind: list\n    poses:\n      - {{position: [0, 0, 1]}}\nmethods:\n  - family: pnorm\n    p: 2\n    constraint: lower\n",
+        robot_file.display()
+    );
+    let file = tmp.path().join("bom.yaml");
+    std::fs::write(&file, text).unwrap();
+    let (code, stdout, stderr) =
+        cablebench_in(tmp.path(), &[], &["validate", &file.display().to_string()]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+}

@@ -106,6 +106,27 @@ fn the_readme_states_the_input_limits_the_code_enforces() {
             ),
             "SKETCH_RELATIVE_ERROR",
         ),
+        (
+            format!(
+                "an id longer than {} characters",
+                cablebench_tda::method::MAX_ID_LEN
+            ),
+            "MAX_ID_LEN",
+        ),
+        (
+            format!(
+                "at most {:e} times the smallest",
+                cablebench_tda::methods::pnorm::MAX_WEIGHT_RATIO
+            ),
+            "MAX_WEIGHT_RATIO",
+        ),
+        (
+            format!(
+                "({} GiB with their motions)",
+                cablebench_experiment::MAX_STORED_BYTES >> 30
+            ),
+            "MAX_STORED_BYTES",
+        ),
     ];
     for (text, constant) in limits {
         assert!(

@@ -18,7 +18,7 @@ pub use error::ExperimentError;
 pub use grid::{axis_values, Convention};
 pub use plan::{
     load, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, TrajectoryInfo,
-    MAX_FILE_BYTES, MAX_POSES, MAX_STORED_POSES,
+    MAX_FILE_BYTES, MAX_POSES, MAX_STORED_BYTES, MAX_STORED_POSES,
 };
 pub use poses::Poses;
 pub use schema::{json_schema, ExperimentFile, RobotFile};

@@ -542,7 +542,7 @@ fn read(
             )));
         }
     }
-    std::fs::read_to_string(path).map_err(|e| match from_text {
+    let text = std::fs::read_to_string(path).map_err(|e| match from_text {
         Some((text, needle)) => ExperimentError::near(
             referenced_from,
             text,
@@ -550,6 +550,13 @@ fn read(
             format!("cannot read robot file `{}`: {e}", path.display()),
         ),
         None => ExperimentError::at(path, None, format!("cannot read the file: {e}")),
+    })?;
+    // A UTF-8 byte-order mark (some Windows editors write one) is not part of the document:
+    // left in, it made the first key unknown or a second document. Editors do not count it,
+    // so lines and columns are unchanged without it.
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
     })
 }
 
