@@ -1,6 +1,6 @@
 """Equality filters on grid coordinates, through DuckDB, pyarrow and polars.
 
-Usage: python decimal.py RESULTS_DIR (a run of tests/fixtures/good/decimal-grid.yaml)
+Usage: python grid_equality.py RESULTS_DIR (a run of tests/fixtures/good/decimal-grid.yaml)
 
 Every coordinate of a colon grid with the 75 mm step must be the double nearest the decimal
 min + i * step, so `WHERE z = 0.075` (the literal a user types) finds every pose of that level:
