@@ -29,6 +29,18 @@ fn report_matches_the_committed_expected_report() {
     }
     let _ = std::fs::remove_dir_all(&tmp);
     assert!(bless || compared >= 4, "compared {compared} files");
+    // An expected file the report no longer writes is stale: it would go on looking reviewed.
+    for entry in std::fs::read_dir(&expected).unwrap().flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        if written.files.contains(&name) || name.ends_with(".png") {
+            continue;
+        }
+        if bless {
+            std::fs::remove_file(entry.path()).unwrap();
+        } else {
+            panic!("tests/fixtures/expected-report/{name} is no longer written by the report; run with CABLEBENCH_BLESS=1 to remove it");
+        }
+    }
     let readme = std::fs::read_to_string(expected.join("README.md")).unwrap();
     // The fixture's published values and discussion reach the report.
     assert!(readme.contains("| published | 70.00 | 60.00"), "{readme}");

@@ -627,6 +627,20 @@ pub struct Manifest {
     /// existed kept everything).
     #[serde(default)]
     pub outputs: Outputs,
+    /// The id of the run's reference workspace, the one coverage is measured against (the
+    /// static-workspace test): named here, so no reader finds it by the methods' order or
+    /// role (other workspace analyses share the role). Manifests written before the field
+    /// existed had [`STATIC_WORKSPACE_ID`].
+    #[serde(default = "static_workspace_id")]
+    pub reference_workspace: String,
+}
+
+/// The id of the static-workspace test (paper Eq. 9), which every run computes for every pose:
+/// the method id in result files, and the run's reference workspace.
+pub const STATIC_WORKSPACE_ID: &str = "static-workspace";
+
+fn static_workspace_id() -> String {
+    STATIC_WORKSPACE_ID.to_string()
 }
 
 /// What each pose keeps in a results folder: the experiment's `outputs:` block. The default is
@@ -800,15 +814,46 @@ impl Manifest {
         self.families.iter().find(|f| f.name == name)
     }
 
-    /// The workspace analysis, if the run has one.
+    /// The run's reference workspace ([`Manifest::reference_workspace`]), if its method is
+    /// listed.
     pub fn workspace_method(&self) -> Option<&MethodRecord> {
-        self.methods.iter().find(|m| m.role == Role::Workspace)
+        self.method(&self.reference_workspace)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The reference workspace is the one the manifest names, whatever the order of the
+    /// methods and however many share its role; an old manifest without the field names the
+    /// static-workspace test.
+    #[test]
+    fn the_reference_workspace_is_named_never_found_by_order() {
+        let method = |id: &str| {
+            serde_json::json!({
+                "id": id, "family": id, "label": id, "series": id, "role": "workspace",
+                "params": {}, "describe": ""
+            })
+        };
+        let mut manifest = serde_json::json!({
+            "experiment": "x", "experiment_file": "x.yaml", "experiment_sha256": "",
+            "experiment_text": "", "build_commit": null, "experiment_commit": null,
+            "cablebench_version": "0", "host": "", "cpu": "", "threads": 1, "started": "",
+            "finished": "", "solve_seconds": 0.0, "write_seconds": 0.0, "poses": 0, "rows": 0,
+            "tolerance": 1e-6, "settings": [], "families": [], "statuses": [],
+            "pose_sets": [], "robots": [], "published": null, "discussion": null,
+            "methods": [method("wrench-feasible"), method("static-workspace")]
+        });
+        let read = |v: &serde_json::Value| serde_json::from_value::<Manifest>(v.clone()).unwrap();
+        let old = read(&manifest);
+        assert_eq!(old.workspace_method().unwrap().id, "static-workspace");
+        manifest["reference_workspace"] = serde_json::json!("wrench-feasible");
+        assert_eq!(
+            read(&manifest).workspace_method().unwrap().id,
+            "wrench-feasible"
+        );
+    }
 
     #[test]
     fn a_lock_file_planted_as_a_symbolic_link_is_refused_not_followed() {

@@ -15,7 +15,7 @@ use std::borrow::Cow;
 use std::time::Instant;
 
 /// Method id of the static-workspace test in result files.
-pub const STATIC_WORKSPACE: &str = "static-workspace";
+pub const STATIC_WORKSPACE: &str = cablebench_results::STATIC_WORKSPACE_ID;
 
 /// Poses per parallel work item: large enough that concatenating the chunks is negligible,
 /// small enough to balance two to a few dozen threads.

@@ -261,8 +261,9 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     merged.experiment_file = first.experiment_file.clone();
     merged.experiment_commit = first.experiment_commit.clone();
     merged.merged_shards = Some(count);
-    let json = serde_json::to_string_pretty(&merged).unwrap_or_default();
+    // Serialized inside the write: a failure is an error, never an empty manifest.
     write_atomic(&dir.join("manifest.json"), |path| {
+        let json = serde_json::to_string_pretty(&merged).map_err(|e| e.to_string())?;
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
     })?;
     Ok(merged)

@@ -13,7 +13,7 @@ use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Family name of the static-workspace rows.
-pub const WORKSPACE_FAMILY: &str = "static-workspace";
+pub const WORKSPACE_FAMILY: &str = cablebench_results::STATIC_WORKSPACE_ID;
 
 /// Sub-buckets per power of two of [`LogHistogram`]: the midpoint of a bucket is within
 /// `0.5 / 64` of any value in it (`cablebench_results::TIME_QUANTILE_RELATIVE_ERROR`).

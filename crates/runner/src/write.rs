@@ -302,8 +302,9 @@ pub fn run_with(
             poses: manifest.poses,
         });
     }
-    let json = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+    // Serialized inside the write: a failure is an error, never an empty manifest.
     write_atomic(&out.join("manifest.json"), |path| {
+        let json = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())?;
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
     })?;
     Ok(manifest)
@@ -376,6 +377,7 @@ pub(crate) fn describe_run(
         shard: None,
         merged_shards: None,
         outputs: plan.outputs,
+        reference_workspace: crate::STATIC_WORKSPACE.to_string(),
     }
 }
 

@@ -9,7 +9,7 @@ use cablebench_model::{Pose, Vector3};
 use cablebench_tda::{
     is_admissible, residual, Constraint, Problem, Solution, Status, TensionDistribution, REGISTRY,
 };
-use common::{problem, suite, Rng};
+use common::{problem, suite};
 use nalgebra::{DVector, Matrix6xX, Vector6};
 
 /// Equilibrium residual and limit violations accepted on a solved answer (kg).
@@ -428,11 +428,33 @@ fn degenerate_inputs_give_statuses_or_errors_never_panics() {
     assert!(Problem::new(w, Vector6::zeros(), &[0.0; 8], &[1.0; 8], f64::NAN).is_err());
 }
 
+/// The suite is the same on every call (its seeds are fixed, so a failure reproduces), its
+/// robots differ from one another (a broken generator would test one robot five times), and
+/// every pose of it has W of rank 6 (a nullspace), so the checks above are not vacuous.
 #[test]
-fn random_robot_seeds_are_reproducible() {
-    let mut a = Rng(5);
-    let mut b = Rng(5);
-    assert_eq!(a.next_u64(), b.next_u64());
+fn the_suite_is_reproducible_varied_and_of_full_rank() {
+    let (first, again) = (suite(3), suite(3));
+    let bits = |p: &Problem| p.w.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    for ((_, a), (_, b)) in first.iter().zip(&again) {
+        for (pa, pb) in a.iter().zip(b) {
+            assert_eq!(bits(pa), bits(pb), "the suite changed between calls");
+        }
+    }
+    let firsts: Vec<Vec<u64>> = first.iter().map(|(_, ps)| bits(&ps[0])).collect();
+    for i in 0..firsts.len() {
+        for j in 0..i {
+            assert_ne!(firsts[i], firsts[j], "robots {i} and {j} are the same");
+        }
+    }
+    for (robot, problems) in &first {
+        for p in problems {
+            assert!(
+                p.nullspace().is_some(),
+                "{} cables: W is rank-deficient",
+                robot.cable_count()
+            );
+        }
+    }
 }
 
 /// Methods of one pose share sub-results (`cablebench_tda::shared`). Sharing must change

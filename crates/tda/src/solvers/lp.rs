@@ -274,6 +274,8 @@ mod tests {
     fn check(c: &[f64], a: &[f64], b: &[f64], expected: Option<&[f64]>) {
         match (minimize(c, a, b, &Settings::default()), expected) {
             (LpOutcome::Optimal { x, .. }, Some(e)) => {
+                // The lengths first: a zip alone would pass a too-short answer.
+                assert_eq!(x.len(), e.len(), "x = {x:?}, expected {e:?}");
                 for (xi, ei) in x.iter().zip(e) {
                     assert!((xi - ei).abs() < 1e-9, "x = {x:?}, expected {e:?}");
                 }
