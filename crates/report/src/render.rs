@@ -809,49 +809,108 @@ fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut
             full.iter().map(|r| named(r)).collect::<Vec<_>>().join(", ")
         ));
     }
-    text.push_str(&shortfall(ws, &partial));
+    text.push_str(&shortfall(ws, &partial, full.is_empty()));
     let pool = if full.is_empty() { &methods } else { &full };
-    let balanced = pool
-        .iter()
-        .filter(|r| r.mean_mu.is_finite())
-        .min_by(|a, b| a.mean_mu.total_cmp(&b.mean_mu));
-    if let Some(best) = balanced {
-        text.push_str(&format!(
-            "Among {}, {} balances tensions best (mean μ {}). ",
-            if full.is_empty() {
-                "all methods"
-            } else {
-                "those"
-            },
-            named(best),
-            fmt(best.mean_mu)
-        ));
+    text.push_str(&balance_sentence(pool, full.is_empty()));
+    text.push_str(&time_sentence(pool));
+    doc.para(text);
+}
+
+/// `text` with its first letter upper-case, to begin a sentence with a label.
+fn capitalized(text: &str) -> String {
+    let mut chars = text.chars();
+    chars.next().map_or(String::new(), |first| {
+        first.to_uppercase().chain(chars).collect()
+    })
+}
+
+/// Names `items` as prose: `a`, `a and b`, `a, b and c`.
+fn and_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
     }
+}
+
+/// The findings' sentence on balance among `pool` (the methods admissible on all of the static
+/// workspace, or all methods when `all` is set): the best mean μ and every method tied at it,
+/// or, for a single method, its own.
+fn balance_sentence(pool: &[&SummaryRecord], all: bool) -> String {
+    let finite: Vec<&&SummaryRecord> = pool.iter().filter(|r| r.mean_mu.is_finite()).collect();
+    let Some(best) = finite.iter().map(|r| r.mean_mu).min_by(f64::total_cmp) else {
+        return String::new();
+    };
+    if let [only] = pool {
+        return format!(
+            "{} balances tensions at mean μ {}. ",
+            named(only),
+            fmt(best)
+        );
+    }
+    let tied: Vec<String> = finite
+        .iter()
+        .filter(|r| r.mean_mu == best)
+        .map(|r| named(r))
+        .collect();
+    let among = if all { "all methods" } else { "those" };
+    if tied.len() == 1 {
+        format!(
+            "Among {among}, {} balances tensions best (mean μ {}). ",
+            tied[0],
+            fmt(best)
+        )
+    } else {
+        format!(
+            "Among {among}, {} methods tie for the best balance (mean μ {}): {}. ",
+            tied.len(),
+            fmt(best),
+            and_list(&tied)
+        )
+    }
+}
+
+/// The findings' sentence on the median time per solve over `pool`: its range, or the one time
+/// when a single method (or every method) takes it.
+fn time_sentence(pool: &[&SummaryRecord]) -> String {
     let timed: Vec<&&SummaryRecord> = pool.iter().filter(|r| r.median_ns.is_finite()).collect();
-    if let (Some(fast), Some(slow)) = (
-        timed
-            .iter()
-            .min_by(|a, b| a.median_ns.total_cmp(&b.median_ns)),
-        timed
-            .iter()
-            .max_by(|a, b| a.median_ns.total_cmp(&b.median_ns)),
-    ) {
-        text.push_str(&format!(
+    let fast = timed
+        .iter()
+        .min_by(|a, b| a.median_ns.total_cmp(&b.median_ns));
+    let slow = timed
+        .iter()
+        .max_by(|a, b| a.median_ns.total_cmp(&b.median_ns));
+    let (Some(fast), Some(slow)) = (fast, slow) else {
+        return String::new();
+    };
+    if timed.len() == 1 {
+        format!(
+            "{} takes {} per solve (median).",
+            capitalized(&named(fast)),
+            charts::format_duration(fast.median_ns)
+        )
+    } else if fast.median_ns == slow.median_ns {
+        format!(
+            "Each of them takes {} per solve (median).",
+            charts::format_duration(fast.median_ns)
+        )
+    } else {
+        format!(
             "Median time per solve ranges from {} for {} to {} for {}.",
             charts::format_duration(fast.median_ns),
             named(fast),
             charts::format_duration(slow.median_ns),
             named(slow)
-        ));
+        )
     }
-    doc.para(text);
 }
 
 /// The findings' sentence on the methods admissible on less than the static workspace `ws`:
 /// how many, those that miss only a sliver of it (at most [`NEAR_MISS`] of its poses, such as
 /// poses where the limits can be met only within the admissibility tolerance) told apart from
-/// those that miss a region of it, and the lowest share. Empty when `partial` is.
-fn shortfall(ws: &SummaryRecord, partial: &[&SummaryRecord]) -> String {
+/// those that miss a region of it, and the lowest share. Empty when `partial` is; `every`
+/// says that `partial` is every method (none reaches all of the static workspace).
+fn shortfall(ws: &SummaryRecord, partial: &[&SummaryRecord], every: bool) -> String {
     if partial.is_empty() {
         return String::new();
     }
@@ -860,7 +919,13 @@ fn shortfall(ws: &SummaryRecord, partial: &[&SummaryRecord]) -> String {
         .iter()
         .copied()
         .partition(|r| (missed(r) as f64) <= NEAR_MISS * ws.admissible_poses as f64);
-    let mut text = format!("The other {} fall short of it", partial.len());
+    let mut text = if every && partial.len() == 1 {
+        "The only method falls short of it".to_string()
+    } else if every {
+        format!("All {} fall short of it", partial.len())
+    } else {
+        format!("The other {} fall short of it", partial.len())
+    };
     if let Some(most) = near.iter().map(|r| missed(r)).max() {
         let share = 100.0 * most as f64 / ws.admissible_poses.max(1) as f64;
         let by = format!(
@@ -1898,7 +1963,7 @@ fn html(name: &str, blocks: &[Block]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{file_part, shortfall};
+    use super::{balance_sentence, file_part, shortfall, time_sentence};
     use crate::charts::significant;
     use crate::data::SummaryRecord;
 
@@ -1955,24 +2020,66 @@ mod tests {
         let ten = row("ten", 9_990, 20_000);
         let region = row("region", 9_989, 20_000);
         let half = row("half", 5_000, 20_000);
-        assert_eq!(shortfall(&ws, &[]), "");
+        assert_eq!(shortfall(&ws, &[], false), "");
+        // When no method reaches all of W_S, the sentence counts all of them, not "the other".
+        assert!(shortfall(&ws, &[&one], true).starts_with("The only method falls short"));
+        assert!(shortfall(&ws, &[&one, &ten], true).starts_with("All 2 fall short"));
         assert_eq!(
-            shortfall(&ws, &[&one, &ten]),
+            shortfall(&ws, &[&one, &ten], false),
             "The other 2 fall short of it by at most 10 of its 10000 poses (0.100 %). "
         );
         assert_eq!(
-            shortfall(&ws, &[&one, &half]),
+            shortfall(&ws, &[&one, &half], false),
             "The other 2 fall short of it: ONE (`one`) by at most 1 of its 10000 poses \
              (0.0100 %), the other one down to 25.00 % for HALF (`half`). "
         );
         assert_eq!(
-            shortfall(&ws, &[&one, &ten, &region, &half]),
+            shortfall(&ws, &[&one, &ten, &region, &half], false),
             "The other 4 fall short of it: 2 of them by at most 10 of its 10000 poses (0.100 %), \
              the other 2 down to 25.00 % for HALF (`half`). "
         );
         assert_eq!(
-            shortfall(&ws, &[&region, &half]),
+            shortfall(&ws, &[&region, &half], false),
             "The other 2 fall short of it, down to 25.00 % for HALF (`half`). "
+        );
+    }
+
+    /// Ties at the best mean μ are named as ties, and a single method or equal times never
+    /// give a range "from X to X" (the paper report said "ranges from 724 ns for A to 724 ns
+    /// for A").
+    #[test]
+    fn ties_and_single_methods_read_as_such() {
+        let mut a = row("a", 10, 10);
+        let mut b = row("b", 10, 10);
+        let mut c = row("c", 10, 10);
+        (a.mean_mu, b.mean_mu, c.mean_mu) = (2.0, 2.0, 3.0);
+        let tie = balance_sentence(&[&a, &b, &c], false);
+        assert!(
+            tie.contains("2 methods tie for the best balance")
+                && tie.contains("A (`a`) and B (`b`)"),
+            "{tie}"
+        );
+        c.mean_mu = 1.0;
+        let best = balance_sentence(&[&a, &b, &c], true);
+        assert!(
+            best.starts_with("Among all methods, C (`c`) balances tensions best"),
+            "{best}"
+        );
+        let one = balance_sentence(&[&a], false);
+        assert!(
+            one.starts_with("A (`a`) balances tensions at mean μ"),
+            "{one}"
+        );
+        let single = time_sentence(&[&a]);
+        assert!(single.starts_with("A (`a`) takes"), "{single}");
+        assert!(!single.contains("ranges"), "{single}");
+        let equal = time_sentence(&[&a, &b]);
+        assert!(equal.starts_with("Each of them takes"), "{equal}");
+        b.median_ns = 5.0;
+        let range = time_sentence(&[&a, &b]);
+        assert!(
+            range.contains("ranges from") && range.contains("for B (`b`)"),
+            "{range}"
         );
     }
 }
