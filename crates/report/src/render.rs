@@ -812,6 +812,9 @@ fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut
     text.push_str(&shortfall(ws, &partial, full.is_empty()));
     let pool = if full.is_empty() { &methods } else { &full };
     text.push_str(&balance_sentence(pool, full.is_empty()));
+    if let Some(robot) = m.robots.iter().find(|r| r.id == ws.robot) {
+        text.push_str(&ceiling_sentence(robot));
+    }
     text.push_str(&time_sentence(pool));
     doc.para(text);
 }
@@ -822,6 +825,26 @@ fn capitalized(text: &str) -> String {
     chars.next().map_or(String::new(), |first| {
         first.to_uppercase().chain(chars).collect()
     })
+}
+
+/// The findings' sentence on the ceiling of μ for `robot`: on admissible tensions
+/// `μ = max_i |f_i − f_mid,i| ≤ max_i (f_max,i − f_min,i) / 2`, reached when a cable is at a
+/// limit, so a reader can tell how far from it the methods' means are and how little room
+/// there is to tell them apart. Empty for a robot without cables.
+fn ceiling_sentence(robot: &cablebench_results::RobotRecord) -> String {
+    let ceiling = robot
+        .tension_min
+        .iter()
+        .zip(&robot.tension_max)
+        .map(|(lo, hi)| 0.5 * (hi - lo))
+        .fold(f64::NEG_INFINITY, f64::max);
+    if !ceiling.is_finite() {
+        return String::new();
+    }
+    format!(
+        "On admissible tensions μ is at most {} for this robot (half its widest tension range, reached with a cable at a limit). ",
+        fmt(ceiling)
+    )
 }
 
 /// Names `items` as prose: `a`, `a and b`, `a, b and c`.
@@ -2076,6 +2099,19 @@ mod tests {
         let equal = time_sentence(&[&a, &b]);
         assert!(equal.starts_with("Each of them takes"), "{equal}");
         b.median_ns = 5.0;
+        let robot = cablebench_results::RobotRecord {
+            id: "r".into(),
+            name: "r".into(),
+            cables: 2,
+            tension_min: vec![0.0, 1.0],
+            tension_max: vec![200.0, 100.0],
+            inertia: false,
+        };
+        let ceiling = super::ceiling_sentence(&robot);
+        assert!(
+            ceiling.contains("μ is at most 100.00 for this robot"),
+            "{ceiling}"
+        );
         let range = time_sentence(&[&a, &b]);
         assert!(
             range.contains("ranges from") && range.contains("for B (`b`)"),
