@@ -375,6 +375,12 @@ fn slurm(
     Ok(())
 }
 
+/// The repository this binary was built from (where `reproduce-paper` and `perf-report` look
+/// when the current folder is not one).
+fn built_from() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
 /// The history and output folder of `perf-report`: as given, or the history of the current
 /// folder's repository, else of the one this binary was built from (as `reproduce-paper`), and
 /// its `reports/performance`.
@@ -383,7 +389,7 @@ fn perf_paths(history: Option<PathBuf>, out: Option<PathBuf>) -> Result<(PathBuf
     let repo = match &history {
         Some(_) => PathBuf::from("."),
         None => {
-            let built_from = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+            let built_from = built_from();
             [PathBuf::from("."), built_from.clone()]
                 .into_iter()
                 .find(|r| r.join(HISTORY).is_file())
@@ -415,7 +421,7 @@ fn repository() -> Result<PathBuf> {
     if here.join("experiments/paper.yaml").is_file() {
         return Ok(here);
     }
-    let built_from = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let built_from = built_from();
     if built_from.join("experiments/paper.yaml").is_file() {
         return Ok(built_from);
     }
@@ -617,9 +623,9 @@ fn heavy_tails_text(estimate: &cablebench_runner::Estimate) -> String {
         let cost = m.per_iteration.map_or(String::new(), |t| {
             format!(
                 "; about {} per iteration, so {} iterations cost {}",
-                duration_text(t),
+                cablebench_report::format_duration(t.as_secs_f64() * 1e9),
                 cablebench_runner::grouped(max as usize),
-                duration_text(t * max)
+                cablebench_report::format_duration((t * max).as_secs_f64() * 1e9)
             )
         });
         let _ = writeln!(
@@ -631,23 +637,6 @@ fn heavy_tails_text(estimate: &cablebench_runner::Estimate) -> String {
         );
     }
     out
-}
-
-/// A duration in ns, µs, ms or s, to about three significant digits.
-fn duration_text(t: Duration) -> String {
-    let s = t.as_secs_f64();
-    let (value, unit) = match s {
-        s if s >= 1.0 => (s, "s"),
-        s if s >= 1e-3 => (s * 1e3, "ms"),
-        s if s >= 1e-6 => (s * 1e6, "µs"),
-        s => (s * 1e9, "ns"),
-    };
-    let digits = match value {
-        v if v >= 100.0 => 0,
-        v if v >= 10.0 => 1,
-        _ => 2,
-    };
-    format!("{value:.digits$} {unit}")
 }
 
 /// The workers `--threads N` means: N, or one per core for 0.

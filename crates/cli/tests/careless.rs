@@ -122,6 +122,7 @@ fn more_shards_than_poses_are_refused_by_run_as_by_slurm() {
 fn slurm_refuses_control_characters_and_malformed_times_and_quotes_what_it_prints() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
+    let tiny = tiny();
     let hostile = "short\ntouch pwned\n#";
     for args in [
         vec!["--partition", hostile],
@@ -129,7 +130,7 @@ fn slurm_refuses_control_characters_and_malformed_times_and_quotes_what_it_print
         vec!["--time", "+1:00:00"],
         vec!["--time", "1:00:00\n#"],
     ] {
-        let mut all = vec!["slurm", tiny_ref(), "--shards", "2"];
+        let mut all = vec!["slurm", tiny.as_str(), "--shards", "2"];
         all.extend(args.iter().copied());
         let (code, _, stderr) = cablebench_in(dir, &[], &all);
         assert_ne!(code, 0, "{args:?}");
@@ -149,7 +150,7 @@ fn slurm_refuses_control_characters_and_malformed_times_and_quotes_what_it_print
         &[],
         &[
             "slurm",
-            tiny_ref(),
+            tiny.as_str(),
             "--shards",
             "2",
             "--out",
@@ -171,11 +172,6 @@ fn slurm_refuses_control_characters_and_malformed_times_and_quotes_what_it_print
     let script = std::fs::read_to_string(dir.join(out).join("slurm/run.sbatch")).unwrap();
     assert!(script.contains("#SBATCH --time=01:30:00\n"), "{script}");
     assert!(!dir.join("x").exists());
-}
-
-/// The tiny experiment's path, for argument lists of `&str`.
-fn tiny_ref() -> &'static str {
-    Box::leak(tiny().into_boxed_str())
 }
 
 #[test]

@@ -14,6 +14,7 @@ mod raster;
 mod render;
 mod trajectories;
 
+pub use charts::format_duration;
 pub use data::{
     load, load_summary, OrientationWorkspace, ProfileRow, Results, SliceData, SummaryRecord,
 };

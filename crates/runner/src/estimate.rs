@@ -294,7 +294,7 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
     }
     for ((cost, mut counts), mut times) in costs.iter_mut().zip(iterations).zip(per_iteration) {
         counts.sort_unstable();
-        if let (Some(&max), false) = (counts.last(), counts.is_empty()) {
+        if let Some(&max) = counts.last() {
             cost.iterations = (counts[(counts.len() - 1) / 2], max);
         }
         if !times.is_empty() {

@@ -50,6 +50,20 @@ fn read_with_record(path: &Path, name: &str) -> Result<(Vec<u8>, FileRecord), St
     Ok((bytes, record))
 }
 
+/// The (robot, pose set, poses) blocks a run of `shard` of `plan` (every pose for `None`)
+/// folds into its summary, in plan order: those where it solves at least one pose.
+fn block_counts(plan: &Plan, shard: Option<Shard>) -> Vec<(String, String, u64)> {
+    let blocks = plan
+        .robots
+        .iter()
+        .flat_map(|r| plan.pose_sets.iter().map(move |s| (&r.id, &s.name)));
+    blocks
+        .zip(plan.shard_ranges(shard))
+        .filter(|(_, range)| !range.is_empty())
+        .map(|((robot, set), range)| (robot.clone(), set.clone(), range.len() as u64))
+        .collect()
+}
+
 /// Merges the shards of `plan` in `dir` (`dir/shards/K-of-N/`) into `dir/summary.parquet`
 /// and `dir/manifest.json`. Refuses, naming them, missing or incomplete shards, shards of
 /// another shard count, of another experiment file or of another cablebench build; refuses
@@ -164,18 +178,7 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
             .map_err(|e| fail(format!("{}: {e}", tallies_path.display())))?;
         // The tallies count exactly the poses of this shard, block by block (so no count can
         // exceed the experiment's, nor a sum overflow).
-        let ranges = plan.shard_ranges(Some(shard));
-        let blocks = plan.robots.iter().flat_map(|r| {
-            plan.pose_sets
-                .iter()
-                .map(move |s| (r.id.as_str(), s.name.as_str()))
-        });
-        let expected: Vec<(String, String, u64)> = blocks
-            .zip(&ranges)
-            .filter(|(_, range)| !range.is_empty())
-            .map(|((robot, set), range)| (robot.to_string(), set.to_string(), range.len() as u64))
-            .collect();
-        if state.block_poses() != expected {
+        if state.block_poses() != block_counts(plan, Some(shard)) {
             return Err(fail(format!(
                 "{}: its counts are not those of shard {name} of this experiment (the tallies are corrupt or edited): rerun shard {name} with --force",
                 tallies_path.display()
@@ -207,13 +210,12 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
         shard_manifests.push(m);
     }
     // Every pose of every robot × pose set, exactly once.
-    let expected: Vec<u64> = plan
-        .robots
-        .iter()
-        .flat_map(|_| plan.pose_sets.iter().map(|s| s.poses.len() as u64))
-        .collect();
-    let merged: Vec<u64> = summary.block_poses().iter().map(|b| b.2).collect();
-    if merged != expected {
+    let counts = |blocks: Vec<(String, String, u64)>| -> Vec<u64> {
+        blocks.into_iter().map(|b| b.2).collect()
+    };
+    let expected = block_counts(plan, None);
+    if summary.block_poses() != expected {
+        let (merged, expected) = (counts(summary.block_poses()), counts(expected));
         return Err(fail(format!(
             "the shards hold {merged:?} poses per robot × pose set where the experiment has {expected:?}: they are not the shards of one run"
         )));

@@ -65,7 +65,8 @@ pub fn checked_status(
     assessment: &Assessment,
 ) -> crate::Status {
     use crate::{Constraint, Status};
-    if solution.status != Status::Solved {
+    // An admissible row (most solved rows) meets every guarantee already: nothing to recheck.
+    if solution.status != Status::Solved || assessment.admissible {
         return solution.status;
     }
     let tol = problem.tolerance;
