@@ -443,7 +443,7 @@ fn counts(results: &std::path::Path) -> Option<Counts> {
             .map(|r| {
                 (
                     (r.robot, r.pose_set, r.method),
-                    (r.admissible_poses, r.mean_mu.to_bits()),
+                    (r.admissible_poses, r.mean_mu.unwrap_or(f64::NAN).to_bits()),
                 )
             })
             .collect(),

@@ -1,9 +1,11 @@
 //! Loading a results folder into plain records.
 
 use crate::ReportError;
+use cablebench_results::frame::summary_rows;
+use cablebench_results::summary::Layout;
 use cablebench_results::{
-    is_safe_name, poses as pcol, summary as col, BenchRecord, Manifest, ADMISSIBILITY_FILE,
-    BENCH_FOLDER, PROFILE_FILE,
+    is_safe_name, poses as pcol, BenchRecord, Manifest, ADMISSIBILITY_FILE, BENCH_FOLDER,
+    MANIFEST_FILE, PROFILE_FILE, SUMMARY_FILE,
 };
 use polars::prelude::*;
 use polars_io::prelude::*;
@@ -11,57 +13,8 @@ use sha2::{Digest, Sha256};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
-/// One row of `summary.parquet` (column names from `cablebench_results::summary`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct SummaryRecord {
-    /// Robot id.
-    pub robot: String,
-    /// Pose set.
-    pub pose_set: String,
-    /// Method id.
-    pub method: String,
-    /// Family name.
-    pub family: String,
-    /// Human label.
-    pub label: String,
-    /// Poses.
-    pub poses: u64,
-    /// Admissible poses.
-    pub admissible_poses: u64,
-    /// Percentage admissible.
-    pub admissible_percent: f64,
-    /// Mean μ over admissible poses (NaN where the file has null).
-    pub mean_mu: f64,
-    /// Median ns per solve.
-    pub median_ns: f64,
-    /// p95 ns per solve.
-    pub p95_ns: f64,
-    /// Longest solve, ns.
-    pub max_ns: f64,
-    /// Median iterations.
-    pub median_iterations: f64,
-    /// Most iterations.
-    pub max_iterations: f64,
-    /// Rows per status name (only statuses that occur).
-    pub statuses: BTreeMap<String, u64>,
-    /// Per declared output with values on this row: its (min, median, max) over the poses
-    /// where it is defined (results written before these columns existed have none).
-    pub outputs: BTreeMap<String, [f64; 3]>,
-    /// p99 ns per solve (NaN in results written before the column existed).
-    pub p99_ns: f64,
-    /// Median and 95th percentile of μ over the admissible poses (NaN where null, and in
-    /// results written before the columns existed).
-    pub mu_quantiles: [f64; 2],
-    /// Whether those quantiles (and the outputs' medians) are exact; false where they come
-    /// from the sketch (`exact_quantiles`; true in results written before the column).
-    pub exact_quantiles: bool,
-    /// Along a trajectory, the continuity columns ([`col::CONTINUITY`] order; NaN where null
-    /// or absent).
-    pub continuity: [f64; 6],
-    /// Warm solves along a trajectory: median, p99 and max ns, and the largest gap to the cold
-    /// answer (NaN where there were none).
-    pub warm: [f64; 4],
-}
+/// One row of `summary.parquet`, as the results contract types it.
+pub use cablebench_results::summary::SummaryRow;
 
 /// A trajectory pose set's samples as the methods answered them, for tension-time figures.
 #[derive(Debug, Clone, PartialEq)]
@@ -126,7 +79,7 @@ pub struct Results {
     /// `manifest.json`.
     pub manifest: Manifest,
     /// `summary.parquet`, in file order.
-    pub summary: Vec<SummaryRecord>,
+    pub summary: Vec<SummaryRow>,
     /// Slices found in `poses.parquet` (empty when that file is absent).
     pub slices: Vec<SliceData>,
     /// The bench command's records in `bench/`, by file name.
@@ -754,19 +707,38 @@ pub fn load_bench(dir: &Path) -> Result<Vec<BenchRecord>, ReportError> {
         .collect()
 }
 
+/// The summary columns a run with this manifest has: its families' parameters, its statuses and
+/// its families' per-pose outputs.
+fn summary_layout(manifest: &Manifest) -> Layout {
+    let mut layout = Layout {
+        statuses: manifest.statuses.clone(),
+        ..Layout::default()
+    };
+    for family in &manifest.families {
+        for p in &family.params {
+            if !layout.params.iter().any(|(name, _)| *name == p.name) {
+                layout.params.push((p.name.clone(), p.kind == "number"));
+            }
+        }
+        for o in &family.outputs {
+            if !layout.outputs.contains(&o.name) {
+                layout.outputs.push(o.name.clone());
+            }
+        }
+    }
+    layout
+}
+
 /// Reads `manifest.json` and `summary.parquet` only (checked against the manifest; nothing of
 /// `poses.parquet` is read).
-pub fn load_summary(dir: &Path) -> Result<(Manifest, Vec<SummaryRecord>), ReportError> {
+pub fn load_summary(dir: &Path) -> Result<(Manifest, Vec<SummaryRow>), ReportError> {
     read_summary(dir, false)
 }
 
 /// The manifest and the summary of `dir`; `with_poses` also checks `poses.parquet` against the
 /// manifest.
-fn read_summary(
-    dir: &Path,
-    with_poses: bool,
-) -> Result<(Manifest, Vec<SummaryRecord>), ReportError> {
-    let manifest_path = dir.join("manifest.json");
+fn read_summary(dir: &Path, with_poses: bool) -> Result<(Manifest, Vec<SummaryRow>), ReportError> {
+    let manifest_path = dir.join(MANIFEST_FILE);
     let text = std::fs::read_to_string(&manifest_path).map_err(|e| ReportError::Read {
         path: manifest_path.clone(),
         message: e.to_string(),
@@ -797,126 +769,22 @@ fn read_summary(
             ),
         });
     }
-    let summary_path = dir.join("summary.parquet");
+    let summary_path = dir.join(SUMMARY_FILE);
     let df = read_parquet(&summary_path, None)?;
-    let p = &summary_path;
-    let (robot, pose_set, method, family, label) = (
-        strs(&df, col::ROBOT, p)?,
-        strs(&df, col::POSE_SET, p)?,
-        strs(&df, col::METHOD, p)?,
-        strs(&df, col::FAMILY, p)?,
-        strs(&df, col::LABEL, p)?,
-    );
-    let number = |name: &str| floats(&df, name, p);
-    let (poses, admissible, percent, mu) = (
-        number(col::POSES)?,
-        number(col::ADMISSIBLE_POSES)?,
-        number(col::ADMISSIBLE_PERCENT)?,
-        number(col::MEAN_MU)?,
-    );
-    let (median, p95, max, median_it, max_it) = (
-        number(col::MEDIAN_NS)?,
-        number(col::P95_NS)?,
-        number(col::MAX_NS)?,
-        number(col::MEDIAN_ITERATIONS)?,
-        number(col::MAX_ITERATIONS)?,
-    );
-    // Columns added in later versions: NaN where the file predates them.
-    let optional = |name: &str| -> Result<Vec<f64>, ReportError> {
-        if df.column(name).is_ok() {
-            number(name)
-        } else {
-            Ok(vec![f64::NAN; df.height()])
-        }
-    };
-    let p99 = optional(col::P99_NS)?;
-    let (mu_median, mu_p95) = (optional(col::MU_MEDIAN)?, optional(col::MU_P95)?);
-    let exact: Vec<bool> = match df.column(col::EXACT_QUANTILES) {
-        Ok(c) => c
-            .bool()
-            .map_err(|e| ReportError::Format {
-                path: p.to_path_buf(),
-                message: format!("column `{}`: {e}", col::EXACT_QUANTILES),
-            })?
-            .iter()
-            .map(|v| v.unwrap_or(true))
-            .collect(),
-        Err(_) => vec![true; df.height()],
-    };
-    let continuity: Vec<Vec<f64>> = col::CONTINUITY
-        .iter()
-        .map(|c| optional(c))
-        .collect::<Result<_, _>>()?;
-    let warm: Vec<Vec<f64>> = [
-        col::WARM_MEDIAN_NS,
-        col::WARM_P99_NS,
-        col::WARM_MAX_NS,
-        col::WARM_GAP_MAX,
-    ]
-    .iter()
-    .map(|c| optional(c))
-    .collect::<Result<_, _>>()?;
-    let statuses: Vec<(String, Vec<f64>)> = manifest
-        .statuses
-        .iter()
-        .map(|s| Ok((s.clone(), number(&col::status_count(s))?)))
-        .collect::<Result<_, ReportError>>()?;
-    // (output, [min, median, max] columns) for every declared output whose columns exist.
-    let mut output_stats: Vec<(String, [Vec<f64>; 3])> = Vec::new();
-    for f in &manifest.families {
-        for o in &f.outputs {
-            if output_stats.iter().any(|(n, _)| *n == o.name) {
-                continue;
-            }
-            let names = col::OUTPUT_STATISTICS.map(|st| col::output_statistic(&o.name, st));
-            if names.iter().all(|n| df.column(n).is_ok()) {
-                let [a, b, c] = names;
-                output_stats.push((o.name.clone(), [number(&a)?, number(&b)?, number(&c)?]));
-            }
-        }
-    }
-    if let Some(bad) = robot.iter().find(|r| !is_safe_name(r)) {
+    let summary =
+        summary_rows(&summary_layout(&manifest), &df).map_err(|e| ReportError::Format {
+            path: summary_path.clone(),
+            message: e.to_string(),
+        })?;
+    if let Some(bad) = summary.iter().find(|r| !is_safe_name(&r.robot)) {
         return Err(ReportError::Format {
             path: summary_path.clone(),
             message: format!(
                 "robot id `{}` is not a safe file name",
-                bad.chars().take(200).collect::<String>()
+                bad.robot.chars().take(200).collect::<String>()
             ),
         });
     }
-    let summary = (0..df.height())
-        .map(|i| SummaryRecord {
-            robot: robot[i].clone(),
-            pose_set: pose_set[i].clone(),
-            method: method[i].clone(),
-            family: family[i].clone(),
-            label: label[i].clone(),
-            poses: poses[i] as u64,
-            admissible_poses: admissible[i] as u64,
-            admissible_percent: percent[i],
-            mean_mu: mu[i],
-            median_ns: median[i],
-            p95_ns: p95[i],
-            max_ns: max[i],
-            median_iterations: median_it[i],
-            max_iterations: max_it[i],
-            statuses: statuses
-                .iter()
-                .filter(|(_, v)| v[i] > 0.0)
-                .map(|(s, v)| (s.clone(), v[i] as u64))
-                .collect(),
-            outputs: output_stats
-                .iter()
-                .filter(|(_, [lo, _, _])| lo[i].is_finite())
-                .map(|(o, [lo, mid, hi])| (o.clone(), [lo[i], mid[i], hi[i]]))
-                .collect(),
-            p99_ns: p99[i],
-            mu_quantiles: [mu_median[i], mu_p95[i]],
-            exact_quantiles: exact[i],
-            continuity: std::array::from_fn(|k| continuity[k][i]),
-            warm: std::array::from_fn(|k| warm[k][i]),
-        })
-        .collect();
     Ok((manifest, summary))
 }
 

@@ -16,7 +16,7 @@ mod trajectories;
 
 pub use charts::format_duration;
 pub use data::{
-    load, load_summary, OrientationWorkspace, ProfileRow, Results, SliceData, SummaryRecord,
+    load, load_summary, OrientationWorkspace, ProfileRow, Results, SliceData, SummaryRow,
 };
 pub use performance::{performance_report, read_history, Commit, History, Step, Thresholds};
 pub use render::{generate, generate_interruptible, generate_with, ReportFiles};

@@ -5,9 +5,10 @@
 //! here; paper-specific words come only from the experiment's `published:` block.
 
 use crate::charts::{self, render_svg, Point};
-use crate::data::{load, ProfileRow, Results, SliceData, SummaryRecord};
+use crate::data::{load, ProfileRow, Results, SliceData};
 use crate::raster;
 use crate::ReportError;
+use cablebench_results::summary::SummaryRow;
 use cablebench_results::{
     FamilyRecord, Manifest, MethodRecord, OutputRecord, ParamRecord, Role, ADMISSIBILITY_FILE,
     PROFILE_FILE,
@@ -93,6 +94,11 @@ pub(crate) fn fmt(v: f64) -> String {
     }
 }
 
+/// [`fmt`] of a value that may be null (a dash).
+pub(crate) fn fmt_opt(v: Option<f64>) -> String {
+    fmt(v.unwrap_or(f64::NAN))
+}
+
 fn fmt_diff(v: f64) -> String {
     if v.is_nan() {
         "–".into()
@@ -122,12 +128,10 @@ pub(crate) fn fmt_count(v: f64) -> String {
 
 /// A sweep-axis value as a column heading: `3`, `2.5`, `∞`.
 fn sweep_label(v: f64) -> String {
-    if v.is_infinite() {
+    if v == f64::INFINITY {
         "∞".into()
-    } else if v.fract() == 0.0 && v.abs() < 1e15 {
-        format!("{}", v as i64)
     } else {
-        format!("{v}")
+        cablebench_results::format_number(v)
     }
 }
 
@@ -164,11 +168,11 @@ fn figure_label(m: &Manifest, key: &str) -> Option<String> {
 }
 
 /// Failures by status: every status but `solved`, with its count.
-fn failures(r: &SummaryRecord) -> String {
+fn failures(r: &SummaryRow) -> String {
     let parts: Vec<String> = r
         .statuses
         .iter()
-        .filter(|(s, _)| s.as_str() != "solved")
+        .filter(|(s, &c)| s.as_str() != "solved" && c > 0)
         .map(|(s, c)| format!("{s} {c}"))
         .collect();
     if parts.is_empty() {
@@ -179,8 +183,8 @@ fn failures(r: &SummaryRecord) -> String {
 }
 
 /// Whether the method ran at all on this row's robot.
-fn applies(r: &SummaryRecord) -> bool {
-    r.statuses.get("unsupported").copied().unwrap_or(0) < r.poses
+fn applies(r: &SummaryRow) -> bool {
+    r.status("unsupported") < r.poses
 }
 
 /// Writes the report for the results in `results_dir` into `out_dir`.
@@ -345,7 +349,7 @@ fn write_report(
         .collect();
     for robot in &robots {
         // Methods that do not apply to this robot (every row `unsupported`) are left out.
-        let rows: Vec<&SummaryRecord> = results
+        let rows: Vec<&SummaryRow> = results
             .summary
             .iter()
             .filter(|r| &r.robot == robot && r.pose_set == reference_set && applies(r))
@@ -478,7 +482,7 @@ fn settings_sentence(m: &Manifest) -> String {
 }
 
 /// The families with distribution methods among `rows`, in manifest order.
-fn families_of<'a>(m: &'a Manifest, rows: &[&SummaryRecord]) -> Vec<&'a FamilyRecord> {
+fn families_of<'a>(m: &'a Manifest, rows: &[&SummaryRow]) -> Vec<&'a FamilyRecord> {
     m.families
         .iter()
         .filter(|f| {
@@ -495,7 +499,7 @@ fn robot_section(
     results: &Results,
     robot: &str,
     set: &str,
-    rows: &[&SummaryRecord],
+    rows: &[&SummaryRow],
     doc: &mut Doc,
 ) -> Result<(), ReportError> {
     let m = &results.manifest;
@@ -520,7 +524,7 @@ fn robot_section(
         findings(m, ws, rows, doc);
     }
     for family in &families {
-        let fam_rows: Vec<&SummaryRecord> = rows
+        let fam_rows: Vec<&SummaryRow> = rows
             .iter()
             .copied()
             .filter(|r| r.family == family.name)
@@ -679,11 +683,11 @@ fn profile(results: &Results, robot: &str, set: &str, doc: &mut Doc) {
 fn workspaces(
     m: &Manifest,
     set: &str,
-    static_ws: Option<&SummaryRecord>,
-    rows: &[&SummaryRecord],
+    static_ws: Option<&SummaryRow>,
+    rows: &[&SummaryRow],
     doc: &mut Doc,
 ) {
-    let others: Vec<&SummaryRecord> = rows
+    let others: Vec<&SummaryRow> = rows
         .iter()
         .copied()
         .filter(|r| {
@@ -713,7 +717,7 @@ fn workspaces(
         None => String::new(),
     };
     doc.para(format!("Each workspace analysis: the share of the pose set inside it and, beside the static workspace W_S, the share of W_S it keeps.{measure_note}"));
-    let measure = |r: &SummaryRecord| {
+    let measure = |r: &SummaryRow| {
         cell.map_or("–".to_string(), |(c, _, _)| {
             format!("{:.3}", r.admissible_poses as f64 * c)
         })
@@ -772,28 +776,28 @@ fn workspaces(
 const NEAR_MISS: f64 = 1e-3;
 
 /// A method as the findings name it: its label and, in code, its id.
-fn named(r: &SummaryRecord) -> String {
+fn named(r: &SummaryRow) -> String {
     format!("{} (`{}`)", r.label, r.method)
 }
 
 /// The section's conclusions, generated from its rows so that they cannot go stale: which
 /// methods are admissible on the whole static workspace, which of those balance tensions best,
 /// and what they cost per solve.
-fn findings(m: &Manifest, ws: &SummaryRecord, rows: &[&SummaryRecord], doc: &mut Doc) {
-    let mut methods: Vec<&SummaryRecord> = rows
+fn findings(m: &Manifest, ws: &SummaryRow, rows: &[&SummaryRow], doc: &mut Doc) {
+    let mut methods: Vec<&SummaryRow> = rows
         .iter()
         .copied()
         .filter(|r| {
             m.method(&r.method)
                 .is_some_and(|x| x.role == Role::Distribution)
-                && r.statuses.get("unsupported") != Some(&r.poses)
+                && r.status("unsupported") != r.poses
         })
         .collect();
     if methods.is_empty() {
         return;
     }
     methods.sort_by(|a, b| a.label.cmp(&b.label));
-    let (full, partial): (Vec<&SummaryRecord>, Vec<&SummaryRecord>) = methods
+    let (full, partial): (Vec<&SummaryRow>, Vec<&SummaryRow>) = methods
         .iter()
         .copied()
         .partition(|r| r.admissible_poses == ws.admissible_poses);
@@ -859,9 +863,13 @@ fn and_list(items: &[String]) -> String {
 /// The findings' sentence on balance among `pool` (the methods admissible on all of the static
 /// workspace, or all methods when `all` is set): the best mean μ and every method tied at it,
 /// or, for a single method, its own.
-fn balance_sentence(pool: &[&SummaryRecord], all: bool) -> String {
-    let finite: Vec<&&SummaryRecord> = pool.iter().filter(|r| r.mean_mu.is_finite()).collect();
-    let Some(best) = finite.iter().map(|r| r.mean_mu).min_by(f64::total_cmp) else {
+fn balance_sentence(pool: &[&SummaryRow], all: bool) -> String {
+    let finite: Vec<&&SummaryRow> = pool.iter().filter(|r| r.mean_mu.is_some()).collect();
+    let Some(best) = finite
+        .iter()
+        .filter_map(|r| r.mean_mu)
+        .min_by(f64::total_cmp)
+    else {
         return String::new();
     };
     if let [only] = pool {
@@ -873,7 +881,7 @@ fn balance_sentence(pool: &[&SummaryRecord], all: bool) -> String {
     }
     let tied: Vec<String> = finite
         .iter()
-        .filter(|r| r.mean_mu == best)
+        .filter(|r| r.mean_mu == Some(best))
         .map(|r| named(r))
         .collect();
     let among = if all { "all methods" } else { "those" };
@@ -895,8 +903,8 @@ fn balance_sentence(pool: &[&SummaryRecord], all: bool) -> String {
 
 /// The findings' sentence on the median time per solve over `pool`: its range, or the one time
 /// when a single method (or every method) takes it.
-fn time_sentence(pool: &[&SummaryRecord]) -> String {
-    let timed: Vec<&&SummaryRecord> = pool.iter().filter(|r| r.median_ns.is_finite()).collect();
+fn time_sentence(pool: &[&SummaryRow]) -> String {
+    let timed: Vec<&&SummaryRow> = pool.iter().filter(|r| r.median_ns.is_finite()).collect();
     let fast = timed
         .iter()
         .min_by(|a, b| a.median_ns.total_cmp(&b.median_ns));
@@ -933,12 +941,12 @@ fn time_sentence(pool: &[&SummaryRecord]) -> String {
 /// poses where the limits can be met only within the admissibility tolerance) told apart from
 /// those that miss a region of it, and the lowest share. Empty when `partial` is; `every`
 /// says that `partial` is every method (none reaches all of the static workspace).
-fn shortfall(ws: &SummaryRecord, partial: &[&SummaryRecord], every: bool) -> String {
+fn shortfall(ws: &SummaryRow, partial: &[&SummaryRow], every: bool) -> String {
     if partial.is_empty() {
         return String::new();
     }
-    let missed = |r: &SummaryRecord| ws.admissible_poses.saturating_sub(r.admissible_poses);
-    let (near, far): (Vec<&SummaryRecord>, Vec<&SummaryRecord>) = partial
+    let missed = |r: &SummaryRow| ws.admissible_poses.saturating_sub(r.admissible_poses);
+    let (near, far): (Vec<&SummaryRow>, Vec<&SummaryRow>) = partial
         .iter()
         .copied()
         .partition(|r| (missed(r) as f64) <= NEAR_MISS * ws.admissible_poses as f64);
@@ -987,12 +995,12 @@ fn comparison(
     results: &Results,
     robot: &str,
     set: &str,
-    rows: &[&SummaryRecord],
+    rows: &[&SummaryRow],
     families: &[&FamilyRecord],
     doc: &mut Doc,
 ) -> Result<(), ReportError> {
     let m = &results.manifest;
-    let distribution: Vec<&SummaryRecord> = rows
+    let distribution: Vec<&SummaryRow> = rows
         .iter()
         .copied()
         .filter(|r| {
@@ -1005,9 +1013,7 @@ fn comparison(
     }
     doc.heading(3, "All methods compared");
     // Results written before the μ quantiles existed have none: their columns are left out.
-    let quantiles = distribution
-        .iter()
-        .any(|r| r.mu_quantiles.iter().any(|q| q.is_finite()));
+    let quantiles = distribution.iter().any(|r| r.mu.is_some());
     let sketched = format!(
         ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses (from the summary's logarithmic sketch where a method has more than {} such poses: within {} % of the exact values)",
         cablebench_results::EXACT_QUANTILE_LIMIT,
@@ -1021,10 +1027,10 @@ fn comparison(
                 r.label.clone(),
                 format!("`{}`", r.method),
                 fmt(r.admissible_percent),
-                fmt(r.mean_mu),
+                fmt_opt(r.mean_mu),
             ];
             if quantiles {
-                row.extend(r.mu_quantiles.iter().map(|&q| fmt(q)));
+                row.extend([r.mu.map(|m| m.median), r.mu.map(|m| m.p95)].map(fmt_opt));
             }
             row.push(charts::format_duration(r.median_ns));
             row
@@ -1037,13 +1043,13 @@ fn comparison(
     header.push("median time");
     doc.table(header.into_iter().map(String::from).collect(), table);
     let groups: Vec<String> = families.iter().map(|f| f.title.clone()).collect();
-    let group_of = |r: &SummaryRecord| {
+    let group_of = |r: &SummaryRow| {
         families
             .iter()
             .position(|f| f.name == r.family)
             .unwrap_or(0)
     };
-    let points = |y: &dyn Fn(&SummaryRecord) -> (f64, f64)| -> Vec<Point> {
+    let points = |y: &dyn Fn(&SummaryRow) -> (f64, f64)| -> Vec<Point> {
         distribution
             .iter()
             .map(|r| {
@@ -1052,7 +1058,7 @@ fn comparison(
             })
             .collect()
     };
-    let mu_points = points(&|r| (r.admissible_percent, r.mean_mu));
+    let mu_points = points(&|r| (r.admissible_percent, r.mean_mu.unwrap_or(f64::NAN)));
     let stem = format!("compare-mu-{robot}");
     let title = format!("Admissible share against balance ({robot}, {set})");
     let svg = render_svg!((1000, 620), |root| {
@@ -1099,7 +1105,7 @@ fn family_section(
     robot: &str,
     set: &str,
     family: &FamilyRecord,
-    rows: &[&SummaryRecord],
+    rows: &[&SummaryRow],
     ws_pct: f64,
     doc: &mut Doc,
 ) -> Result<(), ReportError> {
@@ -1111,14 +1117,14 @@ fn family_section(
             vec![
                 r.label.clone(),
                 fmt(r.admissible_percent),
-                fmt(r.mean_mu),
+                fmt_opt(r.mean_mu),
                 charts::format_duration(r.median_ns),
                 charts::format_duration(r.p95_ns),
-                charts::format_duration(r.max_ns),
+                charts::format_duration(r.max_ns as f64),
                 format!(
                     "{} / {}",
                     fmt_count(r.median_iterations),
-                    fmt_count(r.max_iterations)
+                    fmt_count(f64::from(r.max_iterations))
                 ),
                 failures(r),
             ]
@@ -1148,7 +1154,7 @@ fn family_section(
 
 /// The table of the per-pose outputs `outputs` of `rows`: minimum, median and maximum over the
 /// poses where each is defined, with the outputs' meanings above it; nothing without values.
-fn output_table(outputs: &[OutputRecord], rows: &[&SummaryRecord], doc: &mut Doc) {
+fn output_table(outputs: &[OutputRecord], rows: &[&SummaryRow], doc: &mut Doc) {
     let table: Vec<Vec<String>> = rows
         .iter()
         .flat_map(|r| {
@@ -1187,13 +1193,9 @@ fn output_table(outputs: &[OutputRecord], rows: &[&SummaryRecord], doc: &mut Doc
 
 /// Series of a sweep family (label → rows by sweep value) in first-appearance order, and the
 /// sorted sweep values.
-type Series<'a> = Vec<(&'a MethodRecord, Vec<(f64, &'a SummaryRecord)>)>;
+type Series<'a> = Vec<(&'a MethodRecord, Vec<(f64, &'a SummaryRow)>)>;
 
-fn series_of<'a>(
-    m: &'a Manifest,
-    axis: &str,
-    rows: &[&'a SummaryRecord],
-) -> (Series<'a>, Vec<f64>) {
+fn series_of<'a>(m: &'a Manifest, axis: &str, rows: &[&'a SummaryRow]) -> (Series<'a>, Vec<f64>) {
     let mut series: Series<'a> = Vec::new();
     let mut values = Vec::new();
     for r in rows {
@@ -1215,7 +1217,7 @@ fn series_of<'a>(
 }
 
 /// The row of `points` at sweep value `v`.
-fn find<'a>(points: &[(f64, &'a SummaryRecord)], v: f64) -> Option<&'a SummaryRecord> {
+fn find<'a>(points: &[(f64, &'a SummaryRow)], v: f64) -> Option<&'a SummaryRow> {
     points.iter().find(|x| x.0 == v).map(|x| x.1)
 }
 
@@ -1225,7 +1227,7 @@ fn sweep_tables(
     set: &str,
     family: &FamilyRecord,
     axis: &str,
-    rows: &[&SummaryRecord],
+    rows: &[&SummaryRow],
     ws_pct: f64,
     doc: &mut Doc,
 ) -> Result<(), ReportError> {
@@ -1299,7 +1301,7 @@ fn sweep_matrices(
             Some(l) => format!("{} ({l})", method.series),
             None => method.series.clone(),
         };
-        let published = |r: Option<&SummaryRecord>| {
+        let published = |r: Option<&SummaryRow>| {
             r.filter(|_| has_paper)
                 .map_or((None, None), |r| published_of(m, &r.method))
         };
@@ -1327,7 +1329,7 @@ fn sweep_matrices(
             let r = find(points, v);
             let (pub_pct, pub_mu) = published(r);
             let pct = r.map_or(f64::NAN, |r| r.admissible_percent);
-            let mu = r.map_or(f64::NAN, |r| r.mean_mu);
+            let mu = r.and_then(|r| r.mean_mu).unwrap_or(f64::NAN);
             ours.push(fmt(pct));
             paper.push(pub_pct.map_or("–".into(), fmt));
             diff.push(pub_pct.map_or("–".into(), |p| fmt_diff(pct - p)));
@@ -1357,7 +1359,7 @@ fn timing(
     results: &Results,
     robot: &str,
     set: &str,
-    rows: &[&SummaryRecord],
+    rows: &[&SummaryRow],
     doc: &mut Doc,
 ) -> Result<(), ReportError> {
     doc.heading(3, "Solver timing");
@@ -1374,7 +1376,7 @@ fn timing(
                 format!("`{}`", r.method),
                 fmt_count(r.median_ns),
                 fmt_count(r.p95_ns),
-                fmt_count(r.max_ns),
+                fmt_count(r.max_ns as f64),
                 if r.median_ns > 0.0 {
                     format!("{:.0}", 1e9 / r.median_ns)
                 } else {
@@ -1608,7 +1610,7 @@ fn discrepancy(results: &Results, set: &str, doc: &mut Doc) {
         }
         if let Some(p) = mu {
             mu_total += 1;
-            mu_within += ((r.mean_mu - p).abs() <= 0.5) as usize;
+            mu_within += r.mean_mu.is_some_and(|mu| (mu - p).abs() <= 0.5) as usize;
         }
     }
     worst.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -1650,9 +1652,9 @@ fn slice_groups(
     family: &FamilyRecord,
     robot: &str,
     set: &str,
-    summary: &[SummaryRecord],
+    summary: &[SummaryRow],
 ) -> Vec<(String, String, Panels)> {
-    let rows: Vec<&SummaryRecord> = summary
+    let rows: Vec<&SummaryRow> = summary
         .iter()
         .filter(|r| r.family == family.name && r.robot == robot && r.pose_set == set && applies(r))
         .collect();
@@ -1713,7 +1715,7 @@ fn slice_figures(results: &Results, slice: &SliceData, doc: &mut Doc) -> Result<
     let m = &results.manifest;
     let step = slice.xs.get(1).map_or(0.0, |x1| x1 - slice.xs[0]);
     doc.para(format!("Slice `{}` of robot `{}` at z = {} m, {} × {} poses ({:.0} mm step). Yellow: admissible with the method (for a workspace analysis: inside its workspace); light blue: inside W_S but not admissible; dark blue: outside W_S.", slice.name, slice.robot, slice.z, slice.xs.len(), slice.ys.len(), step * 1000.0));
-    let rows: Vec<&SummaryRecord> = results
+    let rows: Vec<&SummaryRow> = results
         .summary
         .iter()
         .filter(|r| r.robot == slice.robot && r.pose_set == slice.name && applies(r))
@@ -1988,7 +1990,7 @@ fn html(name: &str, blocks: &[Block]) -> String {
 mod tests {
     use super::{balance_sentence, file_part, shortfall, time_sentence};
     use crate::charts::significant;
-    use crate::data::SummaryRecord;
+    use crate::data::SummaryRow;
 
     #[test]
     fn list_values_become_safe_file_name_parts() {
@@ -2009,8 +2011,8 @@ mod tests {
     }
 
     /// A summary row with only what the findings read.
-    fn row(method: &str, admissible_poses: u64, poses: u64) -> SummaryRecord {
-        SummaryRecord {
+    fn row(method: &str, admissible_poses: u64, poses: u64) -> SummaryRow {
+        SummaryRow {
             robot: "r".into(),
             pose_set: "grid".into(),
             method: method.into(),
@@ -2019,19 +2021,21 @@ mod tests {
             poses,
             admissible_poses,
             admissible_percent: 100.0 * admissible_poses as f64 / poses as f64,
-            mean_mu: 1.0,
+            params: Default::default(),
+            mean_mu: Some(1.0),
             median_ns: 1.0,
             p95_ns: 1.0,
-            max_ns: 1.0,
-            median_iterations: 0.0,
-            max_iterations: 0.0,
-            statuses: Default::default(),
-            outputs: Default::default(),
             p99_ns: f64::NAN,
-            mu_quantiles: [f64::NAN; 2],
+            max_ns: 1,
+            median_iterations: 0.0,
+            max_iterations: 0,
+            statuses: Default::default(),
+            continuity: None,
+            inadmissible_longest: None,
+            warm: None,
+            mu: None,
             exact_quantiles: true,
-            continuity: [f64::NAN; 6],
-            warm: [f64::NAN; 4],
+            outputs: Default::default(),
         }
     }
 
@@ -2075,14 +2079,14 @@ mod tests {
         let mut a = row("a", 10, 10);
         let mut b = row("b", 10, 10);
         let mut c = row("c", 10, 10);
-        (a.mean_mu, b.mean_mu, c.mean_mu) = (2.0, 2.0, 3.0);
+        (a.mean_mu, b.mean_mu, c.mean_mu) = (Some(2.0), Some(2.0), Some(3.0));
         let tie = balance_sentence(&[&a, &b, &c], false);
         assert!(
             tie.contains("2 methods tie for the best balance")
                 && tie.contains("A (`a`) and B (`b`)"),
             "{tie}"
         );
-        c.mean_mu = 1.0;
+        c.mean_mu = Some(1.0);
         let best = balance_sentence(&[&a, &b, &c], true);
         assert!(
             best.starts_with("Among all methods, C (`c`) balances tensions best"),

@@ -4,18 +4,16 @@
 //! is named here.
 
 use crate::charts::{self, render_svg, TracePanel};
-use crate::data::{Results, SummaryRecord, TrajectoryTrace};
+use crate::data::{Results, TrajectoryTrace};
 use crate::render::{fmt, fmt_count, Doc};
 use crate::ReportError;
-use cablebench_results::summary::JUMP_FACTOR;
+use cablebench_results::summary::{SummaryRow, JUMP_FACTOR};
 use cablebench_results::{PoseSetInfo, Role};
 
-/// Indices into [`SummaryRecord::continuity`].
-const STEP_MAX: usize = 0;
-const RATE_MAX: usize = 2;
-const TOTAL_VARIATION: usize = 3;
-const JUMPS: usize = 4;
-const LONGEST: usize = 5;
+/// A continuity statistic of a row, NaN (printed as a dash) where none was measured.
+fn continuity(r: &SummaryRow, f: fn(&cablebench_results::summary::Continuity) -> f64) -> f64 {
+    r.continuity.as_ref().map_or(f64::NAN, f)
+}
 
 /// What the numbers say about a method on one trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -131,12 +129,12 @@ pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), Repor
     };
     for robot in robots {
         for (path, sets) in &paths {
-            let rows_of = |set: &str| -> Vec<&SummaryRecord> {
+            let rows_of = |set: &str| -> Vec<&SummaryRow> {
                 results
                     .summary
                     .iter()
                     .filter(|r| r.robot == robot && r.pose_set == set && distribution(&r.method))
-                    .filter(|r| !r.statuses.contains_key("unsupported"))
+                    .filter(|r| r.status("unsupported") == 0)
                     .collect()
             };
             let (low, high) = (sets[0], sets[sets.len() - 1]);
@@ -176,9 +174,10 @@ pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), Repor
             for h in &high_rows {
                 let l = low_rows.iter().find(|r| r.method == h.method);
                 let step =
-                    |r: Option<&&SummaryRecord>| r.map_or(f64::NAN, |r| r.continuity[STEP_MAX]);
-                let jumps =
-                    |r: Option<&&SummaryRecord>| r.map_or(f64::NAN, |r| r.continuity[JUMPS]);
+                    |r: Option<&&SummaryRow>| r.map_or(f64::NAN, |r| continuity(r, |c| c.step_max));
+                let jumps = |r: Option<&&SummaryRow>| {
+                    r.map_or(f64::NAN, |r| continuity(r, |c| c.jumps as f64))
+                };
                 let v = if sets.len() > 1 {
                     verdict(
                         (r_low, step(l), jumps(l)),
@@ -196,34 +195,31 @@ pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), Repor
                 table.push(vec![
                     format!("`{}`", h.method),
                     fmt(h.admissible_percent),
-                    fmt_count(h.continuity[LONGEST]),
+                    fmt_count(h.inadmissible_longest.map_or(f64::NAN, |v| v as f64)),
                     format!("{:.3}", step(l)),
                     format!("{:.3}", step(Some(h))),
                     growth,
                     fmt_count(jumps(l)),
                     fmt_count(jumps(Some(h))),
-                    fmt_count(h.continuity[RATE_MAX]),
-                    fmt(h.continuity[TOTAL_VARIATION]),
+                    fmt_count(continuity(h, |c| c.rate_max)),
+                    fmt(continuity(h, |c| c.total_variation)),
                     format!(
                         "{} / {} / {}",
                         fmt_count(h.median_ns),
                         fmt_count(h.p99_ns),
-                        fmt_count(h.max_ns)
+                        fmt_count(h.max_ns as f64)
                     ),
-                    if h.warm[2].is_nan() {
-                        "–".to_string()
-                    } else {
+                    h.warm.map_or("–".to_string(), |w| {
                         format!(
                             "{} / {} / {}",
-                            fmt_count(h.warm[0]),
-                            fmt_count(h.warm[1]),
-                            fmt_count(h.warm[2])
+                            fmt_count(w.median_ns),
+                            fmt_count(w.p99_ns),
+                            fmt_count(w.max_ns)
                         )
-                    },
-                    if h.warm[3].is_nan() {
-                        "–".to_string()
-                    } else {
-                        format!("{:.1e}", h.warm[3])
+                    }),
+                    match h.warm {
+                        Some(w) if !w.gap_max.is_nan() => format!("{:.1e}", w.gap_max),
+                        _ => "–".to_string(),
                     },
                     v.as_str().to_string(),
                 ]);

@@ -17,6 +17,7 @@
 
 use crate::execute::{Batch, RowStatus};
 use cablebench_model::Motion;
+use cablebench_results::frame::polars_type;
 use cablebench_results::{poses as col, Outputs, PerPose, Timing};
 use polars::prelude::{CompatLevel, DataFrame, DataType, Field, Schema, SchemaExt};
 use polars_arrow::array::{Array, BooleanArray, DictionaryArray, PrimitiveArray, Utf8Array};
@@ -37,39 +38,19 @@ use std::io::Write;
 /// no tensions with `tensions: false`). Method parameters are not repeated per row: they are in
 /// the manifest and in `summary.parquet`.
 pub fn poses_schema(width: usize, outputs: &[&str], motion: bool, keep: &Outputs) -> Schema {
-    let mut fields = vec![
-        Field::new(col::POSE_ID.into(), DataType::UInt32),
-        Field::new(col::ROBOT.into(), DataType::String),
-        Field::new(col::POSE_SET.into(), DataType::String),
-    ];
-    for name in col::COORDINATES {
-        fields.push(Field::new(name.into(), DataType::Float64));
-    }
-    if motion {
-        for name in col::MOTION {
-            fields.push(Field::new(name.into(), DataType::Float64));
-        }
-    }
-    fields.extend([
-        Field::new(col::METHOD.into(), DataType::String),
-        Field::new(col::STATUS.into(), DataType::String),
-        Field::new(col::ADMISSIBLE.into(), DataType::Boolean),
-        Field::new(col::MU.into(), DataType::Float64),
-        Field::new(col::RESIDUAL.into(), DataType::Float64),
-        Field::new(col::ITERATIONS.into(), DataType::UInt32),
-    ]);
-    if keep.timing == Timing::PerSolve {
-        fields.push(Field::new(col::TIME_NS.into(), DataType::UInt64));
-    }
-    if keep.tensions {
-        fields.extend((1..=width).map(|c| Field::new(col::tension(c).into(), DataType::Float64)));
-    }
-    fields.extend(
-        outputs
-            .iter()
-            .map(|name| Field::new((*name).into(), DataType::Float64)),
-    );
-    Schema::from_iter(fields)
+    let layout = cablebench_results::poses::Layout {
+        width,
+        motion,
+        tensions: keep.tensions,
+        timing: keep.timing == Timing::PerSolve,
+        outputs: outputs.iter().map(|o| o.to_string()).collect(),
+    };
+    Schema::from_iter(
+        layout
+            .columns()
+            .into_iter()
+            .map(|(name, kind, _)| Field::new(name.into(), polars_type(kind))),
+    )
 }
 
 /// A column's values and the Parquet encoding to write them with.

@@ -7,8 +7,12 @@ use crate::exact_sum::ExactSum;
 use crate::execute::{Batch, RowStatus};
 use crate::quantiles::Quantiles;
 use cablebench_experiment::Plan;
-use cablebench_results::summary as col;
-use cablebench_tda::{ParamKind, ParamValue};
+use cablebench_results::frame::{summary_frame, ContractError};
+use cablebench_results::summary::{
+    self as col, Continuity as SummaryContinuity, Layout, MuStatistics, SummaryRow, WarmTimes,
+};
+use cablebench_results::{ParamRecord, Role};
+use cablebench_tda::{FamilyRole, ParamKind, ParamValue};
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -267,11 +271,9 @@ mod any_float {
     }
 
     pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-        match *v {
-            v if v.is_finite() => Stored::Number(v),
-            v if v.is_nan() => Stored::Text("nan".into()),
-            v if v > 0.0 => Stored::Text("inf".into()),
-            _ => Stored::Text("-inf".into()),
+        match cablebench_results::numbers::non_finite_text(*v) {
+            None => Stored::Number(*v),
+            Some(text) => Stored::Text(text.into()),
         }
         .serialize(s)
     }
@@ -279,14 +281,8 @@ mod any_float {
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
         match Stored::deserialize(d)? {
             Stored::Number(v) => Ok(v),
-            Stored::Text(t) => match t.as_str() {
-                "nan" => Ok(f64::NAN),
-                "inf" => Ok(f64::INFINITY),
-                "-inf" => Ok(f64::NEG_INFINITY),
-                other => Err(serde::de::Error::custom(format!(
-                    "`{other}` is not a number"
-                ))),
-            },
+            Stored::Text(t) => cablebench_results::numbers::parse_non_finite(&t)
+                .ok_or_else(|| serde::de::Error::custom(format!("`{t}` is not a number"))),
         }
     }
 }
@@ -330,8 +326,8 @@ impl Continuity {
         }
     }
 
-    /// `[max, median, rate max, total variation, jumps]`, `None` without a measured step.
-    fn statistics(&self) -> Option<[f64; 5]> {
+    /// The step statistics, `None` without a measured step.
+    fn statistics(&self) -> Option<SummaryContinuity> {
         let mut steps = self.steps.clone();
         if steps.is_empty() {
             return None;
@@ -341,13 +337,13 @@ impl Continuity {
         let max = steps[steps.len() - 1];
         let threshold = (col::JUMP_FACTOR * median).max(1e-9);
         let jumps = steps.iter().filter(|&&s| s > threshold).count();
-        Some([
-            max,
-            median,
-            max * self.rate,
-            self.total_variation,
-            jumps as f64,
-        ])
+        Some(SummaryContinuity {
+            step_max: max,
+            step_median: median,
+            rate_max: max * self.rate,
+            total_variation: self.total_variation,
+            jumps: jumps as u64,
+        })
     }
 }
 
@@ -417,14 +413,13 @@ struct ParamColumn {
     values: Vec<Option<ParamValue>>,
 }
 
-/// One summary row being written: method index, robot, pose set, its tally.
-type RowRef<'a> = (usize, &'a str, &'a str, &'a Tally);
-
 /// Accumulates `summary.parquet` in pose order.
 pub struct SummaryBuilder {
     ids: Vec<String>,
     families: Vec<String>,
     labels: Vec<String>,
+    /// Per result method: whether its rows carry tensions.
+    roles: Vec<Role>,
     params: Vec<ParamColumn>,
     /// The per-pose output columns, in the layout's order.
     outputs: Vec<String>,
@@ -442,12 +437,17 @@ impl SummaryBuilder {
         let mut ids = vec![crate::STATIC_WORKSPACE.to_string()];
         let mut families = vec![WORKSPACE_FAMILY.to_string()];
         let mut labels = vec!["static workspace".to_string()];
+        let mut roles = vec![Role::Workspace];
         let mut params: Vec<ParamColumn> = Vec::new();
         for m in &plan.methods {
             let meta = m.meta();
             ids.push(meta.id().to_string());
             families.push(meta.family.name.to_string());
             labels.push(meta.label().to_string());
+            roles.push(match meta.family.role {
+                FamilyRole::Distribution => Role::Distribution,
+                FamilyRole::Workspace => Role::Workspace,
+            });
             for info in meta.family.params {
                 let numeric = matches!(info.kind, ParamKind::Number);
                 match params.iter_mut().find(|c| c.name == info.name) {
@@ -485,6 +485,7 @@ impl SummaryBuilder {
             ids,
             families,
             labels,
+            roles,
             params,
             outputs,
             blocks: Vec::new(),
@@ -726,193 +727,108 @@ impl SummaryBuilder {
         .map(Some)
     }
 
-    /// The summary table.
-    pub fn finish(self) -> PolarsResult<DataFrame> {
-        let count = self.ids.len();
-        let rows: Vec<RowRef<'_>> = self
+    /// The summary's layout: its parameter, status and output columns.
+    fn layout(&self) -> Layout {
+        Layout {
+            params: self
+                .params
+                .iter()
+                .map(|c| (c.name.to_string(), c.numeric))
+                .collect(),
+            statuses: (0..RowStatus::COUNT)
+                .map(|s| {
+                    let status = RowStatus::from_index(s).expect("dense index");
+                    status.as_str().to_string()
+                })
+                .collect(),
+            outputs: self.outputs.clone(),
+        }
+    }
+
+    /// The summary row of method `k` on one robot × pose set.
+    fn row(&self, k: usize, robot: &str, pose_set: &str, t: &Tally) -> SummaryRow {
+        // μ is defined where every admissible row has tensions: never for workspace analyses
+        // (their rows have none), nor where no pose is admissible.
+        let has_mu = self.roles[k] == Role::Distribution && t.mu.count() > 0 && t.mu_undefined == 0;
+        let params = self
+            .params
+            .iter()
+            .filter_map(|c| {
+                let v = c.values[k].as_ref()?;
+                let record = match c.numeric {
+                    true => ParamRecord::Number(v.as_number()?),
+                    false => ParamRecord::Text(v.to_string()),
+                };
+                Some((c.name.to_string(), record))
+            })
+            .collect();
+        let outputs = self
+            .outputs
+            .iter()
+            .zip(&t.outputs)
+            .filter(|(_, q)| q.count() > 0)
+            .map(|(name, q)| (name.clone(), [q.min(), q.median(), q.max()]))
+            .collect();
+        let warm = (t.warm_max_ns > 0).then(|| WarmTimes {
+            median_ns: t.warm_times.quantile(0.5),
+            p99_ns: t.warm_times.quantile(0.99),
+            max_ns: t.warm_max_ns as f64,
+            gap_max: t.warm_gap_max,
+        });
+        SummaryRow {
+            robot: robot.to_string(),
+            pose_set: pose_set.to_string(),
+            method: self.ids[k].clone(),
+            family: self.families[k].clone(),
+            label: self.labels[k].clone(),
+            params,
+            poses: t.poses,
+            admissible_poses: t.admissible,
+            admissible_percent: 100.0 * t.admissible as f64 / t.poses.max(1) as f64,
+            // Null, never NaN, where there is no μ.
+            mean_mu: has_mu
+                .then(|| t.mu_sum.value() / t.admissible as f64)
+                .filter(|mu| mu.is_finite()),
+            median_ns: t.times.quantile(0.5),
+            p95_ns: t.times.quantile(0.95),
+            p99_ns: t.times.quantile(0.99),
+            max_ns: t.max_ns,
+            median_iterations: t.iterations.quantile(0.5),
+            max_iterations: t.max_iterations,
+            statuses: (0..RowStatus::COUNT)
+                .map(|s| {
+                    let status = RowStatus::from_index(s).expect("dense index");
+                    (status.as_str().to_string(), t.statuses[s])
+                })
+                .collect(),
+            continuity: t.continuity.as_ref().and_then(Continuity::statistics),
+            inadmissible_longest: t.continuity.as_ref().map(|c| c.longest),
+            warm,
+            mu: has_mu.then(|| MuStatistics {
+                min: t.mu.min(),
+                median: t.mu.median(),
+                p95: t.mu.quantile(0.95),
+                max: t.mu.max(),
+            }),
+            exact_quantiles: t.mu.is_exact() && t.outputs.iter().all(Quantiles::is_exact),
+            outputs,
+        }
+    }
+
+    /// The summary table, built from the contract's column tables
+    /// ([`cablebench_results::frame::summary_frame`]).
+    pub fn finish(self) -> Result<DataFrame, ContractError> {
+        let rows: Vec<SummaryRow> = self
             .blocks
             .iter()
             .flat_map(|(robot, set, tallies)| {
                 tallies
                     .iter()
                     .enumerate()
-                    .map(move |(k, t)| (k, robot.as_str(), set.as_str(), t))
+                    .map(|(k, t)| self.row(k, robot, set, t))
             })
             .collect();
-        debug_assert!(rows.iter().all(|r| r.0 < count));
-        let text = |name: &str, f: &dyn Fn(&RowRef<'_>) -> String| {
-            Column::new(name.into(), rows.iter().map(f).collect::<Vec<_>>())
-        };
-        let mut columns = vec![
-            text(col::ROBOT, &|r| r.1.to_string()),
-            text(col::POSE_SET, &|r| r.2.to_string()),
-            text(col::METHOD, &|r| self.ids[r.0].clone()),
-            text(col::FAMILY, &|r| self.families[r.0].clone()),
-            text(col::LABEL, &|r| self.labels[r.0].clone()),
-        ];
-        for c in &self.params {
-            let values = rows.iter().map(|r| c.values[r.0].as_ref());
-            columns.push(if c.numeric {
-                let v: Vec<Option<f64>> =
-                    values.map(|v| v.and_then(ParamValue::as_number)).collect();
-                Column::new(c.name.into(), v)
-            } else {
-                let v: Vec<Option<String>> = values.map(|v| v.map(|v| v.to_string())).collect();
-                Column::new(c.name.into(), v)
-            });
-        }
-        let is_workspace = |k: usize| k == 0;
-        columns.extend([
-            Column::new(
-                col::POSES.into(),
-                rows.iter().map(|r| r.3.poses).collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::ADMISSIBLE_POSES.into(),
-                rows.iter().map(|r| r.3.admissible).collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::ADMISSIBLE_PERCENT.into(),
-                rows.iter()
-                    .map(|r| 100.0 * r.3.admissible as f64 / r.3.poses.max(1) as f64)
-                    .collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::MEAN_MU.into(),
-                rows.iter()
-                    .map(|r| {
-                        // Null, never NaN, where there is no μ: the workspace test, no
-                        // admissible pose, or a workspace analysis (rows without tensions).
-                        (!is_workspace(r.0) && r.3.admissible > 0 && r.3.mu_undefined == 0)
-                            .then(|| r.3.mu_sum.value() / r.3.admissible as f64)
-                            .filter(|mu| mu.is_finite())
-                    })
-                    .collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::MEDIAN_NS.into(),
-                rows.iter()
-                    .map(|r| r.3.times.quantile(0.5))
-                    .collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::P95_NS.into(),
-                rows.iter()
-                    .map(|r| r.3.times.quantile(0.95))
-                    .collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::P99_NS.into(),
-                rows.iter()
-                    .map(|r| r.3.times.quantile(0.99))
-                    .collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::MAX_NS.into(),
-                rows.iter().map(|r| r.3.max_ns).collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::MEDIAN_ITERATIONS.into(),
-                rows.iter()
-                    .map(|r| r.3.iterations.quantile(0.5))
-                    .collect::<Vec<_>>(),
-            ),
-            Column::new(
-                col::MAX_ITERATIONS.into(),
-                rows.iter().map(|r| r.3.max_iterations).collect::<Vec<_>>(),
-            ),
-        ]);
-        for s in 0..RowStatus::COUNT {
-            let name = RowStatus::from_index(s).expect("dense index").as_str();
-            columns.push(Column::new(
-                col::status_count(name).into(),
-                rows.iter().map(|r| r.3.statuses[s]).collect::<Vec<_>>(),
-            ));
-        }
-        // Continuity along trajectories: null elsewhere and where no step was measured.
-        let continuity: Vec<Option<[f64; 5]>> = rows
-            .iter()
-            .map(|r| r.3.continuity.as_ref().and_then(Continuity::statistics))
-            .collect();
-        for (k, name) in col::CONTINUITY[..4].iter().enumerate() {
-            columns.push(Column::new(
-                (*name).into(),
-                continuity
-                    .iter()
-                    .map(|c| c.map(|c| c[k]))
-                    .collect::<Vec<_>>(),
-            ));
-        }
-        columns.push(Column::new(
-            col::JUMPS.into(),
-            continuity
-                .iter()
-                .map(|c| c.map(|c| c[4] as u64))
-                .collect::<Vec<_>>(),
-        ));
-        columns.push(Column::new(
-            col::INADMISSIBLE_LONGEST.into(),
-            rows.iter()
-                .map(|r| r.3.continuity.as_ref().map(|c| c.longest))
-                .collect::<Vec<_>>(),
-        ));
-        // Warm solves, where any were made.
-        let warm = |f: &dyn Fn(&Tally) -> f64| {
-            rows.iter()
-                .map(|r| (r.3.warm_max_ns > 0).then(|| f(r.3)))
-                .collect::<Vec<_>>()
-        };
-        columns.extend([
-            Column::new(
-                col::WARM_MEDIAN_NS.into(),
-                warm(&|t| t.warm_times.quantile(0.5)),
-            ),
-            Column::new(
-                col::WARM_P99_NS.into(),
-                warm(&|t| t.warm_times.quantile(0.99)),
-            ),
-            Column::new(col::WARM_MAX_NS.into(), warm(&|t| t.warm_max_ns as f64)),
-            Column::new(col::WARM_GAP_MAX.into(), warm(&|t| t.warm_gap_max)),
-        ]);
-        // μ over the admissible rows where it is defined; null where there is none (the
-        // workspace test, workspace analyses, no admissible pose).
-        let mu = |f: &dyn Fn(&Quantiles) -> f64| {
-            rows.iter()
-                .map(|r| {
-                    let q = &r.3.mu;
-                    (!is_workspace(r.0) && q.count() > 0 && r.3.mu_undefined == 0).then(|| f(q))
-                })
-                .collect::<Vec<_>>()
-        };
-        columns.extend([
-            Column::new(col::MU_MIN.into(), mu(&Quantiles::min)),
-            Column::new(col::MU_MEDIAN.into(), mu(&Quantiles::median)),
-            Column::new(col::MU_P95.into(), mu(&|q| q.quantile(0.95))),
-            Column::new(col::MU_MAX.into(), mu(&Quantiles::max)),
-            Column::new(
-                col::EXACT_QUANTILES.into(),
-                rows.iter()
-                    .map(|r| r.3.mu.is_exact() && r.3.outputs.iter().all(Quantiles::is_exact))
-                    .collect::<Vec<_>>(),
-            ),
-        ]);
-        // Statistics of each output over the poses where it is defined.
-        for (o, name) in self.outputs.iter().enumerate() {
-            let statistics: [&dyn Fn(&Quantiles) -> f64; 3] =
-                [&Quantiles::min, &Quantiles::median, &Quantiles::max];
-            for (statistic, f) in col::OUTPUT_STATISTICS.iter().zip(statistics) {
-                columns.push(Column::new(
-                    col::output_statistic(name, statistic).into(),
-                    rows.iter()
-                        .map(|r| {
-                            let q = &r.3.outputs[o];
-                            (q.count() > 0).then(|| f(q))
-                        })
-                        .collect::<Vec<_>>(),
-                ));
-            }
-        }
-        DataFrame::new_infer_height(columns)
+        summary_frame(&self.layout(), &rows)
     }
 }
 

@@ -381,7 +381,7 @@ pub(crate) fn describe_run(
     }
 }
 
-fn parquet_err(out: &Path, file: &str, e: PolarsError) -> RunnerError {
+fn parquet_err(out: &Path, file: &str, e: impl std::fmt::Display) -> RunnerError {
     RunnerError::Parquet {
         path: out.join(file),
         message: e.to_string(),

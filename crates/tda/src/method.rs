@@ -432,20 +432,7 @@ impl ParamValue {
     }
 }
 
-/// `3`, `2.5`, `1e-7`, `8e307` or `inf`: numbers as they appear in ids and messages, in the
-/// shortest form that reads back to the same double. Magnitudes from 1e-4 to below 1e15 are
-/// written out; others in scientific form, so that no number takes hundreds of digits.
-pub fn format_number(v: f64) -> String {
-    if v.is_infinite() {
-        if v > 0.0 { "inf" } else { "-inf" }.into()
-    } else if v.abs() >= 1e15 || (v != 0.0 && v.abs() < 1e-4) {
-        format!("{v:e}")
-    } else if v.fract() == 0.0 {
-        format!("{}", v as i64)
-    } else {
-        format!("{v}")
-    }
-}
+pub use cablebench_results::format_number;
 
 /// The longest method id kept as built; a longer one (long weight lists) keeps its first
 /// [`MAX_ID_LEN`] − 17 characters and a hash of the whole, so ids stay distinct and short
