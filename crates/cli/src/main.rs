@@ -4,6 +4,7 @@
 
 use anyhow::{Context, Result};
 use cablebench_experiment::ExperimentError;
+use cablebench_results::{MANIFEST_FILE, POSES_FILE, SUMMARY_FILE};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -244,14 +245,14 @@ fn default_report_dir(results: &std::path::Path, experiment: &str) -> Result<Pat
 }
 
 fn report(results: &std::path::Path, out: Option<PathBuf>, summary_only: bool) -> Result<()> {
-    let manifest = std::fs::read_to_string(results.join("manifest.json")).map_err(|e| {
+    let manifest = std::fs::read_to_string(results.join(MANIFEST_FILE)).map_err(|e| {
         anyhow::anyhow!(
             "{} holds no complete run (manifest.json: {e})",
             results.display()
         )
     })?;
     let name = serde_json::from_str::<serde_json::Value>(&manifest)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", results.join("manifest.json").display()))?
+        .map_err(|e| anyhow::anyhow!("{}: {e}", results.join(MANIFEST_FILE).display()))?
         ["experiment"]
         .as_str()
         .unwrap_or("experiment")
@@ -295,7 +296,7 @@ fn merge(results: &std::path::Path, experiment: Option<PathBuf>, force: bool) ->
                     )
                 })?
                 .flatten()
-                .map(|e| e.path().join("manifest.json"))
+                .map(|e| e.path().join(MANIFEST_FILE))
                 .find(|p| p.is_file())
                 .with_context(|| format!("no complete shard in {}", shards.display()))?;
             let text = std::fs::read_to_string(&manifest)
@@ -513,7 +514,7 @@ fn estimate_text(
 ) -> String {
     use std::fmt::Write;
     let mut out = String::new();
-    let methods = plan.methods.len() + 1;
+    let methods = plan.methods.len();
     let _ = writeln!(
         out,
         "{}: {} robot(s) × {} pose set(s) × {methods} methods (static-workspace included)",
@@ -579,7 +580,7 @@ fn estimate_text(
         if let Some(bytes) = estimate.experiment_bytes {
             let files = match (mine.writes_poses(), mine.admissibility) {
                 (true, true) => "poses.parquet and admissibility.parquet",
-                (true, false) => "poses.parquet",
+                (true, false) => POSES_FILE,
                 (false, true) => "admissibility.parquet",
                 (false, false) => "no per-pose file",
             };
@@ -724,7 +725,7 @@ fn reproduce_paper(threads: usize) -> Result<()> {
             say!(
                 "the reproduced numbers DIFFER from the previous results in {changed} of {} summary rows (see git diff {})",
                 after.len(),
-                out_dir.join("summary.parquet").display()
+                out_dir.join(SUMMARY_FILE).display()
             );
         }
         _ => say!("no previous results to compare with"),
@@ -754,7 +755,7 @@ fn bench(
     target: BenchTarget,
 ) -> Result<()> {
     // `static-workspace` names the test every pose runs anyway: alone, it times the test alone.
-    let is_test = |m: &String| m == cablebench_runner::STATIC_WORKSPACE;
+    let is_test = |m: &String| m == cablebench_results::STATIC_WORKSPACE_ID;
     let methods: Vec<String> = target
         .methods
         .iter()
@@ -767,16 +768,17 @@ fn bench(
         &methods,
     )?;
     if methods.is_empty() && !target.methods.is_empty() {
-        plan.methods.clear();
+        plan.methods
+            .retain(|m| cablebench_tda::runs_always(m.meta()));
     }
     let pool = cablebench_runner::thread_pool(threads)?;
     let threads = pool.current_num_threads();
-    let solves = plan.pose_count() * (plan.methods.len() + 1);
+    let solves = plan.pose_count() * plan.methods.len();
     say!(
         "{}: {} poses x {} methods (static-workspace included) = {solves} solves, {threads} threads, {}",
         plan.name,
         plan.pose_count(),
-        plan.methods.len() + 1,
+        plan.methods.len(),
         if write { "solve + Parquet writing" } else { "solve stage only" }
     );
     let own_scratch = scratch.is_none();
@@ -794,11 +796,11 @@ fn bench(
             // Each repetition writes new files, as a first run does: deleting the previous
             // repetition's 0.5 GB outside the timing also drops its unwritten pages.
             for name in [
-                "poses.parquet",
+                POSES_FILE,
                 cablebench_results::ADMISSIBILITY_FILE,
-                "summary.parquet",
+                SUMMARY_FILE,
                 cablebench_results::PROFILE_FILE,
-                "manifest.json",
+                MANIFEST_FILE,
             ] {
                 let path = dir.join(name);
                 if path.exists() {
@@ -921,7 +923,10 @@ fn dispatch(cli: Cli) -> Result<()> {
                     plan.robots.len(),
                     plan.pose_sets.len(),
                     plan.pose_count(),
-                    plan.methods.len()
+                    plan.methods
+                        .iter()
+                        .filter(|m| !cablebench_tda::runs_always(m.meta()))
+                        .count()
                 );
             }
             Ok(())
@@ -1080,6 +1085,14 @@ fn dispatch(cli: Cli) -> Result<()> {
         ),
         Command::ListMethods => {
             for fam in cablebench_tda::REGISTRY {
+                if fam.always_runs() {
+                    say!(
+                        "{}\n    always runs (do not list it): {}",
+                        fam.name(),
+                        fam.summary()
+                    );
+                    continue;
+                }
                 say!("{}\n    {}", fam.name(), fam.summary());
                 for p in fam.params() {
                     // A parameter without a default must be given in every method entry.
@@ -1095,7 +1108,6 @@ fn dispatch(cli: Cli) -> Result<()> {
                     say!("    output column {} [{}]: {}", o.name, o.unit, o.summary);
                 }
             }
-            say!("static-workspace\n    always run: is there any f with f_min <= f <= f_max and W f = w (Eq. 9)?");
             Ok(())
         }
         Command::ListSettings => {

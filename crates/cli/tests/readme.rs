@@ -232,7 +232,8 @@ fn the_readme_states_the_cluster_example_s_poses_and_rows() {
         );
         assert!(readme.contains(&line), "README lacks {line:?}");
     }
-    let rows = plan.pose_count() * (plan.methods.len() + 1);
+    // Every method of the plan, the static-workspace test included.
+    let rows = plan.pose_count() * plan.methods.len();
     let line = format!(
         "rows of poses.parquet (poses × robots × methods): {}\n",
         grouped(rows)

@@ -140,7 +140,8 @@ pub struct Plan {
     pub robots: Vec<PlannedRobot>,
     /// Pose sets.
     pub pose_sets: Vec<PoseSet>,
-    /// Method variants, in file order, ids unique.
+    /// Method variants: those of the families that always run (the static-workspace test)
+    /// first, then the file's in file order; ids unique.
     pub methods: Vec<Box<dyn TensionDistribution>>,
     /// Admissibility tolerance.
     pub tolerance: f64,
@@ -161,7 +162,7 @@ impl Plan {
     }
 
     /// This plan restricted to the robots, pose sets and methods named (an empty list keeps
-    /// all of that kind), in the plan's order: for timing part of an experiment. A name the
+    /// all of that kind; the always-run methods always stay), in the plan's order: for timing part of an experiment. A name the
     /// plan does not hold is an error naming the valid ones.
     pub fn restricted(
         mut self,
@@ -202,7 +203,9 @@ impl Plan {
             |wanted: &[String], name: &str| wanted.is_empty() || wanted.iter().any(|w| w == name);
         self.robots.retain(|r| keep(robots, &r.id));
         self.pose_sets.retain(|p| keep(pose_sets, &p.name));
-        self.methods.retain(|m| keep(methods, m.id()));
+        // The always-run methods stay: every run computes the reference workspace.
+        self.methods
+            .retain(|m| keep(methods, m.id()) || cablebench_tda::runs_always(m.meta()));
         Ok(self)
     }
 }
@@ -346,7 +349,8 @@ fn settings(path: &Path, text: &str, file: &ExperimentFile) -> Result<Settings, 
     Ok(settings)
 }
 
-/// The method variants of `file`, expanded and validated against the robots.
+/// The method variants of a plan: those of the families that always run (the static-workspace
+/// test, first), then those of `file`, expanded and validated against the robots.
 fn methods(
     path: &Path,
     text: &str,
@@ -354,9 +358,26 @@ fn methods(
     robots: &[PlannedRobot],
 ) -> Result<Vec<Box<dyn TensionDistribution>>, ExperimentError> {
     let mut methods: Vec<Box<dyn TensionDistribution>> = Vec::new();
+    for fam in cablebench_tda::always_run() {
+        let m = fam
+            .build(&Default::default())
+            .map_err(|e| ExperimentError::near(path, text, "methods:", e.to_string()))?;
+        methods.push(m);
+    }
     for entry in &file.methods {
         let fam = cablebench_tda::family(&entry.family)
             .map_err(|e| ExperimentError::near(path, text, &entry.family, e.to_string()))?;
+        if fam.always_runs() {
+            return Err(ExperimentError::near(
+                path,
+                text,
+                &entry.family,
+                format!(
+                    "`{}` always runs (it is the reference workspace of every run): remove it from `methods:`",
+                    entry.family
+                ),
+            ));
+        }
         for params in &entry.variants {
             let m = fam
                 .build(params)

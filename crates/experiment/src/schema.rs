@@ -909,7 +909,12 @@ impl JsonSchema for MethodEntry {
         "MethodEntry".into()
     }
     fn json_schema(_: &mut SchemaGenerator) -> Schema {
-        let families: Vec<&str> = REGISTRY.iter().map(|f| f.name()).collect();
+        // The families an experiment may list (those that always run are not among them).
+        let families: Vec<&str> = REGISTRY
+            .iter()
+            .filter(|f| !f.always_runs())
+            .map(|f| f.name())
+            .collect();
         let scalar = json_schema!({ "type": ["number", "string"] });
         let mut properties = serde_json::Map::new();
         properties.insert("family".into(), serde_json::json!({ "enum": families, "description": "method family (see `cablebench list-methods`)" }));

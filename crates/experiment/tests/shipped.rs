@@ -37,7 +37,9 @@ fn paper_experiment_is_the_papers_setup() {
         .collect();
     assert_eq!(slices, vec![0.25, 1.25, 2.25]);
     // 11 norms × {none, lower} × {zero, mid}.
-    assert_eq!(plan.methods.len(), 44);
+    // 44 p-norm variants after the static-workspace test, which every plan starts with.
+    assert_eq!(plan.methods.len(), 45);
+    assert_eq!(plan.methods[0].id(), "static-workspace");
     let published = plan.published.unwrap();
     assert_eq!(published.static_workspace, Some(71.9));
     assert_eq!(published.methods.len(), 40);

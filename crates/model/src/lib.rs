@@ -10,13 +10,15 @@
 
 mod dynamics;
 mod error;
+mod inertia;
 mod pose;
 pub mod presets;
 mod robot;
 mod statics;
 
-pub use dynamics::{dynamic_required_wrench, inertial_wrench, Inertia, Motion, STANDARD_GRAVITY};
+pub use dynamics::{dynamic_required_wrench, inertial_wrench, Motion};
 pub use error::ModelError;
+pub use inertia::{Inertia, STANDARD_GRAVITY};
 pub use pose::Pose;
 pub use robot::{Robot, RobotSpec, MAX_MAGNITUDE, MIN_RELATIVE_LOAD};
 pub use statics::{cable_lengths, required_wrench, wrench_matrix, WrenchMatrix};

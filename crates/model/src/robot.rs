@@ -1,6 +1,7 @@
 //! The robot description and its validation.
 
-use crate::{Inertia, ModelError};
+use crate::inertia::Inertia;
+use crate::ModelError;
 use nalgebra::{Vector3, Vector6};
 
 /// Everything needed to build a [`Robot`]; validated by [`Robot::new`].

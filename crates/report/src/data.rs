@@ -5,7 +5,7 @@ use cablebench_results::frame::summary_rows;
 use cablebench_results::summary::Layout;
 use cablebench_results::{
     is_safe_name, poses as pcol, BenchRecord, Manifest, ADMISSIBILITY_FILE, BENCH_FOLDER,
-    MANIFEST_FILE, PROFILE_FILE, SUMMARY_FILE,
+    MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE,
 };
 use polars::prelude::*;
 use polars_io::prelude::*;
@@ -791,7 +791,7 @@ fn read_summary(dir: &Path, with_poses: bool) -> Result<(Manifest, Vec<SummaryRo
 /// Whether a manifest's file record is a per-pose file, `poses.parquet` or
 /// `admissibility.parquet` (the run's, or a shard's): large, so it may be absent.
 fn is_poses_file(name: &str) -> bool {
-    ["poses.parquet", ADMISSIBILITY_FILE]
+    [POSES_FILE, ADMISSIBILITY_FILE]
         .iter()
         .any(|f| name == *f || name.ends_with(&format!("/{f}")))
 }

@@ -12,7 +12,6 @@ mod data;
 mod performance;
 mod raster;
 mod render;
-mod trajectories;
 
 pub use charts::format_duration;
 pub use data::{

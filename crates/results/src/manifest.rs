@@ -370,7 +370,7 @@ impl Manifest {
     /// The `poses.parquet` files of this result, relative to its folder, in pose order:
     /// `poses.parquet`, or for a merged result each shard's.
     pub fn poses_files(&self) -> Vec<String> {
-        self.per_pose_files("poses.parquet")
+        self.per_pose_files(crate::POSES_FILE)
     }
 
     /// The [`ADMISSIBILITY_FILE`]s of this result, relative to its folder, in pose order

@@ -2,16 +2,14 @@
 //! `<results>/bench/<label>.json`, for the report to state measured speed from data.
 
 use crate::manifest::{build_commit, cpu, now_rfc3339, sha256_hex};
-use crate::{lock_folder, RunnerError, STATIC_WORKSPACE};
+use crate::{lock_folder, method_ids, RunnerError};
 use cablebench_experiment::Plan;
 use cablebench_results::{is_safe_name, median, BenchRecord, BENCH_FOLDER};
 use std::path::{Path, PathBuf};
 
 /// The record of `runs_seconds` (one wall time per repetition) of `plan` on `threads` threads.
 pub fn bench_record(plan: &Plan, threads: usize, write: bool, runs_seconds: &[f64]) -> BenchRecord {
-    let methods: Vec<String> = std::iter::once(STATIC_WORKSPACE.to_string())
-        .chain(plan.methods.iter().map(|m| m.id().to_string()))
-        .collect();
+    let methods = method_ids(plan);
     BenchRecord {
         experiment: plan.name.clone(),
         experiment_sha256: sha256_hex(plan.source_text.as_bytes()),

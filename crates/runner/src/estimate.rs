@@ -13,7 +13,7 @@ use crate::execute::{
 };
 use cablebench_experiment::Plan;
 use cablebench_model::{Motion, Pose};
-use cablebench_results::{Outputs, PerPose, Timing};
+use cablebench_results::{Outputs, PerPose, Timing, POSES_FILE};
 use std::time::{Duration, Instant};
 
 /// Poses timed per robot × pose set: enough for a mean within tens of percent on these
@@ -323,7 +323,7 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
         .into_iter()
         .map(|(choice, _, bytes)| OutputSize {
             choice,
-            file: "poses.parquet",
+            file: POSES_FILE,
             bytes,
         })
         .collect();

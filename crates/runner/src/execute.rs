@@ -5,17 +5,11 @@ use cablebench_experiment::{Plan, PoseSet, Shard};
 use cablebench_model::{
     dynamic_required_wrench, required_wrench, wrench_matrix, Motion, Pose, Robot,
 };
-use cablebench_tda::{
-    assess, static_workspace, FamilyRole, FeasibilityPath, OutputInfo, Problem, Solution, Status,
-    WrenchSet,
-};
+use cablebench_tda::{assess, FamilyRole, OutputInfo, Problem, Solution, Status, WrenchSet};
 use nalgebra::DVector;
 use rayon::prelude::*;
 use std::borrow::Cow;
 use std::time::Instant;
-
-/// Method id of the static-workspace test in result files.
-pub const STATIC_WORKSPACE: &str = cablebench_results::STATIC_WORKSPACE_ID;
 
 /// Poses per parallel work item: large enough that concatenating the chunks is negligible,
 /// small enough to balance two to a few dozen threads.
@@ -65,7 +59,8 @@ impl RowStatus {
 }
 
 /// Result columns of consecutive poses of one robot × pose set, pose-major: row
-/// `pose · methods + k` holds method `k` (0 = the static-workspace test) at pose `pose`.
+/// `pose · methods + k` holds method `k` of the plan (its always-run methods first) at pose
+/// `pose`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Rows {
     /// Status per row.
@@ -217,7 +212,7 @@ pub(crate) fn solve_pose(
     solved: &mut Vec<(Solution, u64)>,
 ) {
     let n = robot.cable_count();
-    let count = plan.methods.len() + 1;
+    let count = plan.methods.len();
     let width = layout.len();
     let nan_tensions = |out: &mut Rows| {
         out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
@@ -259,14 +254,12 @@ pub(crate) fn solve_pose(
     // One clock reading between consecutive solves (assessment comes after all of them): the
     // clock costs about as much as the cheapest solve.
     let mut clock = Instant::now();
-    let ws = static_workspace(&problem, FeasibilityPath::Auto);
     let mut lap = || {
         let now = Instant::now();
         let ns = now.duration_since(clock).as_nanos() as u64;
         clock = now;
         ns
     };
-    let time_ns = lap();
     solved.clear();
     for (method, &runs) in plan.methods.iter().zip(supported) {
         if !runs {
@@ -307,15 +300,6 @@ pub(crate) fn solve_pose(
             warm_rows.push((ns, gap));
         }
     }
-    out.push(
-        RowStatus::Solver(ws.status),
-        ws.feasible(),
-        f64::NAN,
-        f64::NAN,
-        ws.iterations,
-        time_ns,
-    );
-    nan_tensions(out);
     for (k, (mut s, time_ns)) in solved.drain(..).enumerate() {
         let workspace = plan.methods[k].meta().family.role == FamilyRole::Workspace;
         // A solver that claims tensions but returns a non-finite one has failed, whatever it
@@ -394,11 +378,9 @@ pub(crate) fn set_motions(set: &PoseSet) -> Option<&[Motion]> {
         .map(|_| set.motions.as_slice())
 }
 
-/// Method ids of `plan` as they appear in result files, static-workspace first.
+/// Method ids of `plan` as they appear in result files (the always-run methods first).
 pub fn method_ids(plan: &Plan) -> Vec<String> {
-    let mut ids = vec![STATIC_WORKSPACE.to_string()];
-    ids.extend(plan.methods.iter().map(|m| m.id().to_string()));
-    ids
+    plan.methods.iter().map(|m| m.id().to_string()).collect()
 }
 
 /// Runs every robot × pose set × method of `plan` on `pool`, `batch_poses` poses at a time,
@@ -429,7 +411,7 @@ pub fn execute_shard<'p, E>(
 ) -> Result<(), E> {
     let ranges = plan.shard_ranges(shard);
     let progress = Progress::start(ranges.iter().map(|r| r.len()).sum(), show_progress);
-    let count = plan.methods.len() + 1;
+    let count = plan.methods.len();
     let layout = &OutputLayout::of(plan);
     let width = layout.len();
     let mut ranges = ranges.into_iter();

@@ -20,11 +20,10 @@ pub use encode::poses_schema;
 pub use estimate::{estimate, estimate_with_size, Estimate, MethodCost, OutputSize, SAMPLE_POSES};
 pub use execute::{
     execute_batches, execute_shard, method_ids, Batch, OutputLayout, RowStatus, Rows,
-    STATIC_WORKSPACE,
 };
 pub use merge::merge;
 pub use progress::{grouped, PLAIN_INTERVAL};
-pub use summary::{LogHistogram, SummaryState, WORKSPACE_FAMILY};
+pub use summary::{LogHistogram, SummaryState};
 pub use write::{
     lock_folder, run, run_with, thread_pool, RunOptions, DEFAULT_BATCH_POSES, MAX_THREADS,
 };

@@ -1,7 +1,6 @@
 //! `manifest.json`: what was run, on what, by which code.
 
 use crate::execute::RowStatus;
-use crate::summary::WORKSPACE_FAMILY;
 use cablebench_experiment::{Plan, PoseSetKind};
 use cablebench_results::{
     FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord, ParamSpecRecord,
@@ -54,26 +53,10 @@ fn family_record(spec: &FamilySpec) -> FamilyRecord {
     }
 }
 
-/// The methods of `plan` as result files name them (the static-workspace test first) and their
+/// The methods of `plan` as result files name them (the always-run methods first) and their
 /// families.
 pub(crate) fn method_records(plan: &Plan) -> (Vec<MethodRecord>, Vec<FamilyRecord>) {
-    let mut methods = vec![MethodRecord {
-        id: crate::STATIC_WORKSPACE.into(),
-        family: WORKSPACE_FAMILY.into(),
-        label: "static workspace".into(),
-        series: "static workspace".into(),
-        role: Role::Workspace,
-        params: Default::default(),
-        describe: "is there any f with f_min <= f <= f_max and W f = w? (static workspace)".into(),
-    }];
-    let mut families = vec![FamilyRecord {
-        name: WORKSPACE_FAMILY.into(),
-        title: "static workspace".into(),
-        summary: "poses where some tensions within the limits balance the required wrench".into(),
-        params: vec![],
-        sweep: None,
-        outputs: vec![],
-    }];
+    let (mut methods, mut families) = (Vec::new(), Vec::<FamilyRecord>::new());
     for m in &plan.methods {
         let meta = m.meta();
         methods.push(MethodRecord {

@@ -14,7 +14,7 @@ use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
     parse_shard_folder_name, FileRecord, Manifest, ADMISSIBILITY_FILE, HISTOGRAM_FILE,
-    PROFILE_FILE, SHARDS_FOLDER, TALLIES_FILE,
+    MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SHARDS_FOLDER, TALLIES_FILE,
 };
 use std::path::{Path, PathBuf};
 
@@ -92,7 +92,7 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
         .filter(|k| {
             !found
                 .iter()
-                .any(|(i, _, folder)| i == k && folder.join("manifest.json").is_file())
+                .any(|(i, _, folder)| i == k && folder.join(MANIFEST_FILE).is_file())
         })
         .map(|k| cablebench_results::shard_folder_name(k, count))
         .collect();
@@ -123,7 +123,7 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     for (k, _, folder) in &found {
         let shard = Shard::new(*k, count).map_err(|e| fail(e.to_string()))?;
         let name = shard.folder_name();
-        let manifest_path = folder.join("manifest.json");
+        let manifest_path = folder.join(MANIFEST_FILE);
         let text = std::fs::read_to_string(&manifest_path)
             .map_err(|e| fail(format!("cannot read {}: {e}", manifest_path.display())))?;
         let m: Manifest = serde_json::from_str(&text)
@@ -188,7 +188,7 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
             .merge(state)
             .map_err(|e| fail(format!("shard {name}: {e}")))?;
         // The per-pose files stay in the shard's folder, vouched for by size.
-        for file in ["poses.parquet", ADMISSIBILITY_FILE] {
+        for file in [POSES_FILE, ADMISSIBILITY_FILE] {
             let Some(record) = vouched(file) else {
                 continue;
             };
@@ -222,12 +222,7 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     }
     prepare_output(dir, force)?;
     // Per-pose files of an earlier one-machine run would be vouched for by nothing.
-    for file in [
-        "poses.parquet",
-        ADMISSIBILITY_FILE,
-        PROFILE_FILE,
-        HISTOGRAM_FILE,
-    ] {
+    for file in [POSES_FILE, ADMISSIBILITY_FILE, PROFILE_FILE, HISTOGRAM_FILE] {
         remove_if_present(&dir.join(file))?;
     }
     let mut files = crate::write::write_summary(summary, dir)?;
@@ -264,7 +259,7 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     merged.experiment_commit = first.experiment_commit.clone();
     merged.merged_shards = Some(count);
     // Serialized inside the write: a failure is an error, never an empty manifest.
-    write_atomic(&dir.join("manifest.json"), |path| {
+    write_atomic(&dir.join(MANIFEST_FILE), |path| {
         let json = serde_json::to_string_pretty(&merged).map_err(|e| e.to_string())?;
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
     })?;

@@ -16,9 +16,6 @@ use cablebench_tda::{FamilyRole, ParamKind, ParamValue};
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Family name of the static-workspace rows.
-pub const WORKSPACE_FAMILY: &str = cablebench_results::STATIC_WORKSPACE_ID;
-
 /// Sub-buckets per power of two of [`LogHistogram`]: the midpoint of a bucket is within
 /// `0.5 / 64` of any value in it (`cablebench_results::TIME_QUANTILE_RELATIVE_ERROR`).
 const SUB_BUCKETS: u64 = 64;
@@ -409,7 +406,7 @@ struct BlockState {
 struct ParamColumn {
     name: &'static str,
     numeric: bool,
-    /// Per result method (workspace first): the value, if its family has the parameter.
+    /// Per plan method: the value, if its family has the parameter.
     values: Vec<Option<ParamValue>>,
 }
 
@@ -432,12 +429,10 @@ pub struct SummaryBuilder {
 }
 
 impl SummaryBuilder {
-    /// A builder for the methods of `plan`, the static-workspace test first.
+    /// A builder for the methods of `plan`.
     pub fn new(plan: &Plan) -> Self {
-        let mut ids = vec![crate::STATIC_WORKSPACE.to_string()];
-        let mut families = vec![WORKSPACE_FAMILY.to_string()];
-        let mut labels = vec!["static workspace".to_string()];
-        let mut roles = vec![Role::Workspace];
+        let (mut ids, mut families, mut labels, mut roles) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut params: Vec<ParamColumn> = Vec::new();
         for m in &plan.methods {
             let meta = m.meta();
@@ -462,8 +457,10 @@ impl SummaryBuilder {
             }
         }
         for c in &mut params {
-            c.values = std::iter::once(None)
-                .chain(plan.methods.iter().map(|m| m.meta().value(c.name).cloned()))
+            c.values = plan
+                .methods
+                .iter()
+                .map(|m| m.meta().value(c.name).cloned())
                 .collect();
         }
         let outputs = crate::execute::OutputLayout::of(plan)

@@ -7,8 +7,8 @@ use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
-    FileRecord, LockError, Manifest, ShardRecord, ADMISSIBILITY_FILE, HISTOGRAM_FILE, PROFILE_FILE,
-    TALLIES_FILE,
+    FileRecord, LockError, Manifest, ShardRecord, ADMISSIBILITY_FILE, HISTOGRAM_FILE,
+    MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE, TALLIES_FILE,
 };
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
@@ -45,13 +45,13 @@ pub const DEFAULT_BATCH_POSES: usize = 4096;
 
 /// The files a run writes (a shard also writes [`TALLIES_FILE`]).
 pub(crate) const FILES: [&str; 7] = [
-    "poses.parquet",
+    POSES_FILE,
     ADMISSIBILITY_FILE,
-    "summary.parquet",
+    SUMMARY_FILE,
     PROFILE_FILE,
     HISTOGRAM_FILE,
     TALLIES_FILE,
-    "manifest.json",
+    MANIFEST_FILE,
 ];
 
 /// A rayon pool with `threads` workers (0: one per core).
@@ -98,7 +98,7 @@ pub(crate) fn prepare_output(out: &Path, force: bool) -> Result<(), RunnerError>
     let _ = std::fs::remove_file(&probe);
     // The manifest marks a complete run: remove the old one first so an interrupted overwrite
     // never looks complete.
-    remove_if_present(&out.join("manifest.json"))
+    remove_if_present(&out.join(MANIFEST_FILE))
 }
 
 /// Removes `path` if it exists.
@@ -144,7 +144,7 @@ pub fn run_with(
         .unwrap_or(0);
     let mut summary = SummaryBuilder::new(plan);
     let mut rows = 0usize;
-    let poses_path = out.join("poses.parquet");
+    let poses_path = out.join(POSES_FILE);
     let t0 = Instant::now();
     let mut solve_seconds = 0.0;
     let mut files: Vec<FileRecord> = Vec::new();
@@ -159,7 +159,7 @@ pub fn run_with(
     // failed or interrupted run leaves neither.
     let poses_file = keep
         .writes_poses()
-        .then(|| TempFile::new(out.join("poses.parquet")));
+        .then(|| TempFile::new(out.join(POSES_FILE)));
     let admissibility_file = keep
         .admissibility
         .then(|| TempFile::new(out.join(ADMISSIBILITY_FILE)));
@@ -250,7 +250,7 @@ pub fn run_with(
             if let Some(writer) = poses_writer {
                 let sink = writer.finish().map_err(poses_err)?;
                 records.push(
-                    sink.finish("poses.parquet")
+                    sink.finish(POSES_FILE)
                         .map_err(|e| poses_err(e.to_string()))?,
                 );
             }
@@ -303,7 +303,7 @@ pub fn run_with(
         });
     }
     // Serialized inside the write: a failure is an error, never an empty manifest.
-    write_atomic(&out.join("manifest.json"), |path| {
+    write_atomic(&out.join(MANIFEST_FILE), |path| {
         let json = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())?;
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
     })?;
@@ -332,8 +332,8 @@ pub(crate) fn write_summary(
     }
     let summary_df = summary
         .finish()
-        .map_err(|e| parquet_err(out, "summary.parquet", e))?;
-    files.push(write_parquet(&summary_df, &out.join("summary.parquet"))?);
+        .map_err(|e| parquet_err(out, SUMMARY_FILE, e))?;
+    files.push(write_parquet(&summary_df, &out.join(SUMMARY_FILE))?);
     Ok(files)
 }
 
@@ -377,7 +377,7 @@ pub(crate) fn describe_run(
         shard: None,
         merged_shards: None,
         outputs: plan.outputs,
-        reference_workspace: crate::STATIC_WORKSPACE.to_string(),
+        reference_workspace: cablebench_results::STATIC_WORKSPACE_ID.to_string(),
     }
 }
 

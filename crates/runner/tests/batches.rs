@@ -140,7 +140,7 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
             let ws = static_workspace(&problem, FeasibilityPath::Auto);
             (ws.status.as_str(), ws.iterations, vec![f64::NAN; n], vec![])
         } else {
-            let s = plan.methods[k - 1].solve(&problem);
+            let s = plan.methods[k].solve(&problem);
             (
                 s.status.as_str(),
                 s.iterations,
@@ -168,7 +168,7 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
         // Barycenter rows carry its two outputs; every other row has nulls there.
         let method_outputs = plan
             .methods
-            .get(k.wrapping_sub(1))
+            .get(k)
             .map_or(0, |m| m.meta().family.outputs.len());
         for (c, column) in outputs.iter().enumerate() {
             let got = column.f64().unwrap().get(r);

@@ -59,7 +59,12 @@ methods:
     let plan = cablebench_experiment::load(&file).unwrap();
     let e = estimate(&plan, 24);
     let cost = |id: &str| e.methods.iter().find(|m| m.method == id).unwrap();
-    let dykstra = cost(plan.methods[1].id());
+    let dykstra = plan
+        .methods
+        .iter()
+        .find(|m| m.meta().family.name == "dykstra")
+        .unwrap();
+    let dykstra = cost(dykstra.id());
     assert!(dykstra.at_limit > 0, "{dykstra:?}");
     assert!(dykstra.heavy_tailed());
     // At least the limit (infeasible poses report the feasibility test's pivots instead).

@@ -9,8 +9,11 @@
 //! Numerical outcomes are statuses ([`Status`]), never errors and never panics.
 
 pub mod admissibility;
+pub mod constraint;
+pub mod factorization;
 pub mod method;
 pub mod methods;
+pub mod outcome;
 pub mod problem;
 pub mod registry;
 pub mod settings;
@@ -24,13 +27,15 @@ pub use admissibility::{
     assess, checked_status, force_distribution, is_admissible, residual, Assessment,
     DEFAULT_TOLERANCE,
 };
+pub use factorization::{Nullspace, ProblemError};
 pub use method::{
     format_number, resolve_params, Choice, Constraint, FamilyRole, FamilySpec, IdStyle,
     MethodFamily, MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
     Reference, TensionDistribution,
 };
-pub use problem::{Nullspace, Problem, ProblemError, Solution, Status};
-pub use registry::{build_method, family, REGISTRY};
+pub use outcome::{Solution, Status};
+pub use problem::Problem;
+pub use registry::{always_run, build_method, family, runs_always, REGISTRY};
 pub use settings::{SettingInfo, SettingKind, Settings, SettingsError};
 pub use static_workspace::{static_workspace, FeasibilityPath, FeasibilityResult};
 pub use wrench_set::WrenchSet;

@@ -6,70 +6,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 use thiserror::Error;
 
-/// Which tension limits a method guarantees on a solved answer.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Constraint {
-    /// Only `W f = w` (the paper's "unconstrained").
-    None,
-    /// `f ≥ f_min` (the paper's "sign-constrained", since its f_min is 0).
-    Lower,
-    /// `f_min ≤ f ≤ f_max`.
-    Box,
-}
-
-impl Constraint {
-    /// Every choice, in YAML spelling order.
-    pub const ALL: [Constraint; 3] = [Constraint::None, Constraint::Lower, Constraint::Box];
-
-    /// The YAML / Parquet spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Constraint::None => "none",
-            Constraint::Lower => "lower",
-            Constraint::Box => "box",
-        }
-    }
-
-    /// Parses the YAML spelling.
-    pub fn parse(text: &str) -> Option<Constraint> {
-        Constraint::ALL.into_iter().find(|c| c.as_str() == text)
-    }
-}
-
-/// The point the norm is measured from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Reference {
-    /// ‖f‖ ("absolute").
-    Zero,
-    /// ‖f − f_mid‖ with f_mid = (f_min + f_max)/2 ("relative", Gosselin & Grenier 2011).
-    Mid,
-}
-
-impl Reference {
-    /// Every choice.
-    pub const ALL: [Reference; 2] = [Reference::Zero, Reference::Mid];
-
-    /// The YAML / Parquet spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Reference::Zero => "zero",
-            Reference::Mid => "mid",
-        }
-    }
-
-    /// Parses the YAML spelling.
-    pub fn parse(text: &str) -> Option<Reference> {
-        Reference::ALL.into_iter().find(|c| c.as_str() == text)
-    }
-
-    /// The reference vector c for a problem.
-    pub fn vector(self, problem: &Problem) -> DVector<f64> {
-        match self {
-            Reference::Zero => DVector::zeros(problem.cable_count()),
-            Reference::Mid => problem.f_mid(),
-        }
-    }
-}
+pub use crate::constraint::{Constraint, Reference};
 
 /// The declared description of a method family: its parameters, its sweep axis and its extra
 /// per-pose outputs. Consumers (runner, summary, report) work from this description alone and
@@ -545,6 +482,12 @@ pub trait MethodFamily: Sync {
     fn counterpart(&self, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
         let _ = params;
         None
+    }
+    /// Whether every run includes this family's one variant, first, without the experiment
+    /// listing it (the static-workspace test: the reference workspace). Such a family has no
+    /// parameters, and an experiment may not list it.
+    fn always_runs(&self) -> bool {
+        false
     }
 }
 

@@ -1,5 +1,9 @@
-//! One pose's tension-distribution problem, its shared factorization and a method's answer.
+//! One pose's tension-distribution problem and its shared factorization (the types it
+//! returns live in the leaf modules `factorization` and `outcome`).
 
+use crate::constraint::Reference;
+pub use crate::factorization::{Nullspace, ProblemError};
+pub use crate::outcome::{Solution, Status};
 use crate::settings::Settings;
 use crate::shared::SharedResults;
 use crate::solvers::planar::{Planar, CABLES};
@@ -7,58 +11,6 @@ use crate::solvers::segment::{self, Segment};
 use crate::wrench_set::WrenchSet;
 use cablebench_model::{Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector, Matrix6, SMatrix};
-use thiserror::Error;
-
-/// Inputs that cannot form a problem at all (as opposed to a problem a solver fails on).
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum ProblemError {
-    /// Tension limit vectors must have one entry per column of W.
-    #[error("tension limits have {got} entries but W has {expected} columns")]
-    LimitLength {
-        /// Entries given.
-        got: usize,
-        /// Columns of W.
-        expected: usize,
-    },
-    /// W, w or a limit holds a NaN or an infinity.
-    #[error("{0} contains a non-finite value")]
-    NotFinite(&'static str),
-    /// The admissibility tolerance must be finite and non-negative.
-    #[error("tolerance {0} must be finite and >= 0")]
-    BadTolerance(f64),
-    /// A required wrench set of points needs at least one.
-    #[error("a required wrench set needs at least one wrench")]
-    EmptyWrenchSet,
-    /// A box of wrenches has a negative half-width.
-    #[error("half-width {component} of a box of wrenches is {value}, it must be >= 0")]
-    NegativeHalfWidth {
-        /// Component index, 0-based.
-        component: usize,
-        /// The value given.
-        value: f64,
-    },
-}
-
-/// The solution manifold `f = f_p + N λ` of `W f = w`, from one QR factorization of Wᵀ.
-#[derive(Debug, Clone)]
-pub struct Nullspace {
-    /// The minimum-norm particular solution W⁺ w.
-    pub particular: DVector<f64>,
-    /// An orthonormal basis of ker W, n × (n − 6).
-    pub basis: DMatrix<f64>,
-}
-
-impl Nullspace {
-    /// Redundancy r = n − 6.
-    pub fn redundancy(&self) -> usize {
-        self.basis.ncols()
-    }
-
-    /// `f_p + N λ`.
-    pub fn tensions(&self, lambda: &DVector<f64>) -> DVector<f64> {
-        &self.particular + &self.basis * lambda
-    }
-}
 
 /// One pose: `W f = w` with `f_min ≤ f ≤ f_max` as limits (which ones a method enforces is its
 /// own declaration). Build once per pose; every method reads the same factorization.
@@ -374,107 +326,12 @@ fn factorize_fixed(
     })
 }
 
-/// How a solve ended. Only [`Status::Solved`] and [`Status::AlmostSolved`] carry tensions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Status {
-    /// Converged to the method's answer within its stated accuracy.
-    Solved,
-    /// The general solver stopped at reduced accuracy; tensions are present but less precise.
-    AlmostSolved,
-    /// The method's constraints cannot be met at this pose.
-    Infeasible,
-    /// The iteration limit was reached.
-    MaxIterations,
-    /// The solver failed numerically.
-    NumericalError,
-    /// W does not have rank 6 at this pose.
-    RankDeficient,
-    /// The method does not apply to this robot (e.g. needs redundancy 2).
-    Unsupported,
-    /// The feasible set is not empty but has no interior (a face or a single point): a
-    /// method that needs interior points (the analytic centre) has no answer.
-    NoInterior,
-}
-
-impl Status {
-    /// Every status.
-    pub const ALL: [Status; 8] = [
-        Status::Solved,
-        Status::AlmostSolved,
-        Status::Infeasible,
-        Status::MaxIterations,
-        Status::NumericalError,
-        Status::RankDeficient,
-        Status::Unsupported,
-        Status::NoInterior,
-    ];
-
-    /// Stable lower-case name used in result files.
-    pub fn as_str(self) -> &'static str {
+impl Reference {
+    /// The reference vector c for a problem.
+    pub fn vector(self, problem: &Problem) -> DVector<f64> {
         match self {
-            Status::Solved => "solved",
-            Status::AlmostSolved => "almost-solved",
-            Status::Infeasible => "infeasible",
-            Status::MaxIterations => "max-iterations",
-            Status::NumericalError => "numerical-error",
-            Status::RankDeficient => "rank-deficient",
-            Status::Unsupported => "unsupported",
-            Status::NoInterior => "no-interior",
-        }
-    }
-
-    /// Whether the solution carries usable tensions.
-    pub fn has_tensions(self) -> bool {
-        matches!(self, Status::Solved | Status::AlmostSolved)
-    }
-}
-
-/// What a method returns: tensions (NaN when the status has none), a status and an iteration
-/// count (0 for closed forms).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Solution {
-    /// Cable tensions, one per cable.
-    pub tensions: DVector<f64>,
-    /// How the solve ended.
-    pub status: Status,
-    /// Iterations (Newton steps, simplex pivots, interior-point iterations...), those of
-    /// reused sub-results included.
-    pub iterations: u32,
-    /// Wall time, in ns, that sub-results taken from [`Problem::shared`] cost when they were
-    /// first computed: add it to the measured time of this solve for the time the method
-    /// takes on its own.
-    pub reused_ns: u64,
-    /// Wall time, in ns, the method spent on diagnostic outputs that are not part of the method
-    /// (e.g. the distance of an answer to a reference answer): subtract it from the measured
-    /// time.
-    pub diagnostic_ns: u64,
-    /// The family's extra per-pose outputs ([`crate::FamilySpec::outputs`] order; NaN where a
-    /// value is undefined). Empty for families that declare none.
-    pub outputs: Vec<f64>,
-}
-
-impl Solution {
-    /// A solved answer.
-    pub fn solved(tensions: DVector<f64>, iterations: u32) -> Solution {
-        Solution {
-            tensions,
-            status: Status::Solved,
-            iterations,
-            reused_ns: 0,
-            diagnostic_ns: 0,
-            outputs: Vec::new(),
-        }
-    }
-
-    /// A failed answer with NaN tensions.
-    pub fn failed(n: usize, status: Status, iterations: u32) -> Solution {
-        Solution {
-            tensions: DVector::from_element(n, f64::NAN),
-            status,
-            iterations,
-            reused_ns: 0,
-            diagnostic_ns: 0,
-            outputs: Vec::new(),
+            Reference::Zero => DVector::zeros(problem.cable_count()),
+            Reference::Mid => problem.f_mid(),
         }
     }
 }

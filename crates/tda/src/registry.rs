@@ -1,6 +1,6 @@
 //! The explicit list of method families. Adding a method: one file in `methods/`, one line here.
 
-use crate::method::{MethodFamily, ParamError, ParamMap};
+use crate::method::{MethodFamily, MethodMeta, ParamError, ParamMap};
 use crate::methods::{
     analytic_centre::AnalyticCentreFamily,
     barycenter::BarycenterFamily,
@@ -9,13 +9,16 @@ use crate::methods::{
     optimally_safe::OptimallySafeFamily,
     pnorm::PNormFamily,
     projection::{AlternatingProjectionFamily, DykstraFamily},
+    static_workspace::StaticWorkspaceFamily,
     wrench_closure::WrenchClosureFamily,
     wrench_feasible::WrenchFeasibleFamily,
 };
 use crate::TensionDistribution;
 
-/// Every method family, in `list-methods` order.
+/// Every method family, in `list-methods` order: the families that always run first (an
+/// experiment does not list them; every plan starts with their one variant each).
 pub const REGISTRY: &[&dyn MethodFamily] = &[
+    &StaticWorkspaceFamily,
     &PNormFamily,
     &BarycenterFamily,
     &ClosedFormFamily,
@@ -36,12 +39,25 @@ pub fn family(name: &str) -> Result<&'static dyn MethodFamily, ParamError> {
         .find(|f| f.name() == name)
         .ok_or_else(|| ParamError::UnknownFamily {
             name: name.to_string(),
+            // The families an experiment may list: those that always run are not among them.
             valid: REGISTRY
                 .iter()
+                .filter(|f| !f.always_runs())
                 .map(|f| f.name())
                 .collect::<Vec<_>>()
                 .join(", "),
         })
+}
+
+/// The families every run includes without being listed ([`MethodFamily::always_runs`]), in
+/// result order: the static-workspace test, the run's reference workspace.
+pub fn always_run() -> impl Iterator<Item = &'static dyn MethodFamily> {
+    REGISTRY.iter().copied().filter(|f| f.always_runs())
+}
+
+/// Whether `meta`'s family is one that always runs.
+pub fn runs_always(meta: &MethodMeta) -> bool {
+    always_run().any(|f| std::ptr::eq(f.spec(), meta.family))
 }
 
 /// Builds one method variant from a family name and scalar parameters.
@@ -56,6 +72,31 @@ pub fn build_method(
 mod tests {
     use super::*;
     use std::collections::HashSet;
+
+    /// The always-run family is the static-workspace test, whose id result files and the
+    /// manifest's `reference_workspace` name; it has no parameters (one variant).
+    #[test]
+    fn the_always_run_family_is_the_reference_workspace() {
+        let always: Vec<_> = always_run().collect();
+        assert_eq!(always.len(), 1);
+        assert_eq!(always[0].name(), cablebench_results::STATIC_WORKSPACE_ID);
+        assert!(always[0].params().is_empty());
+        let m = always[0].build(&ParamMap::new()).unwrap();
+        assert_eq!(m.id(), cablebench_results::STATIC_WORKSPACE_ID);
+        assert!(runs_always(m.meta()));
+        let p2 = ParamMap::from([
+            ("p".to_string(), crate::ParamValue::Number(2.0)),
+            (
+                "constraint".to_string(),
+                crate::ParamValue::Text("none".into()),
+            ),
+        ]);
+        assert!(!runs_always(build_method("pnorm", &p2).unwrap().meta()));
+        assert!(matches!(
+            family(always[0].name()),
+            Ok(f) if f.always_runs()
+        ));
+    }
 
     #[test]
     fn family_names_and_variant_ids_are_unique() {

@@ -11,8 +11,8 @@
 //! reuses it adds both to its own (see [`crate::Solution::reused_ns`]), so per-method timings
 //! and iteration counts stay those of the method solved on its own.
 
+use crate::constraint::{Constraint, Reference};
 use crate::solvers::planar::{PlanarOutcome, PlanarPolygon};
-use crate::{Constraint, Reference};
 use std::cell::RefCell;
 use std::time::Instant;
 

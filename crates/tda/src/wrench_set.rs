@@ -2,7 +2,7 @@
 //! vertices, and for an axis-aligned box also by its centre and half-widths, so that its support
 //! along a direction has a closed form (what makes the capacity margin cheap).
 
-use crate::problem::ProblemError;
+use crate::factorization::ProblemError;
 use nalgebra::Vector6;
 use std::sync::Arc;
 

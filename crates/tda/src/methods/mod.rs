@@ -7,5 +7,6 @@ pub mod closed_form;
 pub mod optimally_safe;
 pub mod pnorm;
 pub mod projection;
+pub mod static_workspace;
 pub mod wrench_closure;
 pub mod wrench_feasible;

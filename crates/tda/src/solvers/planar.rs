@@ -12,9 +12,9 @@ use super::lp::{self, LpStatus};
 pub use super::newton::Power;
 use super::newton::TINY;
 use super::newton::{damped_newton, minimize_on_unit_interval, Evaluation, NewtonObjective};
+use crate::factorization::Nullspace;
+use crate::outcome::Status;
 use crate::settings::Settings;
-use crate::Nullspace;
-use crate::Status;
 use cablebench_model::{Vector6, WrenchMatrix};
 
 /// Cables of a redundancy-2 robot.

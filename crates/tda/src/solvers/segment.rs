@@ -16,7 +16,7 @@
 //! holds these paths to Clarabel on 7-cable robots; `solvers::segment`'s own tests hold the
 //! envelope to a brute-force scan.
 
-use crate::problem::Nullspace;
+use crate::factorization::Nullspace;
 use crate::solvers::newton::{minimize_on_bracket, Power};
 
 /// The number of cables of redundancy 1.

@@ -3,9 +3,10 @@
 //! or is it a jump?) and tension-time figures. Driven by the manifest's pose sets; no method
 //! is named here.
 
+use super::document::Doc;
+use super::format::{fmt, fmt_count};
 use crate::charts::{self, render_svg, TracePanel};
 use crate::data::{Results, TrajectoryTrace};
-use crate::render::{fmt, fmt_count, Doc};
 use crate::ReportError;
 use cablebench_results::summary::{SummaryRow, JUMP_FACTOR};
 use cablebench_results::{PoseSetInfo, Role};

@@ -1,0 +1,151 @@
+//! The table comparing every method of a robot × pose set.
+
+use super::document::Doc;
+use super::format::{fmt, fmt_opt};
+use crate::charts::{self, render_svg, Point};
+use crate::data::Results;
+use crate::ReportError;
+use cablebench_results::summary::SummaryRow;
+use cablebench_results::{FamilyRecord, Manifest, Role};
+
+/// Failures by status: every status but `solved`, with its count.
+pub(super) fn failures(r: &SummaryRow) -> String {
+    let parts: Vec<String> = r
+        .statuses
+        .iter()
+        .filter(|(s, &c)| s.as_str() != "solved" && c > 0)
+        .map(|(s, c)| format!("{s} {c}"))
+        .collect();
+    if parts.is_empty() {
+        "–".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// Whether the method ran at all on this row's robot.
+pub(super) fn applies(r: &SummaryRow) -> bool {
+    r.status("unsupported") < r.poses
+}
+
+/// The families with distribution methods among `rows`, in manifest order.
+pub(super) fn families_of<'a>(m: &'a Manifest, rows: &[&SummaryRow]) -> Vec<&'a FamilyRecord> {
+    m.families
+        .iter()
+        .filter(|f| {
+            rows.iter().any(|r| {
+                r.family == f.name
+                    && m.method(&r.method)
+                        .is_some_and(|x| x.role == Role::Distribution)
+            })
+        })
+        .collect()
+}
+
+/// Across families: one table, coverage against mean μ and coverage against time.
+pub(super) fn comparison(
+    results: &Results,
+    robot: &str,
+    set: &str,
+    rows: &[&SummaryRow],
+    families: &[&FamilyRecord],
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
+    let m = &results.manifest;
+    let distribution: Vec<&SummaryRow> = rows
+        .iter()
+        .copied()
+        .filter(|r| {
+            m.method(&r.method)
+                .is_some_and(|x| x.role == Role::Distribution)
+        })
+        .collect();
+    if distribution.is_empty() {
+        return Ok(());
+    }
+    doc.heading(3, "All methods compared");
+    // Results written before the μ quantiles existed have none: their columns are left out.
+    let quantiles = distribution.iter().any(|r| r.mu.is_some());
+    let sketched = format!(
+        ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses (from the summary's logarithmic sketch where a method has more than {} such poses: within {} % of the exact values)",
+        cablebench_results::EXACT_QUANTILE_LIMIT,
+        100.0 * cablebench_results::SKETCH_RELATIVE_ERROR
+    );
+    doc.para(format!("One row per method: the share of the pose set where its tensions are admissible, the force-distribution index μ (mean over those poses of ‖f − f_mid‖_∞, in the robot's force unit; lower is better balanced){} and the median time per solve.", if !quantiles { "" } else if distribution.iter().all(|r| r.exact_quantiles) { ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses" } else { &sketched }));
+    let table = distribution
+        .iter()
+        .map(|r| {
+            let mut row = vec![
+                r.label.clone(),
+                format!("`{}`", r.method),
+                fmt(r.admissible_percent),
+                fmt_opt(r.mean_mu),
+            ];
+            if quantiles {
+                row.extend([r.mu.map(|m| m.median), r.mu.map(|m| m.p95)].map(fmt_opt));
+            }
+            row.push(charts::format_duration(r.median_ns));
+            row
+        })
+        .collect();
+    let mut header = vec!["method", "id", "admissible %", "mean μ"];
+    if quantiles {
+        header.extend(["median μ", "p95 μ"]);
+    }
+    header.push("median time");
+    doc.table(header.into_iter().map(String::from).collect(), table);
+    let groups: Vec<String> = families.iter().map(|f| f.title.clone()).collect();
+    let group_of = |r: &SummaryRow| {
+        families
+            .iter()
+            .position(|f| f.name == r.family)
+            .unwrap_or(0)
+    };
+    let points = |y: &dyn Fn(&SummaryRow) -> (f64, f64)| -> Vec<Point> {
+        distribution
+            .iter()
+            .map(|r| {
+                let (x, y) = y(r);
+                (r.method.clone(), x, y, group_of(r))
+            })
+            .collect()
+    };
+    let mu_points = points(&|r| (r.admissible_percent, r.mean_mu.unwrap_or(f64::NAN)));
+    let stem = format!("compare-mu-{robot}");
+    let title = format!("Admissible share against balance ({robot}, {set})");
+    let svg = render_svg!((1000, 620), |root| {
+        charts::labelled_scatter(
+            &root,
+            &title,
+            &mu_points,
+            &groups,
+            ("admissible poses (%)", "mean μ = mean ‖f − f_mid‖_∞"),
+            false,
+            None,
+        )
+    });
+    doc.figure(
+        &stem,
+        svg,
+        format!("{title}: one point per method; right is more workspace, down is better balanced. Labels that would overlap are left out, and \"m (+k)\" marks k more methods at the same place; the table above lists them all."),
+    )?;
+    let time_points = points(&|r| (r.median_ns, r.admissible_percent));
+    let stem = format!("compare-time-{robot}");
+    let title = format!("Admissible share against time per solve ({robot}, {set})");
+    let svg = render_svg!((1000, 620), |root| {
+        charts::labelled_scatter(
+            &root,
+            &title,
+            &time_points,
+            &groups,
+            ("median time per solve (log scale)", "admissible poses (%)"),
+            true,
+            Some((0.0, 100.0)),
+        )
+    });
+    doc.figure(
+        &stem,
+        svg,
+        format!("{title}: one point per method; left is faster, up is more workspace (labels as in the previous figure)."),
+    )
+}

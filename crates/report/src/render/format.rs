@@ -1,0 +1,72 @@
+//! How numbers and lists read in the report: one formatter per kind of value.
+
+pub(crate) fn fmt(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+/// [`fmt`] of a value that may be null (a dash).
+pub(crate) fn fmt_opt(v: Option<f64>) -> String {
+    fmt(v.unwrap_or(f64::NAN))
+}
+
+pub(super) fn fmt_diff(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
+    } else {
+        format!("{v:+.2}")
+    }
+}
+
+/// A size in bytes, in the largest unit (decimal: kB, MB, GB) that keeps it at least 1.
+pub(super) fn fmt_bytes(bytes: u64) -> String {
+    let v = bytes as f64;
+    match v {
+        _ if v >= 1e9 => format!("{:.2} GB", v / 1e9),
+        _ if v >= 1e6 => format!("{:.1} MB", v / 1e6),
+        _ if v >= 1e3 => format!("{:.1} kB", v / 1e3),
+        _ => format!("{bytes} B"),
+    }
+}
+
+pub(crate) fn fmt_count(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
+    } else {
+        format!("{v:.0}")
+    }
+}
+
+/// A sweep-axis value as a column heading: `3`, `2.5`, `∞`.
+pub(super) fn sweep_label(v: f64) -> String {
+    if v == f64::INFINITY {
+        "∞".into()
+    } else {
+        cablebench_results::format_number(v)
+    }
+}
+
+/// The first `n` characters of `s` (not bytes: manifest strings may be multibyte).
+pub(super) fn prefix(s: &str, n: usize) -> String {
+    s.chars().take(n).collect()
+}
+
+/// `text` with its first letter upper-case, to begin a sentence with a label.
+pub(super) fn capitalized(text: &str) -> String {
+    let mut chars = text.chars();
+    chars.next().map_or(String::new(), |first| {
+        first.to_uppercase().chain(chars).collect()
+    })
+}
+
+/// Names `items` as prose: `a`, `a and b`, `a, b and c`.
+pub(super) fn and_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
