@@ -11,7 +11,7 @@ use crate::trajectory::{
     sample_circle, sample_count, sample_waypoints, Interpolation, Plane, Sampled, Waypoint,
 };
 use crate::ExperimentError;
-use cablebench_model::{Motion, Pose, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
+use cablebench_model::{Motion, Pose, Pulley, Robot, RobotSpec, UnitQuaternion, Vector3, Vector6};
 use cablebench_results::is_safe_name;
 use cablebench_tda::{ParamMap, Settings, TensionDistribution, WrenchSet, DEFAULT_TOLERANCE};
 use std::collections::BTreeMap;
@@ -207,6 +207,20 @@ impl Plan {
         self.methods
             .retain(|m| keep(methods, m.id()) || cablebench_tda::runs_always(m.meta()));
         Ok(self)
+    }
+}
+
+/// The robot's pulleys as the model takes them: none, one per cable.
+fn pulleys(spec: Option<&crate::schema::PulleysSpec>, n: usize) -> Vec<Option<Pulley>> {
+    use crate::schema::{PulleySpec, PulleysSpec};
+    let one = |p: &PulleySpec| Pulley {
+        radius: p.radius.0,
+        axis: Vector3::new(p.axis[0].0, p.axis[1].0, p.axis[2].0),
+    };
+    match spec {
+        None => Vec::new(),
+        Some(PulleysSpec::All(p)) => vec![Some(one(p)); n],
+        Some(PulleysSpec::PerCable(list)) => list.iter().map(|p| p.as_ref().map(one)).collect(),
     }
 }
 
@@ -662,6 +676,7 @@ fn robot(
                 None => None,
             },
         },
+        pulleys: pulleys(file.pulleys.as_ref(), n),
     };
     let robot = Robot::new(spec).map_err(|e| {
         use cablebench_model::ModelError as M;
@@ -670,6 +685,7 @@ fn robot(
             M::NegativeMass(_) | M::NegligibleLoad { .. } => "mass:",
             M::LengthMismatch { what, .. } => what,
             M::BadInertia(_) => "inertia:",
+            M::BadPulley { .. } => "pulleys:",
             _ => "anchors",
         };
         // A value the experiment overrides is reported where the experiment gives it.

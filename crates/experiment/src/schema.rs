@@ -290,6 +290,64 @@ pub struct RobotFile {
     /// trajectory sample gets the static wrench).
     #[serde(default)]
     pub inertia: Option<InertiaSpec>,
+    /// Swivel pulleys at the anchors: one `{radius, axis}` for every cable, or a list with one
+    /// entry per cable (`null` for a fixed exit point). Each anchor is then the point where its
+    /// cable meets the pulley, on the swivel axis (default: fixed exit points).
+    #[serde(default)]
+    pub pulleys: Option<PulleysSpec>,
+}
+
+/// A swivel pulley (see `cablebench_model::pulley`): radius in the robot's length unit, and
+/// the swivel axis's direction, world frame, the way the cable travels into the pulley.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PulleySpec {
+    /// Radius (> 0).
+    pub radius: Positive,
+    /// Swivel axis direction (non-zero; normalized).
+    pub axis: [Finite; 3],
+}
+
+/// One pulley for every cable, or one entry per cable.
+#[derive(Debug, Clone, JsonSchema)]
+#[serde(untagged)]
+pub enum PulleysSpec {
+    /// The same pulley at every anchor (its axis too).
+    All(PulleySpec),
+    /// One entry per cable; `null` for a cable without a pulley.
+    PerCable(Vec<Option<PulleySpec>>),
+}
+
+/// A mapping is one pulley for all cables, a sequence one per cable: told apart by their
+/// shape, so that an error inside either (a negative radius) is reported as itself, not as
+/// "no variant matched".
+impl<'de> Deserialize<'de> for PulleysSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Shape;
+        impl<'de> serde::de::Visitor<'de> for Shape {
+            type Value = PulleysSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "a pulley `{radius, axis}` for every cable, or a list with one per cable",
+                )
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<PulleysSpec, A::Error> {
+                PulleySpec::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(PulleysSpec::All)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> Result<PulleysSpec, A::Error> {
+                Vec::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))
+                    .map(PulleysSpec::PerCable)
+            }
+        }
+        d.deserialize_any(Shape)
+    }
 }
 
 /// The platform's inertia about its centre of mass, platform frame (mass × length², e.g.
@@ -332,6 +390,8 @@ pub struct RobotFields {
     external_wrench: Option<[Finite; 6]>,
     #[serde(default)]
     inertia: Option<InertiaSpec>,
+    #[serde(default)]
+    pulleys: Option<PulleysSpec>,
 }
 
 /// Reads a robot, naming every missing required field in one error.
@@ -390,6 +450,7 @@ impl TryFrom<RobotFields> for RobotFile {
                 gravity: f.gravity,
                 external_wrench: f.external_wrench,
                 inertia: f.inertia,
+                pulleys: f.pulleys,
             }),
             _ => Err(format!(
                 "the robot is missing {} {} (a robot needs `version`, `name`, `anchors`, \

@@ -61,6 +61,22 @@ pub enum ModelError {
         /// Cable index, 1-based.
         cable: usize,
     },
+    /// A pose is outside a swivel pulley's validity domain (see `pulley.rs`).
+    #[error("cable {cable}: {reason} (outside the pulley model's domain at this pose)")]
+    PulleyDomain {
+        /// Cable index, 1-based.
+        cable: usize,
+        /// Which condition fails.
+        reason: String,
+    },
+    /// A pulley's radius or axis cannot describe a pulley.
+    #[error("pulleys[{cable}]: {reason}")]
+    BadPulley {
+        /// Cable index, 1-based.
+        cable: usize,
+        /// Why.
+        reason: String,
+    },
     /// The inertia data are not those of a rigid body.
     #[error("inertia: {0}")]
     BadInertia(String),

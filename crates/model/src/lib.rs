@@ -13,6 +13,7 @@ mod error;
 mod inertia;
 mod pose;
 pub mod presets;
+pub mod pulley;
 mod robot;
 mod statics;
 
@@ -20,6 +21,7 @@ pub use dynamics::{dynamic_required_wrench, inertial_wrench, Motion};
 pub use error::ModelError;
 pub use inertia::{Inertia, STANDARD_GRAVITY};
 pub use pose::Pose;
+pub use pulley::Pulley;
 pub use robot::{Robot, RobotSpec, MAX_MAGNITUDE, MIN_RELATIVE_LOAD};
 pub use statics::{cable_lengths, required_wrench, wrench_matrix, WrenchMatrix};
 

@@ -44,6 +44,7 @@ pub fn scaled_cogiro() -> Robot {
         gravity: Vector3::new(0.0, 0.0, -1.0),
         external_wrench: Vector6::zeros(),
         inertia: None,
+        pulleys: Vec::new(),
     })
     .expect("the preset robot is valid")
 }

@@ -1,6 +1,7 @@
 //! The robot description and its validation.
 
 use crate::inertia::Inertia;
+use crate::pulley::Pulley;
 use crate::ModelError;
 use nalgebra::{Vector3, Vector6};
 
@@ -27,6 +28,10 @@ pub struct RobotSpec {
     pub external_wrench: Vector6<f64>,
     /// The platform's inertia, for trajectories' dynamic wrench; `None`: static wrenches only.
     pub inertia: Option<Inertia>,
+    /// Swivel pulleys at the anchors, one entry per cable (`None`: a fixed exit point), or
+    /// empty when every cable leaves from a fixed point. The anchor is then the point where
+    /// the cable meets its pulley, on the swivel axis ([`crate::pulley`]).
+    pub pulleys: Vec<Option<Pulley>>,
 }
 
 /// A validated cable-driven parallel robot. Construct with [`Robot::new`].
@@ -58,6 +63,38 @@ fn check_finite(what: impl FnOnce() -> String, value: f64) -> Result<(), ModelEr
     } else {
         Ok(())
     }
+}
+
+/// Checks the pulleys (none, or one entry per cable; radius positive and finite, axis finite
+/// and non-zero) and normalizes their axes.
+fn check_pulleys(pulleys: &mut [Option<Pulley>], n: usize) -> Result<(), ModelError> {
+    if !pulleys.is_empty() && pulleys.len() != n {
+        return Err(ModelError::LengthMismatch {
+            what: "pulleys",
+            got: pulleys.len(),
+            expected: n,
+        });
+    }
+    for (i, p) in pulleys.iter_mut().enumerate() {
+        let Some(p) = p else { continue };
+        let bad = |reason: String| ModelError::BadPulley {
+            cable: i + 1,
+            reason,
+        };
+        check_finite(|| format!("pulleys[{}].radius", i + 1), p.radius)?;
+        for k in 0..3 {
+            check_finite(|| format!("pulleys[{}].axis[{k}]", i + 1), p.axis[k])?;
+        }
+        if !(p.radius > 0.0) {
+            return Err(bad(format!("radius {} must be > 0", p.radius)));
+        }
+        let norm = p.axis.norm();
+        if !(norm > 1e-9 * p.axis.amax().max(f64::MIN_POSITIVE)) || norm == 0.0 {
+            return Err(bad("the swivel axis is the zero vector".into()));
+        }
+        p.axis /= norm;
+    }
+    Ok(())
 }
 
 impl Robot {
@@ -126,6 +163,8 @@ impl Robot {
             }
             inertia.validate()?;
         }
+        let mut spec = spec;
+        check_pulleys(&mut spec.pulleys, n)?;
         let robot = Robot { spec };
         let (load, tensions) = (robot.load_scale(), robot.tension_scale());
         if load > 0.0 && load < MIN_RELATIVE_LOAD * tensions {

@@ -1,5 +1,6 @@
 //! The wrench matrix W(p, Q), the required wrench and cable lengths (paper Eqs. 2–6).
 
+use crate::pulley::{Pulley, PulleyExit, PulleyFault};
 use crate::{ModelError, Pose, Robot};
 use nalgebra::{Matrix6xX, Vector3, Vector6};
 
@@ -22,12 +23,24 @@ pub fn wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelEr
     let mut w = WrenchMatrix::zeros(n);
     for i in 0..n {
         let arm = rotation * spec.attachments[i];
-        let cable = spec.anchors[i] - (pose.position + arm);
-        let length = cable.norm();
-        if !(length > MIN_CABLE_LENGTH) {
-            return Err(ModelError::DegenerateCable { cable: i + 1 });
-        }
-        let e = cable / length;
+        let point = pose.position + arm;
+        let e = match pulley(robot, i) {
+            Some(p) => {
+                let exit = pulley_exit(p, &spec.anchors[i], &point, i)?;
+                if !(exit.free_length > MIN_CABLE_LENGTH) {
+                    return Err(ModelError::DegenerateCable { cable: i + 1 });
+                }
+                exit.direction
+            }
+            None => {
+                let cable = spec.anchors[i] - point;
+                let length = cable.norm();
+                if !(length > MIN_CABLE_LENGTH) {
+                    return Err(ModelError::DegenerateCable { cable: i + 1 });
+                }
+                cable / length
+            }
+        };
         let m = arm.cross(&e);
         w.fixed_view_mut::<3, 1>(0, i).copy_from(&e);
         w.fixed_view_mut::<3, 1>(3, i).copy_from(&m);
@@ -48,16 +61,44 @@ pub fn required_wrench(robot: &Robot, pose: &Pose) -> Vector6<f64> {
     w - spec.external_wrench
 }
 
-/// Cable lengths `l_i = ‖p + Q M_i⁰ − G_i‖` (paper Eq. 6).
+/// Cable lengths `l_i = ‖p + Q M_i⁰ − G_i‖` (paper Eq. 6); over a swivel pulley, the arc
+/// plus the free segment from the anchor ([`crate::pulley`]).
 pub fn cable_lengths(robot: &Robot, pose: &Pose) -> Result<Vec<f64>, ModelError> {
     check_pose(pose)?;
     let spec = robot.spec();
-    Ok((0..robot.cable_count())
+    (0..robot.cable_count())
         .map(|i| {
             let m: Vector3<f64> = pose.position + pose.orientation * spec.attachments[i];
-            (m - spec.anchors[i]).norm()
+            match pulley(robot, i) {
+                Some(p) => Ok(pulley_exit(p, &spec.anchors[i], &m, i)?.length),
+                None => Ok((m - spec.anchors[i]).norm()),
+            }
         })
-        .collect())
+        .collect()
+}
+
+/// The pulley of cable `i`, if it has one.
+fn pulley(robot: &Robot, i: usize) -> Option<&Pulley> {
+    robot.spec().pulleys.get(i).and_then(Option::as_ref)
+}
+
+/// [`Pulley::exit`], its faults as errors naming cable `i` (0-based).
+fn pulley_exit(
+    p: &Pulley,
+    anchor: &Vector3<f64>,
+    point: &Vector3<f64>,
+    i: usize,
+) -> Result<PulleyExit, ModelError> {
+    p.exit(anchor, point)
+        .map_err(|fault| ModelError::PulleyDomain {
+            cable: i + 1,
+            reason: match fault {
+                PulleyFault::OnAxis => "the platform point is on the pulley's swivel axis".into(),
+                PulleyFault::InsidePulley => {
+                    "the platform point is inside the pulley circle".into()
+                }
+            },
+        })
 }
 
 fn check_pose(pose: &Pose) -> Result<(), ModelError> {

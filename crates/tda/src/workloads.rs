@@ -78,6 +78,7 @@ pub fn cogiro_variant(cables: usize) -> Robot {
         gravity: Vector3::new(0.0, 0.0, -1.0),
         external_wrench: Vector6::zeros(),
         inertia: None,
+        pulleys: Vec::new(),
     })
     .expect("the paper robot's variants are valid")
 }

@@ -37,6 +37,7 @@ fn twelve_cables() -> Robot {
         gravity: Vector3::new(0.0, 0.0, -1.0),
         external_wrench: Vector6::zeros(),
         inertia: None,
+        pulleys: Vec::new(),
     })
     .unwrap()
 }

@@ -52,6 +52,7 @@ pub fn random_robot(n: usize, rng: &mut Rng) -> Robot {
         gravity: Vector3::new(0.0, 0.0, -1.0),
         external_wrench: Vector6::zeros(),
         inertia: None,
+        pulleys: Vec::new(),
     })
     .unwrap()
 }
