@@ -65,9 +65,9 @@ fn check_finite(what: impl FnOnce() -> String, value: f64) -> Result<(), ModelEr
     }
 }
 
-/// Checks the pulleys (none, or one entry per cable; radius positive and finite, axis finite
-/// and non-zero) and normalizes their axes.
-fn check_pulleys(pulleys: &mut [Option<Pulley>], n: usize) -> Result<(), ModelError> {
+/// Checks the pulleys (none, or one entry per cable; radius positive, finite and at most the
+/// frame's size `frame`, axis finite and non-zero) and normalizes their axes.
+fn check_pulleys(pulleys: &mut [Option<Pulley>], n: usize, frame: f64) -> Result<(), ModelError> {
     if !pulleys.is_empty() && pulleys.len() != n {
         return Err(ModelError::LengthMismatch {
             what: "pulleys",
@@ -87,6 +87,12 @@ fn check_pulleys(pulleys: &mut [Option<Pulley>], n: usize) -> Result<(), ModelEr
         }
         if !(p.radius > 0.0) {
             return Err(bad(format!("radius {} must be > 0", p.radius)));
+        }
+        if frame > 0.0 && p.radius > frame {
+            return Err(bad(format!(
+                "radius {} is larger than the whole frame ({frame:.3} between its farthest anchors)",
+                p.radius
+            )));
         }
         let norm = p.axis.norm();
         if !(norm > 1e-9 * p.axis.amax().max(f64::MIN_POSITIVE)) || norm == 0.0 {
@@ -164,7 +170,14 @@ impl Robot {
             inertia.validate()?;
         }
         let mut spec = spec;
-        check_pulleys(&mut spec.pulleys, n)?;
+        // The frame's size: the largest distance between two anchors (a pulley larger than
+        // the whole frame is a unit mistake, not a pulley).
+        let frame = spec
+            .anchors
+            .iter()
+            .flat_map(|a| spec.anchors.iter().map(move |b| (a - b).norm()))
+            .fold(0.0, f64::max);
+        check_pulleys(&mut spec.pulleys, n, frame)?;
         let robot = Robot { spec };
         let (load, tensions) = (robot.load_scale(), robot.tension_scale());
         if load > 0.0 && load < MIN_RELATIVE_LOAD * tensions {

@@ -151,6 +151,8 @@ fn bad_pulleys_are_refused() {
         (-0.1, Vector3::new(0.0, 0.0, 1.0)),
         (0.1, Vector3::zeros()),
         (f64::NAN, Vector3::new(0.0, 0.0, 1.0)),
+        // Larger than the frame (9.2 × 3.6 m): a unit mistake (millimetres?).
+        (100.0, Vector3::new(0.0, 0.0, 1.0)),
     ] {
         spec.pulleys = vec![None; 8];
         spec.pulleys[3] = Some(Pulley { radius, axis });

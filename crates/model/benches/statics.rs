@@ -1,0 +1,57 @@
+//! Criterion benchmarks of the per-pose geometry: the wrench matrix of the paper robot with
+//! fixed exit points and with a swivel pulley at every anchor, on the same 360 poses, so the
+//! cost of pulley kinematics per pose is the difference. Run with
+//! `cargo bench -p cablebench-model`.
+
+use cablebench_model::presets::scaled_cogiro;
+use cablebench_model::{wrench_matrix, Pose, Pulley, Robot, Vector3};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+
+/// 360 poses inside the paper's box, tilted a little.
+fn poses() -> Vec<Pose> {
+    let mut out = Vec::new();
+    for i in 0..12 {
+        for j in 0..6 {
+            for k in 0..5 {
+                let p = Vector3::new(
+                    -4.0 + 8.0 * i as f64 / 11.0,
+                    -1.5 + 3.0 * j as f64 / 5.0,
+                    0.2 + 2.0 * k as f64 / 4.0,
+                );
+                out.push(Pose::from_rpy(p, 0.05, -0.05, 0.1));
+            }
+        }
+    }
+    out
+}
+
+fn with_pulleys() -> Robot {
+    let mut spec = scaled_cogiro().spec().clone();
+    spec.pulleys = vec![
+        Some(Pulley {
+            radius: 0.1,
+            axis: Vector3::new(0.0, 0.0, 1.0),
+        });
+        8
+    ];
+    Robot::new(spec).expect("a valid robot")
+}
+
+fn bench(c: &mut Criterion) {
+    let poses = poses();
+    let mut group = c.benchmark_group("wrench-matrix");
+    for (name, robot) in [("fixed", scaled_cogiro()), ("pulleys", with_pulleys())] {
+        group.bench_function(format!("{name} {} poses", poses.len()), |b| {
+            b.iter(|| {
+                for pose in &poses {
+                    black_box(wrench_matrix(&robot, black_box(pose)).ok());
+                }
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
