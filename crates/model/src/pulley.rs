@@ -91,17 +91,19 @@ impl Pulley {
         }
         let u = across / bx;
         let (dx, dy) = (bx - r, along);
-        let d = dx.hypot(dy);
-        if !(d > r) {
+        let d2 = dx * dx + dy * dy;
+        if !(d2 > r * r) {
             return Err(PulleyFault::InsidePulley);
         }
-        let phi = dy.atan2(dx);
+        let free_length = (d2 - r * r).sqrt();
+        // β = π − α − φ with cos α = r/d, sin α = L/d, (cos φ, sin φ) = (dx, dy)/d, expanded
+        // so that no angle is formed but β itself (one atan2, for the length).
+        let cos = (free_length * dy - r * dx) / d2;
+        let sin = (free_length * dx + r * dy) / d2;
         let tau = std::f64::consts::TAU;
-        let beta = (std::f64::consts::PI - (r / d).acos() - phi).rem_euclid(tau);
+        let beta = sin.atan2(cos).rem_euclid(tau);
         // β a hair below 2π is a tangent leaving straight along +a (β = 0) after rounding.
         let beta = if tau - beta < 1e-12 { 0.0 } else { beta };
-        let free_length = ((d - r) * (d + r)).sqrt();
-        let (sin, cos) = beta.sin_cos();
         let exit = anchor + r * (1.0 - cos) * u + r * sin * a;
         let direction = -(sin * u + cos * a);
         Ok(PulleyExit {
