@@ -95,7 +95,7 @@ fn check_pulleys(pulleys: &mut [Option<Pulley>], n: usize, frame: f64) -> Result
             )));
         }
         let norm = p.axis.norm();
-        if !(norm > 1e-9 * p.axis.amax().max(f64::MIN_POSITIVE)) || norm == 0.0 {
+        if !(norm > 0.0) {
             return Err(bad("the swivel axis is the zero vector".into()));
         }
         p.axis /= norm;

@@ -44,7 +44,7 @@ pub fn format_number(v: f64) -> String {
         text.into()
     } else if v.abs() >= 1e15 || (v != 0.0 && v.abs() < 1e-4) {
         format!("{v:e}")
-    } else if v.fract() == 0.0 && v.is_sign_negative() && v == 0.0 {
+    } else if v == 0.0 && v.is_sign_negative() {
         "-0".into()
     } else if v.fract() == 0.0 {
         format!("{}", v as i64)

@@ -53,6 +53,14 @@ fn family_record(spec: &FamilySpec) -> FamilyRecord {
     }
 }
 
+/// A family's role as result files record it.
+pub(crate) fn role_of(role: cablebench_tda::FamilyRole) -> Role {
+    match role {
+        cablebench_tda::FamilyRole::Distribution => Role::Distribution,
+        cablebench_tda::FamilyRole::Workspace => Role::Workspace,
+    }
+}
+
 /// The methods of `plan` as result files name them (the always-run methods first) and their
 /// families.
 pub(crate) fn method_records(plan: &Plan) -> (Vec<MethodRecord>, Vec<FamilyRecord>) {
@@ -64,10 +72,7 @@ pub(crate) fn method_records(plan: &Plan) -> (Vec<MethodRecord>, Vec<FamilyRecor
             family: meta.family.name.into(),
             label: meta.label().into(),
             series: meta.series().into(),
-            role: match meta.family.role {
-                cablebench_tda::FamilyRole::Distribution => Role::Distribution,
-                cablebench_tda::FamilyRole::Workspace => Role::Workspace,
-            },
+            role: role_of(meta.family.role),
             params: meta
                 .family
                 .params

@@ -12,7 +12,7 @@ use cablebench_results::summary::{
     self as col, Continuity as SummaryContinuity, Layout, MuStatistics, SummaryRow, WarmTimes,
 };
 use cablebench_results::{ParamRecord, Role};
-use cablebench_tda::{FamilyRole, ParamKind, ParamValue};
+use cablebench_tda::{ParamKind, ParamValue};
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -439,10 +439,7 @@ impl SummaryBuilder {
             ids.push(meta.id().to_string());
             families.push(meta.family.name.to_string());
             labels.push(meta.label().to_string());
-            roles.push(match meta.family.role {
-                FamilyRole::Distribution => Role::Distribution,
-                FamilyRole::Workspace => Role::Workspace,
-            });
+            roles.push(crate::manifest::role_of(meta.family.role));
             for info in meta.family.params {
                 let numeric = matches!(info.kind, ParamKind::Number);
                 match params.iter_mut().find(|c| c.name == info.name) {
