@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use cablebench_experiment::ExperimentError;
 use cablebench_results::{MANIFEST_FILE, POSES_FILE, SUMMARY_FILE};
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -754,23 +754,7 @@ fn bench(
     scratch: Option<PathBuf>,
     target: BenchTarget,
 ) -> Result<()> {
-    // `static-workspace` names the test every pose runs anyway: alone, it times the test alone.
-    let is_test = |m: &String| m == cablebench_results::STATIC_WORKSPACE_ID;
-    let methods: Vec<String> = target
-        .methods
-        .iter()
-        .filter(|m| !is_test(m))
-        .cloned()
-        .collect();
-    let mut plan = cablebench_experiment::load(file)?.restricted(
-        &target.robots,
-        &target.pose_sets,
-        &methods,
-    )?;
-    if methods.is_empty() && !target.methods.is_empty() {
-        plan.methods
-            .retain(|m| cablebench_tda::runs_always(m.meta()));
-    }
+    let plan = bench_plan(file, &target)?;
     let pool = cablebench_runner::thread_pool(threads)?;
     let threads = pool.current_num_threads();
     let solves = plan.pose_count() * plan.methods.len();
@@ -792,55 +776,12 @@ fn bench(
     let mut solve_times = Vec::with_capacity(repeat);
     let mut written_bytes: Vec<(String, u64)> = Vec::new();
     for run in 1..=repeat {
-        if write {
-            // Each repetition writes new files, as a first run does: deleting the previous
-            // repetition's 0.5 GB outside the timing also drops its unwritten pages.
-            for name in [
-                POSES_FILE,
-                cablebench_results::ADMISSIBILITY_FILE,
-                SUMMARY_FILE,
-                cablebench_results::PROFILE_FILE,
-                MANIFEST_FILE,
-            ] {
-                let path = dir.join(name);
-                if path.exists() {
-                    std::fs::remove_file(&path)
-                        .with_context(|| format!("cannot remove {}", path.display()))?;
-                }
-            }
-        }
-        let start = std::time::Instant::now();
-        let (solve, written, total) = if write {
-            let options = cablebench_runner::RunOptions {
-                out_dir: dir.clone(),
-                threads,
-                force: true,
-                progress: false,
-                batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
-                cancel: cancel.clone(),
-                shard: None,
-            };
-            let manifest = cablebench_runner::run(&plan, &options)?;
-            let total = start.elapsed().as_secs_f64();
-            written_bytes = manifest
-                .files
-                .iter()
-                .map(|f| (f.name.clone(), f.bytes))
-                .collect();
-            (manifest.solve_seconds, manifest.write_seconds, total)
+        let timed = if write {
+            bench_written(&plan, threads, &dir, cancel.clone())?
         } else {
-            // The same batched loop as `run`, each solved batch dropped instead of written.
-            let solved: Result<(), std::convert::Infallible> = cablebench_runner::execute_batches(
-                &plan,
-                &pool,
-                false,
-                cablebench_runner::DEFAULT_BATCH_POSES,
-                |_| Ok(()),
-            );
-            let Ok(()) = solved;
-            let total = start.elapsed().as_secs_f64();
-            (total, 0.0, total)
+            bench_solved(&plan, &pool)
         };
+        let (solve, written, total) = (timed.solve, timed.written, timed.total);
         say!(
             "  run {run}: {total:.2} s wall (solve {solve:.2} s{}): {:.0} poses/s, {:.0} solves/s",
             if write {
@@ -853,6 +794,7 @@ fn bench(
         );
         totals.push(total);
         solve_times.push(solve);
+        written_bytes = timed.files;
     }
     let total = cablebench_results::median(&totals);
     say!(
@@ -882,6 +824,109 @@ fn bench(
         say!("recorded -> {}", path.display());
     }
     Ok(())
+}
+
+/// The experiment in `file` restricted to `target`'s robots, pose sets and methods.
+fn bench_plan(file: &Path, target: &BenchTarget) -> Result<cablebench_experiment::Plan> {
+    // `static-workspace` names the test every pose runs anyway: alone, it times the test alone.
+    let is_test = |m: &String| m == cablebench_results::STATIC_WORKSPACE_ID;
+    let methods: Vec<String> = target
+        .methods
+        .iter()
+        .filter(|m| !is_test(m))
+        .cloned()
+        .collect();
+    let mut plan = cablebench_experiment::load(file)?.restricted(
+        &target.robots,
+        &target.pose_sets,
+        &methods,
+    )?;
+    if methods.is_empty() && !target.methods.is_empty() {
+        plan.methods
+            .retain(|m| cablebench_tda::runs_always(m.meta()));
+    }
+    Ok(plan)
+}
+
+/// One timed repetition of `bench`.
+struct BenchRun {
+    /// Seconds solving.
+    solve: f64,
+    /// Seconds writing beyond the solve.
+    written: f64,
+    /// Wall seconds in all.
+    total: f64,
+    /// The files written and their sizes (none for the solve stage alone).
+    files: Vec<(String, u64)>,
+}
+
+/// One run of `plan` written into `dir` as `run` writes it.
+fn bench_written(
+    plan: &cablebench_experiment::Plan,
+    threads: usize,
+    dir: &Path,
+    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+) -> Result<BenchRun> {
+    // Each repetition writes new files, as a first run does: deleting the previous
+    // repetition's 0.5 GB outside the timing also drops its unwritten pages.
+    for name in [
+        POSES_FILE,
+        cablebench_results::ADMISSIBILITY_FILE,
+        SUMMARY_FILE,
+        cablebench_results::PROFILE_FILE,
+        MANIFEST_FILE,
+    ] {
+        let path = dir.join(name);
+        if path.exists() {
+            std::fs::remove_file(&path)
+                .with_context(|| format!("cannot remove {}", path.display()))?;
+        }
+    }
+    let start = std::time::Instant::now();
+    let options = cablebench_runner::RunOptions {
+        out_dir: dir.to_path_buf(),
+        threads,
+        force: true,
+        progress: false,
+        batch_poses: cablebench_runner::DEFAULT_BATCH_POSES,
+        cancel,
+        shard: None,
+    };
+    let manifest = cablebench_runner::run(plan, &options)?;
+    Ok(BenchRun {
+        solve: manifest.solve_seconds,
+        written: manifest.write_seconds,
+        total: start.elapsed().as_secs_f64(),
+        files: manifest
+            .files
+            .iter()
+            .map(|f| (f.name.clone(), f.bytes))
+            .collect(),
+    })
+}
+
+/// One run of `plan`'s solve stage: the same batched loop as `run`, each solved batch dropped
+/// instead of written.
+fn bench_solved(
+    plan: &cablebench_experiment::Plan,
+    pool: &cablebench_runner::ThreadPool,
+) -> BenchRun {
+    let start = std::time::Instant::now();
+    let solved: Result<(), std::convert::Infallible> = cablebench_runner::execute_batches(
+        plan,
+        pool,
+        false,
+        cablebench_runner::DEFAULT_BATCH_POSES,
+        |_| Ok(()),
+    );
+    let Ok(()) = solved;
+    let total = start.elapsed().as_secs_f64();
+    BenchRun {
+        solve: total,
+        written: 0.0,
+        total,
+        files: Vec::new(),
+    }
 }
 
 /// Removes a folder when dropped.
@@ -914,44 +959,12 @@ fn interrupt_flag() -> Option<std::sync::Arc<std::sync::atomic::AtomicBool>> {
 
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Validate { files } => {
-            for file in files {
-                let plan = cablebench_experiment::load(&file)?;
-                say!(
-                    "{}: ok ({} robot(s), {} pose set(s), {} poses, {} methods + static-workspace)",
-                    file.display(),
-                    plan.robots.len(),
-                    plan.pose_sets.len(),
-                    plan.pose_count(),
-                    plan.methods
-                        .iter()
-                        .filter(|m| !cablebench_tda::runs_always(m.meta()))
-                        .count()
-                );
-            }
-            Ok(())
-        }
+        Command::Validate { files } => validate(&files),
         Command::Estimate {
             file,
             threads,
             task_time,
-        } => {
-            let task = task_time.as_deref().map(parse_hms).transpose()?;
-            let plan = cablebench_experiment::load(&file)?;
-            // The run's own refusal of a thread count, so both commands say the same.
-            if threads > cablebench_runner::MAX_THREADS {
-                return Err(cablebench_runner::RunnerError::Threads(threads).into());
-            }
-            let threads = worker_count(threads);
-            let estimate =
-                cablebench_runner::estimate_with_size(&plan, cablebench_runner::SAMPLE_POSES)
-                    .map_err(|e| anyhow::anyhow!("encoding the sample: {e}"))?;
-            say!(
-                "{}",
-                estimate_text(&file, &plan, &estimate, threads, task).trim_end()
-            );
-            Ok(())
-        }
+        } => estimate(&file, threads, task_time.as_deref()),
         Command::Run {
             file,
             out,
@@ -959,57 +972,14 @@ fn dispatch(cli: Cli) -> Result<()> {
             force,
             batch_poses,
             shard,
-        } => {
-            let shard = shard
-                .as_deref()
-                .map(|s| cluster::shard_from(s, |name| std::env::var(name).ok()))
-                .transpose()?;
-            let plan = cablebench_experiment::load(&file)?;
-            if let Some(s) = shard {
-                // As `slurm` refuses: a shard with no pose could never be merged.
-                if s.count > plan.pose_count().max(1) {
-                    anyhow::bail!(
-                        "--shard {s}: the experiment has {} poses; at most one shard per pose",
-                        plan.pose_count()
-                    );
-                }
-            }
-            let results = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
-            let out_dir = match shard {
-                Some(s) => results
-                    .join(cablebench_results::SHARDS_FOLDER)
-                    .join(s.folder_name()),
-                None => results,
-            };
-            let options = cablebench_runner::RunOptions {
-                out_dir: out_dir.clone(),
-                threads,
-                force,
-                progress: true,
-                batch_poses: batch_poses as usize,
-                cancel: interrupt_flag(),
-                shard,
-            };
-            // The estimate is printed once the folder is locked and checked, never before a
-            // refusal of it.
-            let manifest = cablebench_runner::run_with(&plan, &options, || {
-                if shard.is_none() {
-                    announce_cost(&plan, threads);
-                }
-            })?;
-            say!(
-                "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
-                plan.name,
-                manifest.poses,
-                manifest.methods.len(),
-                manifest.rows,
-                manifest.solve_seconds,
-                manifest.write_seconds,
-                manifest.threads,
-                out_dir.display()
-            );
-            Ok(())
-        }
+        } => run(
+            &file,
+            out,
+            threads,
+            force,
+            batch_poses as usize,
+            shard.as_deref(),
+        ),
         Command::Report {
             results,
             out,
@@ -1041,25 +1011,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             out,
             threshold,
             threshold_general,
-        } => {
-            for t in [threshold, threshold_general] {
-                if !(t.is_finite() && t > 0.0) {
-                    anyhow::bail!("a threshold must be a positive percentage, not {t}");
-                }
-            }
-            let thresholds = cablebench_report::Thresholds {
-                default: threshold,
-                general: threshold_general,
-            };
-            let (history, out) = perf_paths(history, out)?;
-            let written = cablebench_report::performance_report(&history, &out, thresholds)?;
-            say!(
-                "performance report: {} files -> {}",
-                written.files.len(),
-                written.dir.display()
-            );
-            Ok(())
-        }
+        } => perf_report(history, out, threshold, threshold_general),
         Command::Bench {
             file,
             threads,
@@ -1083,46 +1035,8 @@ fn dispatch(cli: Cli) -> Result<()> {
                 record,
             },
         ),
-        Command::ListMethods => {
-            for fam in cablebench_tda::REGISTRY {
-                if fam.always_runs() {
-                    say!(
-                        "{}\n    always runs (do not list it): {}",
-                        fam.name(),
-                        fam.summary()
-                    );
-                    continue;
-                }
-                say!("{}\n    {}", fam.name(), fam.summary());
-                for p in fam.params() {
-                    // A parameter without a default must be given in every method entry.
-                    let default = p
-                        .default
-                        .map_or(" (required)".to_string(), |d| format!(" (default {d})"));
-                    say!("    {}: {}{default}", p.name, p.summary);
-                }
-                if let Some(axis) = fam.spec().sweep {
-                    say!("    (reports chart along {axis})");
-                }
-                for o in fam.spec().outputs {
-                    say!("    output column {} [{}]: {}", o.name, o.unit, o.summary);
-                }
-            }
-            Ok(())
-        }
-        Command::ListSettings => {
-            let defaults = cablebench_tda::Settings::default();
-            for info in cablebench_tda::Settings::FIELDS {
-                let value = defaults.get(info.name).unwrap_or(f64::NAN);
-                let value = match info.kind {
-                    cablebench_tda::SettingKind::Count => format!("{value}"),
-                    cablebench_tda::SettingKind::Positive => format!("{value:e}"),
-                };
-                say!("{} (default {value})", info.name);
-                say!("    {}", info.summary.trim());
-            }
-            Ok(())
-        }
+        Command::ListMethods => list_methods(),
+        Command::ListSettings => list_settings(),
         Command::Schema => {
             say!(
                 "{}",
@@ -1131,4 +1045,170 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// `validate`: loads each experiment and prints what it holds.
+fn validate(files: &[PathBuf]) -> Result<()> {
+    for file in files {
+        let plan = cablebench_experiment::load(file)?;
+        say!(
+            "{}: ok ({} robot(s), {} pose set(s), {} poses, {} methods + static-workspace)",
+            file.display(),
+            plan.robots.len(),
+            plan.pose_sets.len(),
+            plan.pose_count(),
+            plan.methods
+                .iter()
+                .filter(|m| !cablebench_tda::runs_always(m.meta()))
+                .count()
+        );
+    }
+    Ok(())
+}
+
+/// `estimate`: times a sample of the experiment and prints the projected cost.
+fn estimate(file: &Path, threads: usize, task_time: Option<&str>) -> Result<()> {
+    let task = task_time.map(parse_hms).transpose()?;
+    let plan = cablebench_experiment::load(file)?;
+    // The run's own refusal of a thread count, so both commands say the same.
+    if threads > cablebench_runner::MAX_THREADS {
+        return Err(cablebench_runner::RunnerError::Threads(threads).into());
+    }
+    let threads = worker_count(threads);
+    let estimate = cablebench_runner::estimate_with_size(&plan, cablebench_runner::SAMPLE_POSES)
+        .map_err(|e| anyhow::anyhow!("encoding the sample: {e}"))?;
+    say!(
+        "{}",
+        estimate_text(file, &plan, &estimate, threads, task).trim_end()
+    );
+    Ok(())
+}
+
+/// `run`: executes the experiment (or one shard of it) into its results folder.
+fn run(
+    file: &Path,
+    out: Option<PathBuf>,
+    threads: usize,
+    force: bool,
+    batch_poses: usize,
+    shard: Option<&str>,
+) -> Result<()> {
+    let shard = shard
+        .map(|s| cluster::shard_from(s, |name| std::env::var(name).ok()))
+        .transpose()?;
+    let plan = cablebench_experiment::load(file)?;
+    if let Some(s) = shard {
+        // As `slurm` refuses: a shard with no pose could never be merged.
+        if s.count > plan.pose_count().max(1) {
+            anyhow::bail!(
+                "--shard {s}: the experiment has {} poses; at most one shard per pose",
+                plan.pose_count()
+            );
+        }
+    }
+    let results = out.unwrap_or_else(|| PathBuf::from("results").join(&plan.name));
+    let out_dir = match shard {
+        Some(s) => results
+            .join(cablebench_results::SHARDS_FOLDER)
+            .join(s.folder_name()),
+        None => results,
+    };
+    let options = cablebench_runner::RunOptions {
+        out_dir: out_dir.clone(),
+        threads,
+        force,
+        progress: true,
+        batch_poses,
+        cancel: interrupt_flag(),
+        shard,
+    };
+    // The estimate is printed once the folder is locked and checked, never before a
+    // refusal of it.
+    let manifest = cablebench_runner::run_with(&plan, &options, || {
+        if shard.is_none() {
+            announce_cost(&plan, threads);
+        }
+    })?;
+    say!(
+        "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
+        plan.name,
+        manifest.poses,
+        manifest.methods.len(),
+        manifest.rows,
+        manifest.solve_seconds,
+        manifest.write_seconds,
+        manifest.threads,
+        out_dir.display()
+    );
+    Ok(())
+}
+
+/// `perf-report`: renders the benchmark history with its regression thresholds.
+fn perf_report(
+    history: Option<PathBuf>,
+    out: Option<PathBuf>,
+    threshold: f64,
+    threshold_general: f64,
+) -> Result<()> {
+    for t in [threshold, threshold_general] {
+        if !(t.is_finite() && t > 0.0) {
+            anyhow::bail!("a threshold must be a positive percentage, not {t}");
+        }
+    }
+    let thresholds = cablebench_report::Thresholds {
+        default: threshold,
+        general: threshold_general,
+    };
+    let (history, out) = perf_paths(history, out)?;
+    let written = cablebench_report::performance_report(&history, &out, thresholds)?;
+    say!(
+        "performance report: {} files -> {}",
+        written.files.len(),
+        written.dir.display()
+    );
+    Ok(())
+}
+
+/// `list-methods`: every registered family with its parameters, sweep axis and outputs.
+fn list_methods() -> Result<()> {
+    for fam in cablebench_tda::REGISTRY {
+        if fam.always_runs() {
+            say!(
+                "{}\n    always runs (do not list it): {}",
+                fam.name(),
+                fam.summary()
+            );
+            continue;
+        }
+        say!("{}\n    {}", fam.name(), fam.summary());
+        for p in fam.params() {
+            // A parameter without a default must be given in every method entry.
+            let default = p
+                .default
+                .map_or(" (required)".to_string(), |d| format!(" (default {d})"));
+            say!("    {}: {}{default}", p.name, p.summary);
+        }
+        if let Some(axis) = fam.spec().sweep {
+            say!("    (reports chart along {axis})");
+        }
+        for o in fam.spec().outputs {
+            say!("    output column {} [{}]: {}", o.name, o.unit, o.summary);
+        }
+    }
+    Ok(())
+}
+
+/// `list-settings`: every solver setting with its default.
+fn list_settings() -> Result<()> {
+    let defaults = cablebench_tda::Settings::default();
+    for info in cablebench_tda::Settings::FIELDS {
+        let value = defaults.get(info.name).unwrap_or(f64::NAN);
+        let value = match info.kind {
+            cablebench_tda::SettingKind::Count => format!("{value}"),
+            cablebench_tda::SettingKind::Positive => format!("{value:e}"),
+        };
+        say!("{} (default {value})", info.name);
+        say!("    {}", info.summary.trim());
+    }
+    Ok(())
 }

@@ -526,7 +526,6 @@ where
         return Ok(());
     };
     let (nx, ny) = (slice.xs.len(), slice.ys.len());
-    let (dx, dy) = (extent.dx, extent.dy);
     let none = Vec::new();
     let values_of = |method: &str| {
         slice
@@ -544,43 +543,54 @@ where
         let mut chart = slice_panel(area, name, &extent)?;
         chart.draw_series(cell_runs(slice, &extent, |c| scale.colour(values[c])))?;
         if scale.diverging {
-            // The zero contour: cell edges between values of opposite signs.
-            let sign = |c: usize| values[c].is_finite().then(|| values[c] > 0.0);
-            let mut edges = Vec::new();
-            for iy in 0..ny {
-                for ix in 0..nx {
-                    let c = iy * nx + ix;
-                    if ix + 1 < nx {
-                        if let (Some(a), Some(b)) = (sign(c), sign(c + 1)) {
-                            if a != b {
-                                let xe = slice.xs[ix] + dx / 2.0;
-                                edges.push(vec![
-                                    (xe, slice.ys[iy] - dy / 2.0),
-                                    (xe, slice.ys[iy] + dy / 2.0),
-                                ]);
-                            }
-                        }
-                    }
-                    if iy + 1 < ny {
-                        if let (Some(a), Some(b)) = (sign(c), sign(c + nx)) {
-                            if a != b {
-                                let ye = slice.ys[iy] + dy / 2.0;
-                                edges.push(vec![
-                                    (slice.xs[ix] - dx / 2.0, ye),
-                                    (slice.xs[ix] + dx / 2.0, ye),
-                                ]);
-                            }
-                        }
-                    }
-                }
-            }
             chart.draw_series(
-                edges
+                zero_contour(slice, &extent, values)
                     .into_iter()
                     .map(|e| PathElement::new(e, BLACK.stroke_width(2))),
             )?;
         }
     }
+    colour_bar(&bar, &scale, bar_label)
+}
+
+/// The zero contour of a slice's `values`: the cell edges between values of opposite signs.
+fn zero_contour(slice: &SliceData, extent: &Extent, values: &[f64]) -> Vec<Vec<(f64, f64)>> {
+    let (nx, ny) = (slice.xs.len(), slice.ys.len());
+    let (dx, dy) = (extent.dx, extent.dy);
+    let sign = |c: usize| values[c].is_finite().then(|| values[c] > 0.0);
+    let differ = |a: usize, b: usize| matches!((sign(a), sign(b)), (Some(p), Some(q)) if p != q);
+    let mut edges = Vec::new();
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let c = iy * nx + ix;
+            if ix + 1 < nx && differ(c, c + 1) {
+                let xe = slice.xs[ix] + dx / 2.0;
+                edges.push(vec![
+                    (xe, slice.ys[iy] - dy / 2.0),
+                    (xe, slice.ys[iy] + dy / 2.0),
+                ]);
+            }
+            if iy + 1 < ny && differ(c, c + nx) {
+                let ye = slice.ys[iy] + dy / 2.0;
+                edges.push(vec![
+                    (slice.xs[ix] - dx / 2.0, ye),
+                    (slice.xs[ix] + dx / 2.0, ye),
+                ]);
+            }
+        }
+    }
+    edges
+}
+
+/// The colour bar of `scale` in `bar`, labelled `bar_label`.
+fn colour_bar<DB: DrawingBackend>(
+    bar: &DrawingArea<DB, Shift>,
+    scale: &ColourScale,
+    bar_label: &str,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     // The colour bar: the scale from bottom (lo) to top (hi), ticks at both ends and at zero.
     let (_, bar_h) = bar.dim_in_pixel();
     let (top, bottom) = (30i32, bar_h as i32 - 50);

@@ -8,9 +8,7 @@
 //! of each pose set's poses through [`AdmissibilityWriter`].
 
 use crate::encode::{AdmissibilityWriter, PosesWriter};
-use crate::execute::{
-    method_ids, set_motions, solve_pose, supported_methods, Batch, OutputLayout, Rows,
-};
+use crate::execute::{method_ids, set_motions, Batch, OutputLayout, PoseSolver, Rows};
 use cablebench_experiment::Plan;
 use cablebench_model::{Motion, Pose};
 use cablebench_results::{Outputs, PerPose, Timing, POSES_FILE};
@@ -160,54 +158,15 @@ pub fn estimate_with_size(plan: &Plan, per_set: usize) -> Result<Estimate, Strin
 fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
     let ids = method_ids(plan);
     let layout = OutputLayout::of(plan);
-    let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
-    let width = plan
-        .robots
-        .iter()
-        .map(|r| r.robot.cable_count())
-        .max()
-        .unwrap_or(0);
-    let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
-    let writer =
-        |keep: Outputs| PosesWriter::new(Vec::new(), width, &ids, &output_names, motion, keep);
-    // One encoder per `poses.parquet` choice, each with the bytes of its empty file.
-    let mut encoders = Vec::new();
-    if size {
-        let mine = ("the experiment's outputs", plan.outputs);
-        for (choice, keep) in poses_choices().into_iter().chain([mine]) {
-            let fixed = writer(keep)?.finish()?.len() as u64;
-            encoders.push((choice, writer(keep)?, fixed));
-        }
-    }
-    let fixed_bytes = encoders.first().map(|e| e.2);
-    let compact_fixed = if size {
-        AdmissibilityWriter::new(Vec::new(), &ids)?.finish()?.len() as f64
+    let mut sizes = if size {
+        Some(SizeSample::new(plan, &ids, &layout)?)
     } else {
-        0.0
+        None
     };
-    let mut compact_bytes = compact_fixed;
-    let mut sampled_rows = 0u64;
+    let mut tally = CostTally::new(&ids);
     let mut per_pose_work = Duration::ZERO;
-    let mut costs: Vec<MethodCost> = ids
-        .iter()
-        .map(|id| MethodCost {
-            method: id.clone(),
-            poses: 0,
-            time: Duration::ZERO,
-            iterations: (0, 0),
-            at_limit: 0,
-            per_iteration: None,
-        })
-        .collect();
-    // Per method: the sampled rows' iterations and times per iteration.
-    let mut iterations: Vec<Vec<u32>> = vec![Vec::new(); ids.len()];
-    let mut per_iteration: Vec<Vec<f64>> = vec![Vec::new(); ids.len()];
-    let count = ids.len();
     let mut sampled = 0;
-    let mut solved = Vec::new();
     for r in &plan.robots {
-        let cables = r.robot.cable_count();
-        let supported = supported_methods(plan, cables);
         for set in &plan.pose_sets {
             let n = set.poses.len();
             let take = per_set.min(n);
@@ -216,91 +175,13 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
             }
             // Evenly spaced, so a grid's sample spans its whole box.
             let picked: Vec<usize> = (0..take).map(|i| i * n / take).collect();
-            let pass = |rows: &mut Rows, solved: &mut Vec<_>, poses: &[usize]| {
-                let started = Instant::now();
-                for &k in poses {
-                    solve_pose(
-                        plan,
-                        &layout,
-                        &supported,
-                        &r.robot,
-                        r.wrench_set.as_ref(),
-                        &set.poses.get(k),
-                        set_motions(set).map(|m| &m[k]),
-                        None,
-                        rows,
-                        solved,
-                    );
-                }
-                started.elapsed()
-            };
-            // A warm-up solve first (first calls fault in code and data, and were timed as
-            // most of a run), then the sample [`TIMED_PASSES`] times: each row keeps its
-            // fastest time, so a pass slowed by another process does not scale into the
-            // estimate, while a pose that is slow every time (iterations) does.
-            let mut scratch = Rows::with_capacity(count, cables, layout.len());
-            pass(&mut scratch, &mut solved, &picked[..1]);
-            let mut rows = Rows::with_capacity(take * count, cables, layout.len());
-            let mut fastest = pass(&mut rows, &mut solved, &picked);
-            for _ in 1..TIMED_PASSES {
-                let mut again = Rows::with_capacity(take * count, cables, layout.len());
-                fastest = fastest.min(pass(&mut again, &mut solved, &picked));
-                for (mine, theirs) in rows.time_ns.iter_mut().zip(&again.time_ns) {
-                    *mine = (*mine).min(*theirs);
-                }
-            }
+            let (rows, fastest) = timed_sample(plan, &layout, r, set, &picked);
             per_pose_work += fastest.mul_f64(n as f64 / take as f64);
             sampled += take;
-            for (k, cost) in costs.iter_mut().enumerate() {
-                for i in 0..take {
-                    let row = i * count + k;
-                    let n_iter = rows.iterations[row];
-                    iterations[k].push(n_iter);
-                    if n_iter > 0 {
-                        per_iteration[k].push(rows.time_ns[row] as f64 / f64::from(n_iter));
-                    }
-                    if rows.status[row]
-                        == crate::execute::RowStatus::Solver(cablebench_tda::Status::MaxIterations)
-                    {
-                        cost.at_limit += 1;
-                    }
-                }
-                let ns: u64 = (0..take).map(|i| rows.time_ns[i * count + k]).sum();
-                let mean = ns as f64 / take as f64;
-                cost.poses += n;
-                cost.time += Duration::from_secs_f64(mean * n as f64 * 1e-9);
+            tally.add(&rows, take, n);
+            if let Some(sizes) = &mut sizes {
+                sizes.add(&r.id, r.robot.cable_count(), set, &picked, rows)?;
             }
-            if size {
-                compact_bytes += compact_size(&r.id, set, &rows.admissible, count)?;
-                let poses: Vec<Pose> = picked.iter().map(|&k| set.poses.get(k)).collect();
-                let motions: Option<Vec<Motion>> = (set.motions.len() == set.poses.len()
-                    && !set.motions.is_empty())
-                .then(|| picked.iter().map(|&k| set.motions[k]).collect());
-                sampled_rows += (take * count) as u64;
-                for (_, encoder, _) in &mut encoders {
-                    let group = encoder.encode(Batch {
-                        robot: &r.id,
-                        pose_set: &set.name,
-                        cables,
-                        first_pose: 0,
-                        poses: std::borrow::Cow::Borrowed(&poses),
-                        motions: motions.as_deref(),
-                        rows: rows.clone(),
-                    })?;
-                    encoder.write(group)?;
-                }
-            }
-        }
-    }
-    for ((cost, mut counts), mut times) in costs.iter_mut().zip(iterations).zip(per_iteration) {
-        counts.sort_unstable();
-        if let Some(&max) = counts.last() {
-            cost.iterations = (counts[(counts.len() - 1) / 2], max);
-        }
-        if !times.is_empty() {
-            times.sort_by(f64::total_cmp);
-            let median = cablebench_results::median(&times);
-            cost.per_iteration = Some(Duration::from_secs_f64(median * 1e-9));
         }
     }
     let rows: u64 = plan
@@ -310,48 +191,238 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
         .sum::<u64>()
         * plan.robots.len() as u64
         * ids.len() as u64;
-    // Each encoder's file scaled to the run's rows; the last is the experiment's own choice.
-    let mut sizes = Vec::with_capacity(encoders.len());
-    for (choice, encoder, fixed) in encoders {
-        let total = encoder.finish()?.len() as u64;
-        let per_row = total.saturating_sub(fixed) as f64 / sampled_rows.max(1) as f64;
-        sizes.push((choice, per_row, fixed as f64 + per_row * rows as f64));
-    }
-    let bytes_per_row = sizes.first().map(|s| s.1);
-    let mine = sizes.pop();
-    let mut output_sizes: Vec<OutputSize> = sizes
-        .into_iter()
-        .map(|(choice, _, bytes)| OutputSize {
-            choice,
-            file: POSES_FILE,
-            bytes,
-        })
-        .collect();
-    let experiment_bytes = mine.map(|(_, _, poses)| {
-        let keep = plan.outputs;
-        output_sizes.push(OutputSize {
-            choice: COMPACT_CHOICE,
-            file: cablebench_results::ADMISSIBILITY_FILE,
-            bytes: compact_bytes,
-        });
-        let poses = if keep.writes_poses() { poses } else { 0.0 };
-        poses
-            + if keep.admissibility {
-                compact_bytes
-            } else {
-                0.0
-            }
-    });
-    Ok(Estimate {
+    let mut estimate = Estimate {
         sampled_poses: sampled,
-        methods: costs,
+        methods: tally.finish(),
         per_pose_work,
         rows,
-        bytes_per_row: bytes_per_row.filter(|_| sampled_rows > 0),
-        fixed_bytes,
-        output_sizes,
-        experiment_bytes,
-    })
+        bytes_per_row: None,
+        fixed_bytes: None,
+        output_sizes: Vec::new(),
+        experiment_bytes: None,
+    };
+    if let Some(sizes) = sizes {
+        sizes.finish(plan, &mut estimate)?;
+    }
+    Ok(estimate)
+}
+
+/// Solves the sampled poses `picked` of `set` on robot `r` with every method: a warm-up solve
+/// first (first calls fault in code and data, and were timed as most of a run), then the
+/// sample [`TIMED_PASSES`] times. Each row keeps its fastest time, so a pass slowed by another
+/// process does not scale into the estimate, while a pose that is slow every time
+/// (iterations) does. Returns the rows and the fastest pass's wall time.
+fn timed_sample(
+    plan: &Plan,
+    layout: &OutputLayout,
+    r: &cablebench_experiment::PlannedRobot,
+    set: &cablebench_experiment::PoseSet,
+    picked: &[usize],
+) -> (Rows, Duration) {
+    let solver = PoseSolver::new(plan, layout, r);
+    let cables = r.robot.cable_count();
+    let count = plan.methods.len();
+    let mut solved = Vec::new();
+    let mut pass = |rows: &mut Rows, poses: &[usize]| {
+        let started = Instant::now();
+        for &k in poses {
+            let motion = set_motions(set).map(|m| &m[k]);
+            solver.solve(&set.poses.get(k), motion, None, rows, &mut solved);
+        }
+        started.elapsed()
+    };
+    let mut scratch = Rows::with_capacity(count, cables, layout.len());
+    pass(&mut scratch, &picked[..1]);
+    let take = picked.len();
+    let mut rows = Rows::with_capacity(take * count, cables, layout.len());
+    let mut fastest = pass(&mut rows, picked);
+    for _ in 1..TIMED_PASSES {
+        let mut again = Rows::with_capacity(take * count, cables, layout.len());
+        fastest = fastest.min(pass(&mut again, picked));
+        for (mine, theirs) in rows.time_ns.iter_mut().zip(&again.time_ns) {
+            *mine = (*mine).min(*theirs);
+        }
+    }
+    (rows, fastest)
+}
+
+/// Per method, the sampled rows' times, iterations and iteration limits, scaled to the run.
+struct CostTally {
+    costs: Vec<MethodCost>,
+    /// Per method: the sampled rows' iterations.
+    iterations: Vec<Vec<u32>>,
+    /// Per method: the sampled rows' times per iteration, ns.
+    per_iteration: Vec<Vec<f64>>,
+}
+
+impl CostTally {
+    fn new(ids: &[String]) -> Self {
+        CostTally {
+            costs: ids
+                .iter()
+                .map(|id| MethodCost {
+                    method: id.clone(),
+                    poses: 0,
+                    time: Duration::ZERO,
+                    iterations: (0, 0),
+                    at_limit: 0,
+                    per_iteration: None,
+                })
+                .collect(),
+            iterations: vec![Vec::new(); ids.len()],
+            per_iteration: vec![Vec::new(); ids.len()],
+        }
+    }
+
+    /// Adds the rows of `take` sampled poses (pose-major, one row per method) of a set of `n`.
+    fn add(&mut self, rows: &Rows, take: usize, n: usize) {
+        let count = self.costs.len();
+        for (k, cost) in self.costs.iter_mut().enumerate() {
+            for i in 0..take {
+                let row = i * count + k;
+                let n_iter = rows.iterations[row];
+                self.iterations[k].push(n_iter);
+                if n_iter > 0 {
+                    self.per_iteration[k].push(rows.time_ns[row] as f64 / f64::from(n_iter));
+                }
+                if rows.status[row]
+                    == crate::execute::RowStatus::Solver(cablebench_tda::Status::MaxIterations)
+                {
+                    cost.at_limit += 1;
+                }
+            }
+            let ns: u64 = (0..take).map(|i| rows.time_ns[i * count + k]).sum();
+            let mean = ns as f64 / take as f64;
+            cost.poses += n;
+            cost.time += Duration::from_secs_f64(mean * n as f64 * 1e-9);
+        }
+    }
+
+    /// The costs, with their iteration medians and maxima and median time per iteration.
+    fn finish(mut self) -> Vec<MethodCost> {
+        let per_method = self.iterations.into_iter().zip(self.per_iteration);
+        for (cost, (mut counts, mut times)) in self.costs.iter_mut().zip(per_method) {
+            counts.sort_unstable();
+            if let Some(&max) = counts.last() {
+                cost.iterations = (counts[(counts.len() - 1) / 2], max);
+            }
+            if !times.is_empty() {
+                times.sort_by(f64::total_cmp);
+                let median = cablebench_results::median(&times);
+                cost.per_iteration = Some(Duration::from_secs_f64(median * 1e-9));
+            }
+        }
+        self.costs
+    }
+}
+
+/// The sampled rows encoded by the run's writers, one encoder per `poses.parquet` choice (the
+/// last the experiment's own), and the compact file's estimated bytes.
+struct SizeSample {
+    /// Per choice: its `outputs:` text, its encoder, and the bytes of its empty file.
+    encoders: Vec<(&'static str, PosesWriter<Vec<u8>>, u64)>,
+    compact_bytes: f64,
+    sampled_rows: u64,
+}
+
+impl SizeSample {
+    fn new(plan: &Plan, ids: &[String], layout: &OutputLayout) -> Result<Self, String> {
+        let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
+        let width = plan
+            .robots
+            .iter()
+            .map(|r| r.robot.cable_count())
+            .max()
+            .unwrap_or(0);
+        let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
+        let writer =
+            |keep: Outputs| PosesWriter::new(Vec::new(), width, ids, &output_names, motion, keep);
+        let mut encoders = Vec::new();
+        let mine = ("the experiment's outputs", plan.outputs);
+        for (choice, keep) in poses_choices().into_iter().chain([mine]) {
+            let fixed = writer(keep)?.finish()?.len() as u64;
+            encoders.push((choice, writer(keep)?, fixed));
+        }
+        Ok(SizeSample {
+            encoders,
+            compact_bytes: AdmissibilityWriter::new(Vec::new(), ids)?.finish()?.len() as f64,
+            sampled_rows: 0,
+        })
+    }
+
+    /// Encodes the rows of the sampled poses `picked` of `set` on robot `robot`.
+    fn add(
+        &mut self,
+        robot: &str,
+        cables: usize,
+        set: &cablebench_experiment::PoseSet,
+        picked: &[usize],
+        rows: Rows,
+    ) -> Result<(), String> {
+        let count = rows.admissible.len() / picked.len().max(1);
+        self.compact_bytes += compact_size(robot, set, &rows.admissible, count)?;
+        let poses: Vec<Pose> = picked.iter().map(|&k| set.poses.get(k)).collect();
+        let motions: Option<Vec<Motion>> = (set.motions.len() == set.poses.len()
+            && !set.motions.is_empty())
+        .then(|| picked.iter().map(|&k| set.motions[k]).collect());
+        self.sampled_rows += rows.admissible.len() as u64;
+        for (_, encoder, _) in &mut self.encoders {
+            let group = encoder.encode(Batch {
+                robot,
+                pose_set: &set.name,
+                cables,
+                first_pose: 0,
+                poses: std::borrow::Cow::Borrowed(&poses),
+                motions: motions.as_deref(),
+                rows: rows.clone(),
+            })?;
+            encoder.write(group)?;
+        }
+        Ok(())
+    }
+
+    /// Scales each encoder's file to the run's rows and fills the estimate's sizes.
+    fn finish(self, plan: &Plan, estimate: &mut Estimate) -> Result<(), String> {
+        let mut sizes = Vec::with_capacity(self.encoders.len());
+        for (choice, encoder, fixed) in self.encoders {
+            let total = encoder.finish()?.len() as u64;
+            let per_row = total.saturating_sub(fixed) as f64 / self.sampled_rows.max(1) as f64;
+            sizes.push((
+                choice,
+                per_row,
+                fixed,
+                fixed as f64 + per_row * estimate.rows as f64,
+            ));
+        }
+        estimate.fixed_bytes = sizes.first().map(|s| s.2);
+        estimate.bytes_per_row = sizes.first().map(|s| s.1).filter(|_| self.sampled_rows > 0);
+        let mine = sizes.pop();
+        estimate.output_sizes = sizes
+            .into_iter()
+            .map(|(choice, _, _, bytes)| OutputSize {
+                choice,
+                file: POSES_FILE,
+                bytes,
+            })
+            .collect();
+        let compact_bytes = self.compact_bytes;
+        estimate.experiment_bytes = mine.map(|(_, _, _, poses)| {
+            let keep = plan.outputs;
+            estimate.output_sizes.push(OutputSize {
+                choice: COMPACT_CHOICE,
+                file: cablebench_results::ADMISSIBILITY_FILE,
+                bytes: compact_bytes,
+            });
+            let poses = if keep.writes_poses() { poses } else { 0.0 };
+            poses
+                + if keep.admissibility {
+                    compact_bytes
+                } else {
+                    0.0
+                }
+        });
+        Ok(())
+    }
 }
 
 /// Poses per batch of the compact file's size estimate: the run's batch size, so that its

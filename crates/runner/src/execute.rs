@@ -197,96 +197,138 @@ pub(crate) fn supported_methods(plan: &Plan, cables: usize) -> Vec<bool> {
         .collect()
 }
 
-/// Solves every method at `pose` and appends its rows to `out`; `solved` is scratch space
-/// reused across poses.
-pub(crate) fn solve_pose(
-    plan: &Plan,
-    layout: &OutputLayout,
-    supported: &[bool],
-    robot: &Robot,
-    wrench_set: Option<&WrenchSet>,
-    pose: &Pose,
-    motion: Option<&Motion>,
-    warm: Option<&mut [Option<DVector<f64>>]>,
-    out: &mut Rows,
-    solved: &mut Vec<(Solution, u64)>,
-) {
-    let n = robot.cable_count();
-    let count = plan.methods.len();
-    let width = layout.len();
-    let nan_tensions = |out: &mut Rows| {
-        out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
-        out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
-    };
-    // Along a trajectory with dynamics, the Newton–Euler wrench of the motion is part of what
-    // the cables must produce (zero for a robot without inertia data).
-    let required = match motion {
-        Some(motion) => dynamic_required_wrench(robot, pose, motion),
-        None => required_wrench(robot, pose),
-    };
-    let problem = wrench_matrix(robot, pose).ok().and_then(|w| {
+/// Everything the solve of one pose of one robot needs besides the pose: the plan, its output
+/// layout, which methods run on this robot, and the robot with its wrench set.
+pub(crate) struct PoseSolver<'a> {
+    plan: &'a Plan,
+    layout: &'a OutputLayout,
+    supported: Vec<bool>,
+    robot: &'a Robot,
+    wrench_set: Option<&'a WrenchSet>,
+}
+
+impl<'a> PoseSolver<'a> {
+    /// The solver of `plan`'s methods on robot `r`.
+    pub(crate) fn new(
+        plan: &'a Plan,
+        layout: &'a OutputLayout,
+        r: &'a cablebench_experiment::PlannedRobot,
+    ) -> Self {
+        PoseSolver {
+            plan,
+            layout,
+            supported: supported_methods(plan, r.robot.cable_count()),
+            robot: &r.robot,
+            wrench_set: r.wrench_set.as_ref(),
+        }
+    }
+
+    /// Solves every method at `pose` and appends its rows to `out`; `solved` is scratch space
+    /// reused across poses. With `warm`, each warm-starting method also solves from its
+    /// previous warm answer (updated here).
+    pub(crate) fn solve(
+        &self,
+        pose: &Pose,
+        motion: Option<&Motion>,
+        warm: Option<&mut [Option<DVector<f64>>]>,
+        out: &mut Rows,
+        solved: &mut Vec<(Solution, u64)>,
+    ) {
+        let Some(problem) = self.problem(pose, motion) else {
+            let (n, width) = (self.robot.cable_count(), self.layout.len());
+            for _ in 0..self.plan.methods.len() {
+                out.push(RowStatus::InvalidPose, false, f64::NAN, f64::NAN, 0, 0);
+                out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
+                out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
+            }
+            return;
+        };
+        self.cold_solves(&problem, solved);
+        // Warm solves after all cold ones (so no cold time includes them).
+        let warm_rows = warm.map(|previous| self.warm_solves(&problem, solved, previous));
+        for (k, (s, time_ns)) in solved.drain(..).enumerate() {
+            let warm = warm_rows.as_ref().and_then(|w| w.get(k).copied());
+            self.store_row(&problem, k, s, time_ns, warm, out);
+        }
+    }
+
+    /// The problem at `pose`: `None` when W cannot be built (an invalid pose).
+    fn problem(&self, pose: &Pose, motion: Option<&Motion>) -> Option<Problem> {
+        let robot = self.robot;
+        // Along a trajectory with dynamics, the Newton–Euler wrench of the motion is part of
+        // what the cables must produce (zero for a robot without inertia data).
+        let required = match motion {
+            Some(motion) => dynamic_required_wrench(robot, pose, motion),
+            None => required_wrench(robot, pose),
+        };
+        let w = wrench_matrix(robot, pose).ok()?;
         let problem = Problem::with_settings(
             w,
             required,
             robot.tension_min(),
             robot.tension_max(),
-            plan.tolerance,
-            plan.settings,
+            self.plan.tolerance,
+            self.plan.settings,
         )
         .ok()?
         .with_shared_results();
-        match wrench_set {
+        Some(match self.wrench_set {
             // Each external wrench of the set replaces the robot's own.
             Some(set) => {
                 let gravity = required + robot.spec().external_wrench;
-                Some(problem.with_wrench_set(set.reflected(&gravity)))
+                problem.with_wrench_set(set.reflected(&gravity))
             }
-            None => Some(problem),
-        }
-    });
-    let Some(problem) = problem else {
-        for _ in 0..count {
-            out.push(RowStatus::InvalidPose, false, f64::NAN, f64::NAN, 0, 0);
-            nan_tensions(out);
-        }
-        return;
-    };
-    // One clock reading between consecutive solves (assessment comes after all of them): the
-    // clock costs about as much as the cheapest solve.
-    let mut clock = Instant::now();
-    let mut lap = || {
-        let now = Instant::now();
-        let ns = now.duration_since(clock).as_nanos() as u64;
-        clock = now;
-        ns
-    };
-    solved.clear();
-    for (method, &runs) in plan.methods.iter().zip(supported) {
-        if !runs {
-            // Restart the clock so the next method's time excludes this row.
-            lap();
-            solved.push((Solution::failed(n, Status::Unsupported, 0), 0));
-            continue;
-        }
-        let s = method.solve(&problem);
-        // Sub-results reused from an earlier method of this pose count as if recomputed, and
-        // diagnostic outputs do not count, so the time is that of the method on its own.
-        let time_ns = (lap() + s.reused_ns).saturating_sub(s.diagnostic_ns);
-        solved.push((s, time_ns));
+            None => problem,
+        })
     }
-    // Warm solves after all cold ones (so no cold time includes them), each from the method's
-    // previous warm answer; the chain restarts cold after a sample without tensions.
-    let mut warm_rows: Vec<(u64, f64)> = Vec::new();
-    if let Some(previous) = warm {
-        for (k, method) in plan.methods.iter().enumerate() {
-            if !(supported[k] && method.warm_starts()) {
+
+    /// Every method's cold solve, with its time, into `solved`.
+    fn cold_solves(&self, problem: &Problem, solved: &mut Vec<(Solution, u64)>) {
+        let n = self.robot.cable_count();
+        // One clock reading between consecutive solves (assessment comes after all of them):
+        // the clock costs about as much as the cheapest solve.
+        let mut clock = Instant::now();
+        let mut lap = || {
+            let now = Instant::now();
+            let ns = now.duration_since(clock).as_nanos() as u64;
+            clock = now;
+            ns
+        };
+        solved.clear();
+        for (method, &runs) in self.plan.methods.iter().zip(&self.supported) {
+            if !runs {
+                // Restart the clock so the next method's time excludes this row.
+                lap();
+                solved.push((Solution::failed(n, Status::Unsupported, 0), 0));
+                continue;
+            }
+            let s = method.solve(problem);
+            // Sub-results reused from an earlier method of this pose count as if recomputed,
+            // and diagnostic outputs do not count, so the time is that of the method on its own.
+            let time_ns = (lap() + s.reused_ns).saturating_sub(s.diagnostic_ns);
+            solved.push((s, time_ns));
+        }
+    }
+
+    /// Per method, the warm solve's time and its largest tension gap to the cold answer
+    /// `(0, NaN)` for a method that does not warm-start), each from the method's previous
+    /// warm answer in `previous`; the chain restarts cold after a sample without tensions.
+    fn warm_solves(
+        &self,
+        problem: &Problem,
+        solved: &[(Solution, u64)],
+        previous: &mut [Option<DVector<f64>>],
+    ) -> Vec<(u64, f64)> {
+        let mut warm_rows = Vec::with_capacity(solved.len());
+        for (k, method) in self.plan.methods.iter().enumerate() {
+            if !(self.supported[k] && method.warm_starts()) {
                 warm_rows.push((0, f64::NAN));
                 continue;
             }
             let start = Instant::now();
             let w = match &previous[k] {
-                Some(f) => method.solve_from(&problem, f),
-                None => method.solve(&problem),
+                Some(f) => method.solve_from(problem, f),
+                None => method.solve(problem),
             };
             let ns =
                 (start.elapsed().as_nanos() as u64 + w.reused_ns).saturating_sub(w.diagnostic_ns);
@@ -299,9 +341,22 @@ pub(crate) fn solve_pose(
             previous[k] = w.status.has_tensions().then_some(w.tensions);
             warm_rows.push((ns, gap));
         }
+        warm_rows
     }
-    for (k, (mut s, time_ns)) in solved.drain(..).enumerate() {
-        let workspace = plan.methods[k].meta().family.role == FamilyRole::Workspace;
+
+    /// Assesses method `k`'s solution `s` and appends its row (with its warm solve, if any).
+    fn store_row(
+        &self,
+        problem: &Problem,
+        k: usize,
+        mut s: Solution,
+        time_ns: u64,
+        warm: Option<(u64, f64)>,
+        out: &mut Rows,
+    ) {
+        let n = self.robot.cable_count();
+        let method = &self.plan.methods[k];
+        let workspace = method.meta().family.role == FamilyRole::Workspace;
         // A solver that claims tensions but returns a non-finite one has failed, whatever it
         // says: such a row is never `solved` nor admissible. (Workspace analyses carry none.)
         if !workspace && s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
@@ -314,14 +369,9 @@ pub(crate) fn solve_pose(
                 mu: f64::NAN,
             }
         } else {
-            let quality = assess(&problem, &s);
+            let quality = assess(problem, &s);
             // A `solved` claim its tensions do not hold is not stored as `solved`.
-            s.status = cablebench_tda::checked_status(
-                &problem,
-                plan.methods[k].guarantees(),
-                &s,
-                &quality,
-            );
+            s.status = cablebench_tda::checked_status(problem, method.guarantees(), &s, &quality);
             quality
         };
         out.push(
@@ -332,7 +382,7 @@ pub(crate) fn solve_pose(
             s.iterations,
             time_ns,
         );
-        if let Some(&(ns, gap)) = warm_rows.get(k) {
+        if let Some((ns, gap)) = warm {
             let last = out.warm_ns.len() - 1;
             out.warm_ns[last] = ns;
             out.warm_gap[last] = gap;
@@ -343,8 +393,9 @@ pub(crate) fn solve_pose(
             out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
         }
         let start = out.outputs.len();
-        out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
-        for (&column, &value) in layout.positions[k].iter().zip(&s.outputs) {
+        out.outputs
+            .extend(std::iter::repeat_n(f64::NAN, self.layout.len()));
+        for (&column, &value) in self.layout.positions[k].iter().zip(&s.outputs) {
             out.outputs[start + column] = value;
         }
     }
@@ -411,16 +462,12 @@ pub fn execute_shard<'p, E>(
 ) -> Result<(), E> {
     let ranges = plan.shard_ranges(shard);
     let progress = Progress::start(ranges.iter().map(|r| r.len()).sum(), show_progress);
-    let count = plan.methods.len();
     let layout = &OutputLayout::of(plan);
-    let width = layout.len();
     let mut ranges = ranges.into_iter();
     for r in &plan.robots {
-        let cables = r.robot.cable_count();
-        let supported = &supported_methods(plan, cables);
+        let solver = PoseSolver::new(plan, layout, r);
         for set in &plan.pose_sets {
             let range = ranges.next().unwrap_or(0..0);
-            let motions = set_motions(set);
             // Warm starts chain sample to sample: such a set is solved in order, one pose after
             // another, carrying each method's previous warm answer across batches.
             let sequential = set.trajectory.as_ref().is_some_and(|t| t.warm_start)
@@ -431,74 +478,17 @@ pub fn execute_shard<'p, E>(
                 // A grid's poses are computed here, a batch at a time.
                 let last = (first + step).min(range.end);
                 let poses = set.poses.slice(first..last);
-                if sequential {
-                    let rows = pool.install(|| {
-                        let mut rows = Rows::with_capacity(poses.len() * count, cables, width);
-                        let mut solved = Vec::with_capacity(plan.methods.len());
-                        for (i, pose) in poses.iter().enumerate() {
-                            solve_pose(
-                                plan,
-                                layout,
-                                supported,
-                                &r.robot,
-                                r.wrench_set.as_ref(),
-                                pose,
-                                motions.map(|m| &m[first + i]),
-                                Some(&mut warm),
-                                &mut rows,
-                                &mut solved,
-                            );
-                            progress.tick();
-                        }
-                        rows
-                    });
-                    sink(Batch {
-                        robot: &r.id,
-                        pose_set: &set.name,
-                        cables,
-                        first_pose: first,
-                        poses,
-                        motions: (set.motions.len() == set.poses.len())
-                            .then(|| &set.motions[first..last]),
-                        rows,
-                    })?;
-                    continue;
-                }
-                let chunks: Vec<Rows> = pool.install(|| {
-                    poses
-                        .par_chunks(CHUNK_POSES)
-                        .enumerate()
-                        .map(|(c, poses)| {
-                            let mut rows = Rows::with_capacity(poses.len() * count, cables, width);
-                            let mut solved = Vec::with_capacity(plan.methods.len());
-                            let start = first + c * CHUNK_POSES;
-                            for (i, pose) in poses.iter().enumerate() {
-                                solve_pose(
-                                    plan,
-                                    layout,
-                                    supported,
-                                    &r.robot,
-                                    r.wrench_set.as_ref(),
-                                    pose,
-                                    motions.map(|m| &m[start + i]),
-                                    None,
-                                    &mut rows,
-                                    &mut solved,
-                                );
-                                progress.tick();
-                            }
-                            rows
-                        })
-                        .collect()
-                });
-                let mut rows = Rows::with_capacity(poses.len() * count, cables, width);
-                for chunk in chunks {
-                    rows.append(chunk);
-                }
+                let rows = if sequential {
+                    pool.install(|| {
+                        solver.solve_run(&poses, set, first, Some(&mut warm), &progress)
+                    })
+                } else {
+                    pool.install(|| solver.solve_parallel(&poses, set, first, &progress))
+                };
                 sink(Batch {
                     robot: &r.id,
                     pose_set: &set.name,
-                    cables,
+                    cables: r.robot.cable_count(),
                     first_pose: first,
                     poses,
                     motions: (set.motions.len() == set.poses.len())
@@ -510,4 +500,61 @@ pub fn execute_shard<'p, E>(
     }
     progress.finish();
     Ok(())
+}
+
+impl PoseSolver<'_> {
+    /// The rows of `poses` (poses `first..` of `set`), solved one after another on this thread.
+    fn solve_run(
+        &self,
+        poses: &[Pose],
+        set: &PoseSet,
+        first: usize,
+        mut warm: Option<&mut [Option<DVector<f64>>]>,
+        progress: &Progress,
+    ) -> Rows {
+        let count = self.plan.methods.len();
+        let mut rows = Rows::with_capacity(
+            poses.len() * count,
+            self.robot.cable_count(),
+            self.layout.len(),
+        );
+        let mut solved = Vec::with_capacity(count);
+        let motions = set_motions(set);
+        for (i, pose) in poses.iter().enumerate() {
+            self.solve(
+                pose,
+                motions.map(|m| &m[first + i]),
+                warm.as_deref_mut(),
+                &mut rows,
+                &mut solved,
+            );
+            progress.tick();
+        }
+        rows
+    }
+
+    /// The rows of `poses` (poses `first..` of `set`), solved in chunks on the current pool
+    /// and concatenated in pose order.
+    fn solve_parallel(
+        &self,
+        poses: &[Pose],
+        set: &PoseSet,
+        first: usize,
+        progress: &Progress,
+    ) -> Rows {
+        let chunks: Vec<Rows> = poses
+            .par_chunks(CHUNK_POSES)
+            .enumerate()
+            .map(|(c, chunk)| self.solve_run(chunk, set, first + c * CHUNK_POSES, None, progress))
+            .collect();
+        let mut rows = Rows::with_capacity(
+            poses.len() * self.plan.methods.len(),
+            self.robot.cable_count(),
+            self.layout.len(),
+        );
+        for chunk in chunks {
+            rows.append(chunk);
+        }
+        rows
+    }
 }

@@ -23,6 +23,8 @@ pub use execute::{
 };
 pub use merge::merge;
 pub use progress::{grouped, PLAIN_INTERVAL};
+/// The worker pool a run executes on ([`thread_pool`]).
+pub use rayon::ThreadPool;
 pub use summary::{LogHistogram, SummaryState};
 pub use write::{
     lock_folder, run, run_with, thread_pool, RunOptions, DEFAULT_BATCH_POSES, MAX_THREADS,

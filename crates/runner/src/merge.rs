@@ -74,139 +74,29 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
         message,
     };
     let found = shard_folders(dir)?;
-    let Some(&(_, count, _)) = found.first() else {
-        return Err(fail(format!(
-            "no shards in {}: run `cablebench run FILE --shard K/N` first",
-            dir.join(SHARDS_FOLDER).display()
-        )));
-    };
-    let counts: std::collections::BTreeSet<usize> = found.iter().map(|f| f.1).collect();
-    if counts.len() > 1 {
-        return Err(fail(format!(
-            "shards of {} different shard counts ({}): remove the folders of the runs you do not want to merge",
-            counts.len(),
-            counts.iter().map(|n| format!("N = {n}")).collect::<Vec<_>>().join(", ")
-        )));
-    }
-    let missing: Vec<String> = (1..=count)
-        .filter(|k| {
-            !found
-                .iter()
-                .any(|(i, _, folder)| i == k && folder.join(MANIFEST_FILE).is_file())
-        })
-        .map(|k| cablebench_results::shard_folder_name(k, count))
-        .collect();
-    if !missing.is_empty() {
-        return Err(fail(format!(
-            "{} of {count} shards missing or incomplete (no manifest.json: not run, still running, or killed): {}; rerun them with `cablebench run FILE --shard K/{count} --force`",
-            missing.len(),
-            missing.join(", ")
-        )));
-    }
-    let experiment_sha = sha256_hex(plan.source_text.as_bytes());
-    let build = (
-        manifest::build_commit(),
-        env!("CARGO_PKG_VERSION").to_string(),
-    );
-    let describe_build = |b: &(Option<String>, String)| {
-        format!(
-            "cablebench {} built from {}",
-            b.1,
-            b.0.as_deref().unwrap_or("an unknown commit")
-        )
+    let count = complete_shard_count(dir, &found).map_err(&fail)?;
+    let expected_origin = Origin {
+        experiment_sha: sha256_hex(plan.source_text.as_bytes()),
+        build: (
+            manifest::build_commit(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
     };
     let _lock = lock_folder(dir)?;
     let mut summary = SummaryBuilder::new(plan);
     let mut shard_manifests = Vec::with_capacity(count);
     let mut poses_files = Vec::with_capacity(count);
-    let mut rows = 0usize;
     for (k, _, folder) in &found {
         let shard = Shard::new(*k, count).map_err(|e| fail(e.to_string()))?;
-        let name = shard.folder_name();
-        let manifest_path = folder.join(MANIFEST_FILE);
-        let text = std::fs::read_to_string(&manifest_path)
-            .map_err(|e| fail(format!("cannot read {}: {e}", manifest_path.display())))?;
-        let m: Manifest = serde_json::from_str(&text)
-            .map_err(|e| fail(format!("{}: not a manifest: {e}", manifest_path.display())))?;
-        let record = m.shard.as_ref().ok_or_else(|| {
-            fail(format!(
-                "{}: not a shard's manifest (no shard record)",
-                manifest_path.display()
-            ))
-        })?;
-        if (record.index, record.count) != (shard.index, shard.count) {
-            return Err(fail(format!(
-                "{}: the folder is shard {name} but its manifest says {}/{}",
-                manifest_path.display(),
-                record.index,
-                record.count
-            )));
-        }
-        if m.experiment_sha256 != experiment_sha {
-            return Err(fail(format!(
-                "shard {name} ran another experiment file (SHA-256 {}, {} has {}): rerun it from this file",
-                m.experiment_sha256,
-                plan.source_path.display(),
-                experiment_sha
-            )));
-        }
-        let theirs = (m.build_commit.clone(), m.cablebench_version.clone());
-        if theirs != build {
-            return Err(fail(format!(
-                "shard {name} was run by {}, this merge is {}: run every shard and the merge with one build",
-                describe_build(&theirs),
-                describe_build(&build)
-            )));
-        }
-        let expected = plan.shard_pose_count(Some(shard));
-        if record.poses != expected || m.poses != expected {
-            return Err(fail(format!(
-                "shard {name} holds {} poses, shard {shard} of this experiment has {expected}",
-                record.poses
-            )));
-        }
-        let vouched = |file: &str| m.files.iter().find(|f| f.name == file);
-        let tallies_path = folder.join(TALLIES_FILE);
-        let (bytes, tallies) = read_with_record(&tallies_path, TALLIES_FILE).map_err(&fail)?;
-        if vouched(TALLIES_FILE) != Some(&tallies) {
-            return Err(fail(format!(
-                "{} does not match its manifest: the shard folder holds files of different runs; rerun shard {name} with --force",
-                tallies_path.display()
-            )));
-        }
-        let state: SummaryState = serde_json::from_slice(&bytes)
-            .map_err(|e| fail(format!("{}: {e}", tallies_path.display())))?;
-        // The tallies count exactly the poses of this shard, block by block (so no count can
-        // exceed the experiment's, nor a sum overflow).
-        if state.block_poses() != block_counts(plan, Some(shard)) {
-            return Err(fail(format!(
-                "{}: its counts are not those of shard {name} of this experiment (the tallies are corrupt or edited): rerun shard {name} with --force",
-                tallies_path.display()
-            )));
-        }
-        summary
-            .merge(state)
-            .map_err(|e| fail(format!("shard {name}: {e}")))?;
-        // The per-pose files stay in the shard's folder, vouched for by size.
-        for file in [POSES_FILE, ADMISSIBILITY_FILE] {
-            let Some(record) = vouched(file) else {
-                continue;
-            };
-            let path = folder.join(file);
-            let size = std::fs::metadata(&path).map(|m| m.len()).ok();
-            if size != Some(record.bytes) {
-                return Err(fail(format!(
-                    "{} is missing or not the file its manifest vouches for ({} bytes expected): rerun shard {name} with --force",
-                    path.display(),
-                    record.bytes
-                )));
-            }
-            poses_files.push(FileRecord {
-                name: format!("{SHARDS_FOLDER}/{name}/{file}"),
-                ..record.clone()
-            });
-        }
-        rows += m.rows;
+        let m = read_shard(
+            plan,
+            folder,
+            shard,
+            &expected_origin,
+            &mut summary,
+            &mut poses_files,
+        )
+        .map_err(&fail)?;
         shard_manifests.push(m);
     }
     // Every pose of every robot × pose set, exactly once.
@@ -227,10 +117,198 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     }
     let mut files = crate::write::write_summary(summary, dir)?;
     files.extend(poses_files);
+    let merged = merged_manifest(plan, &shard_manifests, count, files);
+    // Serialized inside the write: a failure is an error, never an empty manifest.
+    write_atomic(&dir.join(MANIFEST_FILE), |path| {
+        let json = serde_json::to_string_pretty(&merged).map_err(|e| e.to_string())?;
+        std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
+    })?;
+    Ok(merged)
+}
+
+/// The shard count N of the shard folders found, once every one of the N shards has finished
+/// (has its manifest); otherwise why the set cannot be merged.
+fn complete_shard_count(dir: &Path, found: &[(usize, usize, PathBuf)]) -> Result<usize, String> {
+    let Some(&(_, count, _)) = found.first() else {
+        return Err(format!(
+            "no shards in {}: run `cablebench run FILE --shard K/N` first",
+            dir.join(SHARDS_FOLDER).display()
+        ));
+    };
+    let counts: std::collections::BTreeSet<usize> = found.iter().map(|f| f.1).collect();
+    if counts.len() > 1 {
+        return Err(format!(
+            "shards of {} different shard counts ({}): remove the folders of the runs you do not want to merge",
+            counts.len(),
+            counts.iter().map(|n| format!("N = {n}")).collect::<Vec<_>>().join(", ")
+        ));
+    }
+    let missing: Vec<String> = (1..=count)
+        .filter(|k| {
+            !found
+                .iter()
+                .any(|(i, _, folder)| i == k && folder.join(MANIFEST_FILE).is_file())
+        })
+        .map(|k| cablebench_results::shard_folder_name(k, count))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!(
+            "{} of {count} shards missing or incomplete (no manifest.json: not run, still running, or killed): {}; rerun them with `cablebench run FILE --shard K/{count} --force`",
+            missing.len(),
+            missing.join(", ")
+        ));
+    }
+    Ok(count)
+}
+
+/// What every shard of one run shares: the experiment file's digest and the build.
+struct Origin {
+    experiment_sha: String,
+    build: (Option<String>, String),
+}
+
+fn describe_build(b: &(Option<String>, String)) -> String {
+    format!(
+        "cablebench {} built from {}",
+        b.1,
+        b.0.as_deref().unwrap_or("an unknown commit")
+    )
+}
+
+/// Reads shard `shard` from `folder`: checks its manifest against the folder name, `origin`
+/// and the plan, adds its tallies to `summary` and its per-pose files (vouched for by size)
+/// to `poses_files`; returns its manifest.
+fn read_shard(
+    plan: &Plan,
+    folder: &Path,
+    shard: Shard,
+    origin: &Origin,
+    summary: &mut SummaryBuilder,
+    poses_files: &mut Vec<FileRecord>,
+) -> Result<Manifest, String> {
+    let name = shard.folder_name();
+    let manifest_path = folder.join(MANIFEST_FILE);
+    let text = std::fs::read_to_string(&manifest_path)
+        .map_err(|e| format!("cannot read {}: {e}", manifest_path.display()))?;
+    let m: Manifest = serde_json::from_str(&text)
+        .map_err(|e| format!("{}: not a manifest: {e}", manifest_path.display()))?;
+    let record = m.shard.as_ref().ok_or_else(|| {
+        format!(
+            "{}: not a shard's manifest (no shard record)",
+            manifest_path.display()
+        )
+    })?;
+    if (record.index, record.count) != (shard.index, shard.count) {
+        return Err(format!(
+            "{}: the folder is shard {name} but its manifest says {}/{}",
+            manifest_path.display(),
+            record.index,
+            record.count
+        ));
+    }
+    if m.experiment_sha256 != origin.experiment_sha {
+        return Err(format!(
+            "shard {name} ran another experiment file (SHA-256 {}, {} has {}): rerun it from this file",
+            m.experiment_sha256,
+            plan.source_path.display(),
+            origin.experiment_sha
+        ));
+    }
+    let theirs = (m.build_commit.clone(), m.cablebench_version.clone());
+    if theirs != origin.build {
+        return Err(format!(
+            "shard {name} was run by {}, this merge is {}: run every shard and the merge with one build",
+            describe_build(&theirs),
+            describe_build(&origin.build)
+        ));
+    }
+    let expected = plan.shard_pose_count(Some(shard));
+    if record.poses != expected || m.poses != expected {
+        return Err(format!(
+            "shard {name} holds {} poses, shard {shard} of this experiment has {expected}",
+            record.poses
+        ));
+    }
+    merge_tallies(plan, folder, shard, &m, summary)?;
+    poses_files.extend(vouched_pose_files(folder, shard, &m)?);
+    Ok(m)
+}
+
+/// Adds the tallies of shard `shard` (manifest `m`) to `summary`, once they are checked to be
+/// the file its manifest vouches for and to count exactly this shard's poses.
+fn merge_tallies(
+    plan: &Plan,
+    folder: &Path,
+    shard: Shard,
+    m: &Manifest,
+    summary: &mut SummaryBuilder,
+) -> Result<(), String> {
+    let name = shard.folder_name();
+    let tallies_path = folder.join(TALLIES_FILE);
+    let (bytes, tallies) = read_with_record(&tallies_path, TALLIES_FILE)?;
+    if m.files.iter().find(|f| f.name == TALLIES_FILE) != Some(&tallies) {
+        return Err(format!(
+            "{} does not match its manifest: the shard folder holds files of different runs; rerun shard {name} with --force",
+            tallies_path.display()
+        ));
+    }
+    let state: SummaryState =
+        serde_json::from_slice(&bytes).map_err(|e| format!("{}: {e}", tallies_path.display()))?;
+    // The tallies count exactly the poses of this shard, block by block (so no count can
+    // exceed the experiment's, nor a sum overflow).
+    if state.block_poses() != block_counts(plan, Some(shard)) {
+        return Err(format!(
+            "{}: its counts are not those of shard {name} of this experiment (the tallies are corrupt or edited): rerun shard {name} with --force",
+            tallies_path.display()
+        ));
+    }
+    summary
+        .merge(state)
+        .map_err(|e| format!("shard {name}: {e}"))
+}
+
+/// The per-pose files of a shard, which stay in the shard's folder, each checked to have the
+/// size its manifest vouches for and recorded under its path from the merged folder.
+fn vouched_pose_files(
+    folder: &Path,
+    shard: Shard,
+    m: &Manifest,
+) -> Result<Vec<FileRecord>, String> {
+    let name = shard.folder_name();
+    let mut records = Vec::new();
+    for file in [POSES_FILE, ADMISSIBILITY_FILE] {
+        let Some(record) = m.files.iter().find(|f| f.name == file) else {
+            continue;
+        };
+        let path = folder.join(file);
+        let size = std::fs::metadata(&path).map(|m| m.len()).ok();
+        if size != Some(record.bytes) {
+            return Err(format!(
+                "{} is missing or not the file its manifest vouches for ({} bytes expected): rerun shard {name} with --force",
+                path.display(),
+                record.bytes
+            ));
+        }
+        records.push(FileRecord {
+            name: format!("{SHARDS_FOLDER}/{name}/{file}"),
+            ..record.clone()
+        });
+    }
+    Ok(records)
+}
+
+/// The merged run's manifest: the shards' hosts and CPUs joined, their times summed, the
+/// earliest start and the first shard's experiment record.
+fn merged_manifest(
+    plan: &Plan,
+    shard_manifests: &[Manifest],
+    count: usize,
+    files: Vec<FileRecord>,
+) -> Manifest {
     let first = &shard_manifests[0];
     let joined = |f: &dyn Fn(&Manifest) -> &str| {
         let mut seen: Vec<&str> = Vec::new();
-        for m in &shard_manifests {
+        for m in shard_manifests {
             if !seen.contains(&f(m)) {
                 seen.push(f(m));
             }
@@ -250,7 +328,7 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
             shard_manifests.iter().map(|m| m.solve_seconds).sum(),
             shard_manifests.iter().map(|m| m.write_seconds).sum(),
         ),
-        rows,
+        shard_manifests.iter().map(|m| m.rows).sum(),
         files,
     );
     merged.host = joined(&|m| m.host.as_str());
@@ -258,10 +336,5 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     merged.experiment_file = first.experiment_file.clone();
     merged.experiment_commit = first.experiment_commit.clone();
     merged.merged_shards = Some(count);
-    // Serialized inside the write: a failure is an error, never an empty manifest.
-    write_atomic(&dir.join(MANIFEST_FILE), |path| {
-        let json = serde_json::to_string_pretty(&merged).map_err(|e| e.to_string())?;
-        std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
-    })?;
-    Ok(merged)
+    merged
 }

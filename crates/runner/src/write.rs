@@ -2,7 +2,7 @@
 
 use crate::encode::{AdmissibilityWriter, PosesWriter};
 use crate::execute::{execute_shard, method_ids, Batch, OutputLayout};
-use crate::manifest::{self, HashingWriter};
+use crate::manifest::{self, HashingWriter, IoErrorSlot};
 use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
@@ -132,28 +132,7 @@ pub fn run_with(
     prepare_output(out, options.force)?;
     before_solving();
     let started = manifest::now_rfc3339();
-    let threads = pool.current_num_threads();
-    let ids = method_ids(plan);
-    let layout = OutputLayout::of(plan);
-    let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
-    let width = plan
-        .robots
-        .iter()
-        .map(|r| r.robot.cable_count())
-        .max()
-        .unwrap_or(0);
-    let mut summary = SummaryBuilder::new(plan);
-    let mut rows = 0usize;
-    let poses_path = out.join(POSES_FILE);
     let t0 = Instant::now();
-    let mut solve_seconds = 0.0;
-    let mut files: Vec<FileRecord> = Vec::new();
-    let cancelled = || {
-        options
-            .cancel
-            .as_ref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
-    };
     let keep = plan.outputs;
     // Each file is written to a temporary sibling, renamed only when every batch is in: a
     // failed or interrupted run leaves neither.
@@ -163,137 +142,29 @@ pub fn run_with(
     let admissibility_file = keep
         .admissibility
         .then(|| TempFile::new(out.join(ADMISSIBILITY_FILE)));
-    let mut streamed = || -> Result<Vec<FileRecord>, (PathBuf, String)> {
-        let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
-        let open = |t: &TempFile| -> Result<_, (PathBuf, String)> {
-            let file = t.create().map_err(|e| (t.path.clone(), e.to_string()))?;
-            Ok(HashingWriter::new(std::io::BufWriter::new(file)))
-        };
-        let poses_sink = poses_file.as_ref().map(open).transpose()?;
-        let admissibility_sink = admissibility_file.as_ref().map(open).transpose()?;
-        let poses_io = poses_sink.as_ref().map(HashingWriter::io_errors);
-        let admissibility_io = admissibility_sink.as_ref().map(HashingWriter::io_errors);
-        let poses_err = |m: String| {
-            let io = poses_io.as_ref().expect("poses are written");
-            (poses_path.clone(), io.explain(m))
-        };
-        let admissibility_path = out.join(ADMISSIBILITY_FILE);
-        let admissibility_err = |m: String| {
-            let io = admissibility_io.as_ref().expect("admissibility is written");
-            (admissibility_path.clone(), io.explain(m))
-        };
-        let mut poses_writer = poses_sink
-            .map(|sink| PosesWriter::new(sink, width, &ids, &output_names, motion, keep))
-            .transpose()
-            .map_err(poses_err)?;
-        let mut admissibility_writer = admissibility_sink
-            .map(|sink| AdmissibilityWriter::new(sink, &ids))
-            .transpose()
-            .map_err(admissibility_err)?;
-        // Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches
-        // through a one-slot channel (at most three batches are alive at a time) and encodes
-        // their columns as tasks on the same pool, so the cores stay busy with whichever work
-        // is ready.
-        std::thread::scope(|scope| {
-            let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
-            let pool = &pool;
-            let encoder = scope.spawn(move || -> Result<_, (PathBuf, String)> {
-                for batch in receive {
-                    if let Some(writer) = &mut admissibility_writer {
-                        let group = pool
-                            .install(|| writer.encode(&batch))
-                            .map_err(admissibility_err)?;
-                        writer.write(group).map_err(admissibility_err)?;
-                    }
-                    if let Some(writer) = &mut poses_writer {
-                        let group = pool.install(|| writer.encode(batch)).map_err(poses_err)?;
-                        writer.write(group).map_err(poses_err)?;
-                    }
-                }
-                Ok((poses_writer, admissibility_writer))
-            });
-            // This thread is no pool worker: while it waits for the writer to take a batch,
-            // every worker can encode.
-            let solved = execute_shard(
-                plan,
-                options.shard,
-                pool,
-                options.progress,
-                options.batch_poses,
-                |batch| {
-                    if cancelled() {
-                        return Err(());
-                    }
-                    summary.add(&batch);
-                    rows += batch.rows.len();
-                    // A closed channel means the writer failed; its error is reported below.
-                    send.send(batch).map_err(|_| ())
-                },
-            );
-            drop(send);
-            solve_seconds = t0.elapsed().as_secs_f64();
-            let (poses_writer, admissibility_writer) = encoder.join().map_err(|_| {
-                (
-                    poses_path.clone(),
-                    "the Parquet writer thread panicked".to_string(),
-                )
-            })??;
-            solved.map_err(|()| (poses_path.clone(), "the Parquet writer stopped".to_string()))?;
-            let mut records = Vec::new();
-            if let Some(writer) = admissibility_writer {
-                let sink = writer.finish().map_err(admissibility_err)?;
-                records.push(
-                    sink.finish(ADMISSIBILITY_FILE)
-                        .map_err(|e| admissibility_err(e.to_string()))?,
-                );
-            }
-            if let Some(writer) = poses_writer {
-                let sink = writer.finish().map_err(poses_err)?;
-                records.push(
-                    sink.finish(POSES_FILE)
-                        .map_err(|e| poses_err(e.to_string()))?,
-                );
-            }
-            Ok(records)
-        })
-    };
-    let streamed = streamed();
-    if cancelled() {
+    let mut summary = SummaryBuilder::new(plan);
+    let streamed = stream(
+        plan,
+        options,
+        &pool,
+        (poses_file.as_ref(), admissibility_file.as_ref()),
+        &mut summary,
+        t0,
+    );
+    if cancelled(options) {
         // The temporary files are removed when dropped; nothing else exists.
         return Err(RunnerError::Interrupted(out.to_path_buf()));
     }
-    let records = streamed.map_err(|(path, message)| RunnerError::Parquet { path, message })?;
+    let streamed = streamed.map_err(|(path, message)| RunnerError::Parquet { path, message })?;
+    let solve_seconds = streamed.solve_seconds;
     for file in [poses_file, admissibility_file].into_iter().flatten() {
         file.commit()?;
     }
-    // A rerun with other outputs must not leave the previous run's files beside the new ones.
-    if !keep.writes_poses() {
-        remove_if_present(&poses_path)?;
-    }
-    if !keep.admissibility {
-        remove_if_present(&out.join(ADMISSIBILITY_FILE))?;
-    }
-    files.extend(records);
-    if options.shard.is_some() {
-        let json = serde_json::to_vec(&summary.state()).map_err(|e| RunnerError::Parquet {
-            path: out.join(TALLIES_FILE),
-            message: e.to_string(),
-        })?;
-        files.push(write_bytes(&out.join(TALLIES_FILE), &json)?);
-    }
-    if plan.pose_sets.iter().all(|s| s.poses.z_levels().is_none()) {
-        remove_if_present(&out.join(PROFILE_FILE))?;
-    }
-    files.extend(write_summary(summary, out)?);
+    let files = write_remaining(plan, options, summary, streamed.records)?;
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
-    let mut manifest = describe_run(
-        plan,
-        threads,
-        started,
-        (solve_seconds, write_seconds),
-        rows,
-        files,
-    );
+    let threads = pool.current_num_threads();
+    let times = (solve_seconds, write_seconds);
+    let mut manifest = describe_run(plan, threads, started, times, streamed.rows, files);
     if let Some(shard) = options.shard {
         manifest.poses = plan.shard_pose_count(Some(shard));
         manifest.shard = Some(ShardRecord {
@@ -308,6 +179,197 @@ pub fn run_with(
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
     })?;
     Ok(manifest)
+}
+
+/// Whether the run was asked to stop (by a signal).
+fn cancelled(options: &RunOptions) -> bool {
+    options
+        .cancel
+        .as_ref()
+        .is_some_and(|c| c.load(Ordering::Relaxed))
+}
+
+/// After the per-pose files are in place: removes the per-pose and profile files this run does
+/// not write (a rerun with other outputs must not leave the previous run's beside the new
+/// ones), writes a shard's tallies and the summary files, and returns every file's record.
+fn write_remaining(
+    plan: &Plan,
+    options: &RunOptions,
+    summary: SummaryBuilder,
+    mut files: Vec<FileRecord>,
+) -> Result<Vec<FileRecord>, RunnerError> {
+    let out = &options.out_dir;
+    if !plan.outputs.writes_poses() {
+        remove_if_present(&out.join(POSES_FILE))?;
+    }
+    if !plan.outputs.admissibility {
+        remove_if_present(&out.join(ADMISSIBILITY_FILE))?;
+    }
+    if options.shard.is_some() {
+        let json = serde_json::to_vec(&summary.state()).map_err(|e| RunnerError::Parquet {
+            path: out.join(TALLIES_FILE),
+            message: e.to_string(),
+        })?;
+        files.push(write_bytes(&out.join(TALLIES_FILE), &json)?);
+    }
+    if plan.pose_sets.iter().all(|s| s.poses.z_levels().is_none()) {
+        remove_if_present(&out.join(PROFILE_FILE))?;
+    }
+    files.extend(write_summary(summary, out)?);
+    Ok(files)
+}
+
+/// The byte sink of a per-pose file: its temporary file, buffered and hashed.
+type FileSink = HashingWriter<std::io::BufWriter<std::fs::File>>;
+
+/// A per-pose file being streamed: its encoder over the temporary file, the final path, and
+/// the sink's I/O error (so a full disk is reported as itself, not as the encoder's wrapping).
+struct FileStream<E> {
+    encoder: E,
+    path: PathBuf,
+    io: IoErrorSlot,
+}
+
+impl<E> FileStream<E> {
+    /// Creates `file`'s temporary file and the encoder `new` makes over it.
+    fn open(
+        file: &TempFile,
+        new: impl FnOnce(FileSink) -> Result<E, String>,
+    ) -> Result<Self, (PathBuf, String)> {
+        let created = file
+            .create()
+            .map_err(|e| (file.path.clone(), e.to_string()))?;
+        let sink = HashingWriter::new(std::io::BufWriter::new(created));
+        let io = sink.io_errors();
+        let encoder = new(sink).map_err(|m| (file.path.clone(), io.explain(m)))?;
+        Ok(FileStream {
+            encoder,
+            path: file.path.clone(),
+            io,
+        })
+    }
+
+    /// An error on this file, explained by the sink's I/O error if there was one.
+    fn err(&self, message: String) -> (PathBuf, String) {
+        (self.path.clone(), self.io.explain(message))
+    }
+
+    /// Closes the encoder (`finish` returns its sink) and the file, recorded as `name`.
+    fn finish(
+        self,
+        name: &str,
+        finish: impl FnOnce(E) -> Result<FileSink, String>,
+    ) -> Result<FileRecord, (PathBuf, String)> {
+        let (path, io) = (self.path, self.io);
+        let sink = finish(self.encoder).map_err(|m| (path.clone(), io.explain(m)))?;
+        sink.finish(name)
+            .map_err(|e| (path.clone(), io.explain(e.to_string())))
+    }
+}
+
+/// What streaming the solved batches produced.
+struct Streamed {
+    /// The per-pose files written.
+    records: Vec<FileRecord>,
+    /// Rows solved.
+    rows: usize,
+    /// Seconds from the run's start until the last batch was solved.
+    solve_seconds: f64,
+}
+
+/// Solves the plan (or `options.shard` of it) batch by batch, adding each batch to `summary`
+/// and streaming its rows into the per-pose files `(poses, admissibility)` that are written;
+/// `t0` is the run's start.
+///
+/// Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches through
+/// a one-slot channel (at most three batches are alive at a time) and encodes their columns as
+/// tasks on the same pool, so the cores stay busy with whichever work is ready.
+fn stream(
+    plan: &Plan,
+    options: &RunOptions,
+    pool: &rayon::ThreadPool,
+    (poses_file, admissibility_file): (Option<&TempFile>, Option<&TempFile>),
+    summary: &mut SummaryBuilder,
+    t0: Instant,
+) -> Result<Streamed, (PathBuf, String)> {
+    let ids = method_ids(plan);
+    let layout = OutputLayout::of(plan);
+    let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
+    let width = plan
+        .robots
+        .iter()
+        .map(|r| r.robot.cable_count())
+        .max()
+        .unwrap_or(0);
+    let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
+    let new_poses = |sink| PosesWriter::new(sink, width, &ids, &output_names, motion, plan.outputs);
+    let mut poses = poses_file
+        .map(|t| FileStream::open(t, new_poses))
+        .transpose()?;
+    let mut admissibility = admissibility_file
+        .map(|t| FileStream::open(t, |sink| AdmissibilityWriter::new(sink, &ids)))
+        .transpose()?;
+    let poses_path = options.out_dir.join(POSES_FILE);
+    let mut rows = 0usize;
+    std::thread::scope(|scope| {
+        let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
+        let encoder = scope.spawn(move || -> Result<_, (PathBuf, String)> {
+            for batch in receive {
+                if let Some(s) = &mut admissibility {
+                    let group = pool
+                        .install(|| s.encoder.encode(&batch))
+                        .map_err(|m| s.err(m))?;
+                    s.encoder.write(group).map_err(|m| s.err(m))?;
+                }
+                if let Some(s) = &mut poses {
+                    let group = pool
+                        .install(|| s.encoder.encode(batch))
+                        .map_err(|m| s.err(m))?;
+                    s.encoder.write(group).map_err(|m| s.err(m))?;
+                }
+            }
+            Ok((poses, admissibility))
+        });
+        // This thread is no pool worker: while it waits for the writer to take a batch, every
+        // worker can encode.
+        let solved = execute_shard(
+            plan,
+            options.shard,
+            pool,
+            options.progress,
+            options.batch_poses,
+            |batch| {
+                if cancelled(options) {
+                    return Err(());
+                }
+                summary.add(&batch);
+                rows += batch.rows.len();
+                // A closed channel means the writer failed; its error is reported below.
+                send.send(batch).map_err(|_| ())
+            },
+        );
+        drop(send);
+        let solve_seconds = t0.elapsed().as_secs_f64();
+        let (poses, admissibility) = encoder.join().map_err(|_| {
+            (
+                poses_path.clone(),
+                "the Parquet writer thread panicked".to_string(),
+            )
+        })??;
+        solved.map_err(|()| (poses_path.clone(), "the Parquet writer stopped".to_string()))?;
+        let mut records = Vec::new();
+        if let Some(s) = admissibility {
+            records.push(s.finish(ADMISSIBILITY_FILE, AdmissibilityWriter::finish)?);
+        }
+        if let Some(s) = poses {
+            records.push(s.finish(POSES_FILE, PosesWriter::finish)?);
+        }
+        Ok(Streamed {
+            records,
+            rows,
+            solve_seconds,
+        })
+    })
 }
 
 /// Writes `summary.parquet` and, when the plan has a grid pose set, [`PROFILE_FILE`] into

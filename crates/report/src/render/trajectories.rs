@@ -110,173 +110,198 @@ pub(crate) fn trajectories(results: &Results, doc: &mut Doc) -> Result<(), Repor
     if paths.is_empty() {
         return Ok(());
     }
-    let m = &results.manifest;
     doc.heading(2, "Trajectories");
     doc.para(format!(
         "Each method solved sample by sample along each trajectory, as a controller would. A step is ‖f_k − f_(k−1)‖_∞ between consecutive samples that both have tensions; a jump is a step above {JUMP_FACTOR} times the method's median step on that trajectory. Rates are samples per second; \"max step growth\" is k · (largest step at the highest rate) / (largest step at the lowest), k the ratio of the rates: about 1 where tensions move continuously (the step shrinks with the interval), about k where a jump stays a jump. Verdict: continuous (no jump at the highest rate, growth below (1 + k)/2), jumps (a jump at the highest rate, growth above it), unclear otherwise. Times are per solve at the highest rate: cold (every sample from scratch, the row's answer) and, for the methods that warm-start, warm (started from the method's previous warm answer; \"warm − cold\" is the largest difference of the two answers over the samples)."
     ));
-    let robots: Vec<&str> = {
-        let mut seen: Vec<&str> = Vec::new();
-        for r in &results.summary {
-            if !seen.contains(&r.robot.as_str()) {
-                seen.push(&r.robot);
-            }
+    let mut robots: Vec<&str> = Vec::new();
+    for r in &results.summary {
+        if !robots.contains(&r.robot.as_str()) {
+            robots.push(&r.robot);
         }
-        seen
-    };
+    }
+    for robot in robots {
+        for (path, sets) in &paths {
+            trajectory(results, robot, path, sets, doc)?;
+        }
+    }
+    Ok(())
+}
+
+/// The subsection of trajectory `path` (its pose sets `sets`, by ascending rate) on `robot`:
+/// its rates, the continuity table of every distribution method, the verdicts, and the
+/// tension-time figure at the highest rate when the run kept its tensions.
+fn trajectory(
+    results: &Results,
+    robot: &str,
+    path: &str,
+    sets: &[&PoseSetInfo],
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
+    let m = &results.manifest;
     let distribution = |method: &str| {
         m.method(method)
             .is_some_and(|record| record.role == Role::Distribution)
     };
-    for robot in robots {
-        for (path, sets) in &paths {
-            let rows_of = |set: &str| -> Vec<&SummaryRow> {
-                results
-                    .summary
-                    .iter()
-                    .filter(|r| r.robot == robot && r.pose_set == set && distribution(&r.method))
-                    .filter(|r| r.status("unsupported") == 0)
-                    .collect()
-            };
-            let (low, high) = (sets[0], sets[sets.len() - 1]);
-            let (low_rows, high_rows) = (rows_of(&low.name), rows_of(&high.name));
-            if high_rows.is_empty() {
-                continue;
-            }
-            let (r_low, r_high) = (low.rate.unwrap_or(f64::NAN), high.rate.unwrap_or(f64::NAN));
-            doc.heading(3, format!("Trajectory `{path}` on `{robot}`"));
-            let inertia = m
-                .robots
-                .iter()
-                .find(|r| r.id == robot)
-                .is_some_and(|r| r.inertia);
-            let dynamics = match high.dynamics.as_deref() {
-                Some("newton-euler") if inertia => {
-                    "the Newton–Euler wrench of the motion is added to gravity's".to_string()
-                }
-                Some("newton-euler") => {
-                    "static wrench at every sample (the robot has no inertia data)".to_string()
-                }
-                _ => "static wrench at every sample (`dynamics: static`)".to_string(),
-            };
-            let rates: Vec<String> = sets
-                .iter()
-                .map(|s| {
-                    format!(
-                        "{} ({} samples)",
-                        fmt_count(s.rate.unwrap_or(f64::NAN)),
-                        s.poses
-                    )
-                })
-                .collect();
-            doc.para(format!("Rates {}; {dynamics}.", rates.join(", ")));
-            let mut table = Vec::new();
-            let mut verdicts: Vec<(String, Verdict)> = Vec::new();
-            for h in &high_rows {
-                let l = low_rows.iter().find(|r| r.method == h.method);
-                let step =
-                    |r: Option<&&SummaryRow>| r.map_or(f64::NAN, |r| continuity(r, |c| c.step_max));
-                let jumps = |r: Option<&&SummaryRow>| {
-                    r.map_or(f64::NAN, |r| continuity(r, |c| c.jumps as f64))
-                };
-                let v = if sets.len() > 1 {
-                    verdict(
-                        (r_low, step(l), jumps(l)),
-                        (r_high, step(Some(h)), jumps(Some(h))),
-                    )
-                } else {
-                    Verdict::Unclear
-                };
-                verdicts.push((h.method.clone(), v));
-                let growth = if sets.len() > 1 {
-                    fmt(r_high / r_low * step(Some(h)) / step(l))
-                } else {
-                    "–".into()
-                };
-                table.push(vec![
-                    format!("`{}`", h.method),
-                    fmt(h.admissible_percent),
-                    fmt_count(h.inadmissible_longest.map_or(f64::NAN, |v| v as f64)),
-                    format!("{:.3}", step(l)),
-                    format!("{:.3}", step(Some(h))),
-                    growth,
-                    fmt_count(jumps(l)),
-                    fmt_count(jumps(Some(h))),
-                    fmt_count(continuity(h, |c| c.rate_max)),
-                    fmt(continuity(h, |c| c.total_variation)),
-                    format!(
-                        "{} / {} / {}",
-                        fmt_count(h.median_ns),
-                        fmt_count(h.p99_ns),
-                        fmt_count(h.max_ns as f64)
-                    ),
-                    h.warm.map_or("–".to_string(), |w| {
-                        format!(
-                            "{} / {} / {}",
-                            fmt_count(w.median_ns),
-                            fmt_count(w.p99_ns),
-                            fmt_count(w.max_ns)
-                        )
-                    }),
-                    match h.warm {
-                        Some(w) if !w.gap_max.is_nan() => format!("{:.1e}", w.gap_max),
-                        _ => "–".to_string(),
-                    },
-                    v.as_str().to_string(),
-                ]);
-            }
-            let (lo, hi) = (fmt_count(r_low), fmt_count(r_high));
-            doc.table(
-                vec![
-                    "method".into(),
-                    "admissible %".into(),
-                    "longest not admissible (samples)".into(),
-                    format!("max step at {lo}"),
-                    format!("max step at {hi}"),
-                    "max step growth".into(),
-                    format!("jumps at {lo}"),
-                    format!("jumps at {hi}"),
-                    format!("max rate at {hi} (per s)"),
-                    format!("total variation at {hi}"),
-                    "cold median / p99 / max ns".into(),
-                    "warm median / p99 / max ns".into(),
-                    "warm − cold, max ‖Δf‖_∞".into(),
-                    "verdict".into(),
-                ],
-                table,
-            );
-            let named = |want: Verdict| {
-                let list: Vec<String> = verdicts
-                    .iter()
-                    .filter(|(_, v)| *v == want)
-                    .map(|(id, _)| format!("`{id}`"))
-                    .collect();
-                if list.is_empty() {
-                    "none".to_string()
-                } else {
-                    list.join(", ")
-                }
-            };
-            doc.para(format!(
-                "From these numbers: jumps on `{path}`: {}. Continuous: {}. Unclear: {}.",
-                named(Verdict::Jumps),
-                named(Verdict::Continuous),
-                named(Verdict::Unclear)
-            ));
-            if let Some(trace) = results
-                .trajectories
-                .iter()
-                .find(|t| t.robot == robot && t.pose_set == high.name)
-            {
-                trace_figure(results, trace, doc)?;
-            } else if !(m.outputs.all_rows() && m.outputs.tensions) {
-                doc.para(
-                    "The tension-time figure is left out: this run did not keep every row's tensions (`outputs:` `per_pose: all` with `tensions: true` draws it).",
-                );
-            }
+    let rows_of = |set: &str| -> Vec<&SummaryRow> {
+        results
+            .summary
+            .iter()
+            .filter(|r| r.robot == robot && r.pose_set == set && distribution(&r.method))
+            .filter(|r| r.status("unsupported") == 0)
+            .collect()
+    };
+    let (low, high) = (sets[0], sets[sets.len() - 1]);
+    let (low_rows, high_rows) = (rows_of(&low.name), rows_of(&high.name));
+    if high_rows.is_empty() {
+        return Ok(());
+    }
+    doc.heading(3, format!("Trajectory `{path}` on `{robot}`"));
+    let inertia = m
+        .robots
+        .iter()
+        .find(|r| r.id == robot)
+        .is_some_and(|r| r.inertia);
+    let dynamics = match high.dynamics.as_deref() {
+        Some("newton-euler") if inertia => {
+            "the Newton–Euler wrench of the motion is added to gravity's"
         }
+        Some("newton-euler") => "static wrench at every sample (the robot has no inertia data)",
+        _ => "static wrench at every sample (`dynamics: static`)",
+    };
+    let rates: Vec<String> = sets
+        .iter()
+        .map(|s| {
+            format!(
+                "{} ({} samples)",
+                fmt_count(s.rate.unwrap_or(f64::NAN)),
+                s.poses
+            )
+        })
+        .collect();
+    doc.para(format!("Rates {}; {dynamics}.", rates.join(", ")));
+    let verdicts = continuity_table(sets, &low_rows, &high_rows, doc);
+    let named = |want: Verdict| {
+        let list: Vec<String> = verdicts
+            .iter()
+            .filter(|(_, v)| *v == want)
+            .map(|(id, _)| format!("`{id}`"))
+            .collect();
+        if list.is_empty() {
+            "none".to_string()
+        } else {
+            list.join(", ")
+        }
+    };
+    doc.para(format!(
+        "From these numbers: jumps on `{path}`: {}. Continuous: {}. Unclear: {}.",
+        named(Verdict::Jumps),
+        named(Verdict::Continuous),
+        named(Verdict::Unclear)
+    ));
+    if let Some(trace) = results
+        .trajectories
+        .iter()
+        .find(|t| t.robot == robot && t.pose_set == high.name)
+    {
+        trace_figure(results, trace, doc)?;
+    } else if !(m.outputs.all_rows() && m.outputs.tensions) {
+        doc.para(
+            "The tension-time figure is left out: this run did not keep every row's tensions (`outputs:` `per_pose: all` with `tensions: true` draws it).",
+        );
     }
     Ok(())
+}
+
+/// The continuity table of one trajectory: per method, its rows at the lowest rate
+/// (`low_rows`) and the highest (`high_rows`) side by side; returns each method's verdict.
+fn continuity_table(
+    sets: &[&PoseSetInfo],
+    low_rows: &[&SummaryRow],
+    high_rows: &[&SummaryRow],
+    doc: &mut Doc,
+) -> Vec<(String, Verdict)> {
+    let (low, high) = (sets[0], sets[sets.len() - 1]);
+    let (r_low, r_high) = (low.rate.unwrap_or(f64::NAN), high.rate.unwrap_or(f64::NAN));
+    let step = |r: Option<&&SummaryRow>| r.map_or(f64::NAN, |r| continuity(r, |c| c.step_max));
+    let jumps = |r: Option<&&SummaryRow>| r.map_or(f64::NAN, |r| continuity(r, |c| c.jumps as f64));
+    let mut table = Vec::new();
+    let mut verdicts: Vec<(String, Verdict)> = Vec::new();
+    for h in high_rows {
+        let l = low_rows.iter().find(|r| r.method == h.method);
+        let (v, growth) = if sets.len() > 1 {
+            (
+                verdict(
+                    (r_low, step(l), jumps(l)),
+                    (r_high, step(Some(h)), jumps(Some(h))),
+                ),
+                fmt(r_high / r_low * step(Some(h)) / step(l)),
+            )
+        } else {
+            (Verdict::Unclear, "–".into())
+        };
+        verdicts.push((h.method.clone(), v));
+        let mut row = vec![
+            format!("`{}`", h.method),
+            fmt(h.admissible_percent),
+            fmt_count(h.inadmissible_longest.map_or(f64::NAN, |v| v as f64)),
+            format!("{:.3}", step(l)),
+            format!("{:.3}", step(Some(h))),
+            growth,
+            fmt_count(jumps(l)),
+            fmt_count(jumps(Some(h))),
+            fmt_count(continuity(h, |c| c.rate_max)),
+            fmt(continuity(h, |c| c.total_variation)),
+        ];
+        row.extend(solve_times(h));
+        row.push(v.as_str().to_string());
+        table.push(row);
+    }
+    let (lo, hi) = (fmt_count(r_low), fmt_count(r_high));
+    doc.table(
+        vec![
+            "method".into(),
+            "admissible %".into(),
+            "longest not admissible (samples)".into(),
+            format!("max step at {lo}"),
+            format!("max step at {hi}"),
+            "max step growth".into(),
+            format!("jumps at {lo}"),
+            format!("jumps at {hi}"),
+            format!("max rate at {hi} (per s)"),
+            format!("total variation at {hi}"),
+            "cold median / p99 / max ns".into(),
+            "warm median / p99 / max ns".into(),
+            "warm − cold, max ‖Δf‖_∞".into(),
+            "verdict".into(),
+        ],
+        table,
+    );
+    verdicts
+}
+
+/// A row's cold and warm solve times (median / p99 / max ns) and warm − cold gap cells.
+fn solve_times(h: &SummaryRow) -> [String; 3] {
+    [
+        format!(
+            "{} / {} / {}",
+            fmt_count(h.median_ns),
+            fmt_count(h.p99_ns),
+            fmt_count(h.max_ns as f64)
+        ),
+        h.warm.map_or("–".to_string(), |w| {
+            format!(
+                "{} / {} / {}",
+                fmt_count(w.median_ns),
+                fmt_count(w.p99_ns),
+                fmt_count(w.max_ns)
+            )
+        }),
+        match h.warm {
+            Some(w) if !w.gap_max.is_nan() => format!("{:.1e}", w.gap_max),
+            _ => "–".to_string(),
+        },
+    ]
 }
 
 /// Tensions against time at one rate, one panel per tension-distribution method.
