@@ -64,23 +64,7 @@ pub fn summary_frame(layout: &Layout, rows: &[SummaryRow]) -> Result<DataFrame, 
     ]) {
         columns.push(Column::new(spec.name.into(), values));
     }
-    for (name, numeric) in &layout.params {
-        let values = rows.iter().map(|r| r.params.get(name));
-        columns.push(if *numeric {
-            let v: Vec<Option<f64>> = values.map(|v| v.and_then(ParamRecord::as_number)).collect();
-            Column::new(name.into(), v)
-        } else {
-            let v: Vec<Option<String>> = values
-                .map(|v| {
-                    v.map(|v| match v {
-                        ParamRecord::Text(t) => t.clone(),
-                        ParamRecord::Number(x) => crate::format_number(*x),
-                    })
-                })
-                .collect();
-            Column::new(name.into(), v)
-        });
-    }
+    columns.extend(param_columns_of(layout, rows));
     let floats = |f: &dyn Fn(&SummaryRow) -> f64| rows.iter().map(f).collect::<Vec<_>>();
     let nullable = |f: &dyn Fn(&SummaryRow) -> Option<f64>| rows.iter().map(f).collect::<Vec<_>>();
     let counts = |f: &dyn Fn(&SummaryRow) -> u64| rows.iter().map(f).collect::<Vec<_>>();
@@ -114,6 +98,45 @@ pub fn summary_frame(layout: &Layout, rows: &[SummaryRow]) -> Result<DataFrame, 
             counts(&|r| r.status(s)),
         ));
     }
+    columns.extend(tail_columns(layout, rows));
+    let frame =
+        DataFrame::new_infer_height(columns).map_err(|e| ContractError::Polars(e.to_string()))?;
+    debug_assert!(frame
+        .get_column_names()
+        .iter()
+        .map(|n| n.as_str())
+        .eq(layout.columns().iter().map(|c| c.0.as_str())));
+    Ok(frame)
+}
+
+/// The parameter columns of `rows`: numbers, or text for parameters that are not all numbers.
+fn param_columns_of(layout: &Layout, rows: &[SummaryRow]) -> Vec<Column> {
+    let mut columns = Vec::new();
+    for (name, numeric) in &layout.params {
+        let values = rows.iter().map(|r| r.params.get(name));
+        columns.push(if *numeric {
+            let v: Vec<Option<f64>> = values.map(|v| v.and_then(ParamRecord::as_number)).collect();
+            Column::new(name.into(), v)
+        } else {
+            let v: Vec<Option<String>> = values
+                .map(|v| {
+                    v.map(|v| match v {
+                        ParamRecord::Text(t) => t.clone(),
+                        ParamRecord::Number(x) => crate::format_number(*x),
+                    })
+                })
+                .collect();
+            Column::new(name.into(), v)
+        });
+    }
+    columns
+}
+
+/// The columns after the status counts: continuity, warm times, μ statistics, exactness and
+/// the outputs' statistics.
+fn tail_columns(layout: &Layout, rows: &[SummaryRow]) -> Vec<Column> {
+    let nullable = |f: &dyn Fn(&SummaryRow) -> Option<f64>| rows.iter().map(f).collect::<Vec<_>>();
+    let mut columns = Vec::new();
     let continuity = |f: fn(&Continuity) -> f64| nullable(&|r| r.continuity.as_ref().map(f));
     let warm = |f: fn(&WarmTimes) -> f64| nullable(&|r| r.warm.as_ref().map(f));
     let mu = |f: fn(&MuStatistics) -> f64| nullable(&|r| r.mu.as_ref().map(f));
@@ -158,14 +181,7 @@ pub fn summary_frame(layout: &Layout, rows: &[SummaryRow]) -> Result<DataFrame, 
             ));
         }
     }
-    let frame =
-        DataFrame::new_infer_height(columns).map_err(|e| ContractError::Polars(e.to_string()))?;
-    debug_assert!(frame
-        .get_column_names()
-        .iter()
-        .map(|n| n.as_str())
-        .eq(layout.columns().iter().map(|c| c.0.as_str())));
-    Ok(frame)
+    columns
 }
 
 /// The columns of a frame read against the contract.
@@ -373,113 +389,159 @@ fn all_at<const N: usize>(columns: [&[Option<f64>]; N], i: usize) -> Option<[f64
 /// The rows of a summary frame, checked against the contract for `layout`: every required
 /// column present with its type, no null where the contract has none.
 pub fn summary_rows(layout: &Layout, df: &DataFrame) -> Result<Vec<SummaryRow>, ContractError> {
-    let read = Reader { df };
-    let text = |name: &str| required(name, read.texts(name)?);
-    let (robot, pose_set, method, family, label) = (
-        text(col::ROBOT)?,
-        text(col::POSE_SET)?,
-        text(col::METHOD)?,
-        text(col::FAMILY)?,
-        text(col::LABEL)?,
-    );
-    let params = param_columns(&read, layout)?;
-    let (poses, admissible, max_ns, max_iterations) = (
-        read.count_required(col::POSES)?,
-        read.count_required(col::ADMISSIBLE_POSES)?,
-        read.count_required(col::MAX_NS)?,
-        read.count_required(col::MAX_ITERATIONS)?,
-    );
-    let (percent, median, p95, p99, median_iterations) = (
-        read.float_required(col::ADMISSIBLE_PERCENT)?,
-        read.float_required(col::MEDIAN_NS)?,
-        read.float_required(col::P95_NS)?,
-        read.float_required(col::P99_NS)?,
-        read.float_required(col::MEDIAN_ITERATIONS)?,
-    );
-    let mean_mu = read.float(col::MEAN_MU)?;
-    let statuses: Vec<(String, Vec<u64>)> = layout
-        .statuses
-        .iter()
-        .map(|s| {
-            let name = col::status_count(s);
-            let values = read.unsigned(&name, ColumnType::UInt64, false)?;
-            Ok((s.clone(), required(&name, values)?))
+    let columns = SummaryColumns::read(layout, &Reader { df })?;
+    Ok((0..df.height()).map(|i| columns.row(i)).collect())
+}
+
+/// Every column of a summary frame, read and checked.
+struct SummaryColumns {
+    /// Robot, pose set, method, family and label.
+    identity: [Vec<String>; 5],
+    params: Vec<NamedColumn<Option<ParamRecord>>>,
+    /// Poses, admissible poses, largest time and largest iteration count.
+    counts: [Vec<u64>; 4],
+    /// Admissible percentage, median, p95 and p99 times, median iterations.
+    floats: [Vec<f64>; 5],
+    mean_mu: Vec<Option<f64>>,
+    statuses: Vec<NamedColumn<u64>>,
+    continuity: Vec<Vec<Option<f64>>>,
+    jumps: Vec<Option<u64>>,
+    longest: Vec<Option<u64>>,
+    warm: Vec<Vec<Option<f64>>>,
+    mu: Vec<Vec<Option<f64>>>,
+    exact: Vec<bool>,
+    outputs: Vec<OutputColumns>,
+}
+
+impl SummaryColumns {
+    fn read(layout: &Layout, read: &Reader<'_>) -> Result<Self, ContractError> {
+        let text = |name: &str| required(name, read.texts(name)?);
+        let identity = [
+            text(col::ROBOT)?,
+            text(col::POSE_SET)?,
+            text(col::METHOD)?,
+            text(col::FAMILY)?,
+            text(col::LABEL)?,
+        ];
+        let counts = [
+            read.count_required(col::POSES)?,
+            read.count_required(col::ADMISSIBLE_POSES)?,
+            read.count_required(col::MAX_NS)?,
+            read.count_required(col::MAX_ITERATIONS)?,
+        ];
+        let floats = [
+            read.float_required(col::ADMISSIBLE_PERCENT)?,
+            read.float_required(col::MEDIAN_NS)?,
+            read.float_required(col::P95_NS)?,
+            read.float_required(col::P99_NS)?,
+            read.float_required(col::MEDIAN_ITERATIONS)?,
+        ];
+        let statuses = layout
+            .statuses
+            .iter()
+            .map(|s| {
+                let name = col::status_count(s);
+                let values = read.unsigned(&name, ColumnType::UInt64, false)?;
+                Ok((s.clone(), required(&name, values)?))
+            })
+            .collect::<Result<_, ContractError>>()?;
+        let many = |names: &[&str]| -> Result<Vec<Vec<Option<f64>>>, ContractError> {
+            names.iter().map(|n| read.float(n)).collect()
+        };
+        let warm_names = [
+            col::WARM_MEDIAN_NS,
+            col::WARM_P99_NS,
+            col::WARM_MAX_NS,
+            col::WARM_GAP_MAX,
+        ];
+        let exact = match read.booleans(col::EXACT_QUANTILES, true)? {
+            Some(values) => required(col::EXACT_QUANTILES, values)?,
+            None => vec![true; read.df.height()],
+        };
+        Ok(SummaryColumns {
+            identity,
+            params: param_columns(read, layout)?,
+            counts,
+            floats,
+            mean_mu: read.float(col::MEAN_MU)?,
+            statuses,
+            continuity: many(&col::CONTINUITY[..4])?,
+            jumps: read.unsigned(col::JUMPS, ColumnType::UInt64, true)?,
+            longest: read.unsigned(col::INADMISSIBLE_LONGEST, ColumnType::UInt64, true)?,
+            warm: many(&warm_names)?,
+            mu: many(&col::MU_STATISTICS)?,
+            exact,
+            outputs: output_columns(read, layout)?,
         })
-        .collect::<Result<_, ContractError>>()?;
-    let floats = |names: &[&str]| -> Result<Vec<Vec<Option<f64>>>, ContractError> {
-        names.iter().map(|n| read.float(n)).collect()
-    };
-    let continuity = floats(&col::CONTINUITY[..4])?;
-    let jumps = read.unsigned(col::JUMPS, ColumnType::UInt64, true)?;
-    let longest = read.unsigned(col::INADMISSIBLE_LONGEST, ColumnType::UInt64, true)?;
-    let warm = floats(&[
-        col::WARM_MEDIAN_NS,
-        col::WARM_P99_NS,
-        col::WARM_MAX_NS,
-        col::WARM_GAP_MAX,
-    ])?;
-    let mu = floats(&col::MU_STATISTICS)?;
-    let exact = match read.booleans(col::EXACT_QUANTILES, true)? {
-        Some(values) => required(col::EXACT_QUANTILES, values)?,
-        None => vec![true; df.height()],
-    };
-    let outputs = output_columns(&read, layout)?;
-    fn four(c: &[Vec<Option<f64>>]) -> [&[Option<f64>]; 4] {
-        [&c[0], &c[1], &c[2], &c[3]]
     }
-    let row = |i: usize| SummaryRow {
-        robot: robot[i].clone(),
-        pose_set: pose_set[i].clone(),
-        method: method[i].clone(),
-        family: family[i].clone(),
-        label: label[i].clone(),
-        params: params
-            .iter()
-            .filter_map(|(name, v)| Some((name.clone(), v[i].clone()?)))
-            .collect(),
-        poses: poses[i],
-        admissible_poses: admissible[i],
-        admissible_percent: percent[i],
-        mean_mu: mean_mu[i],
-        median_ns: median[i],
-        p95_ns: p95[i],
-        p99_ns: p99[i],
-        max_ns: max_ns[i],
-        median_iterations: median_iterations[i],
-        // The type check held the column to UInt32.
-        max_iterations: u32::try_from(max_iterations[i]).unwrap_or(u32::MAX),
-        statuses: statuses.iter().map(|(s, v)| (s.clone(), v[i])).collect(),
-        continuity: all_at(four(&continuity), i).and_then(|c| {
-            Some(Continuity {
-                step_max: c[0],
-                step_median: c[1],
-                rate_max: c[2],
-                total_variation: c[3],
-                jumps: jumps[i]?,
-            })
-        }),
-        inadmissible_longest: longest[i],
-        warm: all_at(four(&warm), i).map(|w| WarmTimes {
-            median_ns: w[0],
-            p99_ns: w[1],
-            max_ns: w[2],
-            gap_max: w[3],
-        }),
-        mu: all_at(four(&mu), i).map(|m| MuStatistics {
-            min: m[0],
-            median: m[1],
-            p95: m[2],
-            max: m[3],
-        }),
-        exact_quantiles: exact[i],
-        outputs: outputs
-            .iter()
-            .filter_map(|(o, [lo, mid, hi])| {
-                Some((o.clone(), all_at([&lo[..], &mid[..], &hi[..]], i)?))
-            })
-            .collect::<BTreeMap<_, _>>(),
-    };
-    Ok((0..df.height()).map(row).collect())
+
+    /// Row `i`.
+    fn row(&self, i: usize) -> SummaryRow {
+        fn four(c: &[Vec<Option<f64>>]) -> [&[Option<f64>]; 4] {
+            [&c[0], &c[1], &c[2], &c[3]]
+        }
+        let [robot, pose_set, method, family, label] = &self.identity;
+        let [poses, admissible, max_ns, max_iterations] = &self.counts;
+        let [percent, median, p95, p99, median_iterations] = &self.floats;
+        SummaryRow {
+            robot: robot[i].clone(),
+            pose_set: pose_set[i].clone(),
+            method: method[i].clone(),
+            family: family[i].clone(),
+            label: label[i].clone(),
+            params: self
+                .params
+                .iter()
+                .filter_map(|(name, v)| Some((name.clone(), v[i].clone()?)))
+                .collect(),
+            poses: poses[i],
+            admissible_poses: admissible[i],
+            admissible_percent: percent[i],
+            mean_mu: self.mean_mu[i],
+            median_ns: median[i],
+            p95_ns: p95[i],
+            p99_ns: p99[i],
+            max_ns: max_ns[i],
+            median_iterations: median_iterations[i],
+            // The type check held the column to UInt32.
+            max_iterations: u32::try_from(max_iterations[i]).unwrap_or(u32::MAX),
+            statuses: self
+                .statuses
+                .iter()
+                .map(|(s, v)| (s.clone(), v[i]))
+                .collect(),
+            continuity: all_at(four(&self.continuity), i).and_then(|c| {
+                Some(Continuity {
+                    step_max: c[0],
+                    step_median: c[1],
+                    rate_max: c[2],
+                    total_variation: c[3],
+                    jumps: self.jumps[i]?,
+                })
+            }),
+            inadmissible_longest: self.longest[i],
+            warm: all_at(four(&self.warm), i).map(|w| WarmTimes {
+                median_ns: w[0],
+                p99_ns: w[1],
+                max_ns: w[2],
+                gap_max: w[3],
+            }),
+            mu: all_at(four(&self.mu), i).map(|m| MuStatistics {
+                min: m[0],
+                median: m[1],
+                p95: m[2],
+                max: m[3],
+            }),
+            exact_quantiles: self.exact[i],
+            outputs: self
+                .outputs
+                .iter()
+                .filter_map(|(o, [lo, mid, hi])| {
+                    Some((o.clone(), all_at([&lo[..], &mid[..], &hi[..]], i)?))
+                })
+                .collect::<BTreeMap<_, _>>(),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -149,18 +149,6 @@ impl<W: Write> PosesWriter<W> {
         let kept = kept.as_deref();
         let row = |i: usize| kept.map_or(i, |k| k[i]);
         let n_rows = kept.map_or(batch.rows.len(), <[usize]>::len);
-        // Keys are shared buffers: cloning an array does not copy its values.
-        let dictionary =
-            |keys: &PrimitiveArray<u32>, values: Box<dyn Array>| -> Result<_, String> {
-                let dtype = ArrowDataType::Dictionary(
-                    IntegerType::UInt32,
-                    Box::new(values.dtype().clone()),
-                    false,
-                );
-                let array = DictionaryArray::try_new(dtype, keys.clone(), values)
-                    .map_err(|e| e.to_string())?;
-                Ok((array.boxed(), Encoding::RleDictionary))
-            };
         // Per-pose columns: a dictionary of the batch's poses, keyed by pose (runs of `count`).
         let keys =
             |key: &dyn Fn(usize) -> u32| PrimitiveArray::from_vec((0..n_rows).map(key).collect());
@@ -195,34 +183,7 @@ impl<W: Write> PosesWriter<W> {
             coordinate(&|i| rpy[i].2)?,
         ];
         if self.motion {
-            // Per-pose dictionaries, null on the rows of poses without a motion. The nulls are
-            // in the keys: Parquet stores a dictionary's nulls as the rows' definition levels,
-            // and a null *value* in the dictionary is written as its NaN payload, which
-            // readers (pyarrow, DuckDB) then return as NaN.
-            let motion_keys = match batch.motions {
-                Some(_) => pose_keys.clone(),
-                None => pose_keys
-                    .clone()
-                    .with_validity(Some(Bitmap::new_zeroed(n_rows))),
-            };
-            let motion_column = |f: &dyn Fn(&Motion) -> f64| {
-                let values: Vec<f64> = (0..batch.poses.len())
-                    .map(|i| batch.motions.map_or(0.0, |m| f(&m[i])))
-                    .collect();
-                dictionary(&motion_keys, PrimitiveArray::from_vec(values).boxed())
-            };
-            let vectors = [
-                |m: &Motion| m.velocity,
-                |m: &Motion| m.angular_velocity,
-                |m: &Motion| m.acceleration,
-                |m: &Motion| m.angular_acceleration,
-            ];
-            out.push(motion_column(&|m| m.t)?);
-            for vector in vectors {
-                for k in 0..3 {
-                    out.push(motion_column(&|m| vector(m)[k])?);
-                }
-            }
+            out.extend(motion_columns(&batch, &pose_keys, n_rows)?);
         }
         let rows = batch.rows;
         out.extend([
@@ -258,6 +219,52 @@ impl<W: Write> PosesWriter<W> {
         }
         Ok(out)
     }
+}
+
+/// A dictionary column of `values` keyed by `keys` (keys are shared buffers: cloning an array
+/// does not copy its values).
+fn dictionary(keys: &PrimitiveArray<u32>, values: Box<dyn Array>) -> Result<ColumnValues, String> {
+    let dtype =
+        ArrowDataType::Dictionary(IntegerType::UInt32, Box::new(values.dtype().clone()), false);
+    let array = DictionaryArray::try_new(dtype, keys.clone(), values).map_err(|e| e.to_string())?;
+    Ok((array.boxed(), Encoding::RleDictionary))
+}
+
+/// The motion columns of a batch (time, velocities, accelerations): per-pose dictionaries
+/// keyed like the pose columns (`pose_keys`, `n_rows` rows), null on the rows of poses without
+/// a motion. The nulls are in the keys: Parquet stores a dictionary's nulls as the rows'
+/// definition levels, and a null *value* in the dictionary is written as its NaN payload,
+/// which readers (pyarrow, DuckDB) then return as NaN.
+fn motion_columns(
+    batch: &Batch<'_>,
+    pose_keys: &PrimitiveArray<u32>,
+    n_rows: usize,
+) -> Result<Vec<ColumnValues>, String> {
+    let motion_keys = match batch.motions {
+        Some(_) => pose_keys.clone(),
+        None => pose_keys
+            .clone()
+            .with_validity(Some(Bitmap::new_zeroed(n_rows))),
+    };
+    let motion_column = |f: &dyn Fn(&Motion) -> f64| {
+        let values: Vec<f64> = (0..batch.poses.len())
+            .map(|i| batch.motions.map_or(0.0, |m| f(&m[i])))
+            .collect();
+        dictionary(&motion_keys, PrimitiveArray::from_vec(values).boxed())
+    };
+    let vectors = [
+        |m: &Motion| m.velocity,
+        |m: &Motion| m.angular_velocity,
+        |m: &Motion| m.acceleration,
+        |m: &Motion| m.angular_acceleration,
+    ];
+    let mut out = vec![motion_column(&|m| m.t)?];
+    for vector in vectors {
+        for k in 0..3 {
+            out.push(motion_column(&|m| vector(m)[k])?);
+        }
+    }
+    Ok(out)
 }
 
 /// A string column holding `value` on all `rows`: a one-entry dictionary.

@@ -9,7 +9,7 @@ use crate::charts::{self, render_svg};
 use crate::data::{Results, SliceData};
 use crate::ReportError;
 use cablebench_results::summary::SummaryRow;
-use cablebench_results::{FamilyRecord, Manifest, ParamRecord};
+use cablebench_results::{FamilyRecord, Manifest, OutputRecord, ParamRecord};
 
 /// Panels of one slice figure: (panel title, method id).
 pub(super) type Panels = Vec<(String, String)>;
@@ -168,69 +168,81 @@ pub(super) fn slice_figures(
                 continue;
             }
             for output in &family.outputs {
-                let mapped: Panels = panels
-                    .iter()
-                    .filter(|p| {
-                        slice
-                            .values
-                            .get(&p.1)
-                            .is_some_and(|v| v.contains_key(&output.name))
-                    })
-                    .cloned()
-                    .collect();
-                if mapped.is_empty() {
-                    continue;
-                }
-                // A constant output is said, not drawn (a suspended robot's closure margin).
-                let (lo, hi) = mapped
-                    .iter()
-                    .flat_map(|p| slice.values[&p.1][&output.name].iter())
-                    .filter(|v| v.is_finite())
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
-                        (a.0.min(v), a.1.max(v))
-                    });
-                if lo == hi {
-                    doc.para(format!(
-                        "`{}` of {label} is {} at every pose of this slice where it is defined.",
-                        output.name,
-                        fmt(lo)
-                    ));
-                    continue;
-                }
-                let (columns, size) =
-                    charts::slice_figure_size(slice, mapped.len(), charts::COLOUR_BAR_WIDTH);
-                let map_title = format!(
-                    "{label}: {} — z = {} m ({})",
-                    output.name, slice.z, slice.robot
-                );
-                // The title names the output; the bar gives its unit.
-                let bar_label = if output.unit == "1" {
-                    "(no unit)".to_string()
-                } else {
-                    format!("in {}", output.unit)
-                };
-                let svg = render_svg!(size, |root| {
-                    charts::slice_value_panels(
-                        &root,
-                        &map_title,
-                        slice,
-                        &output.name,
-                        &mapped,
-                        columns,
-                        &bar_label,
-                    )
-                });
-                doc.figure(
-                    &format!("{stem}-{}", output.name),
-                    svg,
-                    format!(
-                        "{map_title}. {}: {}.",
-                        output.name,
-                        output.summary.trim_end_matches('.')
-                    ),
-                )?;
+                output_map(slice, &label, &stem, &panels, output, doc)?;
             }
         }
     }
     Ok(())
+}
+
+/// The map of one per-pose `output` of a workspace analysis over `panels` (on one colour scale),
+/// or a sentence when the output is constant over the slice.
+fn output_map(
+    slice: &SliceData,
+    label: &str,
+    stem: &str,
+    panels: &Panels,
+    output: &OutputRecord,
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
+    let mapped: Panels = panels
+        .iter()
+        .filter(|p| {
+            slice
+                .values
+                .get(&p.1)
+                .is_some_and(|v| v.contains_key(&output.name))
+        })
+        .cloned()
+        .collect();
+    if mapped.is_empty() {
+        return Ok(());
+    }
+    // A constant output is said, not drawn (a suspended robot's closure margin).
+    let (lo, hi) = mapped
+        .iter()
+        .flat_map(|p| slice.values[&p.1][&output.name].iter())
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
+            (a.0.min(v), a.1.max(v))
+        });
+    if lo == hi {
+        doc.para(format!(
+            "`{}` of {label} is {} at every pose of this slice where it is defined.",
+            output.name,
+            fmt(lo)
+        ));
+        return Ok(());
+    }
+    let (columns, size) = charts::slice_figure_size(slice, mapped.len(), charts::COLOUR_BAR_WIDTH);
+    let map_title = format!(
+        "{label}: {} — z = {} m ({})",
+        output.name, slice.z, slice.robot
+    );
+    // The title names the output; the bar gives its unit.
+    let bar_label = if output.unit == "1" {
+        "(no unit)".to_string()
+    } else {
+        format!("in {}", output.unit)
+    };
+    let svg = render_svg!(size, |root| {
+        charts::slice_value_panels(
+            &root,
+            &map_title,
+            slice,
+            &output.name,
+            &mapped,
+            columns,
+            &bar_label,
+        )
+    });
+    doc.figure(
+        &format!("{stem}-{}", output.name),
+        svg,
+        format!(
+            "{map_title}. {}: {}.",
+            output.name,
+            output.summary.trim_end_matches('.')
+        ),
+    )
 }
