@@ -605,29 +605,7 @@ fn robot(
     base: &Path,
     entry: &RobotEntry,
 ) -> Result<PlannedRobot, ExperimentError> {
-    let (file, file_path, file_text): (RobotFile, PathBuf, String) =
-        match (&entry.file, &entry.inline) {
-            (Some(f), None) => {
-                let p = base.join(f);
-                let t = read(&p, path, Some(&(text.to_string(), f.clone())))?;
-                let parsed: RobotFile =
-                    crate::schema::read_robot(serde_yaml::Deserializer::from_str(&t))
-                        .map_err(|e| ExperimentError::from_yaml_document(&p, &t, &e))?;
-                (parsed, p, t)
-            }
-            (None, Some(inline)) => (inline.clone(), path.to_path_buf(), text.to_string()),
-            _ => {
-                return Err(ExperimentError::near(
-                    path,
-                    text,
-                    &format!("id: {}", entry.id),
-                    format!(
-                        "robot `{}` needs exactly one of `file` or `inline`",
-                        entry.id
-                    ),
-                ));
-            }
-        };
+    let (file, file_path, file_text) = robot_file(path, text, base, entry)?;
     let n = file.anchors.len();
     if n < 6 {
         return Err(ExperimentError::near(&file_path, &file_text, "anchors", format!("robot `{}` has {n} cables, fewer than the 6 degrees of freedom of a spatial platform", entry.id)));
@@ -678,35 +656,71 @@ fn robot(
         },
         pulleys: pulleys(file.pulleys.as_ref(), n),
     };
-    let robot = Robot::new(spec).map_err(|e| {
-        use cablebench_model::ModelError as M;
-        let needle = match &e {
-            M::InvertedLimits { .. } => "tension_min",
-            M::NegativeMass(_) | M::NegligibleLoad { .. } => "mass:",
-            M::LengthMismatch { what, .. } => what,
-            M::BadInertia(_) => "inertia:",
-            M::BadPulley { .. } => "pulleys:",
-            _ => "anchors",
-        };
-        // A value the experiment overrides is reported where the experiment gives it.
-        let overridden = match needle {
-            "mass:" => entry.mass.is_some(),
-            "inertia:" => entry.inertia.is_some(),
-            "tension_min" => entry.tension_min.is_some() || entry.tension_max.is_some(),
-            _ => false,
-        };
-        let (src, src_text) = if overridden {
-            (path, text)
-        } else {
-            (file_path.as_path(), file_text.as_str())
-        };
-        ExperimentError::near(src, src_text, needle, format!("robot `{}`: {e}", entry.id))
-    })?;
+    let robot = Robot::new(spec)
+        .map_err(|e| robot_error(e, (path, text), (&file_path, &file_text), entry))?;
     Ok(PlannedRobot {
         id: entry.id.clone(),
         robot,
         wrench_set: None,
     })
+}
+
+/// The robot file of `entry` (`file`, read relative to `base`, or `inline`), with the path and
+/// text its errors are reported in.
+fn robot_file(
+    path: &Path,
+    text: &str,
+    base: &Path,
+    entry: &RobotEntry,
+) -> Result<(RobotFile, PathBuf, String), ExperimentError> {
+    match (&entry.file, &entry.inline) {
+        (Some(f), None) => {
+            let p = base.join(f);
+            let t = read(&p, path, Some(&(text.to_string(), f.clone())))?;
+            let parsed: RobotFile =
+                crate::schema::read_robot(serde_yaml::Deserializer::from_str(&t))
+                    .map_err(|e| ExperimentError::from_yaml_document(&p, &t, &e))?;
+            Ok((parsed, p, t))
+        }
+        (None, Some(inline)) => Ok((inline.clone(), path.to_path_buf(), text.to_string())),
+        _ => Err(ExperimentError::near(
+            path,
+            text,
+            &format!("id: {}", entry.id),
+            format!(
+                "robot `{}` needs exactly one of `file` or `inline`",
+                entry.id
+            ),
+        )),
+    }
+}
+
+/// The model's refusal of robot `entry`, reported at the field it concerns: in the experiment
+/// (`experiment`: path and text) when the entry overrides that value, else in the robot file.
+fn robot_error(
+    e: cablebench_model::ModelError,
+    experiment: (&Path, &str),
+    robot_file: (&Path, &str),
+    entry: &RobotEntry,
+) -> ExperimentError {
+    use cablebench_model::ModelError as M;
+    let needle = match &e {
+        M::InvertedLimits { .. } => "tension_min",
+        M::NegativeMass(_) | M::NegligibleLoad { .. } => "mass:",
+        M::LengthMismatch { what, .. } => what,
+        M::BadInertia(_) => "inertia:",
+        M::BadPulley { .. } => "pulleys:",
+        _ => "anchors",
+    };
+    // A value the experiment overrides is reported where the experiment gives it.
+    let overridden = match needle {
+        "mass:" => entry.mass.is_some(),
+        "inertia:" => entry.inertia.is_some(),
+        "tension_min" => entry.tension_min.is_some() || entry.tension_max.is_some(),
+        _ => false,
+    };
+    let (src, src_text) = if overridden { experiment } else { robot_file };
+    ExperimentError::near(src, src_text, needle, format!("robot `{}`: {e}", entry.id))
 }
 
 /// An inertia block (of the robot file or the robot entry, in `text` of `path`).
@@ -1219,13 +1233,60 @@ fn yaml_number(v: f64) -> String {
 }
 
 /// The pose sets of a trajectory entry (`trajectory`, `line`, `circle`, `helix`): one per rate.
-fn trajectory_sets(
+/// The sampling of a line `spec` from one point to another at one orientation.
+fn line_sampler(
     path: &Path,
     text: &str,
     spec: &PoseSetSpec,
-) -> Result<Vec<PoseSet>, ExperimentError> {
+) -> Result<Box<dyn Fn(f64) -> Sampled>, ExperimentError> {
+    let PoseSetSpec::Line {
+        name,
+        from,
+        to,
+        duration,
+        interpolation,
+        orientation: o,
+        ..
+    } = spec
+    else {
+        unreachable!("line_sampler takes lines");
+    };
+    let law = match interpolation.unwrap_or(InterpolationSpec::Quintic) {
+        InterpolationSpec::Linear => Interpolation::Linear,
+        _ => Interpolation::Quintic,
+    };
+    if *interpolation == Some(InterpolationSpec::CubicSpline) {
+        return Err(ExperimentError::near(
+            path,
+            text,
+            "cubic-spline",
+            format!("line `{name}`: a spline through two points is the quintic's cousin; use `linear` or `quintic`"),
+        ));
+    }
+    let q = orientation(path, text, o.as_ref(), name)?;
+    let points = [
+        Waypoint {
+            t: 0.0,
+            position: v3(from),
+            orientation: q,
+        },
+        Waypoint {
+            t: duration.0,
+            position: v3(to),
+            orientation: q,
+        },
+    ];
+    Ok(Box::new(move |rate| sample_waypoints(&points, law, rate)))
+}
+
+/// The sampling of trajectory `spec` (a waypoint trajectory, a line, a circle or a helix): the
+/// samples at a rate, samples per second.
+fn sampler(
+    path: &Path,
+    text: &str,
+    spec: &PoseSetSpec,
+) -> Result<Box<dyn Fn(f64) -> Sampled>, ExperimentError> {
     let name = spec.name();
-    let (rates, dynamics, warm_start) = trajectory_common(spec);
     let law = |i: Option<InterpolationSpec>| match i.unwrap_or(InterpolationSpec::Quintic) {
         InterpolationSpec::Linear => Interpolation::Linear,
         InterpolationSpec::Quintic => Interpolation::Quintic,
@@ -1236,7 +1297,7 @@ fn trajectory_sets(
         PlaneSpec::Xz => Plane::Xz,
         PlaneSpec::Yz => Plane::Yz,
     };
-    let sample: Box<dyn Fn(f64) -> Sampled> = match spec {
+    Ok(match spec {
         PoseSetSpec::Trajectory {
             interpolation,
             waypoints: specs,
@@ -1246,38 +1307,7 @@ fn trajectory_sets(
             let law = law(*interpolation);
             Box::new(move |rate| sample_waypoints(&points, law, rate))
         }
-        PoseSetSpec::Line {
-            from,
-            to,
-            duration,
-            interpolation,
-            orientation: o,
-            ..
-        } => {
-            if *interpolation == Some(InterpolationSpec::CubicSpline) {
-                return Err(ExperimentError::near(
-                    path,
-                    text,
-                    "cubic-spline",
-                    format!("line `{name}`: a spline through two points is the quintic's cousin; use `linear` or `quintic`"),
-                ));
-            }
-            let q = orientation(path, text, o.as_ref(), name)?;
-            let points = [
-                Waypoint {
-                    t: 0.0,
-                    position: v3(from),
-                    orientation: q,
-                },
-                Waypoint {
-                    t: duration.0,
-                    position: v3(to),
-                    orientation: q,
-                },
-            ];
-            let law = law(*interpolation);
-            Box::new(move |rate| sample_waypoints(&points, law, rate))
-        }
+        PoseSetSpec::Line { .. } => line_sampler(path, text, spec)?,
         PoseSetSpec::Circle {
             center,
             radius,
@@ -1312,7 +1342,17 @@ fn trajectory_sets(
             Box::new(move |rate| sample_circle(c, r, plane, period, turns, start, pitch, q, rate))
         }
         _ => unreachable!("only trajectory kinds reach here"),
-    };
+    })
+}
+
+fn trajectory_sets(
+    path: &Path,
+    text: &str,
+    spec: &PoseSetSpec,
+) -> Result<Vec<PoseSet>, ExperimentError> {
+    let name = spec.name();
+    let (rates, dynamics, warm_start) = trajectory_common(spec);
+    let sample = sampler(path, text, spec)?;
     let mut sets = Vec::new();
     for rate in &rates.0 {
         let set_name = if rates.0.len() == 1 {
@@ -1359,117 +1399,139 @@ fn trajectory_sets(
 
 fn pose_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, ExperimentError> {
     match spec {
-        PoseSetSpec::Box {
-            name,
-            x,
-            y,
-            step,
-            convention,
-            orientation: o,
-            ..
-        }
-        | PoseSetSpec::Slice {
-            name,
-            x,
-            y,
-            step,
-            convention,
-            orientation: o,
-            ..
-        } => {
-            let conv = convention.unwrap_or(Convention::Colon);
-            let st = step.map(|s| s.0);
-            let orientations = match spec {
-                PoseSetSpec::Box {
-                    orientations: Some(grid),
-                    ..
-                } => {
-                    if o.is_some() {
-                        return Err(ExperimentError::near(
-                            path,
-                            text,
-                            &format!("name: {name}"),
-                            format!(
-                                "pose set `{name}` gives `orientation` and `orientations`; give one"
-                            ),
-                        ));
-                    }
-                    orientation_grid(path, text, name, grid)?
-                }
-                _ => vec![orientation(path, text, o.as_ref(), name)?],
-            };
-            let xs = axis(path, text, name, "x", x, st, conv)?;
-            let ys = axis(path, text, name, "y", y, st, conv)?;
-            let (zs, kind) = match spec {
-                PoseSetSpec::Slice { z, .. } => (vec![z.0], PoseSetKind::Slice { z: z.0 }),
-                PoseSetSpec::Box { z, .. } => {
-                    (axis(path, text, name, "z", z, st, conv)?, PoseSetKind::Box)
-                }
-                _ => unreachable!("lists are handled below, trajectories elsewhere"),
-            };
-            let total = xs
-                .len()
-                .saturating_mul(ys.len())
-                .saturating_mul(zs.len())
-                .saturating_mul(orientations.len());
-            if total > MAX_POSES {
-                return Err(ExperimentError::near(
-                    path,
-                    text,
-                    &format!("name: {name}"),
-                    format!(
-                        "pose set `{name}` has {total} poses, more than the limit of {MAX_POSES}"
-                    ),
-                ));
-            }
-            let per_position = orientations.len();
-            // x slowest, z fastest: pose ids follow MATLAB-style nested loops over x, y, z (and
-            // then the orientations, yaw fastest); computed from the index when solved.
-            let poses = Poses::Grid {
-                xs,
-                ys,
-                zs,
-                orientations,
-            };
-            Ok(PoseSet {
-                name: name.clone(),
-                kind,
-                step: st,
-                convention: Some(conv),
-                poses,
-                motions: Vec::new(),
-                orientations: (per_position > 1).then_some(per_position),
-                trajectory: None,
-            })
-        }
-        PoseSetSpec::List { name, poses } => {
-            if poses.is_empty() {
-                return Err(ExperimentError::near(
-                    path,
-                    text,
-                    &format!("name: {name}"),
-                    format!("pose set `{name}` has no poses"),
-                ));
-            }
-            let mut out = Vec::new();
-            for p in poses {
-                let q = quaternion_of(path, text, p.rpy_deg, p.quaternion, name)?;
-                out.push(Pose {
-                    position: v3(&p.position),
-                    orientation: q,
-                });
-            }
-            Ok(PoseSet {
-                name: name.clone(),
-                kind: PoseSetKind::List,
-                step: None,
-                convention: None,
-                poses: Poses::Listed(out),
-                motions: Vec::new(),
-                orientations: None,
-                trajectory: None,
-            })
-        }
+        PoseSetSpec::Box { .. } | PoseSetSpec::Slice { .. } => grid_set(path, text, spec),
+        PoseSetSpec::List { name, poses } => list_set(path, text, name, poses),
         _ => unreachable!("trajectories are expanded by trajectory_sets"),
     }
+}
+
+/// A box or a slice: a grid of positions, at one orientation or crossed with an orientation
+/// grid.
+fn grid_set(path: &Path, text: &str, spec: &PoseSetSpec) -> Result<PoseSet, ExperimentError> {
+    let (PoseSetSpec::Box {
+        name,
+        x,
+        y,
+        step,
+        convention,
+        orientation: o,
+        ..
+    }
+    | PoseSetSpec::Slice {
+        name,
+        x,
+        y,
+        step,
+        convention,
+        orientation: o,
+        ..
+    }) = spec
+    else {
+        unreachable!("grid_set takes boxes and slices");
+    };
+    let conv = convention.unwrap_or(Convention::Colon);
+    let st = step.map(|s| s.0);
+    let orientations = grid_orientations(path, text, spec, o.as_ref())?;
+    let xs = axis(path, text, name, "x", x, st, conv)?;
+    let ys = axis(path, text, name, "y", y, st, conv)?;
+    let (zs, kind) = match spec {
+        PoseSetSpec::Slice { z, .. } => (vec![z.0], PoseSetKind::Slice { z: z.0 }),
+        PoseSetSpec::Box { z, .. } => (axis(path, text, name, "z", z, st, conv)?, PoseSetKind::Box),
+        _ => unreachable!("lists are handled below, trajectories elsewhere"),
+    };
+    let total = xs
+        .len()
+        .saturating_mul(ys.len())
+        .saturating_mul(zs.len())
+        .saturating_mul(orientations.len());
+    if total > MAX_POSES {
+        return Err(ExperimentError::near(
+            path,
+            text,
+            &format!("name: {name}"),
+            format!("pose set `{name}` has {total} poses, more than the limit of {MAX_POSES}"),
+        ));
+    }
+    let per_position = orientations.len();
+    // x slowest, z fastest: pose ids follow MATLAB-style nested loops over x, y, z (and
+    // then the orientations, yaw fastest); computed from the index when solved.
+    let poses = Poses::Grid {
+        xs,
+        ys,
+        zs,
+        orientations,
+    };
+    Ok(PoseSet {
+        name: name.clone(),
+        kind,
+        step: st,
+        convention: Some(conv),
+        poses,
+        motions: Vec::new(),
+        orientations: (per_position > 1).then_some(per_position),
+        trajectory: None,
+    })
+}
+
+/// The orientations of grid `spec`: its `orientations` grid, or its one `orientation`
+/// (`orientation`, default identity).
+fn grid_orientations(
+    path: &Path,
+    text: &str,
+    spec: &PoseSetSpec,
+    orientation_spec: Option<&Orientation>,
+) -> Result<Vec<UnitQuaternion<f64>>, ExperimentError> {
+    let name = spec.name();
+    match spec {
+        PoseSetSpec::Box {
+            orientations: Some(grid),
+            ..
+        } => {
+            if orientation_spec.is_some() {
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("name: {name}"),
+                    format!("pose set `{name}` gives `orientation` and `orientations`; give one"),
+                ));
+            }
+            orientation_grid(path, text, name, grid)
+        }
+        _ => Ok(vec![orientation(path, text, orientation_spec, name)?]),
+    }
+}
+
+/// A list of poses, each with its orientation.
+fn list_set(
+    path: &Path,
+    text: &str,
+    name: &str,
+    poses: &[crate::schema::PoseEntry],
+) -> Result<PoseSet, ExperimentError> {
+    if poses.is_empty() {
+        return Err(ExperimentError::near(
+            path,
+            text,
+            &format!("name: {name}"),
+            format!("pose set `{name}` has no poses"),
+        ));
+    }
+    let mut out = Vec::new();
+    for p in poses {
+        let q = quaternion_of(path, text, p.rpy_deg, p.quaternion, name)?;
+        out.push(Pose {
+            position: v3(&p.position),
+            orientation: q,
+        });
+    }
+    Ok(PoseSet {
+        name: name.to_string(),
+        kind: PoseSetKind::List,
+        step: None,
+        convention: None,
+        poses: Poses::Listed(out),
+        motions: Vec::new(),
+        orientations: None,
+        trajectory: None,
+    })
 }
