@@ -555,6 +555,32 @@ fn estimate_text(
         );
     }
     out.push_str(&heavy_tails_text(estimate));
+    out.push_str(&sizes_text(plan, estimate));
+    if let Some(task) = task {
+        let shards = (wall.as_secs_f64() / task.as_secs_f64()).ceil().max(1.0) as u64;
+        let _ = writeln!(
+            out,
+            "tasks of {} s wall time on {threads} thread(s) each: {shards} (about {:.1} s of solving per task)",
+            task.as_secs(),
+            wall.as_secs_f64() / shards as f64
+        );
+        let _ = writeln!(
+            out,
+            "  as a Slurm job array: cablebench slurm {} --shards {shards} --time {} --cpus-per-task {threads}",
+            cluster::quoted(&file.display().to_string()),
+            hms_text(task)
+        );
+    }
+    out
+}
+
+/// What `estimate` prints of the per-pose files' sizes.
+fn sizes_text(
+    plan: &cablebench_experiment::Plan,
+    estimate: &cablebench_runner::Estimate,
+) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
     if let (Some(bytes), Some(per_row)) = (estimate.poses_parquet_bytes(), estimate.bytes_per_row) {
         let _ = writeln!(
             out,
@@ -590,21 +616,6 @@ fn estimate_text(
                 bytes_text(bytes)
             );
         }
-    }
-    if let Some(task) = task {
-        let shards = (wall.as_secs_f64() / task.as_secs_f64()).ceil().max(1.0) as u64;
-        let _ = writeln!(
-            out,
-            "tasks of {} s wall time on {threads} thread(s) each: {shards} (about {:.1} s of solving per task)",
-            task.as_secs(),
-            wall.as_secs_f64() / shards as f64
-        );
-        let _ = writeln!(
-            out,
-            "  as a Slurm job array: cablebench slurm {} --shards {shards} --time {} --cpus-per-task {threads}",
-            cluster::quoted(&file.display().to_string()),
-            hms_text(task)
-        );
     }
     out
 }

@@ -338,47 +338,15 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
             ),
         });
     }
-    let trajectory_sets: Vec<&str> = manifest
-        .pose_sets
-        .iter()
-        .filter(|s| s.kind == "trajectory")
-        .map(|s| s.name.as_str())
-        .collect();
     // Tension-time figures need every row's tensions.
     let traces_kept = keep.all_rows() && keep.tensions;
-    let traces_absent = manifest
-        .poses_files()
-        .iter()
-        .map(|f| dir.join(f))
-        .find(|f| !f.exists());
-    if !summary_only && traces_kept && !trajectory_sets.is_empty() && traces_absent.is_some() {
-        return Err(ReportError::Read {
-            path: poses_path,
-            message: format!(
-                "missing: the tension-time figures of {} trajectory pose set(s) ({}) are drawn from it; run the experiment again, or pass --summary-only for a report of summary.parquet alone",
-                trajectory_sets.len(),
-                trajectory_sets.join(", ")
-            ),
-        });
+    if !summary_only && traces_kept {
+        check_trace_files(dir, &manifest, &poses_path)?;
     }
     let slices = if slice_sets.is_empty() || summary_only || !files_kept {
         vec![]
     } else {
-        // The per-pose outputs of the workspace analyses (margins, factors), drawn as maps.
-        let mut outputs: Vec<String> = Vec::new();
-        for f in &manifest.families {
-            let analysis = manifest
-                .methods
-                .iter()
-                .any(|m| m.family == f.name && m.role == cablebench_results::Role::Workspace);
-            if analysis {
-                for o in &f.outputs {
-                    if !outputs.contains(&o.name) {
-                        outputs.push(o.name.clone());
-                    }
-                }
-            }
-        }
+        let outputs = analysis_outputs(&manifest);
         load_slices(&source, &slice_sets, &workspace, &outputs)?
     };
     let trajectories = if summary_only || !traces_kept {
@@ -406,6 +374,56 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         bench: load_bench(dir)?,
         trajectories,
         profile,
+    })
+}
+
+/// The per-pose outputs of the workspace analyses (margins, factors), drawn as maps.
+fn analysis_outputs(manifest: &Manifest) -> Vec<String> {
+    let mut outputs: Vec<String> = Vec::new();
+    for f in &manifest.families {
+        let analysis = manifest
+            .methods
+            .iter()
+            .any(|m| m.family == f.name && m.role == cablebench_results::Role::Workspace);
+        if analysis {
+            for o in &f.outputs {
+                if !outputs.contains(&o.name) {
+                    outputs.push(o.name.clone());
+                }
+            }
+        }
+    }
+    outputs
+}
+
+/// Refuses a run with trajectories whose per-pose files, which the tension-time figures are
+/// drawn from, are missing (reported as `poses_path`).
+fn check_trace_files(
+    dir: &Path,
+    manifest: &Manifest,
+    poses_path: &Path,
+) -> Result<(), ReportError> {
+    let trajectory_sets: Vec<&str> = manifest
+        .pose_sets
+        .iter()
+        .filter(|s| s.kind == "trajectory")
+        .map(|s| s.name.as_str())
+        .collect();
+    let absent = manifest
+        .poses_files()
+        .iter()
+        .map(|f| dir.join(f))
+        .any(|f| !f.exists());
+    if trajectory_sets.is_empty() || !absent {
+        return Ok(());
+    }
+    Err(ReportError::Read {
+        path: poses_path.to_path_buf(),
+        message: format!(
+            "missing: the tension-time figures of {} trajectory pose set(s) ({}) are drawn from it; run the experiment again, or pass --summary-only for a report of summary.parquet alone",
+            trajectory_sets.len(),
+            trajectory_sets.join(", ")
+        ),
     })
 }
 

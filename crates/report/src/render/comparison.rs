@@ -94,6 +94,17 @@ pub(super) fn comparison(
     }
     header.push("median time");
     doc.table(header.into_iter().map(String::from).collect(), table);
+    comparison_figures(robot, set, &distribution, families, doc)
+}
+
+/// The two comparison scatter plots: admissible share against balance and against time.
+fn comparison_figures(
+    robot: &str,
+    set: &str,
+    distribution: &[&SummaryRow],
+    families: &[&FamilyRecord],
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
     let groups: Vec<String> = families.iter().map(|f| f.title.clone()).collect();
     let group_of = |r: &SummaryRow| {
         families

@@ -67,24 +67,9 @@ pub(super) fn timing(
     )
 }
 
-/// The bench command's records (`bench/*.json`): whole-stage wall times, as measured.
-pub(super) fn measured_speed(results: &Results, doc: &mut Doc) {
-    if results.bench.is_empty() {
-        return;
-    }
+/// The table row of bench record `b` (`robots`: robots in the run).
+fn bench_row(results: &Results, b: &cablebench_results::BenchRecord, robots: usize) -> Vec<String> {
     let m = &results.manifest;
-    let robots = results
-        .summary
-        .iter()
-        .map(|r| r.robot.as_str())
-        .collect::<BTreeSet<_>>()
-        .len();
-    doc.heading(2, "Measured speed");
-    doc.para(format!(
-        "Wall times measured with `cablebench bench FILE --repeat K --record {}`, from the records in `{}/`: the solve stage (every pose's W, its factorization, the static-workspace test, which always runs, and the methods named by `--method`, on the robots and pose sets named by `--robot` and `--pose-set`); \"solve + write\" adds building and writing the Parquet files. Median of the repetitions. \"Over the test\" is the time beyond a record of the static-workspace test alone on the same poses, threads and stage, in multiples of it. Shared machines are noisy: compare ratios measured in one session.",
-        results.dir.display(),
-        cablebench_results::BENCH_FOLDER
-    ));
     let list = |names: &[String], all: usize| {
         if names.len() == all {
             format!("all {all}")
@@ -97,56 +82,72 @@ pub(super) fn measured_speed(results: &Results, doc: &mut Doc) {
         }
     };
     // The record of the static-workspace test alone on the same poses, threads and stage.
-    let test_alone = |b: &cablebench_results::BenchRecord| {
-        results.bench.iter().find(|t| {
-            t.methods.len() == 1
-                && t.robots == b.robots
-                && t.pose_sets == b.pose_sets
-                && t.threads == b.threads
-                && t.write == b.write
-        })
+    let test_alone = results.bench.iter().find(|t| {
+        t.methods.len() == 1
+            && t.robots == b.robots
+            && t.pose_sets == b.pose_sets
+            && t.threads == b.threads
+            && t.write == b.write
+    });
+    let over_test = match test_alone {
+        Some(t) if b.methods.len() > 1 && t.median_seconds > 0.0 => format!(
+            "{:.2}",
+            (b.median_seconds - t.median_seconds) / t.median_seconds
+        ),
+        _ => "–".to_string(),
     };
+    let (lo, hi) = b
+        .runs_seconds
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    vec![
+        list(&b.robots, robots),
+        list(&b.pose_sets, m.pose_sets.len()),
+        list(&b.methods, m.methods.len()),
+        fmt_count(b.poses as f64),
+        fmt_count(b.solves as f64),
+        if b.write { "solve + write" } else { "solve" }.to_string(),
+        b.threads.to_string(),
+        format!("{:.2}", b.median_seconds),
+        format!("{} ({:.2}–{:.2})", b.runs_seconds.len(), lo, hi),
+        fmt_count(b.solves as f64 / b.median_seconds),
+        over_test,
+        format!(
+            "{}, {}{}",
+            b.cpu,
+            b.recorded.get(..10).unwrap_or(&b.recorded),
+            if b.experiment_sha256 == m.experiment_sha256 {
+                String::new()
+            } else {
+                ", another version of the experiment file".to_string()
+            }
+        ),
+    ]
+}
+
+/// The bench command's records (`bench/*.json`): whole-stage wall times, as measured.
+pub(super) fn measured_speed(results: &Results, doc: &mut Doc) {
+    if results.bench.is_empty() {
+        return;
+    }
+    let robots = results
+        .summary
+        .iter()
+        .map(|r| r.robot.as_str())
+        .collect::<BTreeSet<_>>()
+        .len();
+    doc.heading(2, "Measured speed");
+    doc.para(format!(
+        "Wall times measured with `cablebench bench FILE --repeat K --record {}`, from the records in `{}/`: the solve stage (every pose's W, its factorization, the static-workspace test, which always runs, and the methods named by `--method`, on the robots and pose sets named by `--robot` and `--pose-set`); \"solve + write\" adds building and writing the Parquet files. Median of the repetitions. \"Over the test\" is the time beyond a record of the static-workspace test alone on the same poses, threads and stage, in multiples of it. Shared machines are noisy: compare ratios measured in one session.",
+        results.dir.display(),
+        cablebench_results::BENCH_FOLDER
+    ));
     let rows = results
         .bench
         .iter()
-        .map(|b| {
-            let over_test = match test_alone(b) {
-                Some(t) if b.methods.len() > 1 && t.median_seconds > 0.0 => format!(
-                    "{:.2}",
-                    (b.median_seconds - t.median_seconds) / t.median_seconds
-                ),
-                _ => "–".to_string(),
-            };
-            let (lo, hi) = b
-                .runs_seconds
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                    (lo.min(v), hi.max(v))
-                });
-            vec![
-                list(&b.robots, robots),
-                list(&b.pose_sets, m.pose_sets.len()),
-                list(&b.methods, m.methods.len()),
-                fmt_count(b.poses as f64),
-                fmt_count(b.solves as f64),
-                if b.write { "solve + write" } else { "solve" }.to_string(),
-                b.threads.to_string(),
-                format!("{:.2}", b.median_seconds),
-                format!("{} ({:.2}–{:.2})", b.runs_seconds.len(), lo, hi),
-                fmt_count(b.solves as f64 / b.median_seconds),
-                over_test,
-                format!(
-                    "{}, {}{}",
-                    b.cpu,
-                    b.recorded.get(..10).unwrap_or(&b.recorded),
-                    if b.experiment_sha256 == m.experiment_sha256 {
-                        String::new()
-                    } else {
-                        ", another version of the experiment file".to_string()
-                    }
-                ),
-            ]
-        })
+        .map(|b| bench_row(results, b, robots))
         .collect();
     doc.table(
         [
