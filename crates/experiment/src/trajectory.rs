@@ -147,36 +147,12 @@ pub fn sample_waypoints(
                     delta * (dds / (span * span)),
                 )
             }
-            Interpolation::CubicSpline => {
-                // Cubic Hermite on the segment with the spline's knot slopes.
-                let mut p = Vector3::zeros();
-                let mut v = Vector3::zeros();
-                let mut acc = Vector3::zeros();
-                let (t2, t3) = (tau * tau, tau * tau * tau);
-                for axis in 0..3 {
-                    let (y0, y1) = (a.position[axis], b.position[axis]);
-                    let (m0, m1) = (
-                        slopes[axis][segment] * span,
-                        slopes[axis][segment + 1] * span,
-                    );
-                    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-                    let h10 = t3 - 2.0 * t2 + tau;
-                    let h01 = -2.0 * t3 + 3.0 * t2;
-                    let h11 = t3 - t2;
-                    p[axis] = h00 * y0 + h10 * m0 + h01 * y1 + h11 * m1;
-                    let d00 = 6.0 * t2 - 6.0 * tau;
-                    let d10 = 3.0 * t2 - 4.0 * tau + 1.0;
-                    let d01 = -6.0 * t2 + 6.0 * tau;
-                    let d11 = 3.0 * t2 - 2.0 * tau;
-                    v[axis] = (d00 * y0 + d10 * m0 + d01 * y1 + d11 * m1) / span;
-                    let e00 = 12.0 * tau - 6.0;
-                    let e10 = 6.0 * tau - 4.0;
-                    let e01 = -12.0 * tau + 6.0;
-                    let e11 = 6.0 * tau - 2.0;
-                    acc[axis] = (e00 * y0 + e10 * m0 + e01 * y1 + e11 * m1) / (span * span);
-                }
-                (p, v, acc)
-            }
+            Interpolation::CubicSpline => hermite(
+                a,
+                b,
+                [0, 1, 2].map(|k| (slopes[k][segment], slopes[k][segment + 1])),
+                tau,
+            ),
         };
         let (s, ds, dds) = match interpolation {
             Interpolation::Linear => (tau, 1.0 / span, 0.0),
@@ -205,6 +181,41 @@ pub fn sample_waypoints(
         });
     }
     out
+}
+
+/// The cubic Hermite segment from waypoint `a` to `b` with the spline's knot slopes (per axis,
+/// at `a` and at `b`, per second) at `tau ∈ [0, 1]`: position, velocity and acceleration.
+fn hermite(
+    a: &Waypoint,
+    b: &Waypoint,
+    slopes: [(f64, f64); 3],
+    tau: f64,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let span = b.t - a.t;
+    let mut p = Vector3::zeros();
+    let mut v = Vector3::zeros();
+    let mut acc = Vector3::zeros();
+    let (t2, t3) = (tau * tau, tau * tau * tau);
+    for axis in 0..3 {
+        let (y0, y1) = (a.position[axis], b.position[axis]);
+        let (m0, m1) = (slopes[axis].0 * span, slopes[axis].1 * span);
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = t3 - 2.0 * t2 + tau;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = t3 - t2;
+        p[axis] = h00 * y0 + h10 * m0 + h01 * y1 + h11 * m1;
+        let d00 = 6.0 * t2 - 6.0 * tau;
+        let d10 = 3.0 * t2 - 4.0 * tau + 1.0;
+        let d01 = -6.0 * t2 + 6.0 * tau;
+        let d11 = 3.0 * t2 - 2.0 * tau;
+        v[axis] = (d00 * y0 + d10 * m0 + d01 * y1 + d11 * m1) / span;
+        let e00 = 12.0 * tau - 6.0;
+        let e10 = 6.0 * tau - 4.0;
+        let e01 = -12.0 * tau + 6.0;
+        let e11 = 6.0 * tau - 2.0;
+        acc[axis] = (e00 * y0 + e10 * m0 + e01 * y1 + e11 * m1) / (span * span);
+    }
+    (p, v, acc)
 }
 
 /// The plane of a circle: its two in-plane axes.

@@ -210,6 +210,37 @@ fn write_page(
         thresholds.default,
         thresholds.general,
     );
+    md.push_str(&latest_table(h));
+    md.push_str(&steps_table(h, steps));
+    let _ = writeln!(md, "## Charts\n");
+    for (w, series) in &h.workloads {
+        let stem = format!("workload-{w}");
+        let marks: Vec<&Step> = steps.iter().filter(|s| &s.workload == w).collect();
+        let title = format!("{w}: instructions per run over commits");
+        let svg = render_svg!((900, 340), |root| workload_chart(
+            &root, &title, h, series, &marks
+        ))
+        .map_err(|message| ReportError::Write {
+            path: dir.join(format!("{stem}.svg")),
+            message,
+        })?;
+        save_figure(dir, &stem, &svg)?;
+        files.push(format!("{stem}.svg"));
+        files.push(format!("{stem}.png"));
+        let _ = writeln!(md, "![{title}]({stem}.png)\n");
+    }
+    let readme = dir.join("README.md");
+    std::fs::write(&readme, md).map_err(|e| ReportError::Write {
+        path: readme.clone(),
+        message: e.to_string(),
+    })?;
+    files.push("README.md".into());
+    Ok(files)
+}
+
+/// The table of each workload's latest change.
+fn latest_table(h: &History) -> String {
+    let mut md = String::new();
     let _ = writeln!(md, "## Latest change per workload\n");
     let _ = writeln!(
         md,
@@ -240,6 +271,12 @@ fn write_page(
             short(&h.commits[best.0].hash),
         );
     }
+    md
+}
+
+/// The table of the steps above the threshold.
+fn steps_table(h: &History, steps: &[Step]) -> String {
+    let mut md = String::new();
     let _ = writeln!(md, "\n## Steps above the threshold\n");
     if steps.is_empty() {
         let _ = writeln!(md, "None.\n");
@@ -260,30 +297,7 @@ fn write_page(
         }
         md.push('\n');
     }
-    let _ = writeln!(md, "## Charts\n");
-    for (w, series) in &h.workloads {
-        let stem = format!("workload-{w}");
-        let marks: Vec<&Step> = steps.iter().filter(|s| &s.workload == w).collect();
-        let title = format!("{w}: instructions per run over commits");
-        let svg = render_svg!((900, 340), |root| workload_chart(
-            &root, &title, h, series, &marks
-        ))
-        .map_err(|message| ReportError::Write {
-            path: dir.join(format!("{stem}.svg")),
-            message,
-        })?;
-        save_figure(dir, &stem, &svg)?;
-        files.push(format!("{stem}.svg"));
-        files.push(format!("{stem}.png"));
-        let _ = writeln!(md, "![{title}]({stem}.png)\n");
-    }
-    let readme = dir.join("README.md");
-    std::fs::write(&readme, md).map_err(|e| ReportError::Write {
-        path: readme.clone(),
-        message: e.to_string(),
-    })?;
-    files.push("README.md".into());
-    Ok(files)
+    md
 }
 
 /// One workload's count (millions of instructions) at each measured commit, with its steps

@@ -500,33 +500,7 @@ impl SummaryBuilder {
         let axis = axis.as_deref();
         // Batches of a robot × pose set arrive in order, one block after another (a shard's
         // first batch of a block need not start at pose 0).
-        let new_block = self
-            .blocks
-            .last()
-            .is_none_or(|(robot, set, _)| robot != batch.robot || set != batch.pose_set);
-        if new_block {
-            let rate = self
-                .trajectories
-                .iter()
-                .find(|(name, _)| name == batch.pose_set)
-                .map(|t| t.1);
-            self.blocks.push((
-                batch.robot.to_string(),
-                batch.pose_set.to_string(),
-                vec![
-                    Tally {
-                        outputs: vec![Quantiles::default(); self.outputs.len()],
-                        levels: vec![[0, 0]; axis.map_or(0, <[f64]>::len)],
-                        continuity: rate.map(|rate| Continuity {
-                            rate,
-                            ..Continuity::default()
-                        }),
-                        ..Tally::default()
-                    };
-                    count
-                ],
-            ));
-        }
+        self.start_block(batch, axis.map_or(0, <[f64]>::len));
         let n = batch.cables;
         let width = self.outputs.len();
         let level_of_pose: Vec<usize> = match axis {
@@ -583,6 +557,39 @@ impl SummaryBuilder {
                     t.warm_gap_max = t.warm_gap_max.max(gap);
                 }
             }
+        }
+    }
+
+    /// Starts the block of `batch`'s robot × pose set unless the batch continues the last
+    /// block (`levels`: z levels of its grid, 0 for none).
+    fn start_block(&mut self, batch: &Batch<'_>, levels: usize) {
+        let count = self.ids.len();
+        let new_block = self
+            .blocks
+            .last()
+            .is_none_or(|(robot, set, _)| robot != batch.robot || set != batch.pose_set);
+        if new_block {
+            let rate = self
+                .trajectories
+                .iter()
+                .find(|(name, _)| name == batch.pose_set)
+                .map(|t| t.1);
+            self.blocks.push((
+                batch.robot.to_string(),
+                batch.pose_set.to_string(),
+                vec![
+                    Tally {
+                        outputs: vec![Quantiles::default(); self.outputs.len()],
+                        levels: vec![[0, 0]; levels],
+                        continuity: rate.map(|rate| Continuity {
+                            rate,
+                            ..Continuity::default()
+                        }),
+                        ..Tally::default()
+                    };
+                    count
+                ],
+            ));
         }
     }
 
