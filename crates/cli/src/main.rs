@@ -983,14 +983,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             force,
             batch_poses,
             shard,
-        } => run(
-            &file,
-            out,
-            threads,
-            force,
-            batch_poses as usize,
-            shard.as_deref(),
-        ),
+        } => run(&file, out, threads, force, batch_poses, shard),
         Command::Report {
             results,
             out,
@@ -1049,10 +1042,8 @@ fn dispatch(cli: Cli) -> Result<()> {
         Command::ListMethods => list_methods(),
         Command::ListSettings => list_settings(),
         Command::Schema => {
-            say!(
-                "{}",
-                serde_json::to_string_pretty(&cablebench_experiment::json_schema())?
-            );
+            let schema = serde_json::to_string_pretty(&cablebench_experiment::json_schema())?;
+            say!("{schema}");
             Ok(())
         }
     }
@@ -1101,10 +1092,11 @@ fn run(
     out: Option<PathBuf>,
     threads: usize,
     force: bool,
-    batch_poses: usize,
-    shard: Option<&str>,
+    batch_poses: u32,
+    shard: Option<String>,
 ) -> Result<()> {
     let shard = shard
+        .as_deref()
         .map(|s| cluster::shard_from(s, |name| std::env::var(name).ok()))
         .transpose()?;
     let plan = cablebench_experiment::load(file)?;
@@ -1129,7 +1121,7 @@ fn run(
         threads,
         force,
         progress: true,
-        batch_poses,
+        batch_poses: batch_poses as usize,
         cancel: interrupt_flag(),
         shard,
     };

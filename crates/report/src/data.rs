@@ -654,6 +654,11 @@ fn load_trajectories(
     }
     let order: Vec<&str> = manifest.methods.iter().map(|m| m.id.as_str()).collect();
     let mut out = Vec::new();
+    let columns = TraceColumns {
+        t: &t,
+        tensions: &tensions,
+        admissible: &admissible,
+    };
     for ((robot_id, set_name), mut list) in rows {
         list.sort_by_key(|r| r.0);
         let cables = manifest
@@ -661,33 +666,58 @@ fn load_trajectories(
             .iter()
             .find(|r| r.id == robot_id)
             .map_or(width, |r| r.cables);
-        let mut times: Vec<(u64, f64)> = list.iter().map(|r| (r.0, t[r.2])).collect();
+        let (t, methods) = columns.trace(&list, cables, &order);
+        out.push(TrajectoryTrace {
+            robot: robot_id,
+            pose_set: set_name,
+            cables,
+            t,
+            methods,
+        });
+    }
+    Ok(out)
+}
+
+/// The columns of `poses.parquet` a tension-time trace is read from.
+struct TraceColumns<'a> {
+    t: &'a [f64],
+    tensions: &'a [Vec<f64>],
+    admissible: &'a BooleanChunked,
+}
+
+/// One method's trace: its id, its tensions (sample-major, `cables` per sample) and whether
+/// each sample is admissible.
+type MethodTrace = (String, Vec<f64>, Vec<bool>);
+
+impl TraceColumns<'_> {
+    /// The sample times of one trajectory's rows `list` (sorted by pose id) and each method's
+    /// trace, methods in the plan's `order`.
+    fn trace(
+        &self,
+        list: &[TraceRow],
+        cables: usize,
+        order: &[&str],
+    ) -> (Vec<f64>, Vec<MethodTrace>) {
+        let mut times: Vec<(u64, f64)> = list.iter().map(|r| (r.0, self.t[r.2])).collect();
         times.dedup_by_key(|r| r.0);
         let mut methods = Vec::new();
-        for id in &order {
+        for id in order {
             let mine: Vec<usize> = list.iter().filter(|r| r.1 == *id).map(|r| r.2).collect();
             if mine.is_empty() {
                 continue;
             }
             let mut flat = Vec::with_capacity(mine.len() * cables);
             for &i in &mine {
-                flat.extend((0..cables).map(|c| tensions[c][i]));
+                flat.extend((0..cables).map(|c| self.tensions[c][i]));
             }
             let adm = mine
                 .iter()
-                .map(|&i| admissible.get(i).unwrap_or(false))
+                .map(|&i| self.admissible.get(i).unwrap_or(false))
                 .collect();
             methods.push((id.to_string(), flat, adm));
         }
-        out.push(TrajectoryTrace {
-            robot: robot_id,
-            pose_set: set_name,
-            cables,
-            t: times.into_iter().map(|r| r.1).collect(),
-            methods,
-        });
+        (times.into_iter().map(|r| r.1).collect(), methods)
     }
-    Ok(out)
 }
 
 /// The records of `dir/bench/*.json` in file-name order (none when the folder is absent); a

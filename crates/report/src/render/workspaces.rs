@@ -153,50 +153,25 @@ pub(super) fn profile(results: &Results, robot: &str, set: &str, doc: &mut Doc) 
     );
 }
 
-/// The workspace analyses other than the static workspace (the wrench-feasible workspace...):
-/// their coverage beside W_S.
-pub(super) fn workspaces(
-    m: &Manifest,
-    set: &str,
-    static_ws: Option<&SummaryRow>,
-    rows: &[&SummaryRow],
-    doc: &mut Doc,
-) {
-    let others: Vec<&SummaryRow> = rows
-        .iter()
-        .copied()
-        .filter(|r| {
-            m.method(&r.method)
-                .is_some_and(|x| x.role == Role::Workspace)
-                && static_ws.is_none_or(|w| w.method != r.method)
-        })
-        .collect();
-    if others.is_empty() {
-        return;
-    }
-    // The measure of one grid cell: a box's cell is a cube of the step, a slice's a square;
-    // a list of poses has none, nor has a box crossed with orientations (a pose is not a cell).
+/// The measure of one grid cell of pose set `set`, with the measure's name and power: a box's
+/// cell is a cube of the step, a slice's a square; a list of poses has none, nor has a box
+/// crossed with orientations (a pose is not a cell).
+fn grid_cell(m: &Manifest, set: &str) -> Option<(f64, &'static str, &'static str)> {
     let info = m.pose_sets.iter().find(|p| p.name == set);
-    let cell =
-        info.filter(|p| p.orientations.is_none())
-            .and_then(|p| match (p.kind.as_str(), p.step) {
-                ("box", Some(h)) => Some((h * h * h, "volume", "³")),
-                ("slice", Some(h)) => Some((h * h, "area", "²")),
-                _ => None,
-            });
-    doc.heading(3, "Workspaces");
-    let measure_note = match cell {
-        Some((_, what, power)) => format!(
-            " Its {what} is its number of grid poses times the grid cell's (step{power}), in the robot's length unit{power}."
-        ),
-        None => String::new(),
-    };
-    doc.para(format!("Each workspace analysis: the share of the pose set inside it and, beside the static workspace W_S, the share of W_S it keeps.{measure_note}"));
-    let measure = |r: &SummaryRow| {
-        cell.map_or("–".to_string(), |(c, _, _)| {
-            format!("{:.3}", r.admissible_poses as f64 * c)
+    info.filter(|p| p.orientations.is_none())
+        .and_then(|p| match (p.kind.as_str(), p.step) {
+            ("box", Some(h)) => Some((h * h * h, "volume", "³")),
+            ("slice", Some(h)) => Some((h * h, "area", "²")),
+            _ => None,
         })
-    };
+}
+
+/// The workspace table's rows: W_S first, then each other analysis with its share of W_S.
+fn workspace_rows(
+    static_ws: Option<&SummaryRow>,
+    others: &[&SummaryRow],
+    measure: &dyn Fn(&SummaryRow) -> String,
+) -> Vec<Vec<String>> {
     let mut table: Vec<Vec<String>> = static_ws
         .map(|w| {
             vec![
@@ -225,6 +200,45 @@ pub(super) fn workspaces(
             charts::format_duration(r.median_ns),
         ]
     }));
+    table
+}
+
+/// The workspace analyses other than the static workspace (the wrench-feasible workspace...):
+/// their coverage beside W_S.
+pub(super) fn workspaces(
+    m: &Manifest,
+    set: &str,
+    static_ws: Option<&SummaryRow>,
+    rows: &[&SummaryRow],
+    doc: &mut Doc,
+) {
+    let others: Vec<&SummaryRow> = rows
+        .iter()
+        .copied()
+        .filter(|r| {
+            m.method(&r.method)
+                .is_some_and(|x| x.role == Role::Workspace)
+                && static_ws.is_none_or(|w| w.method != r.method)
+        })
+        .collect();
+    if others.is_empty() {
+        return;
+    }
+    let cell = grid_cell(m, set);
+    doc.heading(3, "Workspaces");
+    let measure_note = match cell {
+        Some((_, what, power)) => format!(
+            " Its {what} is its number of grid poses times the grid cell's (step{power}), in the robot's length unit{power}."
+        ),
+        None => String::new(),
+    };
+    doc.para(format!("Each workspace analysis: the share of the pose set inside it and, beside the static workspace W_S, the share of W_S it keeps.{measure_note}"));
+    let measure = |r: &SummaryRow| {
+        cell.map_or("–".to_string(), |(c, _, _)| {
+            format!("{:.3}", r.admissible_poses as f64 * c)
+        })
+    };
+    let table = workspace_rows(static_ws, &others, &measure);
     let measure_header = cell.map_or("measure".to_string(), |(_, what, power)| {
         format!("{what} (unit{power})")
     });
