@@ -240,47 +240,11 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
             "an experiment needs at least one robot, one pose set and one method",
         ));
     }
-    let mut robots = Vec::new();
-    for entry in &file.robots {
-        if !is_safe_name(&entry.id) {
-            return Err(ExperimentError::near(path, &text, &format!("id: {}", entry.id), format!("robot id `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names report files)", quoted(&entry.id))));
-        }
-        if robots.iter().any(|r: &PlannedRobot| r.id == entry.id) {
-            return Err(ExperimentError::near(
-                path,
-                &text,
-                &format!("id: {}", entry.id),
-                format!("robot id `{}` is used twice", entry.id),
-            ));
-        }
-        let mut planned = robot(path, &text, base, entry)?;
-        if let Some(set) = entry.wrench_set.as_ref().or(file.wrench_set.as_ref()) {
-            let external = planned.robot.spec().external_wrench;
-            planned.wrench_set = Some(wrench_set(path, &text, set, &external)?);
-        }
-        robots.push(planned);
-    }
+    let robots = planned_robots(path, &text, base, &file)?;
     // Count every pose arithmetically before building any: a tiny step must be an error, not
     // an allocation of gigabytes.
     check_pose_count(path, &text, &file.pose_sets, robots.len())?;
-    let mut pose_sets = Vec::new();
-    for spec in &file.pose_sets {
-        let name = spec.name();
-        if !is_safe_name(name) {
-            return Err(ExperimentError::near(path, &text, &format!("name: {name}"), format!("pose set name `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names report files)", quoted(name))));
-        }
-        for set in expand_pose_set(path, &text, spec)? {
-            if pose_sets.iter().any(|s: &PoseSet| s.name == set.name) {
-                return Err(ExperimentError::near(
-                    path,
-                    &text,
-                    &format!("name: {name}"),
-                    format!("pose set `{}` is defined twice", set.name),
-                ));
-            }
-            pose_sets.push(set);
-        }
-    }
+    let pose_sets = planned_pose_sets(path, &text, &file)?;
     let tolerance = file.tolerance.unwrap_or(DEFAULT_TOLERANCE);
     if !(tolerance.is_finite() && tolerance > 0.0 && tolerance <= cablebench_model::MAX_MAGNITUDE) {
         return Err(ExperimentError::near(
@@ -311,6 +275,63 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         discussion: file.discussion.clone(),
         outputs: file.outputs.resolve(),
     })
+}
+
+/// The experiment's robots, each checked and built, with its wrench set.
+fn planned_robots(
+    path: &Path,
+    text: &str,
+    base: &Path,
+    file: &ExperimentFile,
+) -> Result<Vec<PlannedRobot>, ExperimentError> {
+    let mut robots = Vec::new();
+    for entry in &file.robots {
+        if !is_safe_name(&entry.id) {
+            return Err(ExperimentError::near(path, text, &format!("id: {}", entry.id), format!("robot id `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names report files)", quoted(&entry.id))));
+        }
+        if robots.iter().any(|r: &PlannedRobot| r.id == entry.id) {
+            return Err(ExperimentError::near(
+                path,
+                text,
+                &format!("id: {}", entry.id),
+                format!("robot id `{}` is used twice", entry.id),
+            ));
+        }
+        let mut planned = robot(path, text, base, entry)?;
+        if let Some(set) = entry.wrench_set.as_ref().or(file.wrench_set.as_ref()) {
+            let external = planned.robot.spec().external_wrench;
+            planned.wrench_set = Some(wrench_set(path, text, set, &external)?);
+        }
+        robots.push(planned);
+    }
+    Ok(robots)
+}
+
+/// The experiment's pose sets, each trajectory expanded into one set per rate.
+fn planned_pose_sets(
+    path: &Path,
+    text: &str,
+    file: &ExperimentFile,
+) -> Result<Vec<PoseSet>, ExperimentError> {
+    let mut pose_sets = Vec::new();
+    for spec in &file.pose_sets {
+        let name = spec.name();
+        if !is_safe_name(name) {
+            return Err(ExperimentError::near(path, text, &format!("name: {name}"), format!("pose set name `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names report files)", quoted(name))));
+        }
+        for set in expand_pose_set(path, text, spec)? {
+            if pose_sets.iter().any(|s: &PoseSet| s.name == set.name) {
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("name: {name}"),
+                    format!("pose set `{}` is defined twice", set.name),
+                ));
+            }
+            pose_sets.push(set);
+        }
+    }
+    Ok(pose_sets)
 }
 
 /// Largest admissibility tolerance relative to a robot's load (or, for an unloaded robot, its

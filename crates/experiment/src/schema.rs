@@ -874,6 +874,35 @@ fn numbers<E: de::Error>(key: &str, items: &[serde_yaml::Value]) -> Result<Param
         .map(ParamValue::Numbers)
 }
 
+/// The values a method entry gives parameter `key`: a list is a sweep, except for a
+/// parameter whose one value is a list of numbers (`takes_list`): there a list of numbers is
+/// one value and a list of lists the sweep.
+fn param_values<E: de::Error>(
+    key: &str,
+    value: &serde_yaml::Value,
+    takes_list: bool,
+) -> Result<Vec<ParamValue>, E> {
+    match value {
+        serde_yaml::Value::Sequence(items) if items.is_empty() => {
+            Err(E::custom(format!("parameter `{key}` is an empty list")))
+        }
+        serde_yaml::Value::Sequence(items) if takes_list && !items[0].is_sequence() => {
+            Ok(vec![numbers(key, items)?])
+        }
+        serde_yaml::Value::Sequence(items) if takes_list => items
+            .iter()
+            .map(|item| match item {
+                serde_yaml::Value::Sequence(inner) if !inner.is_empty() => numbers(key, inner),
+                _ => Err(E::custom(format!(
+                    "parameter `{key}` takes a list of numbers, or a list of such lists to sweep"
+                ))),
+            })
+            .collect(),
+        serde_yaml::Value::Sequence(items) => items.iter().map(scalar).collect(),
+        other => Ok(vec![scalar(other)?]),
+    }
+}
+
 impl<'de> Deserialize<'de> for MethodEntry {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct V;
@@ -905,41 +934,13 @@ impl<'de> Deserialize<'de> for MethodEntry {
                 }
                 let family = family.ok_or_else(|| de::Error::missing_field("family"))?;
                 let fam = cablebench_tda::family(&family).map_err(de::Error::custom)?;
-                // A list is a sweep, except for a parameter whose one value is a list of
-                // numbers: there a list of numbers is one value and a list of lists the sweep.
                 let mut lists: BTreeMap<String, Vec<ParamValue>> = BTreeMap::new();
                 for (key, value) in raw {
                     let takes_list = fam
                         .spec()
                         .param(&key)
                         .is_some_and(|p| matches!(p.kind, cablebench_tda::ParamKind::Numbers));
-                    let values = match &value {
-                        serde_yaml::Value::Sequence(items) if items.is_empty() => {
-                            return Err(de::Error::custom(format!(
-                                "parameter `{key}` is an empty list"
-                            )));
-                        }
-                        serde_yaml::Value::Sequence(items)
-                            if takes_list && !items[0].is_sequence() =>
-                        {
-                            vec![numbers(&key, items)?]
-                        }
-                        serde_yaml::Value::Sequence(items) if takes_list => items
-                            .iter()
-                            .map(|item| match item {
-                                serde_yaml::Value::Sequence(inner) if !inner.is_empty() => {
-                                    numbers(&key, inner)
-                                }
-                                _ => Err(de::Error::custom(format!(
-                                    "parameter `{key}` takes a list of numbers, or a list of such lists to sweep"
-                                ))),
-                            })
-                            .collect::<Result<Vec<_>, _>>()?,
-                        serde_yaml::Value::Sequence(items) => {
-                            items.iter().map(scalar).collect::<Result<Vec<_>, _>>()?
-                        }
-                        other => vec![scalar(other)?],
-                    };
+                    let values = param_values(&key, &value, takes_list)?;
                     lists.insert(key, values);
                 }
                 let mut variants = vec![ParamMap::new()];

@@ -199,8 +199,23 @@ impl<W: Write> PosesWriter<W> {
                 PrimitiveArray::from_vec(gather(rows.time_ns, kept)).boxed(),
             ));
         }
+        out.extend(self.value_columns(&rows.tensions, &rows.outputs, n, (kept, n_rows)));
+        Ok(out)
+    }
+
+    /// The tension columns (when kept; NaN beyond the robot's `n` cables) and the output
+    /// columns of the `n_rows` rows `kept` (every row for `None`), missing values as nulls.
+    fn value_columns(
+        &self,
+        tensions: &[f64],
+        outputs: &[f64],
+        n: usize,
+        (kept, n_rows): (Option<&[usize]>, usize),
+    ) -> Vec<ColumnValues> {
+        let row = |i: usize| kept.map_or(i, |k| k[i]);
+        let nullable = |values: Vec<f64>| (nan_as_null(values).boxed(), Encoding::Plain);
+        let mut out = Vec::new();
         if self.keep.tensions {
-            let tensions = rows.tensions;
             for c in 0..self.width {
                 let values: Vec<f64> = if c < n {
                     (0..n_rows).map(|i| tensions[row(i) * n + c]).collect()
@@ -210,14 +225,13 @@ impl<W: Write> PosesWriter<W> {
                 out.push(nullable(values));
             }
         }
-        let outputs = rows.outputs;
         for k in 0..self.outputs {
             let values = (0..n_rows)
                 .map(|i| outputs[row(i) * self.outputs + k])
                 .collect();
             out.push(nullable(values));
         }
-        Ok(out)
+        out
     }
 }
 

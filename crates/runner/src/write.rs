@@ -277,6 +277,37 @@ struct Streamed {
     solve_seconds: f64,
 }
 
+/// The per-pose files being streamed: `poses.parquet`, `admissibility.parquet`.
+type Streams = (
+    Option<FileStream<PosesWriter<FileSink>>>,
+    Option<FileStream<AdmissibilityWriter<FileSink>>>,
+);
+
+/// The writer thread: encodes each batch received (its columns as tasks on `pool`) into the
+/// per-pose files, until the channel closes; returns the streams to be finished.
+fn encode_batches(
+    receive: std::sync::mpsc::Receiver<Batch<'_>>,
+    pool: &rayon::ThreadPool,
+    mut poses: Option<FileStream<PosesWriter<FileSink>>>,
+    mut admissibility: Option<FileStream<AdmissibilityWriter<FileSink>>>,
+) -> Result<Streams, (PathBuf, String)> {
+    for batch in receive {
+        if let Some(s) = &mut admissibility {
+            let group = pool
+                .install(|| s.encoder.encode(&batch))
+                .map_err(|m| s.err(m))?;
+            s.encoder.write(group).map_err(|m| s.err(m))?;
+        }
+        if let Some(s) = &mut poses {
+            let group = pool
+                .install(|| s.encoder.encode(batch))
+                .map_err(|m| s.err(m))?;
+            s.encoder.write(group).map_err(|m| s.err(m))?;
+        }
+    }
+    Ok((poses, admissibility))
+}
+
 /// Solves the plan (or `options.shard` of it) batch by batch, adding each batch to `summary`
 /// and streaming its rows into the per-pose files `(poses, admissibility)` that are written;
 /// `t0` is the run's start.
@@ -303,33 +334,17 @@ fn stream(
         .unwrap_or(0);
     let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
     let new_poses = |sink| PosesWriter::new(sink, width, &ids, &output_names, motion, plan.outputs);
-    let mut poses = poses_file
+    let poses = poses_file
         .map(|t| FileStream::open(t, new_poses))
         .transpose()?;
-    let mut admissibility = admissibility_file
+    let admissibility = admissibility_file
         .map(|t| FileStream::open(t, |sink| AdmissibilityWriter::new(sink, &ids)))
         .transpose()?;
     let poses_path = options.out_dir.join(POSES_FILE);
     let mut rows = 0usize;
     std::thread::scope(|scope| {
         let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
-        let encoder = scope.spawn(move || -> Result<_, (PathBuf, String)> {
-            for batch in receive {
-                if let Some(s) = &mut admissibility {
-                    let group = pool
-                        .install(|| s.encoder.encode(&batch))
-                        .map_err(|m| s.err(m))?;
-                    s.encoder.write(group).map_err(|m| s.err(m))?;
-                }
-                if let Some(s) = &mut poses {
-                    let group = pool
-                        .install(|| s.encoder.encode(batch))
-                        .map_err(|m| s.err(m))?;
-                    s.encoder.write(group).map_err(|m| s.err(m))?;
-                }
-            }
-            Ok((poses, admissibility))
-        });
+        let encoder = scope.spawn(move || encode_batches(receive, pool, poses, admissibility));
         // This thread is no pool worker: while it waits for the writer to take a batch, every
         // worker can encode.
         let solved = execute_shard(
