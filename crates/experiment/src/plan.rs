@@ -822,14 +822,11 @@ fn wrench_set(
             WrenchSet::cuboid(c, Vector6::from_fn(|i, _| half_widths[i].0)).map_err(refused)
         }
         WrenchSetKind::Points => {
-            for field in ["center", "half_widths"] {
-                let given = match field {
-                    "center" => spec.center.is_some(),
-                    _ => spec.half_widths.is_some(),
-                };
-                if given {
-                    return Err(misplaced(field, "points"));
-                }
+            if spec.center.is_some() {
+                return Err(misplaced("center", "points"));
+            }
+            if spec.half_widths.is_some() {
+                return Err(misplaced("half_widths", "points"));
             }
             let wrenches = spec.wrenches.as_deref().unwrap_or_default();
             if wrenches.is_empty() {
@@ -844,13 +841,8 @@ fn wrench_set(
                     "`wrenches` must list at least one wrench",
                 ));
             }
-            WrenchSet::points(
-                wrenches
-                    .iter()
-                    .map(|w| Vector6::from_fn(|i, _| w[i].0))
-                    .collect(),
-            )
-            .map_err(refused)
+            let wrenches = wrenches.iter().map(|w| Vector6::from_fn(|i, _| w[i].0));
+            WrenchSet::points(wrenches.collect()).map_err(refused)
         }
     }
 }

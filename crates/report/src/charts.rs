@@ -134,6 +134,17 @@ where
         ))?;
         entries.push((name, BLACK, true));
     }
+    bar_legend(&legend, &entries)
+}
+
+/// A bar chart's legend strip: a filled square per series, a dashed line for a reference.
+fn bar_legend<DB: DrawingBackend>(
+    legend: &DrawingArea<DB, Shift>,
+    entries: &[(String, RGBColor, bool)],
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     for (i, (name, color, dashed)) in entries.iter().enumerate() {
         let y = 60 + 24 * i as i32;
         if *dashed {
@@ -701,6 +712,28 @@ fn plotting_size(size: (u32, u32), caption: &str) -> Result<(u32, u32), Box<dyn 
 /// One labelled point of a scatter chart: label, x, y and its colour group (a family).
 pub type Point = (String, f64, f64, usize);
 
+/// The x range of `points` and the y axis: `y_range`, or the points' y range padded by 8 %
+/// (at least 0.5); (0, 1) without a point.
+fn scatter_ranges(points: &[&Point], y_range: Option<(f64, f64)>) -> ((f64, f64), (f64, f64)) {
+    let range = |f: fn(&Point) -> f64| {
+        points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+                (a.0.min(f(p)), a.1.max(f(p)))
+            })
+    };
+    let (ymin, ymax) = range(|p| p.2);
+    let y = y_range.unwrap_or_else(|| {
+        if ymin.is_finite() {
+            let pad = ((ymax - ymin) * 0.08).max(0.5);
+            (ymin - pad, ymax + pad)
+        } else {
+            (0.0, 1.0)
+        }
+    });
+    (range(|p| p.1), y)
+}
+
 /// A scatter chart with one labelled point per method, coloured by group, and a legend of the
 /// groups. `x_log` draws x on a log scale with decade ticks formatted by `x_format`; `y_range`
 /// fixes the y axis (percentages live in [0, 100]), otherwise it fits the points.
@@ -721,24 +754,7 @@ where
         .iter()
         .filter(|p| p.1.is_finite() && p.2.is_finite() && (!x_log || p.1 > 0.0))
         .collect();
-    let (xmin, xmax) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-            (a.0.min(p.1), a.1.max(p.1))
-        });
-    let (ymin, ymax) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-            (a.0.min(p.2), a.1.max(p.2))
-        });
-    let (ylo, yhi) = y_range.unwrap_or_else(|| {
-        if ymin.is_finite() {
-            let pad = ((ymax - ymin) * 0.08).max(0.5);
-            (ymin - pad, ymax + pad)
-        } else {
-            (0.0, 1.0)
-        }
-    });
+    let ((xmin, xmax), (ylo, yhi)) = scatter_ranges(&finite, y_range);
     if x_log {
         let (lo, hi) = if xmin.is_finite() {
             (
@@ -830,6 +846,38 @@ where
             (x as f64, y as f64)
         })
         .collect();
+    let area = (
+        (x_range.start as f64, x_range.end as f64),
+        (y_range.start as f64, y_range.end as f64),
+    );
+    let style = ("sans-serif", POINT_LABEL_SIZE).into_font().color(&BLACK);
+    let labels = place_labels(points, &pixel, area)
+        .into_iter()
+        .map(|(i, text, dx, dy)| {
+            let p = points[i];
+            EmptyElement::at((p.1, p.2))
+                + Text::new(text, (dx as i32, dy as i32 + 1), style.clone())
+        });
+    chart.draw_series(labels)?;
+    chart
+        .configure_series_labels()
+        .position(legend)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()?;
+    Ok(())
+}
+
+/// The labels of `points` (at `pixel` positions) placed greedily where they overlap no
+/// earlier label or point and stay inside `area` (pixel x and y ranges): per label, the point's
+/// index, its text and its offset. A label with no free place is left out, and points on top of
+/// one another share one label "first (+k)".
+fn place_labels(
+    points: &[&Point],
+    pixel: &[(f64, f64)],
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+) -> Vec<(usize, String, f64, f64)> {
     type Box2 = (f64, f64, f64, f64);
     let overlaps = |a: &Box2, b: &Box2| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
     // Every marker is an obstacle from the start; labels join as they are placed.
@@ -837,9 +885,8 @@ where
         .iter()
         .map(|&(x, y)| (x - 4.0, y - 4.0, x + 4.0, y + 4.0))
         .collect();
-    let style = ("sans-serif", POINT_LABEL_SIZE).into_font().color(&BLACK);
     let mut labels = Vec::new();
-    for (i, (p, &(px, py))) in points.iter().zip(&pixel).enumerate() {
+    for (i, (p, &(px, py))) in points.iter().zip(pixel).enumerate() {
         // Points drawn on top of one another get one label, "first (+k)", on the first.
         let near = |q: &(f64, f64)| (q.0 - px).abs() <= 3.0 && (q.1 - py).abs() <= 3.0;
         if pixel[..i].iter().any(near) {
@@ -866,29 +913,15 @@ where
         ];
         let free = candidates.iter().find_map(|&(dx, dy)| {
             let b = (px + dx, py + dy, px + dx + w, py + dy + h);
-            let inside = b.0 >= x_range.start as f64
-                && b.2 <= x_range.end as f64
-                && b.1 >= y_range.start as f64
-                && b.3 <= y_range.end as f64;
+            let inside = b.0 >= x0 && b.2 <= x1 && b.1 >= y0 && b.3 <= y1;
             (inside && !taken.iter().any(|t| overlaps(t, &b))).then_some((b, dx, dy))
         });
         if let Some((b, dx, dy)) = free {
             taken.push(b);
-            labels.push(
-                EmptyElement::at((p.1, p.2))
-                    + Text::new(text, (dx as i32, dy as i32 + 1), style.clone()),
-            );
+            labels.push((i, text, dx, dy));
         }
     }
-    chart.draw_series(labels)?;
-    chart
-        .configure_series_labels()
-        .position(legend)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()?;
-    Ok(())
+    labels
 }
 
 /// `100 ns`, `1 µs`, `10 ms`: a duration in nanoseconds for axis ticks.

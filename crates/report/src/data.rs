@@ -305,21 +305,8 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         .workspace_method()
         .map(|m| m.id.clone())
         .unwrap_or_default();
-    // One file, or a merged run's shards (in pose order); the compact admissibility file
-    // when the run wrote it (it has every pose), else `poses.parquet` when it has every row.
     let keep = manifest.outputs;
-    let compact: Vec<PathBuf> = manifest
-        .admissibility_files()
-        .iter()
-        .map(|f| dir.join(f))
-        .collect();
-    let (source, files_kept) = if keep.admissibility {
-        let ids = manifest.methods.iter().map(|m| m.id.clone()).collect();
-        (PoseSource::Compact(compact, ids), true)
-    } else {
-        let files = manifest.poses_files().iter().map(|f| dir.join(f)).collect();
-        (PoseSource::Rows(files), keep.all_rows())
-    };
+    let (source, files_kept) = pose_source(dir, &manifest);
     let absent = source.files().iter().find(|f| !f.exists()).cloned();
     let poses_path = absent
         .clone()
@@ -375,6 +362,24 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         trajectories,
         profile,
     })
+}
+
+/// Where the per-pose admissibility is read from, and whether it has every pose: one file, or
+/// a merged run's shards (in pose order); the compact admissibility file when the run wrote it
+/// (it has every pose), else `poses.parquet` when it has every row.
+fn pose_source(dir: &Path, manifest: &Manifest) -> (PoseSource, bool) {
+    if manifest.outputs.admissibility {
+        let compact = manifest
+            .admissibility_files()
+            .iter()
+            .map(|f| dir.join(f))
+            .collect();
+        let ids = manifest.methods.iter().map(|m| m.id.clone()).collect();
+        (PoseSource::Compact(compact, ids), true)
+    } else {
+        let files = manifest.poses_files().iter().map(|f| dir.join(f)).collect();
+        (PoseSource::Rows(files), manifest.outputs.all_rows())
+    }
 }
 
 /// The per-pose outputs of the workspace analyses (margins, factors), drawn as maps.

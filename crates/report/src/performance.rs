@@ -358,30 +358,49 @@ where
             .map(|&p| Circle::new(p, 3, PALETTE[0].filled())),
     )?;
     for (k, s) in steps.iter().enumerate() {
-        let Some(&(_, count)) = series.iter().find(|p| p.0 == s.to) else {
-            continue;
-        };
-        let color = if s.percent > 0.0 {
-            RGBColor(200, 30, 30)
-        } else {
-            RGBColor(0, 140, 70)
-        };
-        let at = (s.to as f64, count as f64 / 1e6);
-        chart.draw_series(std::iter::once(
-            EmptyElement::at(at)
-                + Circle::new((0, 0), 5, color.filled())
-                + Text::new(
-                    format!(
-                        "{} {:+.1} %",
-                        short(&h.commits[s.to].hash)[..7].to_owned(),
-                        s.percent
-                    ),
-                    // Consecutive labels alternate between two heights, so near steps stay legible.
-                    (-30, if k % 2 == 0 { -20 } else { -34 }),
-                    ("sans-serif", 11).into_font().color(&color),
-                ),
-        ))?;
+        if let Some(&(_, count)) = series.iter().find(|p| p.0 == s.to) {
+            draw_step(&mut chart, h, s, count, k)?;
+        }
     }
+    Ok(())
+}
+
+/// Draws the mark of step `s` (the `k`-th) at its count: a circle, red up or green down,
+/// labelled with its commit and change.
+fn draw_step<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    h: &History,
+    s: &Step,
+    count: u64,
+    k: usize,
+) -> Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let color = if s.percent > 0.0 {
+        RGBColor(200, 30, 30)
+    } else {
+        RGBColor(0, 140, 70)
+    };
+    let at = (s.to as f64, count as f64 / 1e6);
+    chart.draw_series(std::iter::once(
+        EmptyElement::at(at)
+            + Circle::new((0, 0), 5, color.filled())
+            + Text::new(
+                format!(
+                    "{} {:+.1} %",
+                    short(&h.commits[s.to].hash)[..7].to_owned(),
+                    s.percent
+                ),
+                // Consecutive labels alternate between two heights, so near steps stay legible.
+                (-30, if k % 2 == 0 { -20 } else { -34 }),
+                ("sans-serif", 11).into_font().color(&color),
+            ),
+    ))?;
     Ok(())
 }
 

@@ -181,24 +181,7 @@ fn trajectory(
         .collect();
     doc.para(format!("Rates {}; {dynamics}.", rates.join(", ")));
     let verdicts = continuity_table(sets, &low_rows, &high_rows, doc);
-    let named = |want: Verdict| {
-        let list: Vec<String> = verdicts
-            .iter()
-            .filter(|(_, v)| *v == want)
-            .map(|(id, _)| format!("`{id}`"))
-            .collect();
-        if list.is_empty() {
-            "none".to_string()
-        } else {
-            list.join(", ")
-        }
-    };
-    doc.para(format!(
-        "From these numbers: jumps on `{path}`: {}. Continuous: {}. Unclear: {}.",
-        named(Verdict::Jumps),
-        named(Verdict::Continuous),
-        named(Verdict::Unclear)
-    ));
+    doc.para(verdict_sentence(path, &verdicts));
     if let Some(trace) = results
         .trajectories
         .iter()
@@ -211,6 +194,28 @@ fn trajectory(
         );
     }
     Ok(())
+}
+
+/// The sentence that names the methods of each verdict on trajectory `path`.
+fn verdict_sentence(path: &str, verdicts: &[(String, Verdict)]) -> String {
+    let named = |want: Verdict| {
+        let list: Vec<String> = verdicts
+            .iter()
+            .filter(|(_, v)| *v == want)
+            .map(|(id, _)| format!("`{id}`"))
+            .collect();
+        if list.is_empty() {
+            "none".to_string()
+        } else {
+            list.join(", ")
+        }
+    };
+    format!(
+        "From these numbers: jumps on `{path}`: {}. Continuous: {}. Unclear: {}.",
+        named(Verdict::Jumps),
+        named(Verdict::Continuous),
+        named(Verdict::Unclear)
+    )
 }
 
 /// The continuity table of one trajectory: per method, its rows at the lowest rate
