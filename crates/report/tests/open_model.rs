@@ -3,6 +3,8 @@
 //! report — its own section, the sweep table and chart along its declared axis, the cross-family
 //! comparison table and both comparison charts, the timing table and the workspace slices — and
 //! its declared per-pose output becomes a column of `poses.parquet`. No report code names it.
+//! The family is written as CONTRIBUTING.md says, and CONTRIBUTING.md names every item it
+//! had to write (the second test).
 
 use cablebench_runner::{run, RunOptions, DEFAULT_BATCH_POSES};
 use cablebench_tda::{
@@ -41,9 +43,9 @@ impl MethodFamily for ShiftedFamily {
     }
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let values = cablebench_tda::resolve_params(&SPEC, params)?;
-        let weight = values[0].as_number().unwrap_or(0.0);
+        let weight = values.number("weight").unwrap_or(0.0);
         Ok(Box::new(Shifted {
-            meta: MethodMeta::new(&SPEC, values),
+            meta: MethodMeta::new(&SPEC, values.into_values()),
             weight,
         }))
     }
@@ -182,5 +184,54 @@ fn a_family_defined_in_a_test_appears_in_every_table_and_chart() {
     for r in 0..df.height() {
         let ours = method.get(r).unwrap().starts_with("shifted-projection");
         assert_eq!(shift.get(r).is_some(), ours, "row {r}");
+    }
+}
+
+/// The `fn` items of the `impl TRAIT for TYPE` block in `source`.
+fn implemented(source: &str, header: &str) -> Vec<String> {
+    let start = source
+        .find(header)
+        .unwrap_or_else(|| panic!("no `{header}`"));
+    let block = &source[start..];
+    let end = block.find("\n}\n").expect("the block ends");
+    block[..end]
+        .lines()
+        .filter_map(|l| l.trim_start().strip_prefix("fn "))
+        .map(|l| l.split(['(', '<']).next().unwrap_or(l).to_string())
+        .collect()
+}
+
+#[test]
+fn contributing_names_everything_a_new_family_takes() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let guide = std::fs::read_to_string(repo.join("CONTRIBUTING.md")).unwrap();
+    let this = std::fs::read_to_string(file!())
+        .or_else(|_| std::fs::read_to_string(repo.join("crates/report/tests/open_model.rs")))
+        .unwrap();
+    let mut items = implemented(&this, "impl MethodFamily for ShiftedFamily");
+    items.extend(implemented(&this, "impl TensionDistribution for Shifted"));
+    assert!(items.len() >= 9, "{items:?}");
+    // What building a variant calls, and where the family is declared and registered.
+    items.extend(
+        [
+            "resolve_params(&SPEC, params)",
+            "MethodMeta::new(&SPEC, values.into_values())",
+            "FamilySpec",
+            "crates/tda/src/methods/mod.rs",
+            "crates/tda/src/registry.rs",
+        ]
+        .map(String::from),
+    );
+    let missing: Vec<&String> = items
+        .iter()
+        .filter(|item| !guide.contains(&format!("`{item}")))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "CONTRIBUTING.md does not name {missing:?}, which a new family takes"
+    );
+    // The typed accessors it reads parameters through.
+    for accessor in ["values.number(", "values.word(", "values.numbers("] {
+        assert!(guide.contains(accessor), "CONTRIBUTING.md: no `{accessor}`");
     }
 }

@@ -31,7 +31,7 @@ pub use factorization::{Nullspace, ProblemError};
 pub use method::{
     format_number, resolve_params, Choice, Constraint, FamilyRole, FamilySpec, IdStyle,
     MethodFamily, MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
-    Reference, TensionDistribution,
+    Params, Reference, TensionDistribution,
 };
 pub use outcome::{Solution, Status};
 pub use problem::Problem;

@@ -186,6 +186,14 @@ pub struct MethodMeta {
 }
 
 impl MethodMeta {
+    /// The variant's parameter values, read by name.
+    pub fn params(&self) -> Params {
+        Params {
+            spec: self.family,
+            values: self.values.clone(),
+        }
+    }
+
     /// The description of a variant with parameter `values` (one per family parameter).
     pub fn new(family: &'static FamilySpec, values: Vec<ParamValue>) -> MethodMeta {
         debug_assert_eq!(values.len(), family.params.len());
@@ -491,13 +499,66 @@ pub trait MethodFamily: Sync {
     }
 }
 
+/// A family's parameter values resolved against its spec: every parameter present (defaults
+/// filled in), words among their choices, lists of numbers where lists are taken. A family
+/// reads them by name, never by position.
+#[derive(Debug, Clone)]
+pub struct Params {
+    spec: &'static FamilySpec,
+    values: Vec<ParamValue>,
+}
+
+impl Params {
+    /// The position of parameter `name` in the spec; a name the family does not declare is a
+    /// programming error of the family (the conformance suite builds every family).
+    fn position(&self, name: &str) -> usize {
+        self.spec
+            .params
+            .iter()
+            .position(|p| p.name == name)
+            .unwrap_or_else(|| panic!("family `{}` has no parameter `{name}`", self.spec.name))
+    }
+
+    /// The value of parameter `name`.
+    pub fn value(&self, name: &str) -> &ParamValue {
+        &self.values[self.position(name)]
+    }
+
+    /// The word of a word parameter (one of its choices), or the text of any other value.
+    pub fn word(&self, name: &str) -> String {
+        self.value(name).to_string()
+    }
+
+    /// The number of parameter `name`, `None` when it is a word or a list.
+    pub fn number(&self, name: &str) -> Option<f64> {
+        self.value(name).as_number()
+    }
+
+    /// The list of numbers of parameter `name`, `None` when it is not a list (its default
+    /// word, for one).
+    pub fn numbers(&self, name: &str) -> Option<&[f64]> {
+        match self.value(name) {
+            ParamValue::Numbers(v) => Some(v),
+            _ => None,
+        }
+    }
+
+    /// Replaces the value of parameter `name` (a family normalizing what was written).
+    pub fn set(&mut self, name: &str, value: ParamValue) {
+        let k = self.position(name);
+        self.values[k] = value;
+    }
+
+    /// The values in the spec's order, as a method's meta records them.
+    pub fn into_values(self) -> Vec<ParamValue> {
+        self.values
+    }
+}
+
 /// The values of every parameter of `spec` from `params` (defaults filled in), rejecting
 /// unknown names, missing required values and words outside their choices. Numbers are
 /// checked by the family.
-pub fn resolve_params(
-    spec: &'static FamilySpec,
-    params: &ParamMap,
-) -> Result<Vec<ParamValue>, ParamError> {
+pub fn resolve_params(spec: &'static FamilySpec, params: &ParamMap) -> Result<Params, ParamError> {
     // Unknown names first: a misspelt parameter explains a "missing" one.
     if let Some(key) = params.keys().find(|k| spec.param(k).is_none()) {
         return Err(ParamError::UnknownParam {
@@ -563,5 +624,5 @@ pub fn resolve_params(
         }
         out.push(value);
     }
-    Ok(out)
+    Ok(Params { spec, values: out })
 }

@@ -59,7 +59,7 @@ impl MethodFamily for AnalyticCentreFamily {
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let values = resolve_params(&SPEC, params)?;
         Ok(Box::new(AnalyticCentre {
-            meta: MethodMeta::new(&SPEC, values),
+            meta: MethodMeta::new(&SPEC, values.into_values()),
         }))
     }
 

@@ -82,9 +82,9 @@ impl MethodFamily for BarycenterFamily {
 
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let values = resolve_params(&SPEC, params)?;
-        let vertex_mean = values[0].to_string() == "vertex-mean";
+        let vertex_mean = values.word("variant") == "vertex-mean";
         Ok(Box::new(Barycenter {
-            meta: MethodMeta::new(&SPEC, values),
+            meta: MethodMeta::new(&SPEC, values.into_values()),
             vertex_mean,
         }))
     }

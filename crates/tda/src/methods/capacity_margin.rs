@@ -76,7 +76,7 @@ impl MethodFamily for CapacityMarginFamily {
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let values = resolve_params(&SPEC, params)?;
         Ok(Box::new(CapacityMargin {
-            meta: MethodMeta::new(&SPEC, values),
+            meta: MethodMeta::new(&SPEC, values.into_values()),
         }))
     }
 

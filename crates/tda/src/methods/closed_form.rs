@@ -88,13 +88,13 @@ impl MethodFamily for ClosedFormFamily {
 
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let values = resolve_params(&SPEC, params)?;
-        let variant = match values[0].to_string().as_str() {
+        let variant = match values.word("variant").as_str() {
             "cf" => Variant::Cf,
             "icf" => Variant::Icf,
             _ => Variant::Puncture,
         };
         Ok(Box::new(ClosedForm {
-            meta: MethodMeta::new(&SPEC, values),
+            meta: MethodMeta::new(&SPEC, values.into_values()),
             variant,
         }))
     }

@@ -65,20 +65,19 @@ impl MethodFamily for OptimallySafeFamily {
     }
 
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
-        let values = resolve_params(&SPEC, params)?;
-        let alpha = values[0]
-            .as_number()
+        let mut values = resolve_params(&SPEC, params)?;
+        let alpha = values
+            .number("alpha")
             .filter(|a| a.is_finite() && *a >= 0.0)
             .ok_or_else(|| ParamError::BadValue {
                 family: SPEC.name,
                 name: "alpha",
-                message: format!("`{}` must be a finite number >= 0", values[0]),
+                message: format!("`{}` must be a finite number >= 0", values.value("alpha")),
             })?;
-        let general = values[1].to_string() == "general";
-        let mut values = values;
-        values[0] = ParamValue::Number(alpha);
+        let general = values.word("solver") == "general";
+        values.set("alpha", ParamValue::Number(alpha));
         Ok(Box::new(OptimallySafe {
-            meta: MethodMeta::new(&SPEC, values),
+            meta: MethodMeta::new(&SPEC, values.into_values()),
             alpha,
             general,
         }))

@@ -106,13 +106,13 @@ impl MethodFamily for PNormFamily {
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let family = SPEC.name;
         let values = resolve_params(&SPEC, params)?;
-        let p = match values[0].as_number() {
+        let p = match values.number("p") {
             Some(v) => v,
             None => {
                 return Err(ParamError::BadValue {
                     family,
                     name: "p",
-                    message: format!("`{}` is not a number >= 1 or `inf`", values[0]),
+                    message: format!("`{}` is not a number >= 1 or `inf`", values.value("p")),
                 })
             }
         };
@@ -123,12 +123,13 @@ impl MethodFamily for PNormFamily {
                 message: format!("{p} is not a norm order: p must be >= 1 (or `inf`)"),
             });
         }
-        let word = |k: usize| values[k].to_string();
-        let constraint = Constraint::parse(&word(1)).expect("resolve_params checked the choices");
-        let reference = Reference::parse(&word(2)).expect("resolve_params checked the choices");
-        let general = word(4) == "general";
+        let constraint = Constraint::parse(&values.word("constraint"))
+            .expect("resolve_params checked the choices");
+        let reference = Reference::parse(&values.word("reference"))
+            .expect("resolve_params checked the choices");
+        let general = values.word("solver") == "general";
         let method = PNorm::new(p, constraint, reference, general);
-        Ok(Box::new(match &values[3] {
+        Ok(Box::new(match values.value("weights") {
             ParamValue::Numbers(weights) => {
                 if let Some(bad) = weights.iter().find(|w| !(w.is_finite() && **w > 0.0)) {
                     return Err(ParamError::BadValue {
@@ -272,9 +273,9 @@ impl PNorm {
     /// the unweighted variant, bit for bit. The method's id and parameters keep the weights
     /// as written.
     pub fn with_weights(mut self, weights: Vec<f64>) -> PNorm {
-        let mut values = self.meta.values.clone();
-        values[3] = ParamValue::Numbers(weights.clone());
-        self.meta = MethodMeta::new(&SPEC, values);
+        let mut values = self.meta.params();
+        values.set("weights", ParamValue::Numbers(weights.clone()));
+        self.meta = MethodMeta::new(&SPEC, values.into_values());
         let smallest = weights.iter().fold(f64::INFINITY, |a, &w| a.min(w));
         let written = DVector::from_vec(weights);
         self.weights = if written.iter().all(|&w| w == smallest) {

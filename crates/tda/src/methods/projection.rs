@@ -113,31 +113,34 @@ fn build(
     dykstra: bool,
 ) -> Result<Box<dyn TensionDistribution>, ParamError> {
     let mut values = resolve_params(spec, params)?;
-    let reference = if values[0].to_string() == "mid" {
+    let reference = if values.word("reference") == "mid" {
         Reference::Mid
     } else {
         Reference::Zero
     };
-    let tolerance = values[1]
-        .as_number()
+    let tolerance = values
+        .number("tolerance")
         .filter(|t| t.is_finite() && *t > 0.0 && *t < 1.0)
         .ok_or_else(|| ParamError::BadValue {
             family: spec.name,
             name: "tolerance",
-            message: format!("`{}` must be a number in (0, 1)", values[1]),
+            message: format!("`{}` must be a number in (0, 1)", values.value("tolerance")),
         })?;
-    let max_iterations = values[2]
-        .as_number()
+    let max_iterations = values
+        .number("iteration_limit")
         .filter(|k| k.fract() == 0.0 && (1.0..=1e9).contains(k))
         .ok_or_else(|| ParamError::BadValue {
             family: spec.name,
             name: "iteration_limit",
-            message: format!("`{}` must be an integer from 1 to 1000000000", values[2]),
+            message: format!(
+                "`{}` must be an integer from 1 to 1000000000",
+                values.value("iteration_limit")
+            ),
         })?;
-    values[1] = ParamValue::Number(tolerance);
-    values[2] = ParamValue::Number(max_iterations);
+    values.set("tolerance", ParamValue::Number(tolerance));
+    values.set("iteration_limit", ParamValue::Number(max_iterations));
     Ok(Box::new(Projection {
-        meta: MethodMeta::new(spec, values),
+        meta: MethodMeta::new(spec, values.into_values()),
         reference,
         tolerance,
         max_iterations: max_iterations as u32,

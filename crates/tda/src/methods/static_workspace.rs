@@ -37,7 +37,7 @@ impl MethodFamily for StaticWorkspaceFamily {
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let values = resolve_params(&SPEC, params)?;
         Ok(Box::new(StaticWorkspaceTest {
-            meta: MethodMeta::new(&SPEC, values),
+            meta: MethodMeta::new(&SPEC, values.into_values()),
         }))
     }
 

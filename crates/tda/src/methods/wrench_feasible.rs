@@ -50,9 +50,9 @@ impl MethodFamily for WrenchFeasibleFamily {
 
     fn build(&self, params: &ParamMap) -> Result<Box<dyn TensionDistribution>, ParamError> {
         let values = resolve_params(&SPEC, params)?;
-        let general = values[0].to_string() == "general";
+        let general = values.word("solver") == "general";
         Ok(Box::new(WrenchFeasible {
-            meta: MethodMeta::new(&SPEC, values),
+            meta: MethodMeta::new(&SPEC, values.into_values()),
             general,
         }))
     }
