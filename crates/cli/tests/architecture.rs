@@ -256,3 +256,57 @@ fn a_loop_through_a_reexport_is_found() {
     std::fs::write(src.join("b.rs"), "pub fn beta() {}\n").unwrap();
     assert_eq!(a_loop(&graph(src)), None);
 }
+
+/// Every module of every crate is on ARCHITECTURE.md's code map: its file (`pulley.rs`,
+/// `render/slices.rs`) or, inside a folder of one file per family or kernel, its name in that
+/// folder's line (`methods/` … `pnorm` …). `lib.rs`, `main.rs` and `mod.rs` only re-export.
+#[test]
+fn every_module_is_on_the_code_map() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let map = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let mut missing = Vec::new();
+    for entry in std::fs::read_dir(root.join("crates")).unwrap() {
+        let krate = entry.unwrap().path();
+        let src = krate.join("src");
+        if !src.is_dir() {
+            continue;
+        }
+        let name = krate.file_name().unwrap().to_string_lossy().to_string();
+        let section = map
+            .split(&format!("### `crates/{name}`"))
+            .nth(1)
+            .map(|rest| rest.split("\n### ").next().unwrap_or(rest))
+            .unwrap_or_default();
+        if section.is_empty() {
+            missing.push(format!("crates/{name} (no section)"));
+            continue;
+        }
+        for file in modules(&src).into_values() {
+            let stem = file.file_stem().unwrap().to_string_lossy().to_string();
+            if matches!(stem.as_str(), "lib" | "main" | "mod") {
+                continue;
+            }
+            let rel = file
+                .strip_prefix(&src)
+                .unwrap()
+                .to_string_lossy()
+                .to_string();
+            let in_folder_line = rel.rsplit_once('/').is_some_and(|(folder, _)| {
+                section.lines().any(|l| {
+                    (l.contains(&format!("`{folder}/")) || l.contains(&format!("{folder}/{{")))
+                        && l.contains(&stem)
+                })
+            });
+            let named = section.contains(&format!("`{rel}`"))
+                || section.contains(&format!("`{stem}.rs`"))
+                || in_folder_line;
+            if !named {
+                missing.push(format!("crates/{name}/src/{rel}"));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "not on ARCHITECTURE.md's code map: {missing:?}"
+    );
+}
