@@ -397,7 +397,7 @@ where
                     s.percent
                 ),
                 // Consecutive labels alternate between two heights, so near steps stay legible.
-                (-30, if k % 2 == 0 { -20 } else { -34 }),
+                (-30, if k.is_multiple_of(2) { -20 } else { -34 }),
                 ("sans-serif", 11).into_font().color(&color),
             ),
     ))?;
