@@ -3,6 +3,8 @@
 # corners of the platform, so the platform can be pulled down as well as up (redundancy 6).
 version: 1
 name: scaled CoGiRo with 4 lower cables
+source: >-
+  L. Birglen and M. Gouttefarde, "Comparison of redundancy resolution methods for a cable-suspended spatial parallel robot": Tables 1-2 and Eq. (12) for the eight upper cables; the four lower cables are this project's design (not a published machine).
 description: >
   Upper anchors and attachments as in Tables 1-2 (metres); lower anchors at the floor corners of
   the Cartesian box, attached to the corners of the platform's lower face. Forces in

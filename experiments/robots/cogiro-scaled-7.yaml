@@ -2,6 +2,8 @@
 # cable-suspended spatial parallel robot": a scaled-down CoGiRo with 8 cables.
 version: 1
 name: scaled CoGiRo without cable 8
+source: >-
+  L. Birglen and M. Gouttefarde, "Comparison of redundancy resolution methods for a cable-suspended spatial parallel robot": Tables 1-2 and Eq. (12), cable 8 removed (a variant of this project, not a published machine).
 description: >
   Tables 1-2 (metres) and Eq. (12). Forces in kilogram-force: gravity [0, 0, -1] and a
   40 kg platform give the required wrench w = [0, 0, 40, 0, 0, 0] of Eq. (11).

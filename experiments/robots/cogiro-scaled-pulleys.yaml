@@ -5,6 +5,8 @@
 # travelling up, +z, into each pulley), so each anchor G_i is where its cable meets its pulley.
 version: 1
 name: scaled CoGiRo with 100 mm swivel pulleys
+source: >-
+  L. Birglen and M. Gouttefarde, "Comparison of redundancy resolution methods for a cable-suspended spatial parallel robot": Tables 1-2 and Eq. (12); the 100 mm pulley radius as the CoGiRo publications state for the full-size robot; the pulley axes are this project's choice (an illustration, not a surveyed machine).
 description: >
   Tables 1-2 (metres) and Eq. (12), forces in kilogram-force, with a swivel pulley of radius
   0.1 m at each anchor, axis +z (cables up the posts).

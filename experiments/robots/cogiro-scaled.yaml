@@ -2,6 +2,8 @@
 # cable-suspended spatial parallel robot": a scaled-down CoGiRo with 8 cables.
 version: 1
 name: scaled CoGiRo (Birglen & Gouttefarde)
+source: >-
+  L. Birglen and M. Gouttefarde, "Comparison of redundancy resolution methods for a cable-suspended spatial parallel robot": Table 1 (anchors G_i), Table 2 (attachments M_i), Eq. (12) (40 kg platform, tensions in [0, 200] kg).
 description: >
   Tables 1-2 (metres) and Eq. (12). Forces in kilogram-force: gravity [0, 0, -1] and a
   40 kg platform give the required wrench w = [0, 0, 40, 0, 0, 0] of Eq. (11).

@@ -6,6 +6,8 @@
 # kilogram-force.
 version: 1
 name: crossed 8-cable frame (fully constrained, test design)
+source: >-
+  This project's test design (not a published machine): a fully constrained frame around the Cartesian box of Birglen and Gouttefarde's paper, for the wrench-closure workspace.
 description: Fully constrained test robot; anchors at the corners of a 10 x 4.4 x 3 m frame, crossed attachments on a 0.4 m platform.
 anchors:
   - [5, 2.2, 3]

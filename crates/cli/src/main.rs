@@ -532,7 +532,7 @@ fn estimate_text(
     }
     let _ = writeln!(
         out,
-        "rows of poses.parquet (poses × robots × methods): {}",
+        "rows of poses.parquet (each robot × pose set it runs, × methods): {}",
         cablebench_runner::grouped(estimate.rows as usize)
     );
     let total = estimate.total();

@@ -21,5 +21,5 @@ pub use plan::{
     MAX_FILE_BYTES, MAX_POSES, MAX_STORED_BYTES, MAX_STORED_POSES,
 };
 pub use poses::Poses;
-pub use schema::{json_schema, ExperimentFile, RobotFile};
+pub use schema::{json_schema, read_robot, ExperimentFile, RobotFile};
 pub use shard::{Shard, ShardError};

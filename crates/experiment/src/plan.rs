@@ -45,6 +45,19 @@ pub struct PlannedRobot {
     /// The required set of external wrenches (each replaces the robot's `external_wrench`),
     /// when the experiment or the robot entry gives one.
     pub wrench_set: Option<WrenchSet>,
+    /// Where the robot's numbers come from (its file's `source:`).
+    pub source: Option<String>,
+    /// The pose sets it is solved on, by name (`None`: every pose set of the plan).
+    pub pose_sets: Option<Vec<String>>,
+}
+
+impl PlannedRobot {
+    /// Whether this robot is solved on pose set `set`.
+    pub fn runs(&self, set: &PoseSet) -> bool {
+        self.pose_sets
+            .as_ref()
+            .is_none_or(|names| names.contains(&set.name))
+    }
 }
 
 /// What a pose set is, for reports.
@@ -158,7 +171,18 @@ pub struct Plan {
 impl Plan {
     /// Total number of poses over robots and pose sets.
     pub fn pose_count(&self) -> usize {
-        self.robots.len() * self.pose_sets.iter().map(|s| s.poses.len()).sum::<usize>()
+        self.blocks().map(|(_, set)| set.poses.len()).sum()
+    }
+
+    /// Every robot × pose set the plan solves, in plan order (robot-major): each robot with
+    /// the pose sets it runs ([`PlannedRobot::runs`]).
+    pub fn blocks(&self) -> impl Iterator<Item = (&PlannedRobot, &PoseSet)> {
+        self.robots.iter().flat_map(move |r| {
+            self.pose_sets
+                .iter()
+                .filter(move |set| r.runs(set))
+                .map(move |set| (r, set))
+        })
     }
 
     /// This plan restricted to the robots, pose sets and methods named (an empty list keeps
@@ -240,11 +264,12 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
             "an experiment needs at least one robot, one pose set and one method",
         ));
     }
-    let robots = planned_robots(path, &text, base, &file)?;
+    let mut robots = planned_robots(path, &text, base, &file)?;
     // Count every pose arithmetically before building any: a tiny step must be an error, not
     // an allocation of gigabytes.
     check_pose_count(path, &text, &file.pose_sets, robots.len())?;
     let pose_sets = planned_pose_sets(path, &text, &file)?;
+    restrict_pose_sets(path, &text, &file, &mut robots, &pose_sets)?;
     let tolerance = file.tolerance.unwrap_or(DEFAULT_TOLERANCE);
     if !(tolerance.is_finite() && tolerance > 0.0 && tolerance <= cablebench_model::MAX_MAGNITUDE) {
         return Err(ExperimentError::near(
@@ -305,6 +330,58 @@ fn planned_robots(
         robots.push(planned);
     }
     Ok(robots)
+}
+
+/// Resolves each robot entry's `pose_sets:` to the plan's pose sets (a trajectory's name
+/// stands for every rate of it); a name no pose set has is an error naming the valid ones.
+fn restrict_pose_sets(
+    path: &Path,
+    text: &str,
+    file: &ExperimentFile,
+    robots: &mut [PlannedRobot],
+    pose_sets: &[PoseSet],
+) -> Result<(), ExperimentError> {
+    for (entry, planned) in file.robots.iter().zip(robots.iter_mut()) {
+        let Some(names) = &entry.pose_sets else {
+            continue;
+        };
+        let mut kept = Vec::new();
+        for name in names {
+            let matching: Vec<&PoseSet> = pose_sets
+                .iter()
+                .filter(|s| {
+                    s.name == *name || s.trajectory.as_ref().is_some_and(|t| t.path == *name)
+                })
+                .collect();
+            if matching.is_empty() {
+                let valid: Vec<&str> = pose_sets.iter().map(|s| s.name.as_str()).collect();
+                return Err(ExperimentError::near(
+                    path,
+                    text,
+                    &format!("id: {}", entry.id),
+                    format!(
+                        "robot `{}`: `pose_sets` names `{name}`, which is no pose set of this experiment (valid: {})",
+                        entry.id,
+                        valid.join(", ")
+                    ),
+                ));
+            }
+            kept.extend(matching.into_iter().map(|s| s.name.clone()));
+        }
+        if kept.is_empty() {
+            return Err(ExperimentError::near(
+                path,
+                text,
+                &format!("id: {}", entry.id),
+                format!(
+                    "robot `{}`: `pose_sets` is empty; leave it out to solve every pose set",
+                    entry.id
+                ),
+            ));
+        }
+        planned.pose_sets = Some(kept);
+    }
+    Ok(())
 }
 
 /// The experiment's pose sets, each trajectory expanded into one set per rate.
@@ -683,6 +760,8 @@ fn robot(
         id: entry.id.clone(),
         robot,
         wrench_set: None,
+        source: file.source.clone(),
+        pose_sets: None,
     })
 }
 

@@ -264,9 +264,13 @@ pub struct RobotFile {
     pub version: Version,
     /// Display name.
     pub name: String,
-    /// Free text: source of the data, units.
+    /// Free text: what the robot is, units.
     #[serde(default)]
     pub description: String,
+    /// Where the numbers come from: a paper and its table, or a peer's configuration file, its
+    /// commit and licence (default none; every shipped robot file has one).
+    #[serde(default)]
+    pub source: Option<String>,
     /// Cable exit points G_i, world frame, one `[x, y, z]` per cable.
     pub anchors: Vec<[Finite; 3]>,
     /// Attachment points M_i⁰, platform frame, one per cable.
@@ -377,6 +381,8 @@ pub struct RobotFields {
     name: Option<String>,
     #[serde(default)]
     description: String,
+    #[serde(default)]
+    source: Option<String>,
     anchors: Option<Vec<[Finite; 3]>>,
     attachments: Option<Vec<[Finite; 3]>>,
     mass: Option<Finite>,
@@ -441,6 +447,7 @@ impl TryFrom<RobotFields> for RobotFile {
                 version,
                 name,
                 description: f.description,
+                source: f.source,
                 anchors,
                 attachments,
                 mass,
@@ -497,6 +504,10 @@ pub struct RobotEntry {
     /// Overrides (or gives) the platform's inertia, for trajectories' dynamic wrench.
     #[serde(default)]
     pub inertia: Option<InertiaSpec>,
+    /// The pose sets this robot is solved on, by name (a trajectory's name stands for every
+    /// rate of it); default every pose set. Robots of different sizes each get their own box.
+    #[serde(default)]
+    pub pose_sets: Option<Vec<String>>,
 }
 
 /// The set of external wrenches (at P, world frame, as `external_wrench`, which it replaces for

@@ -73,15 +73,15 @@ impl std::fmt::Display for Shard {
 }
 
 impl Plan {
-    /// Per robot × pose set, in plan order (robot-major), the poses of the set that `shard`
-    /// runs (an empty range for none); `None` runs every pose.
+    /// Per block ([`Plan::blocks`]: robot × pose set, in plan order), the poses of the set
+    /// that `shard` runs (an empty range for none); `None` runs every pose.
     pub fn shard_ranges(&self, shard: Option<Shard>) -> Vec<Range<usize>> {
         let total = self.pose_count();
         let mine = shard.map_or(0..total, |s| s.global_range(total));
         let mut ranges = Vec::with_capacity(self.robots.len() * self.pose_sets.len());
         let mut offset = 0usize;
-        for _ in &self.robots {
-            for set in &self.pose_sets {
+        {
+            for (_, set) in self.blocks() {
                 let len = set.poses.len();
                 let block = offset..offset + len;
                 let range = if set.trajectory.is_some() {

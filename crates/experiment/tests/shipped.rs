@@ -47,3 +47,71 @@ fn paper_experiment_is_the_papers_setup() {
     assert_eq!(published.methods["pnorm-pinf-lower-zero"].mu, Some(94.8));
     assert_eq!(plan.tolerance, 1e-6);
 }
+
+/// Every shipped robot file names where its numbers come from, and loads.
+#[test]
+fn every_shipped_robot_has_a_source_and_loads() {
+    let dir = repo("experiments/robots");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let robot = cablebench_experiment::read_robot(serde_yaml::Deserializer::from_str(&text))
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let source = robot.source.unwrap_or_default();
+        assert!(
+            source.trim().len() > 20,
+            "{}: no `source:` naming where its numbers come from",
+            path.display()
+        );
+        count += 1;
+    }
+    assert!(count >= 12, "{count} robot files");
+}
+
+/// The published robots: six or more machines besides the paper's robot, each solved on its
+/// own box only, every family on every robot; the values transcribed from CASPR's files hold
+/// (spot checks against the source, by cable).
+#[test]
+fn published_robots_each_run_on_their_own_box() {
+    let plan = load(&repo("experiments/published-robots.yaml")).unwrap();
+    assert!(plan.robots.len() >= 7, "{} robots", plan.robots.len());
+    let blocks: Vec<(String, String)> = plan
+        .blocks()
+        .map(|(r, s)| (r.id.clone(), s.name.clone()))
+        .collect();
+    assert_eq!(blocks.len(), plan.robots.len());
+    for (robot, set) in &blocks {
+        assert_eq!(set, &format!("box-{robot}"));
+    }
+    assert_eq!(
+        plan.pose_count(),
+        plan.robots.len() * 20 * 20 * 16,
+        "each robot on its own 20 x 20 x 16 box"
+    );
+    let families: std::collections::BTreeSet<&str> =
+        plan.methods.iter().map(|m| m.meta().family.name).collect();
+    for family in cablebench_tda::REGISTRY {
+        assert!(
+            families.contains(family.name()),
+            "{} missing",
+            family.name()
+        );
+    }
+    let robot = |id: &str| &plan.robots.iter().find(|r| r.id == id).unwrap().robot;
+    let cogiro = robot("cogiro").spec();
+    assert_eq!(cogiro.anchors[5].as_slice(), &[7.5208, 5.0851, 5.42]);
+    assert_eq!(cogiro.attachments[1].as_slice(), &[-0.5097, 0.3508, 0.9976]);
+    assert_eq!((cogiro.mass, cogiro.tension_max[0]), (91.058, 5000.0));
+    let caroca = robot("caroca-pulleys").spec();
+    assert!(caroca
+        .pulleys
+        .iter()
+        .all(|p| p.is_some_and(|p| p.radius == 0.045)));
+    assert_eq!(caroca.anchors[6].as_slice(), &[1.359, 3.159, 3.221]);
+    assert_eq!(robot("segesta").cable_count(), 10);
+    assert_eq!(
+        robot("nist-robocrane").tension_max(),
+        &[1000.0, 5000.0, 1000.0, 5000.0, 5000.0, 5000.0]
+    );
+}

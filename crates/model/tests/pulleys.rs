@@ -159,3 +159,79 @@ fn bad_pulleys_are_refused() {
         assert!(Robot::new(spec.clone()).is_err(), "{radius} {axis:?}");
     }
 }
+
+/// The exit point against a second derivation, the closed form of the tangent point from an
+/// external point that CASPR's `BaseRotatingPulleyAttachment` documents (BSD-3-Clause; the
+/// formula re-derived here, not its code): with the pulley plane's unit normal
+/// n = (a × (B − A)) / ‖·‖, the centre C = A + r (n × a)/‖n × a‖ and ρ = r / ‖B − C‖,
+/// the cable leaves at C + ρ² (B − C) − ρ √(1 − ρ²) n × (B − C). The wrap angle against that
+/// formula's arc, r · acos(((A − C)·(E − C)) / r²), where the wrap is below π: an arccosine
+/// cannot tell a wrap β from 2π − β, so beyond half a turn the peer's arc is 2π r − r β and
+/// this model's is r β (tested at a point beyond the pulley, where the wrap exceeds π).
+/// Tolerance 1e-12 relative to the lengths involved.
+#[test]
+fn the_exit_point_matches_the_closed_form_tangent_point() {
+    let mut seed = 0x5eed_u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut compared = 0;
+    for _ in 0..2000 {
+        let anchor = Vector3::new(3.0 * next(), 3.0 * next(), 3.0 + next());
+        let axis = Vector3::new(0.4 * next(), 0.4 * next(), 1.0).normalize();
+        let point = Vector3::new(3.0 * next(), 3.0 * next(), 1.5 * next());
+        let pulley = Pulley {
+            radius: 0.05 + 0.1 * (next() + 1.0),
+            axis,
+        };
+        let Ok(exit) = pulley.exit(&anchor, &point) else {
+            continue;
+        };
+        let r = pulley.radius;
+        let normal = axis.cross(&(point - anchor)).normalize();
+        let towards = normal.cross(&axis).normalize();
+        let centre = anchor + r * towards;
+        let to_point = point - centre;
+        let rho = r / to_point.norm();
+        let tangent = centre + rho * rho * to_point
+            - rho * (1.0 - rho * rho).sqrt() * normal.cross(&to_point);
+        let scale = 1.0 + (point - anchor).norm();
+        assert!(
+            (exit.exit - tangent).norm() < 1e-12 * scale,
+            "exit {:?} against {:?}",
+            exit.exit,
+            tangent
+        );
+        let cos = (anchor - centre).dot(&(tangent - centre)) / (r * r);
+        let arc = cos.clamp(-1.0, 1.0).acos();
+        if exit.wrap < std::f64::consts::PI - 1e-6 {
+            assert!(
+                (exit.wrap - arc).abs() < 1e-9,
+                "wrap {} against {arc}",
+                exit.wrap
+            );
+        } else if exit.wrap > std::f64::consts::PI + 1e-6 {
+            let other = std::f64::consts::TAU - arc;
+            assert!(
+                (exit.wrap - other).abs() < 1e-9,
+                "wrap {} against 2π − {arc}",
+                exit.wrap
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared > 1500, "{compared} poses compared");
+    // A point below a pulley whose cable comes up into it, inside the far half: the cable wraps
+    // over the top and more than half a turn, where the arccosine arc is the short way round.
+    let pulley = Pulley {
+        radius: 0.1,
+        axis: Vector3::new(0.0, 0.0, 1.0),
+    };
+    let exit = pulley
+        .exit(&Vector3::zeros(), &Vector3::new(0.15, 0.0, -0.3))
+        .unwrap();
+    assert!(exit.wrap > std::f64::consts::PI, "wrap {}", exit.wrap);
+}

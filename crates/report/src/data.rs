@@ -91,6 +91,67 @@ pub struct Results {
     /// The workspace profile by height (`profile.parquet`; empty when the run has no grid or
     /// the file is absent).
     pub profile: Vec<ProfileRow>,
+    /// The static workspace of every box pose set (one orientation), cell by cell (empty
+    /// without the per-pose files).
+    pub box_workspaces: Vec<BoxWorkspace>,
+}
+
+/// The reference workspace W_S over one box pose set of one robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoxWorkspace {
+    /// Robot id.
+    pub robot: String,
+    /// Pose set name.
+    pub pose_set: String,
+    /// The grid's axes, ascending.
+    pub xs: Vec<f64>,
+    /// y values.
+    pub ys: Vec<f64>,
+    /// z values.
+    pub zs: Vec<f64>,
+    /// Per cell `(ix · ny + iy) · nz + iz`, whether it is inside W_S.
+    pub inside: Vec<bool>,
+}
+
+impl BoxWorkspace {
+    /// The cells inside W_S with a face neighbour outside it or beyond the grid: W_S's
+    /// boundary as the grid resolves it, as points.
+    pub fn boundary(&self) -> Vec<[f64; 3]> {
+        let (nx, ny, nz) = (self.xs.len(), self.ys.len(), self.zs.len());
+        let at = |x: usize, y: usize, z: usize| self.inside[(x * ny + y) * nz + z];
+        let mut out = Vec::new();
+        for x in 0..nx {
+            for y in 0..ny {
+                for z in 0..nz {
+                    if !at(x, y, z) {
+                        continue;
+                    }
+                    let outside = |dx: isize, dy: isize, dz: isize| {
+                        let (i, j, k) = (x as isize + dx, y as isize + dy, z as isize + dz);
+                        let beyond = i < 0
+                            || j < 0
+                            || k < 0
+                            || i >= nx as isize
+                            || j >= ny as isize
+                            || k >= nz as isize;
+                        beyond || !at(i as usize, j as usize, k as usize)
+                    };
+                    let faces = [
+                        (-1, 0, 0),
+                        (1, 0, 0),
+                        (0, -1, 0),
+                        (0, 1, 0),
+                        (0, 0, -1),
+                        (0, 0, 1),
+                    ];
+                    if faces.iter().any(|&(dx, dy, dz)| outside(dx, dy, dz)) {
+                        out.push([self.xs[x], self.ys[y], self.zs[z]]);
+                    }
+                }
+            }
+        }
+        out
+    }
 }
 
 /// One robot × pose set × method × z level of `profile.parquet`.
@@ -352,6 +413,11 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
     } else {
         load_profile(dir, &manifest)?
     };
+    let box_workspaces = if summary_only || !files_kept {
+        Vec::new()
+    } else {
+        load_box_workspaces(&source, &manifest, &workspace)?
+    };
     Ok(Results {
         dir: dir.to_path_buf(),
         manifest,
@@ -361,6 +427,7 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         bench: load_bench(dir)?,
         trajectories,
         profile,
+        box_workspaces,
     })
 }
 
@@ -430,6 +497,107 @@ fn check_trace_files(
             trajectory_sets.join(", ")
         ),
     })
+}
+
+/// The reference workspace `workspace` (a method id) over every box pose set with one
+/// orientation, placed on its grid (coordinates matched to 1e-9).
+fn load_box_workspaces(
+    source: &PoseSource,
+    manifest: &Manifest,
+    workspace: &str,
+) -> Result<Vec<BoxWorkspace>, ReportError> {
+    let names: Vec<&str> = manifest
+        .pose_sets
+        .iter()
+        .filter(|s| s.kind == "box" && s.orientations.is_none())
+        .map(|s| s.name.as_str())
+        .collect();
+    if names.is_empty() || workspace.is_empty() {
+        return Ok(Vec::new());
+    }
+    let cols = [
+        pcol::ROBOT,
+        pcol::POSE_SET,
+        pcol::X,
+        pcol::Y,
+        pcol::Z,
+        pcol::METHOD,
+        pcol::ADMISSIBLE,
+    ]
+    .map(String::from)
+    .to_vec();
+    let df = source.read(cols, &names)?;
+    let path = source.files()[0].as_path();
+    let format = |e: PolarsError| ReportError::Format {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    // Only the reference workspace's rows, before any column is copied out.
+    let mask = df
+        .column(pcol::METHOD)
+        .and_then(|c| c.str().cloned())
+        .map_err(format)?
+        .equal(workspace);
+    let df = df.filter(&mask).map_err(format)?;
+    let (robot, set) = (
+        strs(&df, pcol::ROBOT, path)?,
+        strs(&df, pcol::POSE_SET, path)?,
+    );
+    let (x, y, z) = (
+        floats(&df, pcol::X, path)?,
+        floats(&df, pcol::Y, path)?,
+        floats(&df, pcol::Z, path)?,
+    );
+    let admissible = df
+        .column(pcol::ADMISSIBLE)
+        .and_then(|c| c.bool().cloned())
+        .map_err(|e| ReportError::Format {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    // (robot, set) → (x, y, z, inside)
+    let mut cells: BTreeMap<(String, String), Vec<([f64; 3], bool)>> = BTreeMap::new();
+    for i in 0..df.height() {
+        if !names.contains(&set[i].as_str()) {
+            continue;
+        }
+        cells
+            .entry((robot[i].clone(), set[i].clone()))
+            .or_default()
+            .push(([x[i], y[i], z[i]], admissible.get(i).unwrap_or(false)));
+    }
+    Ok(cells
+        .into_iter()
+        .map(|((robot, pose_set), cells)| box_grid(robot, pose_set, &cells))
+        .collect())
+}
+
+/// One box's cells placed on its grid.
+fn box_grid(robot: String, pose_set: String, cells: &[([f64; 3], bool)]) -> BoxWorkspace {
+    let key = |v: f64| (v * 1e9).round() as i64;
+    let axis = |k: usize| {
+        let mut v: Vec<f64> = cells.iter().map(|c| c.0[k]).collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| key(*a) == key(*b));
+        v
+    };
+    let (xs, ys, zs) = (axis(0), axis(1), axis(2));
+    let index = |v: &[f64], x: f64| v.binary_search_by_key(&key(x), |a| key(*a)).ok();
+    let mut inside = vec![false; xs.len() * ys.len() * zs.len()];
+    for (p, admissible) in cells {
+        if let (Some(i), Some(j), Some(k)) = (index(&xs, p[0]), index(&ys, p[1]), index(&zs, p[2]))
+        {
+            inside[(i * ys.len() + j) * zs.len() + k] = *admissible;
+        }
+    }
+    BoxWorkspace {
+        robot,
+        pose_set,
+        xs,
+        ys,
+        zs,
+        inside,
+    }
 }
 
 /// One row of a trajectory in `poses.parquet`: pose id, method id, row index.

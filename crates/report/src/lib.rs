@@ -12,6 +12,7 @@ mod data;
 mod performance;
 mod raster;
 mod render;
+mod views;
 
 pub use charts::format_duration;
 pub use data::{

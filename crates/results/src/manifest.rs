@@ -113,6 +113,57 @@ pub struct RobotRecord {
     /// Whether it has inertia data (trajectories with `newton-euler` dynamics then add the
     /// motion's wrench).
     pub inertia: bool,
+    /// Where its numbers come from (the robot file's `source:`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// The pose sets it was solved on, when not every pose set of the run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pose_sets: Option<Vec<String>>,
+    /// Its geometry at a reference pose, for the report's drawings (absent in results written
+    /// before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<RobotGeometry>,
+}
+
+/// A robot's geometry at one pose, world frame, in the robot's length unit: what the report
+/// draws so that a user can check what they typed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotGeometry {
+    /// The platform's reference point P at the pose drawn.
+    pub position: [f64; 3],
+    /// The pose's roll, pitch and yaw, degrees.
+    pub rpy_deg: [f64; 3],
+    /// The platform's centre of mass at that pose.
+    pub center_of_mass: [f64; 3],
+    /// One per cable.
+    pub cables: Vec<CableGeometry>,
+}
+
+/// One cable at the pose drawn.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CableGeometry {
+    /// Its anchor (with a pulley: where the cable meets the pulley, on the swivel axis).
+    pub anchor: [f64; 3],
+    /// Where it leaves the frame towards the platform (the anchor without a pulley; `None`
+    /// where the pose is outside the pulley model's domain).
+    pub exit: Option<[f64; 3]>,
+    /// Its attachment point on the platform.
+    pub attachment: [f64; 3],
+    /// Its pulley, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pulley: Option<PulleyGeometry>,
+}
+
+/// A swivel pulley at the pose drawn: the circle the cable wraps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PulleyGeometry {
+    /// The circle's centre.
+    pub center: [f64; 3],
+    /// Its radius.
+    pub radius: f64,
+    /// The swivel axis (unit), the way the cable travels into the pulley; with the centre's
+    /// offset from the anchor it spans the pulley's plane.
+    pub axis: [f64; 3],
 }
 
 /// A pose set as recorded in the manifest.

@@ -167,7 +167,7 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
     let mut per_pose_work = Duration::ZERO;
     let mut sampled = 0;
     for r in &plan.robots {
-        for set in &plan.pose_sets {
+        for set in plan.pose_sets.iter().filter(|set| r.runs(set)) {
             let n = set.poses.len();
             let take = per_set.min(n);
             if take == 0 {
@@ -184,13 +184,7 @@ fn sample(plan: &Plan, per_set: usize, size: bool) -> Result<Estimate, String> {
             }
         }
     }
-    let rows: u64 = plan
-        .pose_sets
-        .iter()
-        .map(|s| s.poses.len() as u64)
-        .sum::<u64>()
-        * plan.robots.len() as u64
-        * ids.len() as u64;
+    let rows = plan.pose_count() as u64 * ids.len() as u64;
     let mut estimate = Estimate {
         sampled_poses: sampled,
         methods: tally.finish(),

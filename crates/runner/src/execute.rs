@@ -466,7 +466,7 @@ pub fn execute_shard<'p, E>(
     let mut ranges = ranges.into_iter();
     for r in &plan.robots {
         let solver = PoseSolver::new(plan, layout, r);
-        for set in &plan.pose_sets {
+        for set in plan.pose_sets.iter().filter(|set| r.runs(set)) {
             let range = ranges.next().unwrap_or(0..0);
             // Warm starts chain sample to sample: such a set is solved in order, one pose after
             // another, carrying each method's previous warm answer across batches.

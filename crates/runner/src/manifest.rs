@@ -1,10 +1,12 @@
 //! `manifest.json`: what was run, on what, by which code.
 
 use crate::execute::RowStatus;
-use cablebench_experiment::{Plan, PoseSetKind};
+use cablebench_experiment::{Plan, PoseSetKind, Poses};
+use cablebench_model::Pose;
 use cablebench_results::{
-    FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord, ParamSpecRecord,
-    PoseSetInfo, PublishedInfo, RobotRecord, Role, SeriesLabel, SettingRecord,
+    CableGeometry, FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord,
+    ParamSpecRecord, PoseSetInfo, PublishedInfo, PulleyGeometry, RobotGeometry, RobotRecord, Role,
+    SeriesLabel, SettingRecord,
 };
 use cablebench_tda::{FamilySpec, ParamKind, ParamValue, Settings};
 use sha2::{Digest, Sha256};
@@ -143,8 +145,89 @@ pub(crate) fn robot_records(plan: &Plan) -> Vec<RobotRecord> {
             tension_min: r.robot.tension_min().to_vec(),
             tension_max: r.robot.tension_max().to_vec(),
             inertia: r.robot.spec().inertia.is_some(),
+            source: r.source.clone(),
+            pose_sets: r.pose_sets.clone(),
+            geometry: reference_pose(plan, r).map(|pose| robot_geometry(&r.robot, &pose)),
         })
         .collect()
+}
+
+/// The pose a robot is drawn at: the centre of the first grid it is solved on (the middle
+/// value of each axis, its first orientation), else the first pose of its first pose set.
+fn reference_pose(plan: &Plan, r: &cablebench_experiment::PlannedRobot) -> Option<Pose> {
+    let sets: Vec<&cablebench_experiment::PoseSet> = plan
+        .blocks()
+        .filter(|(robot, _)| robot.id == r.id)
+        .map(|(_, set)| set)
+        .collect();
+    let grid = sets.iter().find_map(|set| match &set.poses {
+        Poses::Grid {
+            xs,
+            ys,
+            zs,
+            orientations,
+        } if !(xs.is_empty() || ys.is_empty() || zs.is_empty() || orientations.is_empty()) => {
+            Some(Pose {
+                position: cablebench_model::Vector3::new(
+                    xs[xs.len() / 2],
+                    ys[ys.len() / 2],
+                    zs[zs.len() / 2],
+                ),
+                orientation: orientations[0],
+            })
+        }
+        _ => None,
+    });
+    grid.or_else(|| {
+        sets.iter()
+            .find(|s| !s.poses.is_empty())
+            .map(|s| s.poses.get(0))
+    })
+}
+
+/// The robot's anchors, exit points, pulleys and attachment points at `pose`.
+fn robot_geometry(robot: &cablebench_model::Robot, pose: &Pose) -> RobotGeometry {
+    let spec = robot.spec();
+    let array = |v: cablebench_model::Vector3<f64>| [v.x, v.y, v.z];
+    let world = |m: &cablebench_model::Vector3<f64>| pose.position + pose.orientation * m;
+    let cables = spec
+        .anchors
+        .iter()
+        .zip(&spec.attachments)
+        .enumerate()
+        .map(|(i, (anchor, m))| {
+            let b = world(m);
+            let pulley = spec.pulleys.get(i).copied().flatten();
+            let (exit, pulley) = match pulley {
+                None => (Some(array(*anchor)), None),
+                Some(p) => {
+                    let v = b - anchor;
+                    let across = v - v.dot(&p.axis) * p.axis;
+                    let center = anchor + p.radius * across / across.norm().max(f64::MIN_POSITIVE);
+                    let exit = p.exit(anchor, &b).ok().map(|e| array(e.exit));
+                    let drawn = PulleyGeometry {
+                        center: array(center),
+                        radius: p.radius,
+                        axis: array(p.axis),
+                    };
+                    (exit, Some(drawn))
+                }
+            };
+            CableGeometry {
+                anchor: array(*anchor),
+                exit,
+                attachment: array(b),
+                pulley,
+            }
+        })
+        .collect();
+    let (roll, pitch, yaw) = pose.rpy();
+    RobotGeometry {
+        position: array(pose.position),
+        rpy_deg: [roll.to_degrees(), pitch.to_degrees(), yaw.to_degrees()],
+        center_of_mass: array(world(&spec.center_of_mass)),
+        cables,
+    }
 }
 
 /// The published block of `plan`, as recorded.

@@ -53,14 +53,10 @@ fn read_with_record(path: &Path, name: &str) -> Result<(Vec<u8>, FileRecord), St
 /// The (robot, pose set, poses) blocks a run of `shard` of `plan` (every pose for `None`)
 /// folds into its summary, in plan order: those where it solves at least one pose.
 fn block_counts(plan: &Plan, shard: Option<Shard>) -> Vec<(String, String, u64)> {
-    let blocks = plan
-        .robots
-        .iter()
-        .flat_map(|r| plan.pose_sets.iter().map(move |s| (&r.id, &s.name)));
-    blocks
+    plan.blocks()
         .zip(plan.shard_ranges(shard))
         .filter(|(_, range)| !range.is_empty())
-        .map(|((robot, set), range)| (robot.clone(), set.clone(), range.len() as u64))
+        .map(|((robot, set), range)| (robot.id.clone(), set.name.clone(), range.len() as u64))
         .collect()
 }
 

@@ -11,6 +11,7 @@ mod findings;
 mod format;
 mod paper;
 mod provenance;
+mod robots;
 mod slices;
 mod sweep;
 mod timing;
@@ -171,6 +172,26 @@ pub(super) fn publish(staging: &Path, out_dir: &Path, files: &[String]) -> Resul
     Ok(())
 }
 
+/// The pose set robot `robot` is compared on: the run's reference set when the robot was
+/// solved on it, else its first box with rows, else its first pose set with rows.
+pub(super) fn robot_reference_set(results: &Results, robot: &str, reference_set: &str) -> String {
+    let has_rows = |set: &str| {
+        results
+            .summary
+            .iter()
+            .any(|r| r.robot == robot && r.pose_set == set)
+    };
+    if has_rows(reference_set) {
+        return reference_set.to_string();
+    }
+    let sets = &results.manifest.pose_sets;
+    sets.iter()
+        .filter(|s| s.kind == "box")
+        .chain(sets.iter())
+        .find(|s| has_rows(&s.name))
+        .map_or_else(|| reference_set.to_string(), |s| s.name.clone())
+}
+
 /// Writes every file of the report into `dir`; returns their names.
 pub(super) fn write_report(
     results: &Results,
@@ -185,6 +206,7 @@ pub(super) fn write_report(
     };
     doc.heading(1, format!("cablebench report: {}", m.experiment));
     doc.para(provenance(m));
+    robots::robots(results, &mut doc)?;
     let reference_set = m
         .published
         .as_ref()
@@ -205,14 +227,16 @@ pub(super) fn write_report(
         .into_iter()
         .collect();
     for robot in &robots {
+        // A robot solved on its own pose sets is compared on its first box.
+        let set = robot_reference_set(results, robot, &reference_set);
         // Methods that do not apply to this robot (every row `unsupported`) are left out.
         let rows: Vec<&SummaryRow> = results
             .summary
             .iter()
-            .filter(|r| &r.robot == robot && r.pose_set == reference_set && applies(r))
+            .filter(|r| &r.robot == robot && r.pose_set == set && applies(r))
             .collect();
         if !rows.is_empty() {
-            robot_section(results, robot, &reference_set, &rows, &mut doc)?;
+            robot_section(results, robot, &set, &rows, &mut doc)?;
         }
     }
     pose_set_overview(results, &mut doc);
@@ -414,6 +438,9 @@ mod tests {
             tension_min: vec![0.0, 1.0],
             tension_max: vec![200.0, 100.0],
             inertia: false,
+            source: None,
+            pose_sets: None,
+            geometry: None,
         };
         let ceiling = ceiling_sentence(&robot);
         assert!(
