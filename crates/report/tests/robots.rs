@@ -88,10 +88,8 @@ fn each_robot_runs_on_its_own_box_and_is_drawn() {
     // Each robot is compared on its own box, and only there.
     assert!(readme.contains("## Robot `cogiro-scaled`, pose set `box-paper`"));
     assert!(readme.contains("## Robot `caroca-pulleys`, pose set `box-caroca`"));
-    assert!(
-        !readme.contains("pose set `box-caroca`\n\n")
-            || !readme.contains("`cogiro-scaled`, pose set `box-caroca`")
-    );
+    assert!(!readme.contains("`cogiro-scaled`, pose set `box-caroca`"));
+    assert!(!readme.contains("`caroca-pulleys`, pose set `box-paper`"));
     // The pulleys are drawn: a robot with pulleys has blue circles, one without has none.
     let blue = "stroke=\"#0072B2\"";
     let with = std::fs::read_to_string(report.join("robot-caroca-pulleys.svg")).unwrap();
