@@ -115,3 +115,29 @@ fn published_robots_each_run_on_their_own_box() {
         &[1000.0, 5000.0, 1000.0, 5000.0, 5000.0, 5000.0]
     );
 }
+
+/// The README names every published robot of `published-robots.yaml` and says how many there
+/// are: a robot added to the experiment without the README fails here.
+#[test]
+fn the_readme_lists_the_published_robots() {
+    let plan = load(&repo("experiments/published-robots.yaml")).unwrap();
+    let readme = std::fs::read_to_string(repo("README.md")).unwrap();
+    let text = std::fs::read_to_string(repo("experiments/published-robots.yaml")).unwrap();
+    let files: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("file: robots/"))
+        .filter(|f| !f.starts_with("cogiro-scaled"))
+        .collect();
+    assert_eq!(files.len() + 1, plan.robots.len());
+    for file in &files {
+        assert!(
+            readme.contains(&format!("`{file}`")),
+            "README lacks `{file}`"
+        );
+    }
+    let words = [
+        "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+    ];
+    let said = format!("on {} published machines", words[files.len()]);
+    assert!(readme.contains(&said), "README lacks \"{said}\"");
+}
