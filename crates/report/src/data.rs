@@ -114,8 +114,9 @@ pub struct BoxWorkspace {
 }
 
 impl BoxWorkspace {
-    /// The cells inside W_S with a face neighbour outside it or beyond the grid: W_S's
-    /// boundary as the grid resolves it, as points.
+    /// The cells inside W_S with a face neighbour in the grid outside it: W_S's boundary as the
+    /// grid resolves it, as points (where W_S reaches the box's faces it is cut, not bounded,
+    /// and those cells are not boundary).
     pub fn boundary(&self) -> Vec<[f64; 3]> {
         let (nx, ny, nz) = (self.xs.len(), self.ys.len(), self.zs.len());
         let at = |x: usize, y: usize, z: usize| self.inside[(x * ny + y) * nz + z];
@@ -134,7 +135,7 @@ impl BoxWorkspace {
                             || i >= nx as isize
                             || j >= ny as isize
                             || k >= nz as isize;
-                        beyond || !at(i as usize, j as usize, k as usize)
+                        !beyond && !at(i as usize, j as usize, k as usize)
                     };
                     let faces = [
                         (-1, 0, 0),
@@ -1213,5 +1214,48 @@ fn grid_slice(
         inside,
         admissible,
         values,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BoxWorkspace;
+
+    fn cube(n: usize, inside: impl Fn(usize, usize, usize) -> bool) -> BoxWorkspace {
+        let axis: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let mut cells = Vec::new();
+        for x in 0..n {
+            for y in 0..n {
+                for z in 0..n {
+                    cells.push(inside(x, y, z));
+                }
+            }
+        }
+        BoxWorkspace {
+            robot: "r".into(),
+            pose_set: "s".into(),
+            xs: axis.clone(),
+            ys: axis.clone(),
+            zs: axis,
+            inside: cells,
+        }
+    }
+
+    /// A 3 × 3 × 3 block in a 5 × 5 × 5 grid is bounded by its 26 outer cells; a workspace
+    /// filling the grid, or cut by its faces only, has no boundary inside it.
+    #[test]
+    fn the_boundary_is_the_inside_cells_next_to_an_outside_cell() {
+        let block = cube(5, |x, y, z| {
+            (1..4).contains(&x) && (1..4).contains(&y) && (1..4).contains(&z)
+        });
+        let boundary = block.boundary();
+        assert_eq!(boundary.len(), 26);
+        assert!(!boundary.contains(&[2.0, 2.0, 2.0]));
+        assert!(cube(4, |_, _, _| true).boundary().is_empty());
+        // The lower half: bounded only by the plane z = 2 above it.
+        let half = cube(4, |_, _, z| z < 2);
+        let boundary = half.boundary();
+        assert_eq!(boundary.len(), 16);
+        assert!(boundary.iter().all(|p| p[2] == 1.0));
     }
 }

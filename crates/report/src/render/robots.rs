@@ -21,7 +21,7 @@ pub(super) fn robots(results: &Results, doc: &mut Doc) -> Result<(), ReportError
         return Ok(());
     }
     doc.heading(2, "Robots");
-    doc.para("Each robot as this run read it, to scale, lengths in the robot file's unit (metres for every shipped robot): anchors in black, swivel pulleys in blue, the cables in grey from where they leave the frame to the platform's attachment points (red, joined in cable order) and the centre of mass (green cross), at the reference pose: the centre of the robot's first grid pose set. Below each robot, the static workspace W_S of each of its boxes: the grid cells inside W_S with a neighbour outside it (or beyond the box), from the top and from the front, coloured by the hidden coordinate.");
+    doc.para("Each robot as this run read it, to scale, lengths in the robot file's unit (metres for every shipped robot): anchors in black, swivel pulleys in blue, the cables in grey from where they leave the frame to the platform's attachment points (red, joined in cable order) and the centre of mass (green cross), at the reference pose: the centre of the robot's first grid pose set. Below each robot, the static workspace W_S of each of its boxes: the grid cells inside W_S next to a grid cell outside it (where W_S reaches a face of the box it is cut there, not bounded, and drawn open), from the top and from the front, coloured by the hidden coordinate.");
     for robot in &m.robots {
         let Some(g) = &robot.geometry else {
             continue;
@@ -175,6 +175,13 @@ fn workspace_cloud(
         return Ok(());
     }
     let boundary = ws.boundary();
+    if boundary.is_empty() {
+        doc.para(format!(
+            "{title}: every one of the box's {} grid poses is in W_S, so it has no boundary inside the box.",
+            ws.inside.len()
+        ));
+        return Ok(());
+    }
     let corner = |i: usize, j: usize, k: usize| [ws.xs[i], ws.ys[j], ws.zs[k]];
     let (x1, y1, z1) = (ws.xs.len() - 1, ws.ys.len() - 1, ws.zs.len() - 1);
     let frame = [corner(0, 0, 0), corner(x1, y1, z1)];
