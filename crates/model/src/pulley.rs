@@ -79,17 +79,52 @@ impl Pulley {
         anchor: &Vector3<f64>,
         point: &Vector3<f64>,
     ) -> Result<PulleyExit, PulleyFault> {
+        let t = self.tangent(anchor, point)?;
+        let (r, a) = (self.radius, self.axis);
+        let tau = std::f64::consts::TAU;
+        let beta = t.sin.atan2(t.cos).rem_euclid(tau);
+        // β a hair below 2π is a tangent leaving straight along +a (β = 0) after rounding.
+        let beta = if tau - beta < 1e-12 { 0.0 } else { beta };
+        let exit = anchor + r * (1.0 - t.cos) * t.u + r * t.sin * a;
+        Ok(PulleyExit {
+            exit,
+            direction: t.direction(a),
+            wrap: beta,
+            free_length: t.free_length,
+            length: r * beta + t.free_length,
+        })
+    }
+
+    /// The unit direction from the platform point to the exit point and the free segment's
+    /// length `L`: [`Pulley::exit`]'s `direction` and `free_length`, bit for bit, without the
+    /// wrap angle and the exit point (no arctangent), which is all the wrench matrix needs.
+    #[inline]
+    pub fn direction(
+        &self,
+        anchor: &Vector3<f64>,
+        point: &Vector3<f64>,
+    ) -> Result<(Vector3<f64>, f64), PulleyFault> {
+        let t = self.tangent(anchor, point)?;
+        Ok((t.direction(self.axis), t.free_length))
+    }
+
+    /// The tangent point's coordinates in the pulley's plane: `u`, the wrap angle's sine and
+    /// cosine and `L` (see the module's equations).
+    #[inline(always)]
+    fn tangent(&self, anchor: &Vector3<f64>, point: &Vector3<f64>) -> Result<Tangent, PulleyFault> {
         let r = self.radius;
         let a = self.axis;
         let v = point - anchor;
         let along = v.dot(&a);
         let across = v - along * a;
-        let bx = across.norm();
-        // Off the axis by more than rounding of the coordinates.
-        if !(bx > 1e-12 * (1.0 + v.norm())) {
+        let bx2 = across.norm_squared();
+        // Off the axis by more than rounding of the coordinates: ‖across‖ > 1e-12 (1 + ‖v‖),
+        // compared squared against 2 (1 + ‖v‖²) ≥ (1 + ‖v‖)², so no square root of v is taken.
+        if !(bx2 > 2e-24 * (1.0 + v.norm_squared())) {
             return Err(PulleyFault::OnAxis);
         }
-        let u = across / bx;
+        let bx = bx2.sqrt();
+        let u = across * (1.0 / bx);
         let (dx, dy) = (bx - r, along);
         let d2 = dx * dx + dy * dy;
         if !(d2 > r * r) {
@@ -97,22 +132,37 @@ impl Pulley {
         }
         let free_length = (d2 - r * r).sqrt();
         // β = π − α − φ with cos α = r/d, sin α = L/d, (cos φ, sin φ) = (dx, dy)/d, expanded
-        // so that no angle is formed but β itself (one atan2, for the length).
-        let cos = (free_length * dy - r * dx) / d2;
-        let sin = (free_length * dx + r * dy) / d2;
-        let tau = std::f64::consts::TAU;
-        let beta = sin.atan2(cos).rem_euclid(tau);
-        // β a hair below 2π is a tangent leaving straight along +a (β = 0) after rounding.
-        let beta = if tau - beta < 1e-12 { 0.0 } else { beta };
-        let exit = anchor + r * (1.0 - cos) * u + r * sin * a;
-        let direction = -(sin * u + cos * a);
-        Ok(PulleyExit {
-            exit,
-            direction,
-            wrap: beta,
+        // so that no angle is formed but β itself (one atan2, for the length). Two square roots
+        // and two divisions per cable: the wrench matrix's whole cost of a pulley.
+        let inv_d2 = 1.0 / d2;
+        let cos = (free_length * dy - r * dx) * inv_d2;
+        let sin = (free_length * dx + r * dy) * inv_d2;
+        Ok(Tangent {
+            u,
+            sin,
+            cos,
             free_length,
-            length: r * beta + free_length,
         })
+    }
+}
+
+/// Where the cable leaves a pulley, in the pulley's plane.
+struct Tangent {
+    /// The in-plane unit vector from the axis towards the platform point.
+    u: Vector3<f64>,
+    /// sin β.
+    sin: f64,
+    /// cos β.
+    cos: f64,
+    /// The free segment's length L.
+    free_length: f64,
+}
+
+impl Tangent {
+    /// `e = −(sin β u + cos β a)`.
+    #[inline]
+    fn direction(&self, a: Vector3<f64>) -> Vector3<f64> {
+        -(self.sin * self.u + self.cos * a)
     }
 }
 

@@ -26,11 +26,13 @@ pub fn wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelEr
         let point = pose.position + arm;
         let e = match pulley(robot, i) {
             Some(p) => {
-                let exit = pulley_exit(p, &spec.anchors[i], &point, i)?;
-                if !(exit.free_length > MIN_CABLE_LENGTH) {
+                let (direction, free_length) = p
+                    .direction(&spec.anchors[i], &point)
+                    .map_err(|fault| domain_error(fault, i))?;
+                if !(free_length > MIN_CABLE_LENGTH) {
                     return Err(ModelError::DegenerateCable { cable: i + 1 });
                 }
-                exit.direction
+                direction
             }
             None => {
                 let cable = spec.anchors[i] - point;
@@ -90,15 +92,18 @@ fn pulley_exit(
     i: usize,
 ) -> Result<PulleyExit, ModelError> {
     p.exit(anchor, point)
-        .map_err(|fault| ModelError::PulleyDomain {
-            cable: i + 1,
-            reason: match fault {
-                PulleyFault::OnAxis => "the platform point is on the pulley's swivel axis".into(),
-                PulleyFault::InsidePulley => {
-                    "the platform point is inside the pulley circle".into()
-                }
-            },
-        })
+        .map_err(|fault| domain_error(fault, i))
+}
+
+/// Cable `i`'s pulley refusing a pose.
+fn domain_error(fault: PulleyFault, i: usize) -> ModelError {
+    ModelError::PulleyDomain {
+        cable: i + 1,
+        reason: match fault {
+            PulleyFault::OnAxis => "the platform point is on the pulley's swivel axis".into(),
+            PulleyFault::InsidePulley => "the platform point is inside the pulley circle".into(),
+        },
+    }
 }
 
 fn check_pose(pose: &Pose) -> Result<(), ModelError> {

@@ -126,6 +126,8 @@ pub type MethodParams = (&'static str, &'static [(&'static str, &'static str)]);
 /// between methods. The problems of each come from [`workload_problems`].
 pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("factorize", None),
+    ("wrench-matrix-fixed", None),
+    ("wrench-matrix-pulleys", None),
     ("static-workspace", None),
     ("paper-pose", None),
     ("wrench-feasible-box", None),
@@ -314,6 +316,31 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ),
 ];
 
+/// The paper robot with a 100 mm swivel pulley at every anchor, axes vertical, the cables
+/// travelling up into them (`experiments/robots/cogiro-scaled-pulleys.yaml`).
+pub fn paper_robot_with_pulleys() -> Robot {
+    let mut spec: RobotSpec = scaled_cogiro().spec().clone();
+    spec.pulleys = vec![
+        Some(cablebench_model::Pulley {
+            radius: 0.1,
+            axis: Vector3::new(0.0, 0.0, 1.0),
+        });
+        8
+    ];
+    Robot::new(spec).expect("the paper robot with pulleys is valid")
+}
+
+/// The wrench matrix of `robot` at every pose: the per-pose geometry alone (with pulleys, the
+/// cost of their kinematics is this workload's excess over `wrench-matrix-fixed`). The checksum
+/// counts the matrices built and the signs of their entries.
+fn geometry_checksum(robot: &Robot, poses: &[Pose]) -> u64 {
+    poses
+        .iter()
+        .filter_map(|p| wrench_matrix(robot, p).ok())
+        .map(|w| 1 + w.iter().filter(|v| **v > 0.0).count() as u64)
+        .sum()
+}
+
 /// Runs workload `name` once on `problems` (`poses` for `factorize`) and returns a checksum that
 /// depends on every solve, or `None` for an unknown name.
 pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
@@ -323,6 +350,10 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
             .iter()
             .map(|p| p.nullspace().is_some() as u64)
             .sum(),
+        None if name == "wrench-matrix-fixed" => geometry_checksum(&scaled_cogiro(), poses),
+        None if name == "wrench-matrix-pulleys" => {
+            geometry_checksum(&paper_robot_with_pulleys(), poses)
+        }
         None if name == "paper-pose" => {
             let methods = paper_methods();
             problems
