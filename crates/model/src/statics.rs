@@ -18,6 +18,17 @@ const MIN_CABLE_LENGTH: f64 = 1e-12;
 pub fn wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelError> {
     check_pose(pose)?;
     let spec = robot.spec();
+    let n = robot.cable_count();
+    if n <= BATCH_CABLES && spec.pulleys.len() == n && spec.pulleys.iter().all(Option::is_some) {
+        return pulley_wrench_matrix(robot, pose);
+    }
+    cable_by_cable_wrench_matrix(robot, pose)
+}
+
+/// [`wrench_matrix`] one cable after another: fixed exit points, or a mix of pulleys and
+/// fixed points.
+fn cable_by_cable_wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelError> {
+    let spec = robot.spec();
     let rotation = pose.orientation.to_rotation_matrix();
     let n = robot.cable_count();
     let mut w = WrenchMatrix::zeros(n);
@@ -44,6 +55,78 @@ pub fn wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelEr
             }
         };
         let m = arm.cross(&e);
+        w.fixed_view_mut::<3, 1>(0, i).copy_from(&e);
+        w.fixed_view_mut::<3, 1>(3, i).copy_from(&m);
+    }
+    Ok(w)
+}
+
+/// Most cables [`pulley_wrench_matrix`] takes (stack arrays of this length).
+const BATCH_CABLES: usize = 16;
+
+/// [`wrench_matrix`] of a robot with a pulley on every cable, the pulleys' equations
+/// ([`Pulley::direction`]: the same operations, so the same bits) taken stage by stage over all
+/// cables: each stage's square roots and divisions are independent across cables, so they
+/// overlap (and pair in vector registers) instead of waiting on one another cable after cable.
+/// Never inlined: its stack arrays stay out of the fixed-exit path's frame.
+#[inline(never)]
+fn pulley_wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelError> {
+    let spec = robot.spec();
+    let rotation = pose.orientation.to_rotation_matrix();
+    let n = robot.cable_count();
+    let pulley = |i: usize| {
+        spec.pulleys[i]
+            .as_ref()
+            .expect("checked: every cable has one")
+    };
+    let mut arm = [Vector3::zeros(); BATCH_CABLES];
+    let mut across = [Vector3::zeros(); BATCH_CABLES];
+    let mut along = [0.0; BATCH_CABLES];
+    let mut bx = [0.0; BATCH_CABLES];
+    for i in 0..n {
+        arm[i] = rotation * spec.attachments[i];
+        let v = pose.position + arm[i] - spec.anchors[i];
+        let a = pulley(i).axis;
+        along[i] = v.dot(&a);
+        across[i] = v - along[i] * a;
+        let bx2 = across[i].norm_squared();
+        if !(bx2 > 2e-24 * (1.0 + v.norm_squared())) {
+            return Err(domain_error(PulleyFault::OnAxis, i));
+        }
+        bx[i] = bx2;
+    }
+    for b in bx.iter_mut().take(n) {
+        *b = b.sqrt();
+    }
+    let mut d2 = [1.0; BATCH_CABLES];
+    let mut free = [0.0; BATCH_CABLES];
+    for i in 0..n {
+        let r = pulley(i).radius;
+        let dx = bx[i] - r;
+        d2[i] = dx * dx + along[i] * along[i];
+        if !(d2[i] > r * r) {
+            return Err(domain_error(PulleyFault::InsidePulley, i));
+        }
+        free[i] = d2[i] - r * r;
+    }
+    let mut inv_bx = [0.0; BATCH_CABLES];
+    for i in 0..n {
+        free[i] = free[i].sqrt();
+        inv_bx[i] = 1.0 / bx[i];
+        d2[i] = 1.0 / d2[i];
+    }
+    let mut w = WrenchMatrix::zeros(n);
+    for i in 0..n {
+        if !(free[i] > MIN_CABLE_LENGTH) {
+            return Err(ModelError::DegenerateCable { cable: i + 1 });
+        }
+        let p = pulley(i);
+        let (r, dx, dy) = (p.radius, bx[i] - p.radius, along[i]);
+        let u = across[i] * inv_bx[i];
+        let cos = (free[i] * dy - r * dx) * d2[i];
+        let sin = (free[i] * dx + r * dy) * d2[i];
+        let e = -(sin * u + cos * p.axis);
+        let m = arm[i].cross(&e);
         w.fixed_view_mut::<3, 1>(0, i).copy_from(&e);
         w.fixed_view_mut::<3, 1>(3, i).copy_from(&m);
     }
@@ -123,6 +206,70 @@ mod tests {
     use super::*;
     use crate::presets::scaled_cogiro;
     use nalgebra::UnitQuaternion;
+
+    /// The stage-by-stage pulley path gives the per-cable equations' bits
+    /// ([`Pulley::direction`]), column by column, over poses in and out of the pulleys' domain.
+    #[test]
+    fn the_batched_pulley_path_equals_the_per_cable_equations_bit_for_bit() {
+        let mut spec = scaled_cogiro().spec().clone();
+        spec.pulleys = (0..8)
+            .map(|i| {
+                Some(Pulley {
+                    radius: 0.05 + 0.02 * i as f64,
+                    axis: Vector3::new(0.2 * (i as f64 - 3.5) / 3.5, 0.1, 1.0).normalize(),
+                })
+            })
+            .collect();
+        let robot = Robot::new(spec).unwrap();
+        let spec = robot.spec();
+        let mut compared = 0;
+        for k in 0..400 {
+            let t = k as f64;
+            let pose = Pose::from_rpy(
+                Vector3::new(
+                    4.5 * (0.37 * t).sin(),
+                    1.7 * (0.23 * t).cos(),
+                    1.3 + 1.6 * (0.11 * t).sin(),
+                ),
+                0.2 * (0.7 * t).sin(),
+                0.2 * (0.3 * t).cos(),
+                0.5 * (0.5 * t).sin(),
+            );
+            let batched = pulley_wrench_matrix(&robot, &pose);
+            let rotation = pose.orientation.to_rotation_matrix();
+            let mut expected = Ok(WrenchMatrix::zeros(8));
+            for i in 0..8 {
+                let arm = rotation * spec.attachments[i];
+                let p = spec.pulleys[i].unwrap();
+                match p.direction(&spec.anchors[i], &(pose.position + arm)) {
+                    Ok((e, _)) => {
+                        if let Ok(w) = &mut expected {
+                            w.fixed_view_mut::<3, 1>(0, i).copy_from(&e);
+                            w.fixed_view_mut::<3, 1>(3, i).copy_from(&arm.cross(&e));
+                        }
+                    }
+                    Err(fault) => {
+                        expected = Err(domain_error(fault, i));
+                        break;
+                    }
+                }
+            }
+            match (batched, expected) {
+                (Ok(a), Ok(b)) => {
+                    assert!(
+                        a.iter()
+                            .zip(b.iter())
+                            .all(|(x, y)| x.to_bits() == y.to_bits()),
+                        "pose {k}"
+                    );
+                    compared += 1;
+                }
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "pose {k}"),
+                (a, b) => panic!("pose {k}: {a:?} against {b:?}"),
+            }
+        }
+        assert!(compared > 300, "{compared} poses compared");
+    }
 
     #[test]
     fn columns_are_unit_forces_with_moments_about_p() {

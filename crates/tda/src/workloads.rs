@@ -332,12 +332,13 @@ pub fn paper_robot_with_pulleys() -> Robot {
 
 /// The wrench matrix of `robot` at every pose: the per-pose geometry alone (with pulleys, the
 /// cost of their kinematics is this workload's excess over `wrench-matrix-fixed`). The checksum
-/// counts the matrices built and the signs of their entries.
+/// counts the matrices built and the sign of one entry, so that it costs next to nothing
+/// itself: every matrix is kept alive whole by `black_box`.
 fn geometry_checksum(robot: &Robot, poses: &[Pose]) -> u64 {
     poses
         .iter()
         .filter_map(|p| wrench_matrix(robot, p).ok())
-        .map(|w| 1 + w.iter().filter(|v| **v > 0.0).count() as u64)
+        .map(|w| 1 + u64::from(std::hint::black_box(&w)[(2, 0)] > 0.0))
         .sum()
 }
 
