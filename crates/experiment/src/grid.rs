@@ -40,7 +40,7 @@ const SLACK: f64 = 1e-9;
 /// The number of points [`axis_values`] gives (for `open`, an upper bound by at most one),
 /// computed without building them; `None` when it does not fit in a `u64` (a step tiny against
 /// the range, or an infinite range).
-pub fn axis_count(
+pub(crate) fn axis_count(
     min: f64,
     max: f64,
     step: f64,

@@ -201,7 +201,7 @@ pub enum Limits {
 
 impl Limits {
     /// The per-cable vector for `n` cables, `None` when a list has the wrong length.
-    pub fn expand(&self, n: usize) -> Option<Vec<f64>> {
+    pub(crate) fn expand(&self, n: usize) -> Option<Vec<f64>> {
         match self {
             Limits::All(v) => Some(vec![*v; n]),
             Limits::Each(list) => (list.len() == n).then(|| list.clone()),

@@ -51,7 +51,7 @@ pub struct Sampled {
 }
 
 /// The number of samples of `[t0, t1]` at `rate` per second.
-pub fn sample_count(t0: f64, t1: f64, rate: f64) -> u64 {
+pub(crate) fn sample_count(t0: f64, t1: f64, rate: f64) -> u64 {
     let span = ((t1 - t0) * rate + 1e-9).floor();
     if span.is_finite() && span >= 0.0 {
         span as u64 + 1
@@ -109,7 +109,7 @@ fn clamped_slopes(t: &[f64], y: &[f64]) -> Vec<f64> {
 
 /// Samples the trajectory through `waypoints` (at least two, times strictly increasing: the
 /// caller checks) at `rate` samples per second.
-pub fn sample_waypoints(
+pub(crate) fn sample_waypoints(
     waypoints: &[Waypoint],
     interpolation: Interpolation,
     rate: f64,
@@ -245,7 +245,7 @@ impl Plane {
 /// `start_angle` (radians, from the plane's first axis), for `turns` turns, at a fixed
 /// orientation, sampled at `rate`.
 #[allow(clippy::too_many_arguments)]
-pub fn sample_circle(
+pub(crate) fn sample_circle(
     center: Vector3<f64>,
     radius: f64,
     plane: Plane,

@@ -556,8 +556,7 @@ fn load_box_workspaces(
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
-    // (robot, set) → (x, y, z, inside)
-    let mut cells: BTreeMap<(String, String), Vec<([f64; 3], bool)>> = BTreeMap::new();
+    let mut cells: BTreeMap<(String, String), Vec<BoxCell>> = BTreeMap::new();
     for i in 0..df.height() {
         if !names.contains(&set[i].as_str()) {
             continue;
@@ -573,8 +572,11 @@ fn load_box_workspaces(
         .collect())
 }
 
+/// One pose of a box: its position and whether it is inside W_S.
+type BoxCell = ([f64; 3], bool);
+
 /// One box's cells placed on its grid.
-fn box_grid(robot: String, pose_set: String, cells: &[([f64; 3], bool)]) -> BoxWorkspace {
+fn box_grid(robot: String, pose_set: String, cells: &[BoxCell]) -> BoxWorkspace {
     let key = |v: f64| (v * 1e9).round() as i64;
     let axis = |k: usize| {
         let mut v: Vec<f64> = cells.iter().map(|c| c.0[k]).collect();

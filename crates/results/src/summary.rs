@@ -131,13 +131,13 @@ pub const OUTPUT_STATISTICS: [&str; 3] = ["min", "median", "max"];
 
 /// The summary column of statistic `statistic` (one of [`OUTPUT_STATISTICS`]) of the
 /// per-pose output `output`, e.g. `capacity_margin_median`.
-pub fn output_statistic(output: &str, statistic: &str) -> String {
+pub(crate) fn output_statistic(output: &str, statistic: &str) -> String {
     format!("{output}_{statistic}")
 }
 
 /// The column counting rows with status `status` (UInt64): `status_` and the status name
 /// with `-` as `_`, e.g. `status_numerical_error`.
-pub fn status_count(status: &str) -> String {
+pub(crate) fn status_count(status: &str) -> String {
     format!("status_{}", status.replace('-', "_"))
 }
 

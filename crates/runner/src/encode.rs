@@ -119,7 +119,7 @@ impl<W: Write> PosesWriter<W> {
 
     /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool. Needs
     /// only `&self`, so it can run while the previous group is being written.
-    pub fn encode(&self, batch: Batch<'_>) -> Result<EncodedGroup, String> {
+    pub(crate) fn encode(&self, batch: Batch<'_>) -> Result<EncodedGroup, String> {
         encode_columns(self.arrays(batch)?, &self.fields, self.options)
     }
 
@@ -348,7 +348,7 @@ fn write_group<W: Write>(file: &mut FileWriter<W>, group: EncodedGroup) -> Resul
 
 /// The schema of [`ADMISSIBILITY_FILE`](cablebench_results::ADMISSIBILITY_FILE): pose id,
 /// robot, pose set, the six coordinates, then one Boolean column per method id of `ids`.
-pub fn admissibility_schema(ids: &[String]) -> Schema {
+pub(crate) fn admissibility_schema(ids: &[String]) -> Schema {
     let mut fields = vec![
         Field::new(col::POSE_ID.into(), DataType::UInt32),
         Field::new(col::ROBOT.into(), DataType::String),
@@ -399,7 +399,7 @@ impl<W: Write> AdmissibilityWriter<W> {
     }
 
     /// Builds and encodes the rows of `batch`'s poses, in parallel on the current rayon pool.
-    pub fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
+    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
         let poses = batch.poses.len();
         let count = self.methods;
         let single = |value: &str| constant_text(value, poses);
@@ -463,7 +463,7 @@ fn write_options() -> WriteOptions {
 
 /// Writes a small table (the summary) with the oldest Arrow types and full statistics, one row
 /// group per chunk.
-pub fn write_frame<W: Write>(df: &DataFrame, sink: W) -> Result<W, String> {
+pub(crate) fn write_frame<W: Write>(df: &DataFrame, sink: W) -> Result<W, String> {
     let text = |e: polars::prelude::PolarsError| e.to_string();
     let schema = df.schema().to_arrow(CompatLevel::oldest());
     let fields = parquet_fields(&schema)?;

@@ -49,7 +49,7 @@ impl RowStatus {
     }
 
     /// The status with dense index `index`.
-    pub fn from_index(index: usize) -> Option<RowStatus> {
+    pub(crate) fn from_index(index: usize) -> Option<RowStatus> {
         match Status::ALL.get(index) {
             Some(&s) => Some(RowStatus::Solver(s)),
             None if index == Status::ALL.len() => Some(RowStatus::InvalidPose),

@@ -406,7 +406,7 @@ pub(crate) fn now_rfc3339() -> String {
 }
 
 /// Every solver setting with its value, default and meaning.
-pub fn setting_records(settings: &Settings) -> Vec<SettingRecord> {
+pub(crate) fn setting_records(settings: &Settings) -> Vec<SettingRecord> {
     let defaults = Settings::default();
     Settings::FIELDS
         .iter()

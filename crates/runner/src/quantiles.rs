@@ -295,7 +295,7 @@ impl Quantiles {
     }
 
     /// Whether the values are kept one by one (quantiles exact).
-    pub fn is_exact(&self) -> bool {
+    pub(crate) fn is_exact(&self) -> bool {
         self.sketch.is_none()
     }
 

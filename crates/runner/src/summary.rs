@@ -267,7 +267,7 @@ mod any_float {
         Text(String),
     }
 
-    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    pub(crate) fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
         match cablebench_results::numbers::non_finite_text(*v) {
             None => Stored::Number(*v),
             Some(text) => Stored::Text(text.into()),
@@ -378,7 +378,7 @@ impl SummaryState {
     }
 
     /// Poses per robot × pose set block, in order: what the state says it counted.
-    pub fn block_poses(&self) -> Vec<(String, String, u64)> {
+    pub(crate) fn block_poses(&self) -> Vec<(String, String, u64)> {
         self.blocks
             .iter()
             .map(|b| {
@@ -643,7 +643,7 @@ impl SummaryBuilder {
     }
 
     /// Poses folded in per robot × pose set, in order.
-    pub fn block_poses(&self) -> Vec<(String, String, u64)> {
+    pub(crate) fn block_poses(&self) -> Vec<(String, String, u64)> {
         self.blocks
             .iter()
             .map(|(r, s, t)| (r.clone(), s.clone(), t.first().map_or(0, |t| t.poses)))

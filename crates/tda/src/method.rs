@@ -96,7 +96,10 @@ pub const fn solver_param(summary: &'static str) -> ParamInfo {
 
 /// The same variant on the other solver path (`auto` ↔ `general`): the
 /// [`MethodFamily::counterpart`] of a family with a [`solver_param`].
-pub fn other_solver(family: &'static str, params: &ParamMap) -> Option<(&'static str, ParamMap)> {
+pub(crate) fn other_solver(
+    family: &'static str,
+    params: &ParamMap,
+) -> Option<(&'static str, ParamMap)> {
     let general = matches!(params.get("solver"), Some(ParamValue::Text(t)) if t == "general");
     let mut other = params.clone();
     other.insert(
@@ -138,7 +141,7 @@ pub struct ParamInfo {
 impl ParamInfo {
     /// Whether `value` is this parameter's default (numbers compared as numbers, so `1e-9`
     /// and `0.000000001` are the same).
-    pub fn is_default(&self, value: &ParamValue) -> bool {
+    pub(crate) fn is_default(&self, value: &ParamValue) -> bool {
         let Some(default) = self.default else {
             return false;
         };
@@ -273,11 +276,6 @@ impl MethodMeta {
         self.values.get(k)
     }
 
-    /// The sweep-axis value, when the family has a sweep axis.
-    pub fn sweep_value(&self) -> Option<f64> {
-        self.value(self.family.sweep?)?.as_number()
-    }
-
     /// The parameters as a map, as an experiment file would give them.
     pub fn param_map(&self) -> ParamMap {
         self.family
@@ -365,7 +363,7 @@ impl ParamValue {
     }
 
     /// The spelling in labels: as in ids, with `∞` for infinity and lists in parentheses.
-    pub fn to_label_text(&self) -> String {
+    pub(crate) fn to_label_text(&self) -> String {
         if let ParamValue::Numbers(values) = self {
             let parts: Vec<String> = values.iter().map(|v| format_number(*v)).collect();
             return format!("({})", parts.join(", "));

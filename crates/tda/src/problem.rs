@@ -118,21 +118,8 @@ impl Problem {
     }
 
     /// The required wrench set given by [`Problem::with_wrench_set`], if any.
-    pub fn required_wrench_set(&self) -> Option<&WrenchSet> {
+    pub(crate) fn required_wrench_set(&self) -> Option<&WrenchSet> {
         self.wrench_set.as_ref()
-    }
-
-    /// `(min, max)` of `cᵀ v` over the required wrench set ([`WrenchSet::support_range`];
-    /// the single `wrench` without a set).
-    #[inline]
-    pub fn wrench_support_range(&self, c: &Vector6<f64>) -> (f64, f64) {
-        match &self.wrench_set {
-            Some(set) => set.support_range(c),
-            None => {
-                let cw = c.dot(&self.wrench);
-                (cw, cw)
-            }
-        }
     }
 
     /// The solver settings every method uses on this pose.

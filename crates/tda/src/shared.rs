@@ -117,7 +117,7 @@ impl Default for SharedResults {
 
 impl SharedResults {
     /// Storage that keeps what it computes.
-    pub fn enabled() -> Self {
+    pub(crate) fn enabled() -> Self {
         SharedResults {
             outcomes: Store::new(CAPACITY),
             // Two constraints with limits × two references.
@@ -133,7 +133,7 @@ impl SharedResults {
     /// The outcome for `key`, computed by `compute` unless already known, with the time to
     /// charge to the caller for it: 0 when computed now (the caller's own clock saw it), the
     /// stored time when reused. `compute` returns its outcome and the reused time inside it.
-    pub fn get_or_compute(
+    pub(crate) fn get_or_compute(
         &self,
         key: SharedKey,
         compute: impl FnOnce() -> (PlanarOutcome, u64),

@@ -42,7 +42,11 @@ pub fn static_workspace(problem: &Problem, path: FeasibilityPath) -> Feasibility
 }
 
 /// Decides whether some f with `f_min − slack ≤ f ≤ f_max + slack` satisfies `W f = w`.
-pub fn feasible_within(problem: &Problem, path: FeasibilityPath, slack: f64) -> FeasibilityResult {
+pub(crate) fn feasible_within(
+    problem: &Problem,
+    path: FeasibilityPath,
+    slack: f64,
+) -> FeasibilityResult {
     let tol = slack;
     let decided = |feasible: bool, iterations: u32| FeasibilityResult {
         status: if feasible {

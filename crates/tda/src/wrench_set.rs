@@ -71,7 +71,7 @@ impl WrenchSet {
     }
 
     /// The centre and half-widths when the set is a box.
-    pub fn as_cuboid(&self) -> Option<(&Vector6<f64>, &Vector6<f64>)> {
+    pub(crate) fn as_cuboid(&self) -> Option<(&Vector6<f64>, &Vector6<f64>)> {
         self.cuboid.as_ref().map(|(c, h)| (c, h))
     }
 
@@ -81,26 +81,6 @@ impl WrenchSet {
         WrenchSet {
             vertices: self.vertices.iter().map(|v| about - v).collect(),
             cuboid: self.cuboid.map(|(c, h)| (about - c, h)),
-        }
-    }
-
-    /// `(min, max)` of `cᵀ v` over the set: for a box `cᵀ center ∓ Σ |c_k| h_k` (6 products),
-    /// otherwise over the vertices.
-    #[inline]
-    pub fn support_range(&self, c: &Vector6<f64>) -> (f64, f64) {
-        match &self.cuboid {
-            Some((center, half)) => {
-                let mid = c.dot(center);
-                let reach = c.abs().dot(half);
-                (mid - reach, mid + reach)
-            }
-            None => self
-                .vertices
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    let cv = c.dot(v);
-                    (lo.min(cv), hi.max(cv))
-                }),
         }
     }
 }

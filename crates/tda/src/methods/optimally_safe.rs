@@ -107,7 +107,7 @@ pub struct OptimallySafe {
 impl OptimallySafe {
     /// The margin `s(f)` a tension vector keeps: `min_i min(f_i − f_min,i, (f_max,i − f_i)/α)`
     /// (the lower margins alone when α = 0).
-    pub fn margin_of(&self, problem: &Problem, f: &DVector<f64>) -> f64 {
+    pub(crate) fn margin_of(&self, problem: &Problem, f: &DVector<f64>) -> f64 {
         (0..f.len())
             .map(|i| {
                 let lower = f[i] - problem.f_min[i];

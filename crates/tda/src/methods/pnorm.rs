@@ -272,7 +272,7 @@ impl PNorm {
     /// underflow or overflow the tolerance). Weights that are all equal are D = I, solved as
     /// the unweighted variant, bit for bit. The method's id and parameters keep the weights
     /// as written.
-    pub fn with_weights(mut self, weights: Vec<f64>) -> PNorm {
+    pub(crate) fn with_weights(mut self, weights: Vec<f64>) -> PNorm {
         let mut values = self.meta.params();
         values.set("weights", ParamValue::Numbers(weights.clone()));
         self.meta = MethodMeta::new(&SPEC, values.into_values());

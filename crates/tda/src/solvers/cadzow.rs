@@ -28,7 +28,7 @@ pub enum CadzowOutcome {
 /// Minimizes ‖x‖_∞ subject to `A x = b`, A of size m × n with full row rank m ≤ n. A projected
 /// descent direction shorter than `zero` times the gradient counts as zero
 /// ([`crate::Settings::cadzow_zero_tolerance`]).
-pub fn minimum_effort(a: &DMatrix<f64>, b: &DVector<f64>, zero: f64) -> CadzowOutcome {
+pub(crate) fn minimum_effort(a: &DMatrix<f64>, b: &DVector<f64>, zero: f64) -> CadzowOutcome {
     let (m, n) = a.shape();
     let b_norm2 = b.norm_squared();
     if b_norm2 == 0.0 {

@@ -226,7 +226,7 @@ pub fn pnorm(problem: &Problem, p: f64, constraint: Constraint, c: &DVector<f64>
 
 /// `max s s.t. W f = w, f ≥ f_min + s·1, f ≤ f_max − α s·1` (an LP in (f, s)), for any W:
 /// the tensions, the margin s and the status.
-pub fn max_margin(problem: &Problem, alpha: f64) -> (Solution, f64) {
+pub(crate) fn max_margin(problem: &Problem, alpha: f64) -> (Solution, f64) {
     let n = problem.cable_count();
     let scale = scale_of(problem);
     let mut rows = Rows::new();

@@ -55,7 +55,7 @@ pub const fn work_len(m: usize, d: usize) -> usize {
 }
 
 /// Minimizes `cᵀx` subject to `A x ≤ b`; `a` is row-major `m × d`.
-pub fn minimize(c: &[f64], a: &[f64], b: &[f64], settings: &Settings) -> LpOutcome {
+pub(crate) fn minimize(c: &[f64], a: &[f64], b: &[f64], settings: &Settings) -> LpOutcome {
     let (m, d) = (b.len(), c.len());
     let mut work = vec![0.0; work_len(m, d)];
     let mut basis = vec![0usize; d];
@@ -72,7 +72,7 @@ pub fn minimize(c: &[f64], a: &[f64], b: &[f64], settings: &Settings) -> LpOutco
 /// [`work_len`]`(m, d)` entries, `basis` and `x` have `d`; the minimizer is written to `x`.
 /// Pivots and feasibility use [`Settings::simplex_pivot_tolerance`] and
 /// [`Settings::simplex_feasibility_tolerance`].
-pub fn minimize_in(
+pub(crate) fn minimize_in(
     c: &[f64],
     a: &[f64],
     b: &[f64],

@@ -57,7 +57,7 @@ const EPS: f64 = 1e-12;
 /// Minimizes `cᵀx` subject to `rows[i]·x ≤ rhs[i]` from `start`, which must satisfy every row
 /// within `feasibility` (absolute, in the rows' right-hand-side unit). Every row must have unit
 /// norm (the ratio test's threshold for a row parallel to the direction assumes it).
-pub fn minimize_from(
+pub(crate) fn minimize_from(
     c: &[f64; 3],
     rows: &[[f64; 3]],
     rhs: &[f64],
@@ -269,7 +269,7 @@ fn certify(
 /// satisfy the walls within `feasibility`. `rows` and `rhs` are storage for the LP, at least
 /// as long as the pieces and walls together. Rows are scaled to unit norm; a wall with a zero
 /// normal is a constant, satisfied at the start, and left out.
-pub fn minimize_max_of_affine(
+pub(crate) fn minimize_max_of_affine(
     pieces: impl IntoIterator<Item = ([f64; 2], f64)>,
     walls: impl IntoIterator<Item = ([f64; 2], f64)>,
     start: [f64; 2],

@@ -48,7 +48,7 @@ pub trait NewtonObjective {
 /// (`newton_quadratic_region` of the same scale), where the objective can no longer show a
 /// decrease above rounding. A full step that passes the Armijo
 /// test reuses its evaluation for the next iterate.
-pub fn damped_newton<O: NewtonObjective>(
+pub(crate) fn damped_newton<O: NewtonObjective>(
     objective: &O,
     start: O::Point,
     settings: &Settings,
@@ -130,7 +130,7 @@ impl Power {
 
     /// `|u|^(p−2)` of `au = |u|`.
     #[inline]
-    pub fn pm2(&self, au: f64) -> f64 {
+    pub(crate) fn pm2(&self, au: f64) -> f64 {
         match self.integer {
             Some(0) => 1.0,
             _ if au < self.cutoff => 0.0,
@@ -143,7 +143,7 @@ impl Power {
     /// vectorizes it. Bases below the cutoff are raised as the cutoff (and the result then set
     /// to 0), so no product ever falls into the slow subnormal range.
     #[inline]
-    pub fn pm2_all<const N: usize>(&self, au: &[f64; N]) -> [f64; N] {
+    pub(crate) fn pm2_all<const N: usize>(&self, au: &[f64; N]) -> [f64; N] {
         match self.integer {
             Some(0) => [1.0; N],
             Some(mut k) => {
@@ -198,7 +198,7 @@ fn integer_power(mut x: f64, mut k: u32) -> f64 {
 
 /// Minimizes a convex φ on t ∈ [0, 1] from `derivs(t) = (φ′(t), φ″(t))`: an end where φ′ does
 /// not change sign, else [`minimize_on_bracket`]; returns t and the derivative evaluations.
-pub fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (f64, u32) {
+pub(crate) fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (f64, u32) {
     let (g0, _) = derivs(0.0);
     if g0 >= 0.0 {
         return (0.0, 1);
@@ -216,7 +216,7 @@ pub fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (f64, u3
 /// step, bisection otherwise (so the bracket shrinks at least geometrically even where Newton
 /// crawls, as it does on the nearly piecewise-linear φ of p = 1000). Stops when the step is at
 /// rounding level of the bracket; returns λ and the evaluations.
-pub fn minimize_on_bracket(
+pub(crate) fn minimize_on_bracket(
     derivs: impl Fn(f64) -> (f64, f64),
     mut lo: f64,
     mut hi: f64,

@@ -172,7 +172,7 @@ impl NewtonObjective for PNormObjective<'_> {
 }
 
 /// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton, any r.
-pub fn pnorm_unconstrained(
+pub(crate) fn pnorm_unconstrained(
     a: &DVector<f64>,
     n: &DMatrix<f64>,
     p: f64,
@@ -235,7 +235,7 @@ pub fn inf_norm(
 }
 
 /// Minimizes ‖a + N λ‖₁ subject to `limits`, as the LP `min Σ τ_i s.t. |a + Nλ| ≤ τ, limits`.
-pub fn one_norm(
+pub(crate) fn one_norm(
     a: &DVector<f64>,
     n: &DMatrix<f64>,
     limits: &Limits,
@@ -265,7 +265,7 @@ pub fn one_norm(
 /// optimally-safe method), by the exact simplex: `(λ, s, pivots)`, `None` when the simplex
 /// stopped without an answer (pivot limit, numerical failure, or an unbounded margin, which
 /// needs every cable free of both limits: impossible with `f_min ≤ f_max`).
-pub fn max_margin(
+pub(crate) fn max_margin(
     particular: &DVector<f64>,
     basis: &DMatrix<f64>,
     f_min: &DVector<f64>,
@@ -313,7 +313,7 @@ pub fn feasible(limits: &Limits, r: usize, settings: &Settings) -> Option<(bool,
 /// `min ‖a + N λ‖₂` within `limits` for an orthonormal N: since `‖a + N λ‖² = ‖λ + Nᵀa‖² +
 /// ‖a − N Nᵀa‖²`, the nearest point of the limits' polytope to `−Nᵀa`
 /// ([`super::nearest::nearest_point`]); the steps are its active-set changes.
-pub fn two_norm(
+pub(crate) fn two_norm(
     a: &DVector<f64>,
     n: &DMatrix<f64>,
     limits: &Limits,
@@ -339,7 +339,7 @@ pub fn two_norm(
 /// [`feasible`] with its point: `Some(Ok((λ, pivots)))` with λ within `limits` (up to the
 /// simplex's feasibility slack), `Some(Err(pivots))` when they admit none, `None` when the
 /// simplex stopped without a verdict.
-pub fn feasible_point(
+pub(crate) fn feasible_point(
     limits: &Limits,
     r: usize,
     settings: &Settings,

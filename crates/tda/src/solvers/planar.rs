@@ -47,7 +47,7 @@ pub struct Planar {
 
 impl Planar {
     /// Copies the shared factorization of an 8-cable problem into arrays.
-    pub fn from_factorization(
+    pub(crate) fn from_factorization(
         ns: &Nullspace,
         w: &WrenchMatrix,
         wrench: &Vector6<f64>,
@@ -165,7 +165,7 @@ impl Planar {
 
     /// [`Planar::limits`] about another particular solution (that of another wrench: the
     /// nullspace basis does not depend on the wrench).
-    pub fn limits_about(
+    pub(crate) fn limits_about(
         &self,
         particular: &[f64; CABLES],
         upper: bool,
@@ -187,7 +187,7 @@ impl Planar {
     }
 
     /// The 2-norm minimizer of `‖a + N λ‖` (N is orthonormal): `λ = −Nᵀ a`.
-    pub fn least_squares(&self, a: &[f64; CABLES]) -> [f64; 2] {
+    pub(crate) fn least_squares(&self, a: &[f64; CABLES]) -> [f64; 2] {
         least_squares(a, &self.basis)
     }
 }
@@ -377,7 +377,7 @@ impl NewtonObjective for PlanarObjective<'_> {
 }
 
 /// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton.
-pub fn pnorm_free(
+pub(crate) fn pnorm_free(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
     power: &Power,
@@ -559,7 +559,7 @@ pub fn feasible(limits: &PlanarLimits) -> (bool, u32) {
 /// [`pnorm_free`] minimizer of the same norm (it is the answer when it satisfies the limits;
 /// otherwise it tells which limits can be active), and `polygon`, which returns
 /// [`polygon`]`(limits, a, `[`EDGE_SEARCH_BOX`]`)` when the search needs it.
-pub fn pnorm_polygon(
+pub(crate) fn pnorm_polygon(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
     pw: &Power,
@@ -815,7 +815,11 @@ fn walk_inf_norm(
 /// from the closed-form λ (with α = 0 the upper limits are walls, reached first by a walk to
 /// them): `(λ, s*, steps)`, `None` when a walk did not certify an answer, the margin is
 /// unbounded or, with α = 0, the upper limits admit no λ (the caller's LP decides those).
-pub fn max_margin(pl: &Planar, alpha: f64, settings: &Settings) -> Option<([f64; 2], f64, u32)> {
+pub(crate) fn max_margin(
+    pl: &Planar,
+    alpha: f64,
+    settings: &Settings,
+) -> Option<([f64; 2], f64, u32)> {
     const M: usize = 2 * CABLES;
     let (mut rows, mut rhs) = ([[0.0; 3]; M], [0.0; M]);
     let a = pl.offset(Some(&pl.f_mid));

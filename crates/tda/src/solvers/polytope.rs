@@ -494,11 +494,6 @@ impl Polytope {
         }
     }
 
-    /// Dimension r of the space.
-    pub fn dim(&self) -> usize {
-        self.dim
-    }
-
     /// Number of distinct vertices.
     pub fn vertex_count(&self) -> usize {
         self.active.len()
@@ -511,7 +506,7 @@ impl Polytope {
 
     /// What the enumeration examined: r-subsets of rows ([`Polytope::new`]) or bases
     /// ([`Polytope::from_point`]).
-    pub fn candidates_examined(&self) -> u64 {
+    pub(crate) fn candidates_examined(&self) -> u64 {
         self.examined
     }
 
@@ -534,7 +529,7 @@ impl Polytope {
     }
 
     /// The dimension of the affine hull of the vertices in `set`.
-    pub fn affine_dimension(&self, set: &[u32]) -> usize {
+    pub(crate) fn affine_dimension(&self, set: &[u32]) -> usize {
         self.affine_basis(set).len
     }
 

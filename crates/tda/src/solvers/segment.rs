@@ -37,7 +37,7 @@ pub struct Segment {
 
 impl Segment {
     /// The arrays of a 7-cable factorization.
-    pub fn from_factorization(ns: &Nullspace, f_min: &[f64], f_max: &[f64]) -> Segment {
+    pub(crate) fn from_factorization(ns: &Nullspace, f_min: &[f64], f_max: &[f64]) -> Segment {
         let array = |v: &[f64]| std::array::from_fn(|i| v[i]);
         Segment {
             particular: array(ns.particular.as_slice()),
@@ -117,7 +117,7 @@ impl Segment {
 /// α = 0 the upper limits are hard, an interval the minimizer is clamped to). Returns λ and
 /// s*; `None` when α = 0 and the upper limits alone leave no λ or no finite optimum (the
 /// general paths then decide).
-pub fn max_margin(seg: &Segment, alpha: f64) -> Option<(f64, f64)> {
+pub(crate) fn max_margin(seg: &Segment, alpha: f64) -> Option<(f64, f64)> {
     let mut c = [0.0; 2 * CABLES];
     let mut m = [0.0; 2 * CABLES];
     let mut k = 0;
@@ -172,7 +172,7 @@ pub fn analytic_centre(seg: &Segment) -> Option<(f64, u32)> {
 }
 
 /// The minimizer of `‖a + λ d‖₂`: `−aᵀd / dᵀd`.
-pub fn least_squares(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
+pub(crate) fn least_squares(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
     let (ad, dd) = (0..CABLES).fold((0.0, 0.0), |(x, y), i| (x + a[i] * d[i], y + d[i] * d[i]));
     -ad / dd
 }
@@ -184,7 +184,7 @@ pub fn least_squares(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
 /// so is every falling one, so the envelope of the sloped lines equals v* there. Flat lines only
 /// raise the value, not the place. `+∞` when no line rises (the envelope never stops falling,
 /// or is flat: then any λ minimizes it and `0` is returned), `−∞` when none falls.
-pub fn minimize_max_of_lines(c: &[f64], m: &[f64]) -> f64 {
+pub(crate) fn minimize_max_of_lines(c: &[f64], m: &[f64]) -> f64 {
     let rising = m.iter().any(|&s| s > 0.0);
     let falling = m.iter().any(|&s| s < 0.0);
     match (rising, falling) {
@@ -214,7 +214,7 @@ pub fn minimize_max_of_lines(c: &[f64], m: &[f64]) -> f64 {
 }
 
 /// A minimizer of `‖a + λ d‖_∞` ([`minimize_max_of_lines`] on the 14 lines `±(a_i + λ d_i)`).
-pub fn inf_norm_free(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
+pub(crate) fn inf_norm_free(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
     let mut c = [0.0; 2 * CABLES];
     let mut m = [0.0; 2 * CABLES];
     for i in 0..CABLES {
@@ -232,7 +232,7 @@ pub fn inf_norm_free(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
 }
 
 /// A minimizer of `‖a + λ d‖₁ = Σ |d_i| |λ + a_i/d_i|`: a weighted median of the breakpoints.
-pub fn one_norm_free(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
+pub(crate) fn one_norm_free(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
     let mut points = [(0.0, 0.0); CABLES];
     let mut k = 0;
     for i in 0..CABLES {
@@ -261,7 +261,7 @@ pub fn one_norm_free(a: &[f64; CABLES], d: &[f64; CABLES]) -> f64 {
 /// Newton safeguarded by bisection on `[min, max]` of the breakpoints `−a_i/d_i` (beyond them
 /// every term grows, so the minimizer is inside). Derivatives are scaled by the largest `|u|`
 /// so that p = 1000 neither overflows nor underflows.
-pub fn pnorm_free(a: &[f64; CABLES], d: &[f64; CABLES], p: f64) -> (f64, u32) {
+pub(crate) fn pnorm_free(a: &[f64; CABLES], d: &[f64; CABLES], p: f64) -> (f64, u32) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for i in 0..CABLES {
         if d[i] != 0.0 {
