@@ -70,7 +70,7 @@ pub enum ModelError {
         reason: String,
     },
     /// A pulley's radius or axis cannot describe a pulley.
-    #[error("pulleys[{cable}]: {reason}")]
+    #[error("the pulley of cable {cable}: {reason}")]
     BadPulley {
         /// Cable index, 1-based.
         cable: usize,

@@ -81,9 +81,12 @@ fn check_pulleys(pulleys: &mut [Option<Pulley>], n: usize, frame: f64) -> Result
             cable: i + 1,
             reason,
         };
-        check_finite(|| format!("pulleys[{}].radius", i + 1), p.radius)?;
+        check_finite(|| format!("the pulley radius of cable {}", i + 1), p.radius)?;
         for k in 0..3 {
-            check_finite(|| format!("pulleys[{}].axis[{k}]", i + 1), p.axis[k])?;
+            check_finite(
+                || format!("the pulley axis of cable {} (component {k})", i + 1),
+                p.axis[k],
+            )?;
         }
         if !(p.radius > 0.0) {
             return Err(bad(format!("radius {} must be > 0", p.radius)));
