@@ -1,9 +1,11 @@
 //! Criterion benchmarks of the per-pose geometry: the wrench matrix of the paper robot with
 //! fixed exit points and with a swivel pulley at every anchor, on the same 360 poses, so the
-//! cost of pulley kinematics per pose is the difference. Run with
+//! cost of pulley kinematics per pose is the difference; and the stiffness matrix at given
+//! tensions with its smallest translational and rotational eigenvalues. Run with
 //! `cargo bench -p cablebench-model`.
 
 use cablebench_model::presets::scaled_cogiro;
+use cablebench_model::stiffness::{smallest_stiffness, stiffness_matrix};
 use cablebench_model::{wrench_matrix, Pose, Pulley, Robot, Vector3};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
@@ -51,6 +53,19 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.finish();
+    let robot = scaled_cogiro();
+    let (tensions, ea) = ([40.0; 8], [1.0e4; 8]);
+    c.bench_function(
+        format!("stiffness eigenvalues {} poses", poses.len()).as_str(),
+        |b| {
+            b.iter(|| {
+                for pose in &poses {
+                    let k = stiffness_matrix(&robot, black_box(pose), &tensions, &ea);
+                    black_box(k.ok().map(|k| smallest_stiffness(&k)));
+                }
+            })
+        },
+    );
 }
 
 criterion_group!(benches, bench);

@@ -16,6 +16,7 @@ pub mod presets;
 pub mod pulley;
 mod robot;
 mod statics;
+pub mod stiffness;
 
 pub use dynamics::{dynamic_required_wrench, inertial_wrench, Motion};
 pub use error::ModelError;
