@@ -886,7 +886,7 @@ fn estimate_counts_the_rows_and_sizes_the_file_a_run_writes() {
     let rows = manifest["rows"].as_u64().unwrap();
     assert!(
         stdout.contains(&format!(
-            "rows of poses.parquet (poses × robots × methods): {rows}\n"
+            "rows of poses.parquet (each robot × pose set it runs, × methods): {rows}\n"
         )),
         "{stdout}"
     );

@@ -235,7 +235,7 @@ fn the_readme_states_the_cluster_example_s_poses_and_rows() {
     // Every method of the plan, the static-workspace test included.
     let rows = plan.pose_count() * plan.methods.len();
     let line = format!(
-        "rows of poses.parquet (poses × robots × methods): {}\n",
+        "rows of poses.parquet (each robot × pose set it runs, × methods): {}\n",
         grouped(rows)
     );
     assert!(readme.contains(&line), "README lacks {line:?}");
