@@ -80,25 +80,23 @@ impl Plan {
         let mine = shard.map_or(0..total, |s| s.global_range(total));
         let mut ranges = Vec::with_capacity(self.robots.len() * self.pose_sets.len());
         let mut offset = 0usize;
-        {
-            for (_, set) in self.blocks() {
-                let len = set.poses.len();
-                let block = offset..offset + len;
-                let range = if set.trajectory.is_some() {
-                    // Whole, in the shard that holds its first sample.
-                    if len > 0 && mine.contains(&block.start) {
-                        0..len
-                    } else {
-                        0..0
-                    }
+        for (_, set) in self.blocks() {
+            let len = set.poses.len();
+            let block = offset..offset + len;
+            let range = if set.trajectory.is_some() {
+                // Whole, in the shard that holds its first sample.
+                if len > 0 && mine.contains(&block.start) {
+                    0..len
                 } else {
-                    let start = mine.start.clamp(block.start, block.end);
-                    let end = mine.end.clamp(block.start, block.end);
-                    start - offset..end - offset
-                };
-                ranges.push(range);
-                offset += len;
-            }
+                    0..0
+                }
+            } else {
+                let start = mine.start.clamp(block.start, block.end);
+                let end = mine.end.clamp(block.start, block.end);
+                start - offset..end - offset
+            };
+            ranges.push(range);
+            offset += len;
         }
         ranges
     }

@@ -52,6 +52,8 @@ pub struct Pulley {
 pub struct PulleyExit {
     /// The exit point `C`, world frame.
     pub exit: Vector3<f64>,
+    /// The pulley's centre `M = A + r u` at this pose (its plane turned towards the point).
+    pub center: Vector3<f64>,
     /// Unit direction from the platform point to `C`.
     pub direction: Vector3<f64>,
     /// Wrap angle β, radians, in `[0, 2π)`.
@@ -88,6 +90,7 @@ impl Pulley {
         let exit = anchor + r * (1.0 - t.cos) * t.u + r * t.sin * a;
         Ok(PulleyExit {
             exit,
+            center: anchor + r * t.u,
             direction: t.direction(a),
             wrap: beta,
             free_length: t.free_length,

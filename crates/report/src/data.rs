@@ -336,6 +336,16 @@ fn strs(df: &DataFrame, name: &str, path: &Path) -> Result<Vec<String>, ReportEr
     Ok(ca.iter().map(|v| v.unwrap_or("").to_string()).collect())
 }
 
+/// A Boolean column of `df` (read from `path`).
+fn bools(df: &DataFrame, name: &str, path: &Path) -> Result<BooleanChunked, ReportError> {
+    df.column(name)
+        .and_then(|c| c.bool().cloned())
+        .map_err(|e| ReportError::Format {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })
+}
+
 fn floats(df: &DataFrame, name: &str, path: &Path) -> Result<Vec<f64>, ReportError> {
     let fmt = |m: String| ReportError::Format {
         path: path.to_path_buf(),
@@ -549,13 +559,7 @@ fn load_box_workspaces(
         floats(&df, pcol::Y, path)?,
         floats(&df, pcol::Z, path)?,
     );
-    let admissible = df
-        .column(pcol::ADMISSIBLE)
-        .and_then(|c| c.bool().cloned())
-        .map_err(|e| ReportError::Format {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let admissible = bools(&df, pcol::ADMISSIBLE, path)?;
     let mut cells: BTreeMap<(String, String), Vec<BoxCell>> = BTreeMap::new();
     for i in 0..df.height() {
         if !names.contains(&set[i].as_str()) {
@@ -682,13 +686,7 @@ fn row_position_counts(
         floats(&df, pcol::Y, p)?,
         floats(&df, pcol::Z, p)?,
     );
-    let admissible = df
-        .column(pcol::ADMISSIBLE)
-        .and_then(|c| c.bool().cloned())
-        .map_err(|e| ReportError::Format {
-            path: p.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let admissible = bools(&df, pcol::ADMISSIBLE, p)?;
     let mut groups: PositionCounts = BTreeMap::new();
     for i in 0..df.height() {
         if !sets.iter().any(|(s, _)| *s == set[i]) {
@@ -812,13 +810,7 @@ fn load_trajectories(
     let tensions: Vec<Vec<f64>> = (1..=width)
         .map(|c| floats(&df, &pcol::tension(c), p))
         .collect::<Result<_, _>>()?;
-    let admissible = df
-        .column(pcol::ADMISSIBLE)
-        .and_then(|c| c.bool().cloned())
-        .map_err(|e| ReportError::Format {
-            path: p.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let admissible = bools(&df, pcol::ADMISSIBLE, p)?;
     // (robot, set) → (pose id, method, row)
     let mut rows: BTreeMap<(String, String), Vec<TraceRow>> = BTreeMap::new();
     for i in 0..df.height() {

@@ -6,6 +6,7 @@
 //! in z.
 
 use cablebench_results::RobotGeometry;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::error::Error;
@@ -108,6 +109,33 @@ fn robot_points(g: &RobotGeometry) -> Vec<[f64; 3]> {
     points
 }
 
+/// One view's panel: its caption, the ranges of [`square_ranges`] and the axes named.
+fn view_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    view: View,
+    ((h0, h1), (v0, v1)): ((f64, f64), (f64, f64)),
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>, Box<dyn Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let (h, v, _) = view.axes();
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 14))
+        .margin(10)
+        .x_label_area_size(34)
+        .y_label_area_size(48)
+        .build_cartesian_2d(h0..h1, v0..v1)?;
+    chart
+        .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .x_desc(AXIS_NAMES[h])
+        .y_desc(AXIS_NAMES[v])
+        .label_style(("sans-serif", 11))
+        .draw()?;
+    Ok(chart)
+}
+
 /// A robot in three views side by side: anchors (black), pulleys (blue circles), cables from
 /// their exit points to the platform (grey), the platform's attachment points (red, joined in
 /// cable order) and its centre of mass (green).
@@ -125,21 +153,7 @@ where
     let points = robot_points(g);
     let panels = body.split_evenly((1, 3));
     for (area, view) in panels.iter().zip([View::Top, View::Front, View::Side]) {
-        let ((h0, h1), (v0, v1)) = square_ranges(&points, view);
-        let (h, v, _) = view.axes();
-        let mut chart = ChartBuilder::on(area)
-            .caption(view.name(), ("sans-serif", 14))
-            .margin(10)
-            .x_label_area_size(34)
-            .y_label_area_size(48)
-            .build_cartesian_2d(h0..h1, v0..v1)?;
-        chart
-            .configure_mesh()
-            .light_line_style(TRANSPARENT)
-            .x_desc(AXIS_NAMES[h])
-            .y_desc(AXIS_NAMES[v])
-            .label_style(("sans-serif", 11))
-            .draw()?;
+        let mut chart = view_chart(area, view.name(), view, square_ranges(&points, view))?;
         let cable = RGBColor(150, 150, 150);
         for c in &g.cables {
             let from = c.exit.unwrap_or(c.anchor);
@@ -202,24 +216,9 @@ where
     title_area.titled(title, ("sans-serif", 18))?;
     let panels = body.split_evenly((1, 2));
     for (area, view) in panels.iter().zip([View::Top, View::Front]) {
-        let ((h0, h1), (v0, v1)) = square_ranges(frame, view);
-        let (h, v, hidden) = view.axes();
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!("{}, colour: {}", view.name(), &AXIS_NAMES[hidden][..1]),
-                ("sans-serif", 14),
-            )
-            .margin(10)
-            .x_label_area_size(34)
-            .y_label_area_size(48)
-            .build_cartesian_2d(h0..h1, v0..v1)?;
-        chart
-            .configure_mesh()
-            .light_line_style(TRANSPARENT)
-            .x_desc(AXIS_NAMES[h])
-            .y_desc(AXIS_NAMES[v])
-            .label_style(("sans-serif", 11))
-            .draw()?;
+        let (_, _, hidden) = view.axes();
+        let caption = format!("{}, colour: {}", view.name(), &AXIS_NAMES[hidden][..1]);
+        let mut chart = view_chart(area, &caption, view, square_ranges(frame, view))?;
         let (lo, hi) = frame
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {

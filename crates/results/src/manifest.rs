@@ -149,7 +149,8 @@ pub struct CableGeometry {
     pub exit: Option<[f64; 3]>,
     /// Its attachment point on the platform.
     pub attachment: [f64; 3],
-    /// Its pulley, if any.
+    /// Its pulley at this pose: `None` for a fixed exit point, and where the pose is outside
+    /// the pulley model's domain (the pulley then has no plane).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pulley: Option<PulleyGeometry>,
 }

@@ -76,6 +76,26 @@ pub struct PosesWriter<W: Write> {
 }
 
 impl<W: Write> PosesWriter<W> {
+    /// [`PosesWriter::new`] for a run of `plan`: as wide as its widest robot, with the motion
+    /// columns when it has a trajectory, and the output columns of `layout`.
+    pub(crate) fn for_plan(
+        sink: W,
+        plan: &cablebench_experiment::Plan,
+        ids: &[String],
+        layout: &crate::execute::OutputLayout,
+        keep: Outputs,
+    ) -> Result<Self, String> {
+        let outputs: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
+        let width = plan
+            .robots
+            .iter()
+            .map(|r| r.robot.cable_count())
+            .max()
+            .unwrap_or(0);
+        let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
+        PosesWriter::new(sink, width, ids, &outputs, motion, keep)
+    }
+
     /// A writer for robots of up to `width` cables, the result-file method ids `ids` (row
     /// `r` of a batch holds method `ids[r % ids.len()]`), the extra output columns `outputs`
     /// and, when `motion`, the time and motion columns; `keep` chooses the rows and columns.

@@ -321,16 +321,7 @@ struct SizeSample {
 
 impl SizeSample {
     fn new(plan: &Plan, ids: &[String], layout: &OutputLayout) -> Result<Self, String> {
-        let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
-        let width = plan
-            .robots
-            .iter()
-            .map(|r| r.robot.cable_count())
-            .max()
-            .unwrap_or(0);
-        let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
-        let writer =
-            |keep: Outputs| PosesWriter::new(Vec::new(), width, ids, &output_names, motion, keep);
+        let writer = |keep: Outputs| PosesWriter::for_plan(Vec::new(), plan, ids, layout, keep);
         let mut encoders = Vec::new();
         let mine = ("the experiment's outputs", plan.outputs);
         for (choice, keep) in poses_choices().into_iter().chain([mine]) {

@@ -200,18 +200,19 @@ fn robot_geometry(robot: &cablebench_model::Robot, pose: &Pose) -> RobotGeometry
             let pulley = spec.pulleys.get(i).copied().flatten();
             let (exit, pulley) = match pulley {
                 None => (Some(array(*anchor)), None),
-                Some(p) => {
-                    let v = b - anchor;
-                    let across = v - v.dot(&p.axis) * p.axis;
-                    let center = anchor + p.radius * across / across.norm().max(f64::MIN_POSITIVE);
-                    let exit = p.exit(anchor, &b).ok().map(|e| array(e.exit));
-                    let drawn = PulleyGeometry {
-                        center: array(center),
-                        radius: p.radius,
-                        axis: array(p.axis),
-                    };
-                    (exit, Some(drawn))
-                }
+                // Outside the pulley model's domain the cable has no exit and its pulley no
+                // plane: neither is drawn.
+                Some(p) => match p.exit(anchor, &b) {
+                    Ok(e) => (
+                        Some(array(e.exit)),
+                        Some(PulleyGeometry {
+                            center: array(e.center),
+                            radius: p.radius,
+                            axis: array(p.axis),
+                        }),
+                    ),
+                    Err(_) => (None, None),
+                },
             };
             CableGeometry {
                 anchor: array(*anchor),

@@ -325,15 +325,7 @@ fn stream(
 ) -> Result<Streamed, (PathBuf, String)> {
     let ids = method_ids(plan);
     let layout = OutputLayout::of(plan);
-    let output_names: Vec<&str> = layout.names.iter().map(|o| o.name).collect();
-    let width = plan
-        .robots
-        .iter()
-        .map(|r| r.robot.cable_count())
-        .max()
-        .unwrap_or(0);
-    let motion = plan.pose_sets.iter().any(|s| s.trajectory.is_some());
-    let new_poses = |sink| PosesWriter::new(sink, width, &ids, &output_names, motion, plan.outputs);
+    let new_poses = |sink| PosesWriter::for_plan(sink, plan, &ids, &layout, plan.outputs);
     let poses = poses_file
         .map(|t| FileStream::open(t, new_poses))
         .transpose()?;

@@ -206,7 +206,6 @@ pub(super) fn write_report(
     };
     doc.heading(1, format!("cablebench report: {}", m.experiment));
     doc.para(provenance(m));
-    robots::robots(results, &mut doc)?;
     let reference_set = m
         .published
         .as_ref()
@@ -219,6 +218,7 @@ pub(super) fn write_report(
                 .map(|p| p.name.clone())
         })
         .unwrap_or_default();
+    robots::robots(results, &reference_set, &mut doc)?;
     let robots: Vec<String> = results
         .summary
         .iter()

@@ -15,7 +15,12 @@ use crate::ReportError;
 use cablebench_results::RobotRecord;
 
 /// The section, when a robot's geometry is recorded.
-pub(super) fn robots(results: &Results, doc: &mut Doc) -> Result<(), ReportError> {
+/// `reference_set` is the run's reference pose set (see [`robot_reference_set`]).
+pub(super) fn robots(
+    results: &Results,
+    reference_set: &str,
+    doc: &mut Doc,
+) -> Result<(), ReportError> {
     let m = &results.manifest;
     if m.robots.iter().all(|r| r.geometry.is_none()) {
         return Ok(());
@@ -51,19 +56,19 @@ pub(super) fn robots(results: &Results, doc: &mut Doc) -> Result<(), ReportError
             workspace_cloud(robot, ws, doc)?;
         }
     }
-    coverage_table(results, doc);
+    coverage_table(results, reference_set, doc);
     Ok(())
 }
 
 /// With several robots: each robot's W_S on its box and, per tension-distribution method, the
 /// share of that W_S where the method's tensions are admissible, side by side.
-fn coverage_table(results: &Results, doc: &mut Doc) {
+fn coverage_table(results: &Results, reference_set: &str, doc: &mut Doc) {
     let m = &results.manifest;
     let robots: Vec<(&RobotRecord, String)> = m
         .robots
         .iter()
         .map(|r| {
-            let set = robot_reference_set(results, &r.id, "");
+            let set = robot_reference_set(results, &r.id, reference_set);
             (r, set)
         })
         .filter(|(r, set)| {
@@ -133,8 +138,13 @@ fn robot_facts(robot: &RobotRecord) -> String {
             format!("{} to {}", fmt(lo), fmt(hi))
         }
     };
+    // A cable over a pulley has its pulley drawn, or no exit where the pose is outside the
+    // pulley model.
     let pulleys = robot.geometry.as_ref().map_or(0, |g| {
-        g.cables.iter().filter(|c| c.pulley.is_some()).count()
+        g.cables
+            .iter()
+            .filter(|c| c.pulley.is_some() || c.exit.is_none())
+            .count()
     });
     let pulley_text = match pulleys {
         0 => "fixed exit points".to_string(),
