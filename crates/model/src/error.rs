@@ -77,6 +77,19 @@ pub enum ModelError {
         /// Why.
         reason: String,
     },
+    /// A cable property or bound that no cable has.
+    #[error("{what}: {reason}")]
+    BadCable {
+        /// Which value, e.g. `cables.density of cable 3`.
+        what: String,
+        /// Why.
+        reason: String,
+    },
+    /// Cable physics over swivel pulleys, which its equations do not model.
+    #[error(
+        "cable properties (sag, stiffness) take fixed exit points; cable {0} leaves over a pulley"
+    )]
+    CablesOverPulleys(usize),
     /// The inertia data are not those of a rigid body.
     #[error("inertia: {0}")]
     BadInertia(String),

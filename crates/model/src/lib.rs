@@ -8,9 +8,12 @@
 //!
 //! Units are the caller's: the paper works in kilogram-force with gravity `[0, 0, -1]`.
 
+mod cable;
+pub mod catenary;
 mod dynamics;
 mod error;
 mod inertia;
+pub mod physics;
 mod pose;
 pub mod presets;
 pub mod pulley;
@@ -18,9 +21,11 @@ mod robot;
 mod statics;
 pub mod stiffness;
 
+pub use cable::{CableProperties, TensionFloor};
 pub use dynamics::{dynamic_required_wrench, inertial_wrench, Motion};
 pub use error::ModelError;
 pub use inertia::{Inertia, STANDARD_GRAVITY};
+pub use physics::{CablePhysics, PhysicsOutputs};
 pub use pose::Pose;
 pub use pulley::Pulley;
 pub use robot::{Robot, RobotSpec, MAX_MAGNITUDE, MIN_RELATIVE_LOAD};

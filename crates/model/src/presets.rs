@@ -45,6 +45,7 @@ pub fn scaled_cogiro() -> Robot {
         external_wrench: Vector6::zeros(),
         inertia: None,
         pulleys: Vec::new(),
+        cables: None,
     })
     .expect("the preset robot is valid")
 }

@@ -1,5 +1,6 @@
 //! The robot description and its validation.
 
+use crate::cable::CableProperties;
 use crate::inertia::Inertia;
 use crate::pulley::Pulley;
 use crate::ModelError;
@@ -32,6 +33,9 @@ pub struct RobotSpec {
     /// empty when every cable leaves from a fixed point. The anchor is then the point where
     /// the cable meets its pulley, on the swivel axis ([`crate::pulley`]).
     pub pulleys: Vec<Option<Pulley>>,
+    /// The cables' mass, stiffness and tension floor (`None`: ideal cables, massless, rigid
+    /// and straight; nothing of [`crate::physics`] is computed).
+    pub cables: Option<CableProperties>,
 }
 
 /// A validated cable-driven parallel robot. Construct with [`Robot::new`].
@@ -181,6 +185,12 @@ impl Robot {
             .flat_map(|a| spec.anchors.iter().map(move |b| (a - b).norm()))
             .fold(0.0, f64::max);
         check_pulleys(&mut spec.pulleys, n, frame)?;
+        if let Some(cables) = &spec.cables {
+            cables.validate(n)?;
+            if let Some(i) = spec.pulleys.iter().position(Option::is_some) {
+                return Err(ModelError::CablesOverPulleys(i + 1));
+            }
+        }
         let robot = Robot { spec };
         let (load, tensions) = (robot.load_scale(), robot.tension_scale());
         if load > 0.0 && load < MIN_RELATIVE_LOAD * tensions {
@@ -235,6 +245,11 @@ impl Robot {
     /// Upper tension limits.
     pub fn tension_max(&self) -> &[f64] {
         &self.spec.tension_max
+    }
+
+    /// The cables' physical properties, if given.
+    pub fn cables(&self) -> Option<&CableProperties> {
+        self.spec.cables.as_ref()
     }
 
     /// The same robot under another display name.

@@ -31,7 +31,7 @@
 //! these equations do not hold; a robot with pulleys is refused ([`StiffnessError::Pulleys`]).
 
 use crate::{ModelError, Pose, Robot};
-use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// Why no stiffness matrix could be formed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -103,32 +103,72 @@ pub fn stiffness_matrix(
     }
     let lengths = crate::cable_lengths(robot, pose)?;
     let w = crate::wrench_matrix(robot, pose)?;
-    let mut k = Matrix6::zeros();
-    for i in 0..n {
-        let l = lengths[i];
-        let column = w.column(i).into_owned();
+    let parts = (0..n).map(|i| {
+        let column = w.column(i);
         let e: Vector3<f64> = column.fixed_rows::<3>(0).into_owned();
         let b = pose.orientation * spec.attachments[i];
+        (
+            e,
+            b,
+            lengths[i],
+            tensions[i],
+            axial_stiffness[i] / lengths[i],
+        )
+    });
+    Ok(geometric_and_elastic(parts))
+}
+
+/// K from each cable's unit direction `e` (platform to exit point), arm `b` (attachment
+/// point relative to P, world frame), length `l`, tension `f` and spring constant `k = EA/l`.
+pub(crate) fn geometric_and_elastic(
+    cables: impl Iterator<Item = (Vector3<f64>, Vector3<f64>, f64, f64, f64)>,
+) -> Matrix6<f64> {
+    let mut k = Matrix6::zeros();
+    for (e, b, l, f, spring) in cables {
+        let moment = b.cross(&e);
         let project = Matrix3::identity() - e * e.transpose();
         let bx = cross_matrix(&b);
-        // Elastic: the spring's change of tension along its own column.
-        k += (axial_stiffness[i] / l) * column * column.transpose();
+        // Elastic: the spring's change of tension along its own column w = [e; b × e].
+        let (ee, em, mm) = (
+            e * e.transpose(),
+            e * moment.transpose(),
+            moment * moment.transpose(),
+        );
         // Geometric: minus the tension times the column's change, block by block.
-        let f = tensions[i];
         let d_pp = -project / l;
         let d_pt = project * bx / l;
-        let d_tp = -bx * project / l;
         let d_tt = cross_matrix(&e) * bx + bx * project * bx / l;
         let mut block = k.fixed_view_mut::<3, 3>(0, 0);
-        block -= f * d_pp;
+        block += spring * ee - f * d_pp;
         let mut block = k.fixed_view_mut::<3, 3>(0, 3);
-        block -= f * d_pt;
+        block += spring * em - f * d_pt;
+        let d_tp = -bx * project / l;
         let mut block = k.fixed_view_mut::<3, 3>(3, 0);
-        block -= f * d_tp;
+        block += spring * em.transpose() - f * d_tp;
         let mut block = k.fixed_view_mut::<3, 3>(3, 3);
-        block -= f * d_tt;
+        block += spring * mm - f * d_tt;
     }
-    Ok(k)
+    k
+}
+
+/// The smallest eigenvalue of a symmetric 3 × 3 matrix, by the trigonometric closed form
+/// (Smith 1961): no iteration, and exact to rounding for distinct eigenvalues.
+pub fn smallest_symmetric_eigenvalue(a: &Matrix3<f64>) -> f64 {
+    let off = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
+    let mean = a.trace() / 3.0;
+    let spread = (a[(0, 0)] - mean).powi(2)
+        + (a[(1, 1)] - mean).powi(2)
+        + (a[(2, 2)] - mean).powi(2)
+        + 2.0 * off;
+    if !(spread > 0.0) {
+        // A multiple of the identity (or not finite).
+        return a[(0, 0)].min(a[(1, 1)]).min(a[(2, 2)]);
+    }
+    let p = (spread / 6.0).sqrt();
+    let b = (a - Matrix3::from_diagonal_element(mean)) / p;
+    let r = (0.5 * b.determinant()).clamp(-1.0, 1.0);
+    let angle = r.acos() / 3.0;
+    mean + 2.0 * p * (angle + 2.0 * std::f64::consts::FRAC_PI_3).cos()
 }
 
 /// The smallest eigenvalues of the symmetric parts of K's translational block (force per
@@ -137,11 +177,7 @@ pub fn stiffness_matrix(
 pub fn smallest_stiffness(k: &Matrix6<f64>) -> (f64, f64) {
     let smallest = |block: Matrix3<f64>| {
         let symmetric = 0.5 * (block + block.transpose());
-        SymmetricEigen::new(symmetric)
-            .eigenvalues
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min)
+        smallest_symmetric_eigenvalue(&symmetric)
     };
     (
         smallest(k.fixed_view::<3, 3>(0, 0).into_owned()),

@@ -140,3 +140,89 @@ fn bad_inputs_and_pulleys_are_refused() {
         Err(StiffnessError::Pulleys(3))
     );
 }
+
+/// The closed-form smallest eigenvalue of a symmetric 3 × 3 matrix equals nalgebra's
+/// iterative symmetric eigensolver's, within 1e-9 of the matrix's largest entry, on random
+/// matrices and on ones with repeated eigenvalues.
+#[test]
+fn the_closed_form_eigenvalue_matches_the_iterative_one() {
+    use cablebench_model::stiffness::smallest_symmetric_eigenvalue;
+    use cablebench_model::Matrix3;
+    let mut state = 0x9e3779b97f4a7c15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut matrices = Vec::new();
+    for _ in 0..2000 {
+        let a = Matrix3::from_fn(|_, _| next() * 1e3);
+        matrices.push(a + a.transpose());
+    }
+    // Repeated eigenvalues: a rotation of diag(2, 2, −1), and a multiple of the identity.
+    let r = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.7, 0.2)).to_rotation_matrix();
+    let d = Matrix3::from_diagonal(&Vector3::new(2.0, 2.0, -1.0));
+    matrices.push(r.matrix() * d * r.matrix().transpose());
+    matrices.push(Matrix3::identity() * 5.0);
+    for a in matrices {
+        let expected = a.symmetric_eigenvalues().min();
+        let got = smallest_symmetric_eigenvalue(&a);
+        assert!(
+            (got - expected).abs() <= 1e-9 * a.amax(),
+            "{got} against {expected} for {a}"
+        );
+    }
+}
+
+/// The per-pose physics outputs are the smallest eigenvalues of `stiffness_matrix`'s blocks
+/// (within 1e-9 relative), the straight-cable error vanishes with the cables' weight, and a
+/// zero tension counts as a slack cable with no sag reported.
+#[test]
+fn the_pose_outputs_follow_the_stiffness_matrix_and_the_catenaries() {
+    use cablebench_model::{CablePhysics, CableProperties, TensionFloor};
+    let paper = scaled_cogiro();
+    let n = paper.cable_count();
+    let with_cables = |density: f64| {
+        let mut spec = paper.spec().clone();
+        spec.cables = Some(CableProperties {
+            density: vec![density; n],
+            axial_stiffness: vec![85_000.0; n],
+            diameter: None,
+            gravity_acceleration: 9.80665,
+            sag_bound: None,
+            tension_floor: TensionFloor::default(),
+        });
+        Robot::new(spec).unwrap()
+    };
+    let robot = with_cables(0.064);
+    let pose = Pose::from_rpy(Vector3::new(0.4, -0.3, 1.2), 0.05, -0.1, 0.2);
+    let tensions: Vec<f64> = (0..n).map(|i| 30.0 + 7.0 * i as f64).collect();
+    let physics = CablePhysics::at(&robot, &pose).unwrap().unwrap();
+    let out = physics.outputs(&tensions);
+    let k = stiffness_matrix(&robot, &pose, &tensions, &vec![85_000.0; n]).unwrap();
+    let symmetric = |r: usize| {
+        let b = k.fixed_view::<3, 3>(r, r).into_owned();
+        (0.5 * (b + b.transpose())).symmetric_eigenvalues().min()
+    };
+    let (t, r) = (symmetric(0), symmetric(3));
+    assert!((out.stiffness_translation - t).abs() <= 1e-9 * t.abs());
+    assert!((out.stiffness_rotation - r).abs() <= 1e-9 * r.abs());
+    assert_eq!(smallest_stiffness(&k).0, out.stiffness_translation);
+    assert!(out.max_sag.unwrap() > 0.0 && out.slack_cables == 0);
+    // Lighter cables: the error wrench and the sag fall in proportion.
+    let light = CablePhysics::at(&with_cables(0.064e-6), &pose)
+        .unwrap()
+        .unwrap()
+        .outputs(&tensions);
+    let ratio = light.sag_force_error.unwrap() / out.sag_force_error.unwrap();
+    assert!(
+        (ratio / 1e-6 - 1.0).abs() < 0.01,
+        "force error ratio {ratio}"
+    );
+    assert!((light.max_sag.unwrap() / out.max_sag.unwrap() / 1e-6 - 1.0).abs() < 0.01);
+    let mut slack = tensions.clone();
+    slack[2] = 0.0;
+    let out = physics.outputs(&slack);
+    assert_eq!((out.slack_cables, out.max_sag), (1, None));
+}

@@ -79,6 +79,7 @@ pub fn cogiro_variant(cables: usize) -> Robot {
         external_wrench: Vector6::zeros(),
         inertia: None,
         pulleys: Vec::new(),
+        cables: None,
     })
     .expect("the paper robot's variants are valid")
 }

@@ -38,6 +38,7 @@ fn twelve_cables() -> Robot {
         external_wrench: Vector6::zeros(),
         inertia: None,
         pulleys: Vec::new(),
+        cables: None,
     })
     .unwrap()
 }

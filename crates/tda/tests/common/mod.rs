@@ -53,6 +53,7 @@ pub fn random_robot(n: usize, rng: &mut Rng) -> Robot {
         external_wrench: Vector6::zeros(),
         inertia: None,
         pulleys: Vec::new(),
+        cables: None,
     })
     .unwrap()
 }
