@@ -3,9 +3,9 @@
 use crate::grid::{axis_count, axis_values, Convention};
 use crate::poses::Poses;
 use crate::schema::{
-    AngleRange, Axis, DynamicsSpec, ExperimentFile, Finite, InertiaSpec, InterpolationSpec, Limits,
+    AngleRange, Axis, CablesSpec, DynamicsSpec, ExperimentFile, Finite, InertiaSpec, InterpolationSpec, Limits,
     Orientation, OrientationGrid, PlaneSpec, PoseSetSpec, Rates, RobotEntry, RobotFile, SeriesSpec,
-    WaypointSpec, WrenchSetKind, WrenchSetSpec,
+    TensionFloorSpec, WaypointSpec, WrenchSetKind, WrenchSetSpec,
 };
 use crate::trajectory::{
     sample_circle, sample_count, sample_waypoints, Interpolation, Plane, Sampled, Waypoint,
@@ -753,6 +753,11 @@ fn robot(
             },
         },
         pulleys: pulleys(file.pulleys.as_ref(), n),
+        cables: match (&entry.cables, &file.cables) {
+            (Some(spec), _) => Some(cables(spec, n, path, text)?),
+            (None, Some(spec)) => Some(cables(spec, n, &file_path, &file_text)?),
+            (None, None) => None,
+        },
     };
     let robot = Robot::new(spec)
         .map_err(|e| robot_error(e, (path, text), (&file_path, &file_text), entry))?;
@@ -810,17 +815,59 @@ fn robot_error(
         M::LengthMismatch { what, .. } => what,
         M::BadInertia(_) => "inertia:",
         M::BadPulley { .. } => "pulleys:",
+        M::BadCable { .. } | M::CablesOverPulleys(_) => "cables:",
         _ => "anchors",
     };
     // A value the experiment overrides is reported where the experiment gives it.
     let overridden = match needle {
         "mass:" => entry.mass.is_some(),
         "inertia:" => entry.inertia.is_some(),
+        "cables:" => entry.cables.is_some(),
         "tension_min" => entry.tension_min.is_some() || entry.tension_max.is_some(),
         _ => false,
     };
     let (src, src_text) = if overridden { experiment } else { robot_file };
     ExperimentError::near(src, src_text, needle, format!("robot `{}`: {e}", entry.id))
+}
+
+/// A cables block (of the robot file or the robot entry, in `text` of `path`) for `n` cables.
+fn cables(
+    spec: &CablesSpec,
+    n: usize,
+    path: &Path,
+    text: &str,
+) -> Result<cablebench_model::CableProperties, ExperimentError> {
+    let per_cable = |l: &Limits, what: &str| {
+        l.expand(n).ok_or_else(|| {
+            ExperimentError::near(
+                path,
+                text,
+                "cables:",
+                format!("`cables.{what}` must have one entry per cable ({n})"),
+            )
+        })
+    };
+    let floor = spec.tension_min_from.unwrap_or(TensionFloorSpec {
+        max_sag: None,
+        min_frequency: None,
+    });
+    Ok(cablebench_model::CableProperties {
+        density: per_cable(&spec.density, "density")?,
+        axial_stiffness: per_cable(&spec.axial_stiffness, "axial_stiffness")?,
+        diameter: spec
+            .diameter
+            .as_ref()
+            .map(|d| per_cable(d, "diameter"))
+            .transpose()?,
+        gravity_acceleration: spec
+            .gravity_acceleration
+            .map_or(cablebench_model::STANDARD_GRAVITY, |g| g.0),
+        sag_bound: spec.sag_bound.map(|b| b.0),
+        tension_floor: cablebench_model::TensionFloor {
+            max_sag: floor.max_sag.map(|b| b.0),
+            min_frequency: floor.min_frequency.map(|b| b.0),
+        },
+    })
 }
 
 /// An inertia block (of the robot file or the robot entry, in `text` of `path`).

@@ -299,6 +299,51 @@ pub struct RobotFile {
     /// cable meets the pulley, on the swivel axis (default: fixed exit points).
     #[serde(default)]
     pub pulleys: Option<PulleysSpec>,
+    /// The cables' mass, axial stiffness and the tension floor they imply (default none: ideal
+    /// cables, massless, rigid and straight; nothing of the cable physics is computed).
+    #[serde(default)]
+    pub cables: Option<CablesSpec>,
+}
+
+/// The cables' physical properties. Each property is one number for every cable or a list
+/// with one per cable. Units: `density` in the robot's mass unit (that of `mass`) per length
+/// (kg/m), so its weight per length is `density · |gravity|` in the robot's force unit;
+/// `axial_stiffness` (EA) in the robot's force unit (kgf for the paper's robot); `diameter`,
+/// `sag_bound` and `max_sag` in the length unit; `min_frequency` in Hz.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CablesSpec {
+    /// Mass per unstretched length (≥ 0).
+    pub density: Limits,
+    /// Axial stiffness EA, force (> 0).
+    pub axial_stiffness: Limits,
+    /// Diameter (> 0), recorded with the robot.
+    #[serde(default)]
+    pub diameter: Option<Limits>,
+    /// The physical acceleration of gravity in length/s² (default 9.80665), for the
+    /// eigenfrequency bound.
+    #[serde(default)]
+    pub gravity_acceleration: Option<Positive>,
+    /// The sag the report measures each method's admissible poses against (default the
+    /// floor's `max_sag`).
+    #[serde(default)]
+    pub sag_bound: Option<Positive>,
+    /// Pose-dependent lower tension limits: each cable's lower limit at a pose is raised to the
+    /// lowest tension meeting these bounds, for the static workspace and every method.
+    #[serde(default)]
+    pub tension_min_from: Option<TensionFloorSpec>,
+}
+
+/// The bounds a pose's lower tension limits follow.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TensionFloorSpec {
+    /// The largest sag (length) of a cable's elastic catenary.
+    #[serde(default)]
+    pub max_sag: Option<Positive>,
+    /// The lowest first transverse eigenfrequency of a cable (Hz): T ≥ 4 f² l² ρ.
+    #[serde(default)]
+    pub min_frequency: Option<Positive>,
 }
 
 /// A swivel pulley (see `cablebench_model::pulley`): radius in the robot's length unit, and
@@ -398,6 +443,8 @@ pub struct RobotFields {
     inertia: Option<InertiaSpec>,
     #[serde(default)]
     pulleys: Option<PulleysSpec>,
+    #[serde(default)]
+    cables: Option<CablesSpec>,
 }
 
 /// Reads a robot, naming every missing required field in one error.
@@ -458,6 +505,7 @@ impl TryFrom<RobotFields> for RobotFile {
                 external_wrench: f.external_wrench,
                 inertia: f.inertia,
                 pulleys: f.pulleys,
+                cables: f.cables,
             }),
             _ => Err(format!(
                 "the robot is missing {} {} (a robot needs `version`, `name`, `anchors`, \
@@ -504,6 +552,9 @@ pub struct RobotEntry {
     /// Overrides (or gives) the platform's inertia, for trajectories' dynamic wrench.
     #[serde(default)]
     pub inertia: Option<InertiaSpec>,
+    /// Overrides (or gives) the cables' properties, the whole block.
+    #[serde(default)]
+    pub cables: Option<CablesSpec>,
     /// The pose sets this robot is solved on, by name (a trajectory's name stands for every
     /// rate of it); default every pose set. Robots of different sizes each get their own box.
     #[serde(default)]

@@ -942,6 +942,11 @@ fn summary_layout(manifest: &Manifest) -> Layout {
             }
         }
     }
+    for o in &manifest.cable_outputs {
+        if !layout.outputs.contains(&o.name) {
+            layout.outputs.push(o.name.clone());
+        }
+    }
     layout
 }
 

@@ -180,6 +180,10 @@ fn tail_columns(layout: &Layout, rows: &[SummaryRow]) -> Vec<Column> {
                 nullable(&|r| r.outputs.get(o).map(|v| v[k])),
             ));
         }
+        columns.push(Column::new(
+            col::output_statistic(o, col::OUTPUT_MEAN).into(),
+            nullable(&|r| r.output_means.get(o).copied()),
+        ));
     }
     columns
 }
@@ -330,7 +334,8 @@ fn required<T>(name: &str, values: Vec<Option<T>>) -> Result<Vec<T>, ContractErr
 type NamedColumn<T> = (String, Vec<T>);
 
 /// An output's name and its minimum, median and maximum columns.
-type OutputColumns = (String, [Vec<Option<f64>>; 3]);
+/// An output's name, its three statistics and its mean (all null in files before the mean).
+type OutputColumns = (String, [Vec<Option<f64>>; 3], Vec<Option<f64>>);
 
 /// The parameter columns of `layout` present in `df` (a column is absent when no method of
 /// the file has the parameter).
@@ -372,7 +377,12 @@ fn output_columns(read: &Reader<'_>, layout: &Layout) -> Result<Vec<OutputColumn
         }
         let [a, b, c] = names;
         let one = |name: &str| read.floats(name, ColumnType::Float64, false);
-        outputs.push((o.clone(), [one(&a)?, one(&b)?, one(&c)?]));
+        let mean = read.floats(
+            &col::output_statistic(o, col::OUTPUT_MEAN),
+            ColumnType::Float64,
+            true,
+        )?;
+        outputs.push((o.clone(), [one(&a)?, one(&b)?, one(&c)?], mean));
     }
     Ok(outputs)
 }
@@ -536,9 +546,14 @@ impl SummaryColumns {
             outputs: self
                 .outputs
                 .iter()
-                .filter_map(|(o, [lo, mid, hi])| {
+                .filter_map(|(o, [lo, mid, hi], _)| {
                     Some((o.clone(), all_at([&lo[..], &mid[..], &hi[..]], i)?))
                 })
+                .collect::<BTreeMap<_, _>>(),
+            output_means: self
+                .outputs
+                .iter()
+                .filter_map(|(o, _, mean)| Some((o.clone(), mean[i]?)))
                 .collect::<BTreeMap<_, _>>(),
         }
     }
@@ -583,6 +598,7 @@ mod tests {
             mu: None,
             exact_quantiles: true,
             outputs: BTreeMap::new(),
+            output_means: BTreeMap::new(),
         };
         let method = SummaryRow {
             method: "pnorm-pinf".into(),
@@ -616,6 +632,7 @@ mod tests {
             }),
             exact_quantiles: false,
             outputs: [("margin".to_string(), [-1.0, 0.5, 2.0])].into(),
+            output_means: [("margin".to_string(), 0.75)].into(),
             ..base.clone()
         };
         let no_steps = SummaryRow {

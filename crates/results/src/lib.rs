@@ -58,7 +58,7 @@ pub use files::{
 };
 pub use lock::{lock_folder, LockError, LOCK_RETRY};
 pub use manifest::{
-    CableGeometry, FamilyRecord, FileRecord, Manifest, MethodRecord, OutputRecord, Outputs,
+    CableGeometry, CablePropertiesRecord, FamilyRecord, FileRecord, Manifest, MethodRecord, OutputRecord, Outputs,
     ParamRecord, ParamSpecRecord, PerPose, PoseSetInfo, PublishedInfo, PulleyGeometry,
     RobotGeometry, RobotRecord, Role, SeriesLabel, SettingRecord, ShardRecord, Timing,
     STATIC_WORKSPACE_ID,

@@ -123,6 +123,30 @@ pub struct RobotRecord {
     /// before it was recorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub geometry: Option<RobotGeometry>,
+    /// Its cables' physical properties, when given (absent: ideal cables).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cable_properties: Option<CablePropertiesRecord>,
+}
+
+/// A robot's cable properties as run (per cable; units those of the robot file).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CablePropertiesRecord {
+    /// Mass per unstretched length.
+    pub density: Vec<f64>,
+    /// Axial stiffness EA (force).
+    pub axial_stiffness: Vec<f64>,
+    /// Diameter, when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diameter: Option<Vec<f64>>,
+    /// The sag the report measures admissible poses against.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sag_bound: Option<f64>,
+    /// The sag bound of the tension floor, when the lower limits follow one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor_max_sag: Option<f64>,
+    /// The eigenfrequency bound of the tension floor (Hz), when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor_min_frequency: Option<f64>,
 }
 
 /// A robot's geometry at one pose, world frame, in the robot's length unit: what the report
@@ -296,6 +320,11 @@ pub struct Manifest {
     /// The robots, as run. Empty in manifests written before robots were recorded.
     #[serde(default)]
     pub robots: Vec<RobotRecord>,
+    /// The per-pose outputs every distribution method gets when a robot has cable properties
+    /// (stiffness and sag at its tensions), declared by the runner, not by a family; empty
+    /// otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cable_outputs: Vec<OutputRecord>,
     /// Published reference values declared by the experiment.
     pub published: Option<PublishedInfo>,
     /// The experiment's discussion text, for the report.

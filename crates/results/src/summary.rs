@@ -129,6 +129,11 @@ pub const MU_STATISTICS: [&str; 4] = [MU_MIN, MU_MEDIAN, MU_P95, MU_MAX];
 /// The statistics of each per-pose output, in column order.
 pub const OUTPUT_STATISTICS: [&str; 3] = ["min", "median", "max"];
 
+/// The exact mean of each per-pose output over its values (`{output}_mean`, after the three
+/// [`OUTPUT_STATISTICS`]; absent in files written before it, read as no mean): for a 0/1
+/// output, the share of its rows that are 1.
+pub const OUTPUT_MEAN: &str = "mean";
+
 /// The summary column of statistic `statistic` (one of [`OUTPUT_STATISTICS`]) of the
 /// per-pose output `output`, e.g. `capacity_margin_median`.
 pub(crate) fn output_statistic(output: &str, statistic: &str) -> String {
@@ -240,6 +245,7 @@ impl Layout {
             for statistic in OUTPUT_STATISTICS {
                 columns.push((output_statistic(o, statistic), Float64, true));
             }
+            columns.push((output_statistic(o, OUTPUT_MEAN), Float64, true));
         }
         columns
     }
@@ -352,6 +358,9 @@ pub struct SummaryRow {
     /// Per declared output with values on this row: its minimum, median and maximum
     /// ([`OUTPUT_STATISTICS`]); outputs null on this row are absent.
     pub outputs: std::collections::BTreeMap<String, [f64; 3]>,
+    /// Per declared output with values on this row: its exact mean ([`OUTPUT_MEAN`]); absent
+    /// where it has none or the file predates the column.
+    pub output_means: std::collections::BTreeMap<String, f64>,
 }
 
 impl SummaryRow {

@@ -1,9 +1,10 @@
 //! The parallel solve loop, writing every result straight into column buffers.
 
+use crate::physics::{cable_values, CABLE_OUTPUTS};
 use crate::progress::Progress;
 use cablebench_experiment::{Plan, PoseSet, Shard};
 use cablebench_model::{
-    dynamic_required_wrench, required_wrench, wrench_matrix, Motion, Pose, Robot,
+    dynamic_required_wrench, required_wrench, wrench_matrix, CablePhysics, Motion, Pose, Robot,
 };
 use cablebench_tda::{assess, FamilyRole, OutputInfo, Problem, Solution, Status, WrenchSet};
 use nalgebra::DVector;
@@ -95,27 +96,37 @@ pub struct OutputLayout {
     pub names: Vec<&'static OutputInfo>,
     /// Per plan method, the column of each of its family's outputs.
     positions: Vec<Vec<usize>>,
+    /// Per plan method, the columns of [`CABLE_OUTPUTS`] (distribution methods of a run with
+    /// cable properties only).
+    cable_positions: Vec<Option<Vec<usize>>>,
 }
 
 impl OutputLayout {
     /// The layout of `plan`'s methods.
     pub fn of(plan: &Plan) -> OutputLayout {
         let mut layout = OutputLayout::default();
+        let cables = plan.robots.iter().any(|r| r.robot.cables().is_some());
         for method in &plan.methods {
-            let mut positions = Vec::new();
-            for info in method.meta().family.outputs {
-                let k = match layout.names.iter().position(|o| o.name == info.name) {
-                    Some(k) => k,
-                    None => {
-                        layout.names.push(info);
-                        layout.names.len() - 1
-                    }
-                };
-                positions.push(k);
-            }
+            let family = method.meta().family;
+            let positions = family.outputs.iter().map(|o| layout.column(o)).collect();
             layout.positions.push(positions);
+            let with_tensions = family.role != FamilyRole::Workspace;
+            let cable = (cables && with_tensions)
+                .then(|| CABLE_OUTPUTS.iter().map(|o| layout.column(o)).collect());
+            layout.cable_positions.push(cable);
         }
         layout
+    }
+
+    /// The column of output `info`, added at the end when new.
+    fn column(&mut self, info: &'static OutputInfo) -> usize {
+        match self.names.iter().position(|o| o.name == info.name) {
+            Some(k) => k,
+            None => {
+                self.names.push(info);
+                self.names.len() - 1
+            }
+        }
     }
 
     /// Number of output columns.
@@ -234,13 +245,23 @@ impl<'a> PoseSolver<'a> {
         out: &mut Rows,
         solved: &mut Vec<(Solution, u64)>,
     ) {
-        let Some(problem) = self.problem(pose, motion) else {
-            let (n, width) = (self.robot.cable_count(), self.layout.len());
-            for _ in 0..self.plan.methods.len() {
-                out.push(RowStatus::InvalidPose, false, f64::NAN, f64::NAN, 0, 0);
-                out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
-                out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
-            }
+        // The cables as they are (robots with cable properties only): the pose's geometry
+        // for every method's stiffness and sag, and the lower limits its cables impose.
+        let physics = match self.robot.cables() {
+            Some(_) => CablePhysics::at(self.robot, pose).ok().flatten(),
+            None => None,
+        };
+        let floor = self.tension_floor(physics.as_ref());
+        if floor
+            .as_ref()
+            .is_some_and(|f| f.iter().zip(self.robot.tension_max()).any(|(lo, hi)| lo > hi))
+        {
+            // No tension within the limits meets the cables' bounds: nothing can be solved.
+            self.empty_rows(RowStatus::Solver(Status::Infeasible), out);
+            return;
+        }
+        let Some(problem) = self.problem(pose, motion, floor.as_deref()) else {
+            self.empty_rows(RowStatus::InvalidPose, out);
             return;
         };
         self.cold_solves(&problem, solved);
@@ -249,11 +270,67 @@ impl<'a> PoseSolver<'a> {
         for (k, (s, time_ns)) in solved.drain(..).enumerate() {
             let warm = warm_rows.as_ref().and_then(|w| w.get(k).copied());
             self.store_row(&problem, k, s, time_ns, warm, out);
+            if let Some(physics) = &physics {
+                self.store_cable_outputs(physics, k, out);
+            }
+        }
+    }
+
+    /// One row per method with `status` and no answer.
+    fn empty_rows(&self, status: RowStatus, out: &mut Rows) {
+        let (n, width) = (self.robot.cable_count(), self.layout.len());
+        for _ in 0..self.plan.methods.len() {
+            out.push(status, false, f64::NAN, f64::NAN, 0, 0);
+            out.tensions.extend(std::iter::repeat_n(f64::NAN, n));
+            out.outputs.extend(std::iter::repeat_n(f64::NAN, width));
+        }
+    }
+
+    /// The pose's lower tension limits when the robot's cables raise them: each cable's
+    /// `tension_min` or its floor, whichever is higher (infinite where no tension up to
+    /// `tension_max` meets the sag bound).
+    fn tension_floor(&self, physics: Option<&CablePhysics>) -> Option<Vec<f64>> {
+        let props = self.robot.cables()?;
+        if !props.tension_floor.is_set() {
+            return None;
+        }
+        let floor = physics?.tension_floor(props, self.robot);
+        Some(
+            floor
+                .iter()
+                .zip(self.robot.tension_min())
+                .map(|(f, lo)| f.max(*lo))
+                .collect(),
+        )
+    }
+
+    /// The cable outputs of the row just stored for method `k`, on an admissible row of a
+    /// method with cable columns.
+    fn store_cable_outputs(&self, physics: &CablePhysics, k: usize, out: &mut Rows) {
+        let Some(columns) = &self.layout.cable_positions[k] else {
+            return;
+        };
+        let row = out.len() - 1;
+        if !out.admissible[row] {
+            return;
+        }
+        let n = self.robot.cable_count();
+        let tensions = &out.tensions[row * n..(row + 1) * n];
+        let bound = self.robot.cables().and_then(|c| c.reported_sag_bound());
+        let values = cable_values(physics, tensions, bound);
+        let start = row * self.layout.len();
+        for (&column, value) in columns.iter().zip(values) {
+            out.outputs[start + column] = value;
         }
     }
 
     /// The problem at `pose`: `None` when W cannot be built (an invalid pose).
-    fn problem(&self, pose: &Pose, motion: Option<&Motion>) -> Option<Problem> {
+    fn problem(
+        &self,
+        pose: &Pose,
+        motion: Option<&Motion>,
+        tension_min: Option<&[f64]>,
+    ) -> Option<Problem> {
         let robot = self.robot;
         // Along a trajectory with dynamics, the Newton–Euler wrench of the motion is part of
         // what the cables must produce (zero for a robot without inertia data).
@@ -265,7 +342,7 @@ impl<'a> PoseSolver<'a> {
         let problem = Problem::with_settings(
             w,
             required,
-            robot.tension_min(),
+            tension_min.unwrap_or(robot.tension_min()),
             robot.tension_max(),
             self.plan.tolerance,
             self.plan.settings,

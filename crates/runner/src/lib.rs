@@ -9,6 +9,7 @@ mod exact_sum;
 mod execute;
 mod manifest;
 mod merge;
+mod physics;
 mod progress;
 mod quantiles;
 mod summary;
@@ -22,6 +23,7 @@ pub use execute::{
     execute_batches, execute_shard, method_ids, Batch, OutputLayout, RowStatus, Rows,
 };
 pub use merge::merge;
+pub use physics::CABLE_OUTPUTS;
 pub use progress::{grouped, PLAIN_INTERVAL};
 /// The worker pool a run executes on ([`thread_pool`]).
 pub use rayon::ThreadPool;

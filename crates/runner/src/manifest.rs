@@ -4,7 +4,7 @@ use crate::execute::RowStatus;
 use cablebench_experiment::{Plan, PoseSetKind, Poses};
 use cablebench_model::Pose;
 use cablebench_results::{
-    CableGeometry, FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord,
+    CableGeometry, CablePropertiesRecord, FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord,
     ParamSpecRecord, PoseSetInfo, PublishedInfo, PulleyGeometry, RobotGeometry, RobotRecord, Role,
     SeriesLabel, SettingRecord,
 };
@@ -148,6 +148,30 @@ pub(crate) fn robot_records(plan: &Plan) -> Vec<RobotRecord> {
             source: r.source.clone(),
             pose_sets: r.pose_sets.clone(),
             geometry: reference_pose(plan, r).map(|pose| robot_geometry(&r.robot, &pose)),
+            cable_properties: r.robot.cables().map(|c| CablePropertiesRecord {
+                density: c.density.clone(),
+                axial_stiffness: c.axial_stiffness.clone(),
+                diameter: c.diameter.clone(),
+                sag_bound: c.reported_sag_bound(),
+                floor_max_sag: c.tension_floor.max_sag,
+                floor_min_frequency: c.tension_floor.min_frequency,
+            }),
+        })
+        .collect()
+}
+
+/// The cable outputs of the run's distribution methods ([`crate::CABLE_OUTPUTS`]), when a
+/// robot has cable properties.
+pub(crate) fn cable_output_records(plan: &Plan) -> Vec<OutputRecord> {
+    if !plan.robots.iter().any(|r| r.robot.cables().is_some()) {
+        return Vec::new();
+    }
+    crate::CABLE_OUTPUTS
+        .iter()
+        .map(|o| OutputRecord {
+            name: o.name.into(),
+            unit: o.unit.into(),
+            summary: o.summary.into(),
         })
         .collect()
 }

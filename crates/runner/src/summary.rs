@@ -148,6 +148,10 @@ struct Tally {
     statuses: [u64; RowStatus::COUNT],
     /// Per output column of the layout: its non-null values.
     outputs: Vec<Quantiles>,
+    /// Per output column: the exact sum of those values, for their mean (empty in state
+    /// written before it: no mean).
+    #[serde(default)]
+    output_sums: Vec<ExactSum>,
     /// On a grid pose set, per z level of its axis (ascending): poses and admissible poses.
     levels: Vec<[u64; 2]>,
     /// Along a trajectory: the steps between samples.
@@ -243,6 +247,14 @@ impl Tally {
         }
         for (mine, theirs) in self.outputs.iter_mut().zip(&other.outputs) {
             mine.merge(theirs);
+        }
+        if self.output_sums.len() == other.output_sums.len() {
+            for (mine, theirs) in self.output_sums.iter_mut().zip(&other.output_sums) {
+                mine.merge(theirs);
+            }
+        } else {
+            // A shard without sums (older state): the merged tally has no mean.
+            self.output_sums.clear();
         }
         for (mine, theirs) in self.levels.iter_mut().zip(&other.levels) {
             mine[0] += theirs[0];
@@ -543,6 +555,7 @@ impl SummaryBuilder {
             for (o, &v) in rows.outputs[r * width..(r + 1) * width].iter().enumerate() {
                 if v.is_finite() {
                     t.outputs[o].add(v);
+                    t.output_sums[o].add(v);
                 }
             }
             if let Some(c) = &mut t.continuity {
@@ -580,6 +593,7 @@ impl SummaryBuilder {
                 vec![
                     Tally {
                         outputs: vec![Quantiles::default(); self.outputs.len()],
+                        output_sums: vec![ExactSum::default(); self.outputs.len()],
                         levels: vec![[0, 0]; levels],
                         continuity: rate.map(|rate| Continuity {
                             rate,
@@ -770,6 +784,14 @@ impl SummaryBuilder {
             .filter(|(_, q)| q.count() > 0)
             .map(|(name, q)| (name.clone(), [q.min(), q.median(), q.max()]))
             .collect();
+        let output_means = self
+            .outputs
+            .iter()
+            .zip(&t.outputs)
+            .zip(&t.output_sums)
+            .filter(|((_, q), _)| q.count() > 0)
+            .map(|((name, q), sum)| (name.clone(), sum.value() / q.count() as f64))
+            .collect();
         let warm = (t.warm_max_ns > 0).then(|| WarmTimes {
             median_ns: t.warm_times.quantile(0.5),
             p99_ns: t.warm_times.quantile(0.99),
@@ -813,6 +835,7 @@ impl SummaryBuilder {
             }),
             exact_quantiles: t.mu.is_exact() && t.outputs.iter().all(Quantiles::is_exact),
             outputs,
+            output_means,
         }
     }
 

@@ -440,6 +440,7 @@ pub(crate) fn describe_run(
         statuses: manifest::status_names(),
         pose_sets: manifest::pose_set_records(plan),
         robots: manifest::robot_records(plan),
+        cable_outputs: manifest::cable_output_records(plan),
         published: manifest::published_record(plan),
         discussion: plan.discussion.clone(),
         files,

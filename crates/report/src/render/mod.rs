@@ -4,6 +4,7 @@
 //! parameters, role) and its families (title, parameters, sweep axis). No family is named
 //! here; paper-specific words come only from the experiment's `published:` block.
 
+mod cables;
 mod comparison;
 mod document;
 mod family;
@@ -299,6 +300,7 @@ pub(super) fn robot_section(
     profile(results, robot, set, doc);
     let families = families_of(m, rows);
     comparison(results, robot, set, rows, &families, doc)?;
+    cables::cables(results, robot, set, rows, doc)?;
     if let Some(ws) = workspace {
         findings(m, ws, rows, doc);
     }
@@ -441,6 +443,7 @@ mod tests {
             source: None,
             pose_sets: None,
             geometry: None,
+            cable_properties: None,
         };
         let ceiling = ceiling_sentence(&robot);
         assert!(
