@@ -3,9 +3,10 @@
 use crate::grid::{axis_count, axis_values, Convention};
 use crate::poses::Poses;
 use crate::schema::{
-    AngleRange, Axis, CablesSpec, DynamicsSpec, ExperimentFile, Finite, InertiaSpec, InterpolationSpec, Limits,
-    Orientation, OrientationGrid, PlaneSpec, PoseSetSpec, Rates, RobotEntry, RobotFile, SeriesSpec,
-    TensionFloorSpec, WaypointSpec, WrenchSetKind, WrenchSetSpec,
+    AngleRange, Axis, CablesSpec, DynamicsSpec, ExperimentFile, Finite, InertiaSpec,
+    InterpolationSpec, Limits, Orientation, OrientationGrid, PlaneSpec, PoseSetSpec, Rates,
+    RobotEntry, RobotFile, SeriesSpec, TensionFloorSpec, WaypointSpec, WrenchSetKind,
+    WrenchSetSpec,
 };
 use crate::trajectory::{
     sample_circle, sample_count, sample_waypoints, Interpolation, Plane, Sampled, Waypoint,

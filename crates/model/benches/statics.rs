@@ -1,12 +1,17 @@
 //! Criterion benchmarks of the per-pose geometry: the wrench matrix of the paper robot with
 //! fixed exit points and with a swivel pulley at every anchor, on the same 360 poses, so the
 //! cost of pulley kinematics per pose is the difference; and the stiffness matrix at given
-//! tensions with its smallest translational and rotational eigenvalues. Run with
+//! tensions with its smallest translational and rotational eigenvalues; and the cable physics a
+//! run computes per admissible row (the pose's cable geometry once, then stiffness eigenvalues
+//! and eight elastic catenaries at one set of tensions), and one catenary alone. Run with
 //! `cargo bench -p cablebench-model`.
 
+use cablebench_model::catenary::{solve, Span};
 use cablebench_model::presets::scaled_cogiro;
 use cablebench_model::stiffness::{smallest_stiffness, stiffness_matrix};
-use cablebench_model::{wrench_matrix, Pose, Pulley, Robot, Vector3};
+use cablebench_model::{
+    wrench_matrix, CablePhysics, CableProperties, Pose, Pulley, Robot, TensionFloor, Vector3,
+};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
@@ -66,6 +71,39 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    let mut spec = robot.spec().clone();
+    spec.cables = Some(CableProperties {
+        density: vec![0.064; 8],
+        axial_stiffness: vec![85_342.0; 8],
+        diameter: None,
+        gravity_acceleration: 9.80665,
+        sag_bound: Some(0.01),
+        tension_floor: TensionFloor::default(),
+    });
+    let steel = Robot::new(spec).unwrap();
+    let geometry: Vec<CablePhysics> = poses
+        .iter()
+        .map(|p| CablePhysics::at(&steel, p).unwrap().unwrap())
+        .collect();
+    c.bench_function(
+        format!("cable physics outputs {} poses", poses.len()).as_str(),
+        |b| {
+            b.iter(|| {
+                for g in &geometry {
+                    black_box(g.outputs(black_box(&tensions)));
+                }
+            })
+        },
+    );
+    let span = Span {
+        horizontal: 5.0,
+        rise: 2.0,
+        weight_per_length: 0.064,
+        axial_stiffness: 85_342.0,
+    };
+    c.bench_function("catenary one cable", |b| {
+        b.iter(|| black_box(solve(black_box(&span), black_box(40.0))))
+    });
 }
 
 criterion_group!(benches, bench);

@@ -252,10 +252,11 @@ impl<'a> PoseSolver<'a> {
             None => None,
         };
         let floor = self.tension_floor(physics.as_ref());
-        if floor
-            .as_ref()
-            .is_some_and(|f| f.iter().zip(self.robot.tension_max()).any(|(lo, hi)| lo > hi))
-        {
+        if floor.as_ref().is_some_and(|f| {
+            f.iter()
+                .zip(self.robot.tension_max())
+                .any(|(lo, hi)| lo > hi)
+        }) {
             // No tension within the limits meets the cables' bounds: nothing can be solved.
             self.empty_rows(RowStatus::Solver(Status::Infeasible), out);
             return;

@@ -4,9 +4,9 @@ use crate::execute::RowStatus;
 use cablebench_experiment::{Plan, PoseSetKind, Poses};
 use cablebench_model::Pose;
 use cablebench_results::{
-    CableGeometry, CablePropertiesRecord, FamilyRecord, FileRecord, MethodRecord, OutputRecord, ParamRecord,
-    ParamSpecRecord, PoseSetInfo, PublishedInfo, PulleyGeometry, RobotGeometry, RobotRecord, Role,
-    SeriesLabel, SettingRecord,
+    CableGeometry, CablePropertiesRecord, FamilyRecord, FileRecord, MethodRecord, OutputRecord,
+    ParamRecord, ParamSpecRecord, PoseSetInfo, PublishedInfo, PulleyGeometry, RobotGeometry,
+    RobotRecord, Role, SeriesLabel, SettingRecord,
 };
 use cablebench_tda::{FamilySpec, ParamKind, ParamValue, Settings};
 use sha2::{Digest, Sha256};

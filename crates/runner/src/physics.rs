@@ -76,7 +76,9 @@ pub(crate) fn cable_values(
     // To 0.1 % of the bound: a tension on a sag floor within the admissibility tolerance
     // below it sags a hair more than the bound, and counts as within it.
     let within = sag_bound.map_or(f64::NAN, |b| {
-        f64::from(u8::from(max_sag.is_some_and(|s| s <= b * (1.0 + SAG_BOUND_SLACK))))
+        f64::from(u8::from(
+            max_sag.is_some_and(|s| s <= b * (1.0 + SAG_BOUND_SLACK)),
+        ))
     });
     [
         stiffness_translation,

@@ -87,8 +87,13 @@ fn cable_outputs_follow_each_rows_tensions() {
     let robot = &plan.robots[0].robot;
     let n = robot.cable_count();
     let (x, y, z) = (floats(&df, "x"), floats(&df, "y"), floats(&df, "z"));
-    let tensions: Vec<Vec<f64>> = (1..=n).map(|c| floats(&df, &format!("tension_{c}"))).collect();
-    let (kt, kr) = (floats(&df, "stiffness_translation"), floats(&df, "stiffness_rotation"));
+    let tensions: Vec<Vec<f64>> = (1..=n)
+        .map(|c| floats(&df, &format!("tension_{c}")))
+        .collect();
+    let (kt, kr) = (
+        floats(&df, "stiffness_translation"),
+        floats(&df, "stiffness_rotation"),
+    );
     let (sag, slack) = (floats(&df, "max_sag"), floats(&df, "slack_cables"));
     let within = floats(&df, "sag_within_bound");
     let admissible: Vec<bool> = df
@@ -112,7 +117,10 @@ fn cable_outputs_follow_each_rows_tensions() {
     for r in 0..df.height() {
         let is_workspace = methods[r] == cablebench_results::STATIC_WORKSPACE_ID;
         if !admissible[r] || is_workspace {
-            assert!(kt[r].is_nan() && sag[r].is_nan() && within[r].is_nan(), "row {r}");
+            assert!(
+                kt[r].is_nan() && sag[r].is_nan() && within[r].is_nan(),
+                "row {r}"
+            );
             continue;
         }
         let pose = Pose::at(Vector3::new(x[r], y[r], z[r]));
@@ -182,7 +190,9 @@ fn sag_floor_run(bound: f64, least_checked: usize, least_emptied: usize) {
     let robot = &plan.robots[0].robot;
     let n = robot.cable_count();
     let (x, y, z) = (floats(&df, "x"), floats(&df, "y"), floats(&df, "z"));
-    let tensions: Vec<Vec<f64>> = (1..=n).map(|c| floats(&df, &format!("tension_{c}"))).collect();
+    let tensions: Vec<Vec<f64>> = (1..=n)
+        .map(|c| floats(&df, &format!("tension_{c}")))
+        .collect();
     let status: Vec<String> = df
         .column("status")
         .unwrap()

@@ -56,7 +56,10 @@ pub(super) fn cables(
     let mut methods: Vec<&SummaryRow> = rows
         .iter()
         .copied()
-        .filter(|r| m.method(&r.method).is_some_and(|x| x.role == Role::Distribution))
+        .filter(|r| {
+            m.method(&r.method)
+                .is_some_and(|x| x.role == Role::Distribution)
+        })
         .filter(|r| r.outputs.contains_key(K_T))
         .collect();
     if methods.is_empty() {
@@ -64,11 +67,17 @@ pub(super) fn cables(
     }
     // Stiffest first: the median over its admissible poses of the softest translation.
     methods.sort_by(|a, b| stat(b, K_T, 1).total_cmp(&stat(a, K_T, 1)));
-    doc.heading(3, "Cables as they are: stiffness and sag at each method's tensions");
+    doc.heading(
+        3,
+        "Cables as they are: stiffness and sag at each method's tensions",
+    );
     doc.para(cable_data_sentence(props));
     doc.para("At every admissible pose of each method, its tensions give the platform's stiffness K(f) = Σ (EA_i/l_i) w_i w_iᵀ − Σ f_i ∂w_i/∂x (elastic plus geometric part; Behzadipour & Khajepour 2006), reported as the smallest eigenvalue of the symmetric part of its translational block (K_t, force per length: the softest direction's stiffness) and of its rotational block (K_r, force·length per radian), and each cable's elastic catenary at its tension (Irvine 1981): the largest sag over the cables and the norm of the force by which the catenaries' end forces differ from the straight-cable model. A cable is slack where its tension is zero or too low to hold the cable up from the platform: such a pose has no sag value. Rows are sorted by median K_t, stiffest first.");
     let bound = props.sag_bound;
-    let table = methods.iter().map(|r| table_row(r, bound.is_some())).collect();
+    let table = methods
+        .iter()
+        .map(|r| table_row(r, bound.is_some()))
+        .collect();
     let header = vec![
         "method",
         "id",
@@ -156,7 +165,11 @@ fn cable_data_sentence(p: &CablePropertiesRecord) -> String {
 }
 
 /// Methods whose value `key` equals the best one (a tie is every method at that value).
-fn best<'a>(methods: &[&'a SummaryRow], key: impl Fn(&SummaryRow) -> f64, highest: bool) -> (f64, Vec<&'a SummaryRow>) {
+fn best<'a>(
+    methods: &[&'a SummaryRow],
+    key: impl Fn(&SummaryRow) -> f64,
+    highest: bool,
+) -> (f64, Vec<&'a SummaryRow>) {
     let values = methods.iter().map(|r| key(r)).filter(|v| v.is_finite());
     let target = if highest {
         values.fold(f64::NEG_INFINITY, f64::max)
@@ -190,7 +203,10 @@ fn findings(methods: &[&SummaryRow], bound: Option<f64>) -> String {
     let (stiff, stiffest) = best(methods, |r| stat(r, K_T, 1), true);
     let (soft, softest) = best(methods, |r| stat(r, K_T, 1), false);
     if sig(stiff) == sig(soft) {
-        text.push(format!("Every method keeps the same median translational stiffness, {}.", sig(stiff)));
+        text.push(format!(
+            "Every method keeps the same median translational stiffness, {}.",
+            sig(stiff)
+        ));
     } else {
         text.push(format!(
             "{} {} the platform stiffest (median K_t {}); {} {} it softest ({}).",
@@ -198,7 +214,11 @@ fn findings(methods: &[&SummaryRow], bound: Option<f64>) -> String {
             if stiffest.len() == 1 { "keeps" } else { "keep" },
             sig(stiff),
             names(&softest),
-            if softest.len() == 1 { "leaves" } else { "leave" },
+            if softest.len() == 1 {
+                "leaves"
+            } else {
+                "leave"
+            },
             sig(soft)
         ));
     }
@@ -264,7 +284,11 @@ fn figures(
         .map(|f| f.title.clone())
         .collect();
     let group = |r: &SummaryRow| {
-        let title = m.families.iter().find(|f| f.name == r.family).map(|f| &f.title);
+        let title = m
+            .families
+            .iter()
+            .find(|f| f.name == r.family)
+            .map(|f| &f.title);
         families.iter().position(|t| Some(t) == title).unwrap_or(0)
     };
     let points = |y: &dyn Fn(&SummaryRow) -> f64| -> Vec<Point> {
@@ -281,7 +305,10 @@ fn figures(
             &title,
             &stiffness,
             &families,
-            ("admissible poses (%)", "median K_t (force/length; up is stiffer)"),
+            (
+                "admissible poses (%)",
+                "median K_t (force/length; up is stiffer)",
+            ),
             false,
             None,
         )
@@ -293,14 +320,20 @@ fn figures(
     )?;
     let Some(b) = bound else { return Ok(()) };
     let within = points(&within_percent);
-    let title = format!("Admissible share against poses within {} of sag ({robot}, {set})", length(b));
+    let title = format!(
+        "Admissible share against poses within {} of sag ({robot}, {set})",
+        length(b)
+    );
     let svg = render_svg!((1000, 620), |root| {
         charts::labelled_scatter(
             &root,
             &title,
             &within,
             &families,
-            ("admissible poses (%)", "admissible poses within the sag bound (%)"),
+            (
+                "admissible poses (%)",
+                "admissible poses within the sag bound (%)",
+            ),
             false,
             Some((0.0, 100.0)),
         )

@@ -366,6 +366,7 @@ mod tests {
             mu: None,
             exact_quantiles: true,
             outputs: Default::default(),
+            output_means: Default::default(),
         }
     }
 
