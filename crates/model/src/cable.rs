@@ -55,9 +55,9 @@ impl CableProperties {
         self.sag_bound.or(self.tension_floor.max_sag)
     }
 
-    /// Checks `n` entries per list, finite values in range, density ≥ 0, stiffness, diameter
-    /// and every bound > 0.
-    pub(crate) fn validate(&self, n: usize) -> Result<(), ModelError> {
+    /// Checks `n` entries per list, finite values of magnitude at most `max_magnitude`,
+    /// density ≥ 0, stiffness, diameter and every bound > 0.
+    pub(crate) fn validate(&self, n: usize, max_magnitude: f64) -> Result<(), ModelError> {
         let lists = [
             ("cables.density", Some(&self.density)),
             ("cables.axial_stiffness", Some(&self.axial_stiffness)),
@@ -79,7 +79,7 @@ impl CableProperties {
                         reason: format!("{v} {reason}"),
                     })
                 };
-                if !v.is_finite() || v.abs() > crate::MAX_MAGNITUDE {
+                if !v.is_finite() || v.abs() > max_magnitude {
                     return bad("is not a finite number of magnitude at most 1e9");
                 }
                 if what == "cables.density" {
@@ -108,7 +108,7 @@ impl CableProperties {
         ];
         for (what, value) in bounds {
             let Some(v) = value else { continue };
-            if !(v.is_finite() && v > 0.0 && v <= crate::MAX_MAGNITUDE) {
+            if !(v.is_finite() && v > 0.0 && v <= max_magnitude) {
                 return Err(ModelError::BadCable {
                     what: what.into(),
                     reason: format!("{v} must be a positive finite number"),

@@ -110,6 +110,27 @@ fn check_pulleys(pulleys: &mut [Option<Pulley>], n: usize, frame: f64) -> Result
     Ok(())
 }
 
+/// Checks the pulleys (normalizing their axes) and the cable properties, which take fixed
+/// exit points.
+fn check_cables_and_pulleys(spec: &mut RobotSpec) -> Result<(), ModelError> {
+    let n = spec.anchors.len();
+    // The frame's size: the largest distance between two anchors (a pulley larger than the
+    // whole frame is a unit mistake, not a pulley).
+    let frame = spec
+        .anchors
+        .iter()
+        .flat_map(|a| spec.anchors.iter().map(move |b| (a - b).norm()))
+        .fold(0.0, f64::max);
+    check_pulleys(&mut spec.pulleys, n, frame)?;
+    if let Some(cables) = &spec.cables {
+        cables.validate(n, MAX_MAGNITUDE)?;
+        if let Some(i) = spec.pulleys.iter().position(Option::is_some) {
+            return Err(ModelError::CablesOverPulleys(i + 1));
+        }
+    }
+    Ok(())
+}
+
 impl Robot {
     /// Validates `spec`: equal list lengths, finite numbers, `f_min ≤ f_max`, mass ≥ 0.
     pub fn new(spec: RobotSpec) -> Result<Robot, ModelError> {
@@ -177,20 +198,7 @@ impl Robot {
             inertia.validate()?;
         }
         let mut spec = spec;
-        // The frame's size: the largest distance between two anchors (a pulley larger than
-        // the whole frame is a unit mistake, not a pulley).
-        let frame = spec
-            .anchors
-            .iter()
-            .flat_map(|a| spec.anchors.iter().map(move |b| (a - b).norm()))
-            .fold(0.0, f64::max);
-        check_pulleys(&mut spec.pulleys, n, frame)?;
-        if let Some(cables) = &spec.cables {
-            cables.validate(n)?;
-            if let Some(i) = spec.pulleys.iter().position(Option::is_some) {
-                return Err(ModelError::CablesOverPulleys(i + 1));
-            }
-        }
+        check_cables_and_pulleys(&mut spec)?;
         let robot = Robot { spec };
         let (load, tensions) = (robot.load_scale(), robot.tension_scale());
         if load > 0.0 && load < MIN_RELATIVE_LOAD * tensions {
