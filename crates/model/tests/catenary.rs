@@ -217,3 +217,69 @@ fn a_slack_cable_is_an_error_not_a_nan() {
     assert!(solve(&span, -1.0).is_err());
     assert!(solve(&span, f64::NAN).is_err());
 }
+
+/// The pose's tension floor: the eigenfrequency bound is the taut string's T = 4 f² l² ρ
+/// turned into the robot's force unit by |gravity| / gravity_acceleration (kgf here), the sag
+/// bound is `tension_for_sag` on the cable's own span, and each cable's floor is the larger.
+#[test]
+fn the_tension_floor_is_the_larger_of_the_frequency_and_sag_bounds() {
+    use cablebench_model::presets::scaled_cogiro;
+    use cablebench_model::{CablePhysics, CableProperties, Pose, Robot, TensionFloor, Vector3};
+    let paper = scaled_cogiro();
+    let n = paper.cable_count();
+    let robot_with = |floor: TensionFloor| {
+        let mut spec = paper.spec().clone();
+        spec.cables = Some(CableProperties {
+            density: vec![0.064; n],
+            axial_stiffness: vec![85_342.0; n],
+            diameter: None,
+            gravity_acceleration: 9.80665,
+            sag_bound: None,
+            tension_floor: floor,
+        });
+        Robot::new(spec).unwrap()
+    };
+    let pose = Pose::at(Vector3::new(1.0, 0.5, 1.5));
+    let frequency = robot_with(TensionFloor {
+        max_sag: None,
+        min_frequency: Some(3.0),
+    });
+    let physics = CablePhysics::at(&frequency, &pose).unwrap().unwrap();
+    let floor = physics.tension_floor(frequency.cables().unwrap(), &frequency);
+    let lengths = cablebench_model::cable_lengths(&frequency, &pose).unwrap();
+    for (t, l) in floor.iter().zip(&lengths) {
+        // Newtons (kg m/s²) over 9.80665 N per kgf.
+        let expected = 4.0 * 9.0 * l * l * 0.064 / 9.80665;
+        assert!(
+            (t - expected).abs() <= 1e-12 * expected,
+            "{t} vs {expected}"
+        );
+    }
+    let both = robot_with(TensionFloor {
+        max_sag: Some(0.01),
+        min_frequency: Some(3.0),
+    });
+    let physics = CablePhysics::at(&both, &pose).unwrap().unwrap();
+    let combined = physics.tension_floor(both.cables().unwrap(), &both);
+    for (i, (c, f)) in combined.iter().zip(&floor).enumerate() {
+        assert!(c >= f, "cable {i}");
+        if c > f {
+            // The sag bound decides: the cable's own catenary at that tension sags 10 mm
+            // (within the floor's relative 1e-10 in tension, so 1e-8 in sag).
+            let spec = both.spec();
+            let d = spec.anchors[i] - (pose.position + spec.attachments[i]);
+            let span = Span {
+                horizontal: d.x.hypot(d.y),
+                rise: d.z,
+                weight_per_length: 0.064,
+                axial_stiffness: 85_342.0,
+            };
+            let sag = solve(&span, *c).unwrap().sag;
+            assert!(
+                sag <= 0.01 && sag > 0.01 * (1.0 - 1e-8),
+                "cable {i}: sag {sag}"
+            );
+        }
+    }
+    assert!(combined.iter().zip(&floor).any(|(c, f)| c > f));
+}
