@@ -10,9 +10,9 @@
 # well below the 200 GPa of the steel itself), so EA = 102e9 × 8.2051e-6 N = 836,920 N
 # = 85,342 kgf in the robot's force unit. Replace it with your cable's measured EA.
 #
-# Two robots: the cable as it is, and the same with lower tension limits raised, pose by pose,
-# to the tension at which each cable's catenary sags at most 10 mm (so the static workspace and
-# every method's limits follow the sag bound).
+# Two robots: the cable as it is (with a stiffness workspace), and the same with lower tension
+# limits raised, pose by pose, to the tension at which each cable's catenary sags at most 10 mm
+# (so the static workspace and every method's limits follow the sag bound).
 version: 1
 name: cable-physics
 description: The paper robot with CoGiRo's 4 mm steel cable; stiffness and sag at each method's tensions.
@@ -24,6 +24,10 @@ robots:
       axial_stiffness: 85342  # EA, kgf (E = 102 GPa assumed, A = 8.2051e-6 m²)
       diameter: 0.004
       sag_bound: 0.01         # m: the report's share of admissible poses within 10 mm of sag
+      # The stiffness workspace: poses where a 10 kgf force moves the platform at most 1 mm in
+      # its softest direction (K_t >= 10,000 kgf/m) and a 3 kgf·m moment turns it at most
+      # 1 mrad (K_r >= 3,000 kgf·m/rad), at the method's tensions.
+      stiffness_bound: {translation: 10000, rotation: 3000}
   - id: cogiro-steel-sag-floor
     file: robots/cogiro-scaled.yaml
     cables:

@@ -868,6 +868,12 @@ fn cables(
             max_sag: floor.max_sag.map(|b| b.0),
             min_frequency: floor.min_frequency.map(|b| b.0),
         },
+        stiffness_bound: spec
+            .stiffness_bound
+            .map(|b| cablebench_model::StiffnessBound {
+                translation: b.translation.map(|v| v.0),
+                rotation: b.rotation.map(|v| v.0),
+            }),
     })
 }
 

@@ -309,7 +309,8 @@ pub struct RobotFile {
 /// with one per cable. Units: `density` in the robot's mass unit (that of `mass`) per length
 /// (kg/m), so its weight per length is `density · |gravity|` in the robot's force unit;
 /// `axial_stiffness` (EA) in the robot's force unit (kgf for the paper's robot); `diameter`,
-/// `sag_bound` and `max_sag` in the length unit; `min_frequency` in Hz.
+/// `sag_bound` and `max_sag` in the length unit; `min_frequency` in Hz; `stiffness_bound` in
+/// force per length (translation) and force·length per radian (rotation).
 #[derive(Debug, Clone, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CablesSpec {
@@ -332,6 +333,24 @@ pub struct CablesSpec {
     /// lowest tension meeting these bounds, for the static workspace and every method.
     #[serde(default)]
     pub tension_min_from: Option<TensionFloorSpec>,
+    /// The stiffness workspace the report measures: the poses where the chosen method's
+    /// tensions give the platform at least this stiffness.
+    #[serde(default)]
+    pub stiffness_bound: Option<StiffnessBoundSpec>,
+}
+
+/// The least stiffness of a pose of the stiffness workspace: the smallest eigenvalue of the
+/// symmetric part of K(f)'s translational block (force per length) and of its rotational block
+/// (force·length per radian, moments about P). Give one or both.
+#[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StiffnessBoundSpec {
+    /// Least translational stiffness (> 0).
+    #[serde(default)]
+    pub translation: Option<Positive>,
+    /// Least rotational stiffness (> 0).
+    #[serde(default)]
+    pub rotation: Option<Positive>,
 }
 
 /// The bounds a pose's lower tension limits follow.

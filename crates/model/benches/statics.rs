@@ -2,8 +2,9 @@
 //! fixed exit points and with a swivel pulley at every anchor, on the same 360 poses, so the
 //! cost of pulley kinematics per pose is the difference; and the stiffness matrix at given
 //! tensions with its smallest translational and rotational eigenvalues; and the cable physics a
-//! run computes per admissible row (the pose's cable geometry once, then stiffness eigenvalues
-//! and eight elastic catenaries at one set of tensions), and one catenary alone. Run with
+//! run computes per admissible row (the pose's cable geometry once, then the stiffness
+//! eigenvalues from K's diagonal blocks alone, and those with eight elastic catenaries at one
+//! set of tensions), and one catenary alone. Run with
 //! `cargo bench -p cablebench-model`.
 
 use cablebench_model::catenary::{solve, Span};
@@ -79,12 +80,23 @@ fn bench(c: &mut Criterion) {
         gravity_acceleration: 9.80665,
         sag_bound: Some(0.01),
         tension_floor: TensionFloor::default(),
+        stiffness_bound: None,
     });
     let steel = Robot::new(spec).unwrap();
     let geometry: Vec<CablePhysics> = poses
         .iter()
         .map(|p| CablePhysics::at(&steel, p).unwrap().unwrap())
         .collect();
+    c.bench_function(
+        format!("cable stiffness at a pose's geometry {} poses", poses.len()).as_str(),
+        |b| {
+            b.iter(|| {
+                for g in &geometry {
+                    black_box(g.stiffness(black_box(&tensions)));
+                }
+            })
+        },
+    );
     c.bench_function(
         format!("cable physics outputs {} poses", poses.len()).as_str(),
         |b| {

@@ -32,6 +32,25 @@ impl TensionFloor {
     }
 }
 
+/// The least stiffness a pose of the stiffness workspace has at the chosen method's tensions:
+/// the smallest eigenvalues of the symmetric parts of K(f)'s translational and rotational
+/// blocks ([`crate::CablePhysics::outputs`]) at or above these (each bound optional).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StiffnessBound {
+    /// Least translational stiffness (force / length).
+    pub translation: Option<f64>,
+    /// Least rotational stiffness (force × length / rad, moments about P).
+    pub rotation: Option<f64>,
+}
+
+impl StiffnessBound {
+    /// Whether stiffnesses `translation` and `rotation` meet every bound given.
+    pub fn holds(&self, translation: f64, rotation: f64) -> bool {
+        self.translation.is_none_or(|b| translation >= b)
+            && self.rotation.is_none_or(|b| rotation >= b)
+    }
+}
+
 /// The cables' properties, one entry per cable.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CableProperties {
@@ -47,6 +66,8 @@ pub struct CableProperties {
     pub sag_bound: Option<f64>,
     /// Pose-dependent lower tension limits.
     pub tension_floor: TensionFloor,
+    /// The stiffness workspace's bound, when the report measures one.
+    pub stiffness_bound: Option<StiffnessBound>,
 }
 
 impl CableProperties {
@@ -98,6 +119,14 @@ impl CableProperties {
             ),
             ("cables.sag_bound", self.sag_bound),
             (
+                "cables.stiffness_bound.translation",
+                self.stiffness_bound.and_then(|b| b.translation),
+            ),
+            (
+                "cables.stiffness_bound.rotation",
+                self.stiffness_bound.and_then(|b| b.rotation),
+            ),
+            (
                 "cables.tension_min_from.max_sag",
                 self.tension_floor.max_sag,
             ),
@@ -114,6 +143,15 @@ impl CableProperties {
                     reason: format!("{v} must be a positive finite number"),
                 });
             }
+        }
+        if self
+            .stiffness_bound
+            .is_some_and(|b| b.translation.is_none() && b.rotation.is_none())
+        {
+            return Err(ModelError::BadCable {
+                what: "cables.stiffness_bound".into(),
+                reason: "gives neither `translation` nor `rotation`".into(),
+            });
         }
         Ok(())
     }

@@ -21,7 +21,7 @@ mod robot;
 mod statics;
 pub mod stiffness;
 
-pub use cable::{CableProperties, TensionFloor};
+pub use cable::{CableProperties, StiffnessBound, TensionFloor};
 pub use dynamics::{dynamic_required_wrench, inertial_wrench, Motion};
 pub use error::ModelError;
 pub use inertia::{Inertia, STANDARD_GRAVITY};

@@ -16,9 +16,9 @@
 //!   eigenfrequency bound `T ≥ 4 f_e² l² ρ` (a taut string's first mode, with `l` the chord).
 
 use crate::catenary::{self, Span};
-use crate::stiffness::{geometric_and_elastic, smallest_symmetric_eigenvalue};
+use crate::stiffness::{smallest_symmetric_eigenvalue, symmetric_diagonal_blocks};
 use crate::{CableProperties, ModelError, Pose, Robot};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 /// One cable at the pose.
 #[derive(Debug, Clone)]
@@ -40,7 +40,6 @@ struct CableAtPose {
 pub struct CablePhysics {
     cables: Vec<CableAtPose>,
     up: Vector3<f64>,
-    axial_stiffness: Vec<f64>,
 }
 
 /// The physics outputs at one set of tensions.
@@ -104,11 +103,7 @@ impl CablePhysics {
                 },
             });
         }
-        Ok(Some(CablePhysics {
-            cables,
-            up,
-            axial_stiffness: props.axial_stiffness.clone(),
-        }))
+        Ok(Some(CablePhysics { cables, up }))
     }
 
     /// Per cable, the lowest tension `props`' floor allows (0 without a bound; infinite when
@@ -136,16 +131,23 @@ impl CablePhysics {
             .collect()
     }
 
+    /// The smallest eigenvalues of the symmetric parts of K(f)'s translational and rotational
+    /// blocks at `tensions` (one per cable).
+    pub fn stiffness(&self, tensions: &[f64]) -> (f64, f64) {
+        let (pp, tt) =
+            symmetric_diagonal_blocks(self.cables.iter().zip(tensions).map(|(c, &f)| {
+                let spring = c.span.axial_stiffness / c.length;
+                (c.chord, c.arm, c.length, f, spring)
+            }));
+        (
+            smallest_symmetric_eigenvalue(&pp),
+            smallest_symmetric_eigenvalue(&tt),
+        )
+    }
+
     /// The stiffness and sag outputs at `tensions` (one per cable).
     pub fn outputs(&self, tensions: &[f64]) -> PhysicsOutputs {
-        let parts = self.cables.iter().zip(tensions).zip(&self.axial_stiffness);
-        let k = geometric_and_elastic(
-            parts.map(|((c, &f), &ea)| (c.chord, c.arm, c.length, f, ea / c.length)),
-        );
-        let block = |r: usize| -> Matrix3<f64> {
-            let b = k.fixed_view::<3, 3>(r, r);
-            0.5 * (b + b.transpose())
-        };
+        let (stiffness_translation, stiffness_rotation) = self.stiffness(tensions);
         let mut slack = 0u32;
         let mut max_sag = 0.0_f64;
         let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
@@ -164,8 +166,8 @@ impl CablePhysics {
         }
         let taut = slack == 0;
         PhysicsOutputs {
-            stiffness_translation: smallest_symmetric_eigenvalue(&block(0)),
-            stiffness_rotation: smallest_symmetric_eigenvalue(&block(3)),
+            stiffness_translation,
+            stiffness_rotation,
             max_sag: taut.then_some(max_sag),
             slack_cables: slack,
             sag_force_error: taut.then(|| force.norm()),

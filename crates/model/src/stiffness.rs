@@ -151,6 +151,34 @@ pub(crate) fn geometric_and_elastic(
     k
 }
 
+/// The symmetric parts of K's translational and rotational diagonal blocks, from the same
+/// per-cable inputs as [`geometric_and_elastic`], without forming the rest of K (what the
+/// per-pose stiffness outputs need). With `m = b × e`, `[e]×[b]× = b eᵀ − (e·b) I` and
+/// `[b]× P [b]× = b bᵀ − |b|² I + m mᵀ`:
+///
+/// ```text
+///     sym K_pp = Σ k e eᵀ + f P / l
+///     sym K_θθ = Σ k m mᵀ − f ((b eᵀ + e bᵀ)/2 − (e·b) I + (b bᵀ − |b|² I + m mᵀ) / l)
+/// ```
+pub(crate) fn symmetric_diagonal_blocks(
+    cables: impl Iterator<Item = (Vector3<f64>, Vector3<f64>, f64, f64, f64)>,
+) -> (Matrix3<f64>, Matrix3<f64>) {
+    let (mut pp, mut tt) = (Matrix3::zeros(), Matrix3::zeros());
+    for (e, b, l, f, spring) in cables {
+        let m = b.cross(&e);
+        let (ee, mm) = (e * e.transpose(), m * m.transpose());
+        let over_l = f / l;
+        pp += (spring - over_l) * ee + Matrix3::from_diagonal_element(over_l);
+        let be = b * e.transpose();
+        let diagonal = f * (e.dot(&b) + b.norm_squared() / l);
+        tt += (spring - over_l) * mm
+            - (0.5 * f) * (be + be.transpose())
+            - over_l * (b * b.transpose())
+            + Matrix3::from_diagonal_element(diagonal);
+    }
+    (pp, tt)
+}
+
 /// The smallest eigenvalue of a symmetric 3 × 3 matrix, by the trigonometric closed form
 /// (Smith 1961): no iteration, and exact to rounding for distinct eigenvalues.
 pub fn smallest_symmetric_eigenvalue(a: &Matrix3<f64>) -> f64 {

@@ -236,6 +236,7 @@ fn the_tension_floor_is_the_larger_of_the_frequency_and_sag_bounds() {
             gravity_acceleration: 9.80665,
             sag_bound: None,
             tension_floor: floor,
+            stiffness_bound: None,
         });
         Robot::new(spec).unwrap()
     };

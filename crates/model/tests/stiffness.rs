@@ -192,23 +192,52 @@ fn the_pose_outputs_follow_the_stiffness_matrix_and_the_catenaries() {
             gravity_acceleration: 9.80665,
             sag_bound: None,
             tension_floor: TensionFloor::default(),
+            stiffness_bound: None,
         });
         Robot::new(spec).unwrap()
     };
     let robot = with_cables(0.064);
-    let pose = Pose::from_rpy(Vector3::new(0.4, -0.3, 1.2), 0.05, -0.1, 0.2);
+    // Poses with rotations and tensions from near zero to near the limit, so that the
+    // geometric part matters in some (the closed-form blocks against the whole matrix's).
+    let cases = [
+        (
+            Pose::from_rpy(Vector3::new(0.4, -0.3, 1.2), 0.05, -0.1, 0.2),
+            30.0,
+            7.0,
+        ),
+        (
+            Pose::from_rpy(Vector3::new(-3.1, 1.2, 0.4), -0.3, 0.2, 0.5),
+            1.0,
+            25.0,
+        ),
+        (
+            Pose::from_rpy(Vector3::new(2.0, 0.5, 2.2), 0.4, 0.3, -0.6),
+            190.0,
+            -20.0,
+        ),
+    ];
+    for (pose, first, step) in cases {
+        let tensions: Vec<f64> = (0..n).map(|i| first + step * i as f64).collect();
+        let out = CablePhysics::at(&robot, &pose)
+            .unwrap()
+            .unwrap()
+            .outputs(&tensions);
+        let k = stiffness_matrix(&robot, &pose, &tensions, &vec![85_000.0; n]).unwrap();
+        let symmetric = |r: usize| {
+            let b = k.fixed_view::<3, 3>(r, r).into_owned();
+            (0.5 * (b + b.transpose())).symmetric_eigenvalues().min()
+        };
+        let (t, r) = (symmetric(0), symmetric(3));
+        assert!((out.stiffness_translation - t).abs() <= 1e-9 * t.abs());
+        assert!((out.stiffness_rotation - r).abs() <= 1e-9 * r.abs());
+        let (kt, kr) = smallest_stiffness(&k);
+        assert!((kt - out.stiffness_translation).abs() <= 1e-12 * kt.abs());
+        assert!((kr - out.stiffness_rotation).abs() <= 1e-12 * kr.abs());
+    }
+    let pose = cases[0].0;
     let tensions: Vec<f64> = (0..n).map(|i| 30.0 + 7.0 * i as f64).collect();
     let physics = CablePhysics::at(&robot, &pose).unwrap().unwrap();
     let out = physics.outputs(&tensions);
-    let k = stiffness_matrix(&robot, &pose, &tensions, &vec![85_000.0; n]).unwrap();
-    let symmetric = |r: usize| {
-        let b = k.fixed_view::<3, 3>(r, r).into_owned();
-        (0.5 * (b + b.transpose())).symmetric_eigenvalues().min()
-    };
-    let (t, r) = (symmetric(0), symmetric(3));
-    assert!((out.stiffness_translation - t).abs() <= 1e-9 * t.abs());
-    assert!((out.stiffness_rotation - r).abs() <= 1e-9 * r.abs());
-    assert_eq!(smallest_stiffness(&k).0, out.stiffness_translation);
     assert!(out.max_sag.unwrap() > 0.0 && out.slack_cables == 0);
     // Lighter cables: the error wrench and the sag fall in proportion.
     let light = CablePhysics::at(&with_cables(0.064e-6), &pose)

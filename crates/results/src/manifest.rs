@@ -147,6 +147,12 @@ pub struct CablePropertiesRecord {
     /// The eigenfrequency bound of the tension floor (Hz), when given.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub floor_min_frequency: Option<f64>,
+    /// The stiffness workspace's least translational stiffness (force / length), when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness_bound_translation: Option<f64>,
+    /// Its least rotational stiffness (force × length / rad), when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness_bound_rotation: Option<f64>,
 }
 
 /// A robot's geometry at one pose, world frame, in the robot's length unit: what the report
@@ -482,6 +488,12 @@ impl Manifest {
     /// The method with id `id`.
     pub fn method(&self, id: &str) -> Option<&MethodRecord> {
         self.methods.iter().find(|m| m.id == id)
+    }
+
+    /// Whether method `id` is a distribution method (one that returns tensions).
+    pub fn is_distribution(&self, id: &str) -> bool {
+        self.method(id)
+            .is_some_and(|m| m.role == Role::Distribution)
     }
 
     /// The family called `name`.

@@ -1,6 +1,6 @@
 //! The parallel solve loop, writing every result straight into column buffers.
 
-use crate::physics::{cable_values, CABLE_OUTPUTS};
+use crate::physics::{cable_values, CABLE_OUTPUTS, COMMON_STIFFNESS, ON_COMMON_POSES, STIFFNESS};
 use crate::progress::Progress;
 use cablebench_experiment::{Plan, PoseSet, Shard};
 use cablebench_model::{
@@ -275,6 +275,34 @@ impl<'a> PoseSolver<'a> {
                 self.store_cable_outputs(physics, k, out);
             }
         }
+        if physics.is_some() {
+            self.store_common_stiffness(out);
+        }
+    }
+
+    /// On a pose where every supported method with cable outputs is admissible, copies each
+    /// one's stiffnesses to the common columns, so that their statistics are over the same
+    /// poses for every method.
+    fn store_common_stiffness(&self, out: &mut Rows) {
+        let methods = self.plan.methods.len();
+        let first = out.len() - methods;
+        let with_cables = || {
+            (0..methods).filter_map(|k| {
+                let columns = self.layout.cable_positions[k].as_ref()?;
+                self.supported[k].then_some((first + k, columns))
+            })
+        };
+        if !with_cables().all(|(row, _)| out.admissible[row]) {
+            return;
+        }
+        let width = self.layout.len();
+        for (row, columns) in with_cables() {
+            let start = row * width;
+            for (from, to) in STIFFNESS.into_iter().zip(COMMON_STIFFNESS) {
+                out.outputs[start + columns[to]] = out.outputs[start + columns[from]];
+            }
+            out.outputs[start + columns[ON_COMMON_POSES]] = 1.0;
+        }
     }
 
     /// One row per method with `status` and no answer.
@@ -315,10 +343,12 @@ impl<'a> PoseSolver<'a> {
         if !out.admissible[row] {
             return;
         }
+        let Some(props) = self.robot.cables() else {
+            return;
+        };
         let n = self.robot.cable_count();
         let tensions = &out.tensions[row * n..(row + 1) * n];
-        let bound = self.robot.cables().and_then(|c| c.reported_sag_bound());
-        let values = cable_values(physics, tensions, bound);
+        let values = cable_values(physics, props, tensions);
         let start = row * self.layout.len();
         for (&column, value) in columns.iter().zip(values) {
             out.outputs[start + column] = value;

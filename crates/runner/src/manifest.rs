@@ -155,6 +155,8 @@ pub(crate) fn robot_records(plan: &Plan) -> Vec<RobotRecord> {
                 sag_bound: c.reported_sag_bound(),
                 floor_max_sag: c.tension_floor.max_sag,
                 floor_min_frequency: c.tension_floor.min_frequency,
+                stiffness_bound_translation: c.stiffness_bound.and_then(|b| b.translation),
+                stiffness_bound_rotation: c.stiffness_bound.and_then(|b| b.rotation),
             }),
         })
         .collect()

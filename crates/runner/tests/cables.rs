@@ -4,7 +4,10 @@
 //! and nalgebra's iterative eigensolver); inadmissible rows have none; the summary's mean of
 //! `sag_within_bound` is the share counted from the rows; with a sag floor every admissible
 //! tension is at or above its cable's floor and a pose whose floor exceeds the upper limit is
-//! `infeasible` for every method. Without cable properties no cable column exists.
+//! `infeasible` for every method. The stiffness workspace's indicator follows the stored
+//! stiffnesses and the bound; the common-pose columns hold the stiffness exactly on the poses
+//! where every distribution method is admissible (found here by grouping rows by pose), so
+//! every method's count of them is the same. Without cable properties no cable column exists.
 
 use cablebench_model::stiffness::stiffness_matrix;
 use cablebench_model::{CablePhysics, Pose, Vector3};
@@ -167,6 +170,108 @@ fn cable_outputs_follow_each_rows_tensions() {
         }
     }
     assert!(compared >= 8);
+}
+
+/// The strings of column `name`.
+fn strings(df: &DataFrame, name: &str) -> Vec<String> {
+    df.column(name)
+        .unwrap()
+        .str()
+        .unwrap()
+        .iter()
+        .map(|v| v.unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn the_stiffness_workspace_and_the_common_poses_follow_the_rows() {
+    // Bounds near the methods' median stiffnesses on this robot, so both sides are populated.
+    let (bt, br) = (13_000.0, 3_100.0);
+    let cables = format!("{STEEL}\n      stiffness_bound: {{translation: {bt}, rotation: {br}}}");
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, df) = run_to(&experiment(tmp.path(), &cables), &tmp.path().join("out"));
+    let (kt, kr) = (
+        floats(&df, "stiffness_translation"),
+        floats(&df, "stiffness_rotation"),
+    );
+    let within = floats(&df, "stiffness_within_bound");
+    let (common_t, common_r) = (
+        floats(&df, "common_stiffness_translation"),
+        floats(&df, "common_stiffness_rotation"),
+    );
+    let on_common = floats(&df, "on_common_poses");
+    let methods = strings(&df, "method");
+    let admissible = df.column("admissible").unwrap().bool().unwrap().clone();
+    let (x, y, z) = (floats(&df, "x"), floats(&df, "y"), floats(&df, "z"));
+    // Every distribution method's rows, by pose.
+    let mut by_pose: std::collections::BTreeMap<[u64; 3], Vec<usize>> = Default::default();
+    let (mut inside, mut outside) = (0, 0);
+    for r in 0..df.height() {
+        if methods[r] == cablebench_results::STATIC_WORKSPACE_ID {
+            continue;
+        }
+        by_pose
+            .entry([x[r].to_bits(), y[r].to_bits(), z[r].to_bits()])
+            .or_default()
+            .push(r);
+        if admissible.get(r) == Some(true) {
+            let expected = kt[r] >= bt && kr[r] >= br;
+            assert_eq!(within[r], f64::from(u8::from(expected)), "row {r}");
+            if expected {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        } else {
+            assert!(within[r].is_nan() && on_common[r].is_nan(), "row {r}");
+        }
+    }
+    assert!(
+        inside > 20 && outside > 20,
+        "{inside} inside, {outside} outside"
+    );
+    let mut common = 0;
+    for rows in by_pose.values() {
+        assert_eq!(
+            rows.len(),
+            9,
+            "8 p-norm variants and the barycenter per pose"
+        );
+        let all = rows.iter().all(|&r| admissible.get(r) == Some(true));
+        common += usize::from(all);
+        for &r in rows {
+            if all {
+                assert_eq!(
+                    (common_t[r], common_r[r], on_common[r]),
+                    (kt[r], kr[r], 1.0)
+                );
+            } else {
+                assert!(common_t[r].is_nan() && common_r[r].is_nan(), "row {r}");
+                if admissible.get(r) == Some(true) {
+                    assert_eq!(on_common[r], 0.0);
+                }
+            }
+        }
+    }
+    assert!(common > 20, "only {common} common poses");
+    // In the summary, every method's share of common poses times its admissible poses is
+    // that count (exact sums: the share is the count over the admissible poses, rounded once).
+    let file = std::fs::File::open(tmp.path().join("out/summary.parquet")).unwrap();
+    let summary = ParquetReader::new(file).finish().unwrap();
+    let share = floats(&summary, "on_common_poses_mean");
+    let admissible_poses = summary
+        .column("admissible_poses")
+        .unwrap()
+        .u64()
+        .unwrap()
+        .clone();
+    for (k, method) in strings(&summary, "method").iter().enumerate() {
+        if method == cablebench_results::STATIC_WORKSPACE_ID {
+            continue;
+        }
+        let count = share[k] * admissible_poses.get(k).unwrap() as f64;
+        assert!((count - common as f64).abs() < 1e-9, "{method}: {count}");
+    }
 }
 
 #[test]

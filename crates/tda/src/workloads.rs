@@ -129,6 +129,8 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("factorize", None),
     ("wrench-matrix-fixed", None),
     ("wrench-matrix-pulleys", None),
+    ("cable-stiffness", None),
+    ("cable-outputs", None),
     ("static-workspace", None),
     ("paper-pose", None),
     ("wrench-feasible-box", None),
@@ -331,6 +333,45 @@ pub fn paper_robot_with_pulleys() -> Robot {
     Robot::new(spec).expect("the paper robot with pulleys is valid")
 }
 
+/// The paper robot with CoGiRo's 4 mm steel cable as `experiments/cable-physics.yaml` gives it
+/// (0.064 kg/m, EA 85,342 kgf).
+pub fn paper_robot_with_cables() -> Robot {
+    let mut spec: RobotSpec = scaled_cogiro().spec().clone();
+    spec.cables = Some(cablebench_model::CableProperties {
+        density: vec![0.064; 8],
+        axial_stiffness: vec![85_342.0; 8],
+        diameter: None,
+        gravity_acceleration: cablebench_model::STANDARD_GRAVITY,
+        sag_bound: Some(0.01),
+        tension_floor: cablebench_model::TensionFloor::default(),
+        stiffness_bound: None,
+    });
+    Robot::new(spec).expect("the paper robot with cables is valid")
+}
+
+/// The cable physics of every pose at fixed tensions (12 to 187 kgf over the cables): the
+/// pose's cable geometry and then the two stiffness eigenvalues (`cable-stiffness`) or every
+/// cable output, stiffness and the eight catenaries (`cable-outputs`; its excess over
+/// `cable-stiffness` is the catenaries'). The checksum counts positive stiffnesses and taut
+/// cables.
+fn cable_checksum(poses: &[Pose], all_outputs: bool) -> u64 {
+    let robot = paper_robot_with_cables();
+    let tensions: Vec<f64> = (0..8).map(|i| 12.0 + 25.0 * i as f64).collect();
+    poses
+        .iter()
+        .filter_map(|p| cablebench_model::CablePhysics::at(&robot, p).ok().flatten())
+        .map(|physics| {
+            if all_outputs {
+                let out = physics.outputs(&tensions);
+                u64::from(out.stiffness_translation > 0.0) + u64::from(8 - out.slack_cables)
+            } else {
+                let (t, r) = physics.stiffness(&tensions);
+                u64::from(t > 0.0) + u64::from(r > 0.0)
+            }
+        })
+        .sum()
+}
+
 /// The wrench matrix of `robot` at every pose: the per-pose geometry alone (with pulleys, the
 /// cost of their kinematics is this workload's excess over `wrench-matrix-fixed`). The checksum
 /// counts the matrices built and the sign of one entry, so that it costs next to nothing
@@ -356,6 +397,8 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
         None if name == "wrench-matrix-pulleys" => {
             geometry_checksum(&paper_robot_with_pulleys(), poses)
         }
+        None if name == "cable-stiffness" => cable_checksum(poses, false),
+        None if name == "cable-outputs" => cable_checksum(poses, true),
         None if name == "paper-pose" => {
             let methods = paper_methods();
             problems

@@ -9,7 +9,7 @@ use crate::charts::{self, render_svg, significant, Point};
 use crate::data::Results;
 use crate::ReportError;
 use cablebench_results::summary::SummaryRow;
-use cablebench_results::{CablePropertiesRecord, Manifest, Role};
+use cablebench_results::{CablePropertiesRecord, Manifest};
 
 const K_T: &str = "stiffness_translation";
 const K_R: &str = "stiffness_rotation";
@@ -17,6 +17,10 @@ const SAG: &str = "max_sag";
 const SLACK: &str = "slack_cables";
 const FORCE_ERROR: &str = "sag_force_error";
 const WITHIN: &str = "sag_within_bound";
+const STIFF: &str = "stiffness_within_bound";
+const COMMON_T: &str = "common_stiffness_translation";
+const COMMON_R: &str = "common_stiffness_rotation";
+const ON_COMMON: &str = "on_common_poses";
 
 /// A statistic (0 min, 1 median, 2 max) of output `name` on row `r`, NaN without values.
 fn stat(r: &SummaryRow, name: &str, k: usize) -> f64 {
@@ -26,6 +30,22 @@ fn stat(r: &SummaryRow, name: &str, k: usize) -> f64 {
 /// The share (%) of a method's admissible poses within the sag bound, NaN without one.
 fn within_percent(r: &SummaryRow) -> f64 {
     r.output_means.get(WITHIN).map_or(f64::NAN, |m| 100.0 * m)
+}
+
+/// The share (%) of the box in a method's stiffness workspace (admissible and at least as
+/// stiff as the bound), NaN without a bound.
+fn stiffness_workspace_percent(r: &SummaryRow) -> f64 {
+    r.output_means
+        .get(STIFF)
+        .map_or(f64::NAN, |m| r.admissible_percent * m)
+}
+
+/// The number of poses where every method is admissible (the same from every method's row;
+/// `None` in results without the common-pose columns).
+fn common_poses(methods: &[&SummaryRow]) -> Option<u64> {
+    let r = methods.first()?;
+    let share = r.output_means.get(ON_COMMON)?;
+    Some((share * r.admissible_poses as f64).round() as u64)
 }
 
 /// Four significant digits, a dash for none.
@@ -56,28 +76,64 @@ pub(super) fn cables(
     let mut methods: Vec<&SummaryRow> = rows
         .iter()
         .copied()
-        .filter(|r| {
-            m.method(&r.method)
-                .is_some_and(|x| x.role == Role::Distribution)
-        })
-        .filter(|r| r.outputs.contains_key(K_T))
+        .filter(|r| m.is_distribution(&r.method) && r.outputs.contains_key(K_T))
         .collect();
     if methods.is_empty() {
         return Ok(());
     }
-    // Stiffest first: the median over its admissible poses of the softest translation.
-    methods.sort_by(|a, b| stat(b, K_T, 1).total_cmp(&stat(a, K_T, 1)));
+    // Stiffest first: the median of the softest translation over the poses every method
+    // admits (over its own admissible poses in results without the common columns).
+    let common = common_poses(&methods).filter(|&c| c > 0);
+    let key = stiffness_key(common.is_some());
+    methods.sort_by(|a, b| key(b).total_cmp(&key(a)));
     doc.heading(
         3,
         "Cables as they are: stiffness and sag at each method's tensions",
     );
     doc.para(cable_data_sentence(props));
-    doc.para("At every admissible pose of each method, its tensions give the platform's stiffness K(f) = Σ (EA_i/l_i) w_i w_iᵀ − Σ f_i ∂w_i/∂x (elastic plus geometric part; Behzadipour & Khajepour 2006), reported as the smallest eigenvalue of the symmetric part of its translational block (K_t, force per length: the softest direction's stiffness) and of its rotational block (K_r, force·length per radian), and each cable's elastic catenary at its tension (Irvine 1981): the largest sag over the cables and the norm of the force by which the catenaries' end forces differ from the straight-cable model. A cable is slack where its tension is zero or too low to hold the cable up from the platform: such a pose has no sag value. Each method's figures are over its own admissible poses, so a method that covers less of the box is measured on fewer poses. Sags are in the robot's length unit. Rows are sorted by median K_t, stiffest first.");
+    doc.para("At every admissible pose of each method, its tensions give the platform's stiffness K(f) = Σ (EA_i/l_i) w_i w_iᵀ − Σ f_i ∂w_i/∂x (elastic plus geometric part; Behzadipour & Khajepour 2006), reported as the smallest eigenvalue of the symmetric part of its translational block (K_t, force per length: the softest direction's stiffness) and of its rotational block (K_r, force·length per radian), and each cable's elastic catenary at its tension (Irvine 1981): the largest sag over the cables and the norm of the force by which the catenaries' end forces differ from the straight-cable model. A cable is slack where its tension is zero or too low to hold the cable up from the platform: such a pose has no sag value. Each method's figures are over its own admissible poses, so a method that covers less of the box is measured on fewer poses; the columns marked \"common\" are over the poses where every method is admissible, the same poses for all, and compare methods pose for pose. Sags are in the robot's length unit. Rows are sorted by mean K_t on the common poses (an exact sum; the medians of large pose sets are sketched to 0.1 %), stiffest first.");
+    if let Some(c) = common {
+        let poses = methods[0].poses;
+        doc.para(format!(
+            "Common poses: {c} of the {poses} poses ({} %) are admissible for every one of the {} methods.",
+            fmt(100.0 * c as f64 / poses as f64),
+            methods.len()
+        ));
+    }
     let bound = props.sag_bound;
-    let table = methods
-        .iter()
-        .map(|r| table_row(r, bound.is_some()))
-        .collect();
+    let stiffness_bound = stiffness_bound_text(props);
+    let columns = Columns {
+        common: common.is_some(),
+        sag_bound: bound.is_some(),
+        stiffness_bound: stiffness_bound.is_some(),
+    };
+    let table = methods.iter().map(|r| table_row(r, columns)).collect();
+    doc.table(
+        table_header(columns, bound, stiffness_bound.as_deref()),
+        table,
+    );
+    doc.para(findings(&methods, bound, columns));
+    if let Some(text) = &stiffness_bound {
+        doc.para(stiffness_workspace_findings(&methods, text));
+    }
+    let stiffness_bound = stiffness_bound.as_deref();
+    figures(
+        m,
+        (robot, set),
+        &methods,
+        columns,
+        bound,
+        stiffness_bound,
+        doc,
+    )
+}
+
+/// The table's header for its `columns`.
+fn table_header(
+    columns: Columns,
+    bound: Option<f64>,
+    stiffness_bound: Option<&str>,
+) -> Vec<String> {
     let header = vec![
         "method",
         "id",
@@ -85,18 +141,66 @@ pub(super) fn cables(
         "min K_t",
         "median K_t",
         "median K_r",
+        "mean K_t, common",
+        "mean K_r, common",
         "median sag",
         "max sag",
         "most slack cables",
         "max force error",
     ];
     let mut header: Vec<String> = header.into_iter().map(String::from).collect();
+    if !columns.common {
+        header.retain(|h| !h.ends_with("common"));
+    }
     if let Some(b) = bound {
         header.push(format!("within {} sag %", length(b)));
     }
-    doc.table(header, table);
-    doc.para(findings(&methods, bound));
-    figures(m, robot, set, &methods, bound, doc)
+    if let Some(text) = stiffness_bound {
+        header.push(format!("stiffness workspace ({text}) % of box"));
+    }
+    header
+}
+
+/// Which optional columns the table has.
+#[derive(Debug, Clone, Copy)]
+struct Columns {
+    /// Stiffness on the common poses.
+    common: bool,
+    /// The share within the sag bound.
+    sag_bound: bool,
+    /// The stiffness workspace.
+    stiffness_bound: bool,
+}
+
+/// The stiffness bound as "K_t ≥ a, K_r ≥ b", when the robot has one.
+fn stiffness_bound_text(p: &CablePropertiesRecord) -> Option<String> {
+    let parts: Vec<String> = [
+        ("K_t", p.stiffness_bound_translation),
+        ("K_r", p.stiffness_bound_rotation),
+    ]
+    .into_iter()
+    .filter_map(|(name, b)| b.map(|b| format!("{name} ≥ {}", sig(b))))
+    .collect();
+    (!parts.is_empty()).then(|| parts.join(", "))
+}
+
+/// The stiffness workspace's largest and smallest share of the box, ties as ties.
+pub(super) fn stiffness_workspace_findings(methods: &[&SummaryRow], bound: &str) -> String {
+    let (hi, most) = best(methods, stiffness_workspace_percent, true);
+    let (lo, least) = best(methods, stiffness_workspace_percent, false);
+    if fmt(hi) == fmt(lo) {
+        return format!(
+            "Every method's stiffness workspace ({bound} at its tensions) is {} % of the box.",
+            fmt(hi)
+        );
+    }
+    format!(
+        "The stiffness workspace ({bound} at the method's tensions): {} % of the box for {}, down to {} % for {}.",
+        fmt(hi),
+        names(&most),
+        fmt(lo),
+        names(&least)
+    )
 }
 
 /// A length in m or mm.
@@ -108,7 +212,7 @@ fn length(v: f64) -> String {
     }
 }
 
-fn table_row(r: &SummaryRow, bound: bool) -> Vec<String> {
+fn table_row(r: &SummaryRow, columns: Columns) -> Vec<String> {
     let mut row = vec![
         r.label.clone(),
         format!("`{}`", r.method),
@@ -116,13 +220,22 @@ fn table_row(r: &SummaryRow, bound: bool) -> Vec<String> {
         sig(stat(r, K_T, 0)),
         sig(stat(r, K_T, 1)),
         sig(stat(r, K_R, 1)),
+    ];
+    if columns.common {
+        row.push(sig(mean(r, COMMON_T)));
+        row.push(sig(mean(r, COMMON_R)));
+    }
+    row.extend([
         sig(stat(r, SAG, 1)),
         sig(stat(r, SAG, 2)),
         format!("{:.0}", stat(r, SLACK, 2)),
         sig(stat(r, FORCE_ERROR, 2)),
-    ];
-    if bound {
+    ]);
+    if columns.sag_bound {
         row.push(fmt(within_percent(r)));
+    }
+    if columns.stiffness_bound {
+        row.push(fmt(stiffness_workspace_percent(r)));
     }
     row
 }
@@ -196,32 +309,63 @@ fn names(rows: &[&SummaryRow]) -> String {
     }
 }
 
+/// The value methods are ranked by for stiffness: the exact mean K_t on the common poses, or
+/// without them the median over each method's own admissible poses.
+fn stiffness_key(common: bool) -> fn(&SummaryRow) -> f64 {
+    if common {
+        common_stiffness
+    } else {
+        own_stiffness
+    }
+}
+
+/// The mean of output `name` on row `r`, NaN without one.
+fn mean(r: &SummaryRow, name: &str) -> f64 {
+    r.output_means.get(name).copied().unwrap_or(f64::NAN)
+}
+
+/// Which methods keep the platform stiffest and softest, and whether the difference matters:
+/// below 0.1 % (the table's four digits) the stiffness cannot tell the methods apart.
+pub(super) fn stiffness_sentence(methods: &[&SummaryRow], common: bool) -> String {
+    let key = stiffness_key(common);
+    let (what, over) = if common {
+        ("mean K_t", "on the common poses")
+    } else {
+        ("median K_t", "over its own admissible poses")
+    };
+    let (stiff, stiffest) = best(methods, key, true);
+    let (soft, softest) = best(methods, key, false);
+    let spread = (stiff - soft) / stiff;
+    if spread < 1e-3 {
+        let exact = |v: f64| significant(v, 7);
+        return format!(
+            "The methods' {what} {over} spans only {} to {} ({} % apart): the elastic part EA/l dominates K at these tensions, so stiffness is no reason to prefer one method over another on this robot.",
+            exact(soft),
+            exact(stiff),
+            significant(100.0 * spread, 2)
+        );
+    }
+    format!(
+        "{} {} the platform stiffest ({what} {over} {}); {} {} it softest ({}), {} % less: the tensions' geometric part of K separates the methods.",
+        capitalized(&names(&stiffest)),
+        if stiffest.len() == 1 { "keeps" } else { "keep" },
+        sig(stiff),
+        names(&softest),
+        if softest.len() == 1 {
+            "leaves"
+        } else {
+            "leave"
+        },
+        sig(soft),
+        significant(100.0 * spread, 2),
+    )
+}
+
 /// The section's conclusions: stiffest and softest, most and least sag, slack cables, the
 /// share within the bound.
-fn findings(methods: &[&SummaryRow], bound: Option<f64>) -> String {
+fn findings(methods: &[&SummaryRow], bound: Option<f64>, columns: Columns) -> String {
     let mut text = Vec::new();
-    let (stiff, stiffest) = best(methods, |r| stat(r, K_T, 1), true);
-    let (soft, softest) = best(methods, |r| stat(r, K_T, 1), false);
-    if sig(stiff) == sig(soft) {
-        text.push(format!(
-            "Every method keeps the same median translational stiffness, {}.",
-            sig(stiff)
-        ));
-    } else {
-        text.push(format!(
-            "{} {} the platform stiffest (median K_t {}); {} {} it softest ({}).",
-            capitalized(&names(&stiffest)),
-            if stiffest.len() == 1 { "keeps" } else { "keep" },
-            sig(stiff),
-            names(&softest),
-            if softest.len() == 1 {
-                "leaves"
-            } else {
-                "leave"
-            },
-            sig(soft)
-        ));
-    }
+    text.push(stiffness_sentence(methods, columns.common));
     let slack: Vec<&SummaryRow> = methods
         .iter()
         .copied()
@@ -268,15 +412,40 @@ fn findings(methods: &[&SummaryRow], bound: Option<f64>) -> String {
     text.join(" ")
 }
 
-/// Admissible share against median stiffness, and against the share within the sag bound.
+/// One scatter chart of the section: the admissible share (x) against a value per method (y).
+struct Scatter {
+    /// The figure's file stem.
+    id: String,
+    title: String,
+    y_axis: String,
+    y_range: Option<(f64, f64)>,
+    value: fn(&SummaryRow) -> f64,
+    /// What the chart shows, after its title.
+    reading: &'static str,
+}
+
+/// The mean translational stiffness on the common poses.
+fn common_stiffness(r: &SummaryRow) -> f64 {
+    mean(r, COMMON_T)
+}
+
+/// The median translational stiffness over the method's own admissible poses.
+fn own_stiffness(r: &SummaryRow) -> f64 {
+    stat(r, K_T, 1)
+}
+
+/// Admissible share against median stiffness, against the stiffness workspace, and against
+/// the share within the sag bound.
 fn figures(
     m: &Manifest,
-    robot: &str,
-    set: &str,
+    (robot, set): (&str, &str),
     methods: &[&SummaryRow],
+    columns: Columns,
     bound: Option<f64>,
+    stiffness_bound: Option<&str>,
     doc: &mut Doc,
 ) -> Result<(), ReportError> {
+    let charts = scatters((robot, set), columns, bound, stiffness_bound);
     let families: Vec<String> = m
         .families
         .iter()
@@ -284,63 +453,77 @@ fn figures(
         .map(|f| f.title.clone())
         .collect();
     let group = |r: &SummaryRow| {
-        let title = m
-            .families
-            .iter()
-            .find(|f| f.name == r.family)
-            .map(|f| &f.title);
+        let title = m.family(&r.family).map(|f| &f.title);
         families.iter().position(|t| Some(t) == title).unwrap_or(0)
     };
-    let points = |y: &dyn Fn(&SummaryRow) -> f64| -> Vec<Point> {
-        methods
+    for chart in charts {
+        let points: Vec<Point> = methods
             .iter()
-            .map(|r| (r.method.clone(), r.admissible_percent, y(r), group(r)))
-            .collect()
-    };
-    let stiffness = points(&|r| stat(r, K_T, 1));
-    let title = format!("Admissible share against stiffness ({robot}, {set})");
-    let svg = render_svg!((1000, 620), |root| {
-        charts::labelled_scatter(
-            &root,
-            &title,
-            &stiffness,
-            &families,
-            (
-                "admissible poses (%)",
-                "median K_t (force/length; up is stiffer)",
+            .map(|r| {
+                let y = (chart.value)(r);
+                (r.method.clone(), r.admissible_percent, y, group(r))
+            })
+            .collect();
+        let svg = render_svg!((1000, 620), |root| {
+            charts::labelled_scatter(
+                &root,
+                &chart.title,
+                &points,
+                &families,
+                ("admissible poses (% of box)", &chart.y_axis),
+                false,
+                chart.y_range,
+            )
+        });
+        let caption = format!("{}: {}", chart.title, chart.reading);
+        doc.figure(&chart.id, svg, caption)?;
+    }
+    Ok(())
+}
+
+/// The section's charts: stiffness always, the stiffness workspace and the sag bound when the
+/// robot has them.
+fn scatters(
+    (robot, set): (&str, &str),
+    columns: Columns,
+    bound: Option<f64>,
+    stiffness_bound: Option<&str>,
+) -> Vec<Scatter> {
+    let mut charts = vec![Scatter {
+        id: format!("cables-stiffness-{robot}"),
+        title: format!("Admissible share against stiffness ({robot}, {set})"),
+        y_axis: if columns.common {
+            "mean K_t on the common poses (force/length; up is stiffer)".into()
+        } else {
+            "median K_t (force/length; up is stiffer)".into()
+        },
+        y_range: None,
+        value: stiffness_key(columns.common),
+        reading: "one point per method; right is more workspace, up is a stiffer platform in its softest direction.",
+    }];
+    if let Some(text) = stiffness_bound {
+        charts.push(Scatter {
+            id: format!("cables-stiffness-workspace-{robot}"),
+            title: format!("Admissible share against the stiffness workspace ({robot}, {set})"),
+            y_axis: format!("stiffness workspace, {text} (% of box)"),
+            y_range: Some((0.0, 100.0)),
+            value: stiffness_workspace_percent,
+            reading: "one point per method; up keeps more of the box both admissible and as stiff as the bound (no point can be above its admissible share).",
+        });
+    }
+    if let Some(b) = bound {
+        charts.push(Scatter {
+            id: format!("cables-sag-{robot}"),
+            title: format!(
+                "Admissible share against poses within {} of sag ({robot}, {set})",
+                length(b)
             ),
-            false,
-            None,
-        )
-    });
-    doc.figure(
-        &format!("cables-stiffness-{robot}"),
-        svg,
-        format!("{title}: one point per method; right is more workspace, up is a stiffer platform in its softest direction."),
-    )?;
-    let Some(b) = bound else { return Ok(()) };
-    let within = points(&within_percent);
-    let title = format!(
-        "Admissible share against poses within {} of sag ({robot}, {set})",
-        length(b)
-    );
-    let svg = render_svg!((1000, 620), |root| {
-        charts::labelled_scatter(
-            &root,
-            &title,
-            &within,
-            &families,
-            (
-                "admissible poses (%)",
-                "admissible poses within the sag bound (%)",
-            ),
-            false,
-            Some((0.0, 100.0)),
-        )
-    });
-    doc.figure(
-        &format!("cables-sag-{robot}"),
-        svg,
-        format!("{title}: one point per method; up keeps more of its admissible poses within the bound."),
-    )
+            y_axis: "admissible poses within the sag bound (%)".into(),
+            y_range: Some((0.0, 100.0)),
+            value: within_percent,
+            reading:
+                "one point per method; up keeps more of its admissible poses within the bound.",
+        });
+    }
+    charts
 }

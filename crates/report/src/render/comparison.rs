@@ -6,7 +6,7 @@ use crate::charts::{self, render_svg, Point};
 use crate::data::Results;
 use crate::ReportError;
 use cablebench_results::summary::SummaryRow;
-use cablebench_results::{FamilyRecord, Manifest, Role};
+use cablebench_results::{FamilyRecord, Manifest};
 
 /// Failures by status: every status but `solved`, with its count.
 pub(super) fn failures(r: &SummaryRow) -> String {
@@ -33,11 +33,8 @@ pub(super) fn families_of<'a>(m: &'a Manifest, rows: &[&SummaryRow]) -> Vec<&'a 
     m.families
         .iter()
         .filter(|f| {
-            rows.iter().any(|r| {
-                r.family == f.name
-                    && m.method(&r.method)
-                        .is_some_and(|x| x.role == Role::Distribution)
-            })
+            rows.iter()
+                .any(|r| r.family == f.name && m.is_distribution(&r.method))
         })
         .collect()
 }
@@ -55,10 +52,7 @@ pub(super) fn comparison(
     let distribution: Vec<&SummaryRow> = rows
         .iter()
         .copied()
-        .filter(|r| {
-            m.method(&r.method)
-                .is_some_and(|x| x.role == Role::Distribution)
-        })
+        .filter(|r| m.is_distribution(&r.method))
         .collect();
     if distribution.is_empty() {
         return Ok(());

@@ -5,7 +5,7 @@ use super::document::Doc;
 use super::format::{and_list, capitalized, fmt};
 use crate::charts;
 use cablebench_results::summary::SummaryRow;
-use cablebench_results::{Manifest, Role};
+use cablebench_results::Manifest;
 
 /// The largest share of the static workspace's poses a method may miss and still be counted,
 /// in the findings, among those that fall short of it by a few poses rather than by a region.
@@ -23,11 +23,7 @@ pub(super) fn findings(m: &Manifest, ws: &SummaryRow, rows: &[&SummaryRow], doc:
     let mut methods: Vec<&SummaryRow> = rows
         .iter()
         .copied()
-        .filter(|r| {
-            m.method(&r.method)
-                .is_some_and(|x| x.role == Role::Distribution)
-                && r.status("unsupported") != r.poses
-        })
+        .filter(|r| m.is_distribution(&r.method) && r.status("unsupported") != r.poses)
         .collect();
     if methods.is_empty() {
         return;

@@ -402,6 +402,50 @@ mod tests {
         );
     }
 
+    /// Stiffness on the common poses: methods within 0.1 % of each other are said not to
+    /// differ (the table's four digits cannot show it), a real difference names the stiffest
+    /// and softest with the gap, and the stiffness workspace's share is the admissible share
+    /// times the share of admissible poses within the bound, ties as ties.
+    #[test]
+    fn stiffness_sentences_say_when_the_methods_do_not_differ() {
+        use super::cables::{stiffness_sentence, stiffness_workspace_findings};
+        let with = |method: &str, kt: f64, within: f64| {
+            let mut r = row(method, 50, 100);
+            r.output_means
+                .insert("common_stiffness_translation".into(), kt);
+            r.output_means
+                .insert("stiffness_within_bound".into(), within);
+            r
+        };
+        let (a, b) = (with("a", 11_221.19, 0.5), with("b", 11_220.73, 0.5));
+        let close = stiffness_sentence(&[&a, &b], true);
+        assert!(
+            close.contains("spans only 11220.73 to 11221.19 (0.0041 % apart)")
+                && close.contains("no reason to prefer"),
+            "{close}"
+        );
+        let c = with("c", 9_000.0, 0.2);
+        let apart = stiffness_sentence(&[&a, &b, &c], true);
+        assert!(
+            apart.starts_with(
+                "A (`a`) and B (`b`) keep the platform stiffest (mean K_t on the common poses 11221)"
+            ) && apart.contains("C (`c`) leaves it softest (9000), 20 % less"),
+            "{apart}"
+        );
+        let share = stiffness_workspace_findings(&[&a, &b, &c], "K_t ≥ 10000");
+        assert!(
+            share.contains(
+                "25.00 % of the box for A (`a`) and B (`b`), down to 10.00 % for C (`c`)"
+            ),
+            "{share}"
+        );
+        let same = stiffness_workspace_findings(&[&a, &b], "K_t ≥ 10000");
+        assert!(
+            same.starts_with("Every method's stiffness workspace"),
+            "{same}"
+        );
+    }
+
     /// Ties at the best mean μ are named as ties, and a single method or equal times never
     /// give a range "from X to X" (the paper report said "ranges from 724 ns for A to 724 ns
     /// for A").

@@ -9,7 +9,7 @@ use crate::charts::{self, render_svg, TracePanel};
 use crate::data::{Results, TrajectoryTrace};
 use crate::ReportError;
 use cablebench_results::summary::{SummaryRow, JUMP_FACTOR};
-use cablebench_results::{PoseSetInfo, Role};
+use cablebench_results::PoseSetInfo;
 
 /// A continuity statistic of a row, NaN (printed as a dash) where none was measured.
 fn continuity(r: &SummaryRow, f: fn(&cablebench_results::summary::Continuity) -> f64) -> f64 {
@@ -139,10 +139,7 @@ fn trajectory(
     doc: &mut Doc,
 ) -> Result<(), ReportError> {
     let m = &results.manifest;
-    let distribution = |method: &str| {
-        m.method(method)
-            .is_some_and(|record| record.role == Role::Distribution)
-    };
+    let distribution = |method: &str| m.is_distribution(method);
     let rows_of = |set: &str| -> Vec<&SummaryRow> {
         results
             .summary
@@ -319,10 +316,7 @@ fn trace_figure(
     let methods: Vec<&(String, Vec<f64>, Vec<bool>)> = trace
         .methods
         .iter()
-        .filter(|(id, tensions, _)| {
-            m.method(id).is_some_and(|r| r.role == Role::Distribution)
-                && tensions.iter().any(|v| v.is_finite())
-        })
+        .filter(|(id, tensions, _)| m.is_distribution(id) && tensions.iter().any(|v| v.is_finite()))
         .collect();
     if methods.is_empty() {
         return Ok(());

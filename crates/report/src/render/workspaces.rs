@@ -105,13 +105,8 @@ pub(super) fn profile(results: &Results, robot: &str, set: &str, doc: &mut Doc) 
         .map(|&z| {
             let at: Vec<&&ProfileRow> = rows.iter().filter(|p| p.z == z).collect();
             let ws = at.iter().find(|p| Some(p.method.as_str()) == workspace);
-            let methods: Vec<&&&ProfileRow> = at
-                .iter()
-                .filter(|p| {
-                    m.method(&p.method)
-                        .is_some_and(|x| x.role == Role::Distribution)
-                })
-                .collect();
+            let methods: Vec<&&&ProfileRow> =
+                at.iter().filter(|p| m.is_distribution(&p.method)).collect();
             let low = methods
                 .iter()
                 .copied()
