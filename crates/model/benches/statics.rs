@@ -4,10 +4,12 @@
 //! tensions with its smallest translational and rotational eigenvalues; and the cable physics a
 //! run computes per admissible row (the pose's cable geometry once, then the stiffness
 //! eigenvalues from K's diagonal blocks alone, and those with eight elastic catenaries at one
-//! set of tensions), and one catenary alone. Run with
+//! set of tensions), one catenary alone, and the smallest cable-cable clearance of a pose
+//! (its segments and the 28 pair distances). Run with
 //! `cargo bench -p cablebench-model`.
 
 use cablebench_model::catenary::{solve, Span};
+use cablebench_model::interference::{cable_clearance, cable_segments};
 use cablebench_model::presets::scaled_cogiro;
 use cablebench_model::stiffness::{smallest_stiffness, stiffness_matrix};
 use cablebench_model::{
@@ -103,6 +105,17 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 for g in &geometry {
                     black_box(g.outputs(black_box(&tensions)));
+                }
+            })
+        },
+    );
+    c.bench_function(
+        format!("cable-cable clearance {} poses", poses.len()).as_str(),
+        |b| {
+            b.iter(|| {
+                for pose in &poses {
+                    let segments = cable_segments(&robot, black_box(pose)).unwrap();
+                    black_box(cable_clearance(&segments, 10.0));
                 }
             })
         },

@@ -13,6 +13,7 @@ pub mod catenary;
 mod dynamics;
 mod error;
 mod inertia;
+pub mod interference;
 pub mod physics;
 mod pose;
 pub mod presets;

@@ -163,12 +163,12 @@ pub fn cable_lengths(robot: &Robot, pose: &Pose) -> Result<Vec<f64>, ModelError>
 }
 
 /// The pulley of cable `i`, if it has one.
-fn pulley(robot: &Robot, i: usize) -> Option<&Pulley> {
+pub(crate) fn pulley(robot: &Robot, i: usize) -> Option<&Pulley> {
     robot.spec().pulleys.get(i).and_then(Option::as_ref)
 }
 
 /// [`Pulley::exit`], its faults as errors naming cable `i` (0-based).
-fn pulley_exit(
+pub(crate) fn pulley_exit(
     p: &Pulley,
     anchor: &Vector3<f64>,
     point: &Vector3<f64>,
@@ -189,7 +189,8 @@ fn domain_error(fault: PulleyFault, i: usize) -> ModelError {
     }
 }
 
-fn check_pose(pose: &Pose) -> Result<(), ModelError> {
+/// A pose with finite coordinates, or the error naming what is not finite.
+pub(crate) fn check_pose(pose: &Pose) -> Result<(), ModelError> {
     if !pose.position.iter().all(|v| v.is_finite()) {
         return Err(ModelError::NonFinitePose { what: "position" });
     }

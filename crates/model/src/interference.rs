@@ -1,0 +1,135 @@
+//! Interference between cables: the straight segment each cable spans at a pose (from its
+//! platform attachment point to its exit point: the anchor, or the tangent point on its swivel
+//! pulley), the shortest distance between two segments, and the smallest clearance over the
+//! cable pairs of a pose, with the pair that attains it.
+//!
+//! # Equations
+//! For segments `P(s) = p₁ + s d₁` and `Q(t) = p₂ + t d₂`, `s, t ∈ [0, 1]`, the squared
+//! distance `‖P(s) − Q(t)‖²` is a convex quadratic in `(s, t)`. Its unconstrained minimum
+//! solves `[a −b; b −e] (s, t)ᵀ = (−c, f)` with `a = d₁·d₁`, `b = d₁·d₂`, `e = d₂·d₂`,
+//! `c = d₁·r`, `f = d₂·r`, `r = p₁ − p₂`; on the square it is found by clamping `s`, then
+//! solving for `t` and clamping it, and, when `t` was clamped, solving again for `s` (Ericson,
+//! *Real-Time Collision Detection*, Morgan Kaufmann 2005, §5.1.9). Parallel segments
+//! (`a e − b² ≤ 1e-14 a e`) take `s = 0` first, which the same clamping turns into a closest
+//! pair; a segment of zero length is a point.
+//!
+//! # Pairs that meet by design
+//! Two cables that share an endpoint (an anchor or an attachment point, within 1e-12 of the
+//! robot's size) touch there at every pose; such a pair is left out of the clearance, as
+//! interference means cables touching where they were not built to.
+
+use crate::{ModelError, Pose, Robot};
+use nalgebra::Vector3;
+
+/// The closest points of two segments and their distance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentDistance {
+    /// The shortest distance between the segments.
+    pub distance: f64,
+    /// The closest point's parameter on the first segment, in [0, 1].
+    pub s: f64,
+    /// The closest point's parameter on the second segment, in [0, 1].
+    pub t: f64,
+}
+
+/// The shortest distance between the segments `p1 → q1` and `p2 → q2`.
+pub fn segment_distance(
+    p1: &Vector3<f64>,
+    q1: &Vector3<f64>,
+    p2: &Vector3<f64>,
+    q2: &Vector3<f64>,
+) -> SegmentDistance {
+    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
+    let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
+    let (s, t) = if a == 0.0 && e == 0.0 {
+        (0.0, 0.0)
+    } else if a == 0.0 {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&r);
+        if e == 0.0 {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(&d2);
+            let denominator = a * e - b * b;
+            let s = if denominator > 1e-14 * a * e {
+                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let t = (b * s + f) / e;
+            if t < 0.0 {
+                ((-c / a).clamp(0.0, 1.0), 0.0)
+            } else if t > 1.0 {
+                (((b - c) / a).clamp(0.0, 1.0), 1.0)
+            } else {
+                (s, t)
+            }
+        }
+    };
+    let distance = ((p1 + s * d1) - (p2 + t * d2)).norm();
+    SegmentDistance { distance, s, t }
+}
+
+/// One cable's straight segment at a pose, world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CableSegment {
+    /// The platform attachment point.
+    pub start: Vector3<f64>,
+    /// The exit point: the anchor, or the tangent point on the cable's swivel pulley.
+    pub end: Vector3<f64>,
+}
+
+/// The cables' segments at `pose`.
+pub fn cable_segments(robot: &Robot, pose: &Pose) -> Result<Vec<CableSegment>, ModelError> {
+    crate::statics::check_pose(pose)?;
+    let spec = robot.spec();
+    let rotation = pose.orientation.to_rotation_matrix();
+    (0..robot.cable_count())
+        .map(|i| {
+            let start = pose.position + rotation * spec.attachments[i];
+            let end = match crate::statics::pulley(robot, i) {
+                Some(p) => crate::statics::pulley_exit(p, &spec.anchors[i], &start, i)?.exit,
+                None => spec.anchors[i],
+            };
+            Ok(CableSegment { start, end })
+        })
+        .collect()
+}
+
+/// The smallest distance between two cables at a pose and the pair (0-based, first < second)
+/// that attains it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearance {
+    /// The distance (length unit).
+    pub distance: f64,
+    /// The two cables.
+    pub cables: (usize, usize),
+}
+
+/// The smallest distance over the pairs of `segments`, leaving out pairs that share an
+/// endpoint (within `1e-12 · scale`); `None` when no pair is left. On ties the first pair in
+/// order `(0, 1), (0, 2), …` is reported.
+pub fn cable_clearance(segments: &[CableSegment], scale: f64) -> Option<Clearance> {
+    let same = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).norm() <= 1e-12 * scale;
+    let mut best: Option<Clearance> = None;
+    for (i, a) in segments.iter().enumerate() {
+        for (j, b) in segments.iter().enumerate().skip(i + 1) {
+            let shared = [(&a.start, &b.start), (&a.start, &b.end), (&a.end, &b.start)]
+                .into_iter()
+                .chain([(&a.end, &b.end)])
+                .any(|(x, y)| same(x, y));
+            if shared {
+                continue;
+            }
+            let d = segment_distance(&a.start, &a.end, &b.start, &b.end).distance;
+            if best.is_none_or(|c| d < c.distance) {
+                best = Some(Clearance {
+                    distance: d,
+                    cables: (i, j),
+                });
+            }
+        }
+    }
+    best
+}
