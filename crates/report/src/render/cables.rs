@@ -345,8 +345,14 @@ pub(super) fn stiffness_sentence(methods: &[&SummaryRow], common: bool) -> Strin
             significant(100.0 * spread, 2)
         );
     }
+    // Within 5 %: a real but small difference, as the geometric part is small against EA/l.
+    let reading = if spread < 0.05 {
+        "only a little: the elastic part EA/l dominates K at these tensions, so the choice of method barely changes the stiffness"
+    } else {
+        "the tensions' geometric part of K separates the methods"
+    };
     format!(
-        "{} {} the platform stiffest ({what} {over} {}); {} {} it softest ({}), {} % less: the tensions' geometric part of K separates the methods.",
+        "{} {} the platform stiffest ({what} {over} {}); {} {} it softest ({}), {} % less, {reading}.",
         capitalized(&names(&stiffest)),
         if stiffest.len() == 1 { "keeps" } else { "keep" },
         sig(stiff),

@@ -432,6 +432,13 @@ mod tests {
             ) && apart.contains("C (`c`) leaves it softest (9000), 20 % less"),
             "{apart}"
         );
+        assert!(apart.ends_with("the tensions' geometric part of K separates the methods."));
+        let d = with("d", 11_100.0, 0.5);
+        let small = stiffness_sentence(&[&a, &d], true);
+        assert!(
+            small.contains("D (`d`) leaves it softest (11100), 1.1 % less, only a little"),
+            "{small}"
+        );
         let share = stiffness_workspace_findings(&[&a, &b, &c], "K_t ≥ 10000");
         assert!(
             share.contains(
