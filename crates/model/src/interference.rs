@@ -39,6 +39,22 @@ pub fn segment_distance(
     p2: &Vector3<f64>,
     q2: &Vector3<f64>,
 ) -> SegmentDistance {
+    let (squared, s, t) = closest(p1, q1, p2, q2);
+    SegmentDistance {
+        distance: squared.sqrt(),
+        s,
+        t,
+    }
+}
+
+/// The squared shortest distance between two segments and the closest points' parameters
+/// (the module's equations); squared, so that a minimum over pairs takes one square root.
+fn closest(
+    p1: &Vector3<f64>,
+    q1: &Vector3<f64>,
+    p2: &Vector3<f64>,
+    q2: &Vector3<f64>,
+) -> (f64, f64, f64) {
     let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
     let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
     let (s, t) = if a == 0.0 && e == 0.0 {
@@ -67,8 +83,7 @@ pub fn segment_distance(
             }
         }
     };
-    let distance = ((p1 + s * d1) - (p2 + t * d2)).norm();
-    SegmentDistance { distance, s, t }
+    (((p1 + s * d1) - (p2 + t * d2)).norm_squared(), s, t)
 }
 
 /// One cable's straight segment at a pose, world frame.
@@ -111,25 +126,27 @@ pub struct Clearance {
 /// endpoint (within `1e-12 · scale`); `None` when no pair is left. On ties the first pair in
 /// order `(0, 1), (0, 2), …` is reported.
 pub fn cable_clearance(segments: &[CableSegment], scale: f64) -> Option<Clearance> {
-    let same = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).norm() <= 1e-12 * scale;
-    let mut best: Option<Clearance> = None;
+    // Squared throughout: one square root for the pose, none per pair.
+    let tolerance = (1e-12 * scale).powi(2);
+    let same = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).norm_squared() <= tolerance;
+    let mut best: Option<(f64, (usize, usize))> = None;
     for (i, a) in segments.iter().enumerate() {
         for (j, b) in segments.iter().enumerate().skip(i + 1) {
-            let shared = [(&a.start, &b.start), (&a.start, &b.end), (&a.end, &b.start)]
-                .into_iter()
-                .chain([(&a.end, &b.end)])
-                .any(|(x, y)| same(x, y));
+            let shared = same(&a.start, &b.start)
+                || same(&a.start, &b.end)
+                || same(&a.end, &b.start)
+                || same(&a.end, &b.end);
             if shared {
                 continue;
             }
-            let d = segment_distance(&a.start, &a.end, &b.start, &b.end).distance;
-            if best.is_none_or(|c| d < c.distance) {
-                best = Some(Clearance {
-                    distance: d,
-                    cables: (i, j),
-                });
+            let (d, _, _) = closest(&a.start, &a.end, &b.start, &b.end);
+            if best.is_none_or(|(c, _)| d < c) {
+                best = Some((d, (i, j)));
             }
         }
     }
-    best
+    best.map(|(d, cables)| Clearance {
+        distance: d.sqrt(),
+        cables,
+    })
 }
