@@ -10,11 +10,9 @@
 
 use cablebench_model::catenary::{solve, Span};
 use cablebench_model::interference::{cable_clearance, cable_segments};
-use cablebench_model::presets::scaled_cogiro;
+use cablebench_model::presets::{cogiro_steel_cables, scaled_cogiro};
 use cablebench_model::stiffness::{smallest_stiffness, stiffness_matrix};
-use cablebench_model::{
-    wrench_matrix, CablePhysics, CableProperties, Pose, Pulley, Robot, TensionFloor, Vector3,
-};
+use cablebench_model::{wrench_matrix, CablePhysics, Pose, Pulley, Robot, Vector3};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
@@ -75,15 +73,7 @@ fn bench(c: &mut Criterion) {
         },
     );
     let mut spec = robot.spec().clone();
-    spec.cables = Some(CableProperties {
-        density: vec![0.064; 8],
-        axial_stiffness: vec![85_342.0; 8],
-        diameter: None,
-        gravity_acceleration: 9.80665,
-        sag_bound: Some(0.01),
-        tension_floor: TensionFloor::default(),
-        stiffness_bound: None,
-    });
+    spec.cables = Some(cogiro_steel_cables(8));
     let steel = Robot::new(spec).unwrap();
     let geometry: Vec<CablePhysics> = poses
         .iter()

@@ -27,6 +27,8 @@ struct CableAtPose {
     chord: Vector3<f64>,
     /// Chord length.
     length: f64,
+    /// The axial spring constant EA / l.
+    spring: f64,
     /// The attachment point relative to P, world frame.
     arm: Vector3<f64>,
     /// Horizontal unit vector toward the exit point (zero for a vertical chord).
@@ -93,6 +95,7 @@ impl CablePhysics {
             cables.push(CableAtPose {
                 chord: d / length,
                 length,
+                spring: props.axial_stiffness[i] / length,
                 arm,
                 across,
                 span: Span {
@@ -134,11 +137,12 @@ impl CablePhysics {
     /// The smallest eigenvalues of the symmetric parts of K(f)'s translational and rotational
     /// blocks at `tensions` (one per cable).
     pub fn stiffness(&self, tensions: &[f64]) -> (f64, f64) {
-        let (pp, tt) =
-            symmetric_diagonal_blocks(self.cables.iter().zip(tensions).map(|(c, &f)| {
-                let spring = c.span.axial_stiffness / c.length;
-                (c.chord, c.arm, c.length, f, spring)
-            }));
+        let (pp, tt) = symmetric_diagonal_blocks(
+            self.cables
+                .iter()
+                .zip(tensions)
+                .map(|(c, &f)| (c.chord, c.arm, c.length, f, c.spring)),
+        );
         (
             smallest_symmetric_eigenvalue(&pp),
             smallest_symmetric_eigenvalue(&tt),

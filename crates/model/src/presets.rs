@@ -1,9 +1,10 @@
 //! The robot of Birglen & Gouttefarde (a scaled CoGiRo), Tables 1–2 and Eq. (12).
 //!
 //! `experiments/robots/cogiro-scaled.yaml` holds the same data for experiment files; a test of
-//! the experiment crate checks that the two agree.
+//! the experiment crate checks that the two agree. [`cogiro_steel_cables`] is the cable of
+//! `experiments/cable-physics.yaml`, for benchmarks and workloads.
 
-use crate::{Robot, RobotSpec};
+use crate::{CableProperties, Robot, RobotSpec, TensionFloor, STANDARD_GRAVITY};
 use nalgebra::{Vector3, Vector6};
 
 /// Anchor points G_1..G_8 (Table 1, metres).
@@ -48,4 +49,19 @@ pub fn scaled_cogiro() -> Robot {
         cables: None,
     })
     .expect("the preset robot is valid")
+}
+
+/// CoGiRo's 4 mm steel cable for `n` cables, as `experiments/cable-physics.yaml` gives it:
+/// 0.064 kg/m and EA = 85,342 kgf (A = 8.2051e-6 m² with an assumed E = 102 GPa; the file says
+/// why), a 10 mm sag bound for the report, no tension floor.
+pub fn cogiro_steel_cables(n: usize) -> CableProperties {
+    CableProperties {
+        density: vec![0.064; n],
+        axial_stiffness: vec![85_342.0; n],
+        diameter: Some(vec![0.004; n]),
+        gravity_acceleration: STANDARD_GRAVITY,
+        sag_bound: Some(0.01),
+        tension_floor: TensionFloor::default(),
+        stiffness_bound: None,
+    }
 }

@@ -346,13 +346,42 @@ impl<'a> PoseSolver<'a> {
         let Some(props) = self.robot.cables() else {
             return;
         };
-        let n = self.robot.cable_count();
+        let (n, width) = (self.robot.cable_count(), self.layout.len());
+        let start = row * width;
+        // Methods of one pose often agree to the bit (a constraint that is not active, two
+        // formulations of one optimum): their cable outputs are then the same, taken from the
+        // earlier row instead of eight catenaries again.
+        if let Some(earlier) = self.same_tensions_earlier(k, out) {
+            let from = earlier * width;
+            for &column in columns {
+                out.outputs[start + column] = out.outputs[from + column];
+            }
+            return;
+        }
         let tensions = &out.tensions[row * n..(row + 1) * n];
         let values = cable_values(physics, props, tensions);
-        let start = row * self.layout.len();
         for (&column, value) in columns.iter().zip(values) {
             out.outputs[start + column] = value;
         }
+    }
+
+    /// An earlier admissible row of this pose, of a method with cable columns, whose tensions
+    /// equal those of the row just stored for method `k` bit for bit.
+    fn same_tensions_earlier(&self, k: usize, out: &Rows) -> Option<usize> {
+        let n = self.robot.cable_count();
+        let row = out.len() - 1;
+        let tensions = &out.tensions[row * n..(row + 1) * n];
+        let first = row - k;
+        (0..k)
+            .filter(|&j| self.layout.cable_positions[j].is_some())
+            .map(|j| first + j)
+            .find(|&r| {
+                out.admissible[r]
+                    && out.tensions[r * n..(r + 1) * n]
+                        .iter()
+                        .zip(tensions)
+                        .all(|(a, b)| a.to_bits() == b.to_bits())
+            })
     }
 
     /// The problem at `pose`: `None` when W cannot be built (an invalid pose).

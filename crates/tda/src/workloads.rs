@@ -337,15 +337,7 @@ pub fn paper_robot_with_pulleys() -> Robot {
 /// (0.064 kg/m, EA 85,342 kgf).
 pub fn paper_robot_with_cables() -> Robot {
     let mut spec: RobotSpec = scaled_cogiro().spec().clone();
-    spec.cables = Some(cablebench_model::CableProperties {
-        density: vec![0.064; 8],
-        axial_stiffness: vec![85_342.0; 8],
-        diameter: None,
-        gravity_acceleration: cablebench_model::STANDARD_GRAVITY,
-        sag_bound: Some(0.01),
-        tension_floor: cablebench_model::TensionFloor::default(),
-        stiffness_bound: None,
-    });
+    spec.cables = Some(cablebench_model::presets::cogiro_steel_cables(8));
     Robot::new(spec).expect("the paper robot with cables is valid")
 }
 

@@ -29,15 +29,13 @@ fn stat(r: &SummaryRow, name: &str, k: usize) -> f64 {
 
 /// The share (%) of a method's admissible poses within the sag bound, NaN without one.
 fn within_percent(r: &SummaryRow) -> f64 {
-    r.output_means.get(WITHIN).map_or(f64::NAN, |m| 100.0 * m)
+    100.0 * mean(r, WITHIN)
 }
 
 /// The share (%) of the box in a method's stiffness workspace (admissible and at least as
 /// stiff as the bound), NaN without a bound.
 fn stiffness_workspace_percent(r: &SummaryRow) -> f64 {
-    r.output_means
-        .get(STIFF)
-        .map_or(f64::NAN, |m| r.admissible_percent * m)
+    r.admissible_percent * mean(r, STIFF)
 }
 
 /// The number of poses where every method is admissible (the same from every method's row;
