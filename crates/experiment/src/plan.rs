@@ -499,7 +499,7 @@ fn methods(
             // `unsupported`); one that supports none of them is a mistake.
             if let Some(Err(why)) = robots
                 .iter()
-                .map(|r| m.supports(r.robot.cable_count()))
+                .map(|r| cablebench_tda::runs_on(m.as_ref(), &r.robot))
                 .reduce(|a, b| if a.is_ok() { a } else { b })
             {
                 let names: Vec<&str> = robots.iter().map(|r| r.id.as_str()).collect();
@@ -759,6 +759,16 @@ fn robot(
             (None, Some(spec)) => Some(cables(spec, n, &file_path, &file_text)?),
             (None, None) => None,
         },
+        body: platform_body(&file, &file_path, &file_text, &entry.id)?,
+        obstacles: file
+            .obstacles
+            .iter()
+            .flatten()
+            .map(|o| cablebench_model::Obstacle {
+                min: v3(&o.min),
+                max: v3(&o.max),
+            })
+            .collect(),
     };
     let robot = Robot::new(spec)
         .map_err(|e| robot_error(e, (path, text), (&file_path, &file_text), entry))?;
@@ -769,6 +779,23 @@ fn robot(
         source: file.source.clone(),
         pose_sets: None,
     })
+}
+
+/// The platform body of a robot file, its hull computed (refusals located at its field).
+fn platform_body(
+    file: &RobotFile,
+    path: &Path,
+    text: &str,
+    id: &str,
+) -> Result<Option<cablebench_model::PlatformBody>, ExperimentError> {
+    let Some(vertices) = &file.platform_body else {
+        return Ok(None);
+    };
+    cablebench_model::PlatformBody::new(vertices.iter().map(v3).collect())
+        .map(Some)
+        .map_err(|e| {
+            ExperimentError::near(path, text, "platform_body:", format!("robot `{id}`: {e}"))
+        })
 }
 
 /// The robot file of `entry` (`file`, read relative to `base`, or `inline`), with the path and
@@ -817,6 +844,8 @@ fn robot_error(
         M::BadInertia(_) => "inertia:",
         M::BadPulley { .. } => "pulleys:",
         M::BadCable { .. } | M::CablesOverPulleys(_) => "cables:",
+        M::BadBody(_) | M::AttachmentOffBody { .. } => "platform_body:",
+        M::BadObstacle { .. } => "obstacles:",
         _ => "anchors",
     };
     // A value the experiment overrides is reported where the experiment gives it.

@@ -303,6 +303,24 @@ pub struct RobotFile {
     /// cables, massless, rigid and straight; nothing of the cable physics is computed).
     #[serde(default)]
     pub cables: Option<CablesSpec>,
+    /// The platform's solid body for the interference analysis: the vertices of its convex
+    /// hull, platform frame, 4 to 64 of them, spanning a volume, with every attachment point on
+    /// its surface (default none: cables are checked against each other only).
+    #[serde(default)]
+    pub platform_body: Option<Vec<[Finite; 3]>>,
+    /// Boxes of the environment the cables must clear, world frame (default none).
+    #[serde(default)]
+    pub obstacles: Option<Vec<ObstacleSpec>>,
+}
+
+/// An axis-aligned box of the environment, world frame: `min ≤ max` on every axis.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// The corner of smallest coordinates.
+    pub min: [Finite; 3],
+    /// The corner of largest coordinates.
+    pub max: [Finite; 3],
 }
 
 /// The cables' physical properties. Each property is one number for every cable or a list
@@ -464,6 +482,10 @@ pub struct RobotFields {
     pulleys: Option<PulleysSpec>,
     #[serde(default)]
     cables: Option<CablesSpec>,
+    #[serde(default)]
+    platform_body: Option<Vec<[Finite; 3]>>,
+    #[serde(default)]
+    obstacles: Option<Vec<ObstacleSpec>>,
 }
 
 /// Reads a robot, naming every missing required field in one error.
@@ -525,6 +547,8 @@ impl TryFrom<RobotFields> for RobotFile {
                 inertia: f.inertia,
                 pulleys: f.pulleys,
                 cables: f.cables,
+                platform_body: f.platform_body,
+                obstacles: f.obstacles,
             }),
             _ => Err(format!(
                 "the robot is missing {} {} (a robot needs `version`, `name`, `anchors`, \

@@ -60,6 +60,74 @@ pub fn dynamic_required_wrench(robot: &Robot, pose: &Pose, motion: &Motion) -> V
     required_wrench(robot, pose) + inertial_wrench(robot, pose, motion)
 }
 
+/// The platform's dynamics at one pose as an affine map of its acceleration: the inertial
+/// wrench is `M(x) [a; α] + C(x, ω)` with the spatial inertia about P (scaled by `s`)
+///
+/// ```text
+///     M = s · [ m 1₃      −m [c]×
+///               m [c]×     I − m [c]×[c]× ] ,   C = s · [ m ω×(ω×c) ;  ω×(I ω) + m c×(ω×(ω×c)) ]
+/// ```
+///
+/// (the module's equations, expanded with `α × c = −[c]× α`). The velocity of P does not enter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseDynamics {
+    mass_matrix: nalgebra::Matrix6<f64>,
+    com: Vector3<f64>,
+    world_inertia: nalgebra::Matrix3<f64>,
+    mass: f64,
+    scale: f64,
+}
+
+impl PoseDynamics {
+    /// The dynamics of `robot`'s platform at `pose`; `None` when the robot has no inertia data.
+    pub fn at(robot: &Robot, pose: &Pose) -> Option<PoseDynamics> {
+        let spec = robot.spec();
+        let inertia = spec.inertia.as_ref()?;
+        let scale = spec.gravity.norm() / inertia.gravity_acceleration;
+        let rotation = pose.orientation.to_rotation_matrix();
+        let com = rotation * spec.center_of_mass;
+        let world_inertia = rotation.matrix() * inertia.tensor * rotation.matrix().transpose();
+        let m = spec.mass;
+        let cross = com.cross_matrix();
+        let mut mass_matrix = nalgebra::Matrix6::zeros();
+        mass_matrix
+            .fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(nalgebra::Matrix3::identity() * m));
+        mass_matrix
+            .fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-cross * m));
+        mass_matrix
+            .fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(cross * m));
+        mass_matrix
+            .fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(world_inertia - cross * cross * m));
+        Some(PoseDynamics {
+            mass_matrix: mass_matrix * scale,
+            com,
+            world_inertia,
+            mass: m,
+            scale,
+        })
+    }
+
+    /// `M(x)`, in the robot's force unit per (length/s², rad/s²).
+    pub fn mass_matrix(&self) -> &nalgebra::Matrix6<f64> {
+        &self.mass_matrix
+    }
+
+    /// `C(x, ω)`: the wrench of rotating at `omega` without accelerating.
+    pub fn velocity_wrench(&self, omega: &Vector3<f64>) -> Vector6<f64> {
+        let centripetal = omega.cross(&omega.cross(&self.com)) * self.mass;
+        let moment = omega.cross(&(self.world_inertia * omega)) + self.com.cross(&centripetal);
+        let mut w = Vector6::zeros();
+        w.fixed_rows_mut::<3>(0)
+            .copy_from(&(centripetal * self.scale));
+        w.fixed_rows_mut::<3>(3).copy_from(&(moment * self.scale));
+        w
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -203,5 +271,42 @@ mod tests {
                 moment_p[k]
             );
         }
+    }
+
+    #[test]
+    fn the_affine_form_equals_the_newton_euler_wrench() {
+        // M a + C(ω) against `inertial_wrench` (the equations written term by term) on random
+        // motions and orientations; tolerance 1e-12 of the wrench's size.
+        let tensor = Matrix3::new(2.0, 0.3, -0.2, 0.3, 3.0, 0.1, -0.2, 0.1, 4.0);
+        let robot = with_inertia(tensor, Vector3::new(0.15, -0.1, 0.25));
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        for _ in 0..50 {
+            let pose = Pose::from_rpy(Vector3::new(next(), next(), next()), next(), next(), next());
+            let motion = Motion {
+                t: 0.0,
+                velocity: Vector3::new(next(), next(), next()),
+                angular_velocity: Vector3::new(next(), next(), next()),
+                acceleration: Vector3::new(next(), next(), next()),
+                angular_acceleration: Vector3::new(next(), next(), next()),
+            };
+            let d = PoseDynamics::at(&robot, &pose).unwrap();
+            let mut a = Vector6::zeros();
+            a.fixed_rows_mut::<3>(0).copy_from(&motion.acceleration);
+            a.fixed_rows_mut::<3>(3)
+                .copy_from(&motion.angular_acceleration);
+            let affine = d.mass_matrix() * a + d.velocity_wrench(&motion.angular_velocity);
+            let direct = inertial_wrench(&robot, &pose, &motion);
+            assert!(
+                (affine - direct).norm() <= 1e-12 * direct.norm().max(1.0),
+                "{affine} vs {direct}"
+            );
+        }
+        assert!(PoseDynamics::at(&scaled_cogiro(), &Pose::at(Vector3::zeros())).is_none());
     }
 }

@@ -90,6 +90,27 @@ pub enum ModelError {
         "cable properties (sag, stiffness) take fixed exit points; cable {0} leaves over a pulley"
     )]
     CablesOverPulleys(usize),
+    /// The platform body cannot be a convex solid.
+    #[error("platform_body: {0}")]
+    BadBody(String),
+    /// An attachment point is not on the platform body's surface.
+    #[error("attachment {cable} lies {side} the platform body by {distance:.3e}: attachment points must be on its surface (among its vertices or on its faces)")]
+    AttachmentOffBody {
+        /// Cable index, 1-based.
+        cable: usize,
+        /// `inside` or `outside`.
+        side: &'static str,
+        /// How far from the surface (a lower bound outside).
+        distance: f64,
+    },
+    /// An environment box that is not one.
+    #[error("obstacles[{obstacle}]: {reason}")]
+    BadObstacle {
+        /// Obstacle index, 1-based.
+        obstacle: usize,
+        /// Why.
+        reason: String,
+    },
     /// The inertia data are not those of a rigid body.
     #[error("inertia: {0}")]
     BadInertia(String),

@@ -150,3 +150,129 @@ pub fn cable_clearance(segments: &[CableSegment], scale: f64) -> Option<Clearanc
         cables,
     })
 }
+
+/// How close a cable comes to entering the platform body at its attachment point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlatformMargin {
+    /// The angle (radians) between the cable and the nearest face of the body through its
+    /// attachment point, positive when the cable leaves the body (module documentation of
+    /// [`InterferenceModel`]); the smallest over the cables.
+    pub angle: f64,
+    /// The cable that attains it (0-based).
+    pub cable: usize,
+}
+
+/// How close the cables come to the environment's boxes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnvironmentClearance {
+    /// The smallest distance between a cable and an obstacle (0 when one crosses a box).
+    pub distance: f64,
+    /// The cable (0-based).
+    pub cable: usize,
+    /// The obstacle (0-based).
+    pub obstacle: usize,
+}
+
+/// One pose's interference measures; each `None` when it does not apply (no cable pair that
+/// can meet, no platform body, no obstacle).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseInterference {
+    /// Cable against cable.
+    pub cables: Option<Clearance>,
+    /// Cable against the platform body.
+    pub platform: Option<PlatformMargin>,
+    /// Cable against the environment.
+    pub environment: Option<EnvironmentClearance>,
+}
+
+/// The robot's interference model, built once per robot: the body's faces through each
+/// attachment point, the obstacles, and the size that scales the tolerances.
+///
+/// # Cable against platform
+/// A cable leaves its attachment point `a` (on the body's surface) along `u`. The body is
+/// convex, so the segment `a + t u` meets its interior at all only if it does so for every
+/// small `t`: iff `u` points into the tangent cone of the body at `a`, that is `n_k · u < 0`
+/// for every face `k` through `a`. The margin is `asin(max_k n_k · û)` over those faces: for a
+/// cable entering the body, minus its exact angle to the cone's boundary (the nearest face
+/// plane); for a cable leaving it, the angle to the nearest face it is outside of (a lower
+/// bound of its angle to the body). A cable grazing a face has margin 0 and does not enter.
+#[derive(Debug, Clone)]
+pub struct InterferenceModel {
+    /// Per cable, the body's faces through its attachment point (empty without a body).
+    faces: Vec<Vec<crate::Facet>>,
+    has_body: bool,
+    obstacles: Vec<crate::Obstacle>,
+    scale: f64,
+}
+
+impl InterferenceModel {
+    /// The model of `robot` (validated: every attachment is on the body's surface).
+    pub fn new(robot: &Robot) -> InterferenceModel {
+        let spec = robot.spec();
+        let faces = match &spec.body {
+            Some(body) => spec.attachments.iter().map(|a| body.facets_at(a)).collect(),
+            None => vec![Vec::new(); robot.cable_count()],
+        };
+        let scale = spec
+            .anchors
+            .iter()
+            .flat_map(|a| spec.anchors.iter().map(move |b| (a - b).norm()))
+            .fold(0.0, f64::max);
+        InterferenceModel {
+            faces,
+            has_body: spec.body.is_some(),
+            obstacles: spec.obstacles.clone(),
+            scale,
+        }
+    }
+
+    /// The measures at `pose`; an error when the pose is not finite or outside a pulley's
+    /// domain.
+    pub fn at(&self, robot: &Robot, pose: &Pose) -> Result<PoseInterference, ModelError> {
+        let segments = cable_segments(robot, pose)?;
+        let rotation = pose.orientation.to_rotation_matrix();
+        let platform = self.has_body.then(|| {
+            let mut best = PlatformMargin {
+                angle: f64::INFINITY,
+                cable: 0,
+            };
+            for (i, (segment, faces)) in segments.iter().zip(&self.faces).enumerate() {
+                let along = rotation.inverse_transform_vector(&(segment.end - segment.start));
+                let length = along.norm();
+                if faces.is_empty() || !(length > 0.0) {
+                    continue;
+                }
+                let outward = faces
+                    .iter()
+                    .map(|f| f.normal.dot(&along) / length)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let angle = outward.clamp(-1.0, 1.0).asin();
+                if angle < best.angle {
+                    best = PlatformMargin { angle, cable: i };
+                }
+            }
+            best
+        });
+        let mut environment: Option<EnvironmentClearance> = None;
+        for (k, obstacle) in self.obstacles.iter().enumerate() {
+            for (i, s) in segments.iter().enumerate() {
+                let d = obstacle.squared_distance_to_segment(&s.start, &s.end);
+                if environment.is_none_or(|e| d < e.distance) {
+                    environment = Some(EnvironmentClearance {
+                        distance: d,
+                        cable: i,
+                        obstacle: k,
+                    });
+                }
+            }
+        }
+        Ok(PoseInterference {
+            cables: cable_clearance(&segments, self.scale),
+            platform: platform.filter(|p| p.angle.is_finite()),
+            environment: environment.map(|e| EnvironmentClearance {
+                distance: e.distance.sqrt(),
+                ..e
+            }),
+        })
+    }
+}

@@ -8,6 +8,7 @@
 //!
 //! Units are the caller's: the paper works in kilogram-force with gravity `[0, 0, -1]`.
 
+pub mod body;
 mod cable;
 pub mod catenary;
 mod dynamics;
@@ -22,8 +23,9 @@ mod robot;
 mod statics;
 pub mod stiffness;
 
+pub use body::{Facet, Obstacle, PlatformBody};
 pub use cable::{CableProperties, StiffnessBound, TensionFloor};
-pub use dynamics::{dynamic_required_wrench, inertial_wrench, Motion};
+pub use dynamics::{dynamic_required_wrench, inertial_wrench, Motion, PoseDynamics};
 pub use error::ModelError;
 pub use inertia::{Inertia, STANDARD_GRAVITY};
 pub use physics::{CablePhysics, PhysicsOutputs};

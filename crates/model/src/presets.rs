@@ -47,6 +47,8 @@ pub fn scaled_cogiro() -> Robot {
         inertia: None,
         pulleys: Vec::new(),
         cables: None,
+        body: None,
+        obstacles: Vec::new(),
     })
     .expect("the preset robot is valid")
 }

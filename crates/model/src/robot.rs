@@ -1,5 +1,6 @@
 //! The robot description and its validation.
 
+use crate::body::{Obstacle, PlatformBody};
 use crate::cable::CableProperties;
 use crate::inertia::Inertia;
 use crate::pulley::Pulley;
@@ -36,6 +37,11 @@ pub struct RobotSpec {
     /// The cables' mass, stiffness and tension floor (`None`: ideal cables, massless, rigid
     /// and straight; nothing of [`crate::physics`] is computed).
     pub cables: Option<CableProperties>,
+    /// The platform's solid body, platform frame (`None`: cables are checked against each
+    /// other only); every attachment point lies on its surface.
+    pub body: Option<PlatformBody>,
+    /// Boxes of the environment the cables must clear, world frame.
+    pub obstacles: Vec<Obstacle>,
 }
 
 /// A validated cable-driven parallel robot. Construct with [`Robot::new`].
@@ -106,6 +112,27 @@ fn check_pulleys(pulleys: &mut [Option<Pulley>], n: usize, frame: f64) -> Result
             return Err(bad("the swivel axis is the zero vector".into()));
         }
         p.axis /= norm;
+    }
+    Ok(())
+}
+
+/// Checks that every attachment point is on the platform body's surface and that every
+/// obstacle is a box.
+fn check_body_and_obstacles(spec: &RobotSpec) -> Result<(), ModelError> {
+    if let Some(body) = &spec.body {
+        for (i, a) in spec.attachments.iter().enumerate() {
+            let outside = body.outside_by(a);
+            if outside.abs() > body.tolerance() {
+                return Err(ModelError::AttachmentOffBody {
+                    cable: i + 1,
+                    side: if outside > 0.0 { "outside" } else { "inside" },
+                    distance: outside.abs(),
+                });
+            }
+        }
+    }
+    for (k, obstacle) in spec.obstacles.iter().enumerate() {
+        obstacle.validate(k)?;
     }
     Ok(())
 }
@@ -199,6 +226,7 @@ impl Robot {
         }
         let mut spec = spec;
         check_cables_and_pulleys(&mut spec)?;
+        check_body_and_obstacles(&spec)?;
         let robot = Robot { spec };
         let (load, tensions) = (robot.load_scale(), robot.tension_scale());
         if load > 0.0 && load < MIN_RELATIVE_LOAD * tensions {

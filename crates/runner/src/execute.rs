@@ -3,10 +3,14 @@
 use crate::physics::{cable_values, CABLE_OUTPUTS, COMMON_STIFFNESS, ON_COMMON_POSES, STIFFNESS};
 use crate::progress::Progress;
 use cablebench_experiment::{Plan, PoseSet, Shard};
+use cablebench_model::interference::InterferenceModel;
 use cablebench_model::{
-    dynamic_required_wrench, required_wrench, wrench_matrix, CablePhysics, Motion, Pose, Robot,
+    dynamic_required_wrench, required_wrench, wrench_matrix, CablePhysics, Motion, Pose,
+    PoseDynamics, Robot,
 };
-use cablebench_tda::{assess, FamilyRole, OutputInfo, Problem, Solution, Status, WrenchSet};
+use cablebench_tda::{
+    assess, FamilyRole, OutputInfo, PoseData, Problem, Solution, Status, WrenchSet,
+};
 use nalgebra::DVector;
 use rayon::prelude::*;
 use std::borrow::Cow;
@@ -199,23 +203,28 @@ impl Rows {
     }
 }
 
-/// Which methods of `plan` apply to a robot of `cables` cables: the others are not called, and
-/// their rows say `unsupported`.
-pub(crate) fn supported_methods(plan: &Plan, cables: usize) -> Vec<bool> {
+/// Which methods of `plan` run on `robot` (its cable count and the per-pose data each needs):
+/// the others are not called, and their rows say `unsupported`.
+pub(crate) fn supported_methods(plan: &Plan, robot: &Robot) -> Vec<bool> {
     plan.methods
         .iter()
-        .map(|m| m.supports(cables).is_ok())
+        .map(|m| cablebench_tda::runs_on(m.as_ref(), robot).is_ok())
         .collect()
 }
 
 /// Everything the solve of one pose of one robot needs besides the pose: the plan, its output
-/// layout, which methods run on this robot, and the robot with its wrench set.
+/// layout, which methods run on this robot, and the robot with its wrench set and the per-pose
+/// data its methods ask for.
 pub(crate) struct PoseSolver<'a> {
     plan: &'a Plan,
     layout: &'a OutputLayout,
     supported: Vec<bool>,
     robot: &'a Robot,
     wrench_set: Option<&'a WrenchSet>,
+    /// The interference model, when a supported method reads the pose's measures.
+    interference: Option<InterferenceModel>,
+    /// Whether a supported method reads the platform's dynamics.
+    dynamics: bool,
 }
 
 impl<'a> PoseSolver<'a> {
@@ -225,12 +234,22 @@ impl<'a> PoseSolver<'a> {
         layout: &'a OutputLayout,
         r: &'a cablebench_experiment::PlannedRobot,
     ) -> Self {
+        let supported = supported_methods(plan, &r.robot);
+        // What is computed per pose beyond W: only what a method that runs here reads.
+        let needs = plan
+            .methods
+            .iter()
+            .zip(&supported)
+            .filter(|(_, &runs)| runs)
+            .fold(PoseData::default(), |acc, (m, _)| acc.union(m.pose_data()));
         PoseSolver {
             plan,
             layout,
-            supported: supported_methods(plan, r.robot.cable_count()),
+            supported,
             robot: &r.robot,
             wrench_set: r.wrench_set.as_ref(),
+            interference: needs.interference.then(|| InterferenceModel::new(&r.robot)),
+            dynamics: needs.dynamics,
         }
     }
 
@@ -409,6 +428,21 @@ impl<'a> PoseSolver<'a> {
         )
         .ok()?
         .with_shared_results();
+        let problem = match &self.interference {
+            Some(model) => match model.at(robot, pose) {
+                Ok(measures) => problem.with_interference(measures),
+                Err(_) => problem,
+            },
+            None => problem,
+        };
+        let problem = match self
+            .dynamics
+            .then(|| PoseDynamics::at(robot, pose))
+            .flatten()
+        {
+            Some(dynamics) => problem.with_dynamics(dynamics),
+            None => problem,
+        };
         Some(match self.wrench_set {
             // Each external wrench of the set replaces the robot's own.
             Some(set) => {

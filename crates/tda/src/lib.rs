@@ -29,9 +29,9 @@ pub use admissibility::{
 };
 pub use factorization::{Nullspace, ProblemError};
 pub use method::{
-    format_number, resolve_params, Choice, Constraint, FamilyRole, FamilySpec, IdStyle,
+    format_number, resolve_params, runs_on, Choice, Constraint, FamilyRole, FamilySpec, IdStyle,
     MethodFamily, MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue,
-    Params, Reference, TensionDistribution,
+    Params, PoseData, Reference, TensionDistribution,
 };
 pub use outcome::{Solution, Status};
 pub use problem::Problem;

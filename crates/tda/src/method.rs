@@ -305,6 +305,11 @@ pub trait TensionDistribution: Send + Sync + fmt::Debug {
     fn guarantees(&self) -> Constraint;
     /// Whether the method applies to a robot with `cables` cables.
     fn supports(&self, cables: usize) -> Result<(), String>;
+    /// The per-pose data beyond W and the limits that this method reads from its [`Problem`]
+    /// (computed by the caller only when some method asks). By default none.
+    fn pose_data(&self) -> PoseData {
+        PoseData::default()
+    }
     /// Computes tensions for one pose.
     fn solve(&self, problem: &Problem) -> Solution;
     /// The value the method minimizes at `f`, if it minimizes something; used by the
@@ -322,6 +327,43 @@ pub trait TensionDistribution: Send + Sync + fmt::Debug {
         let _ = previous;
         self.solve(problem)
     }
+}
+
+/// Per-pose data a method needs besides the wrench matrix: the caller computes each only when
+/// a method of the run asks for it, and attaches it to the pose's [`Problem`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PoseData {
+    /// The interference measures ([`Problem::with_interference`]).
+    pub interference: bool,
+    /// The platform's dynamics ([`Problem::with_dynamics`]); a robot without inertia data does
+    /// not support such a method.
+    pub dynamics: bool,
+}
+
+impl PoseData {
+    /// What either asks for.
+    pub fn union(self, other: PoseData) -> PoseData {
+        PoseData {
+            interference: self.interference || other.interference,
+            dynamics: self.dynamics || other.dynamics,
+        }
+    }
+}
+
+/// Whether `method` runs on `robot`: its cable count ([`TensionDistribution::supports`]) and
+/// the data its [`PoseData`] needs.
+pub fn runs_on(
+    method: &dyn TensionDistribution,
+    robot: &cablebench_model::Robot,
+) -> Result<(), String> {
+    method.supports(robot.cable_count())?;
+    if method.pose_data().dynamics && robot.spec().inertia.is_none() {
+        return Err(format!(
+            "`{}` needs the platform's inertia (`inertia:` in the robot file or its entry)",
+            method.id()
+        ));
+    }
+    Ok(())
 }
 
 /// A parameter value as written in an experiment file.

@@ -9,7 +9,8 @@ use crate::shared::SharedResults;
 use crate::solvers::planar::{Planar, CABLES};
 use crate::solvers::segment::{self, Segment};
 use crate::wrench_set::WrenchSet;
-use cablebench_model::{Vector6, WrenchMatrix};
+use cablebench_model::interference::PoseInterference;
+use cablebench_model::{PoseDynamics, Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector, Matrix6, SMatrix};
 
 /// One pose: `W f = w` with `f_min ≤ f ≤ f_max` as limits (which ones a method enforces is its
@@ -28,6 +29,8 @@ pub struct Problem {
     pub tolerance: f64,
     settings: Settings,
     wrench_set: Option<WrenchSet>,
+    interference: Option<PoseInterference>,
+    dynamics: Option<PoseDynamics>,
     nullspace: Option<Nullspace>,
     planar: Option<Planar>,
     segment: Option<Segment>,
@@ -88,6 +91,8 @@ impl Problem {
             tolerance,
             settings,
             wrench_set: None,
+            interference: None,
+            dynamics: None,
             nullspace,
             planar,
             segment,
@@ -115,6 +120,30 @@ impl Problem {
             Some(set) => set.vertices(),
             None => std::slice::from_ref(&self.wrench),
         }
+    }
+
+    /// This problem with the pose's interference measures, for the methods whose
+    /// [`crate::PoseData`] asks for them (the caller computes them only then).
+    pub fn with_interference(mut self, measures: PoseInterference) -> Problem {
+        self.interference = Some(measures);
+        self
+    }
+
+    /// The interference measures given by [`Problem::with_interference`], if any.
+    pub fn interference(&self) -> Option<&PoseInterference> {
+        self.interference.as_ref()
+    }
+
+    /// This problem with the platform's dynamics at the pose, for the methods whose
+    /// [`crate::PoseData`] asks for them.
+    pub fn with_dynamics(mut self, dynamics: PoseDynamics) -> Problem {
+        self.dynamics = Some(dynamics);
+        self
+    }
+
+    /// The dynamics given by [`Problem::with_dynamics`], if any.
+    pub fn dynamics(&self) -> Option<&PoseDynamics> {
+        self.dynamics.as_ref()
     }
 
     /// The required wrench set given by [`Problem::with_wrench_set`], if any.
@@ -225,6 +254,8 @@ impl Problem {
             tolerance: self.tolerance * smallest,
             settings: self.settings,
             wrench_set: None,
+            interference: self.interference,
+            dynamics: self.dynamics,
             nullspace,
             planar,
             segment,

@@ -6,6 +6,8 @@ use crate::methods::{
     barycenter::BarycenterFamily,
     capacity_margin::CapacityMarginFamily,
     closed_form::ClosedFormFamily,
+    dynamic_feasible::DynamicFeasibleFamily,
+    interference_free::InterferenceFreeFamily,
     optimally_safe::OptimallySafeFamily,
     pnorm::PNormFamily,
     projection::{AlternatingProjectionFamily, DykstraFamily},
@@ -29,6 +31,8 @@ pub const REGISTRY: &[&dyn MethodFamily] = &[
     &WrenchFeasibleFamily,
     &CapacityMarginFamily,
     &WrenchClosureFamily,
+    &DynamicFeasibleFamily,
+    &InterferenceFreeFamily,
 ];
 
 /// The family called `name`.

@@ -80,6 +80,8 @@ pub fn cogiro_variant(cables: usize) -> Robot {
         inertia: None,
         pulleys: Vec::new(),
         cables: None,
+        body: None,
+        obstacles: Vec::new(),
     })
     .expect("the paper robot's variants are valid")
 }

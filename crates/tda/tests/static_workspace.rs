@@ -39,6 +39,8 @@ fn twelve_cables() -> Robot {
         inertia: None,
         pulleys: Vec::new(),
         cables: None,
+        body: None,
+        obstacles: Vec::new(),
     })
     .unwrap()
 }

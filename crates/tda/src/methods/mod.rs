@@ -4,6 +4,8 @@ pub mod analytic_centre;
 pub mod barycenter;
 pub mod capacity_margin;
 pub mod closed_form;
+pub mod dynamic_feasible;
+pub mod interference_free;
 pub mod optimally_safe;
 pub mod pnorm;
 pub mod projection;

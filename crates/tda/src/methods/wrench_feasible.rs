@@ -23,7 +23,7 @@ use crate::method::{
 };
 use crate::solvers::{general, nullspace, planar};
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
-use nalgebra::{DVector, Matrix6};
+use nalgebra::{DVector, Matrix6, Vector6};
 
 /// The `wrench-feasible` family.
 pub struct WrenchFeasibleFamily;
@@ -72,29 +72,72 @@ pub struct WrenchFeasible {
     general: bool,
 }
 
-impl WrenchFeasible {
-    /// Whether wrench `w` is feasible at this pose, with the work done; `None` when the fast
-    /// path has no verdict (the caller then asks Clarabel).
-    fn fast(
-        &self,
-        problem: &Problem,
-        chol: &nalgebra::Cholesky<f64, nalgebra::U6>,
-        w: &nalgebra::Vector6<f64>,
-    ) -> Option<(bool, u32)> {
-        let ns = problem.nullspace()?;
-        // W⁺ w = Wᵀ (W Wᵀ)⁻¹ w: the particular solution of this wrench (the basis is shared).
-        let particular = problem.w.tr_mul(&chol.solve(w));
-        let tol = problem.tolerance;
-        if let Some(pl) = problem.planar() {
-            let mut p = [0.0; planar::CABLES];
-            p.copy_from_slice(particular.as_slice());
-            return Some(planar::feasible(&pl.limits_about(&p, true, tol)));
-        }
-        let mut limits = nullspace::Limits::default();
-        limits.push_lower(&particular, &ns.basis, &problem.f_min, tol);
-        limits.push_upper(&particular, &ns.basis, &problem.f_max, tol);
-        nullspace::feasible(&limits, ns.redundancy(), problem.settings())
+/// Whether wrench `w` is feasible at this pose, with the work done; `None` when the fast path
+/// has no verdict (the caller then asks Clarabel).
+fn fast(
+    problem: &Problem,
+    chol: &nalgebra::Cholesky<f64, nalgebra::U6>,
+    w: &nalgebra::Vector6<f64>,
+) -> Option<(bool, u32)> {
+    let ns = problem.nullspace()?;
+    // W⁺ w = Wᵀ (W Wᵀ)⁻¹ w: the particular solution of this wrench (the basis is shared).
+    let particular = problem.w.tr_mul(&chol.solve(w));
+    let tol = problem.tolerance;
+    if let Some(pl) = problem.planar() {
+        let mut p = [0.0; planar::CABLES];
+        p.copy_from_slice(particular.as_slice());
+        return Some(planar::feasible(&pl.limits_about(&p, true, tol)));
     }
+    let mut limits = nullspace::Limits::default();
+    limits.push_lower(&particular, &ns.basis, &problem.f_min, tol);
+    limits.push_upper(&particular, &ns.basis, &problem.f_max, tol);
+    nullspace::feasible(&limits, ns.redundancy(), problem.settings())
+}
+
+/// The test of every wrench of `vertices` at `problem`'s pose (each as `W f` must equal it),
+/// stopping at the first that is not feasible: `solved` (inside, no tensions) or `infeasible`,
+/// with the vertices found feasible as the one output and the work done as iterations.
+/// `general` takes the Clarabel path for every vertex.
+pub(crate) fn all_feasible(
+    problem: &Problem,
+    vertices: &[Vector6<f64>],
+    general: bool,
+) -> Solution {
+    let n = problem.cable_count();
+    // One factorization of W Wᵀ per pose, shared by every vertex (not per vertex).
+    let gram: Matrix6<f64> = &problem.w * problem.w.transpose();
+    let chol = (!general).then(|| gram.cholesky()).flatten();
+    let mut work = 0u32;
+    for (k, w) in vertices.iter().enumerate() {
+        let verdict = chol.as_ref().and_then(|c| fast(problem, c, w));
+        let (feasible, steps) = match verdict {
+            Some(verdict) => verdict,
+            None => {
+                let mut one = problem.clone();
+                one.wrench = *w;
+                let (status, steps) = general::feasibility(&one, problem.tolerance);
+                match status {
+                    Status::Solved | Status::AlmostSolved => (true, steps),
+                    Status::Infeasible => (false, steps),
+                    other => {
+                        let mut s = Solution::failed(n, other, work + steps);
+                        s.outputs = vec![k as f64];
+                        return s;
+                    }
+                }
+            }
+        };
+        work += steps;
+        if !feasible {
+            let mut s = Solution::failed(n, Status::Infeasible, work);
+            s.outputs = vec![k as f64];
+            return s;
+        }
+    }
+    // Inside: `solved`, with no tensions (a workspace analysis).
+    let mut s = Solution::failed(n, Status::Solved, work);
+    s.outputs = vec![vertices.len() as f64];
+    s
 }
 
 impl TensionDistribution for WrenchFeasible {
@@ -122,41 +165,7 @@ impl TensionDistribution for WrenchFeasible {
     }
 
     fn solve(&self, problem: &Problem) -> Solution {
-        let n = problem.cable_count();
-        // One factorization of W Wᵀ per pose, shared by every vertex (not per vertex).
-        let gram: Matrix6<f64> = &problem.w * problem.w.transpose();
-        let chol = (!self.general).then(|| gram.cholesky()).flatten();
-        let mut work = 0u32;
-        for (k, w) in problem.wrench_set().iter().enumerate() {
-            let fast = chol.as_ref().and_then(|c| self.fast(problem, c, w));
-            let (feasible, steps) = match fast {
-                Some(verdict) => verdict,
-                None => {
-                    let mut one = problem.clone();
-                    one.wrench = *w;
-                    let (status, steps) = general::feasibility(&one, problem.tolerance);
-                    match status {
-                        Status::Solved | Status::AlmostSolved => (true, steps),
-                        Status::Infeasible => (false, steps),
-                        other => {
-                            let mut s = Solution::failed(n, other, work + steps);
-                            s.outputs = vec![k as f64];
-                            return s;
-                        }
-                    }
-                }
-            };
-            work += steps;
-            if !feasible {
-                let mut s = Solution::failed(n, Status::Infeasible, work);
-                s.outputs = vec![k as f64];
-                return s;
-            }
-        }
-        // Inside: `solved`, with no tensions (a workspace analysis).
-        let mut s = Solution::failed(n, Status::Solved, work);
-        s.outputs = vec![problem.wrench_set().len() as f64];
-        s
+        all_feasible(problem, problem.wrench_set(), self.general)
     }
 
     fn objective(&self, _problem: &Problem, _f: &DVector<f64>) -> Option<f64> {

@@ -54,6 +54,8 @@ pub fn random_robot(n: usize, rng: &mut Rng) -> Robot {
         inertia: None,
         pulleys: Vec::new(),
         cables: None,
+        body: None,
+        obstacles: Vec::new(),
     })
     .unwrap()
 }
