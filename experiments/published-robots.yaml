@@ -5,6 +5,10 @@
 # workspace analyses that test one: 10 % of the platform's weight in each force direction and
 # 1 % of it (per metre) in each moment, in the robot's force unit. The grid is sized so that the
 # whole run takes about a minute on two cores (`cablebench estimate` says how long here).
+# The interference-free workspace checks the cables against each other on every robot (no
+# robot file gives a platform body or obstacles; experiments/workspaces.yaml adds them). The
+# dynamic-feasible workspace needs the platform's inertia, which only CoGiRo's file gives: its
+# rows are `unsupported` on the other robots.
 version: 1
 name: published-robots
 description: Every method family on the paper's robot and on eight published cable robots, each on the box of its own frame.
@@ -137,6 +141,9 @@ methods:
   - family: wrench-feasible
   - family: capacity-margin
   - family: wrench-closure
+  - family: interference-free
+  - family: dynamic-feasible
+    acceleration: [1, 1, 1, 0.5, 0.5, 0.5]
 tolerance: 1.0e-6
 # One bit per pose and method (the admissibility file) instead of every row: the report's
 # 3-D static workspaces come from it, and the summary holds every statistic.

@@ -733,6 +733,7 @@ fn robot(
         .map_or(Vector6::zeros(), |w| {
             Vector6::from_iterator(w.iter().map(|f| f.0))
         });
+    let (body, obstacles) = solids(entry, &file, (path, text), (&file_path, &file_text))?;
     let spec = RobotSpec {
         name: file.name.clone(),
         anchors: file.anchors.iter().map(v3).collect(),
@@ -759,16 +760,8 @@ fn robot(
             (None, Some(spec)) => Some(cables(spec, n, &file_path, &file_text)?),
             (None, None) => None,
         },
-        body: platform_body(&file, &file_path, &file_text, &entry.id)?,
-        obstacles: file
-            .obstacles
-            .iter()
-            .flatten()
-            .map(|o| cablebench_model::Obstacle {
-                min: v3(&o.min),
-                max: v3(&o.max),
-            })
-            .collect(),
+        body,
+        obstacles,
     };
     let robot = Robot::new(spec)
         .map_err(|e| robot_error(e, (path, text), (&file_path, &file_text), entry))?;
@@ -781,16 +774,47 @@ fn robot(
     })
 }
 
-/// The platform body of a robot file, its hull computed (refusals located at its field).
-fn platform_body(
+/// The platform body and the obstacles of robot `entry`: the entry's (in the experiment) or
+/// else the robot file's.
+fn solids(
+    entry: &RobotEntry,
     file: &RobotFile,
+    experiment: (&Path, &str),
+    robot_file: (&Path, &str),
+) -> Result<
+    (
+        Option<cablebench_model::PlatformBody>,
+        Vec<cablebench_model::Obstacle>,
+    ),
+    ExperimentError,
+> {
+    let body = match (&entry.platform_body, &file.platform_body) {
+        (Some(vertices), _) => platform_body(vertices, experiment.0, experiment.1, &entry.id)?,
+        (None, Some(vertices)) => platform_body(vertices, robot_file.0, robot_file.1, &entry.id)?,
+        (None, None) => None,
+    };
+    let obstacles = entry
+        .obstacles
+        .as_ref()
+        .or(file.obstacles.as_ref())
+        .into_iter()
+        .flatten()
+        .map(|o| cablebench_model::Obstacle {
+            min: v3(&o.min),
+            max: v3(&o.max),
+        })
+        .collect();
+    Ok((body, obstacles))
+}
+
+/// A platform body (of the robot file or the robot entry, in `text` of `path`), its hull
+/// computed; refusals located at its field.
+fn platform_body(
+    vertices: &[[Finite; 3]],
     path: &Path,
     text: &str,
     id: &str,
 ) -> Result<Option<cablebench_model::PlatformBody>, ExperimentError> {
-    let Some(vertices) = &file.platform_body else {
-        return Ok(None);
-    };
     cablebench_model::PlatformBody::new(vertices.iter().map(v3).collect())
         .map(Some)
         .map_err(|e| {
@@ -853,6 +877,8 @@ fn robot_error(
         "mass:" => entry.mass.is_some(),
         "inertia:" => entry.inertia.is_some(),
         "cables:" => entry.cables.is_some(),
+        "platform_body:" => entry.platform_body.is_some(),
+        "obstacles:" => entry.obstacles.is_some(),
         "tension_min" => entry.tension_min.is_some() || entry.tension_max.is_some(),
         _ => false,
     };

@@ -598,6 +598,12 @@ pub struct RobotEntry {
     /// Overrides (or gives) the cables' properties, the whole block.
     #[serde(default)]
     pub cables: Option<CablesSpec>,
+    /// Overrides (or gives) the platform's solid body (vertices, platform frame).
+    #[serde(default)]
+    pub platform_body: Option<Vec<[Finite; 3]>>,
+    /// Overrides (or gives) the boxes of the environment.
+    #[serde(default)]
+    pub obstacles: Option<Vec<ObstacleSpec>>,
     /// The pose sets this robot is solved on, by name (a trajectory's name stands for every
     /// rate of it); default every pose set. Robots of different sizes each get their own box.
     #[serde(default)]

@@ -172,6 +172,12 @@ fn tail_columns(layout: &Layout, rows: &[SummaryRow]) -> Vec<Column> {
             col::EXACT_QUANTILES.into(),
             rows.iter().map(|r| r.exact_quantiles).collect::<Vec<_>>(),
         ),
+        Column::new(
+            col::ADMISSIBLE_IN_REFERENCE.into(),
+            rows.iter()
+                .map(|r| r.admissible_in_reference)
+                .collect::<Vec<_>>(),
+        ),
     ]);
     for o in &layout.outputs {
         for (k, statistic) in col::OUTPUT_STATISTICS.iter().enumerate() {
@@ -417,6 +423,7 @@ struct SummaryColumns {
     continuity: Vec<Vec<Option<f64>>>,
     jumps: Vec<Option<u64>>,
     longest: Vec<Option<u64>>,
+    in_reference: Vec<Option<u64>>,
     warm: Vec<Vec<Option<f64>>>,
     mu: Vec<Vec<Option<f64>>>,
     exact: Vec<bool>,
@@ -478,6 +485,7 @@ impl SummaryColumns {
             continuity: many(&col::CONTINUITY[..4])?,
             jumps: read.unsigned(col::JUMPS, ColumnType::UInt64, true)?,
             longest: read.unsigned(col::INADMISSIBLE_LONGEST, ColumnType::UInt64, true)?,
+            in_reference: read.unsigned(col::ADMISSIBLE_IN_REFERENCE, ColumnType::UInt64, true)?,
             warm: many(&warm_names)?,
             mu: many(&col::MU_STATISTICS)?,
             exact,
@@ -530,6 +538,7 @@ impl SummaryColumns {
                 })
             }),
             inadmissible_longest: self.longest[i],
+            admissible_in_reference: self.in_reference[i],
             warm: all_at(four(&self.warm), i).map(|w| WarmTimes {
                 median_ns: w[0],
                 p99_ns: w[1],
@@ -594,6 +603,7 @@ mod tests {
             statuses: [("solved".to_string(), 7), ("infeasible".to_string(), 3)].into(),
             continuity: None,
             inadmissible_longest: None,
+            admissible_in_reference: None,
             warm: None,
             mu: None,
             exact_quantiles: true,
@@ -618,6 +628,7 @@ mod tests {
                 jumps: 2,
             }),
             inadmissible_longest: Some(0),
+            admissible_in_reference: Some(3),
             warm: Some(WarmTimes {
                 median_ns: 1.0,
                 p99_ns: 2.0,
@@ -639,6 +650,7 @@ mod tests {
             method: "b".into(),
             params: [("p".to_string(), ParamRecord::Number(2.0))].into(),
             inadmissible_longest: Some(4),
+            admissible_in_reference: None,
             ..base.clone()
         };
         vec![base, method, no_steps]

@@ -47,6 +47,10 @@ pub const TOTAL_VARIATION: &str = "total_variation";
 pub const JUMPS: &str = "jumps";
 /// The longest run of consecutive samples that are not admissible (UInt64).
 pub const INADMISSIBLE_LONGEST: &str = "inadmissible_longest";
+/// Poses where the method is admissible and the run's reference workspace holds too (UInt64;
+/// null in files written before the column): for a workspace that is not a subset of the
+/// reference (the interference-free workspace), the share of the reference it keeps.
+pub const ADMISSIBLE_IN_REFERENCE: &str = "admissible_in_reference";
 /// Along a trajectory with warm starts, for the methods that warm-start: median, p99 and
 /// largest time of the warm solves, ns (Float64; null elsewhere), beside the cold ones.
 pub const WARM_MEDIAN_NS: &str = "warm_median_ns";
@@ -72,7 +76,7 @@ pub const CONTINUITY: [&str; 6] = [
 
 /// The fixed columns: no family parameter may take one of these names (nor start with
 /// `status_`), since parameters are summary columns too.
-pub const RESERVED: [&str; 30] = [
+pub const RESERVED: [&str; 31] = [
     MU_MIN,
     MU_MEDIAN,
     MU_P95,
@@ -103,6 +107,7 @@ pub const RESERVED: [&str; 30] = [
     WARM_P99_NS,
     WARM_MAX_NS,
     WARM_GAP_MAX,
+    ADMISSIBLE_IN_REFERENCE,
 ];
 
 /// Whether `name` is a fixed column or a status count.
@@ -189,7 +194,7 @@ pub const COUNT_COLUMNS: [ColumnSpec; 10] = [
 ];
 
 /// The columns after the status counts; the per-pose outputs' statistics follow them.
-pub const TAIL_COLUMNS: [ColumnSpec; 15] = [
+pub const TAIL_COLUMNS: [ColumnSpec; 16] = [
     later(column(STEP_MAX, Float64, true, "force")),
     later(column(STEP_MEDIAN, Float64, true, "force")),
     later(column(RATE_MAX, Float64, true, "force/s")),
@@ -205,6 +210,7 @@ pub const TAIL_COLUMNS: [ColumnSpec; 15] = [
     later(column(MU_P95, Float64, true, "force")),
     later(column(MU_MAX, Float64, true, "force")),
     later(column(EXACT_QUANTILES, Boolean, false, "")),
+    later(column(ADMISSIBLE_IN_REFERENCE, UInt64, true, "")),
 ];
 
 /// The columns a run's families add, in file order: one per parameter name (numbers Float64,
@@ -349,6 +355,8 @@ pub struct SummaryRow {
     pub continuity: Option<Continuity>,
     /// [`INADMISSIBLE_LONGEST`]; `None` off trajectories.
     pub inadmissible_longest: Option<u64>,
+    /// [`ADMISSIBLE_IN_REFERENCE`]; `None` in files written before it.
+    pub admissible_in_reference: Option<u64>,
     /// Warm solves, where any were made.
     pub warm: Option<WarmTimes>,
     /// μ statistics, where defined.

@@ -203,6 +203,11 @@ impl Rows {
     }
 }
 
+/// The time since `start`, ns.
+fn elapsed_ns(start: Instant) -> u64 {
+    start.elapsed().as_nanos() as u64
+}
+
 /// Which methods of `plan` run on `robot` (its cable count and the per-pose data each needs):
 /// the others are not called, and their rows say `unsupported`.
 pub(crate) fn supported_methods(plan: &Plan, robot: &Robot) -> Vec<bool> {
@@ -428,20 +433,27 @@ impl<'a> PoseSolver<'a> {
         )
         .ok()?
         .with_shared_results();
+        // Per-pose data only some methods read (none of it, and no clock reading, otherwise),
+        // timed so that each such method counts it.
         let problem = match &self.interference {
-            Some(model) => match model.at(robot, pose) {
-                Ok(measures) => problem.with_interference(measures),
-                Err(_) => problem,
-            },
+            Some(model) => {
+                let start = Instant::now();
+                match model.at(robot, pose) {
+                    Ok(measures) => problem.with_interference(measures, elapsed_ns(start)),
+                    Err(_) => problem,
+                }
+            }
             None => problem,
         };
-        let problem = match self
-            .dynamics
-            .then(|| PoseDynamics::at(robot, pose))
-            .flatten()
-        {
-            Some(dynamics) => problem.with_dynamics(dynamics),
-            None => problem,
+        let problem = match self.dynamics {
+            true => {
+                let start = Instant::now();
+                match PoseDynamics::at(robot, pose) {
+                    Some(dynamics) => problem.with_dynamics(dynamics, elapsed_ns(start)),
+                    None => problem,
+                }
+            }
+            false => problem,
         };
         Some(match self.wrench_set {
             // Each external wrench of the set replaces the robot's own.

@@ -133,6 +133,10 @@ impl LogHistogram {
 struct Tally {
     poses: u64,
     admissible: u64,
+    /// Admissible poses where the reference workspace holds too (`None` in state written
+    /// before it: the column is then null).
+    #[serde(default)]
+    in_reference: Option<u64>,
     /// The exact sum of μ over the admissible rows where it is finite.
     mu_sum: ExactSum,
     /// Admissible rows without a finite μ (rows without tensions): the mean μ is then
@@ -173,6 +177,12 @@ impl Tally {
         let bad = |what: String| Err(format!("{what} (the tallies are corrupt or edited)"));
         if self.admissible > poses {
             return bad(format!("{} admissible of {poses} poses", self.admissible));
+        }
+        if self.in_reference.is_some_and(|c| c > self.admissible) {
+            return bad(format!(
+                "{:?} admissible in the reference of {} admissible",
+                self.in_reference, self.admissible
+            ));
         }
         let statuses = self
             .statuses
@@ -235,6 +245,10 @@ impl Tally {
         }
         self.poses += other.poses;
         self.admissible += other.admissible;
+        self.in_reference = self
+            .in_reference
+            .zip(other.in_reference)
+            .map(|(a, b)| a + b);
         self.mu_sum.merge(&other.mu_sum);
         self.mu_undefined += other.mu_undefined;
         self.mu.merge(&other.mu);
@@ -526,11 +540,20 @@ impl SummaryBuilder {
                 .collect(),
             None => Vec::new(),
         };
+        // The reference workspace, by its id (never by position).
+        let reference = self
+            .ids
+            .iter()
+            .position(|id| id == cablebench_results::STATIC_WORKSPACE_ID);
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
         let rows = &batch.rows;
         for (r, &admissible) in rows.admissible.iter().enumerate() {
             let t = &mut tallies[r % count];
             t.poses += 1;
+            let in_reference = reference.is_some_and(|k| rows.admissible[r - r % count + k]);
+            if let Some(c) = &mut t.in_reference {
+                *c += u64::from(admissible && in_reference);
+            }
             if let Some(&level) = level_of_pose.get(r / count) {
                 t.levels[level][0] += 1;
                 t.levels[level][1] += u64::from(admissible);
@@ -599,6 +622,7 @@ impl SummaryBuilder {
                             rate,
                             ..Continuity::default()
                         }),
+                        in_reference: Some(0),
                         ..Tally::default()
                     };
                     count
@@ -807,6 +831,7 @@ impl SummaryBuilder {
             params,
             poses: t.poses,
             admissible_poses: t.admissible,
+            admissible_in_reference: t.in_reference,
             admissible_percent: 100.0 * t.admissible as f64 / t.poses.max(1) as f64,
             // Null, never NaN, where there is no μ.
             mean_mu: has_mu

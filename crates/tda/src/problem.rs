@@ -29,8 +29,8 @@ pub struct Problem {
     pub tolerance: f64,
     settings: Settings,
     wrench_set: Option<WrenchSet>,
-    interference: Option<PoseInterference>,
-    dynamics: Option<PoseDynamics>,
+    interference: Option<(PoseInterference, u64)>,
+    dynamics: Option<(PoseDynamics, u64)>,
     nullspace: Option<Nullspace>,
     planar: Option<Planar>,
     segment: Option<Segment>,
@@ -123,27 +123,29 @@ impl Problem {
     }
 
     /// This problem with the pose's interference measures, for the methods whose
-    /// [`crate::PoseData`] asks for them (the caller computes them only then).
-    pub fn with_interference(mut self, measures: PoseInterference) -> Problem {
-        self.interference = Some(measures);
+    /// [`crate::PoseData`] asks for them (the caller computes them only then), and what they
+    /// cost to compute in ns: a method that reads them counts that time as its own (as it
+    /// does for shared sub-results).
+    pub fn with_interference(mut self, measures: PoseInterference, cost_ns: u64) -> Problem {
+        self.interference = Some((measures, cost_ns));
         self
     }
 
-    /// The interference measures given by [`Problem::with_interference`], if any.
-    pub fn interference(&self) -> Option<&PoseInterference> {
-        self.interference.as_ref()
+    /// The interference measures given by [`Problem::with_interference`] and their cost (ns).
+    pub fn interference(&self) -> Option<(&PoseInterference, u64)> {
+        self.interference.as_ref().map(|(m, ns)| (m, *ns))
     }
 
     /// This problem with the platform's dynamics at the pose, for the methods whose
-    /// [`crate::PoseData`] asks for them.
-    pub fn with_dynamics(mut self, dynamics: PoseDynamics) -> Problem {
-        self.dynamics = Some(dynamics);
+    /// [`crate::PoseData`] asks for them, and their cost (ns), as for the interference.
+    pub fn with_dynamics(mut self, dynamics: PoseDynamics, cost_ns: u64) -> Problem {
+        self.dynamics = Some((dynamics, cost_ns));
         self
     }
 
-    /// The dynamics given by [`Problem::with_dynamics`], if any.
-    pub fn dynamics(&self) -> Option<&PoseDynamics> {
-        self.dynamics.as_ref()
+    /// The dynamics given by [`Problem::with_dynamics`] and their cost (ns).
+    pub fn dynamics(&self) -> Option<(&PoseDynamics, u64)> {
+        self.dynamics.as_ref().map(|(d, ns)| (d, *ns))
     }
 
     /// The required wrench set given by [`Problem::with_wrench_set`], if any.

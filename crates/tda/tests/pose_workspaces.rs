@@ -54,7 +54,7 @@ fn robot_with(body: bool, obstacles: Vec<Obstacle>) -> Robot {
 
 fn with_interference(robot: &Robot, pose: &Pose) -> Problem {
     let measures = InterferenceModel::new(robot).at(robot, pose).unwrap();
-    problem(robot, pose).with_interference(measures)
+    problem(robot, pose).with_interference(measures, 0)
 }
 
 #[test]
@@ -236,7 +236,7 @@ fn dynamic(acceleration: [f64; 6], solver: &str) -> Box<dyn TensionDistribution>
 }
 
 fn with_dynamics(robot: &Robot, pose: &Pose) -> Problem {
-    problem(robot, pose).with_dynamics(PoseDynamics::at(robot, pose).unwrap())
+    problem(robot, pose).with_dynamics(PoseDynamics::at(robot, pose).unwrap(), 0)
 }
 
 #[test]

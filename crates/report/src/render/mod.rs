@@ -362,6 +362,7 @@ mod tests {
             statuses: Default::default(),
             continuity: None,
             inadmissible_longest: None,
+            admissible_in_reference: None,
             warm: None,
             mu: None,
             exact_quantiles: true,

@@ -181,10 +181,13 @@ fn workspace_rows(
         .into_iter()
         .collect();
     table.extend(others.iter().map(|r| {
+        // The poses of W_S inside this workspace; files written before that count have only
+        // the ratio of the counts, the same for a workspace inside W_S.
+        let kept = r.admissible_in_reference.unwrap_or(r.admissible_poses);
         let of_ws = static_ws
             .filter(|w| w.admissible_poses > 0)
             .map_or(f64::NAN, |w| {
-                100.0 * r.admissible_poses as f64 / w.admissible_poses as f64
+                100.0 * kept as f64 / w.admissible_poses as f64
             });
         vec![
             r.label.clone(),

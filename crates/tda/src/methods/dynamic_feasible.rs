@@ -146,7 +146,7 @@ pub struct DynamicFeasible {
 impl DynamicFeasible {
     /// The required wrenches of the box's vertices at this pose (the module's equation).
     fn required_vertices(&self, problem: &Problem) -> Option<Vec<Vector6<f64>>> {
-        let dynamics = problem.dynamics()?;
+        let (dynamics, _) = problem.dynamics()?;
         let centre = problem.wrench + dynamics.velocity_wrench(&self.omega);
         let axes: Vec<usize> = (0..6).filter(|&k| self.half_widths[k] > 0.0).collect();
         // The columns of M scaled by the half-widths: each vertex is the centre plus a signed
@@ -204,7 +204,13 @@ impl TensionDistribution for DynamicFeasible {
 
     fn solve(&self, problem: &Problem) -> Solution {
         match self.required_vertices(problem) {
-            Some(vertices) => all_feasible(problem, &vertices, self.general),
+            Some(vertices) => {
+                let mut s = all_feasible(problem, &vertices, self.general);
+                // The pose's dynamics were computed before any method ran: their time is this
+                // method's own.
+                s.reused_ns = problem.dynamics().map_or(0, |(_, ns)| ns);
+                s
+            }
             // The caller attached no dynamics (a robot without inertia data): no verdict.
             None => Solution::failed(problem.cable_count(), Status::Unsupported, 0),
         }

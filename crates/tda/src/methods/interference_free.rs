@@ -167,7 +167,7 @@ impl TensionDistribution for InterferenceFree {
 
     fn solve(&self, problem: &Problem) -> Solution {
         let n = problem.cable_count();
-        let Some(m) = problem.interference() else {
+        let Some((m, cost_ns)) = problem.interference() else {
             // The caller did not compute the measures (it reads `pose_data`): no verdict.
             return Solution::failed(n, Status::Unsupported, 0);
         };
@@ -197,6 +197,9 @@ impl TensionDistribution for InterferenceFree {
         };
         let mut s = Solution::failed(n, status, 0);
         s.outputs = outputs;
+        // The measures were computed for this pose before any method ran: their time is this
+        // method's own.
+        s.reused_ns = cost_ns;
         s
     }
 
