@@ -4,15 +4,18 @@
 //! tensions with its smallest translational and rotational eigenvalues; and the cable physics a
 //! run computes per admissible row (the pose's cable geometry once, then the stiffness
 //! eigenvalues from K's diagonal blocks alone, and those with eight elastic catenaries at one
-//! set of tensions), one catenary alone, and the smallest cable-cable clearance of a pose
-//! (its segments and the 28 pair distances). Run with
+//! set of tensions), one catenary alone, the smallest cable-cable clearance of a pose
+//! (its segments and the 28 pair distances), and every interference measure of a pose (those,
+//! the cables against the platform body and against one obstacle). Run with
 //! `cargo bench -p cablebench-model`.
 
 use cablebench_model::catenary::{solve, Span};
-use cablebench_model::interference::{cable_clearance, cable_segments};
+use cablebench_model::interference::{cable_clearance, cable_segments, InterferenceModel};
 use cablebench_model::presets::{cogiro_steel_cables, scaled_cogiro};
 use cablebench_model::stiffness::{smallest_stiffness, stiffness_matrix};
-use cablebench_model::{wrench_matrix, CablePhysics, Pose, Pulley, Robot, Vector3};
+use cablebench_model::{
+    wrench_matrix, CablePhysics, Obstacle, PlatformBody, Pose, Pulley, Robot, Vector3,
+};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
@@ -106,6 +109,26 @@ fn bench(c: &mut Criterion) {
                 for pose in &poses {
                     let segments = cable_segments(&robot, black_box(pose)).unwrap();
                     black_box(cable_clearance(&segments, 10.0));
+                }
+            })
+        },
+    );
+    // Every interference measure: the paper robot with its attachments' hull as the body and
+    // a 1 m cube on the floor (experiments/workspaces.yaml).
+    let mut spec = scaled_cogiro().spec().clone();
+    spec.body = Some(PlatformBody::new(spec.attachments.clone()).unwrap());
+    spec.obstacles = vec![Obstacle {
+        min: Vector3::new(-0.5, -0.5, 0.0),
+        max: Vector3::new(0.5, 0.5, 1.0),
+    }];
+    let solid = Robot::new(spec).unwrap();
+    let model = InterferenceModel::new(&solid);
+    c.bench_function(
+        format!("interference measures {} poses", poses.len()).as_str(),
+        |b| {
+            b.iter(|| {
+                for pose in &poses {
+                    black_box(model.at(&solid, black_box(pose)).unwrap());
                 }
             })
         },

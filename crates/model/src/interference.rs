@@ -202,8 +202,14 @@ pub struct InterferenceModel {
     faces: Vec<Vec<crate::Facet>>,
     has_body: bool,
     obstacles: Vec<crate::Obstacle>,
+    /// The cable pairs that can meet: without pulleys, those that share no attachment point
+    /// and no anchor (found once; `None` with pulleys, whose exit points move: then per pose).
+    pairs: Option<Vec<(usize, usize)>>,
     scale: f64,
 }
+
+/// The most cables whose segments are kept on the stack.
+const STACK_CABLES: usize = 16;
 
 impl InterferenceModel {
     /// The model of `robot` (validated: every attachment is on the body's surface).
@@ -218,10 +224,23 @@ impl InterferenceModel {
             .iter()
             .flat_map(|a| spec.anchors.iter().map(move |b| (a - b).norm()))
             .fold(0.0, f64::max);
+        let tolerance = (1e-12 * scale).powi(2);
+        let n = robot.cable_count();
+        let pairs = spec.pulleys.iter().all(Option::is_none).then(|| {
+            let same = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).norm_squared() <= tolerance;
+            (0..n)
+                .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+                .filter(|&(i, j)| {
+                    !same(&spec.attachments[i], &spec.attachments[j])
+                        && !same(&spec.anchors[i], &spec.anchors[j])
+                })
+                .collect()
+        });
         InterferenceModel {
             faces,
             has_body: spec.body.is_some(),
             obstacles: spec.obstacles.clone(),
+            pairs,
             scale,
         }
     }
@@ -229,36 +248,95 @@ impl InterferenceModel {
     /// The measures at `pose`; an error when the pose is not finite or outside a pulley's
     /// domain.
     pub fn at(&self, robot: &Robot, pose: &Pose) -> Result<PoseInterference, ModelError> {
-        let segments = cable_segments(robot, pose)?;
+        let n = robot.cable_count();
         let rotation = pose.orientation.to_rotation_matrix();
-        let platform = self.has_body.then(|| {
-            let mut best = PlatformMargin {
-                angle: f64::INFINITY,
-                cable: 0,
-            };
-            for (i, (segment, faces)) in segments.iter().zip(&self.faces).enumerate() {
-                let along = rotation.inverse_transform_vector(&(segment.end - segment.start));
-                let length = along.norm();
-                if faces.is_empty() || !(length > 0.0) {
-                    continue;
-                }
-                let outward = faces
-                    .iter()
-                    .map(|f| f.normal.dot(&along) / length)
-                    .fold(f64::NEG_INFINITY, f64::max);
-                let angle = outward.clamp(-1.0, 1.0).asin();
-                if angle < best.angle {
-                    best = PlatformMargin { angle, cable: i };
-                }
+        if n > STACK_CABLES || self.pairs.is_none() {
+            let segments = cable_segments(robot, pose)?;
+            return Ok(self.measures(&segments, &rotation));
+        }
+        crate::statics::check_pose(pose)?;
+        let spec = robot.spec();
+        let mut stack = [CableSegment {
+            start: Vector3::zeros(),
+            end: Vector3::zeros(),
+        }; STACK_CABLES];
+        for (segment, (a, g)) in stack
+            .iter_mut()
+            .zip(spec.attachments.iter().zip(&spec.anchors))
+        {
+            segment.start = pose.position + rotation * a;
+            segment.end = *g;
+        }
+        Ok(self.measures(&stack[..n], &rotation))
+    }
+
+    /// The three measures from the pose's segments.
+    fn measures(
+        &self,
+        segments: &[CableSegment],
+        rotation: &nalgebra::Rotation3<f64>,
+    ) -> PoseInterference {
+        let cables = match &self.pairs {
+            Some(pairs) => closest_pair(segments, pairs),
+            None => cable_clearance(segments, self.scale),
+        };
+        PoseInterference {
+            cables,
+            platform: self.platform_margin(segments, rotation),
+            environment: self.environment(segments),
+        }
+    }
+
+    /// The smallest angle by which a cable leaves the body (`None` without a body).
+    fn platform_margin(
+        &self,
+        segments: &[CableSegment],
+        rotation: &nalgebra::Rotation3<f64>,
+    ) -> Option<PlatformMargin> {
+        if !self.has_body {
+            return None;
+        }
+        // The smallest sine over the cables; one arcsine for the pose (it is monotonic).
+        let mut best: Option<(f64, usize)> = None;
+        for (i, (segment, faces)) in segments.iter().zip(&self.faces).enumerate() {
+            let along = rotation.inverse_transform_vector(&(segment.end - segment.start));
+            let length = along.norm();
+            if faces.is_empty() || !(length > 0.0) {
+                continue;
             }
-            best
-        });
-        let mut environment: Option<EnvironmentClearance> = None;
+            let outward = faces
+                .iter()
+                .map(|f| f.normal.dot(&along))
+                .fold(f64::NEG_INFINITY, f64::max)
+                / length;
+            if best.is_none_or(|(b, _)| outward < b) {
+                best = Some((outward, i));
+            }
+        }
+        best.map(|(sine, cable)| PlatformMargin {
+            angle: sine.clamp(-1.0, 1.0).asin(),
+            cable,
+        })
+    }
+
+    /// The cables' smallest distance to an obstacle (`None` without obstacles). A cable whose
+    /// bounding box is already farther from the obstacle than the best distance found is
+    /// skipped (that gap is a lower bound of its distance).
+    fn environment(&self, segments: &[CableSegment]) -> Option<EnvironmentClearance> {
+        let mut best: Option<EnvironmentClearance> = None;
         for (k, obstacle) in self.obstacles.iter().enumerate() {
             for (i, s) in segments.iter().enumerate() {
+                let (lo, hi) = (s.start.inf(&s.end), s.start.sup(&s.end));
+                let gap = (obstacle.min - hi)
+                    .sup(&(lo - obstacle.max))
+                    .sup(&Vector3::zeros())
+                    .norm_squared();
+                if best.is_some_and(|b| gap >= b.distance) {
+                    continue;
+                }
                 let d = obstacle.squared_distance_to_segment(&s.start, &s.end);
-                if environment.is_none_or(|e| d < e.distance) {
-                    environment = Some(EnvironmentClearance {
+                if best.is_none_or(|b| d < b.distance) {
+                    best = Some(EnvironmentClearance {
                         distance: d,
                         cable: i,
                         obstacle: k,
@@ -266,13 +344,132 @@ impl InterferenceModel {
                 }
             }
         }
-        Ok(PoseInterference {
-            cables: cable_clearance(&segments, self.scale),
-            platform: platform.filter(|p| p.angle.is_finite()),
-            environment: environment.map(|e| EnvironmentClearance {
-                distance: e.distance.sqrt(),
-                ..e
-            }),
+        best.map(|e| EnvironmentClearance {
+            distance: e.distance.sqrt(),
+            ..e
         })
+    }
+}
+
+/// The smallest distance over the given `pairs` of `segments` (ties: the first pair in
+/// `pairs`), with each segment's direction and inverse squared length computed once per pose
+/// rather than once per pair (the divisions dominate a pair's cost).
+fn closest_pair(segments: &[CableSegment], pairs: &[(usize, usize)]) -> Option<Clearance> {
+    let mut stack = [Prepared::default(); STACK_CABLES];
+    let mut heap = Vec::new();
+    let prepared: &mut [Prepared] = if segments.len() <= STACK_CABLES {
+        &mut stack[..segments.len()]
+    } else {
+        heap.resize(segments.len(), Prepared::default());
+        &mut heap
+    };
+    for (p, s) in prepared.iter_mut().zip(segments) {
+        *p = Prepared::of(s);
+    }
+    let mut best: Option<(f64, (usize, usize))> = None;
+    for &(i, j) in pairs {
+        let d = prepared_distance(&prepared[i], &prepared[j]);
+        if best.is_none_or(|(c, _)| d < c) {
+            best = Some((d, (i, j)));
+        }
+    }
+    best.map(|(d, cables)| Clearance {
+        distance: d.sqrt(),
+        cables,
+    })
+}
+
+/// A segment as the pair distance reads it: start, direction, its squared length and that
+/// length's inverse (0 for a point).
+#[derive(Debug, Clone, Copy, Default)]
+struct Prepared {
+    start: Vector3<f64>,
+    direction: Vector3<f64>,
+    squared: f64,
+    inverse: f64,
+}
+
+impl Prepared {
+    fn of(s: &CableSegment) -> Prepared {
+        let direction = s.end - s.start;
+        let squared = direction.norm_squared();
+        Prepared {
+            start: s.start,
+            direction,
+            squared,
+            inverse: if squared > 0.0 { 1.0 / squared } else { 0.0 },
+        }
+    }
+}
+
+/// [`closest`]'s squared distance with the per-segment quantities given (the same clamping,
+/// divisions by a segment's squared length replaced by its inverse).
+fn prepared_distance(one: &Prepared, two: &Prepared) -> f64 {
+    let (d1, d2) = (&one.direction, &two.direction);
+    let r = one.start - two.start;
+    let (a, e, f) = (one.squared, two.squared, d2.dot(&r));
+    let (s, t) = if a == 0.0 && e == 0.0 {
+        (0.0, 0.0)
+    } else if a == 0.0 {
+        (0.0, (f * two.inverse).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&r);
+        if e == 0.0 {
+            ((-c * one.inverse).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(d2);
+            let denominator = a * e - b * b;
+            let s = if denominator > 1e-14 * a * e {
+                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let t = (b * s + f) * two.inverse;
+            if t < 0.0 {
+                ((-c * one.inverse).clamp(0.0, 1.0), 0.0)
+            } else if t > 1.0 {
+                (((b - c) * one.inverse).clamp(0.0, 1.0), 1.0)
+            } else {
+                (s, t)
+            }
+        }
+    };
+    (r + d1 * s - d2 * t).norm_squared()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_prepared_distance_is_the_plain_one() {
+        // Multiplying by an inverse instead of dividing changes the last bits only: 1e-12 of
+        // the segments' size, on random segments, parallel ones and points.
+        let mut state = 0x51_7cc1_b727_220au64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let mut cases = Vec::new();
+        for _ in 0..2000 {
+            let v = |next: &mut dyn FnMut() -> f64| Vector3::new(next(), next(), next());
+            cases.push((v(&mut next), v(&mut next), v(&mut next), v(&mut next)));
+        }
+        let (p, q) = (Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 1.0, 0.0));
+        cases.push((p, q, p + Vector3::z(), q + Vector3::z()));
+        cases.push((p, p, q, q));
+        cases.push((p, p, q, q * 3.0));
+        for (p1, q1, p2, q2) in cases {
+            let plain = closest(&p1, &q1, &p2, &q2).0;
+            let one = Prepared::of(&CableSegment { start: p1, end: q1 });
+            let two = Prepared::of(&CableSegment { start: p2, end: q2 });
+            let fast = prepared_distance(&one, &two);
+            assert!(
+                (plain.sqrt() - fast.sqrt()).abs() <= 1e-12 * 8.0,
+                "{plain} vs {fast}"
+            );
+        }
     }
 }

@@ -133,6 +133,8 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("wrench-matrix-pulleys", None),
     ("cable-stiffness", None),
     ("cable-outputs", None),
+    ("interference", None),
+    ("dynamic-feasible-box", None),
     ("static-workspace", None),
     ("paper-pose", None),
     ("wrench-feasible-box", None),
@@ -343,6 +345,67 @@ pub fn paper_robot_with_cables() -> Robot {
     Robot::new(spec).expect("the paper robot with cables is valid")
 }
 
+/// The paper robot as `experiments/workspaces.yaml` gives it: the hull of its attachment points
+/// as the platform body, a 1 m cube on the floor at the frame's centre as an obstacle, and the
+/// inertia of a uniform 0.6 × 0.6 × 0.4 m box of 40 kg.
+pub fn paper_robot_solid() -> Robot {
+    let mut spec: RobotSpec = scaled_cogiro().spec().clone();
+    spec.body = Some(
+        cablebench_model::PlatformBody::new(spec.attachments.clone())
+            .expect("the attachments span a volume"),
+    );
+    spec.obstacles = vec![cablebench_model::Obstacle {
+        min: Vector3::new(-0.5, -0.5, 0.0),
+        max: Vector3::new(0.5, 0.5, 1.0),
+    }];
+    spec.inertia = Some(cablebench_model::Inertia {
+        tensor: cablebench_model::Matrix3::from_diagonal(&Vector3::new(1.7333, 1.7333, 2.4)),
+        gravity_acceleration: cablebench_model::STANDARD_GRAVITY,
+    });
+    Robot::new(spec).expect("the solid paper robot is valid")
+}
+
+/// The interference measures of every pose (`interference`): cable–cable, cable–platform and
+/// cable–obstacle. The checksum counts the poses free of each kind.
+fn interference_checksum(poses: &[Pose]) -> u64 {
+    let robot = paper_robot_solid();
+    let model = cablebench_model::interference::InterferenceModel::new(&robot);
+    poses
+        .iter()
+        .filter_map(|p| model.at(&robot, p).ok())
+        .map(|m| {
+            u64::from(m.cables.is_some_and(|c| c.distance > 0.0))
+                + u64::from(m.platform.is_some_and(|a| a.angle >= 0.0))
+                + u64::from(m.environment.is_some_and(|e| e.distance > 0.0))
+        })
+        .sum()
+}
+
+/// The dynamic-feasible test of the workspaces experiment's largest box (±2 m/s², ±1 rad/s²,
+/// 64 vertices) at every pose of the solid paper robot, its dynamics computed per pose.
+fn dynamic_checksum(poses: &[Pose]) -> Option<u64> {
+    let robot = paper_robot_solid();
+    let method = build_method(
+        "dynamic-feasible",
+        &ParamMap::from([(
+            "acceleration".to_string(),
+            ParamValue::Numbers(vec![2.0, 2.0, 2.0, 1.0, 1.0, 1.0]),
+        )]),
+    )
+    .ok()?;
+    Some(
+        problems_of(&robot, poses)
+            .into_iter()
+            .zip(poses)
+            .filter_map(|(p, pose)| {
+                let dynamics = cablebench_model::PoseDynamics::at(&robot, pose)?;
+                let s = method.solve(&p.with_dynamics(dynamics, 0));
+                Some(u64::from(s.iterations) + 1)
+            })
+            .sum(),
+    )
+}
+
 /// The cable physics of every pose at fixed tensions (12 to 187 kgf over the cables): the
 /// pose's cable geometry and then the two stiffness eigenvalues (`cable-stiffness`) or every
 /// cable output, stiffness and the eight catenaries (`cable-outputs`; its excess over
@@ -393,6 +456,8 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
         }
         None if name == "cable-stiffness" => cable_checksum(poses, false),
         None if name == "cable-outputs" => cable_checksum(poses, true),
+        None if name == "interference" => interference_checksum(poses),
+        None if name == "dynamic-feasible-box" => dynamic_checksum(poses)?,
         None if name == "paper-pose" => {
             let methods = paper_methods();
             problems
