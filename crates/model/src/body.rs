@@ -217,7 +217,14 @@ impl Obstacle {
         cuts[count] = 1.0;
         count += 1;
         let cuts = &mut cuts[..count];
-        cuts.sort_by(f64::total_cmp);
+        // Insertion sort: at most eight values, already sorted at both ends.
+        for k in 1..cuts.len() {
+            let mut j = k;
+            while j > 0 && cuts[j - 1] > cuts[j] {
+                cuts.swap(j - 1, j);
+                j -= 1;
+            }
+        }
         let mut best = f64::INFINITY;
         for piece in cuts.windows(2) {
             let (a, b) = (piece[0], piece[1]);
@@ -244,7 +251,12 @@ impl Obstacle {
             } else {
                 a
             };
-            best = best.min((qa * s * s + qb * s + qc).max(0.0));
+            let value = (qa * s * s + qb * s + qc).max(0.0);
+            // The distance is convex in s: once a piece's minimum rises, the rest rise too.
+            if value > best {
+                break;
+            }
+            best = value;
         }
         best
     }
