@@ -29,8 +29,9 @@ pub struct Problem {
     pub tolerance: f64,
     settings: Settings,
     wrench_set: Option<WrenchSet>,
-    interference: Option<(PoseInterference, u64)>,
-    dynamics: Option<(PoseDynamics, u64)>,
+    // Boxed: most runs carry neither, and a problem is built and moved once per pose.
+    interference: Option<Box<(PoseInterference, u64)>>,
+    dynamics: Option<Box<(PoseDynamics, u64)>>,
     nullspace: Option<Nullspace>,
     planar: Option<Planar>,
     segment: Option<Segment>,
@@ -127,25 +128,25 @@ impl Problem {
     /// cost to compute in ns: a method that reads them counts that time as its own (as it
     /// does for shared sub-results).
     pub fn with_interference(mut self, measures: PoseInterference, cost_ns: u64) -> Problem {
-        self.interference = Some((measures, cost_ns));
+        self.interference = Some(Box::new((measures, cost_ns)));
         self
     }
 
     /// The interference measures given by [`Problem::with_interference`] and their cost (ns).
     pub fn interference(&self) -> Option<(&PoseInterference, u64)> {
-        self.interference.as_ref().map(|(m, ns)| (m, *ns))
+        self.interference.as_deref().map(|(m, ns)| (m, *ns))
     }
 
     /// This problem with the platform's dynamics at the pose, for the methods whose
     /// [`crate::PoseData`] asks for them, and their cost (ns), as for the interference.
     pub fn with_dynamics(mut self, dynamics: PoseDynamics, cost_ns: u64) -> Problem {
-        self.dynamics = Some((dynamics, cost_ns));
+        self.dynamics = Some(Box::new((dynamics, cost_ns)));
         self
     }
 
     /// The dynamics given by [`Problem::with_dynamics`] and their cost (ns).
     pub fn dynamics(&self) -> Option<(&PoseDynamics, u64)> {
-        self.dynamics.as_ref().map(|(d, ns)| (d, *ns))
+        self.dynamics.as_deref().map(|(d, ns)| (d, *ns))
     }
 
     /// The required wrench set given by [`Problem::with_wrench_set`], if any.
@@ -256,8 +257,8 @@ impl Problem {
             tolerance: self.tolerance * smallest,
             settings: self.settings,
             wrench_set: None,
-            interference: self.interference,
-            dynamics: self.dynamics,
+            interference: self.interference.clone(),
+            dynamics: self.dynamics.clone(),
             nullspace,
             planar,
             segment,
