@@ -48,19 +48,12 @@ impl WrenchSet {
                 value: half_widths[k],
             });
         }
-        let axes: Vec<usize> = (0..6).filter(|&i| half_widths[i] > 0.0).collect();
-        let vertices: Vec<Vector6<f64>> = (0..1u32 << axes.len())
-            .map(|mask| {
-                let mut v = center;
-                for (bit, &i) in axes.iter().enumerate() {
-                    let sign = if mask & (1 << bit) != 0 { 1.0 } else { -1.0 };
-                    v[i] += sign * half_widths[i];
-                }
-                v
-            })
+        let generators: Vec<Vector6<f64>> = (0..6)
+            .filter(|&i| half_widths[i] > 0.0)
+            .map(|i| Vector6::ith(i, half_widths[i]))
             .collect();
         Ok(WrenchSet {
-            vertices: vertices.into(),
+            vertices: zonotope_vertices(&center, &generators).into(),
             cuboid: Some((center, half_widths)),
         })
     }
@@ -83,4 +76,24 @@ impl WrenchSet {
             cuboid: self.cuboid.map(|(c, h)| (about - c, h)),
         }
     }
+}
+
+/// The points `center + Σ_k ±g_k`, one per sign pattern of the generators (bit k of the index
+/// set: `+g_k`): the candidate vertices of a zonotope (every vertex of a box when the
+/// generators are its half-widths along the axes).
+pub(crate) fn zonotope_vertices(
+    center: &Vector6<f64>,
+    generators: &[Vector6<f64>],
+) -> Vec<Vector6<f64>> {
+    (0..1u32 << generators.len())
+        .map(|mask| {
+            generators.iter().enumerate().fold(*center, |v, (bit, g)| {
+                if mask & (1 << bit) != 0 {
+                    v + g
+                } else {
+                    v - g
+                }
+            })
+        })
+        .collect()
 }

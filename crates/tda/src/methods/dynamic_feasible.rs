@@ -29,6 +29,7 @@ use crate::method::{
     other_solver, resolve_params, solver_param, FamilyRole, FamilySpec, IdStyle, MethodFamily,
     MethodMeta, OutputInfo, ParamError, ParamInfo, ParamKind, ParamMap, ParamValue, PoseData,
 };
+use crate::wrench_set::zonotope_vertices;
 use crate::{Constraint, Problem, Solution, Status, TensionDistribution};
 use nalgebra::{DVector, Vector3, Vector6};
 
@@ -144,30 +145,17 @@ pub struct DynamicFeasible {
 }
 
 impl DynamicFeasible {
-    /// The required wrenches of the box's vertices at this pose (the module's equation).
+    /// The required wrenches of the box's vertices at this pose (the module's equation): the
+    /// centre `w_s + C(x, ω)` and one generator per non-zero half-width, column k of `M(x)`
+    /// times it.
     fn required_vertices(&self, problem: &Problem) -> Option<Vec<Vector6<f64>>> {
         let (dynamics, _) = problem.dynamics()?;
         let centre = problem.wrench + dynamics.velocity_wrench(&self.omega);
-        let axes: Vec<usize> = (0..6).filter(|&k| self.half_widths[k] > 0.0).collect();
-        // The columns of M scaled by the half-widths: each vertex is the centre plus a signed
-        // sum of them.
-        let columns: Vec<Vector6<f64>> = axes
-            .iter()
-            .map(|&k| dynamics.mass_matrix().column(k) * self.half_widths[k])
+        let generators: Vec<Vector6<f64>> = (0..6)
+            .filter(|&k| self.half_widths[k] > 0.0)
+            .map(|k| dynamics.mass_matrix().column(k) * self.half_widths[k])
             .collect();
-        Some(
-            (0..1u32 << axes.len())
-                .map(|mask| {
-                    columns.iter().enumerate().fold(centre, |w, (bit, c)| {
-                        if mask & (1 << bit) != 0 {
-                            w + c
-                        } else {
-                            w - c
-                        }
-                    })
-                })
-                .collect(),
-        )
+        Some(zonotope_vertices(&centre, &generators))
     }
 }
 
