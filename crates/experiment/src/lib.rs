@@ -8,6 +8,7 @@
 
 mod error;
 mod grid;
+pub mod hull;
 mod plan;
 mod poses;
 mod schema;
@@ -16,6 +17,7 @@ pub mod trajectory;
 
 pub use error::ExperimentError;
 pub use grid::{axis_values, Convention};
+pub use hull::Hull;
 pub use plan::{
     load, Plan, PlannedRobot, PoseSet, PoseSetKind, Published, PublishedValue, TrajectoryInfo,
     MAX_FILE_BYTES, MAX_POSES, MAX_STORED_BYTES, MAX_STORED_POSES,

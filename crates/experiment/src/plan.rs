@@ -1,6 +1,7 @@
 //! Loading an experiment file and expanding it into a [`Plan`].
 
 use crate::grid::{axis_count, axis_values, Convention};
+use crate::hull::{planned_hulls, Hull};
 use crate::poses::Poses;
 use crate::schema::{
     AngleRange, Axis, CablesSpec, DynamicsSpec, ExperimentFile, Finite, InertiaSpec,
@@ -154,6 +155,9 @@ pub struct Plan {
     pub robots: Vec<PlannedRobot>,
     /// Pose sets.
     pub pose_sets: Vec<PoseSet>,
+    /// The hulls by ray bisection (pose sets of kind `hull`, which hold no poses: the runner
+    /// makes them), each run on the robots that run its box.
+    pub hulls: Vec<Hull>,
     /// Method variants: those of the families that always run (the static-workspace test)
     /// first, then the file's in file order; ids unique.
     pub methods: Vec<Box<dyn TensionDistribution>>,
@@ -217,7 +221,11 @@ impl Plan {
         check(
             "pose set",
             pose_sets,
-            self.pose_sets.iter().map(|p| p.name.clone()).collect(),
+            self.pose_sets
+                .iter()
+                .map(|p| p.name.clone())
+                .chain(self.hulls.iter().map(|h| h.name.clone()))
+                .collect(),
         )?;
         check(
             "method",
@@ -228,6 +236,7 @@ impl Plan {
             |wanted: &[String], name: &str| wanted.is_empty() || wanted.iter().any(|w| w == name);
         self.robots.retain(|r| keep(robots, &r.id));
         self.pose_sets.retain(|p| keep(pose_sets, &p.name));
+        self.hulls.retain(|h| keep(pose_sets, &h.name));
         // The always-run methods stay: every run computes the reference workspace.
         self.methods
             .retain(|m| keep(methods, m.id()) || cablebench_tda::runs_always(m.meta()));
@@ -271,6 +280,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     check_pose_count(path, &text, &file.pose_sets, robots.len())?;
     let pose_sets = planned_pose_sets(path, &text, &file)?;
     restrict_pose_sets(path, &text, &file, &mut robots, &pose_sets)?;
+    let hulls = planned_hulls(path, &text, &file.pose_sets, &pose_sets, &robots)?;
     let tolerance = file.tolerance.unwrap_or(DEFAULT_TOLERANCE);
     if !(tolerance.is_finite() && tolerance > 0.0 && tolerance <= cablebench_model::MAX_MAGNITUDE) {
         return Err(ExperimentError::near(
@@ -294,6 +304,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         source_text: text,
         robots,
         pose_sets,
+        hulls,
         methods,
         tolerance,
         settings,
@@ -396,6 +407,10 @@ fn planned_pose_sets(
         let name = spec.name();
         if !is_safe_name(name) {
             return Err(ExperimentError::near(path, text, &format!("name: {name}"), format!("pose set name `{}` must be 1 to 100 letters, digits, `-`, `_` or `.`, not starting with `.` (it names report files)", quoted(name))));
+        }
+        if matches!(spec, PoseSetSpec::Hull { .. }) {
+            // Its poses depend on the answers: see `planned_hulls`.
+            continue;
         }
         for set in expand_pose_set(path, text, spec)? {
             if pose_sets.iter().any(|s: &PoseSet| s.name == set.name) {
@@ -1273,6 +1288,7 @@ fn planned_poses(spec: &PoseSetSpec) -> Option<u64> {
             axis(x, st, conv)?.checked_mul(axis(y, st, conv)?)
         }
         PoseSetSpec::List { poses, .. } => Some(poses.len() as u64),
+        PoseSetSpec::Hull { .. } => Some(0),
         _ => {
             // Bad waypoints are reported when the set is built: count what is there.
             let duration = match spec {

@@ -846,6 +846,29 @@ pub enum PoseSetSpec {
         #[serde(default)]
         warm_start: Option<bool>,
     },
+    /// The workspace hull by ray bisection, for every method: rays leave `center` along an
+    /// icosphere's vertices and each is bisected between the last pose its method admits and
+    /// the first it does not. The hull is clipped to the cells of the box pose set `within`
+    /// (its orientation is the hull's) and compared with that grid's count × cell volume.
+    Hull {
+        /// Name used in result files.
+        name: String,
+        /// The box pose set (one orientation, at least two values per axis) whose cells bound
+        /// the hull.
+        within: String,
+        /// Where the rays start: inside the box's cells and the robot's frame.
+        center: [Finite; 3],
+        /// Icosphere subdivisions k, 0 to 6: `10·4ᵏ + 2` rays (default 3: 642 rays).
+        #[serde(default)]
+        subdivisions: Option<u32>,
+        /// Bisection steps per ray, 1 to 40 (default 10): each boundary is bracketed within
+        /// its ray's search length / 2^depth.
+        #[serde(default)]
+        depth: Option<u32>,
+        /// Search no farther than this from the centre (default: to the box's cells only).
+        #[serde(default)]
+        radius: Option<Positive>,
+    },
     /// A helix: a circle rising `pitch` per turn along the plane's normal.
     Helix {
         /// Name used in result files.
@@ -891,7 +914,8 @@ impl PoseSetSpec {
             | PoseSetSpec::Trajectory { name, .. }
             | PoseSetSpec::Line { name, .. }
             | PoseSetSpec::Circle { name, .. }
-            | PoseSetSpec::Helix { name, .. } => name,
+            | PoseSetSpec::Helix { name, .. }
+            | PoseSetSpec::Hull { name, .. } => name,
         }
     }
 }

@@ -5,7 +5,7 @@ use cablebench_results::frame::summary_rows;
 use cablebench_results::summary::Layout;
 use cablebench_results::{
     is_safe_name, poses as pcol, BenchRecord, Manifest, ADMISSIBILITY_FILE, BENCH_FOLDER,
-    MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE,
+    HULL_FILE, MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE,
 };
 use polars::prelude::*;
 use polars_io::prelude::*;
@@ -94,6 +94,8 @@ pub struct Results {
     /// The static workspace of every box pose set (one orientation), cell by cell (empty
     /// without the per-pose files).
     pub box_workspaces: Vec<BoxWorkspace>,
+    /// The hulls by ray bisection (empty when the run has none).
+    pub hulls: Vec<HullData>,
 }
 
 /// The reference workspace W_S over one box pose set of one robot.
@@ -201,6 +203,167 @@ fn load_profile(dir: &Path, manifest: &Manifest) -> Result<Vec<ProfileRow>, Repo
             admissible: admissible[i] as u64,
         })
         .collect())
+}
+
+/// One method's hull by ray bisection on one robot ([`HULL_FILE`]), its rays in lattice order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HullData {
+    /// Robot id.
+    pub robot: String,
+    /// Hull name.
+    pub hull: String,
+    /// The box pose set it is clipped to.
+    pub within: String,
+    /// Method id.
+    pub method: String,
+    /// Icosphere subdivisions (the lattice).
+    pub subdivisions: u32,
+    /// Its centre.
+    pub center: [f64; 3],
+    /// Whether the method admits the centre.
+    pub center_admitted: bool,
+    /// The volume of one cell of the `within` box.
+    pub cell_volume: f64,
+    /// `[min, max]` per axis: the box's cells, which clip the hull.
+    pub bounds: [[f64; 2]; 3],
+    /// Per ray: unit direction.
+    pub directions: Vec<[f64; 3]>,
+    /// Per ray: the largest distance found admitted.
+    pub inside: Vec<f64>,
+    /// Per ray: the smallest distance found not admitted (or the limit, admitted).
+    pub outside: Vec<f64>,
+    /// Per ray: its search length.
+    pub limit: Vec<f64>,
+    /// Poses evaluated over the rays.
+    pub evaluations: u64,
+    /// Their summed wall time, ns.
+    pub elapsed_ns: u64,
+}
+
+impl HullData {
+    /// The boundary estimate along each ray: the middle of its bracket.
+    pub fn radii(&self) -> Vec<f64> {
+        self.inside
+            .iter()
+            .zip(&self.outside)
+            .map(|(a, b)| 0.5 * (a + b))
+            .collect()
+    }
+
+    /// Volume by the quadrature of [`cablebench_results::hull::volume`] of the radii `r`.
+    pub fn volume_of(&self, r: &[f64]) -> f64 {
+        let (rays, triangles) = cablebench_results::hull::lattice(self.subdivisions);
+        let weights = cablebench_results::hull::weights(&rays, &triangles);
+        cablebench_results::hull::volume(&weights, r)
+    }
+
+    /// The boundary points (centre + radius × direction).
+    pub fn points(&self) -> Vec<[f64; 3]> {
+        self.directions
+            .iter()
+            .zip(self.radii())
+            .map(|(d, r)| [0, 1, 2].map(|k| self.center[k] + r * d[k]))
+            .collect()
+    }
+}
+
+/// The hulls of a run that has [`HULL_FILE`], grouped by robot × hull × method in file order;
+/// a file whose rays do not form its lattice is refused.
+fn load_hulls(dir: &Path, manifest: &Manifest) -> Result<Vec<HullData>, ReportError> {
+    if !manifest.files.iter().any(|f| f.name == HULL_FILE) {
+        return Ok(Vec::new());
+    }
+    let path = dir.join(HULL_FILE);
+    let df = read_parquet(&path, None)?;
+    let p = path.as_path();
+    use cablebench_results::hull as col;
+    let (robot, hull, within, method) = (
+        strs(&df, col::ROBOT, p)?,
+        strs(&df, col::HULL, p)?,
+        strs(&df, col::WITHIN, p)?,
+        strs(&df, col::METHOD, p)?,
+    );
+    let number = |name: &str| floats(&df, name, p);
+    let (subdivisions, ray) = (number(col::SUBDIVISIONS)?, number(col::RAY)?);
+    let center = col::CENTER.map(|c| number(c));
+    let direction = col::DIRECTION.map(|c| number(c));
+    let [cx, cy, cz] = center;
+    let (cx, cy, cz) = (cx?, cy?, cz?);
+    let [dx, dy, dz] = direction;
+    let (dx, dy, dz) = (dx?, dy?, dz?);
+    let admitted = bools(&df, col::CENTER_ADMITTED, p)?;
+    let cell_volume = number(col::CELL_VOLUME)?;
+    let mut bound = Vec::new();
+    for k in 0..3 {
+        bound.push((number(col::BOUND_MIN[k])?, number(col::BOUND_MAX[k])?));
+    }
+    let (inside, outside, limit) = (
+        number(col::RADIUS_INSIDE)?,
+        number(col::RADIUS_OUTSIDE)?,
+        number(col::LIMIT)?,
+    );
+    let (evaluations, elapsed) = (number(col::EVALUATIONS)?, number(col::ELAPSED_NS)?);
+    let mut hulls: Vec<HullData> = Vec::new();
+    for i in 0..df.height() {
+        let same = hulls
+            .last()
+            .is_some_and(|h| h.robot == robot[i] && h.hull == hull[i] && h.method == method[i]);
+        if !same {
+            hulls.push(HullData {
+                robot: robot[i].clone(),
+                hull: hull[i].clone(),
+                within: within[i].clone(),
+                method: method[i].clone(),
+                subdivisions: subdivisions[i] as u32,
+                center: [cx[i], cy[i], cz[i]],
+                center_admitted: admitted.get(i).unwrap_or(false),
+                cell_volume: cell_volume[i],
+                bounds: [0, 1, 2].map(|k| [bound[k].0[i], bound[k].1[i]]),
+                directions: Vec::new(),
+                inside: Vec::new(),
+                outside: Vec::new(),
+                limit: Vec::new(),
+                evaluations: 0,
+                elapsed_ns: 0,
+            });
+        }
+        let h = hulls.last_mut().expect("pushed above");
+        if ray[i] as usize != h.directions.len() {
+            return Err(ReportError::Format {
+                path: path.clone(),
+                message: format!(
+                    "hull `{}` of `{}` on `{}`: ray {} out of lattice order",
+                    h.hull, h.method, h.robot, ray[i]
+                ),
+            });
+        }
+        h.directions.push([dx[i], dy[i], dz[i]]);
+        h.inside.push(inside[i]);
+        h.outside.push(outside[i]);
+        h.limit.push(limit[i]);
+        h.evaluations += evaluations[i] as u64;
+        h.elapsed_ns += elapsed[i] as u64;
+    }
+    if let Some(h) = hulls.iter().find(|h| {
+        h.subdivisions > cablebench_results::hull::MAX_SUBDIVISIONS
+            || h.directions.len() != cablebench_results::hull::ray_count(h.subdivisions)
+    }) {
+        return Err(ReportError::Format {
+            path,
+            message: format!(
+                "hull `{}` of `{}` on `{}`: {} rays, not the {} of its lattice",
+                h.hull,
+                h.method,
+                h.robot,
+                h.directions.len(),
+                cablebench_results::hull::ray_count(
+                    h.subdivisions
+                        .min(cablebench_results::hull::MAX_SUBDIVISIONS)
+                )
+            ),
+        });
+    }
+    Ok(hulls)
 }
 
 fn read_parquet(path: &Path, columns: Option<Vec<String>>) -> Result<DataFrame, ReportError> {
@@ -429,6 +592,11 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
     } else {
         load_box_workspaces(&source, &manifest, &workspace)?
     };
+    let hulls = if summary_only {
+        Vec::new()
+    } else {
+        load_hulls(dir, &manifest)?
+    };
     Ok(Results {
         dir: dir.to_path_buf(),
         manifest,
@@ -439,6 +607,7 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
         trajectories,
         profile,
         box_workspaces,
+        hulls,
     })
 }
 

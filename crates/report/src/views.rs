@@ -1,7 +1,8 @@
 //! Orthographic views of 3-D geometry, to scale: a robot as the manifest records it (anchors,
 //! swivel pulleys, cables and the platform at its reference pose) from the top, the front and
 //! the side, and a static workspace's boundary cells as a point cloud from the top and the
-//! front, coloured by the hidden coordinate. Every panel of a figure has one scale: its ranges
+//! front, coloured by the hidden coordinate, and a hull's triangulated surface in three views.
+//! Every panel of a figure has one scale: its ranges
 //! span the same length on both axes and the panels are square, so a metre is as long in x as
 //! in z.
 
@@ -240,6 +241,89 @@ where
                 .into_iter()
                 .map(|p| Circle::new(view.project(p), 2, colour(p[hidden]).filled())),
         )?;
+    }
+    Ok(())
+}
+
+/// A closed triangulated surface (a workspace hull) in three views, each triangle filled with
+/// the colour of its mean hidden coordinate (blue low or far, yellow high or near) and drawn
+/// far to near, within the ranges of `frame` (the box it is clipped to) drawn as a grey outline.
+pub fn surface_views<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    vertices: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    frame: &[[f64; 3]],
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (title_area, body) = root.split_vertically(36);
+    title_area.titled(title, ("sans-serif", 18))?;
+    let panels = body.split_evenly((1, 3));
+    for (area, view) in panels.iter().zip([View::Top, View::Front, View::Side]) {
+        let (_, _, hidden) = view.axes();
+        let caption = format!("{}, colour: {}", view.name(), &AXIS_NAMES[hidden][..1]);
+        let mut chart = view_chart(area, &caption, view, square_ranges(frame, view))?;
+        let (lo, hi) = frame
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+                (a.0.min(p[hidden]), a.1.max(p[hidden]))
+            });
+        let depth =
+            |t: &[u32; 3]| t.iter().map(|&i| vertices[i as usize][hidden]).sum::<f64>() / 3.0;
+        let mut sorted: Vec<(f64, &[u32; 3])> = triangles.iter().map(|t| (depth(t), t)).collect();
+        // Far first: looking along +y the far side is high y; from the top and the side the
+        // far side is low z and low x.
+        if view == View::Front {
+            sorted.sort_by(|a, b| b.0.total_cmp(&a.0));
+        } else {
+            sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        let colour = |d: f64| {
+            let t = if hi > lo { (d - lo) / (hi - lo) } else { 0.5 };
+            viridis(t.clamp(0.0, 1.0))
+        };
+        chart.draw_series(sorted.iter().map(|(d, t)| {
+            Polygon::new(
+                t.iter()
+                    .map(|&i| view.project(&vertices[i as usize]))
+                    .collect::<Vec<_>>(),
+                colour(*d).filled(),
+            )
+        }))?;
+        chart.draw_series(sorted.iter().map(|(_, t)| {
+            let mut ring: Vec<(f64, f64)> = t
+                .iter()
+                .map(|&i| view.project(&vertices[i as usize]))
+                .collect();
+            ring.push(ring[0]);
+            PathElement::new(ring, RGBColor(40, 40, 40).mix(0.25).stroke_width(1))
+        }))?;
+        let (h, v, _) = view.axes();
+        let (hr, vr) = frame.iter().fold(
+            (
+                (f64::INFINITY, f64::NEG_INFINITY),
+                (f64::INFINITY, f64::NEG_INFINITY),
+            ),
+            |(a, b), p| {
+                (
+                    (a.0.min(p[h]), a.1.max(p[h])),
+                    (b.0.min(p[v]), b.1.max(p[v])),
+                )
+            },
+        );
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![
+                (hr.0, vr.0),
+                (hr.1, vr.0),
+                (hr.1, vr.1),
+                (hr.0, vr.1),
+                (hr.0, vr.0),
+            ],
+            RGBColor(120, 120, 120).stroke_width(1),
+        )))?;
     }
     Ok(())
 }

@@ -31,6 +31,12 @@ pub const PROFILE_FILE: &str = "profile.parquet";
 /// sketched. Counts, so it merges exactly across shards; re-bin with a `GROUP BY`.
 pub const HISTOGRAM_FILE: &str = "histograms.parquet";
 
+/// The workspace hulls by ray bisection (pose sets of kind `hull`): one row per robot × hull ×
+/// method × ray ([`crate::hull`]): the boundary bracketed along each ray of the hull's
+/// direction lattice, from which a reader computes the hull's volume and draws it. Written
+/// only by runs with a hull.
+pub const HULL_FILE: &str = "hull.parquet";
+
 /// Folder of the shards of a sharded run, inside the experiment's results folder.
 pub const SHARDS_FOLDER: &str = "shards";
 

@@ -35,7 +35,8 @@
 //! # Files chosen by the experiment's `outputs:` ([`Outputs`])
 //! `poses.parquet` may keep only admissible rows, or drop its tension or `time_ns` columns, or
 //! be absent; [`ADMISSIBILITY_FILE`] holds one bit per pose × method; [`PROFILE_FILE`], the
-//! coverage per z level of the grid pose sets, is written by every run with a grid.
+//! coverage per z level of the grid pose sets, is written by every run with a grid;
+//! [`HULL_FILE`], the hulls by ray bisection, by every run with a pose set of kind `hull`.
 
 pub mod bench;
 pub mod columns;
@@ -43,6 +44,7 @@ pub mod files;
 #[cfg(feature = "frame")]
 pub mod frame;
 pub mod histogram;
+pub mod hull;
 pub mod lock;
 pub mod manifest;
 pub mod numbers;
@@ -53,7 +55,7 @@ pub mod summary;
 pub use bench::{median, BenchRecord};
 pub use files::{
     is_safe_name, parse_shard_folder_name, shard_folder_name, ADMISSIBILITY_FILE, BENCH_FOLDER,
-    HISTOGRAM_FILE, LOCK_FILE, MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SHARDS_FOLDER,
+    HISTOGRAM_FILE, HULL_FILE, LOCK_FILE, MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SHARDS_FOLDER,
     SUMMARY_FILE, TALLIES_FILE,
 };
 pub use lock::{lock_folder, LockError, LOCK_RETRY};

@@ -239,7 +239,35 @@ impl<'a> PoseSolver<'a> {
         layout: &'a OutputLayout,
         r: &'a cablebench_experiment::PlannedRobot,
     ) -> Self {
-        let supported = supported_methods(plan, &r.robot);
+        Self::with_supported(plan, layout, r, supported_methods(plan, &r.robot))
+    }
+
+    /// The solver of method `k` alone on robot `r` (a hull's criterion): the other methods are
+    /// not called, and only the per-pose data `k` reads is computed.
+    pub(crate) fn for_method(
+        plan: &'a Plan,
+        layout: &'a OutputLayout,
+        r: &'a cablebench_experiment::PlannedRobot,
+        k: usize,
+    ) -> Self {
+        let mut supported = supported_methods(plan, &r.robot);
+        for (j, runs) in supported.iter_mut().enumerate() {
+            *runs &= j == k;
+        }
+        Self::with_supported(plan, layout, r, supported)
+    }
+
+    /// Whether method `k` runs on this solver's robot.
+    pub(crate) fn supports(&self, k: usize) -> bool {
+        self.supported[k]
+    }
+
+    fn with_supported(
+        plan: &'a Plan,
+        layout: &'a OutputLayout,
+        r: &'a cablebench_experiment::PlannedRobot,
+        supported: Vec<bool>,
+    ) -> Self {
         // What is computed per pose beyond W: only what a method that runs here reads.
         let needs = plan
             .methods
@@ -301,6 +329,56 @@ impl<'a> PoseSolver<'a> {
         }
         if physics.is_some() {
             self.store_common_stiffness(out);
+        }
+    }
+
+    /// Whether method `k` admits `pose` (admissible tensions, or inside its workspace), judged
+    /// exactly as a row of the run is: the hull's criterion.
+    pub(crate) fn admits(&self, pose: &Pose, k: usize) -> bool {
+        let physics = match self.robot.cables() {
+            Some(_) => CablePhysics::at(self.robot, pose).ok().flatten(),
+            None => None,
+        };
+        let floor = self.tension_floor(physics.as_ref());
+        if floor.as_ref().is_some_and(|f| {
+            f.iter()
+                .zip(self.robot.tension_max())
+                .any(|(lo, hi)| lo > hi)
+        }) {
+            return false;
+        }
+        let Some(problem) = self.problem(pose, None, floor.as_deref()) else {
+            return false;
+        };
+        let mut s = self.plan.methods[k].solve(&problem);
+        self.assessed(&problem, k, &mut s).admissible
+    }
+
+    /// Method `k`'s solution `s` assessed, its status corrected where its claim does not hold.
+    fn assessed(
+        &self,
+        problem: &Problem,
+        k: usize,
+        s: &mut Solution,
+    ) -> cablebench_tda::Assessment {
+        let method = &self.plan.methods[k];
+        let workspace = method.meta().family.role == FamilyRole::Workspace;
+        // A solver that claims tensions but returns a non-finite one has failed, whatever it
+        // says: such a row is never `solved` nor admissible. (Workspace analyses carry none.)
+        if !workspace && s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
+            s.status = Status::NumericalError;
+        }
+        if workspace {
+            cablebench_tda::Assessment {
+                admissible: s.status == Status::Solved,
+                residual: f64::NAN,
+                mu: f64::NAN,
+            }
+        } else {
+            let quality = assess(problem, s);
+            // A `solved` claim its tensions do not hold is not stored as `solved`.
+            s.status = cablebench_tda::checked_status(problem, method.guarantees(), s, &quality);
+            quality
         }
     }
 
@@ -538,25 +616,7 @@ impl<'a> PoseSolver<'a> {
         out: &mut Rows,
     ) {
         let n = self.robot.cable_count();
-        let method = &self.plan.methods[k];
-        let workspace = method.meta().family.role == FamilyRole::Workspace;
-        // A solver that claims tensions but returns a non-finite one has failed, whatever it
-        // says: such a row is never `solved` nor admissible. (Workspace analyses carry none.)
-        if !workspace && s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
-            s.status = Status::NumericalError;
-        }
-        let quality = if workspace {
-            cablebench_tda::Assessment {
-                admissible: s.status == Status::Solved,
-                residual: f64::NAN,
-                mu: f64::NAN,
-            }
-        } else {
-            let quality = assess(problem, &s);
-            // A `solved` claim its tensions do not hold is not stored as `solved`.
-            s.status = cablebench_tda::checked_status(problem, method.guarantees(), &s, &quality);
-            quality
-        };
+        let quality = self.assessed(problem, k, &mut s);
         out.push(
             RowStatus::Solver(s.status),
             quality.admissible,

@@ -7,6 +7,7 @@ mod encode;
 mod estimate;
 mod exact_sum;
 mod execute;
+mod hull;
 mod manifest;
 mod merge;
 mod physics;
@@ -22,6 +23,7 @@ pub use estimate::{estimate, estimate_with_size, Estimate, MethodCost, OutputSiz
 pub use execute::{
     execute_batches, execute_shard, method_ids, Batch, OutputLayout, RowStatus, Rows,
 };
+pub use hull::{solve_hulls, HullRun, RayBracket};
 pub use merge::merge;
 pub use physics::CABLE_OUTPUTS;
 pub use progress::{grouped, PLAIN_INTERVAL};

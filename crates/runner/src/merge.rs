@@ -13,7 +13,7 @@ use crate::write::{describe_run, lock_folder, prepare_output, remove_if_present,
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
-    parse_shard_folder_name, FileRecord, Manifest, ADMISSIBILITY_FILE, HISTOGRAM_FILE,
+    parse_shard_folder_name, FileRecord, Manifest, ADMISSIBILITY_FILE, HISTOGRAM_FILE, HULL_FILE,
     MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SHARDS_FOLDER, TALLIES_FILE,
 };
 use std::path::{Path, PathBuf};
@@ -108,11 +108,18 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
     }
     prepare_output(dir, force)?;
     // Per-pose files of an earlier one-machine run would be vouched for by nothing.
-    for file in [POSES_FILE, ADMISSIBILITY_FILE, PROFILE_FILE, HISTOGRAM_FILE] {
+    for file in [
+        POSES_FILE,
+        ADMISSIBILITY_FILE,
+        PROFILE_FILE,
+        HISTOGRAM_FILE,
+        HULL_FILE,
+    ] {
         remove_if_present(&dir.join(file))?;
     }
     let mut files = crate::write::write_summary(summary, dir)?;
     files.extend(poses_files);
+    files.extend(merged_hulls(plan, dir, &found, &shard_manifests).map_err(&fail)?);
     let merged = merged_manifest(plan, &shard_manifests, count, files);
     // Serialized inside the write: a failure is an error, never an empty manifest.
     write_atomic(&dir.join(MANIFEST_FILE), |path| {
@@ -120,6 +127,38 @@ pub fn merge(plan: &Plan, dir: &Path, force: bool) -> Result<Manifest, RunnerErr
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
     })?;
     Ok(merged)
+}
+
+/// The hull file of a plan with hulls: the first shard's (it alone solves them), checked
+/// against that shard's manifest and copied into `dir`.
+fn merged_hulls(
+    plan: &Plan,
+    dir: &Path,
+    found: &[(usize, usize, PathBuf)],
+    manifests: &[Manifest],
+) -> Result<Option<FileRecord>, String> {
+    if plan.hulls.is_empty() {
+        return Ok(None);
+    }
+    let (Some((_, _, folder)), Some(first)) = (found.first(), manifests.first()) else {
+        return Ok(None);
+    };
+    let Some(expected) = first.files.iter().find(|f| f.name == HULL_FILE) else {
+        return Err(format!(
+            "shard 1 ({}) has no {HULL_FILE}, though the experiment has hulls",
+            folder.display()
+        ));
+    };
+    let (bytes, record) = read_with_record(&folder.join(HULL_FILE), HULL_FILE)?;
+    if record.sha256 != expected.sha256 {
+        return Err(format!(
+            "{} does not match its shard's manifest (changed after the run)",
+            folder.join(HULL_FILE).display()
+        ));
+    }
+    crate::write::write_bytes(&dir.join(HULL_FILE), &bytes)
+        .map(Some)
+        .map_err(|e| e.to_string())
 }
 
 /// The shard count N of the shard folders found, once every one of the N shards has finished

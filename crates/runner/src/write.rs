@@ -7,7 +7,7 @@ use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
-    FileRecord, LockError, Manifest, ShardRecord, ADMISSIBILITY_FILE, HISTOGRAM_FILE,
+    FileRecord, LockError, Manifest, ShardRecord, ADMISSIBILITY_FILE, HISTOGRAM_FILE, HULL_FILE,
     MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE, TALLIES_FILE,
 };
 use polars::prelude::*;
@@ -44,8 +44,9 @@ pub struct RunOptions {
 pub const DEFAULT_BATCH_POSES: usize = 4096;
 
 /// The files a run writes (a shard also writes [`TALLIES_FILE`]).
-pub(crate) const FILES: [&str; 7] = [
+pub(crate) const FILES: [&str; 8] = [
     POSES_FILE,
+    HULL_FILE,
     ADMISSIBILITY_FILE,
     SUMMARY_FILE,
     PROFILE_FILE,
@@ -156,11 +157,17 @@ pub fn run_with(
         return Err(RunnerError::Interrupted(out.to_path_buf()));
     }
     let streamed = streamed.map_err(|(path, message)| RunnerError::Parquet { path, message })?;
-    let solve_seconds = streamed.solve_seconds;
     for file in [poses_file, admissibility_file].into_iter().flatten() {
         file.commit()?;
     }
-    let files = write_remaining(plan, options, summary, streamed.records)?;
+    let hulls_started = Instant::now();
+    let hull_file = write_hulls(plan, options, &pool)?;
+    let solve_seconds = streamed.solve_seconds + hulls_started.elapsed().as_secs_f64();
+    if cancelled(options) {
+        return Err(RunnerError::Interrupted(out.to_path_buf()));
+    }
+    let mut files = write_remaining(plan, options, summary, streamed.records)?;
+    files.extend(hull_file);
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
     let threads = pool.current_num_threads();
     let times = (solve_seconds, write_seconds);
@@ -179,6 +186,25 @@ pub fn run_with(
         std::fs::write(path, json.as_bytes()).map_err(|e| e.to_string())
     })?;
     Ok(manifest)
+}
+
+/// Solves and writes the plan's hulls ([`HULL_FILE`]) when it has some: in a sharded run, the
+/// first shard only (the merge takes its file). Otherwise removes an earlier run's file.
+fn write_hulls(
+    plan: &Plan,
+    options: &RunOptions,
+    pool: &rayon::ThreadPool,
+) -> Result<Option<FileRecord>, RunnerError> {
+    let path = options.out_dir.join(HULL_FILE);
+    let first_shard = options.shard.is_none_or(|s| s.index == 1);
+    if plan.hulls.is_empty() || !first_shard {
+        remove_if_present(&path)?;
+        return Ok(None);
+    }
+    let runs = crate::hull::solve_hulls(plan, pool);
+    let frame = crate::hull::hull_frame(plan, &runs)
+        .map_err(|e| parquet_err(&options.out_dir, HULL_FILE, e))?;
+    Ok(Some(write_parquet(&frame, &path)?))
 }
 
 /// Whether the run was asked to stop (by a signal).

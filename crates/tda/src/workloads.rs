@@ -135,6 +135,7 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("cable-outputs", None),
     ("interference", None),
     ("dynamic-feasible-box", None),
+    ("hull-static", None),
     ("static-workspace", None),
     ("paper-pose", None),
     ("wrench-feasible-box", None),
@@ -406,6 +407,32 @@ fn dynamic_checksum(poses: &[Pose]) -> Option<u64> {
     )
 }
 
+/// The hull by ray bisection of the paper robot's static workspace (`hull-static`), as a run
+/// computes it: 42 rays (one subdivision) from the middle of the paper's box, clipped to the
+/// 75 mm grid's cells, 10 bisection steps, each pose's W, factorization and static test. The
+/// checksum counts the poses evaluated and the rays that end at the box.
+fn hull_checksum() -> u64 {
+    use cablebench_results::hull::{bisect_ray, lattice, ray_limit};
+    let robot = scaled_cogiro();
+    let center = [0.0, 0.0, 1.25];
+    let bounds = [[-4.6375, 4.6375], [-1.8375, 1.8375], [-0.0375, 2.5375]];
+    let admits = |position: [f64; 3]| {
+        let pose = Pose::at(Vector3::new(position[0], position[1], position[2]));
+        problems_of(&robot, &[pose])
+            .first()
+            .is_some_and(|p| static_workspace(p, FeasibilityPath::Auto).feasible())
+    };
+    let (rays, _) = lattice(1);
+    rays.iter()
+        .map(|d| {
+            let limit = ray_limit(&center, d, &bounds, None);
+            let at = |t: f64| [0, 1, 2].map(|k| center[k] + t * d[k]);
+            let (inside, _, evaluations) = bisect_ray(limit, 10, |t| admits(at(t)));
+            u64::from(evaluations) + u64::from(inside == limit)
+        })
+        .sum()
+}
+
 /// The cable physics of every pose at fixed tensions (12 to 187 kgf over the cables): the
 /// pose's cable geometry and then the two stiffness eigenvalues (`cable-stiffness`) or every
 /// cable output, stiffness and the eight catenaries (`cable-outputs`; its excess over
@@ -458,6 +485,7 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
         None if name == "cable-outputs" => cable_checksum(poses, true),
         None if name == "interference" => interference_checksum(poses),
         None if name == "dynamic-feasible-box" => dynamic_checksum(poses)?,
+        None if name == "hull-static" => hull_checksum(),
         None if name == "paper-pose" => {
             let methods = paper_methods();
             problems

@@ -10,6 +10,7 @@ mod document;
 mod family;
 mod findings;
 mod format;
+mod hulls;
 mod paper;
 mod provenance;
 mod robots;
@@ -240,6 +241,7 @@ pub(super) fn write_report(
             robot_section(results, robot, &set, &rows, &mut doc)?;
         }
     }
+    hulls::hulls(results, &mut doc)?;
     pose_set_overview(results, &mut doc);
     discrepancy(results, &reference_set, &mut doc);
     measured_speed(results, &mut doc);
