@@ -2,7 +2,8 @@
 # and on CoGiRo as CASPR models it:
 # - interference-free: no two cables closer than `clearance`, no cable entering the platform's
 #   body, no cable meeting a box of the environment;
-# - dynamic-feasible: every platform acceleration of a box producible with admissible tensions.
+# - dynamic-feasible: every platform acceleration of a box producible with admissible tensions;
+# and the hull of each by ray bisection, compared with its grid's count x cell volume.
 #
 # Assumptions (neither paper nor CASPR gives these):
 # - The platform body is the convex hull of the attachment points: the smallest convex platform
@@ -15,7 +16,7 @@
 # Accelerations are in m/s^2 and rad/s^2 for both robots.
 version: 1
 name: workspaces
-description: Interference-free and dynamic-feasible workspaces beside the static one, on the paper's robot (the 75 mm grid) and on CoGiRo (CASPR model).
+description: Interference-free and dynamic-feasible workspaces beside the static one, with the hull of each by ray bisection, on the paper's robot (the 75 mm grid) and on CoGiRo (CASPR model).
 robots:
   - id: cogiro-scaled
     file: robots/cogiro-scaled.yaml
@@ -60,6 +61,20 @@ pose_sets:
     y: {min: -5.53, max: 5.48, count: 30}
     z: {min: 0.0, max: 5.42, count: 24}
     convention: linspace
+  # The hull by ray bisection of every method, beside each robot's grid: 2,562 rays, 7
+  # bisection steps, clipped to the grid's cells.
+  - name: hull
+    kind: hull
+    within: grid
+    center: [0, 0, 1.25]
+    subdivisions: 4
+    depth: 7
+  - name: hull-cogiro
+    kind: hull
+    within: box-cogiro
+    center: [0, 0, 2.71]
+    subdivisions: 4
+    depth: 7
 methods:
   - family: interference-free
     clearance: [0, 0.01]

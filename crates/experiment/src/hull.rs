@@ -4,7 +4,6 @@
 //! bounds of the box whose cells clip it, and each ray's search length. A hull holds no poses:
 //! which ones are evaluated depends on the answers, so the runner makes them.
 
-use crate::plan::{PlannedRobot, PoseSet, PoseSetKind};
 use crate::poses::Poses;
 use crate::schema::PoseSetSpec;
 use crate::ExperimentError;
@@ -78,14 +77,19 @@ impl Hull {
     }
 }
 
-/// The hulls of the experiment's `specs`, each checked against the plan's pose sets and the
-/// robots that run its box.
-pub(crate) fn planned_hulls(
+/// A robot as a hull's centre is checked against it: its id and its anchors.
+pub(crate) type Frame<'a> = (&'a str, &'a [Vector3<f64>]);
+
+/// The hulls of the experiment's `specs`, each checked against the plan's pose set `names`, its
+/// `boxes` (name and grid of each box pose set) and, through `frames`, the robots that run the
+/// box it names.
+pub(crate) fn planned_hulls<'a>(
     path: &Path,
     text: &str,
     specs: &[PoseSetSpec],
-    pose_sets: &[PoseSet],
-    robots: &[PlannedRobot],
+    names: &[&str],
+    boxes: &[(&str, &Poses)],
+    frames: impl Fn(&str) -> Vec<Frame<'a>>,
 ) -> Result<Vec<Hull>, ExperimentError> {
     let mut hulls: Vec<Hull> = Vec::new();
     for spec in specs {
@@ -111,19 +115,11 @@ pub(crate) fn planned_hulls(
         .find(|n| text.contains(n.as_str()))
         .unwrap_or_default();
         let fail = |message: String| ExperimentError::near(path, text, &needle, message);
-        if hulls.iter().any(|h| h.name == *name) || pose_sets.iter().any(|s| s.name == *name) {
+        if hulls.iter().any(|h| h.name == *name) || names.contains(&name.as_str()) {
             return Err(fail(format!("pose set `{name}` is defined twice")));
         }
-        let subdivisions = subdivisions.unwrap_or(DEFAULT_SUBDIVISIONS);
-        if subdivisions > MAX_SUBDIVISIONS {
-            return Err(fail(format!("hull `{name}`: `subdivisions` must be 0 to {MAX_SUBDIVISIONS} (10·4^k + 2 rays, 12 to 40962), found {subdivisions}")));
-        }
-        let depth = depth.unwrap_or(DEFAULT_DEPTH);
-        if !(1..=MAX_DEPTH).contains(&depth) {
-            return Err(fail(format!("hull `{name}`: `depth` (bisection steps per ray) must be 1 to {MAX_DEPTH}, found {depth}")));
-        }
-        let (bounds, orientation, cell_volume) =
-            box_cells(name, within, pose_sets).map_err(&fail)?;
+        let (subdivisions, depth) = counts(name, *subdivisions, *depth).map_err(&fail)?;
+        let (bounds, orientation, cell_volume) = box_cells(name, within, boxes).map_err(&fail)?;
         let center = Vector3::new(center[0].0, center[1].0, center[2].0);
         let inside = |b: &[[f64; 2]; 3]| (0..3).all(|k| b[k][0] < center[k] && center[k] < b[k][1]);
         if !inside(&bounds) {
@@ -133,12 +129,12 @@ pub(crate) fn planned_hulls(
                 shown_bounds(&bounds)
             )));
         }
-        for r in robots.iter().filter(|r| runs_box(r, within, pose_sets)) {
-            let frame = frame_of(r);
+        for (id, anchors) in frames(within) {
+            let frame = frame_of(anchors);
             let within_frame = (0..2).all(|k| frame[k][0] <= center[k] && center[k] <= frame[k][1])
                 && center[2] <= frame[2][1];
             if !within_frame {
-                return Err(fail(format!("hull `{name}`: the centre {} is outside robot `{}`'s frame (its anchors span x {} to {}, y {} to {}, and the highest is at z {})", shown(&center), r.id, frame[0][0], frame[0][1], frame[1][0], frame[1][1], frame[2][1])));
+                return Err(fail(format!("hull `{name}`: the centre {} is outside robot `{}`'s frame (its anchors span x {} to {}, y {} to {}, and the highest is at z {})", shown(&center), id, frame[0][0], frame[0][1], frame[1][0], frame[1][1], frame[2][1])));
             }
         }
         let (directions, triangles) = lattice(subdivisions);
@@ -162,22 +158,28 @@ pub(crate) fn planned_hulls(
     Ok(hulls)
 }
 
+/// The subdivisions and depth of hull `name`, defaults applied, each checked against its range.
+fn counts(name: &str, subdivisions: Option<u32>, depth: Option<u32>) -> Result<(u32, u32), String> {
+    let subdivisions = subdivisions.unwrap_or(DEFAULT_SUBDIVISIONS);
+    if subdivisions > MAX_SUBDIVISIONS {
+        return Err(format!("hull `{name}`: `subdivisions` must be 0 to {MAX_SUBDIVISIONS} (10·4^k + 2 rays, 12 to 40962), found {subdivisions}"));
+    }
+    let depth = depth.unwrap_or(DEFAULT_DEPTH);
+    if !(1..=MAX_DEPTH).contains(&depth) {
+        return Err(format!("hull `{name}`: `depth` (bisection steps per ray) must be 1 to {MAX_DEPTH}, found {depth}"));
+    }
+    Ok((subdivisions, depth))
+}
+
 /// The cells of box `within` (each axis's values at the centres of their cells), its one
 /// orientation and the volume of a cell; an error message if `within` is no such box.
 fn box_cells(
     name: &str,
     within: &str,
-    pose_sets: &[PoseSet],
+    boxes: &[(&str, &Poses)],
 ) -> Result<([[f64; 2]; 3], UnitQuaternion<f64>, f64), String> {
-    let boxes: Vec<&str> = pose_sets
-        .iter()
-        .filter(|s| s.kind == PoseSetKind::Box)
-        .map(|s| s.name.as_str())
-        .collect();
-    let Some(set) = pose_sets
-        .iter()
-        .find(|s| s.name == within && s.kind == PoseSetKind::Box)
-    else {
+    let Some((_, poses)) = boxes.iter().find(|(n, _)| *n == within) else {
+        let boxes: Vec<&str> = boxes.iter().map(|(n, _)| *n).collect();
         return Err(format!("hull `{name}`: `within` names `{within}`, which is no box pose set of this experiment (boxes: {})", if boxes.is_empty() { "none".to_string() } else { boxes.join(", ") }));
     };
     let Poses::Grid {
@@ -185,7 +187,7 @@ fn box_cells(
         ys,
         zs,
         orientations,
-    } = &set.poses
+    } = poses
     else {
         unreachable!("a box is a grid");
     };
@@ -211,19 +213,11 @@ fn box_cells(
     Ok((bounds, orientations[0], cell_volume))
 }
 
-/// Whether robot `r` runs the pose set named `within`.
-fn runs_box(r: &PlannedRobot, within: &str, pose_sets: &[PoseSet]) -> bool {
-    pose_sets
-        .iter()
-        .find(|s| s.name == within)
-        .is_some_and(|s| r.runs(s))
-}
-
 /// The box of a robot's anchors. Its frame, for a hull's centre, is that box in x and y and
 /// everything below its highest anchor: a suspended robot's anchors may all be at one height.
-fn frame_of(r: &PlannedRobot) -> [[f64; 2]; 3] {
+fn frame_of(anchors: &[Vector3<f64>]) -> [[f64; 2]; 3] {
     let mut frame = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
-    for a in &r.robot.spec().anchors {
+    for a in anchors {
         for k in 0..3 {
             frame[k] = [frame[k][0].min(a[k]), frame[k][1].max(a[k])];
         }

@@ -169,6 +169,8 @@ pub struct Plan {
     pub published: Option<Published>,
     /// Discussion text for the report.
     pub discussion: Option<String>,
+    /// The recommendation's criteria by name, in order (empty: the report's default).
+    pub recommend: Vec<String>,
     /// What each pose keeps in the results folder.
     pub outputs: cablebench_results::Outputs,
 }
@@ -280,7 +282,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     check_pose_count(path, &text, &file.pose_sets, robots.len())?;
     let pose_sets = planned_pose_sets(path, &text, &file)?;
     restrict_pose_sets(path, &text, &file, &mut robots, &pose_sets)?;
-    let hulls = planned_hulls(path, &text, &file.pose_sets, &pose_sets, &robots)?;
+    let hulls = hulls(path, &text, &file, &pose_sets, &robots)?;
     let tolerance = file.tolerance.unwrap_or(DEFAULT_TOLERANCE);
     if !(tolerance.is_finite() && tolerance > 0.0 && tolerance <= cablebench_model::MAX_MAGNITUDE) {
         return Err(ExperimentError::near(
@@ -297,6 +299,7 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     let settings = settings(path, &text, &file)?;
     let methods = methods(path, &text, &file, &robots)?;
     let published = published(path, &text, &file, &pose_sets, &methods)?;
+    let recommend = recommend_criteria(path, &text, &file)?;
     Ok(Plan {
         name: file.name.clone(),
         description: file.description.clone(),
@@ -310,8 +313,59 @@ pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
         settings,
         published,
         discussion: file.discussion.clone(),
+        recommend,
         outputs: file.outputs.resolve(),
     })
+}
+
+/// The recommendation's criteria: each at most once, at least one when `recommend:` is given.
+fn recommend_criteria(
+    path: &Path,
+    text: &str,
+    file: &ExperimentFile,
+) -> Result<Vec<String>, ExperimentError> {
+    let Some(spec) = &file.recommend else {
+        return Ok(Vec::new());
+    };
+    let fail = |m: String| ExperimentError::near(path, text, "recommend:", m);
+    if spec.criteria.is_empty() {
+        return Err(fail("`recommend: criteria` is empty; name at least one of coverage, balance, time, continuity, or leave `recommend` out".into()));
+    }
+    let mut names: Vec<String> = Vec::new();
+    for c in &spec.criteria {
+        if names.iter().any(|n| n == c.as_str()) {
+            return Err(fail(format!(
+                "`recommend: criteria` names `{}` twice",
+                c.as_str()
+            )));
+        }
+        names.push(c.as_str().to_string());
+    }
+    Ok(names)
+}
+
+/// The experiment's hulls, checked against its pose sets and the robots that run each one's box.
+fn hulls(
+    path: &Path,
+    text: &str,
+    file: &ExperimentFile,
+    pose_sets: &[PoseSet],
+    robots: &[PlannedRobot],
+) -> Result<Vec<Hull>, ExperimentError> {
+    let names: Vec<&str> = pose_sets.iter().map(|s| s.name.as_str()).collect();
+    let boxes: Vec<(&str, &Poses)> = pose_sets
+        .iter()
+        .filter(|s| s.kind == PoseSetKind::Box)
+        .map(|s| (s.name.as_str(), &s.poses))
+        .collect();
+    let frames = |within: &str| {
+        robots
+            .iter()
+            .filter(|r| pose_sets.iter().any(|s| s.name == within && r.runs(s)))
+            .map(|r| (r.id.as_str(), r.robot.spec().anchors.as_slice()))
+            .collect()
+    };
+    planned_hulls(path, text, &file.pose_sets, &names, &boxes, frames)
 }
 
 /// The experiment's robots, each checked and built, with its wrench set.

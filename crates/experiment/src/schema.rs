@@ -1250,6 +1250,40 @@ pub enum TimingSpec {
     SummaryOnly,
 }
 
+/// `recommend:`, the report's recommendation.
+#[derive(Debug, Clone, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RecommendSpec {
+    /// The criteria, in the order the report states them (at least one, none twice).
+    pub criteria: Vec<CriterionSpec>,
+}
+
+/// A criterion of the recommendation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum CriterionSpec {
+    /// Poses of the static workspace where the method is admissible (more is better).
+    Coverage,
+    /// Mean μ over its admissible poses (lower is better).
+    Balance,
+    /// p99 time per solve (lower is better).
+    Time,
+    /// Tension jumps along the experiment's trajectories (fewer is better).
+    Continuity,
+}
+
+impl CriterionSpec {
+    /// The criterion's name in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CriterionSpec::Coverage => "coverage",
+            CriterionSpec::Balance => "balance",
+            CriterionSpec::Time => "time",
+            CriterionSpec::Continuity => "continuity",
+        }
+    }
+}
+
 /// `outputs: per_pose:`.
 #[derive(Debug, Clone, Copy, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
@@ -1320,6 +1354,10 @@ pub struct ExperimentFile {
     /// Markdown paragraph(s) the report prints in its discussion section.
     #[serde(default)]
     pub discussion: Option<String>,
+    /// How the report's recommendation ranks methods (default: every criterion, in the order
+    /// coverage, balance, time, continuity).
+    #[serde(default)]
+    pub recommend: Option<RecommendSpec>,
     /// What each pose keeps in the results folder (default: every row, tensions and times).
     #[serde(default)]
     pub outputs: OutputsSpec,

@@ -267,101 +267,123 @@ impl HullData {
     }
 }
 
-/// The hulls of a run that has [`HULL_FILE`], grouped by robot × hull × method in file order;
-/// a file whose rays do not form its lattice is refused.
-fn load_hulls(dir: &Path, manifest: &Manifest) -> Result<Vec<HullData>, ReportError> {
-    if !manifest.files.iter().any(|f| f.name == HULL_FILE) {
+/// The columns of [`HULL_FILE`], read and typed.
+struct HullColumns {
+    text: [Vec<String>; 4],
+    numbers: BTreeMap<&'static str, Vec<f64>>,
+    admitted: BooleanChunked,
+}
+
+impl HullColumns {
+    fn read(df: &DataFrame, p: &Path) -> Result<HullColumns, ReportError> {
+        use cablebench_results::hull as col;
+        let text = [col::ROBOT, col::HULL, col::WITHIN, col::METHOD].map(|c| strs(df, c, p));
+        let [a, b, c, d] = text;
+        let mut numbers = BTreeMap::new();
+        let names = [col::SUBDIVISIONS, col::RAY, col::CELL_VOLUME]
+            .into_iter()
+            .chain(col::CENTER)
+            .chain(col::DIRECTION)
+            .chain(col::BOUND_MIN)
+            .chain(col::BOUND_MAX)
+            .chain([col::RADIUS_INSIDE, col::RADIUS_OUTSIDE, col::LIMIT])
+            .chain([col::EVALUATIONS, col::ELAPSED_NS]);
+        for name in names {
+            numbers.insert(name, floats(df, name, p)?);
+        }
+        Ok(HullColumns {
+            text: [a?, b?, c?, d?],
+            numbers,
+            admitted: bools(df, col::CENTER_ADMITTED, p)?,
+        })
+    }
+
+    fn at(&self, name: &str, i: usize) -> f64 {
+        self.numbers[name][i]
+    }
+
+    /// Row `i` as the start of a hull (no rays yet).
+    fn hull_at(&self, i: usize) -> HullData {
+        use cablebench_results::hull as col;
+        let [robot, hull, within, method] = &self.text;
+        HullData {
+            robot: robot[i].clone(),
+            hull: hull[i].clone(),
+            within: within[i].clone(),
+            method: method[i].clone(),
+            subdivisions: self.at(col::SUBDIVISIONS, i) as u32,
+            center: col::CENTER.map(|c| self.at(c, i)),
+            center_admitted: self.admitted.get(i).unwrap_or(false),
+            cell_volume: self.at(col::CELL_VOLUME, i),
+            bounds: [0, 1, 2]
+                .map(|k| [self.at(col::BOUND_MIN[k], i), self.at(col::BOUND_MAX[k], i)]),
+            directions: Vec::new(),
+            inside: Vec::new(),
+            outside: Vec::new(),
+            limit: Vec::new(),
+            evaluations: 0,
+            elapsed_ns: 0,
+        }
+    }
+}
+
+/// The hulls of a run that has [`HULL_FILE`] (none for a summary-only report), grouped by
+/// robot × hull × method in file order; a file whose rays do not form its lattice is refused.
+fn load_hulls(
+    dir: &Path,
+    manifest: &Manifest,
+    summary_only: bool,
+) -> Result<Vec<HullData>, ReportError> {
+    use cablebench_results::hull as col;
+    if summary_only || !manifest.files.iter().any(|f| f.name == HULL_FILE) {
         return Ok(Vec::new());
     }
     let path = dir.join(HULL_FILE);
     let df = read_parquet(&path, None)?;
-    let p = path.as_path();
-    use cablebench_results::hull as col;
-    let (robot, hull, within, method) = (
-        strs(&df, col::ROBOT, p)?,
-        strs(&df, col::HULL, p)?,
-        strs(&df, col::WITHIN, p)?,
-        strs(&df, col::METHOD, p)?,
-    );
-    let number = |name: &str| floats(&df, name, p);
-    let (subdivisions, ray) = (number(col::SUBDIVISIONS)?, number(col::RAY)?);
-    let center = col::CENTER.map(|c| number(c));
-    let direction = col::DIRECTION.map(|c| number(c));
-    let [cx, cy, cz] = center;
-    let (cx, cy, cz) = (cx?, cy?, cz?);
-    let [dx, dy, dz] = direction;
-    let (dx, dy, dz) = (dx?, dy?, dz?);
-    let admitted = bools(&df, col::CENTER_ADMITTED, p)?;
-    let cell_volume = number(col::CELL_VOLUME)?;
-    let mut bound = Vec::new();
-    for k in 0..3 {
-        bound.push((number(col::BOUND_MIN[k])?, number(col::BOUND_MAX[k])?));
-    }
-    let (inside, outside, limit) = (
-        number(col::RADIUS_INSIDE)?,
-        number(col::RADIUS_OUTSIDE)?,
-        number(col::LIMIT)?,
-    );
-    let (evaluations, elapsed) = (number(col::EVALUATIONS)?, number(col::ELAPSED_NS)?);
+    let c = HullColumns::read(&df, &path)?;
+    let bad = |message: String| ReportError::Format {
+        path: path.clone(),
+        message,
+    };
     let mut hulls: Vec<HullData> = Vec::new();
     for i in 0..df.height() {
+        let [robot, hull, _, method] = &c.text;
         let same = hulls
             .last()
             .is_some_and(|h| h.robot == robot[i] && h.hull == hull[i] && h.method == method[i]);
         if !same {
-            hulls.push(HullData {
-                robot: robot[i].clone(),
-                hull: hull[i].clone(),
-                within: within[i].clone(),
-                method: method[i].clone(),
-                subdivisions: subdivisions[i] as u32,
-                center: [cx[i], cy[i], cz[i]],
-                center_admitted: admitted.get(i).unwrap_or(false),
-                cell_volume: cell_volume[i],
-                bounds: [0, 1, 2].map(|k| [bound[k].0[i], bound[k].1[i]]),
-                directions: Vec::new(),
-                inside: Vec::new(),
-                outside: Vec::new(),
-                limit: Vec::new(),
-                evaluations: 0,
-                elapsed_ns: 0,
-            });
+            hulls.push(c.hull_at(i));
         }
         let h = hulls.last_mut().expect("pushed above");
-        if ray[i] as usize != h.directions.len() {
-            return Err(ReportError::Format {
-                path: path.clone(),
-                message: format!(
-                    "hull `{}` of `{}` on `{}`: ray {} out of lattice order",
-                    h.hull, h.method, h.robot, ray[i]
-                ),
-            });
-        }
-        h.directions.push([dx[i], dy[i], dz[i]]);
-        h.inside.push(inside[i]);
-        h.outside.push(outside[i]);
-        h.limit.push(limit[i]);
-        h.evaluations += evaluations[i] as u64;
-        h.elapsed_ns += elapsed[i] as u64;
-    }
-    if let Some(h) = hulls.iter().find(|h| {
-        h.subdivisions > cablebench_results::hull::MAX_SUBDIVISIONS
-            || h.directions.len() != cablebench_results::hull::ray_count(h.subdivisions)
-    }) {
-        return Err(ReportError::Format {
-            path,
-            message: format!(
-                "hull `{}` of `{}` on `{}`: {} rays, not the {} of its lattice",
+        if c.at(col::RAY, i) as usize != h.directions.len() {
+            return Err(bad(format!(
+                "hull `{}` of `{}` on `{}`: ray {} out of lattice order",
                 h.hull,
                 h.method,
                 h.robot,
-                h.directions.len(),
-                cablebench_results::hull::ray_count(
-                    h.subdivisions
-                        .min(cablebench_results::hull::MAX_SUBDIVISIONS)
-                )
-            ),
-        });
+                c.at(col::RAY, i)
+            )));
+        }
+        h.directions.push(col::DIRECTION.map(|d| c.at(d, i)));
+        h.inside.push(c.at(col::RADIUS_INSIDE, i));
+        h.outside.push(c.at(col::RADIUS_OUTSIDE, i));
+        h.limit.push(c.at(col::LIMIT, i));
+        h.evaluations += c.at(col::EVALUATIONS, i) as u64;
+        h.elapsed_ns += c.at(col::ELAPSED_NS, i) as u64;
+    }
+    let wrong = |h: &HullData| {
+        h.subdivisions > col::MAX_SUBDIVISIONS
+            || h.directions.len() != col::ray_count(h.subdivisions)
+    };
+    if let Some(h) = hulls.iter().find(|h| wrong(h)) {
+        return Err(bad(format!(
+            "hull `{}` of `{}` on `{}`: {} rays with {} subdivisions, not its lattice",
+            h.hull,
+            h.method,
+            h.robot,
+            h.directions.len(),
+            h.subdivisions
+        )));
     }
     Ok(hulls)
 }
@@ -592,11 +614,7 @@ pub fn load(dir: &Path, summary_only: bool) -> Result<Results, ReportError> {
     } else {
         load_box_workspaces(&source, &manifest, &workspace)?
     };
-    let hulls = if summary_only {
-        Vec::new()
-    } else {
-        load_hulls(dir, &manifest)?
-    };
+    let hulls = load_hulls(dir, &manifest, summary_only)?;
     Ok(Results {
         dir: dir.to_path_buf(),
         manifest,

@@ -299,7 +299,7 @@ where
                 .map(|&i| view.project(&vertices[i as usize]))
                 .collect();
             ring.push(ring[0]);
-            PathElement::new(ring, RGBColor(40, 40, 40).mix(0.25).stroke_width(1))
+            PathElement::new(ring, RGBColor(40, 40, 40).mix(0.12).stroke_width(1))
         }))?;
         let (h, v, _) = view.axes();
         let (hr, vr) = frame.iter().fold(

@@ -335,6 +335,10 @@ pub struct Manifest {
     pub published: Option<PublishedInfo>,
     /// The experiment's discussion text, for the report.
     pub discussion: Option<String>,
+    /// The criteria of the report's recommendation, in order (`coverage`, `balance`, `time`,
+    /// `continuity`); empty for the default, and in manifests written before it.
+    #[serde(default)]
+    pub recommend: Vec<String>,
     /// The result files of this run, with their sizes and SHA-256.
     #[serde(default)]
     pub files: Vec<FileRecord>,

@@ -36,7 +36,7 @@ pub static CABLE_OUTPUTS: [OutputInfo; 11] = [
     },
     OutputInfo {
         name: "slack_cables",
-        unit: "1",
+        unit: "count",
         summary: on_admissible_rows!("cables with no taut catenary at the row's tension (a zero tension, or too low to carry the cable from the platform)"),
     },
     OutputInfo {

@@ -469,6 +469,7 @@ pub(crate) fn describe_run(
         cable_outputs: manifest::cable_output_records(plan),
         published: manifest::published_record(plan),
         discussion: plan.discussion.clone(),
+        recommend: plan.recommend.clone(),
         files,
         shard: None,
         merged_shards: None,

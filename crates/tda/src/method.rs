@@ -168,7 +168,9 @@ impl ParamInfo {
 pub struct OutputInfo {
     /// Column name.
     pub name: &'static str,
-    /// Unit (`force` for the robot's force unit, `1` for counts and ratios).
+    /// Unit (`force` for the robot's force unit, `1` for ratios and 0/1 indicators, `count`
+    /// for counts and `cable` for a cable's number: whole numbers, which the report prints as
+    /// such).
     pub unit: &'static str,
     /// What it holds, and on which rows it is null.
     pub summary: &'static str,

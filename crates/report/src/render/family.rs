@@ -3,7 +3,7 @@
 
 use super::comparison::failures;
 use super::document::Doc;
-use super::format::{fmt, fmt_count, fmt_opt};
+use super::format::{fmt, fmt_count, fmt_opt, fmt_output};
 use super::sweep::sweep_tables;
 use crate::charts;
 use crate::data::Results;
@@ -76,9 +76,9 @@ pub(super) fn output_table(outputs: &[OutputRecord], rows: &[&SummaryRow], doc: 
                     vec![
                         r.label.clone(),
                         format!("`{}`", o.name),
-                        charts::significant(*lo, 4),
-                        charts::significant(*mid, 4),
-                        charts::significant(*hi, 4),
+                        fmt_output(*lo, &o.unit),
+                        fmt_output(*mid, &o.unit),
+                        fmt_output(*hi, &o.unit),
                     ]
                 })
             })

@@ -36,6 +36,12 @@ pub(super) fn findings(m: &Manifest, ws: &SummaryRow, rows: &[&SummaryRow], doc:
     let mut text = String::from("**Findings.** ");
     if full.is_empty() {
         text.push_str("No method is admissible on the whole static workspace. ");
+    } else if methods.len() == 1 {
+        text.push_str(&format!(
+            "The one method, {}, is admissible on the whole static workspace ({} % of the poses). ",
+            named(full[0]),
+            fmt(ws.admissible_percent)
+        ));
     } else {
         text.push_str(&format!(
             "{} of {} methods are admissible on the whole static workspace ({} % of the poses): {}. ",

@@ -32,6 +32,19 @@ pub(super) fn fmt_bytes(bytes: u64) -> String {
     }
 }
 
+/// A per-pose output's statistic: whole-number outputs (unit `count` or `cable`) as whole
+/// numbers, or halves (an even count's median is the mean of its two middle values), where a
+/// sketched median lands within 0.5 % of one; other outputs to four significant digits.
+pub(crate) fn fmt_output(v: f64, unit: &str) -> String {
+    if matches!(unit, "count" | "cable") && v.is_finite() {
+        let half = (2.0 * v).round() / 2.0;
+        if (v - half).abs() <= 5e-3 * half.abs().max(1.0) {
+            return cablebench_results::format_number(half);
+        }
+    }
+    crate::charts::significant(v, 4)
+}
+
 pub(crate) fn fmt_count(v: f64) -> String {
     if v.is_nan() {
         "–".into()
@@ -68,5 +81,23 @@ pub(super) fn and_list(items: &[String]) -> String {
         [] => String::new(),
         [one] => one.clone(),
         [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fmt_output;
+
+    #[test]
+    fn whole_number_outputs_print_as_whole_numbers() {
+        // A sketched median of vertex counts, an exact even-count median, an exact count.
+        assert_eq!(fmt_output(4.003, "count"), "4");
+        assert_eq!(fmt_output(4.5, "count"), "4.5");
+        assert_eq!(fmt_output(64.0, "count"), "64");
+        assert_eq!(fmt_output(3.0, "cable"), "3");
+        assert_eq!(fmt_output(0.0, "count"), "0");
+        // Other units keep four significant digits.
+        assert_eq!(fmt_output(4.003, "1"), "4.003");
+        assert_eq!(fmt_output(0.0, "length"), "0");
     }
 }

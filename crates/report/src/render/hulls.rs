@@ -55,47 +55,7 @@ fn hull_group(results: &Results, members: &[&HullData], doc: &mut Doc) -> Result
         fmt(h0.center[1]),
         fmt(h0.center[2])
     ));
-    let mut table = Vec::new();
-    for h in members {
-        let label = m
-            .method(&h.method)
-            .map_or(h.method.clone(), |x| x.label.clone());
-        let volume = h.volume_of(&h.radii());
-        let (lower, upper) = (h.volume_of(&h.inside), h.volume_of(&h.outside));
-        let grid = results
-            .summary
-            .iter()
-            .find(|r| r.robot == h.robot && r.pose_set == h.within && r.method == h.method);
-        let grid_volume = grid.map(|r| r.admissible_poses as f64 * h.cell_volume);
-        let evaluated = h.evaluations + 1;
-        let at_box = h
-            .inside
-            .iter()
-            .zip(&h.limit)
-            .filter(|(a, l)| a == l)
-            .count();
-        let relative = |g: f64| match g > 0.0 {
-            true => format!("{:+.2} %", 100.0 * (volume - g) / g),
-            false => "–".to_string(),
-        };
-        table.push(vec![
-            label,
-            format!("`{}`", h.method),
-            match h.center_admitted {
-                true => format!("{volume:.3}"),
-                false => "0 (centre not admitted)".to_string(),
-            },
-            format!("{lower:.3} – {upper:.3}"),
-            grid_volume.map_or("–".to_string(), |g| format!("{g:.3}")),
-            grid_volume.map_or("–".to_string(), relative),
-            evaluated.to_string(),
-            grid.map_or("–".to_string(), |r| r.poses.to_string()),
-            grid.map_or("–".to_string(), |r| {
-                format!("{:.1}×", r.poses as f64 / evaluated as f64)
-            }),
-            format!("{at_box} of {rays}"),
-        ]);
-    }
+    let table = members.iter().map(|h| hull_row(results, h)).collect();
     doc.table(
         [
             "Method",
@@ -119,6 +79,51 @@ fn hull_group(results: &Results, members: &[&HullData], doc: &mut Doc) -> Result
         .find(|h| Some(&h.method) == reference.as_ref())
         .unwrap_or(&members[0]);
     draw(drawn, doc)
+}
+
+/// One method's line of the hull table: its volume and bracket beside the grid's, the poses
+/// each evaluated, the rays that end at the box.
+fn hull_row(results: &Results, h: &HullData) -> Vec<String> {
+    let m = &results.manifest;
+    let rays = h.directions.len();
+    let label = m
+        .method(&h.method)
+        .map_or(h.method.clone(), |x| x.label.clone());
+    let volume = h.volume_of(&h.radii());
+    let (lower, upper) = (h.volume_of(&h.inside), h.volume_of(&h.outside));
+    let grid = results
+        .summary
+        .iter()
+        .find(|r| r.robot == h.robot && r.pose_set == h.within && r.method == h.method);
+    let grid_volume = grid.map(|r| r.admissible_poses as f64 * h.cell_volume);
+    let evaluated = h.evaluations + 1;
+    let at_box = h
+        .inside
+        .iter()
+        .zip(&h.limit)
+        .filter(|(a, l)| a == l)
+        .count();
+    let relative = |g: f64| match g > 0.0 {
+        true => format!("{:+.2} %", 100.0 * (volume - g) / g),
+        false => "–".to_string(),
+    };
+    vec![
+        label,
+        format!("`{}`", h.method),
+        match h.center_admitted {
+            true => format!("{volume:.3}"),
+            false => "0 (centre not admitted)".to_string(),
+        },
+        format!("{lower:.3} – {upper:.3}"),
+        grid_volume.map_or("–".to_string(), |g| format!("{g:.3}")),
+        grid_volume.map_or("–".to_string(), relative),
+        evaluated.to_string(),
+        grid.map_or("–".to_string(), |r| r.poses.to_string()),
+        grid.map_or("–".to_string(), |r| {
+            format!("{:.1}×", r.poses as f64 / evaluated as f64)
+        }),
+        format!("{at_box} of {rays}"),
+    ]
 }
 
 /// The hull of `h` drawn in three views, its triangles from the lattice.

@@ -13,6 +13,7 @@ mod format;
 mod hulls;
 mod paper;
 mod provenance;
+mod recommendation;
 mod robots;
 mod slices;
 mod sweep;
@@ -220,7 +221,6 @@ pub(super) fn write_report(
                 .map(|p| p.name.clone())
         })
         .unwrap_or_default();
-    robots::robots(results, &reference_set, &mut doc)?;
     let robots: Vec<String> = results
         .summary
         .iter()
@@ -228,15 +228,12 @@ pub(super) fn write_report(
         .collect::<BTreeSet<_>>()
         .into_iter()
         .collect();
+    recommendations(results, &robots, &reference_set, &mut doc);
+    robots::robots(results, &reference_set, &mut doc)?;
     for robot in &robots {
         // A robot solved on its own pose sets is compared on its first box.
         let set = robot_reference_set(results, robot, &reference_set);
-        // Methods that do not apply to this robot (every row `unsupported`) are left out.
-        let rows: Vec<&SummaryRow> = results
-            .summary
-            .iter()
-            .filter(|r| &r.robot == robot && r.pose_set == set && applies(r))
-            .collect();
+        let rows = applying_rows(results, robot, &set);
         if !rows.is_empty() {
             robot_section(results, robot, &set, &rows, &mut doc)?;
         }
@@ -275,6 +272,52 @@ pub(super) fn write_report(
         doc.files.push(file.to_string());
     }
     Ok(doc.files)
+}
+
+/// The rows of `robot` on pose set `set`, without the methods that do not apply to it (every
+/// row `unsupported`).
+fn applying_rows<'a>(results: &'a Results, robot: &str, set: &str) -> Vec<&'a SummaryRow> {
+    results
+        .summary
+        .iter()
+        .filter(|r| r.robot == robot && r.pose_set == set && applies(r))
+        .collect()
+}
+
+/// The report's opening: per robot, the methods on the front of the recommendation's criteria
+/// ([`recommendation`]), from its reference pose set and its trajectories.
+fn recommendations(results: &Results, robots: &[String], reference_set: &str, doc: &mut Doc) {
+    let m = &results.manifest;
+    let Some(workspace) = m.workspace_method() else {
+        return;
+    };
+    let trajectories: Vec<&str> = m
+        .pose_sets
+        .iter()
+        .filter(|p| p.kind == "trajectory")
+        .map(|p| p.name.as_str())
+        .collect();
+    let criteria = recommendation::criteria_of(m);
+    let mut opened = false;
+    for robot in robots {
+        let set = robot_reference_set(results, robot, reference_set);
+        let rows = applying_rows(results, robot, &set);
+        let Some(ws) = rows.iter().copied().find(|r| r.method == workspace.id) else {
+            continue;
+        };
+        if !rows.iter().any(|r| m.is_distribution(&r.method)) {
+            continue;
+        }
+        if !opened {
+            doc.heading(2, "Which method to run");
+            opened = true;
+        }
+        let on_trajectories: Vec<&SummaryRow> = trajectories
+            .iter()
+            .flat_map(|t| applying_rows(results, robot, t))
+            .collect();
+        recommendation::recommendation(m, &criteria, ws, &rows, &on_trajectories, doc);
+    }
 }
 
 pub(super) fn robot_section(
@@ -318,7 +361,7 @@ pub(super) fn robot_section(
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::findings::{balance_sentence, ceiling_sentence, shortfall, time_sentence};
     use super::slices::file_part;
     use crate::charts::significant;
@@ -343,7 +386,7 @@ mod tests {
     }
 
     /// A summary row with only what the findings read.
-    fn row(method: &str, admissible_poses: u64, poses: u64) -> SummaryRow {
+    pub(super) fn row(method: &str, admissible_poses: u64, poses: u64) -> SummaryRow {
         SummaryRow {
             robot: "r".into(),
             pose_set: "grid".into(),

@@ -64,7 +64,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     outputs: &[
         OutputInfo {
             name: "feasible_vertices",
-            unit: "1",
+            unit: "count",
             summary: "vertices of the feasible set P (2 for a segment, 1 when it is a point); null when it is empty",
         },
         OutputInfo {

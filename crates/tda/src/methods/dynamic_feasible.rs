@@ -62,7 +62,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     sweep: None,
     outputs: &[OutputInfo {
         name: "feasible_acceleration_vertices",
-        unit: "1",
+        unit: "count",
         summary: "vertices of the acceleration box whose wrench was found feasible before the first that is not (all of them inside the workspace); null when the pose has no wrench matrix",
     }],
 };

@@ -58,12 +58,12 @@ pub static SPEC: FamilySpec = FamilySpec {
         },
         OutputInfo {
             name: "cable_clearance_first",
-            unit: "1",
+            unit: "cable",
             summary: "the first cable (1-based) of the pair at that distance",
         },
         OutputInfo {
             name: "cable_clearance_second",
-            unit: "1",
+            unit: "cable",
             summary: "the second cable (1-based) of the pair at that distance",
         },
         OutputInfo {
@@ -73,7 +73,7 @@ pub static SPEC: FamilySpec = FamilySpec {
         },
         OutputInfo {
             name: "platform_angle_cable",
-            unit: "1",
+            unit: "cable",
             summary: "the cable (1-based) at that angle",
         },
         OutputInfo {
@@ -83,7 +83,7 @@ pub static SPEC: FamilySpec = FamilySpec {
         },
         OutputInfo {
             name: "environment_cable",
-            unit: "1",
+            unit: "cable",
             summary: "the cable (1-based) at that distance",
         },
     ],

@@ -38,7 +38,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     sweep: None,
     outputs: &[OutputInfo {
         name: "feasible_wrench_vertices",
-        unit: "1",
+        unit: "count",
         summary: "vertices of the required wrench set found feasible before the first that is not (all of them inside the workspace); null when the pose has no wrench matrix",
     }],
 };
