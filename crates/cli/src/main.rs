@@ -36,8 +36,27 @@ struct Cli {
     command: Command,
 }
 
+/// The arguments of `init`.
+#[derive(clap::Args)]
+struct InitArgs {
+    /// Robot file (e.g. experiments/robots/cogiro.yaml).
+    robot: PathBuf,
+    /// Experiment file to write (default: experiments/<robot file name>-starter.yaml).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Poses of the grid, about.
+    #[arg(long, default_value_t = 50_000, value_parser = clap::value_parser!(u64).range(8..=100_000_000))]
+    poses: u64,
+    /// Overwrite an existing file.
+    #[arg(long)]
+    force: bool,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Write a starter experiment for a robot file: a grid of its frame, a slice, a straight
+    /// move at two rates and every family the robot runs (then `run` and `report` it).
+    Init(InitArgs),
     /// Check experiment files without running them.
     Validate {
         /// Experiment files (`experiments/*.yaml`).
@@ -970,6 +989,7 @@ fn interrupt_flag() -> Option<std::sync::Arc<std::sync::atomic::AtomicBool>> {
 
 fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Init(args) => init(args),
         Command::Validate { files } => validate(&files),
         Command::Estimate {
             file,
@@ -1041,12 +1061,95 @@ fn dispatch(cli: Cli) -> Result<()> {
         ),
         Command::ListMethods => list_methods(),
         Command::ListSettings => list_settings(),
-        Command::Schema => {
-            let schema = serde_json::to_string_pretty(&cablebench_experiment::json_schema())?;
-            say!("{schema}");
-            Ok(())
-        }
+        Command::Schema => schema(),
     }
+}
+
+/// `schema`: the JSON schema of experiment files.
+fn schema() -> Result<()> {
+    let schema = serde_json::to_string_pretty(&cablebench_experiment::json_schema())?;
+    say!("{schema}");
+    Ok(())
+}
+
+/// `init`: the starter experiment of `robot`, written atomically and loaded back before it is
+/// kept (a file that would not load is never left behind).
+fn init(args: InitArgs) -> Result<()> {
+    let InitArgs {
+        robot,
+        out,
+        poses,
+        force,
+    } = args;
+    let robot = robot.as_path();
+    let model = cablebench_experiment::load_robot(robot)?;
+    let stem = robot
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let name = match cablebench_results::is_safe_name(&format!("{stem}-starter")) {
+        true => format!("{stem}-starter"),
+        false => "starter".to_string(),
+    };
+    let out = out.unwrap_or_else(|| Path::new("experiments").join(format!("{name}.yaml")));
+    if out.exists() && !force {
+        anyhow::bail!("{} exists; pass --force to overwrite it", out.display());
+    }
+    let dir = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let file = relative_path(&dir, robot)?;
+    let id = match cablebench_results::is_safe_name(&stem) {
+        true => stem.as_str(),
+        false => "robot",
+    };
+    let text =
+        cablebench_experiment::starter_experiment(&model, &name, (id, &file), poses as usize);
+    let tmp = dir.join(format!(".{name}.yaml.tmp-{}", std::process::id()));
+    std::fs::write(&tmp, &text).with_context(|| format!("cannot write {}", tmp.display()))?;
+    // Loaded from its final folder's point of view: the robot path is relative to it.
+    let checked = cablebench_experiment::load(&tmp);
+    let plan = match checked {
+        Ok(plan) => plan,
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(anyhow::anyhow!(
+                "the starter experiment for {} does not load: {e}",
+                robot.display()
+            ));
+        }
+    };
+    std::fs::rename(&tmp, &out).with_context(|| format!("cannot write {}", out.display()))?;
+    say!(
+        "wrote {}: {} poses, {} methods + static-workspace; next: cablebench run {} && cablebench report results/{name}",
+        out.display(),
+        plan.pose_count(),
+        plan.methods.len() - 1,
+        out.display()
+    );
+    Ok(())
+}
+
+/// `to` relative to the folder `from` (both resolved), as the experiment file writes it.
+fn relative_path(from: &Path, to: &Path) -> Result<String> {
+    let from = from
+        .canonicalize()
+        .with_context(|| format!("cannot resolve {}", from.display()))?;
+    let to = to
+        .canonicalize()
+        .with_context(|| format!("cannot resolve {}", to.display()))?;
+    let (a, b): (Vec<_>, Vec<_>) = (from.components().collect(), to.components().collect());
+    let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut path = PathBuf::new();
+    for _ in common..a.len() {
+        path.push("..");
+    }
+    for c in &b[common..] {
+        path.push(c);
+    }
+    Ok(path.to_string_lossy().to_string())
 }
 
 /// `validate`: loads each experiment and prints what it holds.

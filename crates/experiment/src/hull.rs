@@ -158,6 +158,9 @@ pub(crate) fn planned_hulls<'a>(
     Ok(hulls)
 }
 
+/// A box's cells as a hull reads them: `[min, max]` per axis, the orientation, a cell's volume.
+type BoxCells = ([[f64; 2]; 3], UnitQuaternion<f64>, f64);
+
 /// The subdivisions and depth of hull `name`, defaults applied, each checked against its range.
 fn counts(name: &str, subdivisions: Option<u32>, depth: Option<u32>) -> Result<(u32, u32), String> {
     let subdivisions = subdivisions.unwrap_or(DEFAULT_SUBDIVISIONS);
@@ -173,11 +176,7 @@ fn counts(name: &str, subdivisions: Option<u32>, depth: Option<u32>) -> Result<(
 
 /// The cells of box `within` (each axis's values at the centres of their cells), its one
 /// orientation and the volume of a cell; an error message if `within` is no such box.
-fn box_cells(
-    name: &str,
-    within: &str,
-    boxes: &[(&str, &Poses)],
-) -> Result<([[f64; 2]; 3], UnitQuaternion<f64>, f64), String> {
+fn box_cells(name: &str, within: &str, boxes: &[(&str, &Poses)]) -> Result<BoxCells, String> {
     let Some((_, poses)) = boxes.iter().find(|(n, _)| *n == within) else {
         let boxes: Vec<&str> = boxes.iter().map(|(n, _)| *n).collect();
         return Err(format!("hull `{name}`: `within` names `{within}`, which is no box pose set of this experiment (boxes: {})", if boxes.is_empty() { "none".to_string() } else { boxes.join(", ") }));

@@ -13,6 +13,7 @@ mod plan;
 mod poses;
 mod schema;
 mod shard;
+mod starter;
 pub mod trajectory;
 
 pub use error::ExperimentError;
@@ -25,3 +26,4 @@ pub use plan::{
 pub use poses::Poses;
 pub use schema::{json_schema, read_robot, ExperimentFile, RobotFile};
 pub use shard::{Shard, ShardError};
+pub use starter::{load_robot, starter_experiment};

@@ -344,6 +344,17 @@ fn recommend_criteria(
     Ok(names)
 }
 
+/// The robot of the file at `path` as an experiment entry `{id: robot, file: PATH}` reads it
+/// (relative paths from the working directory), with every check of [`load`].
+pub(crate) fn robot_of_file(path: &Path) -> Result<Robot, ExperimentError> {
+    let mut entry = serde_yaml::Mapping::new();
+    entry.insert("id".into(), "robot".into());
+    entry.insert("file".into(), path.to_string_lossy().to_string().into());
+    let entry: RobotEntry = serde_yaml::from_value(serde_yaml::Value::Mapping(entry))
+        .map_err(|e| ExperimentError::at(path, None, e.to_string()))?;
+    Ok(robot(path, "", Path::new(""), &entry)?.robot)
+}
+
 /// The experiment's hulls, checked against its pose sets and the robots that run each one's box.
 fn hulls(
     path: &Path,

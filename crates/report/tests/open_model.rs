@@ -25,6 +25,7 @@ static SPEC: FamilySpec = FamilySpec {
         kind: ParamKind::Number,
         default: None,
         id_style: IdStyle::NameValue,
+        examples: &[],
     }],
     role: FamilyRole::Distribution,
     sweep: Some("weight"),

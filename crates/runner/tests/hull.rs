@@ -120,6 +120,9 @@ fn p2_admissible(robot: &cablebench_model::Robot, pose: &Pose, tolerance: f64) -
         .all(|(v, (lo, hi))| *v >= lo - tolerance && *v <= hi + tolerance)
 }
 
+/// An independent decision of a method's membership at a pose.
+type Criterion<'a> = dyn Fn(&Pose) -> bool + 'a;
+
 #[test]
 fn every_bracket_holds_the_boundary_and_the_volume_matches_the_grid() {
     let dir = tempfile::tempdir().unwrap();
@@ -130,7 +133,7 @@ fn every_bracket_holds_the_boundary_and_the_volume_matches_the_grid() {
     let summary = read(&out.join(cablebench_results::SUMMARY_FILE));
     let robot = &plan.robots[0].robot;
     let h = &plan.hulls[0];
-    let decide: [(&str, &dyn Fn(&Pose) -> bool); 2] = [
+    let decide: [(&str, &Criterion); 2] = [
         (STATIC, &|p| in_static_workspace(robot, p, plan.tolerance)),
         (P2, &|p| p2_admissible(robot, p, plan.tolerance)),
     ];

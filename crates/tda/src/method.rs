@@ -91,6 +91,7 @@ pub const fn solver_param(summary: &'static str) -> ParamInfo {
         kind: ParamKind::Word(SOLVER_CHOICES),
         default: Some("auto"),
         id_style: IdStyle::ValueUnlessDefault,
+        examples: &[],
     }
 }
 
@@ -136,6 +137,10 @@ pub struct ParamInfo {
     pub default: Option<&'static str>,
     /// Its part of the variant id.
     pub id_style: IdStyle,
+    /// Values a starter experiment (`cablebench init`) lists for a required parameter, as YAML
+    /// (empty: a word parameter lists its choices; a family with a required parameter and no
+    /// examples is left out of a starter experiment).
+    pub examples: &'static [&'static str],
 }
 
 impl ParamInfo {

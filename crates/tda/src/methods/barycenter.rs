@@ -58,6 +58,7 @@ pub static SPEC: FamilySpec = FamilySpec {
         ]),
         default: Some("centroid"),
         id_style: IdStyle::ValueUnlessDefault,
+        examples: &[],
     }],
     role: FamilyRole::Distribution,
     sweep: None,

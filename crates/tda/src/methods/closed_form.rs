@@ -64,6 +64,7 @@ pub static SPEC: FamilySpec = FamilySpec {
         ]),
         default: None,
         id_style: IdStyle::Value,
+        examples: &[],
     }],
     role: FamilyRole::Distribution,
     sweep: None,

@@ -48,6 +48,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             kind: ParamKind::Numbers,
             default: None,
             id_style: IdStyle::NameValue,
+            examples: &["[1, 1, 1, 0, 0, 0]"],
         },
         ParamInfo {
             name: "angular_velocity",
@@ -55,6 +56,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             kind: ParamKind::Numbers,
             default: Some("zero"),
             id_style: IdStyle::NameValueUnlessDefault,
+            examples: &[],
         },
         solver_param("auto: polygon (8 cables) or exact simplex per vertex; general: a Clarabel LP per vertex"),
     ],

@@ -47,6 +47,7 @@ pub static SPEC: FamilySpec = FamilySpec {
         kind: ParamKind::Number,
         default: Some("0"),
         id_style: IdStyle::NameValueUnlessDefault,
+        examples: &[],
     }],
     role: FamilyRole::Workspace,
     sweep: None,

@@ -47,6 +47,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             kind: ParamKind::Number,
             default: Some("1"),
             id_style: IdStyle::NameValue,
+            examples: &[],
         },
         solver_param("auto: exact simplex in the nullspace; general: Clarabel LP in (f, s)"),
     ],

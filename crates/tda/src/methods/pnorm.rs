@@ -62,6 +62,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             kind: ParamKind::Number,
             default: None,
             id_style: IdStyle::NameValue,
+            examples: &["2", "4", "inf"],
         },
         ParamInfo {
             name: "constraint",
@@ -73,6 +74,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             ]),
             default: Some("none"),
             id_style: IdStyle::Value,
+            examples: &[],
         },
         ParamInfo {
             name: "reference",
@@ -83,6 +85,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             ]),
             default: Some("zero"),
             id_style: IdStyle::Value,
+            examples: &[],
         },
         ParamInfo {
             name: "weights",
@@ -90,6 +93,7 @@ pub static SPEC: FamilySpec = FamilySpec {
             kind: ParamKind::Numbers,
             default: Some("uniform"),
             id_style: IdStyle::NameValueUnlessDefault,
+            examples: &[],
         },
         solver_param("auto uses exact fast paths where they apply; general always uses Clarabel"),
     ],

@@ -57,6 +57,7 @@ const REFERENCE: ParamInfo = ParamInfo {
     ]),
     default: Some("zero"),
     id_style: IdStyle::Value,
+    examples: &[],
 };
 
 const TOLERANCE: ParamInfo = ParamInfo {
@@ -65,6 +66,7 @@ const TOLERANCE: ParamInfo = ParamInfo {
     kind: ParamKind::Number,
     default: Some("1e-10"),
     id_style: IdStyle::NameValueUnlessDefault,
+    examples: &[],
 };
 
 const ITERATION_LIMIT: ParamInfo = ParamInfo {
@@ -73,6 +75,7 @@ const ITERATION_LIMIT: ParamInfo = ParamInfo {
     kind: ParamKind::Number,
     default: Some("100000"),
     id_style: IdStyle::NameValueUnlessDefault,
+    examples: &[],
 };
 
 /// The `dykstra` family.
