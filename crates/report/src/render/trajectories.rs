@@ -24,8 +24,10 @@ pub(crate) enum Verdict {
     /// A jump at the highest rate whose size does not shrink with the sample interval.
     Jumps,
     /// Jumps by the median rule whose size still shrinks with the interval (steep, not
-    /// discontinuous), or only one rate to judge by.
+    /// discontinuous), or only one rate to judge a jump by.
     Unclear,
+    /// No jump at the trajectory's one rate: nothing to scale with, so not called continuous.
+    NoJump,
 }
 
 impl Verdict {
@@ -34,6 +36,7 @@ impl Verdict {
             Verdict::Continuous => "continuous",
             Verdict::Jumps => "jumps",
             Verdict::Unclear => "unclear",
+            Verdict::NoJump => "no jump (one rate)",
         }
     }
 }
@@ -207,12 +210,19 @@ fn verdict_sentence(path: &str, verdicts: &[(String, Verdict)]) -> String {
             list.join(", ")
         }
     };
-    format!(
+    let mut text = format!(
         "From these numbers: jumps on `{path}`: {}. Continuous: {}. Unclear: {}.",
         named(Verdict::Jumps),
         named(Verdict::Continuous),
         named(Verdict::Unclear)
-    )
+    );
+    if verdicts.iter().any(|(_, v)| *v == Verdict::NoJump) {
+        text.push_str(&format!(
+            " No jump at the trajectory's one rate (continuity is judged from two rates): {}.",
+            named(Verdict::NoJump)
+        ));
+    }
+    text
 }
 
 /// The continuity table of one trajectory: per method, its rows at the lowest rate
@@ -231,7 +241,9 @@ fn continuity_table(
     let mut verdicts: Vec<(String, Verdict)> = Vec::new();
     for h in high_rows {
         let l = low_rows.iter().find(|r| r.method == h.method);
-        let (v, growth) = if sets.len() > 1 {
+        let (v, growth) = if sets.len() == 1 && jumps(Some(h)) == 0.0 {
+            (Verdict::NoJump, "–".into())
+        } else if sets.len() > 1 {
             (
                 verdict(
                     (r_low, step(l), jumps(l)),
@@ -255,31 +267,50 @@ fn continuity_table(
             fmt_count(continuity(h, |c| c.rate_max)),
             fmt(continuity(h, |c| c.total_variation)),
         ];
+        if sets.len() == 1 {
+            // One rate: its step and jumps once, no growth to show.
+            row.drain(3..8);
+            row.insert(3, format!("{:.3}", step(Some(h))));
+            row.insert(4, fmt_count(jumps(Some(h))));
+        }
         row.extend(solve_times(h));
         row.push(v.as_str().to_string());
         table.push(row);
     }
     let (lo, hi) = (fmt_count(r_low), fmt_count(r_high));
-    doc.table(
-        vec![
-            "method".into(),
-            "admissible %".into(),
-            "longest not admissible (samples)".into(),
+    doc.table(continuity_header(sets.len() == 1, &lo, &hi), table);
+    verdicts
+}
+
+/// The continuity table's header: the rate-dependent columns once for a trajectory at one
+/// rate, at both rates with the step's growth otherwise.
+fn continuity_header(one_rate: bool, lo: &str, hi: &str) -> Vec<String> {
+    let rates: Vec<String> = match one_rate {
+        true => vec![format!("max step at {hi}"), format!("jumps at {hi}")],
+        false => vec![
             format!("max step at {lo}"),
             format!("max step at {hi}"),
             "max step growth".into(),
             format!("jumps at {lo}"),
             format!("jumps at {hi}"),
-            format!("max rate at {hi} (per s)"),
-            format!("total variation at {hi}"),
-            "cold median / p99 / max ns".into(),
-            "warm median / p99 / max ns".into(),
-            "warm − cold, max ‖Δf‖_∞".into(),
-            "verdict".into(),
         ],
-        table,
-    );
-    verdicts
+    };
+    [
+        "method".to_string(),
+        "admissible %".into(),
+        "longest not admissible (samples)".into(),
+    ]
+    .into_iter()
+    .chain(rates)
+    .chain([
+        format!("max rate at {hi} (per s)"),
+        format!("total variation at {hi}"),
+        "cold median / p99 / max ns".into(),
+        "warm median / p99 / max ns".into(),
+        "warm − cold, max ‖Δf‖_∞".into(),
+        "verdict".into(),
+    ])
+    .collect()
 }
 
 /// A row's cold and warm solve times (median / p99 / max ns) and warm − cold gap cells.
@@ -374,6 +405,46 @@ fn trace_figure(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_trajectory_at_one_rate_has_its_columns_once_and_no_unclear_verdict_without_jumps() {
+        let set = PoseSetInfo {
+            name: "move-500hz".into(),
+            kind: "trajectory".into(),
+            z: None,
+            step: None,
+            convention: None,
+            poses: 100,
+            orientations: None,
+            trajectory: Some("move".into()),
+            rate: Some(500.0),
+            dynamics: None,
+        };
+        let mut smooth = crate::render::tests::row("smooth", 100, 100);
+        smooth.continuity = Some(cablebench_results::summary::Continuity {
+            step_max: 0.5,
+            step_median: 0.1,
+            rate_max: 250.0,
+            total_variation: 10.0,
+            jumps: 0,
+        });
+        let mut doc = Doc {
+            out_dir: std::path::PathBuf::new(),
+            blocks: Vec::new(),
+            files: Vec::new(),
+        };
+        let verdicts = continuity_table(&[&set], &[&smooth], &[&smooth], &mut doc);
+        assert_eq!(verdicts, vec![("smooth".to_string(), Verdict::NoJump)]);
+        let Some(super::super::document::Block::Table { header, rows }) = doc.blocks.last() else {
+            panic!("no table");
+        };
+        let mut distinct = header.clone();
+        distinct.sort();
+        distinct.dedup();
+        assert_eq!(distinct.len(), header.len(), "{header:?}");
+        assert_eq!(rows[0].len(), header.len());
+        assert_eq!(rows[0].last().unwrap(), "no jump (one rate)");
+    }
 
     #[test]
     fn the_verdict_follows_how_the_largest_step_scales() {

@@ -78,6 +78,16 @@ pub(super) fn orientation_workspaces(results: &Results, robot: &str, set: &str, 
 
 /// The workspace profile by height (`profile.parquet`): per z level of the grid, the share of
 /// its poses in W_S and the range of the methods' coverage, with the methods at both ends.
+/// A z level as the grid has it (its decimals as written, 0.075 on a 75 mm grid), or to four
+/// decimals where it has more (a `linspace` axis's thirds).
+fn z_label(z: f64) -> String {
+    let exact = cablebench_results::format_number(z);
+    match exact.split_once('.') {
+        Some((_, decimals)) if decimals.len() > 4 => format!("{z:.4}"),
+        _ => exact,
+    }
+}
+
 pub(super) fn profile(results: &Results, robot: &str, set: &str, doc: &mut Doc) {
     let rows: Vec<&ProfileRow> = results
         .profile
@@ -122,7 +132,7 @@ pub(super) fn profile(results: &Results, robot: &str, set: &str, doc: &mut Doc) 
             };
             let ((low_pct, low_label), (high_pct, high_label)) = (end(low), end(high));
             vec![
-                fmt(z),
+                z_label(z),
                 ws.map_or("–".into(), |p| p.poses.to_string()),
                 ws.map_or("–".into(), |p| fmt(pct(p))),
                 low_pct,
@@ -256,4 +266,17 @@ pub(super) fn workspaces(
         .flat_map(|f| f.outputs.iter().cloned())
         .collect();
     output_table(&outputs, &others, doc);
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn profile_levels_keep_the_grids_decimals() {
+        // A 75 mm grid's levels, which two decimals printed as 0.07, 0.22, 0.38.
+        let levels: Vec<String> = [0.075, 0.225, 0.375].map(super::z_label).to_vec();
+        assert_eq!(levels, ["0.075", "0.225", "0.375"]);
+        // A linspace level (5.42 / 23) keeps four decimals.
+        assert_eq!(super::z_label(0.23565217391304347), "0.2357");
+        assert_eq!(super::z_label(0.0), "0");
+    }
 }
