@@ -61,20 +61,20 @@ pose_sets:
     y: {min: -5.53, max: 5.48, count: 30}
     z: {min: 0.0, max: 5.42, count: 24}
     convention: linspace
-  # The hull by ray bisection of every method, beside each robot's grid: 2,562 rays, 7
+  # The hull by ray bisection of every method, beside each robot's grid: 2,562 rays, 6
   # bisection steps, clipped to the grid's cells.
   - name: hull
     kind: hull
     within: grid
     center: [0, 0, 1.25]
     subdivisions: 4
-    depth: 7
+    depth: 6
   - name: hull-cogiro
     kind: hull
     within: box-cogiro
     center: [0, 0, 2.71]
     subdivisions: 4
-    depth: 7
+    depth: 6
 methods:
   - family: interference-free
     clearance: [0, 0.01]

@@ -1,7 +1,7 @@
 //! The hull by ray bisection against the grid it replaces, on the paper robot's static
 //! workspace: the 75 mm box solved pose by pose (204,918 poses, as a run solves them, without
 //! writing) and the hull clipped to the same box's cells: 642 rays (3 subdivisions) with 10
-//! bisection steps, and 2,562 rays (4) with 7, the hull whose volume `tests/hull.rs` holds
+//! bisection steps, and 2,562 rays (4) with 6, the hull whose volume `tests/hull.rs` holds
 //! within 1 % of this grid's. The ratio of the medians is the hull's speed-up.
 
 use cablebench_runner::{execute_batches, solve_hulls, thread_pool};
@@ -50,7 +50,7 @@ fn hull_against_grid(c: &mut Criterion) {
             admitted
         })
     });
-    for (subdivisions, depth) in [(3, 10), (4, 7)] {
+    for (subdivisions, depth) in [(3, 10), (4, 6)] {
         let hull = plan(dir.path(), subdivisions, depth);
         let rays = cablebench_results::hull::ray_count(subdivisions);
         group.bench_function(format!("hull, {rays} rays, depth {depth}"), |b| {

@@ -126,7 +126,7 @@ type Criterion<'a> = dyn Fn(&Pose) -> bool + 'a;
 #[test]
 fn every_bracket_holds_the_boundary_and_the_volume_matches_the_grid() {
     let dir = tempfile::tempdir().unwrap();
-    let plan = experiment(dir.path(), "0.075", 4, 7);
+    let plan = experiment(dir.path(), "0.075", 4, 6);
     let out = dir.path().join("out");
     run(&plan, &options(&out, None)).unwrap();
     let hull = read(&out.join(cablebench_results::HULL_FILE));
@@ -155,10 +155,7 @@ fn every_bracket_holds_the_boundary_and_the_volume_matches_the_grid() {
                 continue;
             }
             // The bracket is as narrow as the depth promises (1e-12 m of rounding).
-            assert!(
-                outside[i] - inside[i] <= limit[i] / 128.0 + 1e-12,
-                "ray {i}"
-            );
+            assert!(outside[i] - inside[i] <= limit[i] / 64.0 + 1e-12, "ray {i}");
             disagreements += usize::from(inside[i] > 0.0 && !admits(&h.pose(i, inside[i])));
             disagreements += usize::from(admits(&h.pose(i, outside[i])));
         }
@@ -167,7 +164,7 @@ fn every_bracket_holds_the_boundary_and_the_volume_matches_the_grid() {
         assert_eq!(disagreements, 0, "{method}");
         // The volume: the hull's quadrature against the same run's grid, whose cells tile the
         // box the hull is clipped to. The hull's error is its 2,562-ray quadrature over a
-        // boundary with edges (and its brackets' middles, ±1/256 of each ray), the grid's its
+        // boundary with edges (and its brackets' middles, ±1/128 of each ray), the grid's its
         // boundary cells: the goal is 1 %, and both methods are within it here (the bench
         // `crates/runner/benches/hull.rs` times this hull against this grid).
         let mid: Vec<f64> = inside
