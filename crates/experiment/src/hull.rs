@@ -212,9 +212,10 @@ fn box_cells(name: &str, within: &str, boxes: &[(&str, &Poses)]) -> Result<BoxCe
     Ok((bounds, orientations[0], cell_volume))
 }
 
-/// The box of a robot's anchors. Its frame, for a hull's centre, is that box in x and y and
-/// everything below its highest anchor: a suspended robot's anchors may all be at one height.
-fn frame_of(anchors: &[Vector3<f64>]) -> [[f64; 2]; 3] {
+/// The box of a robot's anchors, `[min, max]` per axis. A hull's centre must lie in it in x and
+/// y and below its highest anchor (a suspended robot's anchors may all be at one height); the
+/// starter experiment sizes its grid from it.
+pub(crate) fn frame_of(anchors: &[Vector3<f64>]) -> [[f64; 2]; 3] {
     let mut frame = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
     for a in anchors {
         for k in 0..3 {

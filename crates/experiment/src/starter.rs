@@ -186,14 +186,8 @@ fn param_value(text: &str) -> ParamValue {
 /// one height (a suspended robot) from the floor (z = 0 when the anchors are above it) to 5/6
 /// of their height, where a payload hangs.
 fn frame(robot: &Robot) -> ([f64; 3], [f64; 3]) {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for a in &robot.spec().anchors {
-        for k in 0..3 {
-            lo[k] = lo[k].min(a[k]);
-            hi[k] = hi[k].max(a[k]);
-        }
-    }
+    let anchors = crate::hull::frame_of(&robot.spec().anchors);
+    let (mut lo, mut hi) = (anchors.map(|a| a[0]), anchors.map(|a| a[1]));
     let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     if hi[2] - lo[2] < 0.1 * size {
         let top = hi[2];

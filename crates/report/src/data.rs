@@ -250,11 +250,17 @@ impl HullData {
             .collect()
     }
 
-    /// Volume by the quadrature of [`cablebench_results::hull::volume`] of the radii `r`.
-    pub fn volume_of(&self, r: &[f64]) -> f64 {
+    /// The volume by the quadrature of [`cablebench_results::hull::volume`] at the brackets'
+    /// middles, and at their inner and outer ends: `(volume, lower, upper)`.
+    pub fn volumes(&self) -> (f64, f64, f64) {
         let (rays, triangles) = cablebench_results::hull::lattice(self.subdivisions);
         let weights = cablebench_results::hull::weights(&rays, &triangles);
-        cablebench_results::hull::volume(&weights, r)
+        let volume = |r: &[f64]| cablebench_results::hull::volume(&weights, r);
+        (
+            volume(&self.radii()),
+            volume(&self.inside),
+            volume(&self.outside),
+        )
     }
 
     /// The boundary points (centre + radius × direction).

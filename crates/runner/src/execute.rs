@@ -297,22 +297,11 @@ impl<'a> PoseSolver<'a> {
         out: &mut Rows,
         solved: &mut Vec<(Solution, u64)>,
     ) {
-        // The cables as they are (robots with cable properties only): the pose's geometry
-        // for every method's stiffness and sag, and the lower limits its cables impose.
-        let physics = match self.robot.cables() {
-            Some(_) => CablePhysics::at(self.robot, pose).ok().flatten(),
-            None => None,
-        };
-        let floor = self.tension_floor(physics.as_ref());
-        if floor.as_ref().is_some_and(|f| {
-            f.iter()
-                .zip(self.robot.tension_max())
-                .any(|(lo, hi)| lo > hi)
-        }) {
+        let Some((physics, floor)) = self.cables_at(pose) else {
             // No tension within the limits meets the cables' bounds: nothing can be solved.
             self.empty_rows(RowStatus::Solver(Status::Infeasible), out);
             return;
-        }
+        };
         let Some(problem) = self.problem(pose, motion, floor.as_deref()) else {
             self.empty_rows(RowStatus::InvalidPose, out);
             return;
@@ -335,23 +324,31 @@ impl<'a> PoseSolver<'a> {
     /// Whether method `k` admits `pose` (admissible tensions, or inside its workspace), judged
     /// exactly as a row of the run is: the hull's criterion.
     pub(crate) fn admits(&self, pose: &Pose, k: usize) -> bool {
-        let physics = match self.robot.cables() {
-            Some(_) => CablePhysics::at(self.robot, pose).ok().flatten(),
-            None => None,
-        };
-        let floor = self.tension_floor(physics.as_ref());
-        if floor.as_ref().is_some_and(|f| {
-            f.iter()
-                .zip(self.robot.tension_max())
-                .any(|(lo, hi)| lo > hi)
-        }) {
+        let Some((_, floor)) = self.cables_at(pose) else {
             return false;
-        }
+        };
         let Some(problem) = self.problem(pose, None, floor.as_deref()) else {
             return false;
         };
         let mut s = self.plan.methods[k].solve(&problem);
         self.assessed(&problem, k, &mut s).admissible
+    }
+
+    /// The cables as they are at `pose` (robots with cable properties only): the pose's
+    /// geometry for every method's stiffness and sag, and the lower limits its cables impose;
+    /// `None` when no tension within the upper limits meets those lower ones.
+    fn cables_at(&self, pose: &Pose) -> Option<(Option<CablePhysics>, Option<Vec<f64>>)> {
+        let physics = match self.robot.cables() {
+            Some(_) => CablePhysics::at(self.robot, pose).ok().flatten(),
+            None => None,
+        };
+        let floor = self.tension_floor(physics.as_ref());
+        let unreachable = floor.as_ref().is_some_and(|f| {
+            f.iter()
+                .zip(self.robot.tension_max())
+                .any(|(lo, hi)| lo > hi)
+        });
+        (!unreachable).then_some((physics, floor))
     }
 
     /// Method `k`'s solution `s` assessed, its status corrected where its claim does not hold.

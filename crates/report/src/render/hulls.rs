@@ -89,8 +89,7 @@ fn hull_row(results: &Results, h: &HullData) -> Vec<String> {
     let label = m
         .method(&h.method)
         .map_or(h.method.clone(), |x| x.label.clone());
-    let volume = h.volume_of(&h.radii());
-    let (lower, upper) = (h.volume_of(&h.inside), h.volume_of(&h.outside));
+    let (volume, lower, upper) = h.volumes();
     let grid = results
         .summary
         .iter()
