@@ -1266,6 +1266,10 @@ pub enum CriterionSpec {
     Coverage,
     /// Mean μ over its admissible poses (lower is better).
     Balance,
+    /// The 5th percentile of the limit margin over its admissible poses (higher is better).
+    Margin,
+    /// The median tension spread over its admissible poses (lower is better).
+    Spread,
     /// p99 time per solve (lower is better).
     Time,
     /// Tension jumps along the experiment's trajectories (fewer is better).
@@ -1278,6 +1282,8 @@ impl CriterionSpec {
         match self {
             CriterionSpec::Coverage => "coverage",
             CriterionSpec::Balance => "balance",
+            CriterionSpec::Margin => "margin",
+            CriterionSpec::Spread => "spread",
             CriterionSpec::Time => "time",
             CriterionSpec::Continuity => "continuity",
         }

@@ -141,6 +141,19 @@ fn a_family_defined_in_a_test_appears_in_every_table_and_chart() {
     ] {
         assert!(readme.contains(label), "{label} missing");
     }
+    // Its balance beside μ in the comparison table (the runner computes it from any family's
+    // tensions), with why the margin mirrors μ on a robot whose cables share their limits.
+    assert!(
+        readme.contains("| p5 limit margin | median spread |"),
+        "{readme}"
+    );
+    assert!(readme.contains("Every cable of this robot has the same limits"));
+    let compared = &readme[readme.find("### All methods compared").unwrap()..];
+    let row = compared
+        .lines()
+        .find(|l| l.contains("`shifted-projection-weight1`"))
+        .unwrap();
+    assert!(!row.contains("| – | – |"), "{row}");
     // The sweep table along its own axis and the chart along it.
     assert!(readme.contains("Admissible percentage along weight"));
     assert!(readme.contains("| weight = 0 | weight = 0.5 | weight = 1 |"));

@@ -3,7 +3,7 @@
 //! [`summary_rows`], so the two cannot disagree on a name, a type or a null.
 
 use crate::summary::{
-    self as col, ColumnType, Continuity, Layout, MuStatistics, SummaryRow, WarmTimes,
+    self as col, Balance, ColumnType, Continuity, Layout, MuStatistics, SummaryRow, WarmTimes,
 };
 use crate::ParamRecord;
 use polars::prelude::*;
@@ -179,6 +179,17 @@ fn tail_columns(layout: &Layout, rows: &[SummaryRow]) -> Vec<Column> {
                 .collect::<Vec<_>>(),
         ),
     ]);
+    let balance = |f: fn(&Balance) -> f64| nullable(&|r| r.balance.as_ref().map(f));
+    let balance_values: [fn(&Balance) -> f64; 5] = [
+        |b| b.margin_min,
+        |b| b.margin_p5,
+        |b| b.margin_median,
+        |b| b.spread_median,
+        |b| b.spread_max,
+    ];
+    for (name, value) in col::BALANCE.into_iter().zip(balance_values) {
+        columns.push(Column::new(name.into(), balance(value)));
+    }
     for o in &layout.outputs {
         for (k, statistic) in col::OUTPUT_STATISTICS.iter().enumerate() {
             columns.push(Column::new(
@@ -426,6 +437,7 @@ struct SummaryColumns {
     in_reference: Vec<Option<u64>>,
     warm: Vec<Vec<Option<f64>>>,
     mu: Vec<Vec<Option<f64>>>,
+    balance: Vec<Vec<Option<f64>>>,
     exact: Vec<bool>,
     outputs: Vec<OutputColumns>,
 }
@@ -488,6 +500,7 @@ impl SummaryColumns {
             in_reference: read.unsigned(col::ADMISSIBLE_IN_REFERENCE, ColumnType::UInt64, true)?,
             warm: many(&warm_names)?,
             mu: many(&col::MU_STATISTICS)?,
+            balance: many(&col::BALANCE)?,
             exact,
             outputs: output_columns(read, layout)?,
         })
@@ -551,6 +564,23 @@ impl SummaryColumns {
                 p95: m[2],
                 max: m[3],
             }),
+            balance: all_at(
+                [
+                    &self.balance[0][..],
+                    &self.balance[1],
+                    &self.balance[2],
+                    &self.balance[3],
+                    &self.balance[4],
+                ],
+                i,
+            )
+            .map(|b| Balance {
+                margin_min: b[0],
+                margin_p5: b[1],
+                margin_median: b[2],
+                spread_median: b[3],
+                spread_max: b[4],
+            }),
             exact_quantiles: self.exact[i],
             outputs: self
                 .outputs
@@ -606,6 +636,7 @@ mod tests {
             admissible_in_reference: None,
             warm: None,
             mu: None,
+            balance: None,
             exact_quantiles: true,
             outputs: BTreeMap::new(),
             output_means: BTreeMap::new(),
@@ -640,6 +671,13 @@ mod tests {
                 median: 40.0,
                 p95: 60.0,
                 max: 99.0,
+            }),
+            balance: Some(Balance {
+                margin_min: 0.0,
+                margin_p5: 1.5,
+                margin_median: 30.0,
+                spread_median: 80.0,
+                spread_max: f64::INFINITY,
             }),
             exact_quantiles: false,
             outputs: [("margin".to_string(), [-1.0, 0.5, 2.0])].into(),

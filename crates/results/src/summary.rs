@@ -76,7 +76,12 @@ pub const CONTINUITY: [&str; 6] = [
 
 /// The fixed columns: no family parameter may take one of these names (nor start with
 /// `status_`), since parameters are summary columns too.
-pub const RESERVED: [&str; 31] = [
+pub const RESERVED: [&str; 36] = [
+    LIMIT_MARGIN_MIN,
+    LIMIT_MARGIN_P5,
+    LIMIT_MARGIN_MEDIAN,
+    TENSION_SPREAD_MEDIAN,
+    TENSION_SPREAD_MAX,
     MU_MIN,
     MU_MEDIAN,
     MU_P95,
@@ -130,6 +135,29 @@ pub const MU_MAX: &str = "mu_max";
 pub const EXACT_QUANTILES: &str = "exact_quantiles";
 /// The μ columns, in file order (after the timing columns).
 pub const MU_STATISTICS: [&str; 4] = [MU_MIN, MU_MEDIAN, MU_P95, MU_MAX];
+
+/// The limit margin of a pose's tensions, `min_i min(f_i − f_min,i, f_max,i − f_i)`: how far
+/// the cable nearest a limit is from it (force unit). Over the admissible rows with tensions
+/// (Float64, nullable): the smallest.
+pub const LIMIT_MARGIN_MIN: &str = "limit_margin_min";
+/// The 5th percentile of the limit margin (rank `⌊0.05 (k − 1)⌋`, 0-based, of the k values):
+/// the margin all but the worst 5 % of the admissible poses keep.
+pub const LIMIT_MARGIN_P5: &str = "limit_margin_p5";
+/// The median limit margin.
+pub const LIMIT_MARGIN_MEDIAN: &str = "limit_margin_median";
+/// The tension spread of a pose, `max_i f_i − min_i f_i` (force unit): its median over the
+/// admissible rows with tensions.
+pub const TENSION_SPREAD_MEDIAN: &str = "tension_spread_median";
+/// The largest tension spread.
+pub const TENSION_SPREAD_MAX: &str = "tension_spread_max";
+/// The balance columns, in file order (after [`ADMISSIBLE_IN_REFERENCE`]).
+pub const BALANCE: [&str; 5] = [
+    LIMIT_MARGIN_MIN,
+    LIMIT_MARGIN_P5,
+    LIMIT_MARGIN_MEDIAN,
+    TENSION_SPREAD_MEDIAN,
+    TENSION_SPREAD_MAX,
+];
 
 /// The statistics of each per-pose output, in column order.
 pub const OUTPUT_STATISTICS: [&str; 3] = ["min", "median", "max"];
@@ -194,7 +222,7 @@ pub const COUNT_COLUMNS: [ColumnSpec; 10] = [
 ];
 
 /// The columns after the status counts; the per-pose outputs' statistics follow them.
-pub const TAIL_COLUMNS: [ColumnSpec; 16] = [
+pub const TAIL_COLUMNS: [ColumnSpec; 21] = [
     later(column(STEP_MAX, Float64, true, "force")),
     later(column(STEP_MEDIAN, Float64, true, "force")),
     later(column(RATE_MAX, Float64, true, "force/s")),
@@ -211,6 +239,11 @@ pub const TAIL_COLUMNS: [ColumnSpec; 16] = [
     later(column(MU_MAX, Float64, true, "force")),
     later(column(EXACT_QUANTILES, Boolean, false, "")),
     later(column(ADMISSIBLE_IN_REFERENCE, UInt64, true, "")),
+    later(column(LIMIT_MARGIN_MIN, Float64, true, "force")),
+    later(column(LIMIT_MARGIN_P5, Float64, true, "force")),
+    later(column(LIMIT_MARGIN_MEDIAN, Float64, true, "force")),
+    later(column(TENSION_SPREAD_MEDIAN, Float64, true, "force")),
+    later(column(TENSION_SPREAD_MAX, Float64, true, "force")),
 ];
 
 /// The columns a run's families add, in file order: one per parameter name (numbers Float64,
@@ -312,6 +345,22 @@ pub struct MuStatistics {
     pub max: f64,
 }
 
+/// How far a method's tensions keep from the limits and how evenly they share the load, over
+/// its admissible rows with tensions ([`BALANCE`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Balance {
+    /// [`LIMIT_MARGIN_MIN`].
+    pub margin_min: f64,
+    /// [`LIMIT_MARGIN_P5`].
+    pub margin_p5: f64,
+    /// [`LIMIT_MARGIN_MEDIAN`].
+    pub margin_median: f64,
+    /// [`TENSION_SPREAD_MEDIAN`].
+    pub spread_median: f64,
+    /// [`TENSION_SPREAD_MAX`].
+    pub spread_max: f64,
+}
+
 /// One row of `summary.parquet`, typed: what the runner writes and the report reads. A null
 /// column is `None` (or a missing map entry), never NaN.
 #[derive(Debug, Clone, PartialEq)]
@@ -361,6 +410,9 @@ pub struct SummaryRow {
     pub warm: Option<WarmTimes>,
     /// μ statistics, where defined.
     pub mu: Option<MuStatistics>,
+    /// Limit margin and tension spread, where the method has tensions on admissible rows;
+    /// `None` in files written before the columns.
+    pub balance: Option<Balance>,
     /// [`EXACT_QUANTILES`] (true in files written before the column).
     pub exact_quantiles: bool,
     /// Per declared output with values on this row: its minimum, median and maximum

@@ -9,7 +9,8 @@ use crate::quantiles::Quantiles;
 use cablebench_experiment::Plan;
 use cablebench_results::frame::{summary_frame, ContractError};
 use cablebench_results::summary::{
-    self as col, Continuity as SummaryContinuity, Layout, MuStatistics, SummaryRow, WarmTimes,
+    self as col, Balance, Continuity as SummaryContinuity, Layout, MuStatistics, SummaryRow,
+    WarmTimes,
 };
 use cablebench_results::{ParamRecord, Role};
 use cablebench_tda::{ParamKind, ParamValue};
@@ -144,6 +145,12 @@ struct Tally {
     mu_undefined: u64,
     /// μ over the admissible rows where it is finite.
     mu: Quantiles,
+    /// The limit margin and the tension spread over the admissible rows with tensions (empty
+    /// in state written before them: the columns are then null).
+    #[serde(default)]
+    limit_margin: Quantiles,
+    #[serde(default)]
+    tension_spread: Quantiles,
     times: LogHistogram,
     max_ns: u64,
     /// Iterations: exact below 64, within the histogram's precision above.
@@ -207,6 +214,16 @@ impl Tally {
                 self.admissible
             ));
         }
+        if self.limit_margin.count() != self.tension_spread.count()
+            || self.limit_margin.count() > self.admissible
+        {
+            return bad(format!(
+                "{} limit margins and {} tension spreads for {} admissible poses",
+                self.limit_margin.count(),
+                self.tension_spread.count(),
+                self.admissible
+            ));
+        }
         if self.warm_times.total > poses || self.outputs.iter().any(|o| o.count() > poses) {
             return bad(format!(
                 "more warm solves or output values than {poses} poses"
@@ -228,7 +245,11 @@ impl Tally {
                 ));
             }
         }
-        for q in std::iter::once(&self.mu).chain(&self.outputs) {
+        let balance = [&self.limit_margin, &self.tension_spread];
+        for q in std::iter::once(&self.mu)
+            .chain(balance)
+            .chain(&self.outputs)
+        {
             q.check().or_else(&bad)?;
         }
         Ok(())
@@ -252,6 +273,8 @@ impl Tally {
         self.mu_sum.merge(&other.mu_sum);
         self.mu_undefined += other.mu_undefined;
         self.mu.merge(&other.mu);
+        self.limit_margin.merge(&other.limit_margin);
+        self.tension_spread.merge(&other.tension_spread);
         self.times.merge(&other.times);
         self.max_ns = self.max_ns.max(other.max_ns);
         self.iterations.merge(&other.iterations);
@@ -279,6 +302,21 @@ impl Tally {
         self.warm_gap_max = self.warm_gap_max.max(other.warm_gap_max);
         Ok(())
     }
+}
+
+/// The limit margin `min_i min(f_i − lo_i, hi_i − f_i)` and the spread `max_i f_i − min_i f_i`
+/// of one row's tensions; `None` when a tension is not finite (a row without tensions).
+fn balance_of(f: &[f64], lo: &[f64], hi: &[f64]) -> Option<(f64, f64)> {
+    let (mut margin, mut least, mut most) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for ((&f, &lo), &hi) in f.iter().zip(lo).zip(hi) {
+        if !f.is_finite() {
+            return None;
+        }
+        margin = margin.min(f - lo).min(hi - f);
+        least = least.min(f);
+        most = most.max(f);
+    }
+    (!f.is_empty()).then_some((margin, most - least))
 }
 
 /// Serde for a float that may be infinite or NaN (JSON has no such numbers): finite values as
@@ -452,6 +490,8 @@ pub struct SummaryBuilder {
     trajectories: Vec<(String, f64)>,
     /// The z axis (ascending) of every grid pose set, by name: its workspace profile's levels.
     z_levels: Vec<(String, Vec<f64>)>,
+    /// Every robot's tension limits, by id: (lower, upper) per cable.
+    limits: Vec<(String, Vec<f64>, Vec<f64>)>,
 }
 
 impl SummaryBuilder {
@@ -501,6 +541,15 @@ impl SummaryBuilder {
             .iter()
             .filter_map(|s| Some((s.name.clone(), s.poses.z_levels()?)))
             .collect();
+        let limits = plan
+            .robots
+            .iter()
+            .map(|r| {
+                let robot = &r.robot;
+                let (lo, hi) = (robot.tension_min(), robot.tension_max());
+                (r.id.clone(), lo.to_vec(), hi.to_vec())
+            })
+            .collect();
         SummaryBuilder {
             ids,
             families,
@@ -511,6 +560,7 @@ impl SummaryBuilder {
             blocks: Vec::new(),
             trajectories,
             z_levels,
+            limits,
         }
     }
 
@@ -545,6 +595,13 @@ impl SummaryBuilder {
             .ids
             .iter()
             .position(|id| id == cablebench_results::STATIC_WORKSPACE_ID);
+        let limits = self
+            .limits
+            .iter()
+            .find(|(id, _, _)| id == batch.robot)
+            .map(|(_, lo, hi)| (lo.as_slice(), hi.as_slice()))
+            .filter(|(lo, _)| lo.len() == n);
+        let roles = &self.roles;
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
         let rows = &batch.rows;
         for (r, &admissible) in rows.admissible.iter().enumerate() {
@@ -566,6 +623,13 @@ impl SummaryBuilder {
                     t.mu.add(mu);
                 } else {
                     t.mu_undefined += 1;
+                }
+                if let (Role::Distribution, Some((lo, hi))) = (&roles[r % count], limits) {
+                    let f = &rows.tensions[r * n..(r + 1) * n];
+                    if let Some((margin, spread)) = balance_of(f, lo, hi) {
+                        t.limit_margin.add(margin);
+                        t.tension_spread.add(spread);
+                    }
                 }
             }
             let time = rows.time_ns[r];
@@ -858,7 +922,17 @@ impl SummaryBuilder {
                 p95: t.mu.quantile(0.95),
                 max: t.mu.max(),
             }),
-            exact_quantiles: t.mu.is_exact() && t.outputs.iter().all(Quantiles::is_exact),
+            balance: (t.limit_margin.count() > 0).then(|| Balance {
+                margin_min: t.limit_margin.min(),
+                margin_p5: t.limit_margin.quantile(0.05),
+                margin_median: t.limit_margin.median(),
+                spread_median: t.tension_spread.median(),
+                spread_max: t.tension_spread.max(),
+            }),
+            exact_quantiles: t.mu.is_exact()
+                && t.limit_margin.is_exact()
+                && t.tension_spread.is_exact()
+                && t.outputs.iter().all(Quantiles::is_exact),
             outputs,
             output_means,
         }

@@ -58,14 +58,12 @@ pub(super) fn comparison(
         return Ok(());
     }
     doc.heading(3, "All methods compared");
-    // Results written before the μ quantiles existed have none: their columns are left out.
+    // Results written before the μ quantiles (or the balance columns) existed have none: their
+    // columns are left out.
     let quantiles = distribution.iter().any(|r| r.mu.is_some());
-    let sketched = format!(
-        ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses (from the summary's logarithmic sketch where a method has more than {} such poses: within {} % of the exact values)",
-        cablebench_results::EXACT_QUANTILE_LIMIT,
-        100.0 * cablebench_results::SKETCH_RELATIVE_ERROR
-    );
-    doc.para(format!("One row per method: the share of the pose set where its tensions are admissible, the force-distribution index μ (mean over those poses of ‖f − f_mid‖_∞, in the robot's force unit; lower is better balanced){} and the median time per solve.", if !quantiles { "" } else if distribution.iter().all(|r| r.exact_quantiles) { ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses" } else { &sketched }));
+    let balance = distribution.iter().any(|r| r.balance.is_some());
+    let limits = m.robots.iter().find(|r| r.id == robot);
+    doc.para(comparison_text(&distribution, quantiles, balance, limits));
     let table = distribution
         .iter()
         .map(|r| {
@@ -78,6 +76,10 @@ pub(super) fn comparison(
             if quantiles {
                 row.extend([r.mu.map(|m| m.median), r.mu.map(|m| m.p95)].map(fmt_opt));
             }
+            if balance {
+                let b = r.balance;
+                row.extend([b.map(|b| b.margin_p5), b.map(|b| b.spread_median)].map(fmt_opt));
+            }
             row.push(charts::format_duration(r.median_ns));
             row
         })
@@ -86,9 +88,51 @@ pub(super) fn comparison(
     if quantiles {
         header.extend(["median μ", "p95 μ"]);
     }
+    if balance {
+        header.extend(["p5 limit margin", "median spread"]);
+    }
     header.push("median time");
     doc.table(header.into_iter().map(String::from).collect(), table);
     comparison_figures(robot, set, &distribution, families, doc)
+}
+
+/// The paragraph above the comparison table: what each column is, and, where every cable has
+/// the same limits, why the limit margin mirrors μ.
+fn comparison_text(
+    distribution: &[&SummaryRow],
+    quantiles: bool,
+    balance: bool,
+    robot: Option<&cablebench_results::RobotRecord>,
+) -> String {
+    let sketched = format!(
+        ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses (from the summary's logarithmic sketch where a method has more than {} such poses: within {} % of the exact values)",
+        cablebench_results::EXACT_QUANTILE_LIMIT,
+        100.0 * cablebench_results::SKETCH_RELATIVE_ERROR
+    );
+    let mu_quantiles = if !quantiles {
+        ""
+    } else if distribution.iter().all(|r| r.exact_quantiles) {
+        ", the median and 95th percentile of ‖f − f_mid‖_∞ over the same poses"
+    } else {
+        &sketched
+    };
+    let margin = if balance {
+        "; the limit margin min_i min(f_i − f_min,i, f_max,i − f_i), the slack the cable nearest a limit keeps, at its 5th percentile over those poses (all but the worst 5 % keep more; higher is safer), and the median tension spread max_i f_i − min_i f_i (lower shares the load more evenly);"
+    } else {
+        ""
+    };
+    let uniform = robot.is_some_and(|r| {
+        let same = |v: &[f64]| v.windows(2).all(|w| w[0] == w[1]);
+        !r.tension_min.is_empty() && same(&r.tension_min) && same(&r.tension_max)
+    });
+    let mirror = if balance && uniform {
+        " Every cable of this robot has the same limits, so a pose's limit margin is half the tension range minus its ‖f − f_mid‖_∞, and the p5 margin mirrors the p95 μ, read as the slack left to the nearest limit."
+    } else {
+        ""
+    };
+    format!(
+        "One row per method: the share of the pose set where its tensions are admissible, the force-distribution index μ (mean over those poses of ‖f − f_mid‖_∞, in the robot's force unit; lower is better balanced){mu_quantiles}{margin} and the median time per solve.{mirror}"
+    )
 }
 
 /// The two comparison scatter plots: admissible share against balance and against time.

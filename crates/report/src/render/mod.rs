@@ -410,6 +410,7 @@ pub(super) mod tests {
             admissible_in_reference: None,
             warm: None,
             mu: None,
+            balance: None,
             exact_quantiles: true,
             outputs: Default::default(),
             output_means: Default::default(),

@@ -8,7 +8,10 @@
 //! better, equal within 1e-9 relative), worst-case time (p99 per solve; lower is better, equal
 //! within [`TIME_TIE`] relative, since two runs of one binary differ by that much on a shared
 //! machine), and, where the experiment has trajectories, continuity (tension jumps summed over
-//! the robot's trajectories; fewer is better, compared exactly).
+//! the robot's trajectories; fewer is better, compared exactly). Two balance criteria can be
+//! chosen besides (`recommend: {criteria: [...]}`): `margin`, the 5th percentile of the limit
+//! margin over the admissible poses (higher is better), and `spread`, the median tension
+//! spread (lower is better), both equal within 1e-9 relative.
 
 use super::document::Doc;
 use super::format::{and_list, fmt};
@@ -24,6 +27,8 @@ pub(super) const TIME_TIE: f64 = 0.05;
 pub(super) enum Criterion {
     Coverage,
     Balance,
+    Margin,
+    Spread,
     Time,
     Continuity,
 }
@@ -34,6 +39,8 @@ impl Criterion {
         match self {
             Criterion::Coverage => "on coverage",
             Criterion::Balance => "on balance",
+            Criterion::Margin => "on margin",
+            Criterion::Spread => "on spread",
             Criterion::Time => "on p99 time",
             Criterion::Continuity => "on continuity",
         }
@@ -43,6 +50,8 @@ impl Criterion {
         match self {
             Criterion::Coverage => "coverage of W_S",
             Criterion::Balance => "balance (mean μ)",
+            Criterion::Margin => "limit margin (p5)",
+            Criterion::Spread => "tension spread (median)",
             Criterion::Time => "worst-case time (p99)",
             Criterion::Continuity => "continuity (tension jumps)",
         }
@@ -58,6 +67,8 @@ pub(super) fn criteria_of(m: &Manifest) -> Vec<Criterion> {
         .filter_map(|n| match n.as_str() {
             "coverage" => Some(Criterion::Coverage),
             "balance" => Some(Criterion::Balance),
+            "margin" => Some(Criterion::Margin),
+            "spread" => Some(Criterion::Spread),
             "time" => Some(Criterion::Time),
             "continuity" => Some(Criterion::Continuity),
             _ => None,
@@ -80,6 +91,9 @@ pub(super) struct Scores<'a> {
     pub row: &'a SummaryRow,
     pub coverage: u64,
     pub balance: Option<f64>,
+    /// The p5 limit margin and the median spread, where the summary has them.
+    pub margin: Option<f64>,
+    pub spread: Option<f64>,
     /// p99 per solve (the p95, or the median, in results written before the p99 column).
     pub time: f64,
     pub continuity: Option<u64>,
@@ -98,6 +112,9 @@ fn compare(c: Criterion, a: &Scores, b: &Scores) -> std::cmp::Ordering {
     match c {
         Criterion::Coverage => a.coverage.cmp(&b.coverage),
         Criterion::Balance => lower_better(a.balance, b.balance, 1e-9),
+        // Higher is better: compared as the lower of their negatives.
+        Criterion::Margin => lower_better(a.margin.map(|v| -v), b.margin.map(|v| -v), 1e-9),
+        Criterion::Spread => lower_better(a.spread, b.spread, 1e-9),
         Criterion::Time => lower_better(
             Some(a.time).filter(|t| t.is_finite()),
             Some(b.time).filter(|t| t.is_finite()),
@@ -131,6 +148,8 @@ fn shown(c: Criterion, s: &Scores, reference: u64) -> String {
             ),
         },
         Criterion::Balance => s.balance.map_or("–".to_string(), fmt),
+        Criterion::Margin => s.margin.map_or("–".to_string(), fmt),
+        Criterion::Spread => s.spread.map_or("–".to_string(), fmt),
         Criterion::Time if s.time.is_finite() => fmt_ns(s.time),
         Criterion::Time => "–".to_string(),
         Criterion::Continuity => s.continuity.map_or("–".to_string(), |j| j.to_string()),
@@ -186,6 +205,8 @@ pub(super) fn recommendation(
                 row: r,
                 coverage: r.admissible_in_reference.unwrap_or(r.admissible_poses),
                 balance: r.mean_mu,
+                margin: r.balance.map(|b| b.margin_p5),
+                spread: r.balance.map(|b| b.spread_median),
                 // Results written before the p99 column have the p95 instead.
                 time: [r.p99_ns, r.p95_ns, r.median_ns]
                     .into_iter()
@@ -333,6 +354,8 @@ mod tests {
                 row: r,
                 coverage: r.admissible_poses,
                 balance: r.mean_mu,
+                margin: r.balance.map(|b| b.margin_p5),
+                spread: r.balance.map(|b| b.spread_median),
                 time: r.p99_ns,
                 continuity: None,
             })
@@ -411,5 +434,32 @@ mod tests {
             "97.00 % (3 of 100 poses missed)"
         );
         assert_eq!(shown(Criterion::Coverage, &s[0], 97), "all 97 poses");
+    }
+
+    #[test]
+    fn a_larger_margin_and_a_smaller_spread_are_better() {
+        let balanced = |method: &str, margin: f64, spread: f64| {
+            let mut r = scored(method, 100, Some(1.0), 1.0);
+            r.balance = Some(cablebench_results::summary::Balance {
+                margin_min: 0.0,
+                margin_p5: margin,
+                margin_median: margin,
+                spread_median: spread,
+                spread_max: spread,
+            });
+            r
+        };
+        // `a` keeps more slack, `b` spreads less: each wins one criterion.
+        let rows = [balanced("a", 20.0, 50.0), balanced("b", 10.0, 40.0)];
+        let s = scores(&rows);
+        assert_eq!(front(&[Criterion::Margin], &s), (vec![0], vec![(1, 0)]));
+        assert_eq!(front(&[Criterion::Spread], &s), (vec![1], vec![(0, 1)]));
+        let both = [Criterion::Margin, Criterion::Spread];
+        assert_eq!(front(&both, &s).0, vec![0, 1]);
+        // A method without balance columns (older results) is worse than any with them.
+        let rows = [balanced("a", 20.0, 50.0), scored("c", 100, Some(1.0), 1.0)];
+        let s = scores(&rows);
+        assert_eq!(front(&both, &s), (vec![0], vec![(1, 0)]));
+        assert_eq!(shown(Criterion::Margin, &s[1], 100), "–");
     }
 }
