@@ -745,6 +745,7 @@ pub fn labelled_scatter<DB: DrawingBackend>(
     axes: (&str, &str),
     x_log: bool,
     y_range: Option<(f64, f64)>,
+    stacked: &mut Vec<Vec<String>>,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -779,7 +780,13 @@ where
             .y_desc(axes.1)
             .label_style(("sans-serif", 13))
             .draw()?;
-        draw_groups(&mut chart, &finite, groups, SeriesLabelPosition::LowerRight)?;
+        draw_groups(
+            &mut chart,
+            &finite,
+            groups,
+            SeriesLabelPosition::LowerRight,
+            stacked,
+        )?;
     } else {
         let (lo, hi) = if xmin.is_finite() {
             let pad = ((xmax - xmin) * 0.08).max(0.5);
@@ -800,7 +807,13 @@ where
             .y_desc(axes.1)
             .label_style(("sans-serif", 13))
             .draw()?;
-        draw_groups(&mut chart, &finite, groups, SeriesLabelPosition::UpperLeft)?;
+        draw_groups(
+            &mut chart,
+            &finite,
+            groups,
+            SeriesLabelPosition::UpperLeft,
+            stacked,
+        )?;
     }
     Ok(())
 }
@@ -810,15 +823,17 @@ where
 const POINT_LABEL_SIZE: f64 = 11.0;
 const POINT_LABEL_CHAR: f64 = 0.56 * POINT_LABEL_SIZE;
 
-/// The points of each group in its colour, a legend of the groups, and the points' labels
-/// placed greedily where they overlap no earlier label or point and stay inside the plot; a
-/// label with no free place is left out, and points on top of one another share one label
-/// "first (+k)" (the report's tables list every method).
+/// The points of each group in its colour, a legend of the groups (none for a single group:
+/// it would name what the title says), and the points' labels placed greedily where they
+/// overlap no earlier label or point and stay inside the plot; a label with no free place is
+/// left out, and points on top of one another share one label "first (+k)", whose names are
+/// pushed to `stacked` for the caption to list (the report's tables list every method).
 fn draw_groups<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     points: &[&Point],
     groups: &[String],
     legend: SeriesLabelPosition,
+    stacked: &mut Vec<Vec<String>>,
 ) -> DrawResult
 where
     DB: DrawingBackend + 'a,
@@ -851,14 +866,16 @@ where
         (y_range.start as f64, y_range.end as f64),
     );
     let style = ("sans-serif", POINT_LABEL_SIZE).into_font().color(&BLACK);
-    let labels = place_labels(points, &pixel, area)
-        .into_iter()
-        .map(|(i, text, dx, dy)| {
-            let p = points[i];
-            EmptyElement::at((p.1, p.2))
-                + Text::new(text, (dx as i32, dy as i32 + 1), style.clone())
-        });
+    let (placed, stacks) = place_labels(points, &pixel, area);
+    stacked.extend(stacks);
+    let labels = placed.into_iter().map(|(i, text, dx, dy)| {
+        let p = points[i];
+        EmptyElement::at((p.1, p.2)) + Text::new(text, (dx as i32, dy as i32 + 1), style.clone())
+    });
     chart.draw_series(labels)?;
+    if groups.len() < 2 {
+        return Ok(());
+    }
     chart
         .configure_series_labels()
         .position(legend)
@@ -872,12 +889,12 @@ where
 /// The labels of `points` (at `pixel` positions) placed greedily where they overlap no
 /// earlier label or point and stay inside `area` (pixel x and y ranges): per label, the point's
 /// index, its text and its offset. A label with no free place is left out, and points on top of
-/// one another share one label "first (+k)".
+/// one another share one label "first (+k)"; the second list names each such stack's points.
 fn place_labels(
     points: &[&Point],
     pixel: &[(f64, f64)],
     ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
-) -> Vec<(usize, String, f64, f64)> {
+) -> (Vec<(usize, String, f64, f64)>, Vec<Vec<String>>) {
     type Box2 = (f64, f64, f64, f64);
     let overlaps = |a: &Box2, b: &Box2| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
     // Every marker is an obstacle from the start; labels join as they are placed.
@@ -886,18 +903,29 @@ fn place_labels(
         .map(|&(x, y)| (x - 4.0, y - 4.0, x + 4.0, y + 4.0))
         .collect();
     let mut labels = Vec::new();
+    let mut stacks = Vec::new();
     for (i, (p, &(px, py))) in points.iter().zip(pixel).enumerate() {
         // Points drawn on top of one another get one label, "first (+k)", on the first.
         let near = |q: &(f64, f64)| (q.0 - px).abs() <= 3.0 && (q.1 - py).abs() <= 3.0;
         if pixel[..i].iter().any(near) {
             continue;
         }
-        let others = pixel[i + 1..].iter().filter(|q| near(q)).count();
+        let stack: Vec<String> = std::iter::once(p.0.clone())
+            .chain(
+                (i + 1..pixel.len())
+                    .filter(|&j| near(&pixel[j]))
+                    .map(|j| points[j].0.clone()),
+            )
+            .collect();
+        let others = stack.len() - 1;
         let text = if others == 0 {
             p.0.clone()
         } else {
             format!("{} (+{others})", p.0)
         };
+        if others > 0 {
+            stacks.push(stack);
+        }
         let w = POINT_LABEL_CHAR * text.chars().count() as f64;
         let h = POINT_LABEL_SIZE + 2.0;
         // Right, left, above, below, then the diagonals: top-left corners relative to the point.
@@ -921,7 +949,23 @@ fn place_labels(
             labels.push((i, text, dx, dy));
         }
     }
-    labels
+    (labels, stacks)
+}
+
+/// The caption's sentence naming the methods drawn on top of one another (a chart's "m (+k)"
+/// labels), or nothing when no points share a place.
+pub fn stacked_sentence(stacked: &[Vec<String>]) -> String {
+    if stacked.is_empty() {
+        return String::new();
+    }
+    let stacks: Vec<String> = stacked
+        .iter()
+        .map(|s| {
+            let names: Vec<String> = s.iter().map(|n| format!("`{n}`")).collect();
+            format!("{} with {}", names[0], names[1..].join(", "))
+        })
+        .collect();
+    format!(" Drawn at one place: {}.", stacks.join("; "))
 }
 
 /// `100 ns`, `1 µs`, `10 ms`: a duration in nanoseconds for axis ticks.
@@ -972,7 +1016,7 @@ pub fn tension_traces<DB: DrawingBackend>(
     title: &str,
     t: &[f64],
     cables: usize,
-    (f_min, f_max): (f64, f64),
+    limits: (f64, f64),
     panels: &[TracePanel<'_>],
     columns: usize,
 ) -> DrawResult
@@ -980,32 +1024,40 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE)?;
-    let (title_area, body) = root.split_vertically(40);
+    let (title_area, rest) = root.split_vertically(40);
     title_area.titled(title, ("sans-serif", 20))?;
+    let (_, legend_h) = rest.dim_in_pixel();
+    let (body, legend) = rest.split_vertically(legend_h.saturating_sub(TRACE_LEGEND_HEIGHT));
     let rows = panels.len().div_ceil(columns.max(1));
     let areas = body.split_evenly((rows.max(1), columns.max(1)));
     let (t0, t1) = (
         t.first().copied().unwrap_or(0.0),
         t.last().copied().unwrap_or(1.0),
     );
-    let span = (f_max - f_min).max(1e-9);
-    let (y0, y1) = (f_min - 0.05 * span, f_max + 0.05 * span);
+    let (y0, y1) = trace_range(panels, limits);
     let stride = t.len().div_ceil(TRACE_POINTS).max(1);
     for (area, panel) in areas.iter().zip(panels) {
         let mut chart = ChartBuilder::on(area)
             .caption(panel.title, ("sans-serif", 13))
             .margin(6)
-            .x_label_area_size(22)
-            .y_label_area_size(40)
+            .x_label_area_size(34)
+            .y_label_area_size(54)
             .build_cartesian_2d(t0..t1.max(t0 + 1e-9), y0..y1)?;
         chart
             .configure_mesh()
             .x_labels(4)
-            .y_labels(3)
+            .y_labels(4)
             .disable_mesh()
+            .x_desc("time (s)")
+            .y_desc("tension (force unit)")
             .label_style(("sans-serif", 10))
+            .axis_desc_style(("sans-serif", 11))
             .draw()?;
-        for limit in [f_min, f_max] {
+        // The limits where they fall inside the tensions' range.
+        for limit in [limits.0, limits.1]
+            .into_iter()
+            .filter(|l| (y0..=y1).contains(l))
+        {
             chart.draw_series(std::iter::once(PathElement::new(
                 vec![(t0, limit), (t1, limit)],
                 BLACK.mix(0.45).stroke_width(2),
@@ -1014,7 +1066,7 @@ where
         for &j in panel.jumps {
             chart.draw_series(std::iter::once(PathElement::new(
                 vec![(t[j], y0), (t[j], y1)],
-                RGBColor(213, 94, 0).stroke_width(1),
+                JUMP_RED.stroke_width(1),
             )))?;
         }
         let mut samples: Vec<usize> = (0..t.len()).step_by(stride).collect();
@@ -1023,35 +1075,213 @@ where
         samples.sort_unstable();
         samples.dedup();
         for cable in 0..cables {
-            let colour = PALETTE[cable % PALETTE.len()];
-            // Gaps (no tensions) split the line.
-            let mut run: Vec<(f64, f64)> = Vec::new();
-            let mut runs = Vec::new();
-            for &k in &samples {
-                let v = panel
-                    .tensions
-                    .get(k * cables + cable)
-                    .copied()
-                    .unwrap_or(f64::NAN);
-                if v.is_finite() {
-                    run.push((t[k], v.clamp(y0, y1)));
-                } else if !run.is_empty() {
-                    runs.push(std::mem::take(&mut run));
-                }
-            }
-            runs.push(run);
-            for r in runs.into_iter().filter(|r| r.len() > 1) {
-                chart.draw_series(LineSeries::new(r, colour.stroke_width(1)))?;
-            }
+            draw_trace(&mut chart, t, &samples, panel, cables, cable)?;
         }
     }
+    trace_legend(&legend, cables)
+}
+
+/// Height in pixels of the cable legend under a tension-trace figure.
+pub const TRACE_LEGEND_HEIGHT: u32 = 28;
+
+/// The jump lines' colour: red, apart from every cable colour of [`PALETTE`] (its vermillion
+/// included).
+const JUMP_RED: RGBColor = RGBColor(200, 0, 0);
+
+/// The y range of a tension-trace figure: the tensions drawn (every panel), padded by 5 %, so
+/// they fill the panels instead of a strip between far-apart limits; a limit within 10 % of
+/// the tensions' span of them is included, so it shows where they near it. The limits alone
+/// where no tension is finite.
+fn trace_range(panels: &[TracePanel<'_>], (f_min, f_max): (f64, f64)) -> (f64, f64) {
+    let finite = panels
+        .iter()
+        .flat_map(|p| p.tensions.iter().copied())
+        .filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    let (mut lo, mut hi) = if lo <= hi { (lo, hi) } else { (f_min, f_max) };
+    let near = 0.1 * (hi - lo).max(1e-9);
+    if f_min < lo && lo - f_min <= near {
+        lo = f_min;
+    }
+    if f_max > hi && f_max - hi <= near {
+        hi = f_max;
+    }
+    let pad = 0.05 * (hi - lo).max(1e-9);
+    (lo - pad, hi + pad)
+}
+
+/// One cable's tension in one panel, split where the method has none.
+fn draw_trace<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    t: &[f64],
+    samples: &[usize],
+    panel: &TracePanel<'_>,
+    cables: usize,
+    cable: usize,
+) -> DrawResult
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let colour = PALETTE[cable % PALETTE.len()];
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let mut runs = Vec::new();
+    for &k in samples {
+        let v = panel
+            .tensions
+            .get(k * cables + cable)
+            .copied()
+            .unwrap_or(f64::NAN);
+        if v.is_finite() {
+            run.push((t[k], v));
+        } else if !run.is_empty() {
+            runs.push(std::mem::take(&mut run));
+        }
+    }
+    runs.push(run);
+    for r in runs.into_iter().filter(|r| r.len() > 1) {
+        chart.draw_series(LineSeries::new(r, colour.stroke_width(1)))?;
+    }
+    Ok(())
+}
+
+/// The strip naming each cable's colour (and the jump lines').
+fn trace_legend<DB: DrawingBackend>(strip: &DrawingArea<DB, Shift>, cables: usize) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let y = (TRACE_LEGEND_HEIGHT / 2) as i32;
+    let mut x = 60i32;
+    for cable in 0..cables {
+        let colour = PALETTE[cable % PALETTE.len()];
+        strip.draw(&PathElement::new(
+            vec![(x, y), (x + 22, y)],
+            colour.stroke_width(3),
+        ))?;
+        strip.draw(&Text::new(
+            format!("cable {}", cable + 1),
+            (x + 26, y - 6),
+            ("sans-serif", 12),
+        ))?;
+        x += 90;
+    }
+    strip.draw(&PathElement::new(
+        vec![(x + 10, y - 8), (x + 10, y + 8)],
+        JUMP_RED.stroke_width(1),
+    ))?;
+    strip.draw(&Text::new(
+        "jump".to_string(),
+        (x + 16, y - 6),
+        ("sans-serif", 12),
+    ))?;
     Ok(())
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{decade_label, register_font, timing_bars};
+    use super::{decade_label, labelled_scatter, register_font, stacked_sentence, timing_bars};
     use plotters::prelude::*;
+
+    /// A scatter of `points` drawn to SVG, and the stacks it reports.
+    fn scatter(points: &[super::Point], groups: &[String]) -> (String, Vec<Vec<String>>) {
+        register_font();
+        let mut svg = String::new();
+        let mut stacked = Vec::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
+            labelled_scatter(
+                &root,
+                "t",
+                points,
+                groups,
+                ("x", "y"),
+                false,
+                None,
+                &mut stacked,
+            )
+            .unwrap();
+            root.present().unwrap();
+        }
+        (svg, stacked)
+    }
+
+    #[test]
+    fn tension_traces_fill_their_panels_and_name_their_cables() {
+        // Tensions in [10, 20] with limits [0, 200]: the axis spans the tensions (padded by
+        // 5 %), not the limits, which drew them in a strip.
+        let tensions = [10.0, 20.0, 12.0, 18.0, f64::NAN, f64::NAN, 11.0, 19.0];
+        let panel = super::TracePanel {
+            title: "m",
+            tensions: &tensions,
+            jumps: &[3],
+        };
+        assert_eq!(super::trace_range(&[panel], (0.0, 200.0)), (9.5, 20.5));
+        // A limit just below the tensions is shown.
+        let panel = super::TracePanel {
+            title: "m",
+            tensions: &tensions,
+            jumps: &[],
+        };
+        let (lo, _) = super::trace_range(&[panel], (9.5, 200.0));
+        assert!(lo < 9.5);
+        // Jumps in red, a colour no cable has.
+        assert!(!super::PALETTE.contains(&super::JUMP_RED));
+        register_font();
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (1400, 260)).into_drawing_area();
+            let panel = super::TracePanel {
+                title: "m",
+                tensions: &tensions,
+                jumps: &[3],
+            };
+            let t = [0.0, 0.1, 0.2, 0.3];
+            super::tension_traces(&root, "t", &t, 2, (0.0, 200.0), &[panel], 4).unwrap();
+            root.present().unwrap();
+        }
+        for text in [
+            "cable 1",
+            "cable 2",
+            "jump",
+            "time (s)",
+            "tension (force unit)",
+        ] {
+            assert!(svg.contains(text), "no {text:?}");
+        }
+    }
+
+    #[test]
+    fn points_on_top_of_one_another_are_named_and_one_family_has_no_legend() {
+        let points = vec![
+            ("a".to_string(), 50.0, 10.0, 0),
+            ("b".to_string(), 50.0, 10.0, 0),
+            ("c".to_string(), 50.0, 10.0, 0),
+            ("d".to_string(), 90.0, 20.0, 0),
+        ];
+        let (svg, stacked) = scatter(&points, &["pnorm".to_string()]);
+        // The chart's "a (+2)" hides b and c: the caption names them.
+        assert!(svg.contains("a (+2)"));
+        assert_eq!(stacked, vec![vec!["a", "b", "c"]]);
+        assert_eq!(
+            stacked_sentence(&stacked),
+            " Drawn at one place: `a` with `b`, `c`."
+        );
+        assert_eq!(stacked_sentence(&[]), "");
+        // One family: its legend entry would repeat the title, so there is none.
+        assert!(
+            !svg.contains(">pnorm\n</text>") && !svg.contains("pnorm"),
+            "{svg}"
+        );
+        // Two families: the legend names both.
+        let mut two = points.clone();
+        two[3].3 = 1;
+        let (svg, _) = scatter(&two, &["pnorm".to_string(), "closed form".to_string()]);
+        assert!(svg.contains("pnorm") && svg.contains("closed form"));
+    }
 
     #[test]
     fn a_time_axis_within_one_decade_is_labelled_at_its_decades_only() {

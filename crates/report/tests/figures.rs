@@ -117,6 +117,7 @@ methods:
   - {{family: pnorm, p: [2, inf], constraint: [none, lower], reference: [zero, mid]}}
   - {{family: closed-form, variant: [cf, puncture]}}
   - {{family: capacity-margin}}
+  - {{family: optimally-safe, alpha: 1}}
 wrench_set: {{kind: box, half_widths: [5, 5, 5, 1, 1, 1]}}
 published:
   source: made-up values for the test
@@ -219,6 +220,13 @@ fn every_figure_is_typeset_rasterized_from_its_svg_and_to_scale() {
                 assert_eq!(y.iter().cloned().fold(f64::NAN, f64::max), 100.0, "{name}");
                 decades(&name, &texts);
             }
+            "compare" => {
+                // μ's axis carries its unit.
+                assert!(
+                    texts.iter().any(|t| t.content.ends_with("(force unit)")),
+                    "{name}: μ's axis has no unit"
+                );
+            }
             "timing" => decades(&name, &texts),
             "slice" => {
                 let set = aspects
@@ -248,6 +256,11 @@ fn every_figure_is_typeset_rasterized_from_its_svg_and_to_scale() {
                     // A diverging scale: the colour bar is labelled at zero, and the zero
                     // contour (the workspace's boundary) is drawn.
                     assert!(texts.iter().any(|t| t.content == "0"), "{name}: no 0 tick");
+                    // The bar names its unit in words ("in wrench" once).
+                    assert!(
+                        texts.iter().any(|t| t.content == "in wrench units"),
+                        "{name}: no unit on the colour bar"
+                    );
                     assert!(
                         svg.contains("stroke=\"#000000\" stroke-width=\"2\""),
                         "{name}: no zero contour"
@@ -278,6 +291,13 @@ fn every_figure_is_typeset_rasterized_from_its_svg_and_to_scale() {
     for kind in ["sweep", "compare", "timing", "slice"] {
         assert!(kinds.contains_key(kind), "no {kind} figure in {kinds:?}");
     }
+    // A sweep with one value (optimally safe at α = 1 only) is a sentence, not a one-bar chart.
+    assert!(!out.join("sweep-optimally-safe-cogiro.svg").exists());
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("This run has one value of alpha (alpha = 1)"),
+        "no sentence for the one-value sweep"
+    );
 }
 
 /// The x axis of a log-scale time chart is labelled in whole decades with units.

@@ -468,6 +468,7 @@ fn figures(
                 (r.method.clone(), r.admissible_percent, y, group(r))
             })
             .collect();
+        let mut stacked = Vec::new();
         let svg = render_svg!((1000, 620), |root| {
             charts::labelled_scatter(
                 &root,
@@ -477,9 +478,15 @@ fn figures(
                 ("admissible poses (% of box)", &chart.y_axis),
                 false,
                 chart.y_range,
+                &mut stacked,
             )
         });
-        let caption = format!("{}: {}", chart.title, chart.reading);
+        let caption = format!(
+            "{}: {}{}",
+            chart.title,
+            chart.reading,
+            charts::stacked_sentence(&stacked)
+        );
         doc.figure(&chart.id, svg, caption)?;
     }
     Ok(())

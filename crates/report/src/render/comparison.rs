@@ -162,25 +162,31 @@ fn comparison_figures(
     let mu_points = points(&|r| (r.admissible_percent, r.mean_mu.unwrap_or(f64::NAN)));
     let stem = format!("compare-mu-{robot}");
     let title = format!("Admissible share against balance ({robot}, {set})");
+    let mut stacked = Vec::new();
     let svg = render_svg!((1000, 620), |root| {
         charts::labelled_scatter(
             &root,
             &title,
             &mu_points,
             &groups,
-            ("admissible poses (%)", "mean μ = mean ‖f − f_mid‖_∞"),
+            (
+                "admissible poses (%)",
+                "mean μ = mean ‖f − f_mid‖_∞ (force unit)",
+            ),
             false,
             None,
+            &mut stacked,
         )
     });
     doc.figure(
         &stem,
         svg,
-        format!("{title}: one point per method; right is more workspace, down is better balanced. Labels that would overlap are left out, and \"m (+k)\" marks k more methods at the same place; the table above lists them all."),
+        format!("{title}: one point per method; right is more workspace, down is better balanced (μ in the robot's force unit). Labels that would overlap are left out, and \"m (+k)\" marks k more methods at the same place; the table above lists them all.{}", charts::stacked_sentence(&stacked)),
     )?;
     let time_points = points(&|r| (r.median_ns, r.admissible_percent));
     let stem = format!("compare-time-{robot}");
     let title = format!("Admissible share against time per solve ({robot}, {set})");
+    let mut stacked = Vec::new();
     let svg = render_svg!((1000, 620), |root| {
         charts::labelled_scatter(
             &root,
@@ -190,11 +196,12 @@ fn comparison_figures(
             ("median time per solve (log scale)", "admissible poses (%)"),
             true,
             Some((0.0, 100.0)),
+            &mut stacked,
         )
     });
     doc.figure(
         &stem,
         svg,
-        format!("{title}: one point per method; left is faster, up is more workspace (labels as in the previous figure)."),
+        format!("{title}: one point per method; left is faster, up is more workspace (labels as in the previous figure).{}", charts::stacked_sentence(&stacked)),
     )
 }

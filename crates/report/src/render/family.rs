@@ -90,7 +90,14 @@ pub(super) fn output_table(outputs: &[OutputRecord], rows: &[&SummaryRow], doc: 
     let present: Vec<String> = outputs
         .iter()
         .filter(|o| rows.iter().any(|r| r.outputs.contains_key(&o.name)))
-        .map(|o| format!("`{}` ({}): {}", o.name, o.unit, o.summary))
+        .map(|o| {
+            format!(
+                "`{}` ({}): {}",
+                o.name,
+                super::format::unit_phrase(&o.unit),
+                o.summary
+            )
+        })
         .collect();
     doc.para(format!(
         "Per-pose outputs: minimum, median and maximum over the poses where each is defined. {}.",

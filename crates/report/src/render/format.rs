@@ -84,9 +84,31 @@ pub(super) fn and_list(items: &[String]) -> String {
     }
 }
 
+/// `no unit`, or `in` and the unit in words ([`unit_words`]).
+pub(crate) fn unit_phrase(unit: &str) -> String {
+    match unit {
+        "1" => "no unit".into(),
+        unit => format!("in {}", unit_words(unit)),
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::fmt_output;
+    use super::{fmt_output, unit_short, unit_words};
+
+    #[test]
+    fn units_are_words_a_reader_knows() {
+        // The capacity margin's colour bar once read "in wrench".
+        assert_eq!(unit_short("wrench"), "wrench units");
+        assert!(unit_words("wrench").contains("force × length"));
+        assert_eq!(unit_words("force"), "the robot's force unit");
+        // Every short form fits the colour bar strip (about 16 characters at 12 px).
+        for unit in [
+            "1", "force", "length", "deg", "count", "cable", "wrench", "force^r",
+        ] {
+            assert!(unit_short(unit).chars().count() <= 16, "{unit}");
+        }
+    }
 
     #[test]
     fn whole_number_outputs_print_as_whole_numbers() {
@@ -99,5 +121,38 @@ mod tests {
         // Other units keep four significant digits.
         assert_eq!(fmt_output(4.003, "1"), "4.003");
         assert_eq!(fmt_output(0.0, "length"), "0");
+    }
+}
+
+/// A declared output's unit ([`cablebench_tda::OutputInfo::unit`]) in words, for a colour bar or
+/// a column's description: the robot-relative units named as such, since a robot file sets its
+/// own force and length units.
+pub(crate) fn unit_words(unit: &str) -> String {
+    match unit {
+        "1" => "no unit".into(),
+        "force" => "the robot's force unit".into(),
+        "length" => "the robot's length unit".into(),
+        "deg" => "degrees".into(),
+        "count" => "a count".into(),
+        "cable" => "a cable's number".into(),
+        "wrench" => {
+            "wrench units (force on the force components, force × length on the moments)".into()
+        }
+        "force^r" => "the robot's force unit to the power r, W's nullspace dimension".into(),
+        other => other.to_string(),
+    }
+}
+
+/// [`unit_words`] short enough for a colour bar's label (about 16 characters).
+pub(crate) fn unit_short(unit: &str) -> String {
+    match unit {
+        "1" => "no unit".into(),
+        "force" => "force unit".into(),
+        "length" => "length unit".into(),
+        "deg" => "degrees".into(),
+        "count" => "count".into(),
+        "cable" => "cable number".into(),
+        "wrench" => "wrench units".into(),
+        other => other.to_string(),
     }
 }

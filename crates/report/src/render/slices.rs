@@ -220,10 +220,9 @@ fn output_map(
         output.name, slice.z, slice.robot
     );
     // The title names the output; the bar gives its unit.
-    let bar_label = if output.unit == "1" {
-        "(no unit)".to_string()
-    } else {
-        format!("in {}", output.unit)
+    let bar_label = match output.unit.as_str() {
+        "1" => "(no unit)".to_string(),
+        unit => format!("in {}", super::format::unit_short(unit)),
     };
     let svg = render_svg!(size, |root| {
         charts::slice_value_panels(
@@ -240,8 +239,9 @@ fn output_map(
         &format!("{stem}-{}", output.name),
         svg,
         format!(
-            "{map_title}. {}: {}.",
+            "{map_title}. {} ({}): {}.",
             output.name,
+            super::format::unit_phrase(&output.unit),
             output.summary.trim_end_matches('.')
         ),
     )

@@ -101,6 +101,14 @@ pub(super) fn sweep_tables(
     let mut mu_header = header;
     mu_header.remove(2);
     doc.table(mu_header, balance);
+    if let [only] = values[..] {
+        // One bar per series would be a chart of nothing along the axis.
+        doc.para(format!(
+            "This run has one value of {axis} ({axis} = {}), so there is nothing to chart along it; the tables above give each series' coverage and μ there.",
+            sweep_label(only)
+        ));
+        return Ok(());
+    }
     let groups: Vec<String> = values.iter().map(|v| sweep_label(*v)).collect();
     let bars: Vec<(String, Vec<Option<f64>>)> = series
         .iter()

@@ -377,7 +377,7 @@ fn trace_figure(
     });
     let columns = 4;
     let rows = panels.len().div_ceil(columns);
-    let size = (1400, 40 + 170 * rows as u32);
+    let size = (1400, 40 + 190 * rows as u32 + charts::TRACE_LEGEND_HEIGHT);
     let title = format!(
         "Cable tensions along `{}` ({})",
         trace.pose_set, trace.robot
@@ -397,7 +397,7 @@ fn trace_figure(
         &format!("trajectory-{}-{}", trace.robot, trace.pose_set),
         svg,
         format!(
-            "{title}: every cable's tension against time (s), one panel per method; grey: the tension limits; red lines: jumps (steps above {JUMP_FACTOR} times the median step). Lines break where a method has no tensions."
+            "{title}: every cable's tension (in the robot's force unit) against time (s), one panel per method, on the range the tensions span; grey: a tension limit, where it lies in that range; red vertical lines: jumps (steps above {JUMP_FACTOR} times the median step). Lines break where a method has no tensions."
         ),
     )
 }
