@@ -316,7 +316,18 @@ fn recommendations(results: &Results, robots: &[String], reference_set: &str, do
             .iter()
             .flat_map(|t| applying_rows(results, robot, t))
             .collect();
-        recommendation::recommendation(m, &criteria, ws, &rows, &on_trajectories, doc);
+        let profile: Vec<&crate::data::ProfileRow> = results
+            .profile
+            .iter()
+            .filter(|p| p.robot == *robot && p.pose_set == set)
+            .collect();
+        let inputs = recommendation::Inputs {
+            ws,
+            rows: &rows,
+            trajectory_rows: &on_trajectories,
+            profile: &profile,
+        };
+        recommendation::recommendation(m, &criteria, &inputs, doc);
     }
 }
 

@@ -16,6 +16,7 @@
 use super::document::Doc;
 use super::format::{and_list, fmt};
 use crate::charts::format_duration as fmt_ns;
+use crate::data::ProfileRow;
 use cablebench_results::summary::SummaryRow;
 use cablebench_results::Manifest;
 
@@ -97,6 +98,8 @@ pub(super) struct Scores<'a> {
     /// p99 per solve (the p95, or the median, in results written before the p99 column).
     pub time: f64,
     pub continuity: Option<u64>,
+    /// Where on the grid it misses poses of W_S ([`missed_where`]).
+    pub missed_where: Option<String>,
 }
 
 /// How `a` compares with `b` on `c`: `Greater` when `a` is better.
@@ -142,9 +145,12 @@ fn shown(c: Criterion, s: &Scores, reference: u64) -> String {
             0 => s.coverage.to_string(),
             n if s.coverage == n => format!("all {n} poses"),
             n => format!(
-                "{} % ({} of {n} poses missed)",
+                "{} % ({} of {n} poses missed{})",
                 fmt(100.0 * s.coverage as f64 / n as f64),
-                n - s.coverage
+                n - s.coverage,
+                s.missed_where
+                    .as_ref()
+                    .map_or(String::new(), |w| format!(", {w}"))
             ),
         },
         Criterion::Balance => s.balance.map_or("–".to_string(), fmt),
@@ -181,16 +187,69 @@ pub(super) fn front(
     (on_front, ruled_out)
 }
 
+/// What one robot's recommendation is built from.
+pub(super) struct Inputs<'a> {
+    /// W_S's row on the reference pose set.
+    pub ws: &'a SummaryRow,
+    /// The robot's rows there.
+    pub rows: &'a [&'a SummaryRow],
+    /// Its rows on the experiment's trajectories.
+    pub trajectory_rows: &'a [&'a SummaryRow],
+    /// The reference pose set's profile by height (empty when it is not a grid).
+    pub profile: &'a [&'a ProfileRow],
+}
+
+/// The z levels of `profile` where `method` admits fewer poses than W_S (`workspace`) holds,
+/// as "at z = a–b (k of n levels)", or `None` where it misses none or there is no profile. The
+/// distribution methods' admissible poses lie in W_S, so those are where its misses are.
+fn missed_where(profile: &[&ProfileRow], workspace: &str, method: &str) -> Option<String> {
+    let at = |id: &str| {
+        let mut levels: Vec<(f64, u64)> = profile
+            .iter()
+            .filter(|p| p.method == id)
+            .map(|p| (p.z, p.admissible))
+            .collect();
+        levels.sort_by(|a, b| a.0.total_cmp(&b.0));
+        levels
+    };
+    let (ws, mine) = (at(workspace), at(method));
+    if ws.len() < 2 || ws.len() != mine.len() {
+        return None;
+    }
+    let short: Vec<f64> = ws
+        .iter()
+        .zip(&mine)
+        .filter(|(w, m)| w.0 == m.0 && w.1 > m.1)
+        .map(|(w, _)| w.0)
+        .collect();
+    let (first, last) = (short.first()?, short.last()?);
+    let z = super::workspaces::z_label;
+    Some(match short.len() {
+        1 => format!("at z = {}", z(*first)),
+        k if k == ws.len() => "at every z level".to_string(),
+        k => format!(
+            "at z = {}–{} ({k} of {} levels)",
+            z(*first),
+            z(*last),
+            ws.len()
+        ),
+    })
+}
+
 /// The recommendation for one robot from its distribution methods' rows on the reference pose
 /// set, W_S's row there, and its rows on trajectories.
 pub(super) fn recommendation(
     m: &Manifest,
     criteria: &[Criterion],
-    ws: &SummaryRow,
-    rows: &[&SummaryRow],
-    trajectory_rows: &[&SummaryRow],
+    inputs: &Inputs<'_>,
     doc: &mut Doc,
 ) {
+    let Inputs {
+        ws,
+        rows,
+        trajectory_rows,
+        profile,
+    } = *inputs;
     let reference = ws.admissible_poses;
     let scores: Vec<Scores> = rows
         .iter()
@@ -213,6 +272,7 @@ pub(super) fn recommendation(
                     .find(|t| t.is_finite())
                     .unwrap_or(f64::NAN),
                 continuity: (!jumps.is_empty()).then(|| jumps.iter().sum()),
+                missed_where: missed_where(profile, &ws.method, &r.method),
             }
         })
         .collect();
@@ -358,6 +418,7 @@ mod tests {
                 spread: r.balance.map(|b| b.spread_median),
                 time: r.p99_ns,
                 continuity: None,
+                missed_where: None,
             })
             .collect()
     }
@@ -461,5 +522,54 @@ mod tests {
         let s = scores(&rows);
         assert_eq!(front(&both, &s), (vec![0], vec![(1, 0)]));
         assert_eq!(shown(Criterion::Margin, &s[1], 100), "–");
+    }
+
+    #[test]
+    fn a_method_that_misses_poses_says_where() {
+        let level = |method: &str, z: f64, admissible: u64| ProfileRow {
+            robot: "r".into(),
+            pose_set: "grid".into(),
+            method: method.into(),
+            z,
+            poses: 10,
+            admissible,
+        };
+        let rows = [
+            level("ws", 0.075, 8),
+            level("ws", 0.225, 9),
+            level("ws", 0.375, 10),
+            level("a", 0.075, 6),
+            level("a", 0.225, 7),
+            level("a", 0.375, 10),
+            level("b", 0.075, 8),
+            level("b", 0.225, 9),
+            level("b", 0.375, 9),
+            level("c", 0.075, 0),
+            level("c", 0.225, 0),
+            level("c", 0.375, 0),
+        ];
+        let profile: Vec<&ProfileRow> = rows.iter().collect();
+        assert_eq!(
+            missed_where(&profile, "ws", "a").as_deref(),
+            Some("at z = 0.075–0.225 (2 of 3 levels)")
+        );
+        assert_eq!(
+            missed_where(&profile, "ws", "b").as_deref(),
+            Some("at z = 0.375")
+        );
+        assert_eq!(
+            missed_where(&profile, "ws", "c").as_deref(),
+            Some("at every z level")
+        );
+        assert_eq!(missed_where(&profile, "ws", "ws"), None);
+        assert_eq!(missed_where(&[], "ws", "a"), None);
+        // In the coverage cell.
+        let r = scored("a", 95, Some(1.0), 1.0);
+        let mut s = scores(std::slice::from_ref(&r));
+        s[0].missed_where = missed_where(&profile, "ws", "a");
+        assert_eq!(
+            shown(Criterion::Coverage, &s[0], 100),
+            "95.00 % (5 of 100 poses missed, at z = 0.075–0.225 (2 of 3 levels))"
+        );
     }
 }

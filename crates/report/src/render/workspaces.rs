@@ -80,7 +80,7 @@ pub(super) fn orientation_workspaces(results: &Results, robot: &str, set: &str, 
 /// its poses in W_S and the range of the methods' coverage, with the methods at both ends.
 /// A z level as the grid has it (its decimals as written, 0.075 on a 75 mm grid), or to four
 /// decimals where it has more (a `linspace` axis's thirds).
-fn z_label(z: f64) -> String {
+pub(super) fn z_label(z: f64) -> String {
     let exact = cablebench_results::format_number(z);
     match exact.split_once('.') {
         Some((_, decimals)) if decimals.len() > 4 => format!("{z:.4}"),
