@@ -108,6 +108,15 @@ discussion: |
   71.9 %, but then the unconstrained 2-norm gives 62.5 %, not 60.3 %: a small positive tension floor
   or feasibility margin in the paper's computation would explain its W_S, not all of Table 3.
 
+  The recommendation that opens this report agrees with the paper's conclusion. The unconstrained
+  Euclidean norm, which the paper finds attractive for its simplicity, is on the front as one of
+  the fastest methods; the unconstrained relative infinity norm, the paper's perfect score, is on
+  the front as the one method that covers all of W_S; the sign-constrained p-norms, which the paper
+  finds very effective, each miss one pose of W_S (at the admissibility tolerance), and all but the
+  sign-constrained relative infinity norm are ruled out by the unconstrained one, which covers that
+  pose too at no greater worst-case time; and the mean mu of every method lies within 5 % of mu's
+  ceiling of every other, the paper's "variations of similar magnitudes".
+
   One statement of the paper does not hold: the unconstrained relative infinity-norm problem does
   reduce to Cadzow's minimum-effort problem by the shift x = f - f_mid (w becomes w - W f_mid);
   cablebench solves it that way, and the conformance suite checks it against two LP solvers.

@@ -282,3 +282,74 @@ fn the_readme_says_how_much_of_the_static_workspace_the_sign_constrained_variant
     );
     assert!(readme.contains(&want), "the README lacks `{want}`");
 }
+
+/// The committed paper report: its "Which method to run" table's verdict of method `id`.
+fn verdict(report: &str, id: &str) -> String {
+    let table = &report[report.find("## Which method to run").unwrap()..];
+    let line = table
+        .lines()
+        .find(|l| l.contains(&format!("| `{id}` |")))
+        .unwrap_or_else(|| panic!("{id} is not in the recommendation"));
+    line.trim_end_matches('|')
+        .rsplit('|')
+        .next()
+        .unwrap()
+        .trim()
+        .to_string()
+}
+
+#[test]
+fn the_paper_discussion_s_agreement_with_the_paper_s_conclusion_holds() {
+    // Each claim of the discussion's paragraph on the paper's conclusion (experiments/paper.yaml),
+    // against the committed summary and report.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let yaml = squeezed(&std::fs::read_to_string(repo.join("experiments/paper.yaml")).unwrap());
+    assert!(yaml.contains("within 5 % of mu's ceiling of every other"));
+    let report = std::fs::read_to_string(repo.join("reports/paper/README.md")).unwrap();
+    let df = summary();
+    let method = df.column("method").unwrap().str().unwrap();
+    let set = df.column("pose_set").unwrap().str().unwrap();
+    let admitted = df.column("admissible_poses").unwrap().u64().unwrap();
+    let mean_mu = df.column("mean_mu").unwrap().f64().unwrap();
+    let rows: Vec<usize> = (0..df.height())
+        .filter(|&r| set.get(r) == Some("grid"))
+        .collect();
+    let of = |id: &str| {
+        *rows
+            .iter()
+            .find(|&&r| method.get(r) == Some(id))
+            .unwrap()
+    };
+    let ws = admitted.get(of("static-workspace")).unwrap();
+    // The unconstrained 2-norm and the relative infinity norm are on the front, the latter
+    // covering all of W_S.
+    for id in ["pnorm-p2-none-zero", "pnorm-pinf-none-mid"] {
+        assert!(verdict(&report, id).starts_with("front"), "{id}");
+    }
+    assert_eq!(admitted.get(of("pnorm-pinf-none-mid")), Some(ws));
+    // Every sign-constrained p-norm misses exactly one pose; all but the relative infinity norm
+    // are ruled out by the unconstrained relative infinity norm.
+    let lower: Vec<&str> = rows
+        .iter()
+        .filter_map(|&r| method.get(r))
+        .filter(|m| m.starts_with("pnorm-") && m.contains("-lower-"))
+        .collect();
+    assert!(lower.len() >= 20);
+    for id in &lower {
+        assert_eq!(ws - admitted.get(of(id)).unwrap(), 1, "{id}");
+        let v = verdict(&report, id);
+        if *id == "pnorm-pinf-lower-mid" {
+            assert!(v.starts_with("front"), "{id}: {v}");
+        } else {
+            assert!(v.starts_with("ruled out by `pnorm-pinf-none-mid`"), "{id}: {v}");
+        }
+    }
+    // Mean μ within 5 % of its ceiling (half the widest tension range: 100 kg) of each other.
+    let mus: Vec<f64> = rows
+        .iter()
+        .filter_map(|&r| mean_mu.get(r))
+        .collect();
+    let spread = mus.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - mus.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(spread <= 0.05 * 100.0, "mean μ spreads over {spread}");
+}
