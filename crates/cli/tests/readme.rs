@@ -314,12 +314,7 @@ fn the_paper_discussion_s_agreement_with_the_paper_s_conclusion_holds() {
     let rows: Vec<usize> = (0..df.height())
         .filter(|&r| set.get(r) == Some("grid"))
         .collect();
-    let of = |id: &str| {
-        *rows
-            .iter()
-            .find(|&&r| method.get(r) == Some(id))
-            .unwrap()
-    };
+    let of = |id: &str| *rows.iter().find(|&&r| method.get(r) == Some(id)).unwrap();
     let ws = admitted.get(of("static-workspace")).unwrap();
     // The unconstrained 2-norm and the relative infinity norm are on the front, the latter
     // covering all of W_S.
@@ -341,14 +336,14 @@ fn the_paper_discussion_s_agreement_with_the_paper_s_conclusion_holds() {
         if *id == "pnorm-pinf-lower-mid" {
             assert!(v.starts_with("front"), "{id}: {v}");
         } else {
-            assert!(v.starts_with("ruled out by `pnorm-pinf-none-mid`"), "{id}: {v}");
+            assert!(
+                v.starts_with("ruled out by `pnorm-pinf-none-mid`"),
+                "{id}: {v}"
+            );
         }
     }
     // Mean μ within 5 % of its ceiling (half the widest tension range: 100 kg) of each other.
-    let mus: Vec<f64> = rows
-        .iter()
-        .filter_map(|&r| mean_mu.get(r))
-        .collect();
+    let mus: Vec<f64> = rows.iter().filter_map(|&r| mean_mu.get(r)).collect();
     let spread = mus.iter().copied().fold(f64::NEG_INFINITY, f64::max)
         - mus.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(spread <= 0.05 * 100.0, "mean μ spreads over {spread}");

@@ -506,6 +506,18 @@ impl SummaryColumns {
         })
     }
 
+    /// Row `i`'s balance columns, where none is null.
+    fn balance_at(&self, i: usize) -> Option<Balance> {
+        let b = &self.balance;
+        all_at([&b[0][..], &b[1], &b[2], &b[3], &b[4]], i).map(|b| Balance {
+            margin_min: b[0],
+            margin_p5: b[1],
+            margin_median: b[2],
+            spread_median: b[3],
+            spread_max: b[4],
+        })
+    }
+
     /// Row `i`.
     fn row(&self, i: usize) -> SummaryRow {
         fn four(c: &[Vec<Option<f64>>]) -> [&[Option<f64>]; 4] {
@@ -564,23 +576,7 @@ impl SummaryColumns {
                 p95: m[2],
                 max: m[3],
             }),
-            balance: all_at(
-                [
-                    &self.balance[0][..],
-                    &self.balance[1],
-                    &self.balance[2],
-                    &self.balance[3],
-                    &self.balance[4],
-                ],
-                i,
-            )
-            .map(|b| Balance {
-                margin_min: b[0],
-                margin_p5: b[1],
-                margin_median: b[2],
-                spread_median: b[3],
-                spread_max: b[4],
-            }),
+            balance: self.balance_at(i),
             exact_quantiles: self.exact[i],
             outputs: self
                 .outputs

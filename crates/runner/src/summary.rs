@@ -255,6 +255,54 @@ impl Tally {
         Ok(())
     }
 
+    /// Folds in an admissible row: its μ, and, for a distribution method (`limits` given), its
+    /// limit margin and tension spread.
+    fn add_admissible(&mut self, mu: f64, tensions: &[f64], limits: Option<(&[f64], &[f64])>) {
+        self.admissible += 1;
+        if mu.is_finite() {
+            self.mu_sum.add(mu);
+            self.mu.add(mu);
+        } else {
+            self.mu_undefined += 1;
+        }
+        if let Some((margin, spread)) = limits.and_then(|(lo, hi)| balance_of(tensions, lo, hi)) {
+            self.limit_margin.add(margin);
+            self.tension_spread.add(spread);
+        }
+    }
+
+    /// Folds in a row's warm solve, if it had one (`ns > 0`).
+    fn add_warm(&mut self, ns: u64, gap: f64) {
+        if ns > 0 {
+            self.warm_times.add(ns);
+            self.warm_max_ns = self.warm_max_ns.max(ns);
+            if !gap.is_nan() {
+                self.warm_gap_max = self.warm_gap_max.max(gap);
+            }
+        }
+    }
+
+    /// The warm solves' statistics, where any was made.
+    fn warm(&self) -> Option<WarmTimes> {
+        (self.warm_max_ns > 0).then(|| WarmTimes {
+            median_ns: self.warm_times.quantile(0.5),
+            p99_ns: self.warm_times.quantile(0.99),
+            max_ns: self.warm_max_ns as f64,
+            gap_max: self.warm_gap_max,
+        })
+    }
+
+    /// The balance statistics, where any row had tensions.
+    fn balance(&self) -> Option<Balance> {
+        (self.limit_margin.count() > 0).then(|| Balance {
+            margin_min: self.limit_margin.min(),
+            margin_p5: self.limit_margin.quantile(0.05),
+            margin_median: self.limit_margin.median(),
+            spread_median: self.tension_spread.median(),
+            spread_max: self.tension_spread.max(),
+        })
+    }
+
     /// Folds `other`, the same robot × pose set × method over later poses, in.
     fn merge(&mut self, other: &Tally) -> Result<(), String> {
         if self.outputs.len() != other.outputs.len() || self.levels.len() != other.levels.len() {
@@ -616,21 +664,8 @@ impl SummaryBuilder {
                 t.levels[level][1] += u64::from(admissible);
             }
             if admissible {
-                t.admissible += 1;
-                let mu = rows.mu[r];
-                if mu.is_finite() {
-                    t.mu_sum.add(mu);
-                    t.mu.add(mu);
-                } else {
-                    t.mu_undefined += 1;
-                }
-                if let (Role::Distribution, Some((lo, hi))) = (&roles[r % count], limits) {
-                    let f = &rows.tensions[r * n..(r + 1) * n];
-                    if let Some((margin, spread)) = balance_of(f, lo, hi) {
-                        t.limit_margin.add(margin);
-                        t.tension_spread.add(spread);
-                    }
-                }
+                let limits = limits.filter(|_| roles[r % count] == Role::Distribution);
+                t.add_admissible(rows.mu[r], &rows.tensions[r * n..(r + 1) * n], limits);
             }
             let time = rows.time_ns[r];
             t.times.add(time);
@@ -648,15 +683,7 @@ impl SummaryBuilder {
             if let Some(c) = &mut t.continuity {
                 c.add(&rows.tensions[r * n..(r + 1) * n], admissible);
             }
-            let warm = rows.warm_ns[r];
-            if warm > 0 {
-                t.warm_times.add(warm);
-                t.warm_max_ns = t.warm_max_ns.max(warm);
-                let gap = rows.warm_gap[r];
-                if !gap.is_nan() {
-                    t.warm_gap_max = t.warm_gap_max.max(gap);
-                }
-            }
+            t.add_warm(rows.warm_ns[r], rows.warm_gap[r]);
         }
     }
 
@@ -880,12 +907,7 @@ impl SummaryBuilder {
             .filter(|((_, q), _)| q.count() > 0)
             .map(|((name, q), sum)| (name.clone(), sum.value() / q.count() as f64))
             .collect();
-        let warm = (t.warm_max_ns > 0).then(|| WarmTimes {
-            median_ns: t.warm_times.quantile(0.5),
-            p99_ns: t.warm_times.quantile(0.99),
-            max_ns: t.warm_max_ns as f64,
-            gap_max: t.warm_gap_max,
-        });
+        let warm = t.warm();
         SummaryRow {
             robot: robot.to_string(),
             pose_set: pose_set.to_string(),
@@ -922,13 +944,7 @@ impl SummaryBuilder {
                 p95: t.mu.quantile(0.95),
                 max: t.mu.max(),
             }),
-            balance: (t.limit_margin.count() > 0).then(|| Balance {
-                margin_min: t.limit_margin.min(),
-                margin_p5: t.limit_margin.quantile(0.05),
-                margin_median: t.limit_margin.median(),
-                spread_median: t.tension_spread.median(),
-                spread_max: t.tension_spread.max(),
-            }),
+            balance: t.balance(),
             exact_quantiles: t.mu.is_exact()
                 && t.limit_margin.is_exact()
                 && t.tension_spread.is_exact()

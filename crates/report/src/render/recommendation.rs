@@ -236,23 +236,15 @@ fn missed_where(profile: &[&ProfileRow], workspace: &str, method: &str) -> Optio
     })
 }
 
-/// The recommendation for one robot from its distribution methods' rows on the reference pose
-/// set, W_S's row there, and its rows on trajectories.
-pub(super) fn recommendation(
-    m: &Manifest,
-    criteria: &[Criterion],
-    inputs: &Inputs<'_>,
-    doc: &mut Doc,
-) {
+/// Every distribution method's scores on the recommendation's criteria.
+fn scores_of<'a>(m: &Manifest, inputs: &Inputs<'a>) -> Vec<Scores<'a>> {
     let Inputs {
         ws,
         rows,
         trajectory_rows,
         profile,
     } = *inputs;
-    let reference = ws.admissible_poses;
-    let scores: Vec<Scores> = rows
-        .iter()
+    rows.iter()
         .filter(|r| m.is_distribution(&r.method) && r.status("unsupported") != r.poses)
         .map(|r| {
             let jumps: Vec<u64> = trajectory_rows
@@ -275,7 +267,20 @@ pub(super) fn recommendation(
                 missed_where: missed_where(profile, &ws.method, &r.method),
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The recommendation for one robot from its distribution methods' rows on the reference pose
+/// set, W_S's row there, and its rows on trajectories.
+pub(super) fn recommendation(
+    m: &Manifest,
+    criteria: &[Criterion],
+    inputs: &Inputs<'_>,
+    doc: &mut Doc,
+) {
+    let ws = inputs.ws;
+    let reference = ws.admissible_poses;
+    let scores = scores_of(m, inputs);
     if scores.is_empty() {
         return;
     }
