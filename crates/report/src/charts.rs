@@ -886,6 +886,9 @@ where
     Ok(())
 }
 
+/// A placed label: the point's index, its text and its offset in pixels.
+type PlacedLabel = (usize, String, f64, f64);
+
 /// The labels of `points` (at `pixel` positions) placed greedily where they overlap no
 /// earlier label or point and stay inside `area` (pixel x and y ranges): per label, the point's
 /// index, its text and its offset. A label with no free place is left out, and points on top of
@@ -894,7 +897,7 @@ fn place_labels(
     points: &[&Point],
     pixel: &[(f64, f64)],
     ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
-) -> (Vec<(usize, String, f64, f64)>, Vec<Vec<String>>) {
+) -> (Vec<PlacedLabel>, Vec<Vec<String>>) {
     type Box2 = (f64, f64, f64, f64);
     let overlaps = |a: &Box2, b: &Box2| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
     // Every marker is an obstacle from the start; labels join as they are placed.

@@ -92,38 +92,6 @@ pub(crate) fn unit_phrase(unit: &str) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::{fmt_output, unit_short, unit_words};
-
-    #[test]
-    fn units_are_words_a_reader_knows() {
-        // The capacity margin's colour bar once read "in wrench".
-        assert_eq!(unit_short("wrench"), "wrench units");
-        assert!(unit_words("wrench").contains("force × length"));
-        assert_eq!(unit_words("force"), "the robot's force unit");
-        // Every short form fits the colour bar strip (about 16 characters at 12 px).
-        for unit in [
-            "1", "force", "length", "deg", "count", "cable", "wrench", "force^r",
-        ] {
-            assert!(unit_short(unit).chars().count() <= 16, "{unit}");
-        }
-    }
-
-    #[test]
-    fn whole_number_outputs_print_as_whole_numbers() {
-        // A sketched median of vertex counts, an exact even-count median, an exact count.
-        assert_eq!(fmt_output(4.003, "count"), "4");
-        assert_eq!(fmt_output(4.5, "count"), "4.5");
-        assert_eq!(fmt_output(64.0, "count"), "64");
-        assert_eq!(fmt_output(3.0, "cable"), "3");
-        assert_eq!(fmt_output(0.0, "count"), "0");
-        // Other units keep four significant digits.
-        assert_eq!(fmt_output(4.003, "1"), "4.003");
-        assert_eq!(fmt_output(0.0, "length"), "0");
-    }
-}
-
 /// A declared output's unit ([`cablebench_tda::OutputInfo::unit`]) in words, for a colour bar or
 /// a column's description: the robot-relative units named as such, since a robot file sets its
 /// own force and length units.
@@ -154,5 +122,37 @@ pub(crate) fn unit_short(unit: &str) -> String {
         "cable" => "cable number".into(),
         "wrench" => "wrench units".into(),
         other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{fmt_output, unit_short, unit_words};
+
+    #[test]
+    fn units_are_words_a_reader_knows() {
+        // The capacity margin's colour bar once read "in wrench".
+        assert_eq!(unit_short("wrench"), "wrench units");
+        assert!(unit_words("wrench").contains("force × length"));
+        assert_eq!(unit_words("force"), "the robot's force unit");
+        // Every short form fits the colour bar strip (about 16 characters at 12 px).
+        for unit in [
+            "1", "force", "length", "deg", "count", "cable", "wrench", "force^r",
+        ] {
+            assert!(unit_short(unit).chars().count() <= 16, "{unit}");
+        }
+    }
+
+    #[test]
+    fn whole_number_outputs_print_as_whole_numbers() {
+        // A sketched median of vertex counts, an exact even-count median, an exact count.
+        assert_eq!(fmt_output(4.003, "count"), "4");
+        assert_eq!(fmt_output(4.5, "count"), "4.5");
+        assert_eq!(fmt_output(64.0, "count"), "64");
+        assert_eq!(fmt_output(3.0, "cable"), "3");
+        assert_eq!(fmt_output(0.0, "count"), "0");
+        // Other units keep four significant digits.
+        assert_eq!(fmt_output(4.003, "1"), "4.003");
+        assert_eq!(fmt_output(0.0, "length"), "0");
     }
 }
