@@ -730,12 +730,12 @@ fn reproduce_paper(threads: usize) -> Result<()> {
     announce_cost(&plan, threads);
     let manifest = cablebench_runner::run(&plan, &options)?;
     say!(
-        "{}: {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
+        "{}: {} rows; solved in {:.2} s, written in {:.2} s on {} -> {}",
         plan.name,
         manifest.rows,
         manifest.solve_seconds,
         manifest.write_seconds,
-        manifest.threads,
+        threads_text(manifest.threads),
         out_dir.display()
     );
     let report_dir = repo.join("reports").join(&plan.name);
@@ -811,19 +811,9 @@ fn bench(
         } else {
             bench_solved(&plan, &pool)
         };
-        let (solve, written, total) = (timed.solve, timed.written, timed.total);
-        say!(
-            "  run {run}: {total:.2} s wall (solve {solve:.2} s{}): {:.0} poses/s, {:.0} solves/s",
-            if write {
-                format!(", write {written:.2} s")
-            } else {
-                String::new()
-            },
-            plan.pose_count() as f64 / total,
-            solves as f64 / total
-        );
-        totals.push(total);
-        solve_times.push(solve);
+        say_repetition(run, &timed, plan.pose_count(), solves)?;
+        totals.push(timed.total);
+        solve_times.push(timed.solve);
         written_bytes = timed.files;
     }
     let total = cablebench_results::median(&totals);
@@ -888,6 +878,43 @@ struct BenchRun {
     total: f64,
     /// The files written and their sizes (none for the solve stage alone).
     files: Vec<(String, u64)>,
+    /// The writing side's stages (none for the solve stage alone).
+    stages: Option<cablebench_results::StageSeconds>,
+}
+
+/// Prints repetition `run` of `bench`: its times and rates, and its stages when it wrote.
+fn say_repetition(run: usize, timed: &BenchRun, poses: usize, solves: usize) -> Result<()> {
+    let (solve, total) = (timed.solve, timed.total);
+    say!(
+        "  run {run}: {total:.2} s wall (solve {solve:.2} s{}): {:.0} poses/s, {:.0} solves/s",
+        match timed.stages {
+            Some(_) => format!(", write {:.2} s", timed.written),
+            None => String::new(),
+        },
+        poses as f64 / total,
+        solves as f64 / total
+    );
+    if let Some(stages) = &timed.stages {
+        say!("         {}", stages_text(stages));
+    }
+    Ok(())
+}
+
+/// "1 thread", "2 threads".
+fn threads_text(threads: usize) -> String {
+    match threads {
+        1 => "1 thread".to_string(),
+        n => format!("{n} threads"),
+    }
+}
+
+/// The split of a written run's time beside solving, as `bench` prints it.
+fn stages_text(s: &cablebench_results::StageSeconds) -> String {
+    format!(
+        "thread time beside solving: summary fold {:.2} s, encoding {:.2} s, writing {:.2} s \
+         (of which SHA-256 {:.2} s), summary files {:.2} s",
+        s.summary_fold, s.encode, s.write, s.hash, s.summary_files
+    )
 }
 
 /// One run of `plan` written into `dir` as `run` writes it.
@@ -927,6 +954,7 @@ fn bench_written(
         solve: manifest.solve_seconds,
         written: manifest.write_seconds,
         total: start.elapsed().as_secs_f64(),
+        stages: manifest.stages,
         files: manifest
             .files
             .iter()
@@ -956,6 +984,7 @@ fn bench_solved(
         written: 0.0,
         total,
         files: Vec::new(),
+        stages: None,
     }
 }
 
@@ -1236,14 +1265,14 @@ fn run(
         }
     })?;
     say!(
-        "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} threads -> {}",
+        "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} -> {}",
         plan.name,
         manifest.poses,
         manifest.methods.len(),
         manifest.rows,
         manifest.solve_seconds,
         manifest.write_seconds,
-        manifest.threads,
+        threads_text(manifest.threads),
         out_dir.display()
     );
     Ok(())

@@ -63,7 +63,7 @@ pub use manifest::{
     CableGeometry, CablePropertiesRecord, FamilyRecord, FileRecord, Manifest, MethodRecord,
     OutputRecord, Outputs, ParamRecord, ParamSpecRecord, PerPose, PoseSetInfo, PublishedInfo,
     PulleyGeometry, RobotGeometry, RobotRecord, Role, SeriesLabel, SettingRecord, ShardRecord,
-    Timing, STATIC_WORKSPACE_ID,
+    StageSeconds, Timing, STATIC_WORKSPACE_ID,
 };
 pub use numbers::format_number;
 pub use summary::{EXACT_QUANTILE_LIMIT, SKETCH_RELATIVE_ERROR, TIME_QUANTILE_RELATIVE_ERROR};

@@ -271,6 +271,25 @@ pub struct FileRecord {
     pub sha256: String,
 }
 
+/// The busy time of each stage of a run besides solving, seconds. The stages run on their own
+/// threads while the workers solve, so they overlap the solve time and one another; on a
+/// machine whose cores the solver threads fill, each second here is taken from solving.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageSeconds {
+    /// Folding each solved batch into the summary's tallies (sums, sketches, profile).
+    pub summary_fold: f64,
+    /// Building and encoding the per-pose files' columns (compression included).
+    pub encode: f64,
+    /// Writing the encoded row groups to the per-pose files, hashing included.
+    pub write: f64,
+    /// Of `write`: computing the per-pose files' SHA-256.
+    pub hash: f64,
+    /// Building and writing the summary, profile and histogram files after the last batch
+    /// (their hashing included).
+    pub summary_files: f64,
+}
+
 /// Provenance and description of a run: `manifest.json`, written last.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -303,6 +322,10 @@ pub struct Manifest {
     pub solve_seconds: f64,
     /// Wall time from the last solve until `poses.parquet` and `summary.parquet` are written.
     pub write_seconds: f64,
+    /// Where the writing side's time went, stage by stage (absent in manifests written before
+    /// it was recorded, and in merged ones).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stages: Option<StageSeconds>,
     /// Total poses.
     pub poses: usize,
     /// Pose × method rows solved (all of them are in `poses.parquet` unless the experiment's

@@ -30,6 +30,7 @@ use polars_parquet::write::{
 };
 use rayon::prelude::*;
 use std::io::Write;
+use std::time::{Duration, Instant};
 
 /// The schema of `poses.parquet` (documented in `cablebench_results`) for a plan whose widest
 /// robot has `width` cables, whose families declare the extra outputs `outputs`, and which has
@@ -60,6 +61,9 @@ type ColumnValues = (Box<dyn Array>, Encoding);
 pub struct EncodedGroup {
     rows: u64,
     columns: Vec<Vec<CompressedPage>>,
+    /// The time its encoding took, summed over the tasks that did it (each column's task on
+    /// its worker, and building the arrays).
+    pub(crate) busy: Duration,
 }
 
 /// Streams row groups into a `poses.parquet` file.
@@ -140,7 +144,9 @@ impl<W: Write> PosesWriter<W> {
     /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool. Needs
     /// only `&self`, so it can run while the previous group is being written.
     pub(crate) fn encode(&self, batch: Batch<'_>) -> Result<EncodedGroup, String> {
-        encode_columns(self.arrays(batch)?, &self.fields, self.options)
+        let started = Instant::now();
+        let arrays = self.arrays(batch)?;
+        encode_columns(arrays, &self.fields, self.options, started.elapsed())
     }
 
     /// Appends an encoded group to the file as one row group (none for a group without rows:
@@ -167,12 +173,9 @@ impl<W: Write> PosesWriter<W> {
                 .collect()
         });
         let kept = kept.as_deref();
-        let row = |i: usize| kept.map_or(i, |k| k[i]);
         let n_rows = kept.map_or(batch.rows.len(), <[usize]>::len);
         // Per-pose columns: a dictionary of the batch's poses, keyed by pose (runs of `count`).
-        let keys =
-            |key: &dyn Fn(usize) -> u32| PrimitiveArray::from_vec((0..n_rows).map(key).collect());
-        let pose_keys = keys(&|i| (row(i) / count) as u32);
+        let pose_keys = keys_of(kept, n_rows, |r| (r / count) as u32);
         let per_pose =
             |values: Vec<f64>| dictionary(&pose_keys, PrimitiveArray::from_vec(values).boxed());
         let text = |keys: &PrimitiveArray<u32>, values: &Utf8Array<i64>| {
@@ -189,8 +192,8 @@ impl<W: Write> PosesWriter<W> {
         let rpy: Vec<(f64, f64, f64)> = batch.poses.iter().map(|p| p.rpy()).collect();
         let coordinate =
             |f: &dyn Fn(usize) -> f64| per_pose((0..batch.poses.len()).map(f).collect());
-        let method_keys = keys(&|i| (row(i) % count) as u32);
-        let status_keys = keys(&|i| batch.rows.status[row(i)].index() as u32);
+        let method_keys = keys_of(kept, n_rows, |r| (r % count) as u32);
+        let status_keys = keys_of(kept, n_rows, |r| batch.rows.status[r].index() as u32);
         let mut out = vec![
             dictionary(&pose_keys, PrimitiveArray::from_vec(ids).boxed())?,
             single(batch.robot)?,
@@ -232,27 +235,43 @@ impl<W: Write> PosesWriter<W> {
         n: usize,
         (kept, n_rows): (Option<&[usize]>, usize),
     ) -> Vec<ColumnValues> {
-        let row = |i: usize| kept.map_or(i, |k| k[i]);
         let nullable = |values: Vec<f64>| (nan_as_null(values).boxed(), Encoding::Plain);
+        // Column `c` of a row-major table `width` wide, at the rows kept.
+        let column = |table: &[f64], width: usize, c: usize| -> Vec<f64> {
+            match kept {
+                None => table.iter().skip(c).step_by(width).copied().collect(),
+                Some(rows) => rows.iter().map(|&r| table[r * width + c]).collect(),
+            }
+        };
         let mut out = Vec::new();
         if self.keep.tensions {
             for c in 0..self.width {
-                let values: Vec<f64> = if c < n {
-                    (0..n_rows).map(|i| tensions[row(i) * n + c]).collect()
-                } else {
-                    vec![f64::NAN; n_rows]
+                let values = match c < n {
+                    true => column(tensions, n, c),
+                    false => vec![f64::NAN; n_rows],
                 };
                 out.push(nullable(values));
             }
         }
         for k in 0..self.outputs {
-            let values = (0..n_rows)
-                .map(|i| outputs[row(i) * self.outputs + k])
-                .collect();
-            out.push(nullable(values));
+            out.push(nullable(column(outputs, self.outputs, k)));
         }
         out
     }
+}
+
+/// The dictionary keys `key(r)` of the rows `r` kept (every row, `0..n_rows`, for `None`):
+/// generic over `key` so that the per-row loop is inlined.
+fn keys_of(
+    kept: Option<&[usize]>,
+    n_rows: usize,
+    key: impl Fn(usize) -> u32,
+) -> PrimitiveArray<u32> {
+    let keys = match kept {
+        None => (0..n_rows).map(key).collect(),
+        Some(rows) => rows.iter().map(|&r| key(r)).collect(),
+    };
+    PrimitiveArray::from_vec(keys)
 }
 
 /// A dictionary column of `values` keyed by `keys` (keys are shared buffers: cloning an array
@@ -329,12 +348,14 @@ fn encode_columns(
     arrays: Vec<ColumnValues>,
     fields: &[ParquetType],
     options: WriteOptions,
+    built: Duration,
 ) -> Result<EncodedGroup, String> {
     let rows = arrays.first().map_or(0, |a| a.0.len()) as u64;
-    let columns = arrays
+    let encoded = arrays
         .into_par_iter()
         .zip(fields.par_iter())
         .map(|((array, encoding), field)| {
+            let started = Instant::now();
             let mut pages = Vec::new();
             let encoded = array_to_columns(array, field.clone(), options, &[encoding])
                 .map_err(|e| e.to_string())?;
@@ -347,10 +368,16 @@ fn encode_columns(
                     );
                 }
             }
-            Ok(pages)
+            Ok((pages, started.elapsed()))
         })
         .collect::<Result<Vec<_>, String>>()?;
-    Ok(EncodedGroup { rows, columns })
+    let busy = built + encoded.iter().map(|(_, t)| *t).sum::<Duration>();
+    let columns = encoded.into_iter().map(|(pages, _)| pages).collect();
+    Ok(EncodedGroup {
+        rows,
+        columns,
+        busy,
+    })
 }
 
 /// Appends `group` to `file` as one row group, none when it has no rows.
@@ -420,6 +447,7 @@ impl<W: Write> AdmissibilityWriter<W> {
 
     /// Builds and encodes the rows of `batch`'s poses, in parallel on the current rayon pool.
     pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
+        let started = Instant::now();
         let poses = batch.poses.len();
         let count = self.methods;
         let single = |value: &str| constant_text(value, poses);
@@ -449,7 +477,7 @@ impl<W: Write> AdmissibilityWriter<W> {
             let column: Vec<bool> = (0..poses).map(|i| admissible[i * count + k]).collect();
             out.push((BooleanArray::from_slice(column).boxed(), Encoding::Plain));
         }
-        encode_columns(out, &self.fields, self.options)
+        encode_columns(out, &self.fields, self.options, started.elapsed())
     }
 
     /// Appends an encoded group to the file as one row group.
@@ -501,13 +529,12 @@ pub(crate) fn write_frame<W: Write>(df: &DataFrame, sink: W) -> Result<W, String
 
 /// `values` as an Arrow array in which NaN entries are nulls (no validity buffer when none is).
 fn nan_as_null(values: Vec<f64>) -> PrimitiveArray<f64> {
-    let valid: Bitmap = values.iter().map(|v| !v.is_nan()).collect();
-    let array = PrimitiveArray::from_vec(values);
-    if valid.unset_bits() == 0 {
-        array
-    } else {
-        array.with_validity(Some(valid))
+    // Most columns have no NaN: one scan decides, and only those with one get a bitmap.
+    if !values.iter().any(|v| v.is_nan()) {
+        return PrimitiveArray::from_vec(values);
     }
+    let valid: Bitmap = values.iter().map(|v| !v.is_nan()).collect();
+    PrimitiveArray::from_vec(values).with_validity(Some(valid))
 }
 
 /// The Parquet types of an Arrow schema's fields.

@@ -642,7 +642,7 @@ impl<'a> PoseSolver<'a> {
 }
 
 /// Consecutive poses of one robot × pose set, solved: what [`execute_batches`] hands over.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Batch<'a> {
     /// Robot id.
     pub robot: &'a str,

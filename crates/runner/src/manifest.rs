@@ -291,6 +291,8 @@ pub(crate) struct HashingWriter<W> {
     hasher: Sha256,
     bytes: u64,
     error: IoErrorSlot,
+    /// Time spent hashing (a clock read per write: the writes are pages and their headers).
+    hashing: std::time::Duration,
 }
 
 /// The first I/O error a [`HashingWriter`] met, kept where the caller can read it after the
@@ -322,7 +324,13 @@ impl<W: std::io::Write> HashingWriter<W> {
             hasher: Sha256::new(),
             bytes: 0,
             error: IoErrorSlot::default(),
+            hashing: std::time::Duration::ZERO,
         }
+    }
+
+    /// Seconds spent hashing so far.
+    pub(crate) fn hash_seconds(&self) -> f64 {
+        self.hashing.as_secs_f64()
     }
 
     /// Where the first I/O error is kept.
@@ -352,7 +360,9 @@ impl<W: std::io::Write> std::io::Write for HashingWriter<W> {
             .inner
             .write(buf)
             .inspect_err(|e| self.error.record(e))?;
+        let started = std::time::Instant::now();
         self.hasher.update(&buf[..n]);
+        self.hashing += started.elapsed();
         self.bytes += n as u64;
         Ok(n)
     }

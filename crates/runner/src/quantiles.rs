@@ -324,7 +324,18 @@ impl Quantiles {
             return f64::NAN;
         }
         match &self.sketch {
-            None => cablebench_results::median(&self.values),
+            None => {
+                // The middle order statistics by selection (linear time), not a full sort.
+                let mut values = self.values.clone();
+                let k = values.len();
+                let (left, &mut high, _) = values.select_nth_unstable_by(k / 2, f64::total_cmp);
+                if k % 2 == 1 {
+                    high
+                } else {
+                    let low = left.iter().copied().max_by(f64::total_cmp).expect("k ≥ 2");
+                    0.5 * (low + high)
+                }
+            }
             Some(s) => {
                 let (low, high) = ((self.count - 1) / 2, self.count / 2);
                 let m = 0.5 * (s.value_of_rank(low) + s.value_of_rank(high));
@@ -351,9 +362,10 @@ impl Quantiles {
         let rank = (q.clamp(0.0, 1.0) * (self.count - 1) as f64).floor() as u64;
         match &self.sketch {
             None => {
-                let mut sorted = self.values.clone();
-                sorted.sort_by(f64::total_cmp);
-                sorted[rank as usize]
+                let mut values = self.values.clone();
+                *values
+                    .select_nth_unstable_by(rank as usize, f64::total_cmp)
+                    .1
             }
             Some(s) => s.value_of_rank(rank).clamp(self.min, self.max),
         }

@@ -257,7 +257,7 @@ impl Tally {
 
     /// Folds in an admissible row: its μ, and, for a distribution method (`limits` given), its
     /// limit margin and tension spread.
-    fn add_admissible(&mut self, mu: f64, tensions: &[f64], limits: Option<(&[f64], &[f64])>) {
+    fn add_admissible(&mut self, mu: f64, tensions: &[f64], limits: Option<CableLimits<'_>>) {
         self.admissible += 1;
         if mu.is_finite() {
             self.mu_sum.add(mu);
@@ -265,7 +265,7 @@ impl Tally {
         } else {
             self.mu_undefined += 1;
         }
-        if let Some((margin, spread)) = limits.and_then(|(lo, hi)| balance_of(tensions, lo, hi)) {
+        if let Some((margin, spread)) = limits.and_then(|l| balance_of(tensions, l)) {
             self.limit_margin.add(margin);
             self.tension_spread.add(spread);
         }
@@ -352,19 +352,52 @@ impl Tally {
     }
 }
 
+/// A robot's tension limits as the balance fold reads them.
+#[derive(Debug, Clone, Copy)]
+enum CableLimits<'a> {
+    /// Every cable has the same limits (lower, upper).
+    Uniform(f64, f64),
+    /// Per cable (lower, upper).
+    PerCable(&'a [f64], &'a [f64]),
+}
+
+impl<'a> CableLimits<'a> {
+    fn of(lo: &'a [f64], hi: &'a [f64]) -> Self {
+        match (lo.first(), hi.first()) {
+            (Some(&l), Some(&h)) if lo.iter().all(|&v| v == l) && hi.iter().all(|&v| v == h) => {
+                CableLimits::Uniform(l, h)
+            }
+            _ => CableLimits::PerCable(lo, hi),
+        }
+    }
+}
+
 /// The limit margin `min_i min(f_i − lo_i, hi_i − f_i)` and the spread `max_i f_i − min_i f_i`
 /// of one row's tensions; `None` when a tension is not finite (a row without tensions).
-fn balance_of(f: &[f64], lo: &[f64], hi: &[f64]) -> Option<(f64, f64)> {
-    let (mut margin, mut least, mut most) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for ((&f, &lo), &hi) in f.iter().zip(lo).zip(hi) {
-        if !f.is_finite() {
-            return None;
-        }
-        margin = margin.min(f - lo).min(hi - f);
-        least = least.min(f);
-        most = most.max(f);
+///
+/// With uniform limits the margin is `min(min_i f_i − lo, hi − max_i f_i)`: the same number to
+/// the bit (a difference with a constant rounds monotonically), from one pass of comparisons.
+fn balance_of(f: &[f64], limits: CableLimits<'_>) -> Option<(f64, f64)> {
+    let (mut least, mut most, mut finite) = (f64::INFINITY, f64::NEG_INFINITY, true);
+    for &v in f {
+        finite &= v.is_finite();
+        least = if v < least { v } else { least };
+        most = if v > most { v } else { most };
     }
-    (!f.is_empty()).then_some((margin, most - least))
+    if !finite || f.is_empty() {
+        return None;
+    }
+    let margin = match limits {
+        CableLimits::Uniform(lo, hi) => (least - lo).min(hi - most),
+        CableLimits::PerCable(lo, hi) => f
+            .iter()
+            .zip(lo)
+            .zip(hi)
+            .fold(f64::INFINITY, |m, ((&f, &lo), &hi)| {
+                m.min(f - lo).min(hi - f)
+            }),
+    };
+    Some((margin, most - least))
 }
 
 /// Serde for a float that may be infinite or NaN (JSON has no such numbers): finite values as
@@ -647,8 +680,8 @@ impl SummaryBuilder {
             .limits
             .iter()
             .find(|(id, _, _)| id == batch.robot)
-            .map(|(_, lo, hi)| (lo.as_slice(), hi.as_slice()))
-            .filter(|(lo, _)| lo.len() == n);
+            .filter(|(_, lo, _)| lo.len() == n)
+            .map(|(_, lo, hi)| CableLimits::of(lo, hi));
         let roles = &self.roles;
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
         let rows = &batch.rows;
@@ -973,7 +1006,58 @@ impl SummaryBuilder {
 
 #[cfg(test)]
 mod tests {
-    use super::{LogHistogram, SummaryBuilder, SummaryState};
+    use super::{balance_of, CableLimits, LogHistogram, SummaryBuilder, SummaryState};
+
+    /// The one-pass balance against its definition, cable by cable, on tensions at, inside and
+    /// beyond their limits: the uniform path (min and max only) and the per-cable path give
+    /// the definition's numbers to the bit, and a non-finite tension gives none.
+    #[test]
+    fn balance_matches_its_definition_to_the_bit() {
+        let mut state = 7u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for trial in 0..2000 {
+            let n = 1 + trial % 9;
+            let f: Vec<f64> = (0..n).map(|_| 260.0 * next() - 30.0).collect();
+            let (lo, hi) = (vec![next() * 10.0; n], vec![150.0 + next() * 60.0; n]);
+            let margin = (0..n)
+                .map(|i| (f[i] - lo[i]).min(hi[i] - f[i]))
+                .fold(f64::INFINITY, f64::min);
+            let spread = f.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - f.iter().copied().fold(f64::INFINITY, f64::min);
+            let uniform = CableLimits::of(&lo, &hi);
+            assert!(matches!(uniform, CableLimits::Uniform(..)));
+            for limits in [uniform, CableLimits::PerCable(&lo, &hi)] {
+                let (m, s) = balance_of(&f, limits).expect("finite tensions");
+                assert_eq!(
+                    (m.to_bits(), s.to_bits()),
+                    (margin.to_bits(), spread.to_bits())
+                );
+            }
+            if n == 1 {
+                continue; // one cable's limits are always uniform
+            }
+            let mut varied = hi.clone();
+            varied[n - 1] += 1.0;
+            let per_cable = CableLimits::of(&lo, &varied);
+            assert!(matches!(per_cable, CableLimits::PerCable(..)));
+            let want = (0..n)
+                .map(|i| (f[i] - lo[i]).min(varied[i] - f[i]))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(
+                balance_of(&f, per_cable).expect("finite").0.to_bits(),
+                want.to_bits()
+            );
+        }
+        let lo = [0.0; 3];
+        let hi = [1.0; 3];
+        for bad in [f64::NAN, f64::INFINITY] {
+            assert!(balance_of(&[0.5, bad, 0.5], CableLimits::of(&lo, &hi)).is_none());
+        }
+        assert!(balance_of(&[], CableLimits::of(&[], &[])).is_none());
+    }
 
     /// One run's batches folded by one builder, and the same batches folded by three builders
     /// (split inside pose sets, never inside a trajectory) whose states go through JSON and are

@@ -7,14 +7,14 @@ use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
-    FileRecord, LockError, Manifest, ShardRecord, ADMISSIBILITY_FILE, HISTOGRAM_FILE, HULL_FILE,
-    MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE, TALLIES_FILE,
+    FileRecord, LockError, Manifest, ShardRecord, StageSeconds, ADMISSIBILITY_FILE, HISTOGRAM_FILE,
+    HULL_FILE, MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE, TALLIES_FILE,
 };
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// How to run.
 #[derive(Debug, Clone)]
@@ -166,12 +166,16 @@ pub fn run_with(
     if cancelled(options) {
         return Err(RunnerError::Interrupted(out.to_path_buf()));
     }
+    let summary_started = Instant::now();
+    let mut stages = streamed.stages;
     let mut files = write_remaining(plan, options, summary, streamed.records)?;
+    stages.summary_files = summary_started.elapsed().as_secs_f64();
     files.extend(hull_file);
     let write_seconds = t0.elapsed().as_secs_f64() - solve_seconds;
     let threads = pool.current_num_threads();
     let times = (solve_seconds, write_seconds);
     let mut manifest = describe_run(plan, threads, started, times, streamed.rows, files);
+    manifest.stages = Some(stages);
     if let Some(shard) = options.shard {
         manifest.poses = plan.shard_pose_count(Some(shard));
         manifest.shard = Some(ShardRecord {
@@ -280,16 +284,20 @@ impl<E> FileStream<E> {
         (self.path.clone(), self.io.explain(message))
     }
 
-    /// Closes the encoder (`finish` returns its sink) and the file, recorded as `name`.
+    /// Closes the encoder (`finish` returns its sink) and the file, recorded as `name`; with
+    /// the seconds its hashing took.
     fn finish(
         self,
         name: &str,
         finish: impl FnOnce(E) -> Result<FileSink, String>,
-    ) -> Result<FileRecord, (PathBuf, String)> {
+    ) -> Result<(FileRecord, f64), (PathBuf, String)> {
         let (path, io) = (self.path, self.io);
         let sink = finish(self.encoder).map_err(|m| (path.clone(), io.explain(m)))?;
-        sink.finish(name)
-            .map_err(|e| (path.clone(), io.explain(e.to_string())))
+        let hashing = sink.hash_seconds();
+        let record = sink
+            .finish(name)
+            .map_err(|e| (path.clone(), io.explain(e.to_string())))?;
+        Ok((record, hashing))
     }
 }
 
@@ -301,6 +309,8 @@ struct Streamed {
     rows: usize,
     /// Seconds from the run's start until the last batch was solved.
     solve_seconds: f64,
+    /// The busy time of the fold, the encoding, the writing and the hashing.
+    stages: StageSeconds,
 }
 
 /// The per-pose files being streamed: `poses.parquet`, `admissibility.parquet`.
@@ -310,28 +320,64 @@ type Streams = (
 );
 
 /// The writer thread: encodes each batch received (its columns as tasks on `pool`) into the
-/// per-pose files, until the channel closes; returns the streams to be finished.
+/// per-pose files, until the channel closes; returns the streams to be finished and the
+/// seconds spent encoding and writing.
 fn encode_batches(
     receive: std::sync::mpsc::Receiver<Batch<'_>>,
     pool: &rayon::ThreadPool,
     mut poses: Option<FileStream<PosesWriter<FileSink>>>,
     mut admissibility: Option<FileStream<AdmissibilityWriter<FileSink>>>,
-) -> Result<Streams, (PathBuf, String)> {
+    slowdown: Slowdown,
+) -> Result<(Streams, [Duration; 2]), (PathBuf, String)> {
+    let (mut encoding, mut writing) = (Duration::ZERO, Duration::ZERO);
     for batch in receive {
+        if let (Slowdown::Encode, Some(s)) = (slowdown, &poses) {
+            let again = batch.clone();
+            pool.install(|| s.encoder.encode(again))
+                .map_err(|m| s.err(m))?;
+        }
         if let Some(s) = &mut admissibility {
             let group = pool
                 .install(|| s.encoder.encode(&batch))
                 .map_err(|m| s.err(m))?;
+            encoding += group.busy;
+            let started = Instant::now();
             s.encoder.write(group).map_err(|m| s.err(m))?;
+            writing += started.elapsed();
         }
         if let Some(s) = &mut poses {
             let group = pool
                 .install(|| s.encoder.encode(batch))
                 .map_err(|m| s.err(m))?;
+            encoding += group.busy;
+            let started = Instant::now();
             s.encoder.write(group).map_err(|m| s.err(m))?;
+            writing += started.elapsed();
         }
     }
-    Ok((poses, admissibility))
+    Ok(((poses, admissibility), [encoding, writing]))
+}
+
+/// A deliberate slowdown of one writing stage, for the performance gate's own test
+/// (`.ci/perf-gate-selftest` proves that the gate's whole-run workloads catch a slower summary
+/// fold or encoder): `CABLEBENCH_GATE_SLOWDOWN=summary` folds every batch a second time into a
+/// scratch summary, `encode` encodes every batch of `poses.parquet` a second time. Unset, or any
+/// other value, changes nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Slowdown {
+    None,
+    Summary,
+    Encode,
+}
+
+impl Slowdown {
+    fn from_env() -> Self {
+        match std::env::var("CABLEBENCH_GATE_SLOWDOWN").as_deref() {
+            Ok("summary") => Slowdown::Summary,
+            Ok("encode") => Slowdown::Encode,
+            _ => Slowdown::None,
+        }
+    }
 }
 
 /// Solves the plan (or `options.shard` of it) batch by batch, adding each batch to `summary`
@@ -360,9 +406,12 @@ fn stream(
         .transpose()?;
     let poses_path = options.out_dir.join(POSES_FILE);
     let mut rows = 0usize;
+    let mut folding = Duration::ZERO;
     std::thread::scope(|scope| {
         let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
-        let encoder = scope.spawn(move || encode_batches(receive, pool, poses, admissibility));
+        let slowdown = Slowdown::from_env();
+        let encoder =
+            scope.spawn(move || encode_batches(receive, pool, poses, admissibility, slowdown));
         // This thread is no pool worker: while it waits for the writer to take a batch, every
         // worker can encode.
         let solved = execute_shard(
@@ -375,7 +424,12 @@ fn stream(
                 if cancelled(options) {
                     return Err(());
                 }
+                let started = Instant::now();
                 summary.add(&batch);
+                if slowdown == Slowdown::Summary {
+                    SummaryBuilder::new(plan).add(&batch);
+                }
+                folding += started.elapsed();
                 rows += batch.rows.len();
                 // A closed channel means the writer failed; its error is reported below.
                 send.send(batch).map_err(|_| ())
@@ -383,26 +437,46 @@ fn stream(
         );
         drop(send);
         let solve_seconds = t0.elapsed().as_secs_f64();
-        let (poses, admissibility) = encoder.join().map_err(|_| {
+        let ((poses, admissibility), [encoding, writing]) = encoder.join().map_err(|_| {
             (
                 poses_path.clone(),
                 "the Parquet writer thread panicked".to_string(),
             )
         })??;
         solved.map_err(|()| (poses_path.clone(), "the Parquet writer stopped".to_string()))?;
-        let mut records = Vec::new();
-        if let Some(s) = admissibility {
-            records.push(s.finish(ADMISSIBILITY_FILE, AdmissibilityWriter::finish)?);
-        }
-        if let Some(s) = poses {
-            records.push(s.finish(POSES_FILE, PosesWriter::finish)?);
-        }
+        let mut stages = StageSeconds {
+            summary_fold: folding.as_secs_f64(),
+            encode: encoding.as_secs_f64(),
+            write: writing.as_secs_f64(),
+            ..StageSeconds::default()
+        };
+        let records = finish_streams((poses, admissibility), &mut stages)?;
         Ok(Streamed {
             records,
             rows,
             solve_seconds,
+            stages,
         })
     })
+}
+
+/// Closes the per-pose files streamed, adding their hashing time to `stages`; their records.
+fn finish_streams(
+    (poses, admissibility): Streams,
+    stages: &mut StageSeconds,
+) -> Result<Vec<FileRecord>, (PathBuf, String)> {
+    let mut records = Vec::new();
+    if let Some(s) = admissibility {
+        let (record, hashing) = s.finish(ADMISSIBILITY_FILE, AdmissibilityWriter::finish)?;
+        records.push(record);
+        stages.hash += hashing;
+    }
+    if let Some(s) = poses {
+        let (record, hashing) = s.finish(POSES_FILE, PosesWriter::finish)?;
+        records.push(record);
+        stages.hash += hashing;
+    }
+    Ok(records)
 }
 
 /// Writes `summary.parquet` and, when the plan has a grid pose set, [`PROFILE_FILE`] into
@@ -457,6 +531,7 @@ pub(crate) fn describe_run(
         finished: manifest::now_rfc3339(),
         solve_seconds,
         write_seconds,
+        stages: None,
         poses: plan.pose_count(),
         rows,
         tolerance: plan.tolerance,

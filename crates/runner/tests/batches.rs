@@ -181,3 +181,47 @@ fn poses_parquet_holds_the_solver_outputs_row_by_row() {
         }
     }
 }
+
+/// The manifest splits the writing side's time into its stages: every stage recorded, each a
+/// finite non-negative number of seconds, the hashing part of the writing, the fold and the
+/// encoding non-zero (each batch is folded and encoded), and the stages of one thread (the
+/// fold runs on the thread that hands batches over) within the run's wall time.
+#[test]
+fn the_manifest_states_where_the_writing_time_went() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("tiny");
+    let plan = cablebench_experiment::load(Path::new(TINY)).unwrap();
+    let options = RunOptions {
+        out_dir: out.clone(),
+        threads: 2,
+        force: false,
+        progress: false,
+        batch_poses: 7,
+        cancel: None,
+        shard: None,
+    };
+    let manifest = run(&plan, &options).unwrap();
+    let stages = manifest.stages.expect("a run records its stages");
+    let all = [
+        stages.summary_fold,
+        stages.encode,
+        stages.write,
+        stages.hash,
+        stages.summary_files,
+    ];
+    assert!(all.iter().all(|s| s.is_finite() && *s >= 0.0), "{stages:?}");
+    assert!(
+        stages.summary_fold > 0.0 && stages.encode > 0.0,
+        "{stages:?}"
+    );
+    assert!(stages.hash <= stages.write + 1e-3, "{stages:?}");
+    let wall = manifest.solve_seconds + manifest.write_seconds;
+    assert!(
+        stages.summary_fold <= wall && stages.summary_files <= wall,
+        "{stages:?} in {wall} s"
+    );
+    // The manifest on disk says the same.
+    let text = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    let read: cablebench_results::Manifest = serde_json::from_str(&text).unwrap();
+    assert_eq!(read.stages, Some(stages));
+}
