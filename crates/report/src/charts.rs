@@ -868,9 +868,27 @@ where
     let style = ("sans-serif", POINT_LABEL_SIZE).into_font().color(&BLACK);
     let (placed, stacks) = place_labels(points, &pixel, area);
     stacked.extend(stacks);
-    let labels = placed.into_iter().map(|(i, text, dx, dy)| {
-        let p = points[i];
-        EmptyElement::at((p.1, p.2)) + Text::new(text, (dx as i32, dy as i32 + 1), style.clone())
+    // A leader from the marker's edge to the label's nearest point, where one is drawn.
+    let leader = BLACK.mix(0.55).stroke_width(1);
+    let leaders = placed.iter().filter_map(|l| {
+        let (lx, ly) = l.leader?;
+        let p = points[l.point];
+        let norm = lx.hypot(ly).max(1e-9);
+        let start = ((4.0 * lx / norm) as i32, (4.0 * ly / norm) as i32);
+        Some(
+            EmptyElement::at((p.1, p.2))
+                + PathElement::new(vec![start, (lx as i32, ly as i32)], leader),
+        )
+    });
+    chart.draw_series(leaders)?;
+    let labels = placed.iter().map(|l| {
+        let p = points[l.point];
+        EmptyElement::at((p.1, p.2))
+            + Text::new(
+                l.text.clone(),
+                (l.dx as i32, l.dy as i32 + 1),
+                style.clone(),
+            )
     });
     chart.draw_series(labels)?;
     if groups.len() < 2 {
@@ -886,22 +904,34 @@ where
     Ok(())
 }
 
-/// A placed label: the point's index, its text and its offset in pixels.
-type PlacedLabel = (usize, String, f64, f64);
+/// A placed label, offsets in pixels from its point.
+#[derive(Debug, Clone, PartialEq)]
+struct PlacedLabel {
+    /// The index of the point it names.
+    point: usize,
+    text: String,
+    /// The top-left corner of its box.
+    dx: f64,
+    dy: f64,
+    /// Where a leader line from the point ends (the box's nearest point), when one is drawn:
+    /// the label is set apart from its point, or another marker is at least as near its box.
+    leader: Option<(f64, f64)>,
+}
 
 /// The labels of `points` (at `pixel` positions) placed greedily where they overlap no
-/// earlier label or point and stay inside `area` (pixel x and y ranges): per label, the point's
-/// index, its text and its offset. A label with no free place is left out, and points on top of
-/// one another share one label "first (+k)"; the second list names each such stack's points.
+/// earlier label or point and stay inside `area` (pixel x and y ranges), first beside the
+/// point, else farther out with a leader line; a label whose box is no nearer its own marker
+/// than every other marker gets a leader too, so no label is ambiguous. A label with no free
+/// place is left out, and points on top of one another share one label "first (+k)"; the
+/// second list names each such stack's points.
 fn place_labels(
     points: &[&Point],
     pixel: &[(f64, f64)],
     ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
 ) -> (Vec<PlacedLabel>, Vec<Vec<String>>) {
-    type Box2 = (f64, f64, f64, f64);
-    let overlaps = |a: &Box2, b: &Box2| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+    let overlaps = |a: &LabelBox, b: &LabelBox| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
     // Every marker is an obstacle from the start; labels join as they are placed.
-    let mut taken: Vec<Box2> = pixel
+    let mut taken: Vec<LabelBox> = pixel
         .iter()
         .map(|&(x, y)| (x - 4.0, y - 4.0, x + 4.0, y + 4.0))
         .collect();
@@ -913,46 +943,79 @@ fn place_labels(
         if pixel[..i].iter().any(near) {
             continue;
         }
-        let stack: Vec<String> = std::iter::once(p.0.clone())
-            .chain(
-                (i + 1..pixel.len())
-                    .filter(|&j| near(&pixel[j]))
-                    .map(|j| points[j].0.clone()),
-            )
+        let stack: Vec<usize> = std::iter::once(i)
+            .chain((i + 1..pixel.len()).filter(|&j| near(&pixel[j])))
             .collect();
-        let others = stack.len() - 1;
-        let text = if others == 0 {
-            p.0.clone()
-        } else {
-            format!("{} (+{others})", p.0)
+        let text = match stack.len() - 1 {
+            0 => p.0.clone(),
+            others => format!("{} (+{others})", p.0),
         };
-        if others > 0 {
-            stacks.push(stack);
+        if stack.len() > 1 {
+            stacks.push(stack.iter().map(|&j| points[j].0.clone()).collect());
         }
         let w = POINT_LABEL_CHAR * text.chars().count() as f64;
         let h = POINT_LABEL_SIZE + 2.0;
-        // Right, left, above, below, then the diagonals: top-left corners relative to the point.
-        let candidates = [
-            (7.0, -h / 2.0),
-            (-7.0 - w, -h / 2.0),
-            (-w / 2.0, -6.0 - h),
-            (-w / 2.0, 6.0),
-            (7.0, -4.0 - h),
-            (7.0, 4.0),
-            (-7.0 - w, -4.0 - h),
-            (-7.0 - w, 4.0),
-        ];
-        let free = candidates.iter().find_map(|&(dx, dy)| {
-            let b = (px + dx, py + dy, px + dx + w, py + dy + h);
-            let inside = b.0 >= x0 && b.2 <= x1 && b.1 >= y0 && b.3 <= y1;
-            (inside && !taken.iter().any(|t| overlaps(t, &b))).then_some((b, dx, dy))
+        let free = label_candidates(w, h)
+            .into_iter()
+            .find_map(|(dx, dy, far)| {
+                let b = (px + dx, py + dy, px + dx + w, py + dy + h);
+                let inside = b.0 >= x0 && b.2 <= x1 && b.1 >= y0 && b.3 <= y1;
+                (inside && !taken.iter().any(|t| overlaps(t, &b))).then_some((b, dx, dy, far))
+            });
+        let Some((b, dx, dy, far)) = free else {
+            continue;
+        };
+        taken.push(b);
+        // Ambiguous when another marker (not of this stack) is at least as near the box.
+        let own = box_distance(&b, (px, py));
+        let ambiguous = pixel
+            .iter()
+            .enumerate()
+            .any(|(j, &q)| !stack.contains(&j) && box_distance(&b, q) <= own + 1.0);
+        let leader = (far || ambiguous).then(|| {
+            let (nx, ny) = (px.clamp(b.0, b.2), py.clamp(b.1, b.3));
+            (nx - px, ny - py)
         });
-        if let Some((b, dx, dy)) = free {
-            taken.push(b);
-            labels.push((i, text, dx, dy));
-        }
+        labels.push(PlacedLabel {
+            point: i,
+            text,
+            dx,
+            dy,
+            leader,
+        });
     }
     (labels, stacks)
+}
+
+/// A label's or a marker's box in pixels: left, top, right, bottom.
+type LabelBox = (f64, f64, f64, f64);
+
+/// The top-left corners, relative to the point, where a `w` × `h` label is tried, in order:
+/// beside the point (right, left, above, below, then the diagonals), then the same directions
+/// three times farther out (`true`: drawn with a leader line).
+fn label_candidates(w: f64, h: f64) -> Vec<(f64, f64, bool)> {
+    let ring = |gap: f64| {
+        [
+            (gap, -h / 2.0),
+            (-gap - w, -h / 2.0),
+            (-w / 2.0, -gap + 1.0 - h),
+            (-w / 2.0, gap - 1.0),
+            (gap, -gap + 3.0 - h),
+            (gap, gap - 3.0),
+            (-gap - w, -gap + 3.0 - h),
+            (-gap - w, gap - 3.0),
+        ]
+    };
+    let near = ring(7.0).map(|(dx, dy)| (dx, dy, false));
+    let far = ring(21.0).map(|(dx, dy)| (dx, dy, true));
+    near.into_iter().chain(far).collect()
+}
+
+/// The distance from point `q` to box `b` (0 inside).
+fn box_distance(b: &LabelBox, (x, y): (f64, f64)) -> f64 {
+    let dx = (b.0 - x).max(x - b.2).max(0.0);
+    let dy = (b.1 - y).max(y - b.3).max(0.0);
+    dx.hypot(dy)
 }
 
 /// The caption's sentence naming the methods drawn on top of one another (a chart's "m (+k)"
@@ -1186,8 +1249,83 @@ where
 
 #[cfg(test)]
 mod tests {
+    use super::{box_distance, place_labels, LabelBox, POINT_LABEL_CHAR, POINT_LABEL_SIZE};
     use super::{decade_label, labelled_scatter, register_font, stacked_sentence, timing_bars};
     use plotters::prelude::*;
+
+    /// The box of a placed label, in pixels.
+    fn label_box(l: &super::PlacedLabel, at: (f64, f64)) -> LabelBox {
+        let w = POINT_LABEL_CHAR * l.text.chars().count() as f64;
+        let (x, y) = (at.0 + l.dx, at.1 + l.dy);
+        (x, y, x + w, y + POINT_LABEL_SIZE + 2.0)
+    }
+
+    /// No label is ambiguous: on clusters of random points, every label drawn without a leader
+    /// line is strictly nearer its own marker than any other (by more than a pixel), and every
+    /// leader ends on its label's box. Labels never overlap each other or a marker.
+    #[test]
+    fn a_label_without_a_leader_is_nearest_its_own_point() {
+        let mut state = 11u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut leaders, mut plain) = (0, 0);
+        for trial in 0..200 {
+            let count = 3 + trial % 12;
+            // A tight cluster around the middle of a 600 × 400 plot, some points spread out.
+            let pixel: Vec<(f64, f64)> = (0..count)
+                .map(|k| match k % 3 {
+                    0 => (50.0 + 500.0 * next(), 30.0 + 340.0 * next()),
+                    _ => (300.0 + 40.0 * next(), 200.0 + 30.0 * next()),
+                })
+                .collect();
+            let names: Vec<super::Point> =
+                (0..count).map(|k| (format!("m{k}"), 0.0, 0.0, 0)).collect();
+            let points: Vec<&super::Point> = names.iter().collect();
+            let (placed, _) = place_labels(&points, &pixel, ((0.0, 600.0), (0.0, 400.0)));
+            let boxes: Vec<LabelBox> = placed
+                .iter()
+                .map(|l| label_box(l, pixel[l.point]))
+                .collect();
+            for (l, b) in placed.iter().zip(&boxes) {
+                let own = pixel[l.point];
+                match l.leader {
+                    Some((lx, ly)) => {
+                        leaders += 1;
+                        let end = (own.0 + lx, own.1 + ly);
+                        assert!(box_distance(b, end) < 1e-9, "a leader off its label");
+                    }
+                    None => {
+                        plain += 1;
+                        let d = box_distance(b, own);
+                        for (j, &q) in pixel.iter().enumerate() {
+                            let same = (q.0 - own.0).abs() <= 3.0 && (q.1 - own.1).abs() <= 3.0;
+                            if j != l.point && !same {
+                                assert!(box_distance(b, q) > d + 1.0, "{} is ambiguous", l.text);
+                            }
+                        }
+                    }
+                }
+                for q in &pixel {
+                    let marker = (q.0 - 4.0, q.1 - 4.0, q.0 + 4.0, q.1 + 4.0);
+                    let apart =
+                        marker.2 <= b.0 || b.2 <= marker.0 || marker.3 <= b.1 || b.3 <= marker.1;
+                    assert!(apart, "{} covers a marker", l.text);
+                }
+            }
+            for (a, ba) in boxes.iter().enumerate() {
+                for bb in &boxes[a + 1..] {
+                    let apart = ba.2 <= bb.0 || bb.2 <= ba.0 || ba.3 <= bb.1 || bb.3 <= ba.1;
+                    assert!(apart, "two labels overlap");
+                }
+            }
+        }
+        // Both kinds occur, so both branches above were exercised.
+        assert!(leaders > 0 && plain > 0, "{leaders} leaders, {plain} plain");
+    }
 
     /// A scatter of `points` drawn to SVG, and the stacks it reports.
     fn scatter(points: &[super::Point], groups: &[String]) -> (String, Vec<Vec<String>>) {
