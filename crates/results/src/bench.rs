@@ -45,13 +45,16 @@ pub struct BenchRecord {
 }
 
 /// The median of `values` (the mean of the two middle ones for an even count), NaN when empty.
+/// The middle order statistics by selection (linear time), not a full sort.
 pub fn median(values: &[f64]) -> f64 {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let k = sorted.len();
-    match k {
-        0 => f64::NAN,
-        _ if k % 2 == 1 => sorted[k / 2],
-        _ => 0.5 * (sorted[k / 2 - 1] + sorted[k / 2]),
+    let mut values = values.to_vec();
+    let k = values.len();
+    if k == 0 {
+        return f64::NAN;
+    }
+    let (left, &mut high, _) = values.select_nth_unstable_by(k / 2, f64::total_cmp);
+    match left.iter().copied().max_by(f64::total_cmp) {
+        Some(low) if k.is_multiple_of(2) => 0.5 * (low + high),
+        _ => high,
     }
 }

@@ -324,18 +324,7 @@ impl Quantiles {
             return f64::NAN;
         }
         match &self.sketch {
-            None => {
-                // The middle order statistics by selection (linear time), not a full sort.
-                let mut values = self.values.clone();
-                let k = values.len();
-                let (left, &mut high, _) = values.select_nth_unstable_by(k / 2, f64::total_cmp);
-                if k % 2 == 1 {
-                    high
-                } else {
-                    let low = left.iter().copied().max_by(f64::total_cmp).expect("k ≥ 2");
-                    0.5 * (low + high)
-                }
-            }
+            None => cablebench_results::median(&self.values),
             Some(s) => {
                 let (low, high) = ((self.count - 1) / 2, self.count / 2);
                 let m = 0.5 * (s.value_of_rank(low) + s.value_of_rank(high));
