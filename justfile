@@ -49,3 +49,7 @@ bench-run FILE="experiments/paper.yaml":
 # The whole run stage, Parquet writing included, to a scratch folder.
 bench-write FILE="experiments/paper.yaml":
     cargo run --release -p cablebench -- bench {{FILE}} --repeat 3 --write
+
+# cablebench beside a vectorized NumPy script on the paper grid's 2-norm, one thread each.
+compare-numpy:
+    bash bench/numpy/compare

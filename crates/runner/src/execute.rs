@@ -498,7 +498,7 @@ impl<'a> PoseSolver<'a> {
             None => required_wrench(robot, pose),
         };
         let w = wrench_matrix(robot, pose).ok()?;
-        let problem = Problem::with_settings(
+        let mut problem = Problem::with_settings(
             w,
             required,
             tension_min.unwrap_or(robot.tension_min()),
@@ -509,35 +509,26 @@ impl<'a> PoseSolver<'a> {
         .ok()?
         .with_shared_results();
         // Per-pose data only some methods read (none of it, and no clock reading, otherwise),
-        // timed so that each such method counts it.
-        let problem = match &self.interference {
-            Some(model) => {
-                let start = Instant::now();
-                match model.at(robot, pose) {
-                    Ok(measures) => problem.with_interference(measures, elapsed_ns(start)),
-                    Err(_) => problem,
-                }
+        // timed so that each such method counts it. Reassigned only where it applies: a
+        // problem is large enough that every move shows in a pose's cost.
+        if let Some(model) = &self.interference {
+            let start = Instant::now();
+            if let Ok(measures) = model.at(robot, pose) {
+                problem = problem.with_interference(measures, elapsed_ns(start));
             }
-            None => problem,
-        };
-        let problem = match self.dynamics {
-            true => {
-                let start = Instant::now();
-                match PoseDynamics::at(robot, pose) {
-                    Some(dynamics) => problem.with_dynamics(dynamics, elapsed_ns(start)),
-                    None => problem,
-                }
+        }
+        if self.dynamics {
+            let start = Instant::now();
+            if let Some(dynamics) = PoseDynamics::at(robot, pose) {
+                problem = problem.with_dynamics(dynamics, elapsed_ns(start));
             }
-            false => problem,
-        };
-        Some(match self.wrench_set {
+        }
+        if let Some(set) = self.wrench_set {
             // Each external wrench of the set replaces the robot's own.
-            Some(set) => {
-                let gravity = required + robot.spec().external_wrench;
-                problem.with_wrench_set(set.reflected(&gravity))
-            }
-            None => problem,
-        })
+            let gravity = required + robot.spec().external_wrench;
+            problem = problem.with_wrench_set(set.reflected(&gravity));
+        }
+        Some(problem)
     }
 
     /// Every method's cold solve, with its time, into `solved`.

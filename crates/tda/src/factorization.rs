@@ -55,3 +55,10 @@ impl Nullspace {
         &self.particular + &self.basis * lambda
     }
 }
+
+/// Whether R of the QR of Wᵀ (diagonal entry k given by `diag(k)`) has rank 6: every diagonal
+/// entry above `tolerance` times the largest.
+pub(crate) fn has_full_rank(diag: impl Fn(usize) -> f64, tolerance: f64) -> bool {
+    let scale = (0..6).map(|k| diag(k).abs()).fold(0.0, f64::max);
+    scale > 0.0 && (0..6).all(|k| diag(k).abs() > tolerance * scale)
+}

@@ -2,16 +2,18 @@
 //! returns live in the leaf modules `factorization` and `outcome`).
 
 use crate::constraint::Reference;
+use crate::factorization::has_full_rank;
 pub use crate::factorization::{Nullspace, ProblemError};
 pub use crate::outcome::{Solution, Status};
 use crate::settings::Settings;
 use crate::shared::SharedResults;
+use crate::solvers::householder;
 use crate::solvers::planar::{Planar, CABLES};
 use crate::solvers::segment::{self, Segment};
 use crate::wrench_set::WrenchSet;
 use cablebench_model::interference::PoseInterference;
 use cablebench_model::{PoseDynamics, Vector6, WrenchMatrix};
-use nalgebra::{DMatrix, DVector, Matrix6, SMatrix};
+use nalgebra::{DMatrix, DVector};
 
 /// One pose: `W f = w` with `f_min ≤ f ≤ f_max` as limits (which ones a method enforces is its
 /// own declaration). Build once per pose; every method reads the same factorization.
@@ -33,8 +35,10 @@ pub struct Problem {
     interference: Option<Box<(PoseInterference, u64)>>,
     dynamics: Option<Box<(PoseDynamics, u64)>>,
     nullspace: Option<Nullspace>,
-    planar: Option<Planar>,
-    segment: Option<Segment>,
+    // Boxed: a problem moves a few times on its way to the methods, and the arrays are most
+    // of its size.
+    planar: Option<Box<Planar>>,
+    segment: Option<Box<Segment>>,
     shared: SharedResults,
 }
 
@@ -70,7 +74,7 @@ impl Problem {
                 });
             }
         }
-        if !w.iter().all(|v| v.is_finite()) {
+        if !w.as_slice().iter().all(|v| v.is_finite()) {
             return Err(ProblemError::NotFinite("the wrench matrix"));
         }
         if !wrench.iter().all(|v| v.is_finite()) {
@@ -167,13 +171,13 @@ impl Problem {
     /// The shared factorization as fixed-size arrays when the redundancy is 2 (8 cables), for
     /// the allocation-free fast paths; `None` otherwise or when W does not have rank 6.
     pub fn planar(&self) -> Option<&Planar> {
-        self.planar.as_ref()
+        self.planar.as_deref()
     }
 
     /// The shared factorization as fixed-size arrays when the redundancy is 1 (7 cables), for
     /// the exact one-dimensional paths; `None` otherwise or when W does not have rank 6.
     pub fn segment(&self) -> Option<&Segment> {
-        self.segment.as_ref()
+        self.segment.as_deref()
     }
 
     /// This problem with sharing of sub-results between the methods solved on it turned on
@@ -306,44 +310,27 @@ fn array_forms(
     wrench: &Vector6<f64>,
     f_min: &[f64],
     f_max: &[f64],
-) -> (Option<Planar>, Option<Segment>) {
+) -> (Option<Box<Planar>>, Option<Box<Segment>>) {
     let planar = nullspace
         .filter(|ns| ns.basis.nrows() == CABLES)
-        .map(|ns| Planar::from_factorization(ns, w, wrench, f_min, f_max));
+        .map(|ns| Box::new(Planar::from_factorization(ns, w, wrench, f_min, f_max)));
     let segment = nullspace
         .filter(|ns| ns.basis.nrows() == segment::CABLES)
-        .map(|ns| Segment::from_factorization(ns, f_min, f_max));
+        .map(|ns| Box::new(Segment::from_factorization(ns, f_min, f_max)));
     (planar, segment)
 }
 
-/// Whether R of the QR of Wᵀ (diagonal entry k given by `diag(k)`) has rank 6: every diagonal
-/// entry above `tolerance` times the largest.
-pub(crate) fn has_full_rank(diag: impl Fn(usize) -> f64, tolerance: f64) -> bool {
-    let scale = (0..6).map(|k| diag(k).abs()).fold(0.0, f64::max);
-    scale > 0.0 && (0..6).all(|k| diag(k).abs() > tolerance * scale)
-}
-
-/// [`factorize`] for 8 cables on stack matrices (no allocation until the result is stored):
-/// the same Householder QR of Wᵀ, the same rank test and the same particular solution.
+/// [`factorize`] for 8 cables on stack arrays ([`householder::factorize`]: the same
+/// Householder QR of Wᵀ, the same rank test, only the vectors the manifold needs formed).
 fn factorize_fixed(
     w: &WrenchMatrix,
     wrench: &Vector6<f64>,
     rank_tolerance: f64,
 ) -> Option<Nullspace> {
-    let wt = SMatrix::<f64, CABLES, 6>::from_fn(|i, k| w[(k, i)]);
-    let qr = wt.qr();
-    let r: Matrix6<f64> = qr.r();
-    if !has_full_rank(|k| r[(k, k)], rank_tolerance) {
-        return None;
-    }
-    let mut qt = SMatrix::<f64, CABLES, CABLES>::identity();
-    qr.q_tr_mul(&mut qt);
-    let q = qt.transpose();
-    let z = r.transpose().solve_lower_triangular(wrench)?;
-    let particular = q.fixed_columns::<6>(0) * z;
+    let manifold = householder::factorize(w, wrench, rank_tolerance)?;
     Some(Nullspace {
-        particular: DVector::from_column_slice(particular.as_slice()),
-        basis: DMatrix::from_column_slice(CABLES, CABLES - 6, q.fixed_columns::<2>(6).as_slice()),
+        particular: DVector::from_column_slice(&manifold.particular),
+        basis: DMatrix::from_fn(CABLES, CABLES - 6, |i, k| manifold.basis[i][k]),
     })
 }
 

@@ -1,4 +1,5 @@
-//! Numerical building blocks shared by the methods: exact small LPs (a dual simplex for any
+//! Numerical building blocks shared by the methods: the 8-cable QR of Wᵀ on arrays
+//! (`householder`, the fixed cost of every pose), exact small LPs (a dual simplex for any
 //! size, a primal edge walk for the three-variable LPs of 8 cables), damped Newton (one
 //! implementation for every point type), the nullspace paths for any redundancy and their
 //! allocation-free forms for redundancy 1 (`segment`: one λ) and 2 (`planar`, with the
@@ -9,6 +10,7 @@
 
 pub mod cadzow;
 pub mod general;
+pub mod householder;
 pub mod lp;
 pub mod minimax;
 pub mod nearest;

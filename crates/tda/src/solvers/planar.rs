@@ -465,8 +465,9 @@ impl PlanarPolygon {
         Some([o[0] + cx / (3.0 * area), o[1] + cy / (3.0 * area)])
     }
 
-    /// Clips by `g · λ ≤ h` (Sutherland–Hodgman, one plane), labelling the new edge.
-    fn clip(&mut self, g: [f64; 2], h: f64, label: u8) {
+    /// Clips by `g · λ ≤ h` (Sutherland–Hodgman, one plane) into `out`, labelling the new
+    /// edge; `false` (and `out` untouched) when no vertex is outside, so nothing changes.
+    fn clip_into(&self, g: [f64; 2], h: f64, label: u8, out: &mut PlanarPolygon) -> bool {
         let k = self.len;
         let mut vals = [0.0; MAX_VERTICES];
         let mut any_out = false;
@@ -475,13 +476,9 @@ impl PlanarPolygon {
             any_out |= vals[i] > 0.0;
         }
         if !any_out {
-            return;
+            return false;
         }
-        let mut out = PlanarPolygon {
-            vertices: [[0.0; 2]; MAX_VERTICES],
-            labels: [NO_LABEL; MAX_VERTICES],
-            len: 0,
-        };
+        out.len = 0;
         let mut push = |v: [f64; 2], l: u8| {
             // A convex polygon gains at most one vertex per clip; the guard only protects
             // against rounding on degenerate input.
@@ -509,7 +506,7 @@ impl PlanarPolygon {
                 push(lerp(p, q, vp / (vp - vq)), self.labels[i]);
             }
         }
-        *self = out;
+        true
     }
 }
 
@@ -528,7 +525,9 @@ pub fn polygon(limits: &PlanarLimits, a: &[f64; CABLES], box_factor: f64) -> Opt
         .iter()
         .fold(0.0f64, |acc, v| acc.max(v.abs()));
     let amax = a.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
-    let mut poly = PlanarPolygon::square(box_factor * (1.0 + amax + hmax));
+    // Two buffers, each clip writing the other: no copy of a polygon per clip.
+    let mut buffers = [PlanarPolygon::square(box_factor * (1.0 + amax + hmax)); 2];
+    let mut current = 0;
     for i in 0..limits.len {
         let g = limits.g[i];
         if g[0].abs() + g[1].abs() < 1e-14 {
@@ -537,22 +536,32 @@ pub fn polygon(limits: &PlanarLimits, a: &[f64; CABLES], box_factor: f64) -> Opt
             }
             continue;
         }
-        poly.clip(g, limits.h[i], i as u8);
-        if poly.is_empty() {
-            return None;
+        let [first, second] = &mut buffers;
+        let (from, to) = match current {
+            0 => (&*first, second),
+            _ => (&*second, first),
+        };
+        if from.clip_into(g, limits.h[i], i as u8, to) {
+            current = 1 - current;
+            if buffers[current].is_empty() {
+                return None;
+            }
         }
     }
-    Some(poly)
+    Some(buffers[current])
 }
 
-/// Whether some λ satisfies `limits`, and the number of half-planes clipped.
+/// Whether some λ satisfies `limits`, and the number of half-planes tested.
 pub fn feasible(limits: &PlanarLimits) -> (bool, u32) {
+    let tested = limits.len as u32;
+    // λ = 0 (the minimum-norm solution itself) satisfies every limit iff every h ≥ 0: the
+    // same verdict as the polygon's, with no clipping, at most poses of a workspace.
+    if limits.h[..limits.len].iter().all(|&h| h >= 0.0) {
+        return (true, tested);
+    }
     // A box-limited λ satisfies ‖λ‖ = ‖f − f_p‖ ≤ √m · max|h|: the square contains it.
     let factor = 2.0 * (limits.len as f64).sqrt();
-    (
-        polygon(limits, &[0.0; CABLES], factor).is_some(),
-        limits.len as u32,
-    )
+    (polygon(limits, &[0.0; CABLES], factor).is_some(), tested)
 }
 
 /// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, over the polygon `limits`, given `free`, the

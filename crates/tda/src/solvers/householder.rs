@@ -1,0 +1,202 @@
+//! The factorization every 8-cable pose pays before any method runs, on stack arrays: the
+//! Householder QR of Wᵀ (8 × 6), its rank test, the minimum-norm particular solution and an
+//! orthonormal basis of ker W.
+//!
+//! With `Wᵀ = Q R` (Q = H₀ H₁ … H₅, each `H_k = I − β_k v_k v_kᵀ` zeroing column k below the
+//! diagonal, R upper triangular 6 × 6):
+//! - `W f = w` reads `Rᵀ Q₁ᵀ f = w`, so `f_p = Q [z; 0]` with `Rᵀ z = w` (forward
+//!   substitution) is the solution orthogonal to ker W, the minimum-norm one `W⁺ w`;
+//! - the last two columns of Q, `Q e₆` and `Q e₇`, are an orthonormal basis of ker W.
+//!
+//! Only these three vectors are formed (the reflectors applied to them, last first), not the
+//! whole Q: about a tenth of the work of forming Q and a matrix product, and no allocation. The
+//! sign convention is LAPACK's (`v = x − α e₁` with `α = −sign(x₀) ‖x‖`, so no cancellation),
+//! the same reflectors as the general path's QR, so the basis is the same up to rounding.
+//! Reference: Golub & Van Loan, *Matrix Computations*, 4th ed., §5.1–5.2 (Householder QR) and
+//! §5.3.5 (least squares and the minimum-norm solution by QR of Aᵀ).
+
+use crate::factorization::has_full_rank;
+use crate::solvers::planar::CABLES;
+use cablebench_model::{Vector6, WrenchMatrix};
+
+/// The solution manifold `f = f_p + N λ` of an 8-cable pose on arrays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Manifold8 {
+    /// The minimum-norm particular solution `f_p`.
+    pub particular: [f64; CABLES],
+    /// Rows `N_i` of the orthonormal kernel basis (8 × 2).
+    pub basis: [[f64; 2]; CABLES],
+}
+
+/// The QR of Wᵀ, `W` 6 × 8, and from it [`Manifold8`]; `None` when W has rank below 6 by
+/// [`has_full_rank`] with `rank_tolerance` (relative to the largest diagonal entry of R).
+pub fn factorize(
+    w: &WrenchMatrix,
+    wrench: &Vector6<f64>,
+    rank_tolerance: f64,
+) -> Option<Manifold8> {
+    debug_assert_eq!(w.ncols(), CABLES);
+    // a[k] is column k of Wᵀ (row k of W); it becomes v_k below the diagonal and R above.
+    let mut a = [[0.0; CABLES]; 6];
+    for (i, cable) in w.as_slice().chunks_exact(6).enumerate() {
+        for k in 0..6 {
+            a[k][i] = cable[k];
+        }
+    }
+    let mut diag = [0.0; 6];
+    let mut beta = [0.0; 6];
+    // Each step with its row offset a constant, so every loop has fixed bounds and unrolls.
+    column_step::<0>(&mut a, &mut diag, &mut beta);
+    column_step::<1>(&mut a, &mut diag, &mut beta);
+    column_step::<2>(&mut a, &mut diag, &mut beta);
+    column_step::<3>(&mut a, &mut diag, &mut beta);
+    column_step::<4>(&mut a, &mut diag, &mut beta);
+    column_step::<5>(&mut a, &mut diag, &mut beta);
+    if !has_full_rank(|k| diag[k], rank_tolerance) {
+        return None;
+    }
+    // Rᵀ z = w: R's row i, column k (i < k) is a[k][i].
+    let mut z = [0.0; CABLES];
+    for k in 0..6 {
+        let above: f64 = (0..k).map(|i| a[k][i] * z[i]).sum();
+        z[k] = (wrench[k] - above) / diag[k];
+    }
+    let mut kernel = [[0.0; CABLES]; 2];
+    kernel[0][6] = 1.0;
+    kernel[1][7] = 1.0;
+    // Q y = H₀ (H₁ (… H₅ y)).
+    apply_step::<5>(&a, &beta, &mut z, &mut kernel);
+    apply_step::<4>(&a, &beta, &mut z, &mut kernel);
+    apply_step::<3>(&a, &beta, &mut z, &mut kernel);
+    apply_step::<2>(&a, &beta, &mut z, &mut kernel);
+    apply_step::<1>(&a, &beta, &mut z, &mut kernel);
+    apply_step::<0>(&a, &beta, &mut z, &mut kernel);
+    Some(Manifold8 {
+        particular: z,
+        basis: std::array::from_fn(|i| [kernel[0][i], kernel[1][i]]),
+    })
+}
+
+/// Householder step K: the reflector zeroing column K below the diagonal, stored in `a[K]`
+/// (its diagonal entry of R in `diag[K]`), applied to the columns after it.
+#[inline(always)]
+fn column_step<const K: usize>(
+    a: &mut [[f64; CABLES]; 6],
+    diag: &mut [f64; 6],
+    beta: &mut [f64; 6],
+) {
+    let (done, rest) = a.split_at_mut(K + 1);
+    let v = &mut done[K];
+    let norm = v[K..].iter().map(|x| x * x).sum::<f64>().sqrt();
+    if norm == 0.0 {
+        // A zero column: the rank test fails, nothing to reflect.
+        return;
+    }
+    let alpha = -norm.copysign(v[K]);
+    diag[K] = alpha;
+    v[K] -= alpha;
+    // ‖v‖² = 2 ‖x‖ (‖x‖ + |x₀|) = 2 ‖x‖ |v₀| for v = x − α e₁, so β = 2 / ‖v‖².
+    beta[K] = 1.0 / (norm * v[K].abs());
+    for column in rest.iter_mut() {
+        reflect::<K>(v, beta[K], column);
+    }
+}
+
+/// Reflector K applied to the particular solution and both kernel columns.
+#[inline(always)]
+fn apply_step<const K: usize>(
+    a: &[[f64; CABLES]; 6],
+    beta: &[f64; 6],
+    z: &mut [f64; CABLES],
+    kernel: &mut [[f64; CABLES]; 2],
+) {
+    reflect::<K>(&a[K], beta[K], z);
+    reflect::<K>(&a[K], beta[K], &mut kernel[0]);
+    reflect::<K>(&a[K], beta[K], &mut kernel[1]);
+}
+
+/// `y ← (I − β v vᵀ) y` on entries `FROM..` (where `v` is stored).
+#[inline(always)]
+fn reflect<const FROM: usize>(v: &[f64; CABLES], beta: f64, y: &mut [f64; CABLES]) {
+    let dot: f64 = (FROM..CABLES).map(|i| v[i] * y[i]).sum();
+    let s = beta * dot;
+    for i in FROM..CABLES {
+        y[i] -= s * v[i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Held against the normal equations (a different algorithm: an LU of W Wᵀ):
+    //! `f_p = Wᵀ (W Wᵀ)⁻¹ w` and the kernel projector `N Nᵀ = I − Wᵀ (W Wᵀ)⁻¹ W`, which does
+    //! not depend on the basis chosen. (nalgebra's SVD pseudo-inverse was tried as the
+    //! reference and is not one: on one of these 500 matrices its "solution" misses w by 0.24.)
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// A random 6 × 8 W whose rows are scaled by up to 10³ apart (forces and moments in
+    /// different units, as a robot's W is).
+    fn random_w(state: &mut u64) -> WrenchMatrix {
+        let scales: Vec<f64> = (0..6).map(|_| 10f64.powf(1.5 * uniform(state))).collect();
+        WrenchMatrix::from_fn(CABLES, |k, _| scales[k] * uniform(state))
+    }
+
+    #[test]
+    fn the_manifold_is_the_normal_equations_s() {
+        let mut state = 7;
+        for _ in 0..500 {
+            let w = random_w(&mut state);
+            let wrench = Vector6::from_fn(|_, _| 100.0 * uniform(&mut state));
+            let m = factorize(&w, &wrench, 1e-12).expect("a random W has full rank");
+            let wd = DMatrix::from_column_slice(6, CABLES, w.as_slice());
+            let gram = (&wd * wd.transpose()).lu();
+            let wv = DVector::from_column_slice(wrench.as_slice());
+            let expected = wd.transpose() * gram.solve(&wv).unwrap();
+            let f_p = DVector::from_column_slice(&m.particular);
+            // Tolerance: the normal equations square W's condition (here up to ~10⁴), so they
+            // carry ~1e-8 of relative error; 1e-8 of the solution's size holds with room (the
+            // largest difference seen is 4e-10 on entries of ~10³).
+            let scale = expected.amax().max(1.0);
+            assert!(
+                (&f_p - &expected).amax() < 1e-8 * scale,
+                "{f_p} vs {expected}"
+            );
+            assert!((&wd * &f_p - &wv).amax() < 1e-11 * scale * wd.amax());
+            let n = DMatrix::from_fn(CABLES, 2, |i, k| m.basis[i][k]);
+            let projector = DMatrix::<f64>::identity(CABLES, CABLES)
+                - wd.transpose() * gram.solve(&wd).unwrap();
+            // Orthonormal columns (rounding of O(1) entries), the kernel's projector (the
+            // normal equations' error again) and W N = 0 relative to W's size.
+            assert!((n.transpose() * &n - DMatrix::<f64>::identity(2, 2)).amax() < 1e-13);
+            assert!((&n * n.transpose() - projector).amax() < 1e-8);
+            assert!((&wd * &n).amax() < 1e-12 * wd.amax());
+        }
+    }
+
+    #[test]
+    fn a_rank_deficient_w_has_no_manifold() {
+        let mut state = 11;
+        let mut w = random_w(&mut state);
+        // Row 5 a combination of rows 0 and 1: rank 5.
+        for i in 0..CABLES {
+            w[(5, i)] = 2.0 * w[(0, i)] - 0.5 * w[(1, i)];
+        }
+        assert!(factorize(&w, &Vector6::zeros(), 1e-9).is_none());
+        assert!(factorize(&WrenchMatrix::zeros(CABLES), &Vector6::zeros(), 1e-9).is_none());
+        // A zero cable column leaves rank 6 with the other seven: that cable's kernel row is
+        // a unit vector's part and the zero wrench's solution is zero.
+        let mut w = random_w(&mut state);
+        w.column_mut(3).fill(0.0);
+        let m = factorize(&w, &Vector6::zeros(), 1e-12).unwrap();
+        assert_eq!(m.particular, [0.0; CABLES]);
+        let row = m.basis[3];
+        assert!((row[0].hypot(row[1]) - 1.0).abs() < 1e-14);
+    }
+}
