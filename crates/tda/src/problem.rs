@@ -14,6 +14,7 @@ use crate::wrench_set::WrenchSet;
 use cablebench_model::interference::PoseInterference;
 use cablebench_model::{PoseDynamics, Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector};
+use std::cell::OnceCell;
 
 /// One pose: `W f = w` with `f_min ≤ f ≤ f_max` as limits (which ones a method enforces is its
 /// own declaration). Build once per pose; every method reads the same factorization.
@@ -34,7 +35,9 @@ pub struct Problem {
     // Boxed: most runs carry neither, and a problem is built and moved once per pose.
     interference: Option<Box<(PoseInterference, u64)>>,
     dynamics: Option<Box<(PoseDynamics, u64)>>,
-    nullspace: Option<Nullspace>,
+    // For 8 cables the factorization is `planar`'s arrays, and this form is made from them
+    // on first use (most 8-cable paths read only the arrays); otherwise set at construction.
+    nullspace: OnceCell<Option<Nullspace>>,
     // Boxed: a problem moves a few times on its way to the methods, and the arrays are most
     // of its size.
     planar: Option<Box<Planar>>,
@@ -86,8 +89,8 @@ impl Problem {
         if !(tolerance.is_finite() && tolerance >= 0.0) {
             return Err(ProblemError::BadTolerance(tolerance));
         }
-        let nullspace = factorize(&w, &wrench, settings.rank_tolerance);
-        let (planar, segment) = array_forms(nullspace.as_ref(), &w, &wrench, f_min, f_max);
+        let (nullspace, planar, segment) =
+            factorized(&w, &wrench, f_min, f_max, settings.rank_tolerance);
         Ok(Problem {
             w,
             wrench,
@@ -165,7 +168,9 @@ impl Problem {
 
     /// The shared factorization, `None` when W does not have rank 6.
     pub fn nullspace(&self) -> Option<&Nullspace> {
-        self.nullspace.as_ref()
+        self.nullspace
+            .get_or_init(|| self.planar.as_deref().map(Planar::nullspace))
+            .as_ref()
     }
 
     /// The shared factorization as fixed-size arrays when the redundancy is 2 (8 cables), for
@@ -210,7 +215,7 @@ impl Problem {
         let f_min: Vec<f64> = self.f_min.iter().zip(scales).map(|(f, d)| f * d).collect();
         let f_max: Vec<f64> = self.f_max.iter().zip(scales).map(|(f, d)| f * d).collect();
         let smallest = scales.iter().fold(f64::INFINITY, |a, &d| a.min(d));
-        let nullspace = self.nullspace.as_ref().map(|ns| {
+        let nullspace = self.nullspace().map(|ns| {
             let r = ns.basis.ncols();
             let mut basis = ns.basis.clone();
             // Column-major: column k is values[k n..(k + 1) n].
@@ -253,6 +258,7 @@ impl Problem {
             Nullspace { particular, basis }
         });
         let (planar, segment) = array_forms(nullspace.as_ref(), &w, &self.wrench, &f_min, &f_max);
+        let nullspace = OnceCell::from(nullspace);
         Some(Problem {
             w,
             wrench: self.wrench,
@@ -276,11 +282,41 @@ impl Problem {
     }
 }
 
+/// The factorization in the forms a problem keeps: for 8 cables only the arrays
+/// ([`householder::factorize`] into [`Planar`]), otherwise the [`Nullspace`] and, for 7, its
+/// arrays.
+#[allow(clippy::type_complexity)]
+fn factorized(
+    w: &WrenchMatrix,
+    wrench: &Vector6<f64>,
+    f_min: &[f64],
+    f_max: &[f64],
+    rank_tolerance: f64,
+) -> (
+    OnceCell<Option<Nullspace>>,
+    Option<Box<Planar>>,
+    Option<Box<Segment>>,
+) {
+    if w.ncols() == CABLES {
+        let planar = householder::factorize(w, wrench, rank_tolerance).map(|m| {
+            Box::new(Planar::from_arrays(
+                m.particular,
+                m.basis,
+                w,
+                wrench,
+                f_min,
+                f_max,
+            ))
+        });
+        return (OnceCell::new(), planar, None);
+    }
+    let nullspace = factorize(w, wrench, rank_tolerance);
+    let (planar, segment) = array_forms(nullspace.as_ref(), w, wrench, f_min, f_max);
+    (OnceCell::from(nullspace), planar, segment)
+}
+
 fn factorize(w: &WrenchMatrix, wrench: &Vector6<f64>, rank_tolerance: f64) -> Option<Nullspace> {
     let n = w.ncols();
-    if n == CABLES {
-        return factorize_fixed(w, wrench, rank_tolerance);
-    }
     if n < 6 {
         return None;
     }
@@ -318,20 +354,6 @@ fn array_forms(
         .filter(|ns| ns.basis.nrows() == segment::CABLES)
         .map(|ns| Box::new(Segment::from_factorization(ns, f_min, f_max)));
     (planar, segment)
-}
-
-/// [`factorize`] for 8 cables on stack arrays ([`householder::factorize`]: the same
-/// Householder QR of Wᵀ, the same rank test, only the vectors the manifold needs formed).
-fn factorize_fixed(
-    w: &WrenchMatrix,
-    wrench: &Vector6<f64>,
-    rank_tolerance: f64,
-) -> Option<Nullspace> {
-    let manifold = householder::factorize(w, wrench, rank_tolerance)?;
-    Some(Nullspace {
-        particular: DVector::from_column_slice(&manifold.particular),
-        basis: DMatrix::from_fn(CABLES, CABLES - 6, |i, k| manifold.basis[i][k]),
-    })
 }
 
 impl Reference {

@@ -87,7 +87,7 @@ fn column_step<const K: usize>(
 ) {
     let (done, rest) = a.split_at_mut(K + 1);
     let v = &mut done[K];
-    let norm = v[K..].iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = dot::<K>(v, v).sqrt();
     if norm == 0.0 {
         // A zero column: the rank test fails, nothing to reflect.
         return;
@@ -115,11 +115,22 @@ fn apply_step<const K: usize>(
     reflect::<K>(&a[K], beta[K], &mut kernel[1]);
 }
 
+/// `Σ_{i ≥ FROM} x_i y_i` in four interleaved partial sums: a left-to-right sum is a chain of
+/// dependent additions, and the factorization is one chain of such dots, so its latency is the
+/// pose's.
+#[inline(always)]
+fn dot<const FROM: usize>(x: &[f64; CABLES], y: &[f64; CABLES]) -> f64 {
+    let mut part = [0.0; 4];
+    for i in FROM..CABLES {
+        part[i % 4] += x[i] * y[i];
+    }
+    (part[0] + part[1]) + (part[2] + part[3])
+}
+
 /// `y ← (I − β v vᵀ) y` on entries `FROM..` (where `v` is stored).
 #[inline(always)]
 fn reflect<const FROM: usize>(v: &[f64; CABLES], beta: f64, y: &mut [f64; CABLES]) {
-    let dot: f64 = (FROM..CABLES).map(|i| v[i] * y[i]).sum();
-    let s = beta * dot;
+    let s = beta * dot::<FROM>(v, y);
     for i in FROM..CABLES {
         y[i] -= s * v[i];
     }

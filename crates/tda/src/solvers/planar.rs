@@ -16,6 +16,7 @@ use crate::factorization::Nullspace;
 use crate::outcome::Status;
 use crate::settings::Settings;
 use cablebench_model::{Vector6, WrenchMatrix};
+use nalgebra::{DMatrix, DVector};
 
 /// Cables of a redundancy-2 robot.
 pub const CABLES: usize = 8;
@@ -54,9 +55,23 @@ impl Planar {
         f_min: &[f64],
         f_max: &[f64],
     ) -> Planar {
+        let particular = std::array::from_fn(|i| ns.particular[i]);
+        let basis = std::array::from_fn(|i| [ns.basis[(i, 0)], ns.basis[(i, 1)]]);
+        Planar::from_arrays(particular, basis, w, wrench, f_min, f_max)
+    }
+
+    /// An 8-cable problem's arrays from its factorization's (`particular`, `basis`: rows of N).
+    pub(crate) fn from_arrays(
+        particular: [f64; CABLES],
+        basis: [[f64; 2]; CABLES],
+        w: &WrenchMatrix,
+        wrench: &Vector6<f64>,
+        f_min: &[f64],
+        f_max: &[f64],
+    ) -> Planar {
         let mut pl = Planar {
-            particular: [0.0; CABLES],
-            basis: [[0.0; 2]; CABLES],
+            particular,
+            basis,
             f_min: [0.0; CABLES],
             f_max: [0.0; CABLES],
             f_mid: [0.0; CABLES],
@@ -64,17 +79,23 @@ impl Planar {
             wrench: [0.0; 6],
         };
         pl.wrench.copy_from_slice(wrench.as_slice());
+        for (column, cable) in pl.w_columns.iter_mut().zip(w.as_slice().chunks_exact(6)) {
+            column.copy_from_slice(cable);
+        }
         for i in 0..CABLES {
-            pl.particular[i] = ns.particular[i];
-            pl.basis[i] = [ns.basis[(i, 0)], ns.basis[(i, 1)]];
             pl.f_min[i] = f_min[i];
             pl.f_max[i] = f_max[i];
             pl.f_mid[i] = 0.5 * (f_min[i] + f_max[i]);
-            for k in 0..6 {
-                pl.w_columns[i][k] = w[(k, i)];
-            }
         }
         pl
+    }
+
+    /// The factorization in its n-cable form (what the paths for any n read).
+    pub fn nullspace(&self) -> Nullspace {
+        Nullspace {
+            particular: DVector::from_column_slice(&self.particular),
+            basis: DMatrix::from_fn(CABLES, 2, |i, k| self.basis[i][k]),
+        }
     }
 
     /// The same pose in the scaled tensions `g = D f`, `D = diag(scales)` (each finite and
