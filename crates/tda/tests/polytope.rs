@@ -175,6 +175,40 @@ fn the_segment_and_polygon_paths_agree_with_the_enumeration() {
 }
 
 #[test]
+fn the_polygon_counts_each_corner_once_at_symmetric_poses() {
+    // At the paper robot's poses on its planes of symmetry, cables come in pairs with the same
+    // row of N, so each limit is repeated and a second cut runs along an edge; a point it
+    // leaves on that edge is no corner. The vertex count and the vertex mean must be the
+    // enumeration's (which finds corners from the limits alone) at every such pose of a
+    // lattice. Tolerances as in the random-robot comparison above.
+    let robot = cablebench_model::presets::scaled_cogiro();
+    let mean = variant("vertex-mean");
+    let mut compared = 0;
+    for (x, y) in [(0.0, 0.0), (1.2, 0.0), (-2.5, 0.0), (0.0, 0.9), (0.0, -1.2)] {
+        for z in [0.25, 0.75, 1.25, 1.75, 2.25] {
+            let pose = cablebench_model::Pose::at(nalgebra::Vector3::new(x, y, z));
+            let problem = problem(&robot, &pose);
+            let ns = problem.nullspace().unwrap();
+            let (a, b) = (ns.particular.as_slice(), &ns.basis);
+            let (lo, hi) = (problem.f_min.as_slice(), problem.f_max.as_slice());
+            let Some(poly) = Polytope::new(a, b, lo, hi).unwrap() else {
+                continue;
+            };
+            let solved = mean.solve(&problem);
+            let at = format!("({x}, {y}, {z})");
+            assert_eq!(solved.outputs[0] as usize, poly.vertex_count(), "{at}");
+            let lambda = nalgebra::DVector::from_vec(poly.vertex_mean());
+            assert!(
+                (&solved.tensions - ns.tensions(&lambda)).amax() < 1e-7,
+                "{at}"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared >= 15, "{compared}");
+}
+
+#[test]
 fn volume_and_centroid_match_monte_carlo_integration_of_the_limits() {
     // Uniform samples of λ in the vertices' bounding box, kept when f_min ≤ f_p + N λ ≤ f_max
     // (the limits alone, not the enumeration): the kept fraction estimates the volume and the

@@ -105,8 +105,11 @@ pub struct Barycenter {
     vertex_mean: bool,
 }
 
-/// The polygon's vertices without the repeats clipping can leave (consecutive vertices closer
-/// than 1e-12 of the polygon's size), so that counting and averaging see each corner once.
+/// The polygon's corners: its vertices without the repeats clipping can leave (consecutive
+/// vertices closer than 1e-12 of the polygon's size) and without the points on an edge that
+/// are no corner (where a limit is repeated, as at a symmetric robot's symmetric poses where
+/// two cables have the same row of N, the second cut passes along an edge and can split it;
+/// the turn there is below 1e-9 rad), so that counting and averaging see each corner once.
 fn distinct(vertices: &[[f64; 2]], out: &mut Vec<[f64; 2]>) {
     let size = vertices
         .iter()
@@ -123,6 +126,18 @@ fn distinct(vertices: &[[f64; 2]], out: &mut Vec<[f64; 2]>) {
     }
     if out.len() > 1 && close(&out[0], &out[out.len() - 1]) {
         out.pop();
+    }
+    let mut k = 0;
+    while out.len() > 2 && k < out.len() {
+        let n = out.len();
+        let (a, b, c) = (out[(k + n - 1) % n], out[k], out[(k + 1) % n]);
+        let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+        let turn = u[0] * v[1] - u[1] * v[0];
+        if turn.abs() <= 1e-9 * u[0].hypot(u[1]) * v[0].hypot(v[1]) {
+            out.remove(k);
+        } else {
+            k += 1;
+        }
     }
 }
 
