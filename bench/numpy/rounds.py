@@ -1,12 +1,16 @@
 """The rounds of bench/numpy/compare: cablebench and p2.py timed alternately on one machine.
 
-Usage: python rounds.py CABLEBENCH EXPERIMENT ROUNDS SCRATCH
+Usage: python rounds.py CABLEBENCH EXPERIMENT ROUNDS SCRATCH [RECORD]
+
+With RECORD, the rounds and their medians are written there as JSON
+(reports/performance/numpy-p2.json is the record the README quotes; a test holds it).
 """
 
 import json
 import statistics
 import subprocess
 import sys
+from datetime import datetime, timezone
 from pathlib import Path
 
 import pyarrow.parquet as pq
@@ -31,7 +35,7 @@ def cablebench_admissible(cli, experiment, scratch):
     return next(r["admissible_poses"] for r in rows if r["method"] == "pnorm-p2-none-zero")
 
 
-def main(cli, experiment, rounds, scratch):
+def main(cli, experiment, rounds, scratch, record):
     ours, theirs = [], []
     numpy_admissible = None
     for k in range(1, rounds + 1):
@@ -49,6 +53,17 @@ def main(cli, experiment, rounds, scratch):
     a, b = statistics.median(ours), statistics.median(theirs)
     print(f"median of {rounds} rounds: cablebench {a:.3f} s, NumPy {b:.3f} s: "
           f"cablebench {b / a:.2f}x faster (NumPy {numpy['numpy']})")
+    if record:
+        commit = subprocess.run(["git", "rev-parse", "--short=7", "HEAD"], check=True,
+                                capture_output=True, text=True).stdout.strip()
+        Path(record).write_text(json.dumps({
+            "commit": commit, "numpy": numpy["numpy"], "poses": numpy["poses"],
+            "cablebench_rounds_seconds": ours, "numpy_rounds_seconds": theirs,
+            "cablebench_median_seconds": a, "numpy_median_seconds": b,
+            "admissible_cablebench": admissible, "admissible_numpy": numpy_admissible,
+            "recorded": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        }, indent=2) + "\n")
+        print(f"recorded -> {record}")
     if admissible != numpy_admissible:
         print("the two disagree on the admissible poses", file=sys.stderr)
         return 1
@@ -56,4 +71,5 @@ def main(cli, experiment, rounds, scratch):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]))
+    sys.exit(main(sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4],
+                  sys.argv[5] if len(sys.argv) > 5 else ""))

@@ -805,6 +805,7 @@ fn bench(
     let mut totals = Vec::with_capacity(repeat);
     let mut solve_times = Vec::with_capacity(repeat);
     let mut written_bytes: Vec<(String, u64)> = Vec::new();
+    let mut stages = Vec::new();
     for run in 1..=repeat {
         let timed = if write {
             bench_written(&plan, threads, &dir, cancel.clone())?
@@ -814,6 +815,7 @@ fn bench(
         say_repetition(run, &timed, plan.pose_count(), solves)?;
         totals.push(timed.total);
         solve_times.push(timed.solve);
+        stages.extend(timed.stages);
         written_bytes = timed.files;
     }
     let total = cablebench_results::median(&totals);
@@ -833,6 +835,7 @@ fn bench(
     if let Some(results) = &target.record {
         let mut record = cablebench_runner::bench_record(&plan, threads, write, &totals);
         record.written_bytes = written_bytes;
+        record.stages = stages;
         let label = cablebench_runner::bench_label(
             &target.robots,
             &target.pose_sets,

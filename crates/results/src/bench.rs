@@ -42,6 +42,10 @@ pub struct BenchRecord {
     /// files a run's `outputs:` chooses, the summary, the profile, the manifest).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub written_bytes: Vec<(String, u64)>,
+    /// With `write`: each repetition's thread time beside solving, stage by stage (what the
+    /// manifest's `stages` records for a run).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stages: Vec<crate::manifest::StageSeconds>,
 }
 
 /// The median of `values` (the mean of the two middle ones for an even count), NaN when empty.

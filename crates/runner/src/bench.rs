@@ -27,6 +27,7 @@ pub fn bench_record(plan: &Plan, threads: usize, write: bool, runs_seconds: &[f6
         cpu: cpu(),
         recorded: now_rfc3339(),
         written_bytes: Vec::new(),
+        stages: Vec::new(),
     }
 }
 
