@@ -53,3 +53,7 @@ bench-write FILE="experiments/paper.yaml":
 # cablebench beside a vectorized NumPy script on the paper grid's 2-norm, one thread each.
 compare-numpy:
     bash bench/numpy/compare
+
+# The paper's whole run stage, this build beside an older commit's (default 8877b4a).
+side-by-side COMMIT="8877b4a":
+    bash bench/side-by-side {{COMMIT}}

@@ -348,3 +348,56 @@ fn the_paper_discussion_s_agreement_with_the_paper_s_conclusion_holds() {
         - mus.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(spread <= 0.05 * 100.0, "mean μ spreads over {spread}");
 }
+
+/// A committed record of `reports/performance/` as JSON.
+fn performance_record(name: &str) -> serde_json::Value {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../reports/performance")
+        .join(name);
+    serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
+}
+
+/// The README's side-by-side figures (the paper's run stage beside an old build, the p2-only
+/// grid beside NumPy) are the committed records of `bench/side-by-side` and
+/// `bench/numpy/compare`: a new measurement without the README updated fails here.
+#[test]
+fn the_readme_quotes_the_committed_side_by_side_records() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = squeezed(&std::fs::read_to_string(root.join("README.md")).unwrap());
+    let number = |v: &serde_json::Value, key: &str| v[key].as_f64().unwrap();
+    let old = performance_record("side-by-side.json");
+    let stage = |key: &str| old["new_stage_medians"][key].as_f64().unwrap();
+    let numpy = performance_record("numpy-p2.json");
+    let (ours, theirs) = (
+        number(&numpy, "cablebench_median_seconds"),
+        number(&numpy, "numpy_median_seconds"),
+    );
+    for want in [
+        format!(
+            "`{}` {:.2} s, this build {:.2} s",
+            old["old_commit"].as_str().unwrap(),
+            number(&old, "old_median_seconds"),
+            number(&old, "new_median_seconds")
+        ),
+        format!(
+            "summary fold {:.2} s, encoding {:.2} s, writing {:.2} s (of which SHA-256 {:.2} s), \
+             summary files {:.2} s",
+            stage("summary_fold"),
+            stage("encode"),
+            stage("write"),
+            stage("hash"),
+            stage("summary_files")
+        ),
+        format!(
+            "cablebench {ours:.3} s, NumPy {theirs:.3} s ({:.2}× faster)",
+            theirs / ours
+        ),
+        format!(
+            "both count the same {} admissible poses",
+            numpy["admissible_numpy"].as_u64().unwrap()
+        ),
+    ] {
+        assert!(readme.contains(&want), "README lacks `{want}`");
+    }
+    assert_eq!(numpy["admissible_numpy"], numpy["admissible_cablebench"]);
+}
