@@ -10,8 +10,10 @@
 //!
 //! Only these three vectors are formed (the reflectors applied to them, last first), not the
 //! whole Q: about a tenth of the work of forming Q and a matrix product, and no allocation. The
-//! sign convention is LAPACK's (`v = x − α e₁` with `α = −sign(x₀) ‖x‖`, so no cancellation),
-//! the same reflectors as the general path's QR, so the basis is the same up to rounding.
+//! sign convention is LAPACK's (`v = x − α e₁` with `α = −sign(x₀) ‖x‖`, so no cancellation).
+//! Any orthonormal basis of ker W is a valid one: the manifold, not its coordinates, defines
+//! every method's problem (the tests hold `N Nᵀ`, not N). Where an optimum is not unique (the
+//! ∞-norm's can be), which optimal point a method returns may depend on the basis.
 //! Reference: Golub & Van Loan, *Matrix Computations*, 4th ed., §5.1–5.2 (Householder QR) and
 //! §5.3.5 (least squares and the minimum-norm solution by QR of Aᵀ).
 
