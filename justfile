@@ -57,3 +57,10 @@ compare-numpy:
 # The paper's whole run stage, this build beside an older commit's (default 8877b4a).
 side-by-side COMMIT="8877b4a":
     bash bench/side-by-side {{COMMIT}}
+
+# The external-methods experiment: builds the example plugins (C, and a NumPy venv), runs the
+# experiment and draws its report.
+external-methods:
+    bash plugins/setup
+    cargo run --release -p cablebench -- run experiments/external-methods.yaml --force
+    cargo run --release -p cablebench -- report results/external-methods

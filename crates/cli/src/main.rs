@@ -729,6 +729,7 @@ fn reproduce_paper(threads: usize) -> Result<()> {
     };
     announce_cost(&plan, threads);
     let manifest = cablebench_runner::run(&plan, &options)?;
+    warn_notes(&plan);
     say!(
         "{}: {} rows; solved in {:.2} s, written in {:.2} s on {} -> {}",
         plan.name,
@@ -953,6 +954,7 @@ fn bench_written(
         shard: None,
     };
     let manifest = cablebench_runner::run(plan, &options)?;
+    warn_notes(plan);
     Ok(BenchRun {
         solve: manifest.solve_seconds,
         written: manifest.write_seconds,
@@ -1267,6 +1269,7 @@ fn run(
             announce_cost(&plan, threads);
         }
     })?;
+    warn_notes(&plan);
     say!(
         "{}: {} poses x {} methods = {} rows; solved in {:.2} s, written in {:.2} s on {} -> {}",
         plan.name,
@@ -1279,6 +1282,14 @@ fn run(
         out_dir.display()
     );
     Ok(())
+}
+
+/// Prints, once on stderr, what the run's methods noted that their rows alone do not say (a
+/// plugin that failed, with its last words).
+fn warn_notes(plan: &cablebench_experiment::Plan) {
+    for note in plan.methods.iter().flat_map(|m| m.notes()) {
+        eprintln!("warning: {note}");
+    }
 }
 
 /// `perf-report`: renders the benchmark history with its regression thresholds.

@@ -91,7 +91,11 @@ fn published_robots_each_run_on_their_own_box() {
     );
     let families: std::collections::BTreeSet<&str> =
         plan.methods.iter().map(|m| m.meta().family.name).collect();
-    for family in cablebench_tda::REGISTRY {
+    // `external` runs a program the user brings: experiments/external-methods.yaml has it.
+    for family in cablebench_tda::REGISTRY
+        .iter()
+        .filter(|f| f.name() != "external")
+    {
         assert!(
             families.contains(family.name()),
             "{} missing",

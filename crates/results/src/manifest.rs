@@ -59,7 +59,8 @@ pub struct MethodRecord {
 pub struct ParamSpecRecord {
     /// Name (the summary column).
     pub name: String,
-    /// `number`, `word` or `numbers` (one list of numbers, written as text `[1, 2]`).
+    /// `number`, `word`, `numbers` (one list of numbers, written as text `[1, 2]`) or `text`
+    /// (free text, such as a plugin's name).
     pub kind: String,
     /// Meaning.
     pub summary: String,

@@ -230,7 +230,16 @@ pub(crate) struct PoseSolver<'a> {
     interference: Option<InterferenceModel>,
     /// Whether a supported method reads the platform's dynamics.
     dynamics: bool,
+    /// The supported methods that solve in batches ([`cablebench_tda::TensionDistribution::batch_size`]).
+    batched: Vec<usize>,
+    /// Poses per parallel work item: [`CHUNK_POSES`], or the largest batch a batched method
+    /// takes, so that its batches are as large as it asks.
+    chunk_poses: usize,
 }
+
+/// A pose ready to solve (its cables, when the robot models them, and its problem), or the
+/// status of its rows when there is no problem to solve.
+type Prepared = Result<(Option<CablePhysics>, Problem), RowStatus>;
 
 impl<'a> PoseSolver<'a> {
     /// The solver of `plan`'s methods on robot `r`.
@@ -275,6 +284,13 @@ impl<'a> PoseSolver<'a> {
             .zip(&supported)
             .filter(|(_, &runs)| runs)
             .fold(PoseData::default(), |acc, (m, _)| acc.union(m.pose_data()));
+        let batched: Vec<usize> = (0..plan.methods.len())
+            .filter(|&k| supported[k] && plan.methods[k].batch_size().is_some())
+            .collect();
+        let chunk_poses = batched
+            .iter()
+            .filter_map(|&k| plan.methods[k].batch_size())
+            .fold(CHUNK_POSES, usize::max);
         PoseSolver {
             plan,
             layout,
@@ -283,6 +299,8 @@ impl<'a> PoseSolver<'a> {
             wrench_set: r.wrench_set.as_ref(),
             interference: needs.interference.then(|| InterferenceModel::new(&r.robot)),
             dynamics: needs.dynamics,
+            batched,
+            chunk_poses,
         }
     }
 
@@ -297,16 +315,40 @@ impl<'a> PoseSolver<'a> {
         out: &mut Rows,
         solved: &mut Vec<(Solution, u64)>,
     ) {
+        let prepared = self.prepare(pose, motion);
+        self.solve_prepared(prepared, warm, out, solved, &mut []);
+    }
+
+    /// The pose's cables and problem, or the status of its rows when there is no problem.
+    fn prepare(&self, pose: &Pose, motion: Option<&Motion>) -> Prepared {
         let Some((physics, floor)) = self.cables_at(pose) else {
             // No tension within the limits meets the cables' bounds: nothing can be solved.
-            self.empty_rows(RowStatus::Solver(Status::Infeasible), out);
-            return;
+            return Err(RowStatus::Solver(Status::Infeasible));
         };
-        let Some(problem) = self.problem(pose, motion, floor.as_deref()) else {
-            self.empty_rows(RowStatus::InvalidPose, out);
-            return;
+        match self.problem(pose, motion, floor.as_deref()) {
+            Some(problem) => Ok((physics, problem)),
+            None => Err(RowStatus::InvalidPose),
+        }
+    }
+
+    /// [`PoseSolver::solve`] of a prepared pose; `answered` holds, per method, an answer
+    /// computed beforehand in a batch (taken from it; empty when none was).
+    fn solve_prepared(
+        &self,
+        prepared: Prepared,
+        warm: Option<&mut [Option<DVector<f64>>]>,
+        out: &mut Rows,
+        solved: &mut Vec<(Solution, u64)>,
+        answered: &mut [Option<(Solution, u64)>],
+    ) {
+        let (physics, problem) = match prepared {
+            Ok(ready) => ready,
+            Err(status) => {
+                self.empty_rows(status, out);
+                return;
+            }
         };
-        self.cold_solves(&problem, solved);
+        self.cold_solves(&problem, solved, answered);
         // Warm solves after all cold ones (so no cold time includes them).
         let warm_rows = warm.map(|previous| self.warm_solves(&problem, solved, previous));
         for (k, (s, time_ns)) in solved.drain(..).enumerate() {
@@ -374,7 +416,13 @@ impl<'a> PoseSolver<'a> {
         } else {
             let quality = assess(problem, s);
             // A `solved` claim its tensions do not hold is not stored as `solved`.
-            s.status = cablebench_tda::checked_status(problem, method.guarantees(), s, &quality);
+            s.status = cablebench_tda::checked_status(
+                problem,
+                method.guarantees(),
+                method.broken_claim_status(),
+                s,
+                &quality,
+            );
             quality
         }
     }
@@ -531,8 +579,14 @@ impl<'a> PoseSolver<'a> {
         Some(problem)
     }
 
-    /// Every method's cold solve, with its time, into `solved`.
-    fn cold_solves(&self, problem: &Problem, solved: &mut Vec<(Solution, u64)>) {
+    /// Every method's cold solve, with its time, into `solved`; a method answered in a batch
+    /// beforehand (`answered`) is taken from there.
+    fn cold_solves(
+        &self,
+        problem: &Problem,
+        solved: &mut Vec<(Solution, u64)>,
+        answered: &mut [Option<(Solution, u64)>],
+    ) {
         let n = self.robot.cable_count();
         // One clock reading between consecutive solves (assessment comes after all of them):
         // the clock costs about as much as the cheapest solve.
@@ -544,11 +598,16 @@ impl<'a> PoseSolver<'a> {
             ns
         };
         solved.clear();
-        for (method, &runs) in self.plan.methods.iter().zip(&self.supported) {
+        for (k, (method, &runs)) in self.plan.methods.iter().zip(&self.supported).enumerate() {
             if !runs {
                 // Restart the clock so the next method's time excludes this row.
                 lap();
                 solved.push((Solution::failed(n, Status::Unsupported, 0), 0));
+                continue;
+            }
+            if let Some(answer) = answered.get_mut(k).and_then(Option::take) {
+                lap();
+                solved.push(answer);
                 continue;
             }
             let s = method.solve(problem);
@@ -751,6 +810,25 @@ impl PoseSolver<'_> {
         );
         let mut solved = Vec::with_capacity(count);
         let motions = set_motions(set);
+        if !self.batched.is_empty() {
+            let prepared: Vec<Prepared> = poses
+                .iter()
+                .enumerate()
+                .map(|(i, pose)| self.prepare(pose, motions.map(|m| &m[first + i])))
+                .collect();
+            let mut answered = self.batch_answers(&prepared, first);
+            for (prepared, answered) in prepared.into_iter().zip(&mut answered) {
+                self.solve_prepared(
+                    prepared,
+                    warm.as_deref_mut(),
+                    &mut rows,
+                    &mut solved,
+                    answered,
+                );
+                progress.tick();
+            }
+            return rows;
+        }
         for (i, pose) in poses.iter().enumerate() {
             self.solve(
                 pose,
@@ -764,6 +842,37 @@ impl PoseSolver<'_> {
         rows
     }
 
+    /// Per pose of `prepared` (poses `first..` of their set), the answers of the methods that
+    /// solve in batches ([`cablebench_tda::TensionDistribution::batch_size`]), each called on its batches of
+    /// the poses that have a problem.
+    fn batch_answers(
+        &self,
+        prepared: &[Prepared],
+        first: usize,
+    ) -> Vec<Vec<Option<(Solution, u64)>>> {
+        let count = self.plan.methods.len();
+        let mut answered: Vec<Vec<Option<(Solution, u64)>>> =
+            vec![vec![None; count]; prepared.len()];
+        let ready: Vec<(usize, &Problem)> = prepared
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| p.as_ref().ok().map(|(_, problem)| (i, problem)))
+            .collect();
+        for &k in &self.batched {
+            let method = &self.plan.methods[k];
+            let size = method.batch_size().unwrap_or(1).max(1);
+            for group in ready.chunks(size) {
+                let problems: Vec<&Problem> = group.iter().map(|&(_, p)| p).collect();
+                let ids: Vec<u64> = group.iter().map(|&(i, _)| (first + i) as u64).collect();
+                // A method that answers fewer poses than asked leaves the rest to `solve`.
+                for (&(i, _), answer) in group.iter().zip(method.solve_batch(&problems, &ids)) {
+                    answered[i][k] = Some(answer);
+                }
+            }
+        }
+        answered
+    }
+
     /// The rows of `poses` (poses `first..` of `set`), solved in chunks on the current pool
     /// and concatenated in pose order.
     fn solve_parallel(
@@ -773,10 +882,11 @@ impl PoseSolver<'_> {
         first: usize,
         progress: &Progress,
     ) -> Rows {
+        let chunk_poses = self.chunk_poses;
         let chunks: Vec<Rows> = poses
-            .par_chunks(CHUNK_POSES)
+            .par_chunks(chunk_poses)
             .enumerate()
-            .map(|(c, chunk)| self.solve_run(chunk, set, first + c * CHUNK_POSES, None, progress))
+            .map(|(c, chunk)| self.solve_run(chunk, set, first + c * chunk_poses, None, progress))
             .collect();
         let mut rows = Rows::with_capacity(
             poses.len() * self.plan.methods.len(),

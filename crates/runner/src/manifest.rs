@@ -35,6 +35,7 @@ fn family_record(spec: &FamilySpec) -> FamilyRecord {
                     ParamKind::Number => "number",
                     ParamKind::Word(_) => "word",
                     ParamKind::Numbers => "numbers",
+                    ParamKind::Text => "text",
                 }
                 .into(),
                 summary: p.summary.into(),

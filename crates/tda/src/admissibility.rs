@@ -55,12 +55,14 @@ pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
 
 /// The status a row is stored with: `solved` is a claim that the tensions meet the method's
 /// own guarantees (`W f = w` within the tolerance, and the limits it `guarantees`), and a
-/// claim the tensions do not hold is stored as `almost-solved` (tensions kept, never
-/// admissible, since admissibility checks the same conditions). Any other status is kept.
+/// claim the tensions do not hold is stored as `broken` (`almost-solved` for the built-in
+/// methods, `wrong-answer` for a plugin's; tensions kept, never admissible, since
+/// admissibility checks the same conditions). Any other status is kept.
 /// `assessment` is [`assess`] of the same solution.
 pub fn checked_status(
     problem: &Problem,
     guarantees: crate::Constraint,
+    broken: crate::Status,
     solution: &Solution,
     assessment: &Assessment,
 ) -> crate::Status {
@@ -84,7 +86,7 @@ pub fn checked_status(
     if balanced && within {
         Status::Solved
     } else {
-        Status::AlmostSolved
+        broken
     }
 }
 

@@ -14,6 +14,7 @@ pub mod factorization;
 pub mod method;
 pub mod methods;
 pub mod outcome;
+pub mod plugin;
 pub mod problem;
 pub mod registry;
 pub mod settings;

@@ -1,6 +1,6 @@
 //! The tension-distribution trait, method families and their parameters.
 
-use crate::{Problem, Solution};
+use crate::{Problem, Solution, Status};
 use nalgebra::DVector;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -58,6 +58,9 @@ pub enum ParamKind {
     /// is a sweep), validated by the family; its default, if any, is a word (`uniform`).
     /// Stored as a String result column (`[1, 1, 2]`).
     Numbers,
+    /// Free text, checked by the family (a plugin's name, the command that starts it); a
+    /// list of texts is a sweep. Stored as a String result column.
+    Text,
 }
 
 /// One allowed word of a [`ParamKind::Word`] parameter.
@@ -122,6 +125,9 @@ pub enum IdStyle {
     /// Name then value, left out (of ids and labels) when it is the default: nothing for the
     /// default iteration limit, `-iteration_limit500` otherwise.
     NameValueUnlessDefault,
+    /// Left out of ids and labels: how a variant is reached, not what it is (the command
+    /// that starts a plugin; the variant's `name` says what it is).
+    Hidden,
 }
 
 /// Documentation and domain of one parameter of a family.
@@ -161,7 +167,7 @@ impl ParamInfo {
     /// The allowed words (empty for numbers).
     pub fn choices(&self) -> Vec<&'static str> {
         match self.kind {
-            ParamKind::Number | ParamKind::Numbers => Vec::new(),
+            ParamKind::Number | ParamKind::Numbers | ParamKind::Text => Vec::new(),
             ParamKind::Word(choices) => choices.iter().map(|c| c.value).collect(),
         }
     }
@@ -223,10 +229,13 @@ impl MethodMeta {
                         id.push_str(&format!("-{}{text}", info.name));
                     }
                 }
+                IdStyle::Hidden => {}
             }
         }
         let part = |info: &ParamInfo, value: &ParamValue| -> String {
-            if info.id_style == IdStyle::NameValueUnlessDefault && info.is_default(value) {
+            let default_hidden =
+                info.id_style == IdStyle::NameValueUnlessDefault && info.is_default(value);
+            if default_hidden || info.id_style == IdStyle::Hidden {
                 return String::new();
             }
             match (info.kind, value) {
@@ -234,6 +243,7 @@ impl MethodMeta {
                     .iter()
                     .find(|c| c.value == t)
                     .map_or(t.clone(), |c| c.label.to_string()),
+                (ParamKind::Text, value) => value.to_string(),
                 _ => format!("{} = {}", info.name, value.to_label_text()),
             }
         };
@@ -333,6 +343,40 @@ pub trait TensionDistribution: Send + Sync + fmt::Debug {
     fn solve_from(&self, problem: &Problem, previous: &DVector<f64>) -> Solution {
         let _ = previous;
         self.solve(problem)
+    }
+    /// Poses per [`TensionDistribution::solve_batch`] call for a method that solves many poses
+    /// at once (a plugin behind a pipe, whose round trip is paid per call); `None`, the
+    /// default: the caller solves pose by pose with [`TensionDistribution::solve`].
+    fn batch_size(&self) -> Option<usize> {
+        None
+    }
+    /// Solves `problems` (the poses numbered `pose_ids` in their pose set) at once, returning
+    /// per pose the solution and the method's own time for it, ns. By default, one
+    /// [`TensionDistribution::solve`] per pose, each timed.
+    fn solve_batch(&self, problems: &[&Problem], pose_ids: &[u64]) -> Vec<(Solution, u64)> {
+        let _ = pose_ids;
+        problems
+            .iter()
+            .map(|problem| {
+                let start = std::time::Instant::now();
+                let s = self.solve(problem);
+                let ns = start.elapsed().as_nanos() as u64;
+                let own = (ns + s.reused_ns).saturating_sub(s.diagnostic_ns);
+                (s, own)
+            })
+            .collect()
+    }
+    /// The status a `solved` row is stored with when its tensions do not hold the method's
+    /// claims (equilibrium, the limits it [`TensionDistribution::guarantees`]): by default
+    /// `almost-solved` (a solver that stopped short), [`Status::WrongAnswer`] for a method
+    /// whose answers come from outside and are checked, not trusted.
+    fn broken_claim_status(&self) -> Status {
+        Status::AlmostSolved
+    }
+    /// What went wrong during the run that its rows alone do not say (a plugin that
+    /// crashed, with its last words), for the caller to show once; empty by default.
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
     }
 }
 
@@ -656,6 +700,15 @@ pub fn resolve_params(spec: &'static FamilySpec, params: &ParamMap) -> Result<Pa
                         family: spec.name,
                         name: info.name,
                         message: format!("`{value}` is not a list of numbers{default}"),
+                    });
+                }
+            }
+            ParamKind::Text => {
+                if !matches!(&value, ParamValue::Text(t) if !t.trim().is_empty()) {
+                    return Err(ParamError::BadValue {
+                        family: spec.name,
+                        name: info.name,
+                        message: format!("`{value}` is not a non-empty text"),
                     });
                 }
             }

@@ -23,11 +23,19 @@ pub enum Status {
     /// The feasible set is not empty but has no interior (a face or a single point): a
     /// method that needs interior points (the analytic centre) has no answer.
     NoInterior,
+    /// A method whose answers are checked, not trusted (an external plugin), claimed tensions
+    /// that do not hold its claims: `W f ≠ w`, or a limit it guarantees violated. Stored with
+    /// its tensions, never admissible.
+    WrongAnswer,
+    /// An external plugin failed the batch this pose was in: it crashed, hung past its
+    /// timeout, wrote what the protocol does not allow or returned the wrong number of
+    /// answers (the run's notes say which).
+    PluginError,
 }
 
 impl Status {
     /// Every status.
-    pub const ALL: [Status; 8] = [
+    pub const ALL: [Status; 10] = [
         Status::Solved,
         Status::AlmostSolved,
         Status::Infeasible,
@@ -36,6 +44,8 @@ impl Status {
         Status::RankDeficient,
         Status::Unsupported,
         Status::NoInterior,
+        Status::WrongAnswer,
+        Status::PluginError,
     ];
 
     /// Stable lower-case name used in result files.
@@ -49,6 +59,8 @@ impl Status {
             Status::RankDeficient => "rank-deficient",
             Status::Unsupported => "unsupported",
             Status::NoInterior => "no-interior",
+            Status::WrongAnswer => "wrong-answer",
+            Status::PluginError => "plugin-error",
         }
     }
 

@@ -169,10 +169,15 @@ fn every_registered_variant_passes_the_common_checks() {
                         o.status
                     );
                     if s.status.has_tensions() {
-                        let (a, b) = (
-                            method.objective(problem, &s.tensions).unwrap(),
-                            method.objective(problem, &o.tensions).unwrap(),
-                        );
+                        // A method without an objective of its own (a plugin) must reach its
+                        // counterpart's optimum.
+                        let objective = |f: &DVector<f64>| {
+                            method
+                                .objective(problem, f)
+                                .or_else(|| other.objective(problem, f))
+                                .expect("a method with a counterpart, or it, minimizes something")
+                        };
+                        let (a, b) = (objective(&s.tensions), objective(&o.tensions));
                         assert!(
                             (a - b).abs() <= OBJECTIVE_RTOL * (1.0 + b.abs()),
                             "{} = {a} but {} = {b} on {} pose {k}",

@@ -379,7 +379,9 @@ fn a_solved_claim_the_tensions_do_not_hold_is_not_stored_as_solved() {
     );
     let good = unweighted(ParamValue::Number(2.0), "box", "mid").solve(&problem);
     assert_eq!(good.status, Status::Solved);
-    let check = |s: &Solution, c: Constraint| checked_status(&problem, c, s, &assess(&problem, s));
+    let check = |s: &Solution, c: Constraint| {
+        checked_status(&problem, c, Status::AlmostSolved, s, &assess(&problem, s))
+    };
     for c in [Constraint::None, Constraint::Lower, Constraint::Box] {
         assert_eq!(check(&good, c), Status::Solved);
     }
@@ -399,7 +401,7 @@ fn a_solved_claim_the_tensions_do_not_hold_is_not_stored_as_solved() {
             residual: 0.0,
             ..assess(&problem, &lower)
         };
-        checked_status(&problem, c, &lower, &q)
+        checked_status(&problem, c, Status::AlmostSolved, &lower, &q)
     };
     assert_eq!(below(Constraint::None), Status::Solved);
     assert_eq!(below(Constraint::Lower), Status::AlmostSolved);

@@ -5,6 +5,7 @@ pub mod barycenter;
 pub mod capacity_margin;
 pub mod closed_form;
 pub mod dynamic_feasible;
+pub mod external;
 pub mod interference_free;
 pub mod optimally_safe;
 pub mod pnorm;
