@@ -8,9 +8,7 @@ use cablebench_model::{
     dynamic_required_wrench, required_wrench, wrench_matrix, CablePhysics, Motion, Pose,
     PoseDynamics, Robot,
 };
-use cablebench_tda::{
-    assess, FamilyRole, OutputInfo, PoseData, Problem, Solution, Status, WrenchSet,
-};
+use cablebench_tda::{FamilyRole, OutputInfo, PoseData, Problem, Solution, Status, WrenchSet};
 use nalgebra::DVector;
 use rayon::prelude::*;
 use std::borrow::Cow;
@@ -393,38 +391,15 @@ impl<'a> PoseSolver<'a> {
         (!unreachable).then_some((physics, floor))
     }
 
-    /// Method `k`'s solution `s` assessed, its status corrected where its claim does not hold.
+    /// Method `k`'s solution `s` assessed, its status corrected where its claim does not hold
+    /// ([`cablebench_tda::judge`]).
     fn assessed(
         &self,
         problem: &Problem,
         k: usize,
         s: &mut Solution,
     ) -> cablebench_tda::Assessment {
-        let method = &self.plan.methods[k];
-        let workspace = method.meta().family.role == FamilyRole::Workspace;
-        // A solver that claims tensions but returns a non-finite one has failed, whatever it
-        // says: such a row is never `solved` nor admissible. (Workspace analyses carry none.)
-        if !workspace && s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
-            s.status = Status::NumericalError;
-        }
-        if workspace {
-            cablebench_tda::Assessment {
-                admissible: s.status == Status::Solved,
-                residual: f64::NAN,
-                mu: f64::NAN,
-            }
-        } else {
-            let quality = assess(problem, s);
-            // A `solved` claim its tensions do not hold is not stored as `solved`.
-            s.status = cablebench_tda::checked_status(
-                problem,
-                method.guarantees(),
-                method.broken_claim_status(),
-                s,
-                &quality,
-            );
-            quality
-        }
+        cablebench_tda::judge(self.plan.methods[k].as_ref(), problem, s)
     }
 
     /// On a pose where every supported method with cable outputs is admissible, copies each

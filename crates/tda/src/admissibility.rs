@@ -120,3 +120,35 @@ fn with_limits<'a>(
         )
         .map(|(&fi, (&lo, &hi))| (fi, lo, hi))
 }
+
+/// `method`'s solution `s` at `problem` judged as a result row is, its status corrected
+/// where its claim does not hold: a distribution method claiming tensions with a non-finite
+/// one has failed (`numerical-error`), and a `solved` claim its tensions do not hold is
+/// stored with [`crate::TensionDistribution::broken_claim_status`] ([`checked_status`]); a
+/// workspace analysis (rows without tensions) is admissible iff it says `solved` (inside).
+pub fn judge(
+    method: &dyn crate::TensionDistribution,
+    problem: &Problem,
+    s: &mut Solution,
+) -> Assessment {
+    use crate::{FamilyRole, Status};
+    if method.meta().family.role == FamilyRole::Workspace {
+        return Assessment {
+            admissible: s.status == Status::Solved,
+            residual: f64::NAN,
+            mu: f64::NAN,
+        };
+    }
+    if s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
+        s.status = Status::NumericalError;
+    }
+    let quality = assess(problem, s);
+    s.status = checked_status(
+        problem,
+        method.guarantees(),
+        method.broken_claim_status(),
+        s,
+        &quality,
+    );
+    quality
+}

@@ -25,7 +25,7 @@ pub mod workloads;
 pub mod wrench_set;
 
 pub use admissibility::{
-    assess, checked_status, force_distribution, is_admissible, residual, Assessment,
+    assess, checked_status, force_distribution, is_admissible, judge, residual, Assessment,
     DEFAULT_TOLERANCE,
 };
 pub use factorization::{Nullspace, ProblemError};
