@@ -292,11 +292,7 @@ impl External {
             let start = Instant::now();
             let frame = encode_batch(group, ids, n);
             let Ok(answers) = self.pool(n).solve(frame, m) else {
-                out.extend((0..m).map(|_| {
-                    let mut s = Solution::failed(n, Status::PluginError, 0);
-                    s.outputs = vec![f64::NAN];
-                    (s, 0)
-                }));
+                out.extend((0..m).map(|_| failed_answer(n)));
                 continue;
             };
             let own: u64 = answers
@@ -320,6 +316,13 @@ impl External {
         }
         out
     }
+}
+
+/// A pose of a batch the plugin failed: `plugin-error`, no overhead, no time.
+fn failed_answer(n: usize) -> (Solution, u64) {
+    let mut s = Solution::failed(n, Status::PluginError, 0);
+    s.outputs = vec![f64::NAN];
+    (s, 0)
 }
 
 /// The `Solve` frame of `problems` (all with `n` cables), numbered `pose_ids`.
@@ -379,8 +382,7 @@ impl TensionDistribution for External {
     fn solve(&self, problem: &Problem) -> Solution {
         self.solve_batch(&[problem], &[0])
             .pop()
-            .map(|(s, _)| s)
-            .unwrap_or_else(|| Solution::failed(problem.cable_count(), Status::PluginError, 0))
+            .map_or_else(|| failed_answer(problem.cable_count()).0, |(s, _)| s)
     }
 
     fn objective(&self, _problem: &Problem, _f: &DVector<f64>) -> Option<f64> {
@@ -392,13 +394,11 @@ impl TensionDistribution for External {
     }
 
     fn solve_batch(&self, problems: &[&Problem], pose_ids: &[u64]) -> Vec<(Solution, u64)> {
-        let failed = |n: usize| {
-            let mut s = Solution::failed(n, Status::PluginError, 0);
-            s.outputs = vec![f64::NAN];
-            (s, 0)
-        };
         if pose_ids.len() != problems.len() {
-            return problems.iter().map(|p| failed(p.cable_count())).collect();
+            return problems
+                .iter()
+                .map(|p| failed_answer(p.cable_count()))
+                .collect();
         }
         // One batch per cable count (a run's batch is one robot's; a caller may mix).
         let mut answers: Vec<Option<(Solution, u64)>> = vec![None; problems.len()];
@@ -419,7 +419,7 @@ impl TensionDistribution for External {
         answers
             .into_iter()
             .zip(problems)
-            .map(|(a, p)| a.unwrap_or_else(|| failed(p.cable_count())))
+            .map(|(a, p)| a.unwrap_or_else(|| failed_answer(p.cable_count())))
             .collect()
     }
 
