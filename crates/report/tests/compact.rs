@@ -186,56 +186,54 @@ fn the_admissibility_file_holds_every_rows_admissibility() {
         serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(wide.height() * manifest.methods.len(), rows.height());
     assert_eq!(wide.height(), manifest.poses);
-    let keys = ["robot", "pose_set", "pose_id"];
-    for m in &manifest.methods {
-        let one = rows
-            .clone()
-            .lazy()
-            .filter(col("method").eq(lit(m.id.as_str())))
-            .select([
-                col("robot"),
-                col("pose_set"),
-                col("pose_id"),
-                col("x"),
-                col("yaw"),
-                col("admissible"),
-            ])
-            .collect()
-            .unwrap();
-        let joined = one
-            .lazy()
-            .join(
-                wide.clone().lazy().select([
-                    col("robot"),
-                    col("pose_set"),
-                    col("pose_id"),
-                    col("x").alias("x_compact"),
-                    col("yaw").alias("yaw_compact"),
-                    col(m.id.as_str()).alias("compact"),
-                ]),
-                keys.map(col),
-                keys.map(col),
-                JoinArgs::new(JoinType::Inner),
-            )
-            .collect()
-            .unwrap();
-        assert_eq!(joined.height(), wide.height(), "{}", m.id);
-        let same = |a: &str, b: &str| {
-            joined
-                .column(a)
-                .unwrap()
-                .as_materialized_series()
-                .equal_missing(joined.column(b).unwrap().as_materialized_series())
-                .unwrap()
-                .all()
-        };
-        assert!(same("admissible", "compact"), "{}", m.id);
-        assert!(
-            same("x", "x_compact") && same("yaw", "yaw_compact"),
-            "{}",
-            m.id
-        );
+    // Every row of the compact file, by robot, pose set and pose id: its coordinates and its
+    // admissibility per method.
+    let key = |df: &DataFrame, i: usize| {
+        (
+            text(df, "robot")[i].clone(),
+            text(df, "pose_set")[i].clone(),
+            df.column("pose_id").unwrap().u32().unwrap().get(i).unwrap(),
+        )
+    };
+    let (wide_x, wide_yaw) = (numbers(&wide, "x"), numbers(&wide, "yaw"));
+    let mut compact = std::collections::HashMap::new();
+    for i in 0..wide.height() {
+        assert!(compact.insert(key(&wide, i), i).is_none(), "pose {i} twice");
     }
+    let (methods, admissible) = (text(&rows, "method"), flags(&rows, "admissible"));
+    let (x, yaw) = (numbers(&rows, "x"), numbers(&rows, "yaw"));
+    for m in &manifest.methods {
+        let column = flags(&wide, &m.id);
+        let mut matched = std::collections::HashSet::new();
+        for r in (0..rows.height()).filter(|&r| methods[r] == m.id) {
+            let i = compact[&key(&rows, r)];
+            assert!(matched.insert(i), "{}: pose {i} twice", m.id);
+            assert_eq!(admissible[r], column[i], "{} row {r}", m.id);
+            let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
+            assert!(
+                same(x[r], wide_x[i]) && same(yaw[r], wide_yaw[i]),
+                "{}",
+                m.id
+            );
+        }
+        assert_eq!(matched.len(), wide.height(), "{}", m.id);
+    }
+}
+
+/// Column `name` of `df` as strings (a missing value fails the test).
+fn text(df: &DataFrame, name: &str) -> Vec<String> {
+    let column = df.column(name).unwrap().str().unwrap();
+    column.iter().map(|v| v.unwrap().to_string()).collect()
+}
+
+/// Column `name` of `df` as optional numbers.
+fn numbers(df: &DataFrame, name: &str) -> Vec<Option<f64>> {
+    df.column(name).unwrap().f64().unwrap().iter().collect()
+}
+
+/// Column `name` of `df` as optional Booleans.
+fn flags(df: &DataFrame, name: &str) -> Vec<Option<bool>> {
+    df.column(name).unwrap().bool().unwrap().iter().collect()
 }
 
 /// The height profile and the summary's μ statistics against the full run's rows.
@@ -245,46 +243,51 @@ fn profile_and_mu_statistics_match_the_rows() {
     let dir = run_with(tmp.path(), "rows", "");
     let rows = read(&dir.join("poses.parquet"));
     // Per robot × grid pose set × method × z: poses and admissible poses.
-    let by_level = rows
-        .clone()
-        .lazy()
-        .group_by([col("robot"), col("pose_set"), col("method"), col("z")])
-        .agg([
-            len().cast(DataType::UInt64).alias("poses_rows"),
-            col("admissible")
-                .cast(DataType::UInt64)
-                .sum()
-                .alias("admissible_rows"),
-        ]);
+    let (robots, sets, methods) = (
+        text(&rows, "robot"),
+        text(&rows, "pose_set"),
+        text(&rows, "method"),
+    );
+    let (z, admissible) = (numbers(&rows, "z"), flags(&rows, "admissible"));
+    let mut by_level = std::collections::HashMap::<_, (u64, u64)>::new();
+    for r in 0..rows.height() {
+        let level = (&robots[r], &sets[r], &methods[r], z[r].unwrap().to_bits());
+        let counts = by_level.entry(level).or_default();
+        counts.0 += 1;
+        counts.1 += u64::from(admissible[r].unwrap());
+    }
     let profile = read(&dir.join("profile.parquet"));
     // Three grid pose sets (the slice has one level) × 2 robots × 9 methods, every level.
     assert!(profile.height() > 2 * 9 * 3);
-    let keys = ["robot", "pose_set", "method", "z"];
-    let joined = profile
-        .clone()
-        .lazy()
-        .join(
-            by_level,
-            keys.map(col),
-            keys.map(col),
-            JoinArgs::new(JoinType::Inner),
-        )
-        .collect()
-        .unwrap();
-    assert_eq!(joined.height(), profile.height());
-    for (a, b) in [
-        ("poses", "poses_rows"),
-        ("admissible_poses", "admissible_rows"),
-    ] {
-        let (a, b) = (joined.column(a).unwrap(), joined.column(b).unwrap());
-        assert!(a
-            .as_materialized_series()
-            .equals(b.as_materialized_series()));
+    let count = |name: &str| -> Vec<u64> {
+        let column = profile.column(name).unwrap().u64().unwrap();
+        column.into_no_null_iter().collect()
+    };
+    let (poses, admitted) = (count("poses"), count("admissible_poses"));
+    let (p_robots, p_sets, p_methods, p_z) = (
+        text(&profile, "robot"),
+        text(&profile, "pose_set"),
+        text(&profile, "method"),
+        numbers(&profile, "z"),
+    );
+    for i in 0..profile.height() {
+        let level = (
+            &p_robots[i],
+            &p_sets[i],
+            &p_methods[i],
+            p_z[i].unwrap().to_bits(),
+        );
+        assert_eq!(
+            by_level.get(&level),
+            Some(&(poses[i], admitted[i])),
+            "level {i}"
+        );
     }
 
     // μ over admissible rows: min, median (mean of the middle two for an even count), p95 at
     // rank ⌊0.95 (k − 1)⌋, max. Exact here (few values), so equal to the bit.
     let summary = read(&dir.join("summary.parquet"));
+    let row_mu = numbers(&rows, "mu");
     let mut checked = 0;
     for i in 0..summary.height() {
         let text = |c: &str| {
@@ -299,25 +302,14 @@ fn profile_and_mu_statistics_match_the_rows() {
         };
         let number = |c: &str| summary.column(c).unwrap().f64().unwrap().get(i);
         let (robot, set, method) = (text("robot"), text("pose_set"), text("method"));
-        let mut mu: Vec<f64> = rows
-            .clone()
-            .lazy()
-            .filter(
-                col("robot")
-                    .eq(lit(robot.as_str()))
-                    .and(col("pose_set").eq(lit(set.as_str())))
-                    .and(col("method").eq(lit(method.as_str())))
-                    .and(col("admissible"))
-                    .and(col("mu").is_not_null()),
-            )
-            .select([col("mu")])
-            .collect()
-            .unwrap()
-            .column("mu")
-            .unwrap()
-            .f64()
-            .unwrap()
-            .into_no_null_iter()
+        let mut mu: Vec<f64> = (0..rows.height())
+            .filter(|&r| {
+                robots[r] == robot
+                    && sets[r] == set
+                    && methods[r] == method
+                    && admissible[r] == Some(true)
+            })
+            .filter_map(|r| row_mu[r])
             .collect();
         if mu.is_empty() || method == "static-workspace" {
             assert_eq!(number("mu_median"), None, "{robot} {set} {method}");

@@ -82,11 +82,10 @@ fn floats(df: &DataFrame, name: &str) -> Vec<f64> {
 
 /// The rows of one method, in ray order.
 fn method_rows(df: &DataFrame, method: &str) -> DataFrame {
-    df.clone()
-        .lazy()
-        .filter(col(col::METHOD).eq(lit(method)))
+    let mask = df.column(col::METHOD).unwrap().str().unwrap().equal(method);
+    df.filter(&mask)
+        .unwrap()
         .sort([col::RAY], Default::default())
-        .collect()
         .unwrap()
 }
 
@@ -178,11 +177,14 @@ fn every_bracket_holds_the_boundary_and_the_volume_matches_the_grid() {
             col::volume(&h.weights, &outside),
         );
         assert!(lower <= volume && volume <= upper);
+        let mask = summary
+            .column("method")
+            .unwrap()
+            .str()
+            .unwrap()
+            .equal(method);
         let admitted = summary
-            .clone()
-            .lazy()
-            .filter(col("method").eq(lit(method)))
-            .collect()
+            .filter(&mask)
             .unwrap()
             .column("admissible_poses")
             .unwrap()

@@ -52,12 +52,9 @@ fn output_statistics_equal_those_of_the_per_pose_file() {
     for o in outputs {
         for (row, method) in methods.iter().enumerate() {
             let method = method.unwrap();
+            let mask = poses.column("method").unwrap().str().unwrap().equal(method);
             let mut values: Vec<f64> = poses
-                .clone()
-                .lazy()
-                .filter(col("method").eq(lit(method)))
-                .select([col(o)])
-                .collect()
+                .filter(&mask)
                 .unwrap()
                 .column(o)
                 .unwrap()
@@ -109,12 +106,9 @@ fn balance_statistics_equal_those_of_the_per_pose_tensions() {
     let mut checked = 0;
     for (row, method) in methods.iter().enumerate() {
         let method = method.unwrap();
-        let mine = poses
-            .clone()
-            .lazy()
-            .filter(col("method").eq(lit(method)).and(col("admissible")))
-            .collect()
-            .unwrap();
+        let mask = poses.column("method").unwrap().str().unwrap().equal(method)
+            & poses.column("admissible").unwrap().bool().unwrap().clone();
+        let mine = poses.filter(&mask).unwrap();
         let tensions: Vec<Vec<Option<f64>>> = (0..n)
             .map(|i| {
                 let name = cablebench_results::poses::tension(i + 1);

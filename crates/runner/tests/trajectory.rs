@@ -54,15 +54,11 @@ fn column(df: &DataFrame, name: &str) -> Vec<f64> {
 }
 
 fn rows(df: &DataFrame, set: &str, method: &str) -> DataFrame {
-    df.clone()
-        .lazy()
-        .filter(
-            col("pose_set")
-                .eq(lit(set))
-                .and(col("method").eq(lit(method))),
-        )
+    let equal = |name: &str, value: &str| df.column(name).unwrap().str().unwrap().equal(value);
+    let mask = equal("pose_set", set) & equal("method", method);
+    df.filter(&mask)
+        .unwrap()
         .sort(["pose_id"], Default::default())
-        .collect()
         .unwrap()
 }
 
