@@ -188,17 +188,22 @@ fn the_admissibility_file_holds_every_rows_admissibility() {
     assert_eq!(wide.height(), manifest.poses);
     // Every row of the compact file, by robot, pose set and pose id: its coordinates and its
     // admissibility per method.
-    let key = |df: &DataFrame, i: usize| {
-        (
-            text(df, "robot")[i].clone(),
-            text(df, "pose_set")[i].clone(),
-            df.column("pose_id").unwrap().u32().unwrap().get(i).unwrap(),
-        )
+    let keys = |df: &DataFrame| -> Vec<(String, String, u32)> {
+        let ids = df.column("pose_id").unwrap().u32().unwrap();
+        let (robots, sets) = (text(df, "robot"), text(df, "pose_set"));
+        let ids = ids.into_no_null_iter();
+        robots
+            .into_iter()
+            .zip(sets)
+            .zip(ids)
+            .map(|((r, s), i)| (r, s, i))
+            .collect()
     };
+    let (wide_keys, row_keys) = (keys(&wide), keys(&rows));
     let (wide_x, wide_yaw) = (numbers(&wide, "x"), numbers(&wide, "yaw"));
     let mut compact = std::collections::HashMap::new();
     for i in 0..wide.height() {
-        assert!(compact.insert(key(&wide, i), i).is_none(), "pose {i} twice");
+        assert!(compact.insert(&wide_keys[i], i).is_none(), "pose {i} twice");
     }
     let (methods, admissible) = (text(&rows, "method"), flags(&rows, "admissible"));
     let (x, yaw) = (numbers(&rows, "x"), numbers(&rows, "yaw"));
@@ -206,7 +211,7 @@ fn the_admissibility_file_holds_every_rows_admissibility() {
         let column = flags(&wide, &m.id);
         let mut matched = std::collections::HashSet::new();
         for r in (0..rows.height()).filter(|&r| methods[r] == m.id) {
-            let i = compact[&key(&rows, r)];
+            let i = compact[&row_keys[r]];
             assert!(matched.insert(i), "{}: pose {i} twice", m.id);
             assert_eq!(admissible[r], column[i], "{} row {r}", m.id);
             let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
