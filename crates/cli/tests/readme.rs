@@ -401,3 +401,44 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
     }
     assert_eq!(numpy["admissible_numpy"], numpy["admissible_cablebench"]);
 }
+
+/// `seconds` as the README writes a duration: `7 min 24 s`, `58 s`.
+fn minutes(seconds: u64) -> String {
+    match seconds / 60 {
+        0 => format!("{seconds} s"),
+        m => format!("{m} min {:02} s", seconds % 60),
+    }
+}
+
+/// The README's build figures (the two commands on a fresh clone, the sizes, the latest CI run)
+/// are the committed record of `bench/fresh-clone`: a new measurement without the README
+/// updated fails here.
+#[test]
+fn the_readme_quotes_the_committed_build_record() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = squeezed(&std::fs::read_to_string(root.join("README.md")).unwrap());
+    let build = performance_record("build.json");
+    let whole = |key: &str| build[key].as_u64().unwrap();
+    let ci = &build["ci_latest"];
+    for want in [
+        format!(
+            "the first command took {}, with `target/` at {} MB and the binary at {} MB",
+            minutes(whole("reproduce_paper_seconds")),
+            whole("target_after_reproduce_paper_mb"),
+            whole("binary_mb")
+        ),
+        format!(
+            "the tests then took {} more",
+            minutes(whole("tests_seconds"))
+        ),
+        format!("with `target/` at {} MB", whole("target_after_tests_mb")),
+        format!(
+            "took {} on the latest fresh clone (`{}`, `target/` at most {} MB",
+            minutes(ci["seconds"].as_u64().unwrap()),
+            ci["commit"].as_str().unwrap(),
+            ci["peak_target_mb"].as_u64().unwrap()
+        ),
+    ] {
+        assert!(readme.contains(&want), "README lacks `{want}`");
+    }
+}
