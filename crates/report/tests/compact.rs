@@ -293,25 +293,20 @@ fn profile_and_mu_statistics_match_the_rows() {
     // rank ⌊0.95 (k − 1)⌋, max. Exact here (few values), so equal to the bit.
     let summary = read(&dir.join("summary.parquet"));
     let row_mu = numbers(&rows, "mu");
+    let (s_robots, s_sets, s_methods) = (
+        text(&summary, "robot"),
+        text(&summary, "pose_set"),
+        text(&summary, "method"),
+    );
     let mut checked = 0;
     for i in 0..summary.height() {
-        let text = |c: &str| {
-            summary
-                .column(c)
-                .unwrap()
-                .str()
-                .unwrap()
-                .get(i)
-                .unwrap()
-                .to_string()
-        };
         let number = |c: &str| summary.column(c).unwrap().f64().unwrap().get(i);
-        let (robot, set, method) = (text("robot"), text("pose_set"), text("method"));
+        let (robot, set, method) = (&s_robots[i], &s_sets[i], &s_methods[i]);
         let mut mu: Vec<f64> = (0..rows.height())
             .filter(|&r| {
-                robots[r] == robot
-                    && sets[r] == set
-                    && methods[r] == method
+                &robots[r] == robot
+                    && &sets[r] == set
+                    && &methods[r] == method
                     && admissible[r] == Some(true)
             })
             .filter_map(|r| row_mu[r])
