@@ -54,8 +54,22 @@ pub fn poses_schema(width: usize, outputs: &[&str], motion: bool, keep: &Outputs
     )
 }
 
-/// A column's values and the Parquet encoding to write them with.
-type ColumnValues = (Box<dyn Array>, Encoding);
+/// A column's values, the Parquet encoding to write them with, and the statistics its pages
+/// carry.
+type ColumnValues = (Box<dyn Array>, Encoding, Bounds);
+
+/// The statistics a column's pages carry. Identifying columns (pose id, coordinates, robot,
+/// pose set, method, status, admissible) keep min/max, so readers skip row groups on filters by
+/// them; measured values (tensions, μ, residual, iterations, time, outputs) keep only null
+/// counts: their min/max were the largest part of encoding (a scalar pass over every value)
+/// and no reader selects row groups by a tension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Bounds {
+    /// Min, max and null count.
+    MinMax,
+    /// The null count only.
+    NullCount,
+}
 
 /// One batch, encoded and compressed: the pages of every column, in schema order.
 pub struct EncodedGroup {
@@ -117,14 +131,12 @@ impl<W: Write> PosesWriter<W> {
         // comparison kernels and dataset filters reject.
         let schema = poses_schema(width, outputs, motion, &keep).to_arrow(CompatLevel::oldest());
         let fields = parquet_fields(&schema)?;
-        // Full min/max statistics. Null counts alone are not an option with this writer: its
-        // page index then marks every page as all-null (a page without a min value is a "null
-        // page"), and readers that trust the page index (DuckDB) skip every page under any
-        // filter and return nothing. Min/max also let readers skip row groups by pose set,
-        // pose id or coordinates. LZ4: a fraction of zstd's time, about 3x smaller than
+        // Min/max statistics on the identifying columns ([`Bounds`]), so readers skip row
+        // groups by pose set, pose id or coordinates; no page index (see
+        // [`streamed_file_options`]). LZ4: a fraction of zstd's time, about 3x smaller than
         // uncompressed here.
         let options = write_options();
-        let file = FileWriter::try_new(sink, schema, options).map_err(text)?;
+        let file = FileWriter::try_new(sink, schema, streamed_file_options()).map_err(text)?;
         let statuses: Vec<&str> = (0..RowStatus::COUNT)
             .map(|i| RowStatus::from_index(i).expect("dense index").as_str())
             .collect();
@@ -182,10 +194,10 @@ impl<W: Write> PosesWriter<W> {
             dictionary(keys, values.clone().boxed())
         };
         let single = |value: &str| constant_text(value, n_rows);
-        let plain = |array: Box<dyn Array>| (array, Encoding::Plain);
+        let measured = |array: Box<dyn Array>| (array, Encoding::Plain, Bounds::NullCount);
         // Missing values (no tensions, no μ) are Parquet NULLs, not NaN: SQL aggregates skip
         // NULLs, while one NaN turns an `avg` into NaN.
-        let nullable = |values: Vec<f64>| plain(nan_as_null(values).boxed());
+        let nullable = |values: Vec<f64>| measured(nan_as_null(values).boxed());
         let ids: Vec<u32> = (0..batch.poses.len())
             .map(|i| (batch.first_pose + i) as u32)
             .collect();
@@ -212,13 +224,17 @@ impl<W: Write> PosesWriter<W> {
         out.extend([
             text(&method_keys, &self.methods)?,
             text(&status_keys, &self.statuses)?,
-            plain(BooleanArray::from_slice(gather(rows.admissible, kept)).boxed()),
+            (
+                BooleanArray::from_slice(gather(rows.admissible, kept)).boxed(),
+                Encoding::Plain,
+                Bounds::MinMax,
+            ),
             nullable(gather(rows.mu, kept)),
             nullable(gather(rows.residual, kept)),
-            plain(PrimitiveArray::from_vec(gather(rows.iterations, kept)).boxed()),
+            measured(PrimitiveArray::from_vec(gather(rows.iterations, kept)).boxed()),
         ]);
         if self.keep.timing == Timing::PerSolve {
-            out.push(plain(
+            out.push(measured(
                 PrimitiveArray::from_vec(gather(rows.time_ns, kept)).boxed(),
             ));
         }
@@ -235,29 +251,61 @@ impl<W: Write> PosesWriter<W> {
         n: usize,
         (kept, n_rows): (Option<&[usize]>, usize),
     ) -> Vec<ColumnValues> {
-        let nullable = |values: Vec<f64>| (nan_as_null(values).boxed(), Encoding::Plain);
-        // Column `c` of a row-major table `width` wide, at the rows kept.
-        let column = |table: &[f64], width: usize, c: usize| -> Vec<f64> {
-            match kept {
-                None => table.iter().skip(c).step_by(width).copied().collect(),
-                Some(rows) => rows.iter().map(|&r| table[r * width + c]).collect(),
-            }
+        let nullable = |values: Vec<f64>| {
+            (
+                nan_as_null(values).boxed(),
+                Encoding::Plain,
+                Bounds::NullCount,
+            )
         };
         let mut out = Vec::new();
         if self.keep.tensions {
+            let mut columns = split_columns(tensions, n, kept, n_rows).into_iter();
             for c in 0..self.width {
                 let values = match c < n {
-                    true => column(tensions, n, c),
+                    true => columns.next().unwrap_or_default(),
                     false => vec![f64::NAN; n_rows],
                 };
                 out.push(nullable(values));
             }
         }
-        for k in 0..self.outputs {
-            out.push(nullable(column(outputs, self.outputs, k)));
+        for values in split_columns(outputs, self.outputs, kept, n_rows) {
+            out.push(nullable(values));
         }
         out
     }
+}
+
+/// The `width` columns of a row-major table at the `n_rows` rows `kept` (every row for
+/// `None`), in one pass over the table: a pass per column would read the whole table (megabytes
+/// for a batch) once per column.
+fn split_columns(
+    table: &[f64],
+    width: usize,
+    kept: Option<&[usize]>,
+    n_rows: usize,
+) -> Vec<Vec<f64>> {
+    let mut columns = vec![vec![0.0; n_rows]; width];
+    if width == 0 {
+        return columns;
+    }
+    let mut put = |i: usize, row: &[f64]| {
+        for (column, value) in columns.iter_mut().zip(row) {
+            column[i] = *value;
+        }
+    };
+    match kept {
+        None => table
+            .chunks_exact(width)
+            .take(n_rows)
+            .enumerate()
+            .for_each(|(i, row)| put(i, row)),
+        Some(rows) => rows
+            .iter()
+            .enumerate()
+            .for_each(|(i, &r)| put(i, &table[r * width..(r + 1) * width])),
+    }
+    columns
 }
 
 /// The dictionary keys `key(r)` of the rows `r` kept (every row, `0..n_rows`, for `None`):
@@ -280,7 +328,7 @@ fn dictionary(keys: &PrimitiveArray<u32>, values: Box<dyn Array>) -> Result<Colu
     let dtype =
         ArrowDataType::Dictionary(IntegerType::UInt32, Box::new(values.dtype().clone()), false);
     let array = DictionaryArray::try_new(dtype, keys.clone(), values).map_err(|e| e.to_string())?;
-    Ok((array.boxed(), Encoding::RleDictionary))
+    Ok((array.boxed(), Encoding::RleDictionary, Bounds::MinMax))
 }
 
 /// The motion columns of a batch (time, velocities, accelerations): per-pose dictionaries
@@ -331,7 +379,7 @@ fn constant_text(value: &str, rows: usize) -> Result<ColumnValues, String> {
     let array =
         DictionaryArray::try_new(dtype, keys, Utf8Array::<i64>::from_slice([value]).boxed())
             .map_err(|e| e.to_string())?;
-    Ok((array.boxed(), Encoding::RleDictionary))
+    Ok((array.boxed(), Encoding::RleDictionary, Bounds::MinMax))
 }
 
 /// `values` at the rows `kept`, or all of them (moved, not copied) when `kept` is `None`.
@@ -354,9 +402,13 @@ fn encode_columns(
     let encoded = arrays
         .into_par_iter()
         .zip(fields.par_iter())
-        .map(|((array, encoding), field)| {
+        .map(|((array, encoding, bounds), field)| {
             let started = Instant::now();
             let mut pages = Vec::new();
+            let options = WriteOptions {
+                statistics: page_statistics(bounds),
+                ..options
+            };
             let encoded = array_to_columns(array, field.clone(), options, &[encoding])
                 .map_err(|e| e.to_string())?;
             for column in encoded {
@@ -436,7 +488,8 @@ impl<W: Write> AdmissibilityWriter<W> {
         let schema = admissibility_schema(ids).to_arrow(CompatLevel::oldest());
         let fields = parquet_fields(&schema)?;
         let options = write_options();
-        let file = FileWriter::try_new(sink, schema, options).map_err(|e| e.to_string())?;
+        let file = FileWriter::try_new(sink, schema, streamed_file_options())
+            .map_err(|e| e.to_string())?;
         Ok(AdmissibilityWriter {
             file,
             fields,
@@ -459,10 +512,15 @@ impl<W: Write> AdmissibilityWriter<W> {
             (
                 PrimitiveArray::from_vec((0..poses).map(f).collect::<Vec<f64>>()).boxed(),
                 Encoding::RleDictionary,
+                Bounds::MinMax,
             )
         };
         let mut out = vec![
-            (PrimitiveArray::from_vec(ids).boxed(), Encoding::Plain),
+            (
+                PrimitiveArray::from_vec(ids).boxed(),
+                Encoding::Plain,
+                Bounds::MinMax,
+            ),
             single(batch.robot)?,
             single(batch.pose_set)?,
             coordinate(&|i| batch.poses[i].position.x),
@@ -475,7 +533,11 @@ impl<W: Write> AdmissibilityWriter<W> {
         let admissible = &batch.rows.admissible;
         for k in 0..count {
             let column: Vec<bool> = (0..poses).map(|i| admissible[i * count + k]).collect();
-            out.push((BooleanArray::from_slice(column).boxed(), Encoding::Plain));
+            out.push((
+                BooleanArray::from_slice(column).boxed(),
+                Encoding::Plain,
+                Bounds::MinMax,
+            ));
         }
         encode_columns(out, &self.fields, self.options, started.elapsed())
     }
@@ -496,16 +558,33 @@ impl<W: Write> AdmissibilityWriter<W> {
 /// Parquet format 1, LZ4.
 fn write_options() -> WriteOptions {
     WriteOptions {
-        statistics: StatisticsOptions {
-            min_value: true,
-            max_value: true,
-            distinct_count: false,
-            null_count: true,
-            binary_statistics_truncate_length: None,
-        },
+        statistics: page_statistics(Bounds::MinMax),
         version: Version::V1,
         compression: CompressionOptions::Lz4Raw,
         data_page_size: None,
+    }
+}
+
+/// The options of a file whose columns choose their own statistics ([`Bounds`]): as
+/// [`write_options`], but the file has no page index. This writer's page index would mark a
+/// page without min/max as all-null, and readers that trust it (DuckDB) would then skip every
+/// page of a measured column under any filter; row-group statistics (in the column chunks'
+/// metadata) are written either way.
+fn streamed_file_options() -> WriteOptions {
+    WriteOptions {
+        statistics: StatisticsOptions::empty(),
+        ..write_options()
+    }
+}
+
+/// The page statistics of a column with `bounds`.
+fn page_statistics(bounds: Bounds) -> StatisticsOptions {
+    StatisticsOptions {
+        min_value: bounds == Bounds::MinMax,
+        max_value: bounds == Bounds::MinMax,
+        distinct_count: false,
+        null_count: true,
+        binary_statistics_truncate_length: None,
     }
 }
 
