@@ -15,7 +15,9 @@ use cablebench_results::summary::{
 use cablebench_results::{ParamRecord, Role};
 use cablebench_tda::{ParamKind, ParamValue};
 use polars::prelude::*;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
 
 /// Sub-buckets per power of two of [`LogHistogram`]: the midpoint of a bucket is within
 /// `0.5 / 64` of any value in it (`cablebench_results::TIME_QUANTILE_RELATIVE_ERROR`).
@@ -255,6 +257,46 @@ impl Tally {
         Ok(())
     }
 
+    /// Folds in row `r` of a batch (`distribution`: the row's method distributes tensions, so
+    /// its balance is measured).
+    fn add_row(&mut self, context: &RowContext<'_>, r: usize, distribution: bool) {
+        let rows = context.rows;
+        let (count, n, width) = (context.count, context.cables, context.width);
+        let admissible = rows.admissible[r];
+        self.poses += 1;
+        let in_reference = context
+            .reference
+            .is_some_and(|k| rows.admissible[r - r % count + k]);
+        if let Some(c) = &mut self.in_reference {
+            *c += u64::from(admissible && in_reference);
+        }
+        if let Some(&level) = context.level_of_pose.get(r / count) {
+            self.levels[level][0] += 1;
+            self.levels[level][1] += u64::from(admissible);
+        }
+        if admissible {
+            let limits = context.limits.filter(|_| distribution);
+            self.add_admissible(rows.mu[r], &rows.tensions[r * n..(r + 1) * n], limits);
+        }
+        let time = rows.time_ns[r];
+        self.times.add(time);
+        self.max_ns = self.max_ns.max(time);
+        let iterations = rows.iterations[r];
+        self.iterations.add(u64::from(iterations));
+        self.max_iterations = self.max_iterations.max(iterations);
+        self.statuses[rows.status[r].index()] += 1;
+        for (o, &v) in rows.outputs[r * width..(r + 1) * width].iter().enumerate() {
+            if v.is_finite() {
+                self.outputs[o].add(v);
+                self.output_sums[o].add(v);
+            }
+        }
+        if let Some(c) = &mut self.continuity {
+            c.add(&rows.tensions[r * n..(r + 1) * n], admissible);
+        }
+        self.add_warm(rows.warm_ns[r], rows.warm_gap[r]);
+    }
+
     /// Folds in an admissible row: its μ, and, for a distribution method (`limits` given), its
     /// limit margin and tension spread.
     fn add_admissible(&mut self, mu: f64, tensions: &[f64], limits: Option<CableLimits<'_>>) {
@@ -350,6 +392,31 @@ impl Tally {
         self.warm_gap_max = self.warm_gap_max.max(other.warm_gap_max);
         Ok(())
     }
+}
+
+/// Below this many rows a batch folds on the calling thread: tasks would cost more than they
+/// save.
+const PARALLEL_FOLD_ROWS: usize = 4096;
+
+/// Methods per fold task: a pose's rows of one task share cache lines, and 45 methods make
+/// four tasks for two workers.
+const FOLD_GROUP: usize = 12;
+
+/// What every row of one batch is folded with.
+struct RowContext<'a> {
+    rows: &'a crate::execute::Rows,
+    /// Methods (rows per pose).
+    count: usize,
+    /// Tensions per row.
+    cables: usize,
+    /// Outputs per row.
+    width: usize,
+    /// The reference workspace's method index, if it runs.
+    reference: Option<usize>,
+    /// Each pose's z level on a grid (empty otherwise).
+    level_of_pose: &'a [usize],
+    /// The robot's tension limits, when they fit the batch.
+    limits: Option<CableLimits<'a>>,
 }
 
 /// A robot's tension limits as the balance fold reads them.
@@ -645,8 +712,10 @@ impl SummaryBuilder {
         }
     }
 
-    /// Folds one solved batch in.
-    pub fn add(&mut self, batch: &Batch<'_>) {
+    /// Folds one solved batch in; returns the time it took, summed over the tasks that did it
+    /// (each method's tally is folded as a task of the current rayon pool).
+    pub fn add(&mut self, batch: &Batch<'_>) -> Duration {
+        let started = Instant::now();
         let count = self.ids.len();
         // The z axis of a grid pose set: each pose's level is a binary search of it.
         let axis = self
@@ -682,42 +751,42 @@ impl SummaryBuilder {
             .find(|(id, _, _)| id == batch.robot)
             .filter(|(_, lo, _)| lo.len() == n)
             .map(|(_, lo, hi)| CableLimits::of(lo, hi));
+        let prepared = started.elapsed();
+        let context = RowContext {
+            rows: &batch.rows,
+            count,
+            cables: n,
+            width,
+            reference,
+            level_of_pose: &level_of_pose,
+            limits,
+        };
         let roles = &self.roles;
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
-        let rows = &batch.rows;
-        for (r, &admissible) in rows.admissible.iter().enumerate() {
-            let t = &mut tallies[r % count];
-            t.poses += 1;
-            let in_reference = reference.is_some_and(|k| rows.admissible[r - r % count + k]);
-            if let Some(c) = &mut t.in_reference {
-                *c += u64::from(admissible && in_reference);
-            }
-            if let Some(&level) = level_of_pose.get(r / count) {
-                t.levels[level][0] += 1;
-                t.levels[level][1] += u64::from(admissible);
-            }
-            if admissible {
-                let limits = limits.filter(|_| roles[r % count] == Role::Distribution);
-                t.add_admissible(rows.mu[r], &rows.tensions[r * n..(r + 1) * n], limits);
-            }
-            let time = rows.time_ns[r];
-            t.times.add(time);
-            t.max_ns = t.max_ns.max(time);
-            let iterations = rows.iterations[r];
-            t.iterations.add(u64::from(iterations));
-            t.max_iterations = t.max_iterations.max(iterations);
-            t.statuses[rows.status[r].index()] += 1;
-            for (o, &v) in rows.outputs[r * width..(r + 1) * width].iter().enumerate() {
-                if v.is_finite() {
-                    t.outputs[o].add(v);
-                    t.output_sums[o].add(v);
+        // The tallies are independent: they fold as a few parallel tasks on the current pool,
+        // each taking a run of methods through every pose in order (so memory is read almost
+        // in sequence), with the same result as one loop over the rows.
+        let fold = |(chunk, group): (usize, &mut [Tally])| {
+            let started = Instant::now();
+            let first = chunk * FOLD_GROUP;
+            for pose in 0..context.rows.len() / count {
+                for (j, t) in group.iter_mut().enumerate() {
+                    let k = first + j;
+                    t.add_row(&context, pose * count + k, roles[k] == Role::Distribution);
                 }
             }
-            if let Some(c) = &mut t.continuity {
-                c.add(&rows.tensions[r * n..(r + 1) * n], admissible);
-            }
-            t.add_warm(rows.warm_ns[r], rows.warm_gap[r]);
-        }
+            started.elapsed()
+        };
+        let busy: Duration = if batch.rows.len() >= PARALLEL_FOLD_ROWS {
+            tallies
+                .par_chunks_mut(FOLD_GROUP)
+                .enumerate()
+                .map(fold)
+                .sum()
+        } else {
+            tallies.chunks_mut(FOLD_GROUP).enumerate().map(fold).sum()
+        };
+        busy + prepared
     }
 
     /// Starts the block of `batch`'s robot × pose set unless the batch continues the last
@@ -1078,7 +1147,9 @@ mod tests {
         });
         done.unwrap();
         let mut one = SummaryBuilder::new(&plan);
-        batches.iter().for_each(|b| one.add(b));
+        batches.iter().for_each(|b| {
+            one.add(b);
+        });
         let trajectory = |b: &crate::Batch<'_>| {
             plan.pose_sets
                 .iter()
@@ -1096,7 +1167,9 @@ mod tests {
         let mut merged = SummaryBuilder::new(&plan);
         for part in [&batches[..c1], &batches[c1..c2], &batches[c2..]] {
             let mut shard = SummaryBuilder::new(&plan);
-            part.iter().for_each(|b| shard.add(b));
+            part.iter().for_each(|b| {
+                shard.add(b);
+            });
             let json = serde_json::to_string(&shard.state()).unwrap();
             let state: SummaryState = serde_json::from_str(&json).unwrap();
             // What is stored reads back to the bit (the last sample's tensions of a

@@ -319,18 +319,22 @@ type Streams = (
     Option<FileStream<AdmissibilityWriter<FileSink>>>,
 );
 
-/// The writer thread: encodes each batch received (its columns as tasks on `pool`) into the
-/// per-pose files, until the channel closes; returns the streams to be finished and the
-/// seconds spent encoding and writing.
+/// The writer thread: folds each batch received into `summary`, then encodes it into the
+/// per-pose files (both as tasks on `pool`), until the channel closes; returns the streams to
+/// be finished and the seconds spent folding, encoding and writing.
 fn encode_batches(
     receive: std::sync::mpsc::Receiver<Batch<'_>>,
     pool: &rayon::ThreadPool,
-    mut poses: Option<FileStream<PosesWriter<FileSink>>>,
-    mut admissibility: Option<FileStream<AdmissibilityWriter<FileSink>>>,
+    (summary, mut scratch): (&mut SummaryBuilder, Option<SummaryBuilder>),
+    (mut poses, mut admissibility): Streams,
     slowdown: Slowdown,
-) -> Result<(Streams, [Duration; 2]), (PathBuf, String)> {
-    let (mut encoding, mut writing) = (Duration::ZERO, Duration::ZERO);
+) -> Result<(Streams, [Duration; 3]), (PathBuf, String)> {
+    let (mut folding, mut encoding, mut writing) = (Duration::ZERO, Duration::ZERO, Duration::ZERO);
     for batch in receive {
+        folding += pool.install(|| {
+            let busy = summary.add(&batch);
+            busy + scratch.as_mut().map_or(Duration::ZERO, |s| s.add(&batch))
+        });
         if let (Slowdown::Encode, Some(s)) = (slowdown, &poses) {
             let again = batch.clone();
             pool.install(|| s.encoder.encode(again))
@@ -355,7 +359,7 @@ fn encode_batches(
             writing += started.elapsed();
         }
     }
-    Ok(((poses, admissibility), [encoding, writing]))
+    Ok(((poses, admissibility), [folding, encoding, writing]))
 }
 
 /// A deliberate slowdown of one writing stage, for the performance gate's own test
@@ -406,14 +410,18 @@ fn stream(
         .transpose()?;
     let poses_path = options.out_dir.join(POSES_FILE);
     let mut rows = 0usize;
-    let mut folding = Duration::ZERO;
     std::thread::scope(|scope| {
         let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
         let slowdown = Slowdown::from_env();
-        let encoder =
-            scope.spawn(move || encode_batches(receive, pool, poses, admissibility, slowdown));
+        let scratch = (slowdown == Slowdown::Summary).then(|| SummaryBuilder::new(plan));
+        // The fold and the encoding of batch k run on the writer thread (their work as pool
+        // tasks) while this thread has batch k + 1 solved: neither waits for the other.
+        let encoder = scope.spawn(move || {
+            let summaries = (summary, scratch);
+            encode_batches(receive, pool, summaries, (poses, admissibility), slowdown)
+        });
         // This thread is no pool worker: while it waits for the writer to take a batch, every
-        // worker can encode.
+        // worker can fold and encode.
         let solved = execute_shard(
             plan,
             options.shard,
@@ -424,12 +432,6 @@ fn stream(
                 if cancelled(options) {
                     return Err(());
                 }
-                let started = Instant::now();
-                summary.add(&batch);
-                if slowdown == Slowdown::Summary {
-                    SummaryBuilder::new(plan).add(&batch);
-                }
-                folding += started.elapsed();
                 rows += batch.rows.len();
                 // A closed channel means the writer failed; its error is reported below.
                 send.send(batch).map_err(|_| ())
@@ -437,12 +439,13 @@ fn stream(
         );
         drop(send);
         let solve_seconds = t0.elapsed().as_secs_f64();
-        let ((poses, admissibility), [encoding, writing]) = encoder.join().map_err(|_| {
-            (
-                poses_path.clone(),
-                "the Parquet writer thread panicked".to_string(),
-            )
-        })??;
+        let ((poses, admissibility), [folding, encoding, writing]) =
+            encoder.join().map_err(|_| {
+                (
+                    poses_path.clone(),
+                    "the Parquet writer thread panicked".to_string(),
+                )
+            })??;
         solved.map_err(|()| (poses_path.clone(), "the Parquet writer stopped".to_string()))?;
         let mut stages = StageSeconds {
             summary_fold: folding.as_secs_f64(),
