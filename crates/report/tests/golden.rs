@@ -1,6 +1,6 @@
 //! The report generated from committed fixture results must match the committed expected report,
 //! so every change to the report's output is reviewed as a diff. To accept an intended change:
-//! `CABLEBENCH_BLESS=1 cargo test -p cablebench-report --test golden`.
+//! `CABLEBENCH_BLESS=1 cargo test -p cablebench-report --test integration golden`.
 
 use std::path::Path;
 

@@ -5,7 +5,7 @@
 //! by less than its margin stays feasible, by the vertex-wise feasibility test). On the paper
 //! robot and random robots of 7, 8, 10 and 12 cables.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::methods::capacity_margin::capacity_margin;
 use cablebench_tda::{build_method, ParamMap, Problem, Status, WrenchSet};

@@ -3,7 +3,7 @@
 //! `icf` never admitting a pose outside the static workspace (an LP), and `puncture` against a
 //! brute-force scan of its segment.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::methods::closed_form::{closed_form, improved_closed_form, puncture};
 use cablebench_tda::workloads::{paper_poses, paper_problems};

@@ -3,7 +3,7 @@
 //! equilibrium, declared limits, determinism, agreement of its objective value with an
 //! independent computation, and no panic on degenerate input.
 
-mod common;
+use crate::common;
 
 use cablebench_model::{Pose, Vector3};
 use cablebench_tda::{

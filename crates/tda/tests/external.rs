@@ -4,7 +4,7 @@
 //! a wrong protocol version, an error frame, a lie) gives a clear status and note, never a
 //! panic, a hang or an admissible wrong answer.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::{
     assess, build_method, checked_status, ParamMap, ParamValue, Problem, Status,

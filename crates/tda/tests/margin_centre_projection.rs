@@ -2,7 +2,7 @@
 //! relation with an independent computation: the static-workspace test, the barrier's
 //! stationarity, and Clarabel's box-limited 2-norm minimizer.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::methods::analytic_centre::nullspace_gradient;
 use cablebench_tda::static_workspace::{static_workspace, FeasibilityPath};

@@ -3,7 +3,7 @@
 //! limits alone, or both) of random 8-, 9-, 10- and 12-cable robots, from the p = 2 problem's
 //! own start and from random far-away starts.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::solvers::nearest::{nearest_point, NearestOutcome};
 use cablebench_tda::solvers::nullspace::{self, Limits};

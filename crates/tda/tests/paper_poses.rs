@@ -4,7 +4,7 @@
 //! `min t s.t. |f_i| ≤ t, W f = w` for the minimum-effort value, and `linprog` feasibility of
 //! `W f = w, 0 ≤ f ≤ 200` for the static workspace.
 
-mod common;
+use crate::common;
 
 use cablebench_model::{presets::scaled_cogiro, Pose, Vector3};
 use cablebench_tda::{build_method, static_workspace, FeasibilityPath, ParamMap, ParamValue};

@@ -3,7 +3,7 @@
 //! weighted stationarity condition on the original W, and two properties of weighted least
 //! squares.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::{build_method, ParamMap, ParamValue, Problem, Status, TensionDistribution};
 use common::{problem, random_pose, random_robot, Rng};

@@ -3,7 +3,7 @@
 //! polygon and redundancy-1 segment of the barycenter's own fast paths, and Monte-Carlo
 //! integration of the limits alone for redundancy 3, 4 and 6.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::solvers::polytope::{Polytope, MAX_REDUNDANCY};
 use cablebench_tda::{build_method, ParamMap, ParamValue, Status};

@@ -4,7 +4,7 @@
 //! with a zero box equal to the static workspace pose by pose, a vertical-acceleration case
 //! written out by hand, and the Clarabel path agreeing with the fast path.
 
-mod common;
+use crate::common;
 
 use cablebench_model::interference::InterferenceModel;
 use cablebench_model::{

@@ -2,7 +2,7 @@
 //! and 6 its fast path (polygon or exact simplex) and its general path (a Clarabel LP) agree,
 //! and no method ever admits a pose the test puts outside the static workspace.
 
-mod common;
+use crate::common;
 
 use cablebench_model::{presets, Pose, Robot, RobotSpec, Vector3, Vector6};
 use cablebench_tda::{is_admissible, static_workspace, FeasibilityPath, REGISTRY};

@@ -5,7 +5,7 @@
 //! paper robot and random robots of 7, 8, 10 and 12 cables, along paths of small steps (the
 //! rate of a controller) and of large ones (where the previous answer is a poor start).
 
-mod common;
+use crate::common;
 
 use cablebench_tda::{build_method, Status, REGISTRY};
 use common::{problem, suite, Rng};

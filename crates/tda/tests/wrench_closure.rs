@@ -10,7 +10,7 @@
 //!   over the same scan;
 //! - the exact simplex and the Clarabel LP agree on the margin.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::{build_method, ParamMap, ParamValue, Problem, Status, TensionDistribution};
 use common::{suite, Rng};

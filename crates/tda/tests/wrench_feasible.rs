@@ -3,7 +3,7 @@
 //! wrench sampled inside the box, and a pose it rejects has a vertex that Clarabel's LP (a
 //! different algorithm from the polygon and simplex fast path) also finds infeasible.
 
-mod common;
+use crate::common;
 
 use cablebench_tda::solvers::general;
 use cablebench_tda::{
