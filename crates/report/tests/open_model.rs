@@ -29,6 +29,7 @@ static SPEC: FamilySpec = FamilySpec {
     }],
     role: FamilyRole::Distribution,
     sweep: Some("weight"),
+    cost: Some("one projection per pose, onto the nullspace of W."),
     outputs: &[OutputInfo {
         name: "shift_norm",
         unit: "force",
@@ -128,6 +129,10 @@ fn a_family_defined_in_a_test_appears_in_every_table_and_chart() {
         "{readme}"
     );
     assert!(readme.contains("the solution nearest weight * f<sub>mid</sub>"));
+    // What it says of its cost, through the manifest.
+    assert!(
+        readme.contains("What a solve costs: one projection per pose, onto the nullspace of W.")
+    );
     // Every variant in the comparison table, its family table and the timing table.
     for id in ids {
         assert!(

@@ -94,6 +94,9 @@ pub struct FamilyRecord {
     pub params: Vec<ParamSpecRecord>,
     /// The numeric parameter to chart along, if any.
     pub sweep: Option<String>,
+    /// What a solve costs and why, if the family says (absent in results written before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost: Option<String>,
     /// Its extra per-pose outputs.
     pub outputs: Vec<OutputRecord>,
 }

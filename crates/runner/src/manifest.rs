@@ -44,6 +44,7 @@ fn family_record(spec: &FamilySpec) -> FamilyRecord {
             })
             .collect(),
         sweep: spec.sweep.map(String::from),
+        cost: spec.cost.map(String::from),
         outputs: spec
             .outputs
             .iter()

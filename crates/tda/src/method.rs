@@ -25,6 +25,9 @@ pub struct FamilySpec {
     pub role: FamilyRole,
     /// The numeric parameter reports chart along (p for `pnorm`), if any.
     pub sweep: Option<&'static str>,
+    /// What a solve costs and why, where that is worth a report's sentence (its algorithm's
+    /// growth, the best known alternative): printed in the family's section of every report.
+    pub cost: Option<&'static str>,
     /// Extra per-pose outputs of every variant, in [`Solution::outputs`] order.
     pub outputs: &'static [OutputInfo],
 }

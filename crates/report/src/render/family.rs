@@ -24,6 +24,9 @@ pub(super) fn family_section(
 ) -> Result<(), ReportError> {
     doc.heading(3, format!("{} (`{}`)", family.title, family.name));
     doc.para(family.summary.clone());
+    if let Some(cost) = &family.cost {
+        doc.para(format!("What a solve costs: {cost}"));
+    }
     let table = rows
         .iter()
         .map(|r| {

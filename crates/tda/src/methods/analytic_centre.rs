@@ -48,6 +48,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     params: &[],
     role: FamilyRole::Distribution,
     sweep: None,
+    cost: None,
     outputs: &[],
 };
 

@@ -62,6 +62,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     }],
     role: FamilyRole::Distribution,
     sweep: None,
+    cost: Some("for 7 and 8 cables the feasible set is a segment or a polygon, found in closed form. For 9 to 12 cables it is a polytope of dimension r = n - 6 (up to 6) bounded by 2n limits, and its exact volume centroid needs every vertex (enumerated by pivoting from a point of it) and then a cone decomposition over its whole face lattice (Cohen and Hickey, J. ACM 1979), whose size grows with the vertex count: milliseconds per solve at r = 6. Lasserre's recursion over facets (J. Optim. Theory Appl. 1983) visits the same lattice. Lawrence's signed decomposition (Math. Comp. 1991) sums one term per vertex instead, but needs a simple polytope (on a symmetric robot's planes of symmetry two cables bound the same facet, and P is not simple there) and loses digits to cancellation (Bueler, Enge and Fukuda's comparison, 2000); randomized volume algorithms are only approximate. The vertex mean (variant vertex-mean) needs the vertices alone."),
     outputs: &[
         OutputInfo {
             name: "feasible_vertices",

@@ -61,6 +61,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     params: &[],
     role: FamilyRole::Workspace,
     sweep: None,
+    cost: None,
     outputs: &[OutputInfo {
         name: "capacity_margin",
         unit: "wrench",

@@ -68,6 +68,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     }],
     role: FamilyRole::Distribution,
     sweep: None,
+    cost: None,
     outputs: &[],
 };
 

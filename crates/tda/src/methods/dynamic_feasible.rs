@@ -62,6 +62,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     ],
     role: FamilyRole::Workspace,
     sweep: None,
+    cost: None,
     outputs: &[OutputInfo {
         name: "feasible_acceleration_vertices",
         unit: "count",

@@ -100,6 +100,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     ],
     role: FamilyRole::Distribution,
     sweep: None,
+    cost: None,
     outputs: &[OutputInfo {
         name: "overhead_ns",
         unit: "ns",

@@ -51,6 +51,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     }],
     role: FamilyRole::Workspace,
     sweep: None,
+    cost: None,
     outputs: &[
         OutputInfo {
             name: "cable_clearance",

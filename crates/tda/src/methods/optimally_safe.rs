@@ -53,6 +53,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     ],
     role: FamilyRole::Distribution,
     sweep: Some("alpha"),
+    cost: None,
     outputs: &[OutputInfo {
         name: "margin",
         unit: "force",

@@ -99,6 +99,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     ],
     role: FamilyRole::Distribution,
     sweep: Some("p"),
+    cost: None,
     outputs: &[],
 };
 

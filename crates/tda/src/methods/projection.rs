@@ -92,6 +92,7 @@ pub static DYKSTRA: FamilySpec = FamilySpec {
     params: &[REFERENCE, TOLERANCE, ITERATION_LIMIT],
     role: FamilyRole::Distribution,
     sweep: None,
+    cost: None,
     outputs: &[],
 };
 
@@ -103,6 +104,7 @@ pub static ALTERNATING: FamilySpec = FamilySpec {
     params: &[REFERENCE, TOLERANCE, ITERATION_LIMIT],
     role: FamilyRole::Distribution,
     sweep: None,
+    cost: None,
     outputs: &[OutputInfo {
         name: "distance_to_projection",
         unit: "force",

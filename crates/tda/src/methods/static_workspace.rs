@@ -26,6 +26,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     params: &[],
     role: FamilyRole::Workspace,
     sweep: None,
+    cost: None,
     outputs: &[],
 };
 

@@ -52,6 +52,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     params: &[solver_param("auto: exact simplex in the nullspace; general: Clarabel LP in (f, s)")],
     role: FamilyRole::Workspace,
     sweep: None,
+    cost: None,
     outputs: &[
         OutputInfo {
             name: "closure_margin",

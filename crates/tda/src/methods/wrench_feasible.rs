@@ -36,6 +36,7 @@ pub static SPEC: FamilySpec = FamilySpec {
     params: &[solver_param("auto: polygon (8 cables) or exact simplex per vertex; general: a Clarabel LP per vertex")],
     role: FamilyRole::Workspace,
     sweep: None,
+    cost: None,
     outputs: &[OutputInfo {
         name: "feasible_wrench_vertices",
         unit: "count",
