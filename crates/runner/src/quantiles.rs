@@ -81,6 +81,17 @@ fn ln_gamma() -> f64 {
     ((1.0 + a) / (1.0 - a)).ln()
 }
 
+/// `⌈q⌉` for `|q|` below 2³¹, without a call to libm's `ceil` (the portable x86-64 target has
+/// no rounding instruction, and this runs once per sketched value).
+fn ceil_to_i32(q: f64) -> i32 {
+    let t = q as i32; // toward zero
+    if f64::from(t) < q {
+        t + 1
+    } else {
+        t
+    }
+}
+
 /// The largest bucket index of a finite magnitude (1.8e308 and 2.2e-308 give |i| ≈ 355,000).
 const MAX_INDEX: i32 = 400_000;
 
@@ -133,7 +144,7 @@ impl Sketch {
             self.zeros += 1;
             return;
         }
-        let index = (magnitude.ln() / ln_gamma()).ceil() as i32;
+        let index = ceil_to_i32(magnitude.ln() / ln_gamma());
         if v > 0.0 {
             self.positive.add(index, 1);
         } else {
@@ -242,6 +253,7 @@ impl Quantiles {
         }
     }
 
+    #[inline]
     fn sketch_if_full(&mut self) {
         if self.values.len() > EXACT_QUANTILE_LIMIT {
             self.sketch = Some(sketch_of(&self.values));
@@ -371,6 +383,18 @@ fn sketch_of(values: &[f64]) -> Sketch {
 
 #[cfg(test)]
 mod tests {
+    /// `ceil_to_i32` is `ceil` on the bucket indices' range: integers, halves, values next to
+    /// integers, both signs.
+    #[test]
+    fn ceil_to_i32_is_ceil() {
+        for k in -400_001..400_001 {
+            let k = f64::from(k);
+            for q in [k, k + 0.5, k - 1e-9, k + 1e-9, k.next_up(), k.next_down()] {
+                assert_eq!(super::ceil_to_i32(q), q.ceil() as i32, "{q}");
+            }
+        }
+    }
+
     use super::*;
 
     /// A deterministic spread of signed values over many magnitudes, zeros included.
