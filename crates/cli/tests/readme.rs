@@ -422,14 +422,23 @@ fn the_readme_quotes_the_committed_build_record() {
     let ci = &build["ci_latest"];
     for want in [
         format!(
-            "the first command took {}, with `target/` at {} MB and the binary at {} MB",
+            "the first command took {} ({} of it building",
             minutes(whole("reproduce_paper_seconds")),
+            minutes(whole("reproduce_paper_build_seconds"))
+        ),
+        format!(
+            "with `target/` at {} MB and the binary at {} MB",
             whole("target_after_reproduce_paper_mb"),
             whole("binary_mb")
         ),
         format!(
-            "the tests then took {} more",
-            minutes(whole("tests_seconds"))
+            "the tests then took {} more ({} of it building",
+            minutes(whole("tests_seconds")),
+            minutes(whole("tests_build_seconds"))
+        ),
+        format!(
+            "Building both is {}",
+            minutes(whole("reproduce_paper_build_seconds") + whole("tests_build_seconds"))
         ),
         format!("with `target/` at {} MB", whole("target_after_tests_mb")),
         format!(
