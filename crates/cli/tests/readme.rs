@@ -379,6 +379,23 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
             number(&old, "old_median_seconds"),
             number(&old, "new_median_seconds")
         ),
+        {
+            // Each round's slowdown against the old build, in whole percent.
+            let slowdowns: Vec<i64> = old["rounds"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|r| {
+                    let ratio = number(r, "new_seconds") / number(r, "old_seconds");
+                    ((ratio - 1.0) * 100.0).round() as i64
+                })
+                .collect();
+            let (least, most) = (
+                slowdowns.iter().min().unwrap(),
+                slowdowns.iter().max().unwrap(),
+            );
+            format!("(by {least} % to {most} % round by round)")
+        },
         format!(
             "summary fold {:.2} s, encoding {:.2} s, writing {:.2} s (of which SHA-256 {:.2} s), \
              summary files {:.2} s",
