@@ -119,9 +119,10 @@ impl Robot {
     /// One pose solved and judged; an invalid pose is an `Err` with the model's message.
     fn answer(&self, method: &dyn TensionDistribution, pose: &Pose) -> Result<Answer, String> {
         let problem = self.problem(pose)?;
+        let built_before = problem.nullspace_build_ns();
         let start = Instant::now();
         let mut s = method.solve(&problem);
-        let ns = (start.elapsed().as_nanos() as u64 + s.reused_ns).saturating_sub(s.diagnostic_ns);
+        let ns = problem.own_time_ns(start.elapsed().as_nanos() as u64, &s, built_before);
         let quality = judge(method, &problem, &mut s);
         Ok((
             s.tensions.iter().copied().collect(),

@@ -585,10 +585,12 @@ impl<'a> PoseSolver<'a> {
                 solved.push(answer);
                 continue;
             }
+            let built_before = problem.nullspace_build_ns();
             let s = method.solve(problem);
             // Sub-results reused from an earlier method of this pose count as if recomputed,
-            // and diagnostic outputs do not count, so the time is that of the method on its own.
-            let time_ns = (lap() + s.reused_ns).saturating_sub(s.diagnostic_ns);
+            // and diagnostic outputs and the factorization do not count, so the time is that
+            // of the method on its own.
+            let time_ns = problem.own_time_ns(lap(), &s, built_before);
             solved.push((s, time_ns));
         }
     }
@@ -608,13 +610,13 @@ impl<'a> PoseSolver<'a> {
                 warm_rows.push((0, f64::NAN));
                 continue;
             }
+            let built_before = problem.nullspace_build_ns();
             let start = Instant::now();
             let w = match &previous[k] {
                 Some(f) => method.solve_from(problem, f),
                 None => method.solve(problem),
             };
-            let ns =
-                (start.elapsed().as_nanos() as u64 + w.reused_ns).saturating_sub(w.diagnostic_ns);
+            let ns = problem.own_time_ns(start.elapsed().as_nanos() as u64, &w, built_before);
             let cold = &solved[k].0;
             let gap = match (w.status.has_tensions(), cold.status.has_tensions()) {
                 (true, true) => (&w.tensions - &cold.tensions).amax(),

@@ -361,10 +361,11 @@ pub trait TensionDistribution: Send + Sync + fmt::Debug {
         problems
             .iter()
             .map(|problem| {
+                let built_before = problem.nullspace_build_ns();
                 let start = std::time::Instant::now();
                 let s = self.solve(problem);
                 let ns = start.elapsed().as_nanos() as u64;
-                let own = (ns + s.reused_ns).saturating_sub(s.diagnostic_ns);
+                let own = problem.own_time_ns(ns, &s, built_before);
                 (s, own)
             })
             .collect()

@@ -14,7 +14,8 @@ use crate::wrench_set::WrenchSet;
 use cablebench_model::interference::PoseInterference;
 use cablebench_model::{PoseDynamics, Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector};
-use std::cell::OnceCell;
+use std::cell::{Cell, OnceCell};
+use std::time::Instant;
 
 /// One pose: `W f = w` with `f_min ≤ f ≤ f_max` as limits (which ones a method enforces is its
 /// own declaration). Build once per pose; every method reads the same factorization.
@@ -38,6 +39,8 @@ pub struct Problem {
     // For 8 cables the factorization is `planar`'s arrays, and this form is made from them
     // on first use (most 8-cable paths read only the arrays); otherwise set at construction.
     nullspace: OnceCell<Option<Nullspace>>,
+    // The time that first use took (see `nullspace_build_ns`).
+    nullspace_ns: Cell<u64>,
     // Boxed: a problem moves a few times on its way to the methods, and the arrays are most
     // of its size.
     planar: Option<Box<Planar>>,
@@ -102,6 +105,7 @@ impl Problem {
             interference: None,
             dynamics: None,
             nullspace,
+            nullspace_ns: Cell::new(0),
             planar,
             segment,
             shared: SharedResults::default(),
@@ -169,8 +173,31 @@ impl Problem {
     /// The shared factorization, `None` when W does not have rank 6.
     pub fn nullspace(&self) -> Option<&Nullspace> {
         self.nullspace
-            .get_or_init(|| self.planar.as_deref().map(Planar::nullspace))
+            .get_or_init(|| {
+                let start = Instant::now();
+                let nullspace = self.planar.as_deref().map(Planar::nullspace);
+                self.nullspace_ns
+                    .set(start.elapsed().as_nanos().max(1) as u64);
+                nullspace
+            })
             .as_ref()
+    }
+
+    /// The time (ns) it took to make the n-cable [`Nullspace`] from an 8-cable problem's arrays
+    /// on its first use ([`Problem::nullspace`]): 0 until then, and for every other problem.
+    /// It is part of the factorization, which belongs to no method, so a solve's own time
+    /// leaves it out ([`Problem::own_time_ns`]) whichever method happened to read it first.
+    pub fn nullspace_build_ns(&self) -> u64 {
+        self.nullspace_ns.get()
+    }
+
+    /// A method's own time for solution `s` on this problem: `elapsed_ns` on the caller's clock
+    /// plus the sub-results it reused (counted as if recomputed), less its diagnostics and less
+    /// the n-cable factorization made during the solve (`built_before`: the
+    /// [`Problem::nullspace_build_ns`] read before it).
+    pub fn own_time_ns(&self, elapsed_ns: u64, s: &Solution, built_before: u64) -> u64 {
+        let made_now = self.nullspace_build_ns().saturating_sub(built_before);
+        (elapsed_ns + s.reused_ns).saturating_sub(s.diagnostic_ns + made_now)
     }
 
     /// The shared factorization as fixed-size arrays when the redundancy is 2 (8 cables), for
@@ -270,6 +297,7 @@ impl Problem {
             interference: self.interference.clone(),
             dynamics: self.dynamics.clone(),
             nullspace,
+            nullspace_ns: Cell::new(0),
             planar,
             segment,
             shared: SharedResults::default(),

@@ -7,6 +7,7 @@ mod closed_form;
 mod common;
 mod conformance;
 mod external;
+mod factorization_time;
 mod margin_centre_projection;
 mod nearest;
 mod paper_poses;
