@@ -26,6 +26,11 @@ fn main() -> std::process::ExitCode {
         paper_poses(12, 6, 5)
     };
     let problems = workload_problems(&name, &poses);
+    // The factorization in its n-cable form too, made before counting: as a run's per-solve
+    // timing leaves the factorization out of every method, a workload counts the method alone.
+    for problem in &problems {
+        let _ = problem.nullspace();
+    }
     let repeat: usize = std::env::var("CABLEBENCH_WORKLOAD_REPEAT")
         .ok()
         .and_then(|v| v.parse().ok())
