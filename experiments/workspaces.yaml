@@ -1,7 +1,7 @@
 # The workspaces every peer computes besides the static one, side by side on the paper's robot
 # and on CoGiRo as CASPR models it:
 # - interference-free: no two cables closer than `clearance`, no cable entering the platform's
-#   body, no cable meeting a box of the environment;
+#   body, neither a cable nor the body meeting a box of the environment;
 # - dynamic-feasible: every platform acceleration of a box producible with admissible tensions;
 # and the hull of each by ray bisection, compared with its grid's count x cell volume.
 #
@@ -11,8 +11,7 @@
 # - The scaled robot's inertia is that of trajectories.yaml: its 40 kg as a uniform box of
 #   0.6 x 0.6 x 0.4 m (I = m (b^2 + c^2) / 12). CoGiRo's is CASPR's (in its robot file).
 # - The obstacle is a machine of 1 m x 1 m x 1 m (2 m x 2 m x 2 m for CoGiRo) on the floor at
-#   the middle of the frame; the cables must clear it (the platform itself is not tested
-#   against it).
+#   the middle of the frame; the cables and the platform body must clear it.
 # Accelerations are in m/s^2 and rad/s^2 for both robots.
 version: 1
 name: workspaces

@@ -16,6 +16,12 @@
 //! between breakpoints it is one quadratic, minimized in closed form and clamped to the
 //! piece; the smallest piece minimum is the exact distance (zero when the segment enters the
 //! box).
+//!
+//! # A body and a box
+//! The distance from the platform's hull (its vertices moved to the pose) to a box is found by
+//! the Gilbert–Johnson–Keerthi iteration on the two support functions
+//! ([`crate::convex_distance`]): the hull's is its vertex farthest along a direction, the box's
+//! the corner of the direction's signs.
 
 use crate::ModelError;
 use nalgebra::Vector3;
@@ -197,6 +203,39 @@ impl Obstacle {
         Ok(())
     }
 
+    /// A corner of the box farthest along `u` (its support point).
+    pub fn support(&self, u: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::from_fn(|k, _| if u[k] > 0.0 { self.max[k] } else { self.min[k] })
+    }
+
+    /// The squared distance from the convex hull of `points` (world frame, at least one) to
+    /// this box, zero when they meet (module documentation).
+    pub fn squared_distance_to_hull(&self, points: &[Vector3<f64>]) -> f64 {
+        let (lo, hi) = points
+            .iter()
+            .fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        self.squared_distance_to_convex(
+            |u| points[farthest_along(points, u)],
+            &(0.5 * (lo + hi)),
+            (hi - lo).amax(),
+        )
+    }
+
+    /// The squared distance from a convex body given by its support function (a point of it
+    /// farthest along a direction), a point near its middle and its size, to this box; zero
+    /// when they meet.
+    pub fn squared_distance_to_convex(
+        &self,
+        support: impl Fn(&Vector3<f64>) -> Vector3<f64>,
+        middle: &Vector3<f64>,
+        size: f64,
+    ) -> f64 {
+        // The size that scales "touching": the larger of the box's and the body's.
+        let scale = (self.max - self.min).amax().max(size);
+        let towards = middle - 0.5 * (self.min + self.max);
+        crate::convex_distance::squared_distance(support, |u| self.support(u), &towards, scale)
+    }
+
     /// The squared distance from the segment `p → q` to this box (module documentation).
     pub fn squared_distance_to_segment(&self, p: &Vector3<f64>, q: &Vector3<f64>) -> f64 {
         let d = q - p;
@@ -260,6 +299,18 @@ impl Obstacle {
         }
         best
     }
+}
+
+/// The index of the point of `points` (at least one) farthest along `u` (the first on ties).
+pub fn farthest_along(points: &[Vector3<f64>], u: &Vector3<f64>) -> usize {
+    let mut best = (points[0].dot(u), 0);
+    for (i, p) in points.iter().enumerate().skip(1) {
+        let along = p.dot(u);
+        if along > best.0 {
+            best = (along, i);
+        }
+    }
+    best.1
 }
 
 #[cfg(test)]

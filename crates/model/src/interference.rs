@@ -1,7 +1,9 @@
 //! Interference between cables: the straight segment each cable spans at a pose (from its
 //! platform attachment point to its exit point: the anchor, or the tangent point on its swivel
 //! pulley), the shortest distance between two segments, and the smallest clearance over the
-//! cable pairs of a pose, with the pair that attains it.
+//! cable pairs of a pose, with the pair that attains it; and, in [`InterferenceModel`], the
+//! cables against the platform body and the environment's boxes, and the body (its vertices
+//! placed at the pose) against the boxes.
 //!
 //! # Equations
 //! For segments `P(s) = p₁ + s d₁` and `Q(t) = p₂ + t d₂`, `s, t ∈ [0, 1]`, the squared
@@ -173,6 +175,15 @@ pub struct EnvironmentClearance {
     pub obstacle: usize,
 }
 
+/// How close the platform body comes to the environment's boxes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyClearance {
+    /// The smallest distance between the body and an obstacle (0 when they meet).
+    pub distance: f64,
+    /// The obstacle (0-based).
+    pub obstacle: usize,
+}
+
 /// One pose's interference measures; each `None` when it does not apply (no cable pair that
 /// can meet, no platform body, no obstacle).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -183,6 +194,8 @@ pub struct PoseInterference {
     pub platform: Option<PlatformMargin>,
     /// Cable against the environment.
     pub environment: Option<EnvironmentClearance>,
+    /// The platform body against the environment (`None` without a body or obstacles).
+    pub body_environment: Option<BodyClearance>,
 }
 
 /// The robot's interference model, built once per robot: the body's faces through each
@@ -201,6 +214,11 @@ pub struct InterferenceModel {
     /// Per cable, the body's faces through its attachment point (empty without a body).
     faces: Vec<Vec<crate::Facet>>,
     has_body: bool,
+    /// The body's vertices, platform frame (empty without a body).
+    body: Vec<Vector3<f64>>,
+    /// The middle of the body's bounding box and its largest extent, platform frame.
+    body_middle: Vector3<f64>,
+    body_size: f64,
     obstacles: Vec<crate::Obstacle>,
     /// The cable pairs that can meet: without pulleys, those that share no attachment point
     /// and no anchor (found once; `None` with pulleys, whose exit points move: then per pose).
@@ -236,9 +254,21 @@ impl InterferenceModel {
                 })
                 .collect()
         });
+        let body = spec
+            .body
+            .as_ref()
+            .map_or_else(Vec::new, |b| b.vertices().to_vec());
+        // The body's bounding box (a point at the origin without a body, then unused).
+        let first = body.first().copied().unwrap_or_else(Vector3::zeros);
+        let (lo, hi) = body
+            .iter()
+            .fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
         InterferenceModel {
             faces,
             has_body: spec.body.is_some(),
+            body,
+            body_middle: 0.5 * (lo + hi),
+            body_size: (hi - lo).amax(),
             obstacles: spec.obstacles.clone(),
             pairs,
             scale,
@@ -252,7 +282,7 @@ impl InterferenceModel {
         let rotation = pose.orientation.to_rotation_matrix();
         if n > STACK_CABLES || self.pairs.is_none() {
             let segments = cable_segments(robot, pose)?;
-            return Ok(self.measures(&segments, &rotation));
+            return Ok(self.measures(&segments, &rotation, &pose.position));
         }
         crate::statics::check_pose(pose)?;
         let spec = robot.spec();
@@ -267,14 +297,15 @@ impl InterferenceModel {
             segment.start = pose.position + rotation * a;
             segment.end = *g;
         }
-        Ok(self.measures(&stack[..n], &rotation))
+        Ok(self.measures(&stack[..n], &rotation, &pose.position))
     }
 
-    /// The three measures from the pose's segments.
+    /// The four measures from the pose's segments and the platform's placement.
     fn measures(
         &self,
         segments: &[CableSegment],
         rotation: &nalgebra::Rotation3<f64>,
+        position: &Vector3<f64>,
     ) -> PoseInterference {
         let cables = match &self.pairs {
             Some(pairs) => closest_pair(segments, pairs),
@@ -284,7 +315,40 @@ impl InterferenceModel {
             cables,
             platform: self.platform_margin(segments, rotation),
             environment: self.environment(segments),
+            body_environment: self.body_environment(rotation, position),
         }
+    }
+
+    /// The body's smallest distance to an obstacle (`None` without a body or obstacles). The
+    /// body's support at the pose is its platform-frame support in the rotated-back direction,
+    /// placed: no vertex is moved but the one found.
+    fn body_environment(
+        &self,
+        rotation: &nalgebra::Rotation3<f64>,
+        position: &Vector3<f64>,
+    ) -> Option<BodyClearance> {
+        if self.body.is_empty() || self.obstacles.is_empty() {
+            return None;
+        }
+        let support = |u: &Vector3<f64>| {
+            let local = rotation.inverse_transform_vector(u);
+            position + rotation * self.body[crate::body::farthest_along(&self.body, &local)]
+        };
+        let middle = position + rotation * self.body_middle;
+        let mut best: Option<BodyClearance> = None;
+        for (k, obstacle) in self.obstacles.iter().enumerate() {
+            let d = obstacle.squared_distance_to_convex(support, &middle, self.body_size);
+            if best.is_none_or(|b| d < b.distance) {
+                best = Some(BodyClearance {
+                    distance: d,
+                    obstacle: k,
+                });
+            }
+        }
+        best.map(|b| BodyClearance {
+            distance: b.distance.sqrt(),
+            ..b
+        })
     }
 
     /// The smallest angle by which a cable leaves the body (`None` without a body).
@@ -319,28 +383,53 @@ impl InterferenceModel {
         })
     }
 
-    /// The cables' smallest distance to an obstacle (`None` without obstacles). A cable whose
-    /// bounding box is already farther from the obstacle than the best distance found is
-    /// skipped (that gap is a lower bound of its distance).
+    /// The cables' smallest distance to an obstacle (`None` without obstacles). The gap
+    /// between a cable's bounding box and the obstacle is a lower bound of their distance:
+    /// the cable of the smallest gap is measured first, and every cable whose gap is already
+    /// no smaller than the best distance found is skipped.
     fn environment(&self, segments: &[CableSegment]) -> Option<EnvironmentClearance> {
         let mut best: Option<EnvironmentClearance> = None;
+        let mut gaps = [0.0; STACK_CABLES];
         for (k, obstacle) in self.obstacles.iter().enumerate() {
-            for (i, s) in segments.iter().enumerate() {
+            let gap = |s: &CableSegment| {
                 let (lo, hi) = (s.start.inf(&s.end), s.start.sup(&s.end));
-                let gap = (obstacle.min - hi)
+                (obstacle.min - hi)
                     .sup(&(lo - obstacle.max))
                     .sup(&Vector3::zeros())
-                    .norm_squared();
+                    .norm_squared()
+            };
+            let mut consider = |i: usize, gap: f64| {
                 if best.is_some_and(|b| gap >= b.distance) {
-                    continue;
+                    return;
                 }
+                let s = &segments[i];
                 let d = obstacle.squared_distance_to_segment(&s.start, &s.end);
-                if best.is_none_or(|b| d < b.distance) {
+                // Ties go to the lower cable, as in cable order.
+                if best.is_none_or(|b| d < b.distance || (d == b.distance && i < b.cable)) {
                     best = Some(EnvironmentClearance {
                         distance: d,
                         cable: i,
                         obstacle: k,
                     });
+                }
+            };
+            if segments.len() > STACK_CABLES {
+                for (i, s) in segments.iter().enumerate() {
+                    consider(i, gap(s));
+                }
+                continue;
+            }
+            let mut first = 0;
+            for (i, s) in segments.iter().enumerate() {
+                gaps[i] = gap(s);
+                if gaps[i] < gaps[first] {
+                    first = i;
+                }
+            }
+            consider(first, gaps[first]);
+            for (i, &g) in gaps[..segments.len()].iter().enumerate() {
+                if i != first {
+                    consider(i, g);
                 }
             }
         }

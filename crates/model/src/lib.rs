@@ -11,6 +11,7 @@
 pub mod body;
 mod cable;
 pub mod catenary;
+pub mod convex_distance;
 mod dynamics;
 mod error;
 mod inertia;

@@ -2,6 +2,7 @@
 //! (`autotests = false` in Cargo.toml). `crates/cli/tests/test_binaries.rs` fails when a file
 //! of `tests/` is not declared here, so that no test file is silently left out of the run.
 
+mod body_clearance;
 mod catenary;
 mod interference;
 mod pulleys;

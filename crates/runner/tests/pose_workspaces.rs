@@ -119,8 +119,9 @@ fn the_rows_are_the_models_measures_and_the_rule_applied_to_them() {
     let clearance = floats(&df, "cable_clearance");
     let angle = floats(&df, "platform_angle");
     let environment = floats(&df, "environment_clearance");
+    let body = floats(&df, "body_clearance");
     let time = floats(&df, "time_ns");
-    let (mut checked, mut inside, mut unsupported) = (0, 0, 0);
+    let (mut checked, mut inside, mut unsupported, mut body_met) = (0, 0, 0, 0);
     for r in 0..df.height() {
         if method[r].starts_with("dynamic-feasible") && robot[r] == "no-inertia" {
             assert_eq!(status[r], "unsupported", "row {r}");
@@ -135,19 +136,25 @@ fn the_rows_are_the_models_measures_and_the_rule_applied_to_them() {
         let c = m.cables.unwrap();
         let p = m.platform.unwrap();
         let e = m.environment.unwrap();
+        let b = m.body_environment.unwrap();
         assert_eq!(clearance[r], c.distance, "row {r}");
         assert_eq!(angle[r], p.angle.to_degrees(), "row {r}");
         assert_eq!(environment[r], e.distance, "row {r}");
+        assert_eq!(body[r], b.distance, "row {r}");
         let bound = if method[r].ends_with("clearance0.05") {
             0.05
         } else {
             0.0
         };
-        let rule = c.distance > bound + 1e-9 && p.angle >= -1e-9 && e.distance > bound + 1e-9;
+        let rule = c.distance > bound + 1e-9
+            && p.angle >= -1e-9
+            && e.distance > bound + 1e-9
+            && b.distance > bound + 1e-9;
         assert_eq!(admissible[r], rule, "row {r}: {m:?}");
         // Computing the measures is part of the method's time: more than a clock reading.
         assert!(time[r] > 0.0, "row {r}");
         inside += usize::from(rule);
+        body_met += usize::from(b.distance == 0.0);
         checked += 1;
     }
     assert!(
@@ -155,6 +162,10 @@ fn the_rows_are_the_models_measures_and_the_rule_applied_to_them() {
         "{inside} of {checked}"
     );
     assert!(unsupported > 100, "{unsupported}");
+    assert!(
+        body_met > 0,
+        "the body meets the obstacle at some pose of the grid"
+    );
     // admissible_in_reference: rows admissible with the static workspace at the same pose.
     let methods_per_pose = plan.methods.len();
     let s_robot = texts(&summary, "robot");

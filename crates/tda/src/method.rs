@@ -183,8 +183,8 @@ pub struct OutputInfo {
     /// Column name.
     pub name: &'static str,
     /// Unit (`force` for the robot's force unit, `1` for ratios and 0/1 indicators, `count`
-    /// for counts and `cable` for a cable's number: whole numbers, which the report prints as
-    /// such).
+    /// for counts, `cable` for a cable's number and `obstacle` for an obstacle's: whole numbers,
+    /// which the report prints as such).
     pub unit: &'static str,
     /// What it holds, and on which rows it is null.
     pub summary: &'static str,

@@ -32,11 +32,11 @@ pub(super) fn fmt_bytes(bytes: u64) -> String {
     }
 }
 
-/// A per-pose output's statistic: whole-number outputs (unit `count` or `cable`) as whole
+/// A per-pose output's statistic: whole-number outputs (unit `count`, `cable` or `obstacle`) as whole
 /// numbers, or halves (an even count's median is the mean of its two middle values), where a
 /// sketched median lands within 0.5 % of one; other outputs to four significant digits.
 pub(crate) fn fmt_output(v: f64, unit: &str) -> String {
-    if matches!(unit, "count" | "cable") && v.is_finite() {
+    if matches!(unit, "count" | "cable" | "obstacle") && v.is_finite() {
         let half = (2.0 * v).round() / 2.0;
         if (v - half).abs() <= 5e-3 * half.abs().max(1.0) {
             return cablebench_results::format_number(half);
@@ -103,6 +103,7 @@ pub(crate) fn unit_words(unit: &str) -> String {
         "deg" => "degrees".into(),
         "count" => "a count".into(),
         "cable" => "a cable's number".into(),
+        "obstacle" => "an obstacle's number".into(),
         "wrench" => {
             "wrench units (force on the force components, force × length on the moments)".into()
         }
@@ -120,6 +121,7 @@ pub(crate) fn unit_short(unit: &str) -> String {
         "deg" => "degrees".into(),
         "count" => "count".into(),
         "cable" => "cable number".into(),
+        "obstacle" => "obstacle number".into(),
         "wrench" => "wrench units".into(),
         other => other.to_string(),
     }
@@ -137,7 +139,7 @@ mod tests {
         assert_eq!(unit_words("force"), "the robot's force unit");
         // Every short form fits the colour bar strip (about 16 characters at 12 px).
         for unit in [
-            "1", "force", "length", "deg", "count", "cable", "wrench", "force^r",
+            "1", "force", "length", "deg", "count", "cable", "obstacle", "wrench", "force^r",
         ] {
             assert!(unit_short(unit).chars().count() <= 16, "{unit}");
         }

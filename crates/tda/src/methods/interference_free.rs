@@ -1,6 +1,7 @@
 //! The interference-free workspace: the poses where no two cables touch, no cable enters the
-//! platform's body and no cable meets a box of the environment. Cable–cable interference as
-//! the shortest distance between straight cable segments (Perreault, Cardou, Gosselin & Otis,
+//! platform's body, and neither a cable nor the body meets a box of the environment.
+//! Cable–cable interference as the shortest distance between straight cable segments
+//! (Perreault, Cardou, Gosselin & Otis,
 //! "Geometric determination of the interference-free constant-orientation workspace of
 //! parallel cable-driven mechanisms", *ASME Journal of Mechanisms and Robotics* 2(3), 2010;
 //! CASPR's `interference_free_mindistance_cable_cable`), with segments ending at the swivel
@@ -11,13 +12,16 @@
 //! A pose is inside iff
 //!
 //! ```text
-//!     min_{i<j} d(L_i, L_j) > c ,   min_i θ_i ≥ 0 ,   min_{i,k} d(L_i, B_k) > c
+//!     min_{i<j} d(L_i, L_j) > c ,   min_i θ_i ≥ 0 ,   min_{i,k} d(L_i, B_k) > c ,   min_k d(P, B_k) > c
 //! ```
 //!
 //! with `L_i` cable i's segment, `d` the Euclidean distance between closed sets, `c` the
 //! `clearance` parameter (the cable diameter plus a margin, say), `θ_i` the angle by which cable
 //! i leaves the platform body at its attachment (negative when it enters the body;
-//! `cablebench_model::interference::InterferenceModel`), and `B_k` the environment's boxes. A
+//! `cablebench_model::interference::InterferenceModel`), `B_k` the environment's boxes and `P`
+//! the platform body at the pose (its distance to a box by the Gilbert–Johnson–Keerthi
+//! iteration, `cablebench_model::convex_distance`, tested against separating-axis and
+//! segment bounds in the model's `tests/body_clearance.rs`). A
 //! term whose data the robot lacks (no body, no obstacle) is left out; distances within 1e-9
 //! (length unit) of `c` count as touching, angles within 1e-9 rad of 0 as grazing; pairs of cables that
 //! share an endpoint by design are left out of the first. The measures are the model's
@@ -40,10 +44,10 @@ pub struct InterferenceFreeFamily;
 pub static SPEC: FamilySpec = FamilySpec {
     name: "interference-free",
     title: "interference-free workspace",
-    summary: "do the cables clear each other and the environment by more than `clearance`, and leave the platform body without entering it?",
+    summary: "do the cables clear each other and the environment, and the platform body the environment, by more than `clearance`, and the cables leave the body without entering it?",
     params: &[ParamInfo {
         name: "clearance",
-        summary: "the smallest distance allowed between two cables and between a cable and an obstacle (length, >= 0; e.g. the cable diameter)",
+        summary: "the smallest distance allowed between two cables, between a cable and an obstacle, and between the platform body and an obstacle (length, >= 0; e.g. the cable diameter)",
         kind: ParamKind::Number,
         default: Some("0"),
         id_style: IdStyle::NameValueUnlessDefault,
@@ -87,6 +91,16 @@ pub static SPEC: FamilySpec = FamilySpec {
             name: "environment_cable",
             unit: "cable",
             summary: "the cable (1-based) at that distance",
+        },
+        OutputInfo {
+            name: "body_clearance",
+            unit: "length",
+            summary: "the shortest distance between the platform body and a box of the environment (0 when they meet); null without a body or obstacles",
+        },
+        OutputInfo {
+            name: "body_clearance_obstacle",
+            unit: "obstacle",
+            summary: "the obstacle (1-based, in the robot's order) at that distance",
         },
     ],
 };
@@ -147,7 +161,7 @@ impl TensionDistribution for InterferenceFree {
 
     fn describe(&self) -> String {
         format!(
-            "min cable-cable and cable-obstacle distance > {}, no cable entering the platform body",
+            "min cable-cable, cable-obstacle and body-obstacle distance > {}, no cable entering the platform body",
             self.clearance
         )
     }
@@ -191,6 +205,11 @@ impl TensionDistribution for InterferenceFree {
             inside &= e.distance > self.clearance + TOUCHING;
             outputs[5] = e.distance;
             outputs[6] = number(e.cable);
+        }
+        if let Some(b) = m.body_environment {
+            inside &= b.distance > self.clearance + TOUCHING;
+            outputs[7] = b.distance;
+            outputs[8] = number(b.obstacle);
         }
         let status = if inside {
             Status::Solved
