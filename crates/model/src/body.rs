@@ -209,15 +209,37 @@ impl Obstacle {
     }
 
     /// The squared distance from the convex hull of `points` (world frame, at least one) to
-    /// this box, zero when they meet (module documentation).
+    /// this box, zero when they meet (module documentation). First the vertex nearest the
+    /// box, `a`, with `b` its projection on the box: if no point lies below `a` along
+    /// `n = a − b` (`n·p ≥ n·a`, to 1e-12 of the sizes), the plane through `b` normal to `n`
+    /// separates the bodies at `‖n‖`, which is then the distance (the pair `a, b` meets the
+    /// optimality conditions of both sets); otherwise the iteration decides.
     pub fn squared_distance_to_hull(&self, points: &[Vector3<f64>]) -> f64 {
+        let project = |p: &Vector3<f64>| p.sup(&self.min).inf(&self.max);
+        let (mut nearest, mut at) = (f64::INFINITY, 0);
+        for (i, p) in points.iter().enumerate() {
+            let d = (p - project(p)).norm_squared();
+            if d < nearest {
+                (nearest, at) = (d, i);
+            }
+        }
+        if nearest == 0.0 {
+            return 0.0;
+        }
         let (lo, hi) = points
             .iter()
             .fold((points[0], points[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        let size = (hi - lo).amax();
+        let a = points[at];
+        let n = a - project(&a);
+        let level = n.dot(&a) - 1e-12 * size.max((self.max - self.min).amax()) * n.norm();
+        if points.iter().all(|p| n.dot(p) >= level) {
+            return nearest;
+        }
         self.squared_distance_to_convex(
             |u| points[farthest_along(points, u)],
             &(0.5 * (lo + hi)),
-            (hi - lo).amax(),
+            size,
         )
     }
 

@@ -229,6 +229,9 @@ pub struct InterferenceModel {
 /// The most cables whose segments are kept on the stack.
 const STACK_CABLES: usize = 16;
 
+/// The most body vertices placed on the stack at a pose.
+const PLACED_VERTICES: usize = 16;
+
 impl InterferenceModel {
     /// The model of `robot` (validated: every attachment is on the body's surface).
     pub fn new(robot: &Robot) -> InterferenceModel {
@@ -319,9 +322,7 @@ impl InterferenceModel {
         }
     }
 
-    /// The body's smallest distance to an obstacle (`None` without a body or obstacles). The
-    /// body's support at the pose is its platform-frame support in the rotated-back direction,
-    /// placed: no vertex is moved but the one found.
+    /// The body's smallest distance to an obstacle (`None` without a body or obstacles).
     fn body_environment(
         &self,
         rotation: &nalgebra::Rotation3<f64>,
@@ -330,6 +331,16 @@ impl InterferenceModel {
         if self.body.is_empty() || self.obstacles.is_empty() {
             return None;
         }
+        // A body of few vertices is placed on the stack and measured by its vertices first;
+        // a larger one by its support, no vertex moved but the ones found.
+        let mut stack = [Vector3::zeros(); PLACED_VERTICES];
+        let placed = (self.body.len() <= PLACED_VERTICES).then(|| {
+            let placed = &mut stack[..self.body.len()];
+            for (world, local) in placed.iter_mut().zip(&self.body) {
+                *world = position + rotation * local;
+            }
+            &*placed
+        });
         let support = |u: &Vector3<f64>| {
             let local = rotation.inverse_transform_vector(u);
             position + rotation * self.body[crate::body::farthest_along(&self.body, &local)]
@@ -337,7 +348,10 @@ impl InterferenceModel {
         let middle = position + rotation * self.body_middle;
         let mut best: Option<BodyClearance> = None;
         for (k, obstacle) in self.obstacles.iter().enumerate() {
-            let d = obstacle.squared_distance_to_convex(support, &middle, self.body_size);
+            let d = match placed {
+                Some(points) => obstacle.squared_distance_to_hull(points),
+                None => obstacle.squared_distance_to_convex(support, &middle, self.body_size),
+            };
             if best.is_none_or(|b| d < b.distance) {
                 best = Some(BodyClearance {
                     distance: d,
@@ -384,7 +398,8 @@ impl InterferenceModel {
     }
 
     /// The cables' smallest distance to an obstacle (`None` without obstacles). The gap
-    /// between a cable's bounding box and the obstacle is a lower bound of their distance:
+    /// between a cable's bounding box and the obstacle, and the cable's distance to the
+    /// obstacle's centre less the half-diagonal, are lower bounds of their distance:
     /// the cable of the smallest gap is measured first, and every cable whose gap is already
     /// no smaller than the best distance found is skipped.
     fn environment(&self, segments: &[CableSegment]) -> Option<EnvironmentClearance> {
@@ -398,14 +413,15 @@ impl InterferenceModel {
                     .sup(&Vector3::zeros())
                     .norm_squared()
             };
+            // Ties go to the first (obstacle, cable) in order, as a plain scan has them.
+            let before = |i: usize, b: &EnvironmentClearance| (k, i) < (b.obstacle, b.cable);
             let mut consider = |i: usize, gap: f64| {
-                if best.is_some_and(|b| gap >= b.distance) {
+                if best.is_some_and(|b| gap > b.distance || (gap == b.distance && !before(i, &b))) {
                     return;
                 }
                 let s = &segments[i];
                 let d = obstacle.squared_distance_to_segment(&s.start, &s.end);
-                // Ties go to the lower cable, as in cable order.
-                if best.is_none_or(|b| d < b.distance || (d == b.distance && i < b.cable)) {
+                if best.is_none_or(|b| d < b.distance || (d == b.distance && before(i, &b))) {
                     best = Some(EnvironmentClearance {
                         distance: d,
                         cable: i,
@@ -456,16 +472,83 @@ fn closest_pair(segments: &[CableSegment], pairs: &[(usize, usize)]) -> Option<C
         *p = Prepared::of(s);
     }
     let mut best: Option<(f64, (usize, usize))> = None;
-    for &(i, j) in pairs {
-        let d = prepared_distance(&prepared[i], &prepared[j]);
-        if best.is_none_or(|(c, _)| d < c) {
-            best = Some((d, (i, j)));
+    if prepared.iter().all(|p| p.squared > 0.0) {
+        // Four pairs at a time, branch-free, in lanes the compiler vectorizes.
+        for chunk in pairs.chunks(LANES) {
+            let d = lane_distances(prepared, chunk);
+            for (&pair, &d) in chunk.iter().zip(&d) {
+                if best.is_none_or(|(c, _)| d < c) {
+                    best = Some((d, pair));
+                }
+            }
+        }
+    } else {
+        for &(i, j) in pairs {
+            let d = prepared_distance(&prepared[i], &prepared[j]);
+            if best.is_none_or(|(c, _)| d < c) {
+                best = Some((d, (i, j)));
+            }
         }
     }
     best.map(|(d, cables)| Clearance {
         distance: d.sqrt(),
         cables,
     })
+}
+
+/// Pairs measured together by [`lane_distances`].
+const LANES: usize = 4;
+
+/// [`prepared_distance`] of up to [`LANES`] pairs of segments of nonzero length at once (a
+/// short chunk repeats its last pair), as lanes of arrays with no branch: Ericson's clamping
+/// written as selects. With `t` clamped to `t_c ∈ {0, 1}`, `(b t_c − c) / a` is exactly the
+/// `−c / a` or `(b − c) / a` of the branching form, and each lane does the same operations in
+/// the same order, so both give the same bits (held by a test). A branch here is
+/// mispredicted about every other pair (where `t` falls is data-dependent); lanes trade
+/// those stalls for computing both sides.
+#[inline(always)]
+fn lane_distances(prepared: &[Prepared], chunk: &[(usize, usize)]) -> [f64; LANES] {
+    let lane = |k: usize| chunk[k.min(chunk.len() - 1)];
+    let mut r = [[0.0; LANES]; 3];
+    let mut d1 = [[0.0; LANES]; 3];
+    let mut d2 = [[0.0; LANES]; 3];
+    let (mut a, mut e, mut inv_a, mut inv_e) =
+        ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    for k in 0..LANES {
+        let (i, j) = lane(k);
+        let (one, two) = (&prepared[i], &prepared[j]);
+        for x in 0..3 {
+            r[x][k] = one.start[x] - two.start[x];
+            d1[x][k] = one.direction[x];
+            d2[x][k] = two.direction[x];
+        }
+        (a[k], e[k], inv_a[k], inv_e[k]) = (one.squared, two.squared, one.inverse, two.inverse);
+    }
+    let dot = |u: &[[f64; LANES]; 3], v: &[[f64; LANES]; 3], k: usize| {
+        u[0][k] * v[0][k] + u[1][k] * v[1][k] + u[2][k] * v[2][k]
+    };
+    let mut out = [0.0; LANES];
+    for k in 0..LANES {
+        let (b, c, f) = (dot(&d1, &d2, k), dot(&d1, &r, k), dot(&d2, &r, k));
+        let denominator = a[k] * e[k] - b * b;
+        let free = unit_clamp((b * f - c * e[k]) / denominator);
+        let s = if denominator > 1e-14 * a[k] * e[k] {
+            free
+        } else {
+            0.0
+        };
+        let t = (b * s + f) * inv_e[k];
+        let clamped = unit_clamp(t);
+        let again = unit_clamp((b * clamped - c) * inv_a[k]);
+        let s = if t == clamped { s } else { again };
+        let gap = [
+            r[0][k] + d1[0][k] * s - d2[0][k] * clamped,
+            r[1][k] + d1[1][k] * s - d2[1][k] * clamped,
+            r[2][k] + d1[2][k] * s - d2[2][k] * clamped,
+        ];
+        out[k] = gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2];
+    }
+    out
 }
 
 /// A segment as the pair distance reads it: start, direction, its squared length and that
@@ -500,30 +583,43 @@ fn prepared_distance(one: &Prepared, two: &Prepared) -> f64 {
     let (s, t) = if a == 0.0 && e == 0.0 {
         (0.0, 0.0)
     } else if a == 0.0 {
-        (0.0, (f * two.inverse).clamp(0.0, 1.0))
+        (0.0, unit_clamp(f * two.inverse))
     } else {
         let c = d1.dot(&r);
         if e == 0.0 {
-            ((-c * one.inverse).clamp(0.0, 1.0), 0.0)
+            (unit_clamp(-c * one.inverse), 0.0)
         } else {
             let b = d1.dot(d2);
             let denominator = a * e - b * b;
             let s = if denominator > 1e-14 * a * e {
-                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
+                unit_clamp((b * f - c * e) / denominator)
             } else {
                 0.0
             };
             let t = (b * s + f) * two.inverse;
             if t < 0.0 {
-                ((-c * one.inverse).clamp(0.0, 1.0), 0.0)
+                (unit_clamp(-c * one.inverse), 0.0)
             } else if t > 1.0 {
-                (((b - c) * one.inverse).clamp(0.0, 1.0), 1.0)
+                (unit_clamp((b - c) * one.inverse), 1.0)
             } else {
                 (s, t)
             }
         }
     };
     (r + d1 * s - d2 * t).norm_squared()
+}
+
+/// `x` clamped to [0, 1] by two comparisons, which compile to `maxsd`/`minsd`: `f64::clamp`
+/// also carries a NaN through, at the price of extra instructions, and no NaN reaches here
+/// (a pose's coordinates are finite, and the one division is by a denominator above zero).
+#[inline(always)]
+fn unit_clamp(x: f64) -> f64 {
+    let x = if x > 0.0 { x } else { 0.0 };
+    if x < 1.0 {
+        x
+    } else {
+        1.0
+    }
 }
 
 #[cfg(test)]
@@ -555,6 +651,16 @@ mod tests {
             let one = Prepared::of(&CableSegment { start: p1, end: q1 });
             let two = Prepared::of(&CableSegment { start: p2, end: q2 });
             let fast = prepared_distance(&one, &two);
+            if one.squared > 0.0 && two.squared > 0.0 {
+                // The lanes are the branching form written as selects: the same bits, in
+                // every lane of a chunk.
+                let both = [one, two];
+                let lanes = lane_distances(&both, &[(0, 1), (0, 1), (0, 1)]);
+                assert!(
+                    lanes.iter().all(|d| d.to_bits() == fast.to_bits()),
+                    "{lanes:?} vs {fast}"
+                );
+            }
             assert!(
                 (plain.sqrt() - fast.sqrt()).abs() <= 1e-12 * 8.0,
                 "{plain} vs {fast}"

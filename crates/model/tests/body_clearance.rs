@@ -190,3 +190,111 @@ fn the_interference_model_places_the_body_at_the_pose() {
         .unwrap();
     assert_eq!(low.body_environment.unwrap().distance, 0.0);
 }
+
+#[test]
+fn every_measure_of_the_model_is_the_plain_scan_of_its_definition() {
+    // The model prunes and vectorizes: cable pairs four at a time, cables against a box the
+    // smallest bounding-box gap first, the body by its support function. Here each measure
+    // is recomputed by the plain scan over every pair, every (obstacle, cable) and every
+    // obstacle with the hull of the placed vertices, on tilted poses of the paper robot with
+    // two boxes. Distances agree to 1e-12 (the pair distance multiplies by inverse lengths
+    // where the plain one divides); the pair, cable or obstacle named is the first attaining
+    // the minimum unless another is within that tolerance of it.
+    use cablebench_model::interference::{segment_distance, InterferenceModel};
+    let mut spec = cablebench_model::presets::scaled_cogiro().spec().clone();
+    spec.body = Some(PlatformBody::new(spec.attachments.clone()).unwrap());
+    spec.obstacles = vec![
+        Obstacle {
+            min: Vector3::new(-0.5, -0.5, 0.0),
+            max: Vector3::new(0.5, 0.5, 1.0),
+        },
+        Obstacle {
+            min: Vector3::new(2.0, -1.8, 0.0),
+            max: Vector3::new(3.0, -1.0, 1.5),
+        },
+    ];
+    let robot = Robot::new(spec.clone()).unwrap();
+    let model = InterferenceModel::new(&robot);
+    let mut g = Lcg(0xfeed_beef_cafe_f00d);
+    let tol = 1e-12;
+    let (mut pose_count, mut met) = (0, 0);
+    for _ in 0..600 {
+        let p = Vector3::new(
+            9.0 * (g.next() - 0.5),
+            3.4 * (g.next() - 0.5),
+            0.1 + 2.3 * g.next(),
+        );
+        let (r, q, y) = (
+            0.3 * (g.next() - 0.5),
+            0.3 * (g.next() - 0.5),
+            0.6 * (g.next() - 0.5),
+        );
+        let pose = Pose::from_rpy(p, r, q, y);
+        let m = model.at(&robot, &pose).unwrap();
+        let rotation = pose.orientation.to_rotation_matrix();
+        let starts: Vec<Vector3<f64>> = spec
+            .attachments
+            .iter()
+            .map(|a| pose.position + rotation * a)
+            .collect();
+        let ends = &spec.anchors;
+        // Cable pairs (the paper robot's share no endpoint).
+        let mut pairs = Vec::new();
+        for i in 0..8 {
+            for j in i + 1..8 {
+                let d = segment_distance(&starts[i], &ends[i], &starts[j], &ends[j]).distance;
+                pairs.push((d, (i, j)));
+            }
+        }
+        let least = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        let c = m.cables.unwrap();
+        assert!(
+            (c.distance - least).abs() <= tol,
+            "{} vs {least}",
+            c.distance
+        );
+        let near: Vec<_> = pairs.iter().filter(|p| p.0 <= least + tol).collect();
+        if near.len() == 1 {
+            assert_eq!(c.cables, near[0].1);
+        }
+        // Cables against the boxes, in (obstacle, cable) order.
+        let mut cable_box = Vec::new();
+        for (k, b) in spec.obstacles.iter().enumerate() {
+            for i in 0..8 {
+                let d = b.squared_distance_to_segment(&starts[i], &ends[i]).sqrt();
+                cable_box.push((d, k, i));
+            }
+        }
+        let least = cable_box.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        let e = m.environment.unwrap();
+        assert!(
+            (e.distance - least).abs() <= tol,
+            "{} vs {least}",
+            e.distance
+        );
+        let near: Vec<_> = cable_box.iter().filter(|p| p.0 <= least + tol).collect();
+        if near.len() == 1 {
+            assert_eq!((e.obstacle, e.cable), (near[0].1, near[0].2));
+        }
+        // The body, its vertices placed.
+        let placed: Vec<Vector3<f64>> = starts.clone();
+        let body: Vec<f64> = spec
+            .obstacles
+            .iter()
+            .map(|b| b.squared_distance_to_hull(&placed).sqrt())
+            .collect();
+        let least = body.iter().copied().fold(f64::INFINITY, f64::min);
+        let b = m.body_environment.unwrap();
+        assert!(
+            (b.distance - least).abs() <= 1e-9,
+            "{} vs {least}",
+            b.distance
+        );
+        met += usize::from(least == 0.0);
+        pose_count += 1;
+    }
+    assert!(
+        pose_count == 600 && met > 5,
+        "{met} poses with the body in a box"
+    );
+}
