@@ -314,7 +314,7 @@ impl<'a> PoseSolver<'a> {
         solved: &mut Vec<(Solution, u64)>,
     ) {
         let prepared = self.prepare(pose, motion);
-        self.solve_prepared(prepared, warm, out, solved, &mut []);
+        self.solve_prepared(&prepared, warm, out, solved, &mut []);
     }
 
     /// The pose's cables and problem, or the status of its rows when there is no problem.
@@ -333,26 +333,26 @@ impl<'a> PoseSolver<'a> {
     /// computed beforehand in a batch (taken from it; empty when none was).
     fn solve_prepared(
         &self,
-        prepared: Prepared,
+        prepared: &Prepared,
         warm: Option<&mut [Option<DVector<f64>>]>,
         out: &mut Rows,
         solved: &mut Vec<(Solution, u64)>,
         answered: &mut [Option<(Solution, u64)>],
     ) {
         let (physics, problem) = match prepared {
-            Ok(ready) => ready,
+            Ok((physics, problem)) => (physics, problem),
             Err(status) => {
-                self.empty_rows(status, out);
+                self.empty_rows(*status, out);
                 return;
             }
         };
-        self.cold_solves(&problem, solved, answered);
+        self.cold_solves(problem, solved, answered);
         // Warm solves after all cold ones (so no cold time includes them).
-        let warm_rows = warm.map(|previous| self.warm_solves(&problem, solved, previous));
+        let warm_rows = warm.map(|previous| self.warm_solves(problem, solved, previous));
         for (k, (s, time_ns)) in solved.drain(..).enumerate() {
             let warm = warm_rows.as_ref().and_then(|w| w.get(k).copied());
-            self.store_row(&problem, k, s, time_ns, warm, out);
-            if let Some(physics) = &physics {
+            self.store_row(problem, k, s, time_ns, warm, out);
+            if let Some(physics) = physics {
                 self.store_cable_outputs(physics, k, out);
             }
         }
@@ -529,27 +529,27 @@ impl<'a> PoseSolver<'a> {
             self.plan.tolerance,
             self.plan.settings,
         )
-        .ok()?
-        .with_shared_results();
+        .ok()?;
+        problem.share_results();
         // Per-pose data only some methods read (none of it, and no clock reading, otherwise),
-        // timed so that each such method counts it. Reassigned only where it applies: a
-        // problem is large enough that every move shows in a pose's cost.
+        // timed so that each such method counts it. Set in place: a problem is large enough
+        // that every move shows in a pose's cost.
         if let Some(model) = &self.interference {
             let start = Instant::now();
             if let Ok(measures) = model.at(robot, pose) {
-                problem = problem.with_interference(measures, elapsed_ns(start));
+                problem.set_interference(measures, elapsed_ns(start));
             }
         }
         if self.dynamics {
             let start = Instant::now();
             if let Some(dynamics) = PoseDynamics::at(robot, pose) {
-                problem = problem.with_dynamics(dynamics, elapsed_ns(start));
+                problem.set_dynamics(dynamics, elapsed_ns(start));
             }
         }
         if let Some(set) = self.wrench_set {
             // Each external wrench of the set replaces the robot's own.
             let gravity = required + robot.spec().external_wrench;
-            problem = problem.with_wrench_set(set.reflected(&gravity));
+            problem.set_wrench_set(set.reflected(&gravity));
         }
         Some(problem)
     }
@@ -794,7 +794,7 @@ impl PoseSolver<'_> {
                 .map(|(i, pose)| self.prepare(pose, motions.map(|m| &m[first + i])))
                 .collect();
             let mut answered = self.batch_answers(&prepared, first);
-            for (prepared, answered) in prepared.into_iter().zip(&mut answered) {
+            for (prepared, answered) in prepared.iter().zip(&mut answered) {
                 self.solve_prepared(
                     prepared,
                     warm.as_deref_mut(),

@@ -121,8 +121,13 @@ impl Problem {
     /// must equal), for the workspace analyses that test a set. Tension-distribution methods
     /// ignore it.
     pub fn with_wrench_set(mut self, wrenches: WrenchSet) -> Problem {
-        self.wrench_set = Some(wrenches);
+        self.set_wrench_set(wrenches);
         self
+    }
+
+    /// [`Problem::with_wrench_set`] in place.
+    pub fn set_wrench_set(&mut self, wrenches: WrenchSet) {
+        self.wrench_set = Some(wrenches);
     }
 
     /// The vertices of the required wrench set the pose must hold: those of
@@ -139,8 +144,13 @@ impl Problem {
     /// cost to compute in ns: a method that reads them counts that time as its own (as it
     /// does for shared sub-results).
     pub fn with_interference(mut self, measures: PoseInterference, cost_ns: u64) -> Problem {
-        self.interference = Some(Box::new((measures, cost_ns)));
+        self.set_interference(measures, cost_ns);
         self
+    }
+
+    /// [`Problem::with_interference`] in place.
+    pub fn set_interference(&mut self, measures: PoseInterference, cost_ns: u64) {
+        self.interference = Some(Box::new((measures, cost_ns)));
     }
 
     /// The interference measures given by [`Problem::with_interference`] and their cost (ns).
@@ -151,8 +161,13 @@ impl Problem {
     /// This problem with the platform's dynamics at the pose, for the methods whose
     /// [`crate::PoseData`] asks for them, and their cost (ns), as for the interference.
     pub fn with_dynamics(mut self, dynamics: PoseDynamics, cost_ns: u64) -> Problem {
-        self.dynamics = Some(Box::new((dynamics, cost_ns)));
+        self.set_dynamics(dynamics, cost_ns);
         self
+    }
+
+    /// [`Problem::with_dynamics`] in place.
+    pub fn set_dynamics(&mut self, dynamics: PoseDynamics, cost_ns: u64) {
+        self.dynamics = Some(Box::new((dynamics, cost_ns)));
     }
 
     /// The dynamics given by [`Problem::with_dynamics`] and their cost (ns).
@@ -215,8 +230,13 @@ impl Problem {
     /// This problem with sharing of sub-results between the methods solved on it turned on
     /// (see [`crate::shared`]): for running many methods per pose. Answers are unchanged.
     pub fn with_shared_results(mut self) -> Problem {
-        self.shared = SharedResults::enabled();
+        self.share_results();
         self
+    }
+
+    /// [`Problem::with_shared_results`] in place (a problem is large: a move is a copy).
+    pub fn share_results(&mut self) {
+        self.shared = SharedResults::enabled();
     }
 
     /// Sub-results the methods of this pose share (see [`crate::shared`]).
