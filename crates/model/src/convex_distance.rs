@@ -20,15 +20,18 @@
 //! at most 3 × 3, by Cramer's rule) that lies in the subset's hull (barycentric coordinates
 //! ≥ 0); the least of those is the nearest point of the whole hull. Only the subsets holding
 //! the newest point need be tried: the previous point `x` was nearest on the old simplex and
-//! `w` improves on it (`x·w < ‖x‖²`), so the new nearest point carries `w` (Gilbert et al.,
-//! 1988, §III). At most eight small systems a step: no case analysis to get wrong.
+//! `w` improves on it (`x·w < ‖x‖²`), so the new nearest point carries `w` (a property the
+//! iteration's convergence proof in Gilbert et al. rests on). At most seven small systems a
+//! step besides the newest point alone: no case analysis to get wrong. Should `MAX_STEPS`
+//! ever be reached, the upper bound `‖x‖²` is returned; a platform body against a box takes a
+//! few steps.
 
 use nalgebra::Vector3;
 
 /// Lower and upper bounds agree to this relative gap (on the squared distance) at the end.
 const RELATIVE: f64 = 1e-12;
 
-/// A bound on the iterations (polytopes of a few dozen vertices need fewer than 20).
+/// A bound on the iterations.
 const MAX_STEPS: usize = 64;
 
 /// The squared distance between convex sets A and B given by their support functions
