@@ -345,12 +345,14 @@ impl InterferenceModel {
             let local = rotation.inverse_transform_vector(u);
             position + rotation * self.body[crate::body::farthest_along(&self.body, &local)]
         };
-        let middle = position + rotation * self.body_middle;
         let mut best: Option<BodyClearance> = None;
         for (k, obstacle) in self.obstacles.iter().enumerate() {
             let d = match placed {
                 Some(points) => obstacle.squared_distance_to_hull(points),
-                None => obstacle.squared_distance_to_convex(support, &middle, self.body_size),
+                None => {
+                    let middle = position + rotation * self.body_middle;
+                    obstacle.squared_distance_to_convex(support, &middle, self.body_size)
+                }
             };
             if best.is_none_or(|b| d < b.distance) {
                 best = Some(BodyClearance {
@@ -398,10 +400,9 @@ impl InterferenceModel {
     }
 
     /// The cables' smallest distance to an obstacle (`None` without obstacles). The gap
-    /// between a cable's bounding box and the obstacle, and the cable's distance to the
-    /// obstacle's centre less the half-diagonal, are lower bounds of their distance:
+    /// between a cable's bounding box and the obstacle is a lower bound of their distance:
     /// the cable of the smallest gap is measured first, and every cable whose gap is already
-    /// no smaller than the best distance found is skipped.
+    /// above the best distance found (or equal to it, for a later cable) is skipped.
     fn environment(&self, segments: &[CableSegment]) -> Option<EnvironmentClearance> {
         let mut best: Option<EnvironmentClearance> = None;
         let mut gaps = [0.0; STACK_CABLES];
@@ -583,24 +584,24 @@ fn prepared_distance(one: &Prepared, two: &Prepared) -> f64 {
     let (s, t) = if a == 0.0 && e == 0.0 {
         (0.0, 0.0)
     } else if a == 0.0 {
-        (0.0, unit_clamp(f * two.inverse))
+        (0.0, (f * two.inverse).clamp(0.0, 1.0))
     } else {
         let c = d1.dot(&r);
         if e == 0.0 {
-            (unit_clamp(-c * one.inverse), 0.0)
+            ((-c * one.inverse).clamp(0.0, 1.0), 0.0)
         } else {
             let b = d1.dot(d2);
             let denominator = a * e - b * b;
             let s = if denominator > 1e-14 * a * e {
-                unit_clamp((b * f - c * e) / denominator)
+                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
             } else {
                 0.0
             };
             let t = (b * s + f) * two.inverse;
             if t < 0.0 {
-                (unit_clamp(-c * one.inverse), 0.0)
+                ((-c * one.inverse).clamp(0.0, 1.0), 0.0)
             } else if t > 1.0 {
-                (unit_clamp((b - c) * one.inverse), 1.0)
+                (((b - c) * one.inverse).clamp(0.0, 1.0), 1.0)
             } else {
                 (s, t)
             }
@@ -609,9 +610,10 @@ fn prepared_distance(one: &Prepared, two: &Prepared) -> f64 {
     (r + d1 * s - d2 * t).norm_squared()
 }
 
-/// `x` clamped to [0, 1] by two comparisons, which compile to `maxsd`/`minsd`: `f64::clamp`
-/// also carries a NaN through, at the price of extra instructions, and no NaN reaches here
-/// (a pose's coordinates are finite, and the one division is by a denominator above zero).
+/// `x` clamped to [0, 1] by two comparisons, which compile to `maxsd`/`minsd` in the lanes
+/// (`f64::clamp` also carries a NaN through, at the price of extra instructions). A NaN
+/// becomes 0: one arises only from a zero denominator, whose value the lanes' select drops;
+/// for every other value it is `f64::clamp`.
 #[inline(always)]
 fn unit_clamp(x: f64) -> f64 {
     let x = if x > 0.0 { x } else { 0.0 };

@@ -15,24 +15,8 @@
 //! then the distance must be 0. Tolerance: 1e-9 of the bodies' size (about 1), against the
 //! iteration's stopping rule of 1e-12 relative on the squared distance.
 
+use crate::common::Lcg;
 use cablebench_model::{Obstacle, PlatformBody, Pose, Robot, Vector3};
-
-/// A deterministic generator in [0, 1).
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn point(&mut self, centre: Vector3<f64>, size: f64) -> Vector3<f64> {
-        centre + Vector3::new(self.next() - 0.5, self.next() - 0.5, self.next() - 0.5) * size
-    }
-}
 
 fn corners(b: &Obstacle) -> Vec<Vector3<f64>> {
     (0..8)
@@ -246,36 +230,18 @@ fn every_measure_of_the_model_is_the_plain_scan_of_its_definition() {
                 pairs.push((d, (i, j)));
             }
         }
-        let least = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
         let c = m.cables.unwrap();
-        assert!(
-            (c.distance - least).abs() <= tol,
-            "{} vs {least}",
-            c.distance
-        );
-        let near: Vec<_> = pairs.iter().filter(|p| p.0 <= least + tol).collect();
-        if near.len() == 1 {
-            assert_eq!(c.cables, near[0].1);
-        }
+        assert_first_least(&pairs, c.distance, c.cables, tol);
         // Cables against the boxes, in (obstacle, cable) order.
         let mut cable_box = Vec::new();
         for (k, b) in spec.obstacles.iter().enumerate() {
             for i in 0..8 {
                 let d = b.squared_distance_to_segment(&starts[i], &ends[i]).sqrt();
-                cable_box.push((d, k, i));
+                cable_box.push((d, (k, i)));
             }
         }
-        let least = cable_box.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
         let e = m.environment.unwrap();
-        assert!(
-            (e.distance - least).abs() <= tol,
-            "{} vs {least}",
-            e.distance
-        );
-        let near: Vec<_> = cable_box.iter().filter(|p| p.0 <= least + tol).collect();
-        if near.len() == 1 {
-            assert_eq!((e.obstacle, e.cable), (near[0].1, near[0].2));
-        }
+        assert_first_least(&cable_box, e.distance, (e.obstacle, e.cable), tol);
         // The body, its vertices placed.
         let placed: Vec<Vector3<f64>> = starts.clone();
         let body: Vec<f64> = spec
@@ -297,4 +263,20 @@ fn every_measure_of_the_model_is_the_plain_scan_of_its_definition() {
         pose_count == 600 && met > 5,
         "{met} poses with the body in a box"
     );
+}
+
+/// `distance` is the least of the `candidates` (distance, what attains it) to `tol`, and
+/// `named` the candidate attaining it unless another is within `tol` of it.
+fn assert_first_least<T: PartialEq + std::fmt::Debug + Copy>(
+    candidates: &[(f64, T)],
+    distance: f64,
+    named: T,
+    tol: f64,
+) {
+    let least = candidates.iter().map(|c| c.0).fold(f64::INFINITY, f64::min);
+    assert!((distance - least).abs() <= tol, "{distance} vs {least}");
+    let near: Vec<_> = candidates.iter().filter(|c| c.0 <= least + tol).collect();
+    if near.len() == 1 {
+        assert_eq!(named, near[0].1);
+    }
 }

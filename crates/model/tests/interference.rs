@@ -3,6 +3,7 @@
 //! point-like segments), a hand-built crossing of two cables that must collide, and the
 //! clearance of the paper's robot against every pair's sampled distance.
 
+use crate::common::Lcg;
 use cablebench_model::interference::{
     cable_clearance, cable_segments, segment_distance, CableSegment,
 };
@@ -34,23 +35,6 @@ fn sampling_error(
     ((q1 - p1).norm() + (q2 - p2).norm()) / (2.0 * 400.0)
 }
 
-/// A deterministic generator of coordinates in [−2, 2).
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        4.0 * ((self.0 >> 11) as f64 / (1u64 << 53) as f64) - 2.0
-    }
-
-    fn point(&mut self) -> Vector3<f64> {
-        Vector3::new(self.next(), self.next(), self.next())
-    }
-}
-
 fn check(p1: Vector3<f64>, q1: Vector3<f64>, p2: Vector3<f64>, q2: Vector3<f64>) {
     let got = segment_distance(&p1, &q1, &p2, &q2);
     let brute = sampled(&p1, &q1, &p2, &q2);
@@ -73,7 +57,9 @@ fn check(p1: Vector3<f64>, q1: Vector3<f64>, p2: Vector3<f64>, q2: Vector3<f64>)
 fn the_segment_distance_agrees_with_sampling_both_segments() {
     let mut rng = Lcg(7);
     for _ in 0..40 {
-        check(rng.point(), rng.point(), rng.point(), rng.point());
+        // Coordinates in [−2, 2).
+        let mut point = || rng.point(Vector3::zeros(), 4.0);
+        check(point(), point(), point(), point());
     }
     let v = Vector3::new;
     // Parallel and overlapping, parallel and apart end to end, collinear, a point against a

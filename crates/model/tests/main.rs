@@ -4,6 +4,7 @@
 
 mod body_clearance;
 mod catenary;
+mod common;
 mod interference;
 mod pulleys;
 mod stiffness;

@@ -32,9 +32,10 @@ pub(super) fn fmt_bytes(bytes: u64) -> String {
     }
 }
 
-/// A per-pose output's statistic: whole-number outputs (unit `count`, `cable` or `obstacle`) as whole
-/// numbers, or halves (an even count's median is the mean of its two middle values), where a
-/// sketched median lands within 0.5 % of one; other outputs to four significant digits.
+/// A per-pose output's statistic: whole-number outputs (unit `count`, `cable` or `obstacle`)
+/// as whole numbers, or halves (an even count's median is the mean of its two middle
+/// values), where a sketched median lands within 0.5 % of one; other outputs to four
+/// significant digits.
 pub(crate) fn fmt_output(v: f64, unit: &str) -> String {
     if matches!(unit, "count" | "cable" | "obstacle") && v.is_finite() {
         let half = (2.0 * v).round() / 2.0;

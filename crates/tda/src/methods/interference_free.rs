@@ -1,13 +1,12 @@
 //! The interference-free workspace: the poses where no two cables touch, no cable enters the
 //! platform's body, and neither a cable nor the body meets a box of the environment.
 //! Cable–cable interference as the shortest distance between straight cable segments
-//! (Perreault, Cardou, Gosselin & Otis,
-//! "Geometric determination of the interference-free constant-orientation workspace of
-//! parallel cable-driven mechanisms", *ASME Journal of Mechanisms and Robotics* 2(3), 2010;
-//! CASPR's `interference_free_mindistance_cable_cable`), with segments ending at the swivel
-//! pulleys' exit points; cable–platform interference at the attachment points (Pott,
-//! *Cable-Driven Parallel Robots: Theory and Application*, Springer 2018, collision of the
-//! cable with the platform's faces).
+//! (Perreault, Cardou, Gosselin & Otis, "Geometric determination of the interference-free
+//! constant-orientation workspace of parallel cable-driven mechanisms", *ASME Journal of
+//! Mechanisms and Robotics* 2(3), 2010; CASPR's `interference_free_mindistance_cable_cable`),
+//! with segments ending at the swivel pulleys' exit points; cable–platform interference at the
+//! attachment points (Pott, *Cable-Driven Parallel Robots: Theory and Application*, Springer
+//! 2018, collision of the cable with the platform's faces).
 //!
 //! A pose is inside iff
 //!
