@@ -25,6 +25,26 @@ macro_rules! say {
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+/// `mi_option_purge_delay` of mimalloc's `mi_option_t` (`include/mimalloc.h`, the same index
+/// in its versions 2 and 3): how long freed memory waits before it is returned to the system.
+const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
+
+/// Keeps freed memory in the process instead of returning it to the system after mimalloc's
+/// default 10 ms. Each batch of a run frees tens of megabytes (its rows, its encoded pages) that
+/// the next batch allocates again: returned, every one of those pages faults and is zeroed by
+/// the kernel anew, about 4 % of a paper run's CPU time (32,000 page faults against 1,000).
+/// The process then holds its peak memory until it exits, which a run's batches bound. A
+/// `MIMALLOC_PURGE_DELAY` in the environment is left to decide. Called first in `main`, before
+/// any other thread exists (mimalloc's option setter is not thread safe).
+#[allow(unsafe_code)]
+fn keep_freed_memory() {
+    if std::env::var_os("MIMALLOC_PURGE_DELAY").is_none() {
+        // SAFETY: a plain C call with a valid option index and value, made while this is the
+        // process's only thread.
+        unsafe { libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, -1) };
+    }
+}
+
 /// Benchmark tension-distribution methods of cable-driven parallel robots.
 ///
 /// An experiment file (YAML) names robots, pose sets and method families; `run` solves every
@@ -212,6 +232,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    keep_freed_memory();
     let cli = Cli::parse();
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -80,9 +80,35 @@ pub struct EncodedGroup {
     pub(crate) busy: Duration,
 }
 
-/// Streams row groups into a `poses.parquet` file.
-pub struct PosesWriter<W: Write> {
+/// The file side of a streamed Parquet file: encoded row groups appended in order, then the
+/// footer. Separate from the encoders ([`PosesEncoder`], [`AdmissibilityEncoder`]) so that a
+/// run writes (and hashes) on a thread of its own while the next batch is encoded.
+pub struct GroupFile<W: Write> {
     file: FileWriter<W>,
+}
+
+impl<W: Write> GroupFile<W> {
+    /// Appends an encoded group to the file as one row group (none for a group without rows:
+    /// a batch without an admissible row under `per_pose: admissible-only`).
+    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
+        write_group(&mut self.file, group)
+    }
+
+    /// Writes the footer (with the Arrow schema) and returns the sink.
+    pub fn finish(mut self) -> Result<W, String> {
+        self.file.end(None).map_err(|e| e.to_string())?;
+        Ok(self.file.into_inner())
+    }
+}
+
+/// Streams row groups into a `poses.parquet` file: a [`PosesEncoder`] and its [`GroupFile`].
+pub struct PosesWriter<W: Write> {
+    encoder: PosesEncoder,
+    file: GroupFile<W>,
+}
+
+/// Encodes batches into the row groups of a `poses.parquet` file.
+pub struct PosesEncoder {
     fields: Vec<ParquetType>,
     options: WriteOptions,
     width: usize,
@@ -140,8 +166,7 @@ impl<W: Write> PosesWriter<W> {
         let statuses: Vec<&str> = (0..RowStatus::COUNT)
             .map(|i| RowStatus::from_index(i).expect("dense index").as_str())
             .collect();
-        Ok(PosesWriter {
-            file,
+        let encoder = PosesEncoder {
             fields,
             options,
             width,
@@ -150,27 +175,42 @@ impl<W: Write> PosesWriter<W> {
             keep,
             methods: Utf8Array::<i64>::from_slice(ids),
             statuses: Utf8Array::<i64>::from_slice(statuses),
+        };
+        Ok(PosesWriter {
+            encoder,
+            file: GroupFile { file },
         })
     }
 
+    /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool.
+    pub(crate) fn encode(&self, batch: Batch<'_>) -> Result<EncodedGroup, String> {
+        self.encoder.encode(batch)
+    }
+
+    /// Appends an encoded group to the file as one row group (none for a group without rows:
+    /// a batch without an admissible row under `per_pose: admissible-only`).
+    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
+        self.file.write(group)
+    }
+
+    /// Writes the footer (with the Arrow schema) and returns the sink.
+    pub fn finish(self) -> Result<W, String> {
+        self.file.finish()
+    }
+
+    /// The encoder and the file, to be used on different threads.
+    pub(crate) fn into_parts(self) -> (PosesEncoder, GroupFile<W>) {
+        (self.encoder, self.file)
+    }
+}
+
+impl PosesEncoder {
     /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool. Needs
     /// only `&self`, so it can run while the previous group is being written.
     pub(crate) fn encode(&self, batch: Batch<'_>) -> Result<EncodedGroup, String> {
         let started = Instant::now();
         let arrays = self.arrays(batch)?;
         encode_columns(arrays, &self.fields, self.options, started.elapsed())
-    }
-
-    /// Appends an encoded group to the file as one row group (none for a group without rows:
-    /// a batch without an admissible row under `per_pose: admissible-only`).
-    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
-        write_group(&mut self.file, group)
-    }
-
-    /// Writes the footer (with the Arrow schema) and returns the sink.
-    pub fn finish(mut self) -> Result<W, String> {
-        self.file.end(None).map_err(|e| e.to_string())?;
-        Ok(self.file.into_inner())
     }
 
     /// The arrays of `batch` in schema order, each with its encoding.
@@ -464,9 +504,15 @@ pub(crate) fn admissibility_schema(ids: &[String]) -> Schema {
 }
 
 /// Streams row groups into an `admissibility.parquet` file: one row per pose, one Boolean
-/// column per method (Parquet bit-packs them: one bit per pose × method).
+/// column per method (Parquet bit-packs them: one bit per pose × method). An
+/// [`AdmissibilityEncoder`] and its [`GroupFile`].
 pub struct AdmissibilityWriter<W: Write> {
-    file: FileWriter<W>,
+    encoder: AdmissibilityEncoder,
+    file: GroupFile<W>,
+}
+
+/// Encodes batches into the row groups of an `admissibility.parquet` file.
+pub struct AdmissibilityEncoder {
     fields: Vec<ParquetType>,
     options: WriteOptions,
     methods: usize,
@@ -490,14 +536,39 @@ impl<W: Write> AdmissibilityWriter<W> {
         let options = write_options();
         let file = FileWriter::try_new(sink, schema, streamed_file_options())
             .map_err(|e| e.to_string())?;
-        Ok(AdmissibilityWriter {
-            file,
+        let encoder = AdmissibilityEncoder {
             fields,
             options,
             methods: ids.len(),
+        };
+        Ok(AdmissibilityWriter {
+            encoder,
+            file: GroupFile { file },
         })
     }
 
+    /// Builds and encodes the rows of `batch`'s poses, in parallel on the current rayon pool.
+    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
+        self.encoder.encode(batch)
+    }
+
+    /// Appends an encoded group to the file as one row group.
+    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
+        self.file.write(group)
+    }
+
+    /// Writes the footer (with the Arrow schema) and returns the sink.
+    pub fn finish(self) -> Result<W, String> {
+        self.file.finish()
+    }
+
+    /// The encoder and the file, to be used on different threads.
+    pub(crate) fn into_parts(self) -> (AdmissibilityEncoder, GroupFile<W>) {
+        (self.encoder, self.file)
+    }
+}
+
+impl AdmissibilityEncoder {
     /// Builds and encodes the rows of `batch`'s poses, in parallel on the current rayon pool.
     pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
         let started = Instant::now();
@@ -540,17 +611,6 @@ impl<W: Write> AdmissibilityWriter<W> {
             ));
         }
         encode_columns(out, &self.fields, self.options, started.elapsed())
-    }
-
-    /// Appends an encoded group to the file as one row group.
-    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
-        write_group(&mut self.file, group)
-    }
-
-    /// Writes the footer (with the Arrow schema) and returns the sink.
-    pub fn finish(mut self) -> Result<W, String> {
-        self.file.end(None).map_err(|e| e.to_string())?;
-        Ok(self.file.into_inner())
     }
 }
 

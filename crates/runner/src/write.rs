@@ -1,6 +1,8 @@
 //! Streaming solved batches into Parquet and writing all three files atomically.
 
-use crate::encode::{AdmissibilityWriter, PosesWriter};
+use crate::encode::{
+    AdmissibilityEncoder, AdmissibilityWriter, EncodedGroup, GroupFile, PosesEncoder, PosesWriter,
+};
 use crate::execute::{execute_shard, method_ids, Batch, OutputLayout};
 use crate::manifest::{self, HashingWriter, IoErrorSlot};
 use crate::summary::SummaryBuilder;
@@ -252,51 +254,66 @@ fn write_remaining(
 /// The byte sink of a per-pose file: its temporary file, buffered and hashed.
 type FileSink = HashingWriter<std::io::BufWriter<std::fs::File>>;
 
-/// A per-pose file being streamed: its encoder over the temporary file, the final path, and
-/// the sink's I/O error (so a full disk is reported as itself, not as the encoder's wrapping).
-struct FileStream<E> {
-    encoder: E,
+/// Where a per-pose file goes: its final path and its sink's I/O error (so a full disk is
+/// reported as itself, not as the encoder's wrapping).
+#[derive(Clone)]
+struct FilePlace {
     path: PathBuf,
     io: IoErrorSlot,
 }
 
+impl FilePlace {
+    /// An error on this file, explained by the sink's I/O error if there was one.
+    fn err(&self, message: String) -> (PathBuf, String) {
+        (self.path.clone(), self.io.explain(message))
+    }
+}
+
+/// A per-pose file being streamed, in the two halves that run on different threads: its
+/// encoder (the writer thread) and its file over the temporary file (the I/O thread).
+struct FileStream<E> {
+    encoder: E,
+    file: GroupFile<FileSink>,
+    place: FilePlace,
+}
+
 impl<E> FileStream<E> {
-    /// Creates `file`'s temporary file and the encoder `new` makes over it.
+    /// Creates `file`'s temporary file and the encoder and file `new` makes over it.
     fn open(
         file: &TempFile,
-        new: impl FnOnce(FileSink) -> Result<E, String>,
+        new: impl FnOnce(FileSink) -> Result<(E, GroupFile<FileSink>), String>,
     ) -> Result<Self, (PathBuf, String)> {
         let created = file
             .create()
             .map_err(|e| (file.path.clone(), e.to_string()))?;
         let sink = HashingWriter::new(std::io::BufWriter::new(created));
-        let io = sink.io_errors();
-        let encoder = new(sink).map_err(|m| (file.path.clone(), io.explain(m)))?;
+        let place = FilePlace {
+            path: file.path.clone(),
+            io: sink.io_errors(),
+        };
+        let (encoder, file) = new(sink).map_err(|m| place.err(m))?;
         Ok(FileStream {
             encoder,
-            path: file.path.clone(),
-            io,
+            file,
+            place,
         })
     }
+}
 
-    /// An error on this file, explained by the sink's I/O error if there was one.
-    fn err(&self, message: String) -> (PathBuf, String) {
-        (self.path.clone(), self.io.explain(message))
-    }
+/// A per-pose file's half on the I/O thread: its row groups are appended in order.
+struct OpenFile {
+    file: GroupFile<FileSink>,
+    place: FilePlace,
+}
 
-    /// Closes the encoder (`finish` returns its sink) and the file, recorded as `name`; with
-    /// the seconds its hashing took.
-    fn finish(
-        self,
-        name: &str,
-        finish: impl FnOnce(E) -> Result<FileSink, String>,
-    ) -> Result<(FileRecord, f64), (PathBuf, String)> {
-        let (path, io) = (self.path, self.io);
-        let sink = finish(self.encoder).map_err(|m| (path.clone(), io.explain(m)))?;
+impl OpenFile {
+    /// Closes the file (its footer, then the sink), recorded as `name`; with the seconds its
+    /// hashing took.
+    fn finish(self, name: &str) -> Result<(FileRecord, f64), (PathBuf, String)> {
+        let place = self.place;
+        let sink = self.file.finish().map_err(|m| place.err(m))?;
         let hashing = sink.hash_seconds();
-        let record = sink
-            .finish(name)
-            .map_err(|e| (path.clone(), io.explain(e.to_string())))?;
+        let record = sink.finish(name).map_err(|e| place.err(e.to_string()))?;
         Ok((record, hashing))
     }
 }
@@ -313,53 +330,89 @@ struct Streamed {
     stages: StageSeconds,
 }
 
-/// The per-pose files being streamed: `poses.parquet`, `admissibility.parquet`.
-type Streams = (
-    Option<FileStream<PosesWriter<FileSink>>>,
-    Option<FileStream<AdmissibilityWriter<FileSink>>>,
+/// The encoders of the per-pose files being streamed (`poses.parquet`,
+/// `admissibility.parquet`), with where each file goes.
+type Encoders = (
+    Option<(PosesEncoder, FilePlace)>,
+    Option<(AdmissibilityEncoder, FilePlace)>,
 );
 
+/// The files being streamed, on the I/O thread: `poses.parquet`, `admissibility.parquet`.
+type OpenFiles = (Option<OpenFile>, Option<OpenFile>);
+
+/// Which per-pose file an encoded row group belongs to.
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    Poses,
+    Admissibility,
+}
+
 /// The writer thread: folds each batch received into `summary`, then encodes it into the
-/// per-pose files (both as tasks on `pool`), until the channel closes; returns the streams to
-/// be finished and the seconds spent folding, encoding and writing.
+/// per-pose files (both as tasks on `pool`) and hands the encoded groups to the I/O thread
+/// (`groups`), until the channel closes; returns the seconds spent folding and encoding.
 fn encode_batches(
     receive: std::sync::mpsc::Receiver<Batch<'_>>,
     pool: &rayon::ThreadPool,
     (summary, mut scratch): (&mut SummaryBuilder, Option<SummaryBuilder>),
-    (mut poses, mut admissibility): Streams,
+    (poses, admissibility): &Encoders,
+    groups: std::sync::mpsc::SyncSender<(Target, EncodedGroup)>,
     slowdown: Slowdown,
-) -> Result<(Streams, [Duration; 3]), (PathBuf, String)> {
-    let (mut folding, mut encoding, mut writing) = (Duration::ZERO, Duration::ZERO, Duration::ZERO);
+) -> Result<[Duration; 2], (PathBuf, String)> {
+    let (mut folding, mut encoding) = (Duration::ZERO, Duration::ZERO);
+    // A closed channel means the I/O thread failed; its error is the one reported.
+    let stopped = |place: &FilePlace| place.err("the file writer stopped".into());
     for batch in receive {
         folding += pool.install(|| {
             let busy = summary.add(&batch);
             busy + scratch.as_mut().map_or(Duration::ZERO, |s| s.add(&batch))
         });
-        if let (Slowdown::Encode, Some(s)) = (slowdown, &poses) {
+        if let (Slowdown::Encode, Some((encoder, place))) = (slowdown, poses) {
             let again = batch.clone();
-            pool.install(|| s.encoder.encode(again))
-                .map_err(|m| s.err(m))?;
+            pool.install(|| encoder.encode(again))
+                .map_err(|m| place.err(m))?;
         }
-        if let Some(s) = &mut admissibility {
+        if let Some((encoder, place)) = admissibility {
             let group = pool
-                .install(|| s.encoder.encode(&batch))
-                .map_err(|m| s.err(m))?;
+                .install(|| encoder.encode(&batch))
+                .map_err(|m| place.err(m))?;
             encoding += group.busy;
-            let started = Instant::now();
-            s.encoder.write(group).map_err(|m| s.err(m))?;
-            writing += started.elapsed();
+            groups
+                .send((Target::Admissibility, group))
+                .map_err(|_| stopped(place))?;
         }
-        if let Some(s) = &mut poses {
+        if let Some((encoder, place)) = poses {
             let group = pool
-                .install(|| s.encoder.encode(batch))
-                .map_err(|m| s.err(m))?;
+                .install(|| encoder.encode(batch))
+                .map_err(|m| place.err(m))?;
             encoding += group.busy;
-            let started = Instant::now();
-            s.encoder.write(group).map_err(|m| s.err(m))?;
-            writing += started.elapsed();
+            groups
+                .send((Target::Poses, group))
+                .map_err(|_| stopped(place))?;
         }
     }
-    Ok(((poses, admissibility), [folding, encoding, writing]))
+    Ok([folding, encoding])
+}
+
+/// The I/O thread: appends each encoded group received to its file (writing and hashing it),
+/// until the channel closes; returns the files, to be finished, and the seconds spent writing.
+/// It runs beside the writer thread, so that the next batch is folded and encoded while one is
+/// written: done on the writer thread, writing left both cores idle about a tenth of the run.
+fn write_groups(
+    receive: std::sync::mpsc::Receiver<(Target, EncodedGroup)>,
+    (mut poses, mut admissibility): OpenFiles,
+) -> Result<(OpenFiles, Duration), (PathBuf, String)> {
+    let mut writing = Duration::ZERO;
+    for (target, group) in receive {
+        let open = match target {
+            Target::Poses => poses.as_mut(),
+            Target::Admissibility => admissibility.as_mut(),
+        };
+        let Some(open) = open else { continue };
+        let started = Instant::now();
+        open.file.write(group).map_err(|m| open.place.err(m))?;
+        writing += started.elapsed();
+    }
+    Ok(((poses, admissibility), writing))
 }
 
 /// A deliberate slowdown of one writing stage, for the performance gate's own test
@@ -384,13 +437,35 @@ impl Slowdown {
     }
 }
 
+/// Splits each stream into its encoder (for the writer thread) and its file (for the I/O
+/// thread).
+fn split_streams(
+    poses: Option<FileStream<PosesEncoder>>,
+    admissibility: Option<FileStream<AdmissibilityEncoder>>,
+) -> (Encoders, OpenFiles) {
+    fn split<E>(s: FileStream<E>) -> ((E, FilePlace), OpenFile) {
+        let file = OpenFile {
+            file: s.file,
+            place: s.place.clone(),
+        };
+        ((s.encoder, s.place), file)
+    }
+    let (poses_encoder, poses_file) = poses.map(split).unzip();
+    let (admissibility_encoder, admissibility_file) = admissibility.map(split).unzip();
+    (
+        (poses_encoder, admissibility_encoder),
+        (poses_file, admissibility_file),
+    )
+}
+
 /// Solves the plan (or `options.shard` of it) batch by batch, adding each batch to `summary`
 /// and streaming its rows into the per-pose files `(poses, admissibility)` that are written;
 /// `t0` is the run's start.
 ///
-/// Encoding batch k overlaps solving batch k + 1: a writer thread takes solved batches through
-/// a one-slot channel (at most three batches are alive at a time) and encodes their columns as
-/// tasks on the same pool, so the cores stay busy with whichever work is ready.
+/// Three stages overlap: this thread has batch k + 2 solved (its work as pool tasks) while a
+/// writer thread folds and encodes batch k + 1 (as tasks on the same pool, so the cores stay
+/// busy with whichever work is ready) and an I/O thread writes and hashes batch k. Each hands
+/// over through a small bounded channel, so at most a few batches are alive at a time.
 fn stream(
     plan: &Plan,
     options: &RunOptions,
@@ -401,24 +476,32 @@ fn stream(
 ) -> Result<Streamed, (PathBuf, String)> {
     let ids = method_ids(plan);
     let layout = OutputLayout::of(plan);
-    let new_poses = |sink| PosesWriter::for_plan(sink, plan, &ids, &layout, plan.outputs);
+    let new_poses = |sink| {
+        PosesWriter::for_plan(sink, plan, &ids, &layout, plan.outputs).map(PosesWriter::into_parts)
+    };
     let poses = poses_file
         .map(|t| FileStream::open(t, new_poses))
         .transpose()?;
+    let new_admissibility =
+        |sink| AdmissibilityWriter::new(sink, &ids).map(AdmissibilityWriter::into_parts);
     let admissibility = admissibility_file
-        .map(|t| FileStream::open(t, |sink| AdmissibilityWriter::new(sink, &ids)))
+        .map(|t| FileStream::open(t, new_admissibility))
         .transpose()?;
+    let (encoders, files) = split_streams(poses, admissibility);
     let poses_path = options.out_dir.join(POSES_FILE);
     let mut rows = 0usize;
     std::thread::scope(|scope| {
         let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
+        let (send_group, receive_group) = std::sync::mpsc::sync_channel(2);
         let slowdown = Slowdown::from_env();
         let scratch = (slowdown == Slowdown::Summary).then(|| SummaryBuilder::new(plan));
+        let io = scope.spawn(move || write_groups(receive_group, files));
         // The fold and the encoding of batch k run on the writer thread (their work as pool
         // tasks) while this thread has batch k + 1 solved: neither waits for the other.
+        let encoders = &encoders;
         let encoder = scope.spawn(move || {
             let summaries = (summary, scratch);
-            encode_batches(receive, pool, summaries, (poses, admissibility), slowdown)
+            encode_batches(receive, pool, summaries, encoders, send_group, slowdown)
         });
         // This thread is no pool worker: while it waits for the writer to take a batch, every
         // worker can fold and encode.
@@ -439,13 +522,11 @@ fn stream(
         );
         drop(send);
         let solve_seconds = t0.elapsed().as_secs_f64();
-        let ((poses, admissibility), [folding, encoding, writing]) =
-            encoder.join().map_err(|_| {
-                (
-                    poses_path.clone(),
-                    "the Parquet writer thread panicked".to_string(),
-                )
-            })??;
+        let panicked = |what: &str| (poses_path.clone(), format!("the {what} thread panicked"));
+        let encoded = encoder.join().map_err(|_| panicked("Parquet writer"))?;
+        // The I/O thread's error first: a failed write stops the writer thread too.
+        let (files, writing) = io.join().map_err(|_| panicked("file writer"))??;
+        let [folding, encoding] = encoded?;
         solved.map_err(|()| (poses_path.clone(), "the Parquet writer stopped".to_string()))?;
         let mut stages = StageSeconds {
             summary_fold: folding.as_secs_f64(),
@@ -453,7 +534,7 @@ fn stream(
             write: writing.as_secs_f64(),
             ..StageSeconds::default()
         };
-        let records = finish_streams((poses, admissibility), &mut stages)?;
+        let records = finish_streams(files, &mut stages)?;
         Ok(Streamed {
             records,
             rows,
@@ -465,17 +546,17 @@ fn stream(
 
 /// Closes the per-pose files streamed, adding their hashing time to `stages`; their records.
 fn finish_streams(
-    (poses, admissibility): Streams,
+    (poses, admissibility): OpenFiles,
     stages: &mut StageSeconds,
 ) -> Result<Vec<FileRecord>, (PathBuf, String)> {
     let mut records = Vec::new();
-    if let Some(s) = admissibility {
-        let (record, hashing) = s.finish(ADMISSIBILITY_FILE, AdmissibilityWriter::finish)?;
+    if let Some(file) = admissibility {
+        let (record, hashing) = file.finish(ADMISSIBILITY_FILE)?;
         records.push(record);
         stages.hash += hashing;
     }
-    if let Some(s) = poses {
-        let (record, hashing) = s.finish(POSES_FILE, PosesWriter::finish)?;
+    if let Some(file) = poses {
+        let (record, hashing) = file.finish(POSES_FILE)?;
         records.push(record);
         stages.hash += hashing;
     }
@@ -701,6 +782,57 @@ mod tests {
         fn flush(&mut self) -> std::io::Result<()> {
             Ok(())
         }
+    }
+
+    /// The I/O thread's half of a run writing to a full disk (Linux's `/dev/full`): the row
+    /// group's write fails, and the error named is the disk's, with the file's path.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_full_disk_while_streaming_is_reported_by_the_file_writer() {
+        use super::{write_groups, FilePlace, OpenFile, Target};
+        use crate::encode::AdmissibilityWriter;
+        use crate::execute::{Batch, Rows};
+        use crate::manifest::HashingWriter;
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("Linux has /dev/full");
+        let sink = HashingWriter::new(std::io::BufWriter::new(full));
+        let io = sink.io_errors();
+        let ids = ["a".to_string(), "b".to_string()];
+        let (encoder, file) = AdmissibilityWriter::new(sink, &ids).unwrap().into_parts();
+        // Enough poses that the group is larger than the sink's buffer.
+        let poses = 20_000;
+        let rows = Rows {
+            admissible: (0..2 * poses).map(|r| r % 3 == 0).collect(),
+            ..Rows::default()
+        };
+        let batch = Batch {
+            robot: "r",
+            pose_set: "grid",
+            cables: 8,
+            first_pose: 0,
+            poses: (0..poses)
+                .map(|i| cablebench_model::Pose::at(nalgebra::Vector3::new(i as f64, 0.0, 1.0)))
+                .collect(),
+            motions: None,
+            rows,
+        };
+        let group = encoder.encode(&batch).unwrap();
+        let path = std::path::PathBuf::from("out/admissibility.parquet");
+        let place = FilePlace {
+            path: path.clone(),
+            io,
+        };
+        let (send, receive) = std::sync::mpsc::sync_channel(1);
+        send.send((Target::Admissibility, group)).unwrap();
+        drop(send);
+        let Err((at, message)) = write_groups(receive, (None, Some(OpenFile { file, place })))
+        else {
+            panic!("writing to a full disk succeeded");
+        };
+        assert_eq!(at, path);
+        assert!(message.contains("No space left on device"), "{message}");
     }
 
     #[test]
