@@ -8,11 +8,11 @@ use cablebench_model::{
     dynamic_required_wrench, required_wrench, wrench_matrix, CablePhysics, Motion, Pose,
     PoseDynamics, Robot,
 };
+use cablebench_tda::clock;
 use cablebench_tda::{FamilyRole, OutputInfo, PoseData, Problem, Solution, Status, WrenchSet};
 use nalgebra::DVector;
 use rayon::prelude::*;
 use std::borrow::Cow;
-use std::time::Instant;
 
 /// Poses per parallel work item: large enough that concatenating the chunks is negligible,
 /// small enough to balance two to a few dozen threads.
@@ -199,11 +199,6 @@ impl Rows {
         self.warm_ns.push(0);
         self.warm_gap.push(f64::NAN);
     }
-}
-
-/// The time since `start`, ns.
-fn elapsed_ns(start: Instant) -> u64 {
-    start.elapsed().as_nanos() as u64
 }
 
 /// Which methods of `plan` run on `robot` (its cable count and the per-pose data each needs):
@@ -535,15 +530,15 @@ impl<'a> PoseSolver<'a> {
         // timed so that each such method counts it. Set in place: a problem is large enough
         // that every move shows in a pose's cost.
         if let Some(model) = &self.interference {
-            let start = Instant::now();
+            let start = clock::now();
             if let Ok(measures) = model.at(robot, pose) {
-                problem.set_interference(measures, elapsed_ns(start));
+                problem.set_interference(measures, start.elapsed_ns());
             }
         }
         if self.dynamics {
-            let start = Instant::now();
+            let start = clock::now();
             if let Some(dynamics) = PoseDynamics::at(robot, pose) {
-                problem.set_dynamics(dynamics, elapsed_ns(start));
+                problem.set_dynamics(dynamics, start.elapsed_ns());
             }
         }
         if let Some(set) = self.wrench_set {
@@ -565,11 +560,11 @@ impl<'a> PoseSolver<'a> {
         let n = self.robot.cable_count();
         // One clock reading between consecutive solves (assessment comes after all of them):
         // the clock costs about as much as the cheapest solve.
-        let mut clock = Instant::now();
+        let mut last = clock::now();
         let mut lap = || {
-            let now = Instant::now();
-            let ns = now.duration_since(clock).as_nanos() as u64;
-            clock = now;
+            let now = clock::now();
+            let ns = now.nanos_since(last);
+            last = now;
             ns
         };
         solved.clear();
@@ -611,12 +606,12 @@ impl<'a> PoseSolver<'a> {
                 continue;
             }
             let built_before = problem.nullspace_build_ns();
-            let start = Instant::now();
+            let start = clock::now();
             let w = match &previous[k] {
                 Some(f) => method.solve_from(problem, f),
                 None => method.solve(problem),
             };
-            let ns = problem.own_time_ns(start.elapsed().as_nanos() as u64, &w, built_before);
+            let ns = problem.own_time_ns(start.elapsed_ns(), &w, built_before);
             let cold = &solved[k].0;
             let gap = match (w.status.has_tensions(), cold.status.has_tensions()) {
                 (true, true) => (&w.tensions - &cold.tensions).amax(),

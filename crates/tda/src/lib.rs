@@ -9,6 +9,7 @@
 //! Numerical outcomes are statuses ([`Status`]), never errors and never panics.
 
 pub mod admissibility;
+pub mod clock;
 pub mod constraint;
 pub mod factorization;
 pub mod method;

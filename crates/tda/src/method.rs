@@ -362,9 +362,9 @@ pub trait TensionDistribution: Send + Sync + fmt::Debug {
             .iter()
             .map(|problem| {
                 let built_before = problem.nullspace_build_ns();
-                let start = std::time::Instant::now();
+                let start = crate::clock::now();
                 let s = self.solve(problem);
-                let ns = start.elapsed().as_nanos() as u64;
+                let ns = start.elapsed_ns();
                 let own = problem.own_time_ns(ns, &s, built_before);
                 (s, own)
             })

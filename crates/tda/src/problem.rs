@@ -15,7 +15,6 @@ use cablebench_model::interference::PoseInterference;
 use cablebench_model::{PoseDynamics, Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector};
 use std::cell::{Cell, OnceCell};
-use std::time::Instant;
 
 /// One pose: `W f = w` with `f_min ≤ f ≤ f_max` as limits (which ones a method enforces is its
 /// own declaration). Build once per pose; every method reads the same factorization.
@@ -189,10 +188,9 @@ impl Problem {
     pub fn nullspace(&self) -> Option<&Nullspace> {
         self.nullspace
             .get_or_init(|| {
-                let start = Instant::now();
+                let start = crate::clock::now();
                 let nullspace = self.planar.as_deref().map(Planar::nullspace);
-                self.nullspace_ns
-                    .set(start.elapsed().as_nanos().max(1) as u64);
+                self.nullspace_ns.set(start.elapsed_ns().max(1));
                 nullspace
             })
             .as_ref()

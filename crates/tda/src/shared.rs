@@ -14,7 +14,6 @@
 use crate::constraint::{Constraint, Reference};
 use crate::solvers::planar::{PlanarOutcome, PlanarPolygon};
 use std::cell::RefCell;
-use std::time::Instant;
 
 /// More distinct sub-results than a pose of any sensible experiment needs (the paper's needs
 /// 22); beyond it nothing more is kept and solves simply recompute.
@@ -74,9 +73,9 @@ impl<K: Copy + PartialEq, V: Copy> Store<K, V> {
             return (value, nanos);
         }
         // No borrow is held while computing: `compute` may look up other keys.
-        let start = Instant::now();
+        let start = crate::clock::now();
         let (value, inner_reused) = compute();
-        let nanos = start.elapsed().as_nanos() as u64 + inner_reused;
+        let nanos = start.elapsed_ns() + inner_reused;
         let mut entries = self.entries.borrow_mut();
         if entries.len() < self.capacity {
             if entries.capacity() == 0 {

@@ -39,7 +39,6 @@ use crate::method::{
 use crate::static_workspace::{feasible_within, FeasibilityPath};
 use crate::{Constraint, Nullspace, Problem, Reference, Solution, Status, TensionDistribution};
 use nalgebra::DVector;
-use std::time::Instant;
 
 const REFERENCE: ParamInfo = ParamInfo {
     name: "reference",
@@ -364,7 +363,7 @@ impl TensionDistribution for Projection {
         }
         let mut solution = Solution::solved(run.tensions, run.iterations);
         if !self.dykstra {
-            let clock = Instant::now();
+            let clock = crate::clock::now();
             let projection =
                 crate::methods::pnorm::PNorm::new(2.0, Constraint::Box, self.reference, false)
                     .solve(problem);
@@ -373,7 +372,7 @@ impl TensionDistribution for Projection {
             } else {
                 f64::NAN
             }];
-            solution.diagnostic_ns = clock.elapsed().as_nanos() as u64;
+            solution.diagnostic_ns = clock.elapsed_ns();
         }
         solution
     }
