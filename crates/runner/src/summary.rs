@@ -399,8 +399,9 @@ impl Tally {
 const PARALLEL_FOLD_ROWS: usize = 4096;
 
 /// Methods per fold task: a pose's rows of one task share cache lines, and 45 methods make
-/// four tasks for two workers.
-const FOLD_GROUP: usize = 12;
+/// twelve tasks, so that the workers finish a batch's fold together (with four tasks of twelve
+/// methods, the last one often ran alone while the other core had nothing to do).
+const FOLD_GROUP: usize = 4;
 
 /// What every row of one batch is folded with.
 struct RowContext<'a> {

@@ -491,7 +491,10 @@ fn stream(
     let poses_path = options.out_dir.join(POSES_FILE);
     let mut rows = 0usize;
     std::thread::scope(|scope| {
-        let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(1);
+        // Three solved batches may wait for the writer: with one, the solver stopped whenever
+        // the writer's tasks (which the pool takes after the solver's own) fell behind, and the
+        // writer's last tasks of a batch then ran with a core idle.
+        let (send, receive) = std::sync::mpsc::sync_channel::<Batch<'_>>(3);
         let (send_group, receive_group) = std::sync::mpsc::sync_channel(2);
         let slowdown = Slowdown::from_env();
         let scratch = (slowdown == Slowdown::Summary).then(|| SummaryBuilder::new(plan));
