@@ -183,7 +183,7 @@ impl<W: Write> PosesWriter<W> {
     }
 
     /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool.
-    pub(crate) fn encode(&self, batch: Batch<'_>) -> Result<EncodedGroup, String> {
+    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
         self.encoder.encode(batch)
     }
 
@@ -206,15 +206,16 @@ impl<W: Write> PosesWriter<W> {
 
 impl PosesEncoder {
     /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool. Needs
-    /// only `&self`, so it can run while the previous group is being written.
-    pub(crate) fn encode(&self, batch: Batch<'_>) -> Result<EncodedGroup, String> {
+    /// only `&self` and `&batch`, so it can run while the previous group is being written and
+    /// while the summary folds the same batch.
+    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
         let started = Instant::now();
         let arrays = self.arrays(batch)?;
         encode_columns(arrays, &self.fields, self.options, started.elapsed())
     }
 
     /// The arrays of `batch` in schema order, each with its encoding.
-    fn arrays(&self, batch: Batch<'_>) -> Result<Vec<ColumnValues>, String> {
+    fn arrays(&self, batch: &Batch<'_>) -> Result<Vec<ColumnValues>, String> {
         let count = self.methods.len();
         let n = batch.cables;
         // `per_pose: admissible-only` keeps the admissible rows; every other column is gathered
@@ -258,24 +259,24 @@ impl PosesEncoder {
             coordinate(&|i| rpy[i].2)?,
         ];
         if self.motion {
-            out.extend(motion_columns(&batch, &pose_keys, n_rows)?);
+            out.extend(motion_columns(batch, &pose_keys, n_rows)?);
         }
-        let rows = batch.rows;
+        let rows = &batch.rows;
         out.extend([
             text(&method_keys, &self.methods)?,
             text(&status_keys, &self.statuses)?,
             (
-                BooleanArray::from_slice(gather(rows.admissible, kept)).boxed(),
+                BooleanArray::from_slice(gather(&rows.admissible, kept)).boxed(),
                 Encoding::Plain,
                 Bounds::MinMax,
             ),
-            nullable(gather(rows.mu, kept)),
-            nullable(gather(rows.residual, kept)),
-            measured(PrimitiveArray::from_vec(gather(rows.iterations, kept)).boxed()),
+            nullable(gather(&rows.mu, kept)),
+            nullable(gather(&rows.residual, kept)),
+            measured(PrimitiveArray::from_vec(gather(&rows.iterations, kept)).boxed()),
         ]);
         if self.keep.timing == Timing::PerSolve {
             out.push(measured(
-                PrimitiveArray::from_vec(gather(rows.time_ns, kept)).boxed(),
+                PrimitiveArray::from_vec(gather(&rows.time_ns, kept)).boxed(),
             ));
         }
         out.extend(self.value_columns(&rows.tensions, &rows.outputs, n, (kept, n_rows)));
@@ -422,10 +423,11 @@ fn constant_text(value: &str, rows: usize) -> Result<ColumnValues, String> {
     Ok((array.boxed(), Encoding::RleDictionary, Bounds::MinMax))
 }
 
-/// `values` at the rows `kept`, or all of them (moved, not copied) when `kept` is `None`.
-fn gather<T: Copy>(values: Vec<T>, kept: Option<&[usize]>) -> Vec<T> {
+/// `values` at the rows `kept`, or all of them when `kept` is `None` (copied: the batch is
+/// read by the summary's fold at the same time).
+fn gather<T: Copy>(values: &[T], kept: Option<&[usize]>) -> Vec<T> {
     match kept {
-        None => values,
+        None => values.to_vec(),
         Some(rows) => rows.iter().map(|&r| values[r]).collect(),
     }
 }

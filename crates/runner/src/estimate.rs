@@ -352,7 +352,7 @@ impl SizeSample {
         .then(|| picked.iter().map(|&k| set.motions[k]).collect());
         self.sampled_rows += rows.admissible.len() as u64;
         for (_, encoder, _) in &mut self.encoders {
-            let group = encoder.encode(Batch {
+            let group = encoder.encode(&Batch {
                 robot,
                 pose_set: &set.name,
                 cables,

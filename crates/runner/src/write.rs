@@ -347,50 +347,60 @@ enum Target {
     Admissibility,
 }
 
-/// The writer thread: folds each batch received into `summary`, then encodes it into the
-/// per-pose files (both as tasks on `pool`) and hands the encoded groups to the I/O thread
-/// (`groups`), until the channel closes; returns the seconds spent folding and encoding.
+/// The writer thread: folds each batch received into `summary` while it encodes it into the
+/// per-pose files (both as tasks on `pool`, side by side), and hands the encoded groups to the
+/// I/O thread (`groups`), until the channel closes; returns the seconds spent folding and
+/// encoding.
 fn encode_batches(
     receive: std::sync::mpsc::Receiver<Batch<'_>>,
     pool: &rayon::ThreadPool,
     (summary, mut scratch): (&mut SummaryBuilder, Option<SummaryBuilder>),
-    (poses, admissibility): &Encoders,
+    encoders: &Encoders,
     groups: std::sync::mpsc::SyncSender<(Target, EncodedGroup)>,
     slowdown: Slowdown,
 ) -> Result<[Duration; 2], (PathBuf, String)> {
     let (mut folding, mut encoding) = (Duration::ZERO, Duration::ZERO);
-    // A closed channel means the I/O thread failed; its error is the one reported.
-    let stopped = |place: &FilePlace| place.err("the file writer stopped".into());
     for batch in receive {
-        folding += pool.install(|| {
+        // One batch's fold and encoding are independent: run together, their tasks keep both
+        // workers busy where either alone ends with one long task.
+        let fold = || {
             let busy = summary.add(&batch);
             busy + scratch.as_mut().map_or(Duration::ZERO, |s| s.add(&batch))
-        });
-        if let (Slowdown::Encode, Some((encoder, place))) = (slowdown, poses) {
-            let again = batch.clone();
-            pool.install(|| encoder.encode(again))
-                .map_err(|m| place.err(m))?;
-        }
-        if let Some((encoder, place)) = admissibility {
-            let group = pool
-                .install(|| encoder.encode(&batch))
-                .map_err(|m| place.err(m))?;
+        };
+        let (busy, encoded) =
+            pool.install(|| rayon::join(fold, || encode_batch(&batch, encoders, slowdown)));
+        folding += busy;
+        for (target, group, place) in encoded? {
             encoding += group.busy;
+            // A closed channel means the I/O thread failed; its error is the one reported.
             groups
-                .send((Target::Admissibility, group))
-                .map_err(|_| stopped(place))?;
-        }
-        if let Some((encoder, place)) = poses {
-            let group = pool
-                .install(|| encoder.encode(batch))
-                .map_err(|m| place.err(m))?;
-            encoding += group.busy;
-            groups
-                .send((Target::Poses, group))
-                .map_err(|_| stopped(place))?;
+                .send((target, group))
+                .map_err(|_| place.err("the file writer stopped".into()))?;
         }
     }
     Ok([folding, encoding])
+}
+
+/// `batch` encoded for each per-pose file being written (the admissibility file first), with
+/// where each goes.
+fn encode_batch<'e>(
+    batch: &Batch<'_>,
+    (poses, admissibility): &'e Encoders,
+    slowdown: Slowdown,
+) -> Result<Vec<(Target, EncodedGroup, &'e FilePlace)>, (PathBuf, String)> {
+    let mut out = Vec::new();
+    if let (Slowdown::Encode, Some((encoder, place))) = (slowdown, poses) {
+        encoder.encode(batch).map_err(|m| place.err(m))?;
+    }
+    if let Some((encoder, place)) = admissibility {
+        let group = encoder.encode(batch).map_err(|m| place.err(m))?;
+        out.push((Target::Admissibility, group, place));
+    }
+    if let Some((encoder, place)) = poses {
+        let group = encoder.encode(batch).map_err(|m| place.err(m))?;
+        out.push((Target::Poses, group, place));
+    }
+    Ok(out)
 }
 
 /// The I/O thread: appends each encoded group received to its file (writing and hashing it),
