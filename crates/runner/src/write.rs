@@ -381,13 +381,15 @@ fn encode_batches(
     Ok([folding, encoding])
 }
 
-/// `batch` encoded for each per-pose file being written (the admissibility file first), with
-/// where each goes.
+/// A batch's row group for one per-pose file, with where it goes.
+type Encoded<'e> = (Target, EncodedGroup, &'e FilePlace);
+
+/// `batch` encoded for each per-pose file being written (the admissibility file first).
 fn encode_batch<'e>(
     batch: &Batch<'_>,
     (poses, admissibility): &'e Encoders,
     slowdown: Slowdown,
-) -> Result<Vec<(Target, EncodedGroup, &'e FilePlace)>, (PathBuf, String)> {
+) -> Result<Vec<Encoded<'e>>, (PathBuf, String)> {
     let mut out = Vec::new();
     if let (Slowdown::Encode, Some((encoder, place))) = (slowdown, poses) {
         encoder.encode(batch).map_err(|m| place.err(m))?;
