@@ -474,10 +474,12 @@ fn split_streams(
 /// and streaming its rows into the per-pose files `(poses, admissibility)` that are written;
 /// `t0` is the run's start.
 ///
-/// Three stages overlap: this thread has batch k + 2 solved (its work as pool tasks) while a
+/// Three stages overlap: this thread has later batches solved (its work as pool tasks) while a
 /// writer thread folds and encodes batch k + 1 (as tasks on the same pool, so the cores stay
 /// busy with whichever work is ready) and an I/O thread writes and hashes batch k. Each hands
-/// over through a small bounded channel, so at most a few batches are alive at a time.
+/// over through a small bounded channel (three solved batches, two encoded groups), so at most
+/// five batches' rows (three waiting, one being solved, one being encoded) and three encoded
+/// groups are alive at a time.
 fn stream(
     plan: &Plan,
     options: &RunOptions,
@@ -511,8 +513,8 @@ fn stream(
         let slowdown = Slowdown::from_env();
         let scratch = (slowdown == Slowdown::Summary).then(|| SummaryBuilder::new(plan));
         let io = scope.spawn(move || write_groups(receive_group, files));
-        // The fold and the encoding of batch k run on the writer thread (their work as pool
-        // tasks) while this thread has batch k + 1 solved: neither waits for the other.
+        // The fold and the encoding of a batch run on the writer thread (their work as pool
+        // tasks) while this thread has the next ones solved: neither waits for the other.
         let encoders = &encoders;
         let encoder = scope.spawn(move || {
             let summaries = (summary, scratch);
