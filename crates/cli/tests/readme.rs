@@ -394,7 +394,7 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
                 slowdowns.iter().min().unwrap(),
                 slowdowns.iter().max().unwrap(),
             );
-            format!("(by {least} % to {most} % round by round)")
+            format!("({least:+} % to {most:+} % round by round)")
         },
         format!(
             "summary fold {:.2} s, encoding {:.2} s, writing {:.2} s (of which SHA-256 {:.2} s), \
