@@ -101,10 +101,49 @@ impl<W: Write> GroupFile<W> {
     }
 }
 
-/// Streams row groups into a `poses.parquet` file: a [`PosesEncoder`] and its [`GroupFile`].
-pub struct PosesWriter<W: Write> {
-    encoder: PosesEncoder,
+/// Encodes solved batches into the row groups of one kind of per-pose file.
+pub trait BatchEncoder {
+    /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool. Needs
+    /// only `&self` and `&batch`, so it can run while the previous group is being written and
+    /// while the summary folds the same batch.
+    fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String>;
+}
+
+/// Streams row groups into a per-pose file: an encoder `E` and the [`GroupFile`] it appends
+/// to.
+pub struct StreamWriter<E, W: Write> {
+    encoder: E,
     file: GroupFile<W>,
+}
+
+/// Streams row groups into a `poses.parquet` file.
+pub type PosesWriter<W> = StreamWriter<PosesEncoder, W>;
+
+/// Streams row groups into an `admissibility.parquet` file: one row per pose, one Boolean
+/// column per method (Parquet bit-packs them: one bit per pose × method).
+pub type AdmissibilityWriter<W> = StreamWriter<AdmissibilityEncoder, W>;
+
+impl<E: BatchEncoder, W: Write> StreamWriter<E, W> {
+    /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool.
+    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
+        self.encoder.encode(batch)
+    }
+
+    /// Appends an encoded group to the file as one row group (none for a group without rows:
+    /// a batch without an admissible row under `per_pose: admissible-only`).
+    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
+        self.file.write(group)
+    }
+
+    /// Writes the footer (with the Arrow schema) and returns the sink.
+    pub fn finish(self) -> Result<W, String> {
+        self.file.finish()
+    }
+
+    /// The encoder and the file, to be used on different threads.
+    pub(crate) fn into_parts(self) -> (E, GroupFile<W>) {
+        (self.encoder, self.file)
+    }
 }
 
 /// Encodes batches into the row groups of a `poses.parquet` file.
@@ -119,7 +158,7 @@ pub struct PosesEncoder {
     statuses: Utf8Array<i64>,
 }
 
-impl<W: Write> PosesWriter<W> {
+impl<W: Write> StreamWriter<PosesEncoder, W> {
     /// [`PosesWriter::new`] for a run of `plan`: as wide as its widest robot, with the motion
     /// columns when it has a trajectory, and the output columns of `layout`.
     pub(crate) fn for_plan(
@@ -176,44 +215,22 @@ impl<W: Write> PosesWriter<W> {
             methods: Utf8Array::<i64>::from_slice(ids),
             statuses: Utf8Array::<i64>::from_slice(statuses),
         };
-        Ok(PosesWriter {
+        Ok(StreamWriter {
             encoder,
             file: GroupFile { file },
         })
     }
-
-    /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool.
-    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
-        self.encoder.encode(batch)
-    }
-
-    /// Appends an encoded group to the file as one row group (none for a group without rows:
-    /// a batch without an admissible row under `per_pose: admissible-only`).
-    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
-        self.file.write(group)
-    }
-
-    /// Writes the footer (with the Arrow schema) and returns the sink.
-    pub fn finish(self) -> Result<W, String> {
-        self.file.finish()
-    }
-
-    /// The encoder and the file, to be used on different threads.
-    pub(crate) fn into_parts(self) -> (PosesEncoder, GroupFile<W>) {
-        (self.encoder, self.file)
-    }
 }
 
-impl PosesEncoder {
-    /// Builds and encodes the columns of `batch`, in parallel on the current rayon pool. Needs
-    /// only `&self` and `&batch`, so it can run while the previous group is being written and
-    /// while the summary folds the same batch.
-    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
+impl BatchEncoder for PosesEncoder {
+    fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
         let started = Instant::now();
         let arrays = self.arrays(batch)?;
         encode_columns(arrays, &self.fields, self.options, started.elapsed())
     }
+}
 
+impl PosesEncoder {
     /// The arrays of `batch` in schema order, each with its encoding.
     fn arrays(&self, batch: &Batch<'_>) -> Result<Vec<ColumnValues>, String> {
         let count = self.methods.len();
@@ -505,14 +522,6 @@ pub(crate) fn admissibility_schema(ids: &[String]) -> Schema {
     Schema::from_iter(fields)
 }
 
-/// Streams row groups into an `admissibility.parquet` file: one row per pose, one Boolean
-/// column per method (Parquet bit-packs them: one bit per pose × method). An
-/// [`AdmissibilityEncoder`] and its [`GroupFile`].
-pub struct AdmissibilityWriter<W: Write> {
-    encoder: AdmissibilityEncoder,
-    file: GroupFile<W>,
-}
-
 /// Encodes batches into the row groups of an `admissibility.parquet` file.
 pub struct AdmissibilityEncoder {
     fields: Vec<ParquetType>,
@@ -520,7 +529,7 @@ pub struct AdmissibilityEncoder {
     methods: usize,
 }
 
-impl<W: Write> AdmissibilityWriter<W> {
+impl<W: Write> StreamWriter<AdmissibilityEncoder, W> {
     /// A writer for the result-file method ids `ids` (row `r` of a batch holds method
     /// `ids[r % ids.len()]`). A method id equal to a fixed column's name is refused.
     pub fn new(sink: W, ids: &[String]) -> Result<Self, String> {
@@ -543,36 +552,16 @@ impl<W: Write> AdmissibilityWriter<W> {
             options,
             methods: ids.len(),
         };
-        Ok(AdmissibilityWriter {
+        Ok(StreamWriter {
             encoder,
             file: GroupFile { file },
         })
     }
-
-    /// Builds and encodes the rows of `batch`'s poses, in parallel on the current rayon pool.
-    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
-        self.encoder.encode(batch)
-    }
-
-    /// Appends an encoded group to the file as one row group.
-    pub fn write(&mut self, group: EncodedGroup) -> Result<(), String> {
-        self.file.write(group)
-    }
-
-    /// Writes the footer (with the Arrow schema) and returns the sink.
-    pub fn finish(self) -> Result<W, String> {
-        self.file.finish()
-    }
-
-    /// The encoder and the file, to be used on different threads.
-    pub(crate) fn into_parts(self) -> (AdmissibilityEncoder, GroupFile<W>) {
-        (self.encoder, self.file)
-    }
 }
 
-impl AdmissibilityEncoder {
-    /// Builds and encodes the rows of `batch`'s poses, in parallel on the current rayon pool.
-    pub(crate) fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
+impl BatchEncoder for AdmissibilityEncoder {
+    /// The rows of `batch`'s poses.
+    fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
         let started = Instant::now();
         let poses = batch.poses.len();
         let count = self.methods;

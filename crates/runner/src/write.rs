@@ -1,7 +1,8 @@
 //! Streaming solved batches into Parquet and writing all three files atomically.
 
 use crate::encode::{
-    AdmissibilityEncoder, AdmissibilityWriter, EncodedGroup, GroupFile, PosesEncoder, PosesWriter,
+    AdmissibilityEncoder, AdmissibilityWriter, BatchEncoder, EncodedGroup, GroupFile, PosesEncoder,
+    PosesWriter,
 };
 use crate::execute::{execute_shard, method_ids, Batch, OutputLayout};
 use crate::manifest::{self, HashingWriter, IoErrorSlot};
@@ -269,35 +270,27 @@ impl FilePlace {
     }
 }
 
-/// A per-pose file being streamed, in the two halves that run on different threads: its
-/// encoder (the writer thread) and its file over the temporary file (the I/O thread).
-struct FileStream<E> {
-    encoder: E,
-    file: GroupFile<FileSink>,
-    place: FilePlace,
-}
-
-impl<E> FileStream<E> {
-    /// Creates `file`'s temporary file and the encoder and file `new` makes over it.
-    fn open(
-        file: &TempFile,
-        new: impl FnOnce(FileSink) -> Result<(E, GroupFile<FileSink>), String>,
-    ) -> Result<Self, (PathBuf, String)> {
-        let created = file
-            .create()
-            .map_err(|e| (file.path.clone(), e.to_string()))?;
-        let sink = HashingWriter::new(std::io::BufWriter::new(created));
-        let place = FilePlace {
-            path: file.path.clone(),
-            io: sink.io_errors(),
-        };
-        let (encoder, file) = new(sink).map_err(|m| place.err(m))?;
-        Ok(FileStream {
-            encoder,
-            file,
-            place,
-        })
-    }
+/// Creates `file`'s temporary file and the encoder and file `new` makes over it: the two
+/// halves of a streamed per-pose file, which run on different threads (the encoder, with where
+/// the file goes, on the writer thread; the file on the I/O thread).
+fn open_stream<E>(
+    file: &TempFile,
+    new: impl FnOnce(FileSink) -> Result<(E, GroupFile<FileSink>), String>,
+) -> Result<((E, FilePlace), OpenFile), (PathBuf, String)> {
+    let created = file
+        .create()
+        .map_err(|e| (file.path.clone(), e.to_string()))?;
+    let sink = HashingWriter::new(std::io::BufWriter::new(created));
+    let place = FilePlace {
+        path: file.path.clone(),
+        io: sink.io_errors(),
+    };
+    let (encoder, file) = new(sink).map_err(|m| place.err(m))?;
+    let open = OpenFile {
+        file,
+        place: place.clone(),
+    };
+    Ok(((encoder, place), open))
 }
 
 /// A per-pose file's half on the I/O thread: its row groups are appended in order.
@@ -449,27 +442,6 @@ impl Slowdown {
     }
 }
 
-/// Splits each stream into its encoder (for the writer thread) and its file (for the I/O
-/// thread).
-fn split_streams(
-    poses: Option<FileStream<PosesEncoder>>,
-    admissibility: Option<FileStream<AdmissibilityEncoder>>,
-) -> (Encoders, OpenFiles) {
-    fn split<E>(s: FileStream<E>) -> ((E, FilePlace), OpenFile) {
-        let file = OpenFile {
-            file: s.file,
-            place: s.place.clone(),
-        };
-        ((s.encoder, s.place), file)
-    }
-    let (poses_encoder, poses_file) = poses.map(split).unzip();
-    let (admissibility_encoder, admissibility_file) = admissibility.map(split).unzip();
-    (
-        (poses_encoder, admissibility_encoder),
-        (poses_file, admissibility_file),
-    )
-}
-
 /// Solves the plan (or `options.shard` of it) batch by batch, adding each batch to `summary`
 /// and streaming its rows into the per-pose files `(poses, admissibility)` that are written;
 /// `t0` is the run's start.
@@ -493,15 +465,20 @@ fn stream(
     let new_poses = |sink| {
         PosesWriter::for_plan(sink, plan, &ids, &layout, plan.outputs).map(PosesWriter::into_parts)
     };
-    let poses = poses_file
-        .map(|t| FileStream::open(t, new_poses))
-        .transpose()?;
+    let (poses_encoder, poses) = poses_file
+        .map(|t| open_stream(t, new_poses))
+        .transpose()?
+        .unzip();
     let new_admissibility =
         |sink| AdmissibilityWriter::new(sink, &ids).map(AdmissibilityWriter::into_parts);
-    let admissibility = admissibility_file
-        .map(|t| FileStream::open(t, new_admissibility))
-        .transpose()?;
-    let (encoders, files) = split_streams(poses, admissibility);
+    let (admissibility_encoder, admissibility) = admissibility_file
+        .map(|t| open_stream(t, new_admissibility))
+        .transpose()?
+        .unzip();
+    let (encoders, files) = (
+        (poses_encoder, admissibility_encoder),
+        (poses, admissibility),
+    );
     let poses_path = options.out_dir.join(POSES_FILE);
     let mut rows = 0usize;
     std::thread::scope(|scope| {
@@ -807,7 +784,7 @@ mod tests {
     #[test]
     fn a_full_disk_while_streaming_is_reported_by_the_file_writer() {
         use super::{write_groups, FilePlace, OpenFile, Target};
-        use crate::encode::AdmissibilityWriter;
+        use crate::encode::{AdmissibilityWriter, BatchEncoder};
         use crate::execute::{Batch, Rows};
         use crate::manifest::HashingWriter;
         let full = std::fs::OpenOptions::new()

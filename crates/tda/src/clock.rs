@@ -68,11 +68,6 @@ impl Tick {
     }
 }
 
-/// Whether readings come from the time-stamp counter (else from `Instant`).
-pub fn uses_counter() -> bool {
-    matches!(source(), Source::Counter { .. })
-}
-
 /// The environment variable that, set to `system`, makes every reading come from `Instant`
 /// (for a machine whose counter one does not trust).
 pub const CLOCK_ENV: &str = "CABLEBENCH_CLOCK";
@@ -193,6 +188,7 @@ mod tests {
     #[test]
     fn the_counter_is_used_where_the_kernel_keeps_time_with_it() {
         let forced = std::env::var(CLOCK_ENV).is_ok_and(|v| v == "system");
-        assert_eq!(uses_counter(), !forced && kernel_keeps_time_with_counter());
+        let uses_counter = matches!(source(), Source::Counter { .. });
+        assert_eq!(uses_counter, !forced && kernel_keeps_time_with_counter());
     }
 }
