@@ -442,6 +442,33 @@ impl Slowdown {
     }
 }
 
+/// Opens the per-pose files of `plan` that are written (`poses`, `admissibility`), each split
+/// into its encoder and its file ([`open_stream`]).
+fn open_streams(
+    plan: &Plan,
+    (poses_file, admissibility_file): (Option<&TempFile>, Option<&TempFile>),
+) -> Result<(Encoders, OpenFiles), (PathBuf, String)> {
+    let ids = method_ids(plan);
+    let layout = OutputLayout::of(plan);
+    let new_poses = |sink| {
+        PosesWriter::for_plan(sink, plan, &ids, &layout, plan.outputs).map(PosesWriter::into_parts)
+    };
+    let (poses_encoder, poses) = poses_file
+        .map(|t| open_stream(t, new_poses))
+        .transpose()?
+        .unzip();
+    let new_admissibility =
+        |sink| AdmissibilityWriter::new(sink, &ids).map(AdmissibilityWriter::into_parts);
+    let (admissibility_encoder, admissibility) = admissibility_file
+        .map(|t| open_stream(t, new_admissibility))
+        .transpose()?
+        .unzip();
+    Ok((
+        (poses_encoder, admissibility_encoder),
+        (poses, admissibility),
+    ))
+}
+
 /// Solves the plan (or `options.shard` of it) batch by batch, adding each batch to `summary`
 /// and streaming its rows into the per-pose files `(poses, admissibility)` that are written;
 /// `t0` is the run's start.
@@ -460,25 +487,7 @@ fn stream(
     summary: &mut SummaryBuilder,
     t0: Instant,
 ) -> Result<Streamed, (PathBuf, String)> {
-    let ids = method_ids(plan);
-    let layout = OutputLayout::of(plan);
-    let new_poses = |sink| {
-        PosesWriter::for_plan(sink, plan, &ids, &layout, plan.outputs).map(PosesWriter::into_parts)
-    };
-    let (poses_encoder, poses) = poses_file
-        .map(|t| open_stream(t, new_poses))
-        .transpose()?
-        .unzip();
-    let new_admissibility =
-        |sink| AdmissibilityWriter::new(sink, &ids).map(AdmissibilityWriter::into_parts);
-    let (admissibility_encoder, admissibility) = admissibility_file
-        .map(|t| open_stream(t, new_admissibility))
-        .transpose()?
-        .unzip();
-    let (encoders, files) = (
-        (poses_encoder, admissibility_encoder),
-        (poses, admissibility),
-    );
+    let (encoders, files) = open_streams(plan, (poses_file, admissibility_file))?;
     let poses_path = options.out_dir.join(POSES_FILE);
     let mut rows = 0usize;
     std::thread::scope(|scope| {
