@@ -32,24 +32,32 @@ pub struct Assessment {
 
 /// Residual, μ and admissibility of `solution`, the residual computed once.
 pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
-    let f = &solution.tensions;
-    if !solution.status.has_tensions()
-        || f.len() != problem.cable_count()
-        || !f.iter().all(|v| v.is_finite())
-    {
-        return Assessment {
-            admissible: false,
-            residual: f64::NAN,
-            mu: f64::NAN,
-        };
+    let f = solution.tensions.as_slice();
+    let no_answer = Assessment {
+        admissible: false,
+        residual: f64::NAN,
+        mu: f64::NAN,
+    };
+    if !solution.status.has_tensions() || f.len() != problem.cable_count() {
+        return no_answer;
     }
+    // One pass over the cables for finiteness, the limits and μ (this runs once per solve).
     let tol = problem.tolerance;
-    let residual = residual(problem, f);
-    let within = with_limits(problem, f).all(|(fi, lo, hi)| fi >= lo - tol && fi <= hi + tol);
+    let (lo, hi) = (problem.f_min.as_slice(), problem.f_max.as_slice());
+    let (mut finite, mut within, mut mu) = (true, true, 0.0f64);
+    for ((&fi, &lo), &hi) in f.iter().zip(lo).zip(hi) {
+        finite &= fi.is_finite();
+        within &= fi >= lo - tol && fi <= hi + tol;
+        mu = mu.max((fi - 0.5 * (lo + hi)).abs());
+    }
+    if !finite {
+        return no_answer;
+    }
+    let residual = residual(problem, &solution.tensions);
     Assessment {
         admissible: within && residual <= tol,
         residual,
-        mu: force_distribution(problem, f),
+        mu,
     }
 }
 
@@ -139,7 +147,7 @@ pub fn judge(
             mu: f64::NAN,
         };
     }
-    if s.status.has_tensions() && !s.tensions.iter().all(|v| v.is_finite()) {
+    if s.status.has_tensions() && !s.tensions.as_slice().iter().all(|v| v.is_finite()) {
         s.status = Status::NumericalError;
     }
     let quality = assess(problem, s);
