@@ -396,6 +396,16 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
             );
             format!("({least:+} % to {most:+} % round by round)")
         },
+        {
+            // The medians' ratio, in whole percent, with its direction.
+            let ratio = number(&old, "new_median_seconds") / number(&old, "old_median_seconds");
+            let percent = ((ratio - 1.0) * 100.0).round() as i64;
+            match percent {
+                p if p > 0 => format!("this record puts it {p} % slower"),
+                p if p < 0 => format!("this record puts it {} % faster", -p),
+                _ => "this record puts the two level".to_string(),
+            }
+        },
         format!(
             "summary fold {:.2} s, encoding {:.2} s, writing {:.2} s (of which SHA-256 {:.2} s), \
              summary files {:.2} s",
