@@ -344,16 +344,8 @@ fn factorized(
     Option<Box<Segment>>,
 ) {
     if w.ncols() == CABLES {
-        let planar = householder::factorize(w, wrench, rank_tolerance).map(|m| {
-            Box::new(Planar::from_arrays(
-                m.particular,
-                m.basis,
-                w,
-                wrench,
-                f_min,
-                f_max,
-            ))
-        });
+        let planar = householder::factorize(w, wrench, rank_tolerance)
+            .map(|m| Planar::boxed(&m.particular, &m.basis, w, wrench, f_min, f_max));
         return (OnceCell::new(), planar, None);
     }
     let nullspace = factorize(w, wrench, rank_tolerance);
@@ -395,7 +387,7 @@ fn array_forms(
 ) -> (Option<Box<Planar>>, Option<Box<Segment>>) {
     let planar = nullspace
         .filter(|ns| ns.basis.nrows() == CABLES)
-        .map(|ns| Box::new(Planar::from_factorization(ns, w, wrench, f_min, f_max)));
+        .map(|ns| Planar::from_factorization(ns, w, wrench, f_min, f_max));
     let segment = nullspace
         .filter(|ns| ns.basis.nrows() == segment::CABLES)
         .map(|ns| Box::new(Segment::from_factorization(ns, f_min, f_max)));

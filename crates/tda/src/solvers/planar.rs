@@ -47,37 +47,44 @@ pub struct Planar {
 }
 
 impl Planar {
-    /// Copies the shared factorization of an 8-cable problem into arrays.
+    /// Every array zero: the start of [`Planar::fill`].
+    const ZERO: Planar = Planar {
+        particular: [0.0; CABLES],
+        basis: [[0.0; 2]; CABLES],
+        f_min: [0.0; CABLES],
+        f_max: [0.0; CABLES],
+        f_mid: [0.0; CABLES],
+        w_columns: [[0.0; 6]; CABLES],
+        wrench: [0.0; 6],
+    };
+
+    /// Copies the shared factorization of an 8-cable problem into arrays, on the heap.
     pub(crate) fn from_factorization(
         ns: &Nullspace,
         w: &WrenchMatrix,
         wrench: &Vector6<f64>,
         f_min: &[f64],
         f_max: &[f64],
-    ) -> Planar {
+    ) -> Box<Planar> {
         let particular = std::array::from_fn(|i| ns.particular[i]);
         let basis = std::array::from_fn(|i| [ns.basis[(i, 0)], ns.basis[(i, 1)]]);
-        Planar::from_arrays(particular, basis, w, wrench, f_min, f_max)
+        Planar::boxed(&particular, &basis, w, wrench, f_min, f_max)
     }
 
-    /// An 8-cable problem's arrays from its factorization's (`particular`, `basis`: rows of N).
-    pub(crate) fn from_arrays(
-        particular: [f64; CABLES],
-        basis: [[f64; 2]; CABLES],
+    /// An 8-cable problem's arrays from its factorization's (`particular`, `basis`: rows of N),
+    /// filled in place on the heap: built on the stack and then boxed, the 816 bytes were
+    /// copied twice per pose.
+    pub(crate) fn boxed(
+        particular: &[f64; CABLES],
+        basis: &[[f64; 2]; CABLES],
         w: &WrenchMatrix,
         wrench: &Vector6<f64>,
         f_min: &[f64],
         f_max: &[f64],
-    ) -> Planar {
-        let mut pl = Planar {
-            particular,
-            basis,
-            f_min: [0.0; CABLES],
-            f_max: [0.0; CABLES],
-            f_mid: [0.0; CABLES],
-            w_columns: [[0.0; 6]; CABLES],
-            wrench: [0.0; 6],
-        };
+    ) -> Box<Planar> {
+        let mut pl = Box::new(Planar::ZERO);
+        pl.particular = *particular;
+        pl.basis = *basis;
         pl.wrench.copy_from_slice(wrench.as_slice());
         for (column, cable) in pl.w_columns.iter_mut().zip(w.as_slice().chunks_exact(6)) {
             column.copy_from_slice(cable);
