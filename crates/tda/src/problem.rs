@@ -79,13 +79,13 @@ impl Problem {
                 });
             }
         }
-        if !w.as_slice().iter().all(|v| v.is_finite()) {
+        if !all_finite(w.as_slice()) {
             return Err(ProblemError::NotFinite("the wrench matrix"));
         }
-        if !wrench.iter().all(|v| v.is_finite()) {
+        if !all_finite(wrench.as_slice()) {
             return Err(ProblemError::NotFinite("the required wrench"));
         }
-        if !f_min.iter().chain(f_max).all(|v| v.is_finite()) {
+        if !(all_finite(f_min) && all_finite(f_max)) {
             return Err(ProblemError::NotFinite("the tension limits"));
         }
         if !(tolerance.is_finite() && tolerance >= 0.0) {
@@ -328,6 +328,22 @@ impl Problem {
     }
 }
 
+/// Whether every value is finite, without a branch per value: `v · 0` is ±0 for a finite `v`
+/// and NaN for ±∞ and NaN, so the sum of those products is NaN exactly when some value is not
+/// finite. Four partial sums let the loop run on vector registers; a problem checks its 70-odd
+/// inputs once per pose, and the early-exit loop of `Iterator::all` took most of that time.
+fn all_finite(values: &[f64]) -> bool {
+    let mut parts = [0.0f64; 4];
+    let chunks = values.chunks_exact(4);
+    let rest: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
+    for chunk in chunks {
+        for k in 0..4 {
+            parts[k] += chunk[k] * 0.0;
+        }
+    }
+    !((parts[0] + parts[1]) + (parts[2] + parts[3]) + rest).is_nan()
+}
+
 /// The factorization in the forms a problem keeps: for 8 cables only the arrays
 /// ([`householder::factorize`] into [`Planar`]), otherwise the [`Nullspace`] and, for 7, its
 /// arrays.
@@ -400,6 +416,43 @@ impl Reference {
         match self {
             Reference::Zero => DVector::zeros(problem.cable_count()),
             Reference::Mid => problem.f_mid(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    /// `all_finite` agrees with `f64::is_finite` value by value (the independent check), for
+    /// every length up to 12 and each non-finite value at each position, among extreme finite
+    /// values (whose products with 0 must not overflow into NaN).
+    #[test]
+    fn all_finite_agrees_with_is_finite_everywhere() {
+        let finite = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.5,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324,
+        ];
+        for len in 0..=12 {
+            let values: Vec<f64> = (0..len).map(|i| finite[i % finite.len()]).collect();
+            assert!(all_finite(&values), "{values:?}");
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for at in 0..len {
+                    let mut with_bad = values.clone();
+                    with_bad[at] = bad;
+                    assert_eq!(
+                        all_finite(&with_bad),
+                        with_bad.iter().all(|v| v.is_finite()),
+                        "{with_bad:?}"
+                    );
+                }
+            }
         }
     }
 }
