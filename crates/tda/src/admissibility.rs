@@ -30,35 +30,41 @@ pub struct Assessment {
     pub mu: f64,
 }
 
+/// No tensions to assess: not admissible, residual and μ NaN.
+const NO_ANSWER: Assessment = Assessment {
+    admissible: false,
+    residual: f64::NAN,
+    mu: f64::NAN,
+};
+
 /// Residual, μ and admissibility of `solution`, the residual computed once.
 pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
-    let f = solution.tensions.as_slice();
-    let no_answer = Assessment {
-        admissible: false,
-        residual: f64::NAN,
-        mu: f64::NAN,
-    };
-    if !solution.status.has_tensions() || f.len() != problem.cable_count() {
-        return no_answer;
+    if !solution.status.has_tensions() || solution.tensions.len() != problem.cable_count() {
+        return NO_ANSWER;
     }
-    // One pass over the cables for finiteness, the limits and μ (this runs once per solve).
+    measured(problem, &solution.tensions).unwrap_or(NO_ANSWER)
+}
+
+/// [`assess`] of tensions `f` of the problem's length: `None` when one is not finite. One pass
+/// over the cables for finiteness, the limits and μ (this runs once per solve).
+fn measured(problem: &Problem, f: &DVector<f64>) -> Option<Assessment> {
     let tol = problem.tolerance;
     let (lo, hi) = (problem.f_min.as_slice(), problem.f_max.as_slice());
     let (mut finite, mut within, mut mu) = (true, true, 0.0f64);
-    for ((&fi, &lo), &hi) in f.iter().zip(lo).zip(hi) {
+    for ((&fi, &lo), &hi) in f.as_slice().iter().zip(lo).zip(hi) {
         finite &= fi.is_finite();
         within &= fi >= lo - tol && fi <= hi + tol;
         mu = mu.max((fi - 0.5 * (lo + hi)).abs());
     }
     if !finite {
-        return no_answer;
+        return None;
     }
-    let residual = residual(problem, &solution.tensions);
-    Assessment {
+    let residual = residual(problem, f);
+    Some(Assessment {
         admissible: within && residual <= tol,
         residual,
         mu,
-    }
+    })
 }
 
 /// The status a row is stored with: `solved` is a claim that the tensions meet the method's
@@ -143,14 +149,26 @@ pub fn judge(
     if method.meta().family.role == FamilyRole::Workspace {
         return Assessment {
             admissible: s.status == Status::Solved,
-            residual: f64::NAN,
-            mu: f64::NAN,
+            ..NO_ANSWER
         };
     }
-    if s.status.has_tensions() && !s.tensions.as_slice().iter().all(|v| v.is_finite()) {
-        s.status = Status::NumericalError;
-    }
-    let quality = assess(problem, s);
+    // Finiteness comes from the assessment's own pass over the tensions, not a second one.
+    let quality = if !s.status.has_tensions() {
+        NO_ANSWER
+    } else {
+        let quality = if s.tensions.len() == problem.cable_count() {
+            measured(problem, &s.tensions)
+        } else {
+            s.tensions
+                .iter()
+                .all(|v| v.is_finite())
+                .then_some(NO_ANSWER)
+        };
+        quality.unwrap_or_else(|| {
+            s.status = Status::NumericalError;
+            NO_ANSWER
+        })
+    };
     s.status = checked_status(
         problem,
         method.guarantees(),

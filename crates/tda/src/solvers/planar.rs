@@ -47,7 +47,7 @@ pub struct Planar {
 }
 
 impl Planar {
-    /// Every array zero: the start of [`Planar::fill`].
+    /// Every array zero: what [`Planar::boxed`] fills in place.
     const ZERO: Planar = Planar {
         particular: [0.0; CABLES],
         basis: [[0.0; 2]; CABLES],
