@@ -16,12 +16,12 @@
 //! full statistics).
 
 use crate::execute::{Batch, RowStatus};
+use crate::pages::{pages, Column, Dictionary, Keys};
 use cablebench_model::Motion;
 use cablebench_results::frame::polars_type;
 use cablebench_results::{poses as col, Outputs, PerPose, Timing};
 use polars::prelude::{CompatLevel, DataFrame, DataType, Field, Schema, SchemaExt};
 use polars_arrow::array::{Array, BooleanArray, DictionaryArray, PrimitiveArray, Utf8Array};
-use polars_arrow::bitmap::Bitmap;
 use polars_arrow::datatypes::{ArrowDataType, ArrowSchema, IntegerType};
 use polars_parquet::write::{
     array_to_columns, compress, fallible_streaming_iterator, row_group_iter, to_parquet_type,
@@ -29,6 +29,7 @@ use polars_parquet::write::{
     ParquetType, StatisticsOptions, Version, WriteOptions,
 };
 use rayon::prelude::*;
+use std::borrow::Cow;
 use std::io::Write;
 use std::time::{Duration, Instant};
 
@@ -64,7 +65,7 @@ type ColumnValues = (Box<dyn Array>, Encoding, Bounds);
 /// counts: their min/max were the largest part of encoding (a scalar pass over every value)
 /// and no reader selects row groups by a tension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Bounds {
+pub(crate) enum Bounds {
     /// Min, max and null count.
     MinMax,
     /// The null count only.
@@ -154,8 +155,8 @@ pub struct PosesEncoder {
     outputs: usize,
     motion: bool,
     keep: Outputs,
-    methods: Utf8Array<i64>,
-    statuses: Utf8Array<i64>,
+    methods: Vec<String>,
+    statuses: Vec<String>,
 }
 
 impl<W: Write> StreamWriter<PosesEncoder, W> {
@@ -212,8 +213,8 @@ impl<W: Write> StreamWriter<PosesEncoder, W> {
             outputs: outputs.len(),
             motion,
             keep,
-            methods: Utf8Array::<i64>::from_slice(ids),
-            statuses: Utf8Array::<i64>::from_slice(statuses),
+            methods: ids.to_vec(),
+            statuses: statuses.iter().map(|s| s.to_string()).collect(),
         };
         Ok(StreamWriter {
             encoder,
@@ -225,16 +226,7 @@ impl<W: Write> StreamWriter<PosesEncoder, W> {
 impl BatchEncoder for PosesEncoder {
     fn encode(&self, batch: &Batch<'_>) -> Result<EncodedGroup, String> {
         let started = Instant::now();
-        let arrays = self.arrays(batch)?;
-        encode_columns(arrays, &self.fields, self.options, started.elapsed())
-    }
-}
-
-impl PosesEncoder {
-    /// The arrays of `batch` in schema order, each with its encoding.
-    fn arrays(&self, batch: &Batch<'_>) -> Result<Vec<ColumnValues>, String> {
         let count = self.methods.len();
-        let n = batch.cables;
         // `per_pose: admissible-only` keeps the admissible rows; every other column is gathered
         // from the same rows. Keeping every row moves the columns as they are.
         let kept: Option<Vec<usize>> = (self.keep.per_pose == PerPose::AdmissibleOnly).then(|| {
@@ -244,91 +236,134 @@ impl PosesEncoder {
         });
         let kept = kept.as_deref();
         let n_rows = kept.map_or(batch.rows.len(), <[usize]>::len);
-        // Per-pose columns: a dictionary of the batch's poses, keyed by pose (runs of `count`).
         let pose_keys = keys_of(kept, n_rows, |r| (r / count) as u32);
-        let per_pose =
-            |values: Vec<f64>| dictionary(&pose_keys, PrimitiveArray::from_vec(values).boxed());
-        let text = |keys: &PrimitiveArray<u32>, values: &Utf8Array<i64>| {
-            dictionary(keys, values.clone().boxed())
+        let keys = RowKeys {
+            pose: Keys::new(&pose_keys, true),
+            // The motion columns of a pose set without motions are null on every row.
+            motion: (self.motion && batch.motions.is_none()).then(|| Keys::new(&pose_keys, false)),
+            method: Keys::new(&keys_of(kept, n_rows, |r| (r % count) as u32), true),
+            status: Keys::new(
+                &keys_of(kept, n_rows, |r| batch.rows.status[r].index() as u32),
+                true,
+            ),
+            constant: Keys::new(&vec![0; n_rows], true),
         };
-        let single = |value: &str| constant_text(value, n_rows);
-        let measured = |array: Box<dyn Array>| (array, Encoding::Plain, Bounds::NullCount);
-        // Missing values (no tensions, no μ) are Parquet NULLs, not NaN: SQL aggregates skip
-        // NULLs, while one NaN turns an `avg` into NaN.
-        let nullable = |values: Vec<f64>| measured(nan_as_null(values).boxed());
+        let columns = self.columns(batch, &keys, (kept, n_rows));
+        encode_pages(columns, &self.fields, self.options, started.elapsed())
+    }
+}
+
+/// The dictionary keys of a batch's kept rows, each set encoded once.
+struct RowKeys {
+    /// The row's pose (runs of one pose's methods).
+    pose: Keys,
+    /// All null, for the motion columns of a batch without motions.
+    motion: Option<Keys>,
+    /// The row's method.
+    method: Keys,
+    /// The row's status.
+    status: Keys,
+    /// 0 on every row: a one-value dictionary (robot, pose set).
+    constant: Keys,
+}
+
+impl PosesEncoder {
+    /// The columns of `batch` in schema order, at the `n_rows` rows `kept` (every row for
+    /// `None`), each with whether its pages carry min/max ([`Bounds`]).
+    fn columns<'k>(
+        &self,
+        batch: &'k Batch<'_>,
+        keys: &'k RowKeys,
+        (kept, n_rows): (Option<&[usize]>, usize),
+    ) -> Vec<(Column<'k>, Bounds)> {
+        // Per-pose columns: a dictionary of the batch's poses, keyed by pose.
+        let per_pose = |values: Vec<f64>| {
+            (
+                Column::Dictionary(Dictionary::Float64(values), &keys.pose),
+                Bounds::MinMax,
+            )
+        };
+        let single = |value: &str| {
+            (
+                Column::Dictionary(Dictionary::Text(vec![value.to_string()]), &keys.constant),
+                Bounds::MinMax,
+            )
+        };
         let ids: Vec<u32> = (0..batch.poses.len())
             .map(|i| (batch.first_pose + i) as u32)
             .collect();
         let rpy: Vec<(f64, f64, f64)> = batch.poses.iter().map(|p| p.rpy()).collect();
         let coordinate =
             |f: &dyn Fn(usize) -> f64| per_pose((0..batch.poses.len()).map(f).collect());
-        let method_keys = keys_of(kept, n_rows, |r| (r % count) as u32);
-        let status_keys = keys_of(kept, n_rows, |r| batch.rows.status[r].index() as u32);
         let mut out = vec![
-            dictionary(&pose_keys, PrimitiveArray::from_vec(ids).boxed())?,
-            single(batch.robot)?,
-            single(batch.pose_set)?,
-            coordinate(&|i| batch.poses[i].position.x)?,
-            coordinate(&|i| batch.poses[i].position.y)?,
-            coordinate(&|i| batch.poses[i].position.z)?,
-            coordinate(&|i| rpy[i].0)?,
-            coordinate(&|i| rpy[i].1)?,
-            coordinate(&|i| rpy[i].2)?,
-        ];
-        if self.motion {
-            out.extend(motion_columns(batch, &pose_keys, n_rows)?);
-        }
-        let rows = &batch.rows;
-        out.extend([
-            text(&method_keys, &self.methods)?,
-            text(&status_keys, &self.statuses)?,
             (
-                BooleanArray::from_slice(gather(&rows.admissible, kept)).boxed(),
-                Encoding::Plain,
+                Column::Dictionary(Dictionary::UInt32(ids), &keys.pose),
                 Bounds::MinMax,
             ),
-            nullable(gather(&rows.mu, kept)),
-            nullable(gather(&rows.residual, kept)),
-            measured(PrimitiveArray::from_vec(gather(&rows.iterations, kept)).boxed()),
-        ]);
-        if self.keep.timing == Timing::PerSolve {
-            out.push(measured(
-                PrimitiveArray::from_vec(gather(&rows.time_ns, kept)).boxed(),
+            single(batch.robot),
+            single(batch.pose_set),
+            coordinate(&|i| batch.poses[i].position.x),
+            coordinate(&|i| batch.poses[i].position.y),
+            coordinate(&|i| batch.poses[i].position.z),
+            coordinate(&|i| rpy[i].0),
+            coordinate(&|i| rpy[i].1),
+            coordinate(&|i| rpy[i].2),
+        ];
+        if self.motion {
+            out.extend(motion_columns(
+                batch,
+                keys.motion.as_ref().unwrap_or(&keys.pose),
             ));
         }
-        out.extend(self.value_columns(&rows.tensions, &rows.outputs, n, (kept, n_rows)));
-        Ok(out)
+        out.extend(self.row_columns(batch, keys, (kept, n_rows)));
+        out
     }
 
-    /// The tension columns (when kept; NaN beyond the robot's `n` cables) and the output
-    /// columns of the `n_rows` rows `kept` (every row for `None`), missing values as nulls.
-    fn value_columns(
+    /// The per-row columns of `batch` (method, status, admissible, then the measured values)
+    /// at the `n_rows` rows `kept`.
+    fn row_columns<'k>(
         &self,
-        tensions: &[f64],
-        outputs: &[f64],
-        n: usize,
+        batch: &'k Batch<'_>,
+        keys: &'k RowKeys,
         (kept, n_rows): (Option<&[usize]>, usize),
-    ) -> Vec<ColumnValues> {
-        let nullable = |values: Vec<f64>| {
+    ) -> Vec<(Column<'k>, Bounds)> {
+        let rows = &batch.rows;
+        // Missing values (no tensions, no μ) are Parquet NULLs, not NaN: SQL aggregates skip
+        // NULLs, while one NaN turns an `avg` into NaN.
+        let measured = |column: Column<'k>| (column, Bounds::NullCount);
+        let mut out = vec![
             (
-                nan_as_null(values).boxed(),
-                Encoding::Plain,
-                Bounds::NullCount,
-            )
-        };
-        let mut out = Vec::new();
+                Column::Dictionary(Dictionary::Text(self.methods.clone()), &keys.method),
+                Bounds::MinMax,
+            ),
+            (
+                Column::Dictionary(Dictionary::Text(self.statuses.clone()), &keys.status),
+                Bounds::MinMax,
+            ),
+            (
+                Column::Boolean(gather(&rows.admissible, kept)),
+                Bounds::MinMax,
+            ),
+            measured(Column::Float64(gather(&rows.mu, kept))),
+            measured(Column::Float64(gather(&rows.residual, kept))),
+            measured(Column::UInt32(gather(&rows.iterations, kept))),
+        ];
+        if self.keep.timing == Timing::PerSolve {
+            out.push(measured(Column::UInt64(gather(&rows.time_ns, kept))));
+        }
+        let n = batch.cables;
         if self.keep.tensions {
-            let mut columns = split_columns(tensions, n, kept, n_rows).into_iter();
+            let mut columns = split_columns(&rows.tensions, n, kept, n_rows).into_iter();
             for c in 0..self.width {
                 let values = match c < n {
                     true => columns.next().unwrap_or_default(),
                     false => vec![f64::NAN; n_rows],
                 };
-                out.push(nullable(values));
+                out.push(measured(Column::Float64(Cow::Owned(values))));
             }
         }
-        for values in split_columns(outputs, self.outputs, kept, n_rows) {
-            out.push(nullable(values));
+        for values in split_columns(&rows.outputs, self.outputs, kept, n_rows) {
+            out.push(measured(Column::Float64(Cow::Owned(values))));
         }
         out
     }
@@ -368,48 +403,25 @@ fn split_columns(
 
 /// The dictionary keys `key(r)` of the rows `r` kept (every row, `0..n_rows`, for `None`):
 /// generic over `key` so that the per-row loop is inlined.
-fn keys_of(
-    kept: Option<&[usize]>,
-    n_rows: usize,
-    key: impl Fn(usize) -> u32,
-) -> PrimitiveArray<u32> {
-    let keys = match kept {
+fn keys_of(kept: Option<&[usize]>, n_rows: usize, key: impl Fn(usize) -> u32) -> Vec<u32> {
+    match kept {
         None => (0..n_rows).map(key).collect(),
         Some(rows) => rows.iter().map(|&r| key(r)).collect(),
-    };
-    PrimitiveArray::from_vec(keys)
-}
-
-/// A dictionary column of `values` keyed by `keys` (keys are shared buffers: cloning an array
-/// does not copy its values).
-fn dictionary(keys: &PrimitiveArray<u32>, values: Box<dyn Array>) -> Result<ColumnValues, String> {
-    let dtype =
-        ArrowDataType::Dictionary(IntegerType::UInt32, Box::new(values.dtype().clone()), false);
-    let array = DictionaryArray::try_new(dtype, keys.clone(), values).map_err(|e| e.to_string())?;
-    Ok((array.boxed(), Encoding::RleDictionary, Bounds::MinMax))
+    }
 }
 
 /// The motion columns of a batch (time, velocities, accelerations): per-pose dictionaries
-/// keyed like the pose columns (`pose_keys`, `n_rows` rows), null on the rows of poses without
-/// a motion. The nulls are in the keys: Parquet stores a dictionary's nulls as the rows'
-/// definition levels, and a null *value* in the dictionary is written as its NaN payload,
-/// which readers (pyarrow, DuckDB) then return as NaN.
-fn motion_columns(
-    batch: &Batch<'_>,
-    pose_keys: &PrimitiveArray<u32>,
-    n_rows: usize,
-) -> Result<Vec<ColumnValues>, String> {
-    let motion_keys = match batch.motions {
-        Some(_) => pose_keys.clone(),
-        None => pose_keys
-            .clone()
-            .with_validity(Some(Bitmap::new_zeroed(n_rows))),
-    };
+/// keyed by `keys` (the pose keys, or all-null keys for a batch without motions, whose
+/// dictionaries then hold zeros no row refers to).
+fn motion_columns<'k>(batch: &Batch<'_>, keys: &'k Keys) -> Vec<(Column<'k>, Bounds)> {
     let motion_column = |f: &dyn Fn(&Motion) -> f64| {
         let values: Vec<f64> = (0..batch.poses.len())
             .map(|i| batch.motions.map_or(0.0, |m| f(&m[i])))
             .collect();
-        dictionary(&motion_keys, PrimitiveArray::from_vec(values).boxed())
+        (
+            Column::Dictionary(Dictionary::Float64(values), keys),
+            Bounds::MinMax,
+        )
     };
     let vectors = [
         |m: &Motion| m.velocity,
@@ -417,13 +429,13 @@ fn motion_columns(
         |m: &Motion| m.acceleration,
         |m: &Motion| m.angular_acceleration,
     ];
-    let mut out = vec![motion_column(&|m| m.t)?];
+    let mut out = vec![motion_column(&|m| m.t)];
     for vector in vectors {
         for k in 0..3 {
-            out.push(motion_column(&|m| vector(m)[k])?);
+            out.push(motion_column(&|m| vector(m)[k]));
         }
     }
-    Ok(out)
+    out
 }
 
 /// A string column holding `value` on all `rows`: a one-entry dictionary.
@@ -440,12 +452,12 @@ fn constant_text(value: &str, rows: usize) -> Result<ColumnValues, String> {
     Ok((array.boxed(), Encoding::RleDictionary, Bounds::MinMax))
 }
 
-/// `values` at the rows `kept`, or all of them when `kept` is `None` (copied: the batch is
-/// read by the summary's fold at the same time).
-fn gather<T: Copy>(values: &[T], kept: Option<&[usize]>) -> Vec<T> {
+/// `values` at the rows `kept`, or all of them when `kept` is `None` (borrowed: the summary's
+/// fold only reads the batch too).
+fn gather<'a, T: Copy>(values: &'a [T], kept: Option<&[usize]>) -> Cow<'a, [T]> {
     match kept {
-        None => values.to_vec(),
-        Some(rows) => rows.iter().map(|&r| values[r]).collect(),
+        None => Cow::Borrowed(values),
+        Some(rows) => Cow::Owned(rows.iter().map(|&r| values[r]).collect()),
     }
 }
 
@@ -491,8 +503,56 @@ fn encode_columns(
     })
 }
 
+/// Encodes and compresses `columns` (one per field of `fields`) with [`pages`], one parallel
+/// task per column on the current rayon pool.
+pub(crate) fn encode_pages(
+    columns: Vec<(Column<'_>, Bounds)>,
+    fields: &[ParquetType],
+    options: WriteOptions,
+    built: Duration,
+) -> Result<EncodedGroup, String> {
+    if columns.len() != fields.len() {
+        return Err(format!(
+            "{} columns for a schema of {} fields",
+            columns.len(),
+            fields.len()
+        ));
+    }
+    let rows = columns.first().map_or(0, |c| c.0.rows()) as u64;
+    let encoded = columns
+        .into_par_iter()
+        .zip(fields.par_iter())
+        .map(|((column, bounds), field)| {
+            let started = Instant::now();
+            let ParquetType::PrimitiveType(field) = field else {
+                return Err(format!(
+                    "field `{}` is not a primitive column",
+                    field.name()
+                ));
+            };
+            let compressed = pages(column, field, bounds == Bounds::MinMax)?
+                .into_iter()
+                .map(|page| {
+                    compress(page, Vec::new(), options.compression).map_err(|e| e.to_string())
+                })
+                .collect::<Result<Vec<_>, String>>()?;
+            Ok((compressed, started.elapsed()))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let busy = built + encoded.iter().map(|(_, t)| *t).sum::<Duration>();
+    let columns = encoded.into_iter().map(|(pages, _)| pages).collect();
+    Ok(EncodedGroup {
+        rows,
+        columns,
+        busy,
+    })
+}
+
 /// Appends `group` to `file` as one row group, none when it has no rows.
-fn write_group<W: Write>(file: &mut FileWriter<W>, group: EncodedGroup) -> Result<(), String> {
+pub(crate) fn write_group<W: Write>(
+    file: &mut FileWriter<W>,
+    group: EncodedGroup,
+) -> Result<(), String> {
     if group.rows == 0 {
         return Ok(());
     }
@@ -607,7 +667,7 @@ impl BatchEncoder for AdmissibilityEncoder {
 
 /// The write options of every result file: full min/max statistics (see [`PosesWriter::new`]),
 /// Parquet format 1, LZ4.
-fn write_options() -> WriteOptions {
+pub(crate) fn write_options() -> WriteOptions {
     WriteOptions {
         statistics: page_statistics(Bounds::MinMax),
         version: Version::V1,
@@ -621,7 +681,7 @@ fn write_options() -> WriteOptions {
 /// page without min/max as all-null, and readers that trust it (DuckDB) would then skip every
 /// page of a measured column under any filter; row-group statistics (in the column chunks'
 /// metadata) are written either way.
-fn streamed_file_options() -> WriteOptions {
+pub(crate) fn streamed_file_options() -> WriteOptions {
     WriteOptions {
         statistics: StatisticsOptions::empty(),
         ..write_options()
@@ -657,18 +717,8 @@ pub(crate) fn write_frame<W: Write>(df: &DataFrame, sink: W) -> Result<W, String
     Ok(file.into_inner())
 }
 
-/// `values` as an Arrow array in which NaN entries are nulls (no validity buffer when none is).
-fn nan_as_null(values: Vec<f64>) -> PrimitiveArray<f64> {
-    // Most columns have no NaN: one scan decides, and only those with one get a bitmap.
-    if !values.iter().any(|v| v.is_nan()) {
-        return PrimitiveArray::from_vec(values);
-    }
-    let valid: Bitmap = values.iter().map(|v| !v.is_nan()).collect();
-    PrimitiveArray::from_vec(values).with_validity(Some(valid))
-}
-
 /// The Parquet types of an Arrow schema's fields.
-fn parquet_fields(schema: &ArrowSchema) -> Result<Vec<ParquetType>, String> {
+pub(crate) fn parquet_fields(schema: &ArrowSchema) -> Result<Vec<ParquetType>, String> {
     schema
         .iter_values()
         .map(to_parquet_type)

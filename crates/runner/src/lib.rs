@@ -10,6 +10,7 @@ mod execute;
 mod hull;
 mod manifest;
 mod merge;
+mod pages;
 mod physics;
 mod progress;
 mod quantiles;
