@@ -257,20 +257,23 @@ impl Tally {
         Ok(())
     }
 
-    /// Folds in row `r` of a batch (`distribution`: the row's method distributes tensions, so
-    /// its balance is measured).
-    fn add_row(&mut self, context: &RowContext<'_>, r: usize, distribution: bool) {
+    /// Folds in the row of method `k` at the batch's pose `pose` (`distribution`: the method
+    /// distributes tensions, so its balance is measured). The row's index is computed from
+    /// both, never divided back into them: two integer divisions a row were a tenth of the fold.
+    fn add_row(&mut self, context: &RowContext<'_>, (pose, k): (usize, usize), distribution: bool) {
         let rows = context.rows;
         let (count, n, width) = (context.count, context.cables, context.width);
+        let first = pose * count;
+        let r = first + k;
         let admissible = rows.admissible[r];
         self.poses += 1;
         let in_reference = context
             .reference
-            .is_some_and(|k| rows.admissible[r - r % count + k]);
+            .is_some_and(|reference| rows.admissible[first + reference]);
         if let Some(c) = &mut self.in_reference {
             *c += u64::from(admissible && in_reference);
         }
-        if let Some(&level) = context.level_of_pose.get(r / count) {
+        if let Some(&level) = context.level_of_pose.get(pose) {
             self.levels[level][0] += 1;
             self.levels[level][1] += u64::from(admissible);
         }
@@ -773,7 +776,7 @@ impl SummaryBuilder {
             for pose in 0..context.rows.len() / count {
                 for (j, t) in group.iter_mut().enumerate() {
                     let k = first + j;
-                    t.add_row(&context, pose * count + k, roles[k] == Role::Distribution);
+                    t.add_row(&context, (pose, k), roles[k] == Role::Distribution);
                 }
             }
             started.elapsed()
