@@ -150,7 +150,6 @@ impl<E: BatchEncoder, W: Write> StreamWriter<E, W> {
 /// Encodes batches into the row groups of a `poses.parquet` file.
 pub struct PosesEncoder {
     fields: Vec<ParquetType>,
-    options: WriteOptions,
     width: usize,
     outputs: usize,
     motion: bool,
@@ -199,16 +198,13 @@ impl<W: Write> StreamWriter<PosesEncoder, W> {
         let fields = parquet_fields(&schema)?;
         // Min/max statistics on the identifying columns ([`Bounds`]), so readers skip row
         // groups by pose set, pose id or coordinates; no page index (see
-        // [`streamed_file_options`]). LZ4: a fraction of zstd's time, about 3x smaller than
-        // uncompressed here.
-        let options = write_options();
+        // [`streamed_file_options`]). The pages themselves, LZ4 included, are [`pages`]'.
         let file = FileWriter::try_new(sink, schema, streamed_file_options()).map_err(text)?;
         let statuses: Vec<&str> = (0..RowStatus::COUNT)
             .map(|i| RowStatus::from_index(i).expect("dense index").as_str())
             .collect();
         let encoder = PosesEncoder {
             fields,
-            options,
             width,
             outputs: outputs.len(),
             motion,
@@ -249,7 +245,7 @@ impl BatchEncoder for PosesEncoder {
             constant: Keys::new(&vec![0; n_rows], true),
         };
         let columns = self.columns(batch, &keys, (kept, n_rows));
-        encode_pages(columns, &self.fields, self.options, started.elapsed())
+        encode_pages(columns, &self.fields, started.elapsed())
     }
 }
 
@@ -508,7 +504,6 @@ fn encode_columns(
 pub(crate) fn encode_pages(
     columns: Vec<(Column<'_>, Bounds)>,
     fields: &[ParquetType],
-    options: WriteOptions,
     built: Duration,
 ) -> Result<EncodedGroup, String> {
     if columns.len() != fields.len() {
@@ -530,12 +525,7 @@ pub(crate) fn encode_pages(
                     field.name()
                 ));
             };
-            let compressed = pages(column, field, bounds == Bounds::MinMax)?
-                .into_iter()
-                .map(|page| {
-                    compress(page, Vec::new(), options.compression).map_err(|e| e.to_string())
-                })
-                .collect::<Result<Vec<_>, String>>()?;
+            let compressed = pages(column, field, bounds == Bounds::MinMax)?;
             Ok((compressed, started.elapsed()))
         })
         .collect::<Result<Vec<_>, String>>()?;

@@ -14,14 +14,19 @@
 //! - RLE_DICTIONARY keys: one byte of bit width, then the hybrid (runs of 8 or more equal keys
 //!   as RLE runs, the rest bit-packed in groups of 8), encoded once per key set ([`Keys`]) and
 //!   shared by every column those keys index (a pose's id and its six coordinates);
-//! - a data page holds at most [`PAGE_BYTES`] of values, as the generic writer's pages did.
+//! - a data page holds at most [`PAGE_BYTES`] of values, as the generic writer's pages did;
+//! - each page is compressed here as LZ4_RAW, with an acceleration chosen by measurement
+//!   ([`LZ4_ACCELERATION`]).
 //!
 //! Statistics are exact per page: the null count always, min/max (of the values the page's
 //! rows refer to, for a dictionary) when asked. The file's metadata (column chunks, footer) is
 //! still written by the polars Parquet writer from these pages.
 
+use polars_parquet::parquet::compression::Compression;
 use polars_parquet::parquet::metadata::Descriptor;
-use polars_parquet::parquet::page::{DataPage, DataPageHeader, DataPageHeaderV1, DictPage, Page};
+use polars_parquet::parquet::page::{
+    CompressedDataPage, CompressedDictPage, CompressedPage, DataPageHeader, DataPageHeaderV1,
+};
 use polars_parquet::parquet::schema::types::{PhysicalType, PrimitiveType};
 use polars_parquet::parquet::schema::Repetition;
 use polars_parquet::parquet::statistics::{
@@ -58,15 +63,21 @@ impl Dictionary {
         }
     }
 
-    /// The dictionary page: every value, PLAIN.
-    fn page(&self) -> DictPage {
+    /// The dictionary page: every value, PLAIN, compressed.
+    fn page(&self) -> Result<CompressedPage, String> {
         let mut body = Vec::new();
         match self {
             Dictionary::UInt32(v) => body.extend_from_slice(bytemuck::cast_slice(v)),
             Dictionary::Float64(v) => body.extend_from_slice(bytemuck::cast_slice(v)),
             Dictionary::Text(v) => v.iter().for_each(|s| plain_text(&mut body, s)),
         }
-        DictPage::new(CowBuffer::Owned(body), self.len(), false)
+        Ok(CompressedPage::Dict(CompressedDictPage::new(
+            CowBuffer::Owned(lz4_raw(&body)?),
+            Compression::Lz4Raw,
+            body.len(),
+            self.len(),
+            false,
+        )))
     }
 
     /// The statistics of the values at `used` (dictionary indices) over a page with `nulls`
@@ -205,7 +216,7 @@ pub(crate) fn pages(
     column: Column<'_>,
     field: &PrimitiveType,
     min_max: bool,
-) -> Result<Vec<Page>, String> {
+) -> Result<Vec<CompressedPage>, String> {
     if field.field_info.repetition != Repetition::Optional {
         return Err(format!(
             "column `{}` is not OPTIONAL: its pages would need no definition levels",
@@ -220,8 +231,8 @@ pub(crate) fn pages(
             column.physical_type()
         ));
     }
-    Ok(match column {
-        Column::Dictionary(values, keys) => dictionary_pages(&values, keys, field, min_max)?,
+    match column {
+        Column::Dictionary(values, keys) => dictionary_pages(&values, keys, field, min_max),
         Column::Float64(values) => values
             .chunks((PAGE_BYTES / 9).max(1))
             .map(|values| {
@@ -233,7 +244,7 @@ pub(crate) fn pages(
                 let statistics = double_statistics(field, Some(nulls as i64), lo, hi);
                 data_page(field, values.len(), body, Encoding::Plain, statistics)
             })
-            .collect(),
+            .collect::<Result<_, _>>(),
         Column::UInt32(values) => defined_pages(
             &values,
             (field, min_max),
@@ -273,7 +284,7 @@ pub(crate) fn pages(
                 .serialize()
             },
         ),
-    })
+    }
 }
 
 /// The PLAIN pages of `values`, none null, `per_page` to a page: `put` appends a page's
@@ -284,7 +295,7 @@ fn defined_pages<T: PartialOrd + Copy>(
     (per_page, size): (usize, usize),
     put: impl Fn(&mut Vec<u8>, &[T]),
     statistics: impl Fn(Option<T>, Option<T>) -> ParquetStatistics,
-) -> Vec<Page> {
+) -> Result<Vec<CompressedPage>, String> {
     values
         .chunks(per_page.max(1))
         .map(|values| {
@@ -312,7 +323,7 @@ fn dictionary_pages(
     keys: &Keys,
     field: &PrimitiveType,
     min_max: bool,
-) -> Result<Vec<Page>, String> {
+) -> Result<Vec<CompressedPage>, String> {
     if keys.bound > values.len() {
         return Err(format!(
             "column `{}`: a key past its {} dictionary values",
@@ -320,7 +331,7 @@ fn dictionary_pages(
             values.len()
         ));
     }
-    let mut out = vec![Page::Dict(values.page())];
+    let mut out = vec![values.page()?];
     for p in &keys.pages {
         let statistics = values.statistics(&p.used, p.nulls, min_max, field);
         out.push(data_page(
@@ -329,19 +340,19 @@ fn dictionary_pages(
             p.body.clone(),
             Encoding::RleDictionary,
             statistics,
-        ));
+        )?);
     }
     Ok(out)
 }
 
-/// A V1 data page of `rows` rows of the OPTIONAL field `field`.
+/// A V1 data page of `rows` rows of the OPTIONAL field `field`, its body compressed.
 fn data_page(
     field: &PrimitiveType,
     rows: usize,
     body: Vec<u8>,
     encoding: Encoding,
     statistics: ParquetStatistics,
-) -> Page {
+) -> Result<CompressedPage, String> {
     let header = DataPageHeaderV1 {
         num_values: rows as i32,
         encoding: encoding.into(),
@@ -354,12 +365,32 @@ fn data_page(
         max_def_level: 1,
         max_rep_level: 0,
     };
-    Page::Data(DataPage::new(
+    Ok(CompressedPage::Data(CompressedDataPage::new(
         DataPageHeader::V1(header),
-        CowBuffer::Owned(body),
+        CowBuffer::Owned(lz4_raw(&body)?),
+        Compression::Lz4Raw,
+        body.len(),
         descriptor,
         rows,
-    ))
+    )))
+}
+
+/// LZ4's acceleration for every page (1 is LZ4's default, polars' choice). Measured on the
+/// gate's `run-paper-pnorm` workload (callgrind, LZ4's own instructions, and its poses.parquet):
+/// 1: 139.4 M, 8,770,876 bytes; 2: 111.2 M (−20 %), 8,818,244 bytes (+0.5 %); 3: 95.4 M, but
+/// 9,144,628 bytes (+4.3 %). On the paper run, 2 makes the file 531.7 → 537.4 MB.
+const LZ4_ACCELERATION: i32 = 2;
+
+/// `body` compressed as Parquet's LZ4_RAW (an LZ4 block, no frame, no size prefix).
+fn lz4_raw(body: &[u8]) -> Result<Vec<u8>, String> {
+    let lz4_error = |e: std::io::Error| format!("LZ4 compression failed: {e}");
+    let bound = lz4::block::compress_bound(body.len()).map_err(lz4_error)?;
+    let mut out = vec![0u8; bound];
+    let mode = lz4::block::CompressionMode::FAST(LZ4_ACCELERATION);
+    let written =
+        lz4::block::compress_to_buffer(body, Some(mode), false, &mut out).map_err(lz4_error)?;
+    out.truncate(written);
+    Ok(out)
 }
 
 // PLAIN values are little-endian: the in-memory bytes of these targets' numbers.
@@ -636,8 +667,7 @@ mod tests {
         )
         .to_arrow(CompatLevel::oldest());
         let fields = parquet_fields(&schema).unwrap();
-        let group = encode_pages(columns, &fields, streamed_file_options(), Duration::ZERO)
-            .expect("encodes");
+        let group = encode_pages(columns, &fields, Duration::ZERO).expect("encodes");
         let mut file = FileWriter::try_new(Vec::new(), schema, streamed_file_options()).unwrap();
         write_group(&mut file, group).unwrap();
         file.end(None).unwrap();
@@ -784,10 +814,12 @@ mod tests {
     }
 
     /// The statistics in a data page's header.
-    fn statistics_of(page: &Page) -> Option<Statistics> {
+    fn statistics_of(page: &CompressedPage) -> Option<Statistics> {
         match page {
-            Page::Data(p) => Some(p.statistics().expect("has statistics").expect("decodes")),
-            Page::Dict(_) => None,
+            CompressedPage::Data(p) => {
+                Some(p.statistics().expect("has statistics").expect("decodes"))
+            }
+            CompressedPage::Dict(_) => None,
         }
     }
 
