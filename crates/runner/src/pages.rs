@@ -421,7 +421,7 @@ fn float_body(values: &[f64]) -> (Vec<u8>, usize) {
     }
     let defined: usize = bitmap.iter().map(|b| b.count_ones() as usize).sum();
     let nulls = values.len() - defined;
-    let mut body = Vec::with_capacity(bitmap.len() + 16 + defined * 8);
+    let mut body = Vec::with_capacity(bitmap.len() + 32 + (defined + 1) * 8);
     if nulls == 0 || defined == 0 {
         def_levels_uniform(&mut body, values.len(), nulls == 0);
     } else {
@@ -430,14 +430,18 @@ fn float_body(values: &[f64]) -> (Vec<u8>, usize) {
     if nulls == 0 {
         body.extend_from_slice(bytemuck::cast_slice(values));
     } else {
-        // Each value stored unconditionally, kept by advancing past it only when defined.
-        let mut kept = vec![0.0f64; values.len()];
+        // Each value stored unconditionally, kept by advancing past it only when defined (no
+        // branch on a null pattern that is as random as the poses' admissibility); one spare
+        // slot takes the last store.
+        let start = body.len();
+        body.resize(start + (defined + 1) * 8, 0);
+        let out = &mut body[start..];
         let mut end = 0;
         for &v in values {
-            kept[end] = v;
-            end += usize::from(!v.is_nan());
+            out[end..end + 8].copy_from_slice(&v.to_le_bytes());
+            end += usize::from(!v.is_nan()) * 8;
         }
-        body.extend_from_slice(bytemuck::cast_slice(&kept[..end]));
+        body.truncate(start + defined * 8);
     }
     (body, nulls)
 }

@@ -297,7 +297,9 @@ impl Tally {
         if let Some(c) = &mut self.continuity {
             c.add(&rows.tensions[r * n..(r + 1) * n], admissible);
         }
-        self.add_warm(rows.warm_ns[r], rows.warm_gap[r]);
+        if context.warm {
+            self.add_warm(rows.warm_ns[r], rows.warm_gap[r]);
+        }
     }
 
     /// Folds in an admissible row: its μ, and, for a distribution method (`limits` given), its
@@ -421,6 +423,9 @@ struct RowContext<'a> {
     level_of_pose: &'a [usize],
     /// The robot's tension limits, when they fit the batch.
     limits: Option<CableLimits<'a>>,
+    /// Some row of the batch has a warm solve (a trajectory's): otherwise no row's warm
+    /// columns are read, one sequential scan instead of a strided load per row.
+    warm: bool,
 }
 
 /// A robot's tension limits as the balance fold reads them.
@@ -764,6 +769,7 @@ impl SummaryBuilder {
             reference,
             level_of_pose: &level_of_pose,
             limits,
+            warm: batch.rows.warm_ns.iter().any(|&ns| ns > 0),
         };
         let roles = &self.roles;
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
