@@ -225,3 +225,66 @@ fn the_manifest_states_where_the_writing_time_went() {
     let read: cablebench_results::Manifest = serde_json::from_str(&text).unwrap();
     assert_eq!(read.stages, Some(stages));
 }
+
+/// The output choices write the full run's rows and columns, nothing else: with `per_pose:
+/// admissible-only` the file is the full file's admissible rows in order (every column,
+/// nulls included, equal; timing aside), in batches of 37 poses so that kept rows start and
+/// end row groups anywhere; `tensions: false` drops exactly the tension columns and
+/// `timing: summary-only` the `time_ns` column. On the interoperability experiment: two
+/// robot widths (a null `tension_8`), methods that fail and rows that are not admissible.
+#[test]
+fn output_choices_keep_the_full_runs_rows_and_columns() {
+    use cablebench_results::{Outputs, PerPose, Timing};
+    let tmp = tempfile::tempdir().unwrap();
+    let run_with = |name: &str, outputs: Outputs| {
+        let path = Path::new("../../tests/fixtures/good/interop.yaml");
+        let mut plan = cablebench_experiment::load(path).unwrap();
+        plan.outputs = outputs;
+        let out_dir = tmp.path().join(name);
+        let options = RunOptions {
+            out_dir: out_dir.clone(),
+            threads: 2,
+            force: false,
+            progress: false,
+            batch_poses: 37,
+            cancel: None,
+            shard: None,
+        };
+        run(&plan, &options).unwrap();
+        read(&out_dir.join("poses.parquet"))
+    };
+    let all = Outputs::default();
+    let full = run_with("full", all).drop("time_ns").unwrap();
+    let kept = run_with(
+        "kept",
+        Outputs {
+            per_pose: PerPose::AdmissibleOnly,
+            ..all
+        },
+    )
+    .drop("time_ns")
+    .unwrap();
+    let admissible = full.column("admissible").unwrap().bool().unwrap().clone();
+    assert!(admissible.sum().unwrap() > 0 && admissible.sum().unwrap() < full.height() as u32);
+    let expected = full.filter(&admissible).unwrap();
+    assert_eq!(kept.height(), expected.height());
+    assert!(kept.equals_missing(&expected), "{kept}\n{expected}");
+    let lean = run_with(
+        "lean",
+        Outputs {
+            tensions: false,
+            timing: Timing::SummaryOnly,
+            ..all
+        },
+    );
+    let tension_columns: Vec<String> = full
+        .get_column_names()
+        .iter()
+        .filter(|n| n.starts_with("tension_"))
+        .map(|n| n.to_string())
+        .collect();
+    assert!(!tension_columns.is_empty());
+    assert!(lean.column("time_ns").is_err());
+    let without = full.drop_many(tension_columns.iter().map(String::as_str));
+    assert!(lean.equals_missing(&without), "{lean}\n{without}");
+}
