@@ -357,26 +357,88 @@ where
             .iter()
             .map(|&p| Circle::new(p, 3, PALETTE[0].filled())),
     )?;
-    for (k, s) in steps.iter().enumerate() {
-        if let Some(&(_, count)) = series.iter().find(|p| p.0 == s.to) {
-            draw_step(&mut chart, h, s, count, k)?;
-        }
+    let marked: Vec<(&Step, u64)> = steps
+        .iter()
+        .filter_map(|s| series.iter().find(|p| p.0 == s.to).map(|p| (*s, p.1)))
+        .collect();
+    let labels: Vec<String> = marked.iter().map(|(s, _)| step_label(h, s)).collect();
+    let anchors: Vec<(i32, i32)> = marked
+        .iter()
+        .map(|(s, count)| chart.backend_coord(&(s.to as f64, *count as f64 / 1e6)))
+        .collect();
+    let offsets = label_offsets(&anchors, &labels);
+    for (((s, count), label), offset) in marked.iter().zip(labels).zip(offsets) {
+        draw_step(&mut chart, s, *count, label, offset)?;
     }
     Ok(())
 }
 
-/// Draws the mark of step `s` (the `k`-th) at its count: a circle, red up or green down,
-/// labelled with its commit and change.
+/// A step's label: its commit and change.
+fn step_label(h: &History, s: &Step) -> String {
+    format!(
+        "{} {:+.1} %",
+        short(&h.commits[s.to].hash)[..7].to_owned(),
+        s.percent
+    )
+}
+
+/// Pixel size of a label in the charts' 11-pixel sans-serif: an upper bound on a character's
+/// advance (digits, lower-case hex and signs are narrower) and the line height.
+const LABEL_CHAR_WIDTH: i32 = 7;
+const LABEL_HEIGHT: i32 = 14;
+
+/// Half the side of the box a step's marker (a circle of radius 5) keeps free of labels.
+const MARKER_HALF: i32 = 6;
+
+/// Offsets (from its point, pixels) of each label of points `anchors`, in order, so that no
+/// two labels overlap and none covers a marker: each takes the first free place, nearest
+/// levels first, above then below its point, and at each level centred-left, right, then left
+/// of it (the first place if none is free).
+fn label_offsets(anchors: &[(i32, i32)], labels: &[String]) -> Vec<(i32, i32)> {
+    const LEVELS: [i32; 12] = [-20, -34, -48, -62, -76, -90, 8, 22, 36, 50, -104, -118];
+    let mut placed: Vec<[i32; 4]> = anchors
+        .iter()
+        .map(|&(x, y)| {
+            let m = MARKER_HALF;
+            [x - m, y - m, x + m, y + m]
+        })
+        .collect();
+    let mut out = Vec::new();
+    for (&(x, y), label) in anchors.iter().zip(labels) {
+        let width = LABEL_CHAR_WIDTH * label.chars().count() as i32;
+        let places = LEVELS.iter().flat_map(|&dy| {
+            [
+                (-30, dy),
+                (MARKER_HALF + 2, dy),
+                (-width - MARKER_HALF - 2, dy),
+            ]
+        });
+        let at = |(dx, dy): (i32, i32)| [x + dx, y + dy, x + dx + width, y + dy + LABEL_HEIGHT];
+        let free = |offset: &(i32, i32)| {
+            let b = at(*offset);
+            !placed
+                .iter()
+                .any(|p| b[0] < p[2] && p[0] < b[2] && b[1] < p[3] && p[1] < b[3])
+        };
+        let offset = places.clone().find(free).unwrap_or((-30, LEVELS[0]));
+        placed.push(at(offset));
+        out.push(offset);
+    }
+    out
+}
+
+/// Draws the mark of step `s` at its count: a circle, red up or green down, and its `label`
+/// at `offset` pixels from it.
 fn draw_step<DB: DrawingBackend>(
     chart: &mut ChartContext<
         '_,
         DB,
         Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
     >,
-    h: &History,
     s: &Step,
     count: u64,
-    k: usize,
+    label: String,
+    offset: (i32, i32),
 ) -> Result<(), Box<dyn std::error::Error>>
 where
     DB::ErrorType: 'static,
@@ -390,16 +452,7 @@ where
     chart.draw_series(std::iter::once(
         EmptyElement::at(at)
             + Circle::new((0, 0), 5, color.filled())
-            + Text::new(
-                format!(
-                    "{} {:+.1} %",
-                    short(&h.commits[s.to].hash)[..7].to_owned(),
-                    s.percent
-                ),
-                // Consecutive labels alternate between two heights, so near steps stay legible.
-                (-30, if k.is_multiple_of(2) { -20 } else { -34 }),
-                ("sans-serif", 11).into_font().color(&color),
-            ),
+            + Text::new(label, offset, ("sans-serif", 11).into_font().color(&color)),
     ))?;
     Ok(())
 }
@@ -417,6 +470,61 @@ mod tests {
         )
         .unwrap();
         read_history(&path).unwrap()
+    }
+
+    /// The label boxes `label_offsets` places, in pixels.
+    fn boxes(anchors: &[(i32, i32)], labels: &[String]) -> Vec<[i32; 4]> {
+        anchors
+            .iter()
+            .zip(labels)
+            .zip(label_offsets(anchors, labels))
+            .map(|((&(x, y), l), (dx, dy))| {
+                let w = LABEL_CHAR_WIDTH * l.chars().count() as i32;
+                [x + dx, y + dy, x + dx + w, y + dy + LABEL_HEIGHT]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn step_labels_never_overlap() {
+        let label = |i: usize| format!("{i:07x} -{i}.5 %");
+        // Steps at neighbouring commits and close counts (the chart of run-paper-pnorm had two
+        // such labels drawn over each other, and one over a marker), in a row, and in a
+        // cluster of six.
+        let cases: Vec<Vec<(i32, i32)>> = vec![
+            vec![(700, 70), (716, 80)],
+            // The chart's own case: a rise, then two falls at the next commits.
+            vec![(785, 70), (801, 83), (817, 103)],
+            vec![(700, 70), (716, 90), (732, 102)],
+            (0..6).map(|i| (400 + 12 * i, 200 + 5 * i)).collect(),
+            vec![(100, 300), (500, 300)],
+        ];
+        for anchors in cases {
+            let labels: Vec<String> = (0..anchors.len()).map(label).collect();
+            let b = boxes(&anchors, &labels);
+            let overlap =
+                |p: [i32; 4], q: [i32; 4]| p[0] < q[2] && q[0] < p[2] && p[1] < q[3] && q[1] < p[3];
+            for i in 0..b.len() {
+                for j in 0..i {
+                    assert!(
+                        !overlap(b[i], b[j]),
+                        "labels {j} and {i} overlap: {:?} {:?} ({anchors:?})",
+                        b[j],
+                        b[i]
+                    );
+                }
+                for &(x, y) in &anchors {
+                    let m = MARKER_HALF;
+                    let marker = [x - m, y - m, x + m, y + m];
+                    assert!(
+                        !overlap(b[i], marker),
+                        "label {i} covers the marker at {x}, {y}"
+                    );
+                }
+            }
+        }
+        // A lone label keeps the first place, above its point.
+        assert_eq!(label_offsets(&[(10, 10)], &[label(1)]), vec![(-30, -20)]);
     }
 
     #[test]
