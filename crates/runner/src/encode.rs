@@ -11,6 +11,9 @@
 //! - each column is encoded and LZ4-compressed as one task on the rayon pool that runs the
 //!   solves, and only the finished bytes are written in order.
 //!
+//! `poses.parquet`'s pages are written by [`crate::pages`] straight from the batch's arrays;
+//! `admissibility.parquet` (one row per pose, far smaller) goes through polars' Arrow arrays.
+//!
 //! The file reads as the plain schema of [`poses_schema`]: strings are strings, not
 //! categoricals. [`write_frame`] writes `summary.parquet` the same way (oldest Arrow types,
 //! full statistics).
