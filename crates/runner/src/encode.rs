@@ -493,13 +493,7 @@ fn encode_columns(
             Ok((pages, started.elapsed()))
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let busy = built + encoded.iter().map(|(_, t)| *t).sum::<Duration>();
-    let columns = encoded.into_iter().map(|(pages, _)| pages).collect();
-    Ok(EncodedGroup {
-        rows,
-        columns,
-        busy,
-    })
+    Ok(EncodedGroup::of(rows, built, encoded))
 }
 
 /// Encodes and compresses `columns` (one per field of `fields`) with [`pages`], one parallel
@@ -532,13 +526,21 @@ pub(crate) fn encode_pages(
             Ok((compressed, started.elapsed()))
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let busy = built + encoded.iter().map(|(_, t)| *t).sum::<Duration>();
-    let columns = encoded.into_iter().map(|(pages, _)| pages).collect();
-    Ok(EncodedGroup {
-        rows,
-        columns,
-        busy,
-    })
+    Ok(EncodedGroup::of(rows, built, encoded))
+}
+
+impl EncodedGroup {
+    /// The group of `rows` rows whose columns' pages and encoding times are `encoded`, its
+    /// arrays having taken `built` to build.
+    fn of(rows: u64, built: Duration, encoded: Vec<(Vec<CompressedPage>, Duration)>) -> Self {
+        let busy = built + encoded.iter().map(|(_, t)| *t).sum::<Duration>();
+        let columns = encoded.into_iter().map(|(pages, _)| pages).collect();
+        EncodedGroup {
+            rows,
+            columns,
+            busy,
+        }
+    }
 }
 
 /// Appends `group` to `file` as one row group, none when it has no rows.

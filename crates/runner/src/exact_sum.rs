@@ -83,11 +83,11 @@ impl ExactSum {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::ExactSum;
 
-    /// A deterministic generator (splitmix64).
-    fn next(state: &mut u64) -> u64 {
+    /// A deterministic generator (splitmix64), for the crate's tests.
+    pub(crate) fn next(state: &mut u64) -> u64 {
         *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = *state;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);

@@ -633,20 +633,12 @@ mod tests {
     //! each page's statistics are compared with a brute-force pass over its values.
     use super::*;
     use crate::encode::{encode_pages, parquet_fields, streamed_file_options, write_group, Bounds};
+    use crate::exact_sum::tests::next;
     use polars::prelude::{CompatLevel, DataFrame, DataType, Field, Schema, SchemaExt};
     use polars_io::prelude::{ParquetReader, SerReader};
     use polars_parquet::parquet::statistics::Statistics;
     use polars_parquet::write::FileWriter;
     use std::time::Duration;
-
-    /// splitmix64: deterministic test data.
-    fn next(state: &mut u64) -> u64 {
-        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
 
     /// Keys below `bound` in runs of random lengths (1 to `longest`), so that RLE runs, short
     /// runs inside bit-packed groups, and runs that complete a group all occur.
