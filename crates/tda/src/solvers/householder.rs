@@ -32,7 +32,49 @@ pub struct Manifold8 {
 
 /// The QR of Wᵀ, `W` 6 × 8, and from it [`Manifold8`]; `None` when W has rank below 6 by
 /// [`has_full_rank`] with `rank_tolerance` (relative to the largest diagonal entry of R).
+///
+/// On a CPU with AVX2 the same operations are compiled for its 4-wide registers (the 8-entry
+/// columns are two of them, and each dot's four partial sums one): without fused
+/// multiply-adds and with the order of every sum written out, the answer is the same bits as
+/// the portable build's (a test holds this), in about a quarter fewer instructions.
 pub fn factorize(
+    w: &WrenchMatrix,
+    wrench: &Vector6<f64>,
+    rank_tolerance: f64,
+) -> Option<Manifold8> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
+        return unsafe { factorize_avx2(w, wrench, rank_tolerance) };
+    }
+    factorize_portable(w, wrench, rank_tolerance)
+}
+
+/// [`factorize`] compiled for AVX2 (no FMA: a fused multiply-add rounds once where the
+/// portable build rounds twice).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn factorize_avx2(
+    w: &WrenchMatrix,
+    wrench: &Vector6<f64>,
+    rank_tolerance: f64,
+) -> Option<Manifold8> {
+    factorize_in_registers(w, wrench, rank_tolerance)
+}
+
+/// [`factorize`] for any x86-64 CPU (or another architecture).
+fn factorize_portable(
+    w: &WrenchMatrix,
+    wrench: &Vector6<f64>,
+    rank_tolerance: f64,
+) -> Option<Manifold8> {
+    factorize_in_registers(w, wrench, rank_tolerance)
+}
+
+/// The body of [`factorize`], inlined into each build of it.
+#[inline(always)]
+fn factorize_in_registers(
     w: &WrenchMatrix,
     wrench: &Vector6<f64>,
     rank_tolerance: f64,
@@ -190,6 +232,38 @@ mod tests {
             assert!((n.transpose() * &n - DMatrix::<f64>::identity(2, 2)).amax() < 1e-13);
             assert!((&n * n.transpose() - projector).amax() < 1e-8);
             assert!((&wd * &n).amax() < 1e-12 * wd.amax());
+        }
+    }
+
+    #[test]
+    fn every_build_gives_the_same_bits() {
+        // The dispatching entry (AVX2 where the CPU has it) against the portable build, to the
+        // bit: the two compile the same operations in the same order. Includes a zero column
+        // and rank-deficient matrices.
+        let mut state = 19;
+        for trial in 0..2000 {
+            let mut w = random_w(&mut state);
+            if trial % 50 == 0 {
+                w.column_mut(trial % CABLES).fill(0.0);
+            }
+            if trial % 77 == 0 {
+                for i in 0..CABLES {
+                    w[(4, i)] = 3.0 * w[(2, i)];
+                }
+            }
+            let wrench = Vector6::from_fn(|_, _| 100.0 * uniform(&mut state));
+            let bits = |m: Option<Manifold8>| {
+                m.map(|m| {
+                    let mut all: Vec<u64> = m.particular.iter().map(|x| x.to_bits()).collect();
+                    all.extend(m.basis.iter().flatten().map(|x| x.to_bits()));
+                    all
+                })
+            };
+            assert_eq!(
+                bits(factorize(&w, &wrench, 1e-12)),
+                bits(factorize_portable(&w, &wrench, 1e-12)),
+                "trial {trial}"
+            );
         }
     }
 
