@@ -33,7 +33,9 @@ pub use physics::{CablePhysics, PhysicsOutputs};
 pub use pose::Pose;
 pub use pulley::Pulley;
 pub use robot::{Robot, RobotSpec, MAX_MAGNITUDE, MIN_RELATIVE_LOAD};
-pub use statics::{cable_lengths, required_wrench, wrench_matrix, WrenchMatrix};
+pub use statics::{
+    cable_lengths, required_wrench, wrench_matrix, wrench_matrix_into, WrenchMatrix,
+};
 
 /// Re-exported so that downstream crates name the same vector types.
 pub use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};

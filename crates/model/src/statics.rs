@@ -16,22 +16,41 @@ const MIN_CABLE_LENGTH: f64 = 1e-12;
 /// tension pulls the platform towards the anchor. Fails on a non-finite pose or a cable of
 /// zero length; never panics.
 pub fn wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelError> {
+    let mut w = WrenchMatrix::zeros(robot.cable_count());
+    wrench_matrix_into(robot, pose, &mut w)?;
+    Ok(w)
+}
+
+/// [`wrench_matrix`] written into `w` (resized to the robot's cables if it has another
+/// count), so that a caller building one W per pose reuses its storage. On an error `w` holds
+/// no meaningful matrix.
+pub fn wrench_matrix_into(
+    robot: &Robot,
+    pose: &Pose,
+    w: &mut WrenchMatrix,
+) -> Result<(), ModelError> {
     check_pose(pose)?;
     let spec = robot.spec();
     let n = robot.cable_count();
-    if n <= BATCH_CABLES && spec.pulleys.len() == n && spec.pulleys.iter().all(Option::is_some) {
-        return pulley_wrench_matrix(robot, pose);
+    if w.ncols() != n {
+        *w = WrenchMatrix::zeros(n);
     }
-    cable_by_cable_wrench_matrix(robot, pose)
+    if n <= BATCH_CABLES && spec.pulleys.len() == n && spec.pulleys.iter().all(Option::is_some) {
+        return pulley_wrench_matrix(robot, pose, w);
+    }
+    cable_by_cable_wrench_matrix(robot, pose, w)
 }
 
 /// [`wrench_matrix`] one cable after another: fixed exit points, or a mix of pulleys and
-/// fixed points.
-fn cable_by_cable_wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelError> {
+/// fixed points. Every column of `w` (n columns) is overwritten.
+fn cable_by_cable_wrench_matrix(
+    robot: &Robot,
+    pose: &Pose,
+    w: &mut WrenchMatrix,
+) -> Result<(), ModelError> {
     let spec = robot.spec();
     let rotation = pose.orientation.to_rotation_matrix();
     let n = robot.cable_count();
-    let mut w = WrenchMatrix::zeros(n);
     for i in 0..n {
         let arm = rotation * spec.attachments[i];
         let point = pose.position + arm;
@@ -58,7 +77,7 @@ fn cable_by_cable_wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatr
         w.fixed_view_mut::<3, 1>(0, i).copy_from(&e);
         w.fixed_view_mut::<3, 1>(3, i).copy_from(&m);
     }
-    Ok(w)
+    Ok(())
 }
 
 /// Most cables [`pulley_wrench_matrix`] takes (stack arrays of this length).
@@ -68,9 +87,14 @@ const BATCH_CABLES: usize = 16;
 /// ([`Pulley::direction`]: the same operations, so the same bits) taken stage by stage over all
 /// cables: each stage's square roots and divisions are independent across cables, so they
 /// overlap (and pair in vector registers) instead of waiting on one another cable after cable.
-/// Never inlined: its stack arrays stay out of the fixed-exit path's frame.
+/// Never inlined: its stack arrays stay out of the fixed-exit path's frame. Every column of `w`
+/// (n columns) is overwritten.
 #[inline(never)]
-fn pulley_wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, ModelError> {
+fn pulley_wrench_matrix(
+    robot: &Robot,
+    pose: &Pose,
+    w: &mut WrenchMatrix,
+) -> Result<(), ModelError> {
     let spec = robot.spec();
     let rotation = pose.orientation.to_rotation_matrix();
     let n = robot.cable_count();
@@ -115,7 +139,6 @@ fn pulley_wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, Mode
         inv_bx[i] = 1.0 / bx[i];
         d2[i] = 1.0 / d2[i];
     }
-    let mut w = WrenchMatrix::zeros(n);
     for i in 0..n {
         if !(free[i] > MIN_CABLE_LENGTH) {
             return Err(ModelError::DegenerateCable { cable: i + 1 });
@@ -130,7 +153,7 @@ fn pulley_wrench_matrix(robot: &Robot, pose: &Pose) -> Result<WrenchMatrix, Mode
         w.fixed_view_mut::<3, 1>(0, i).copy_from(&e);
         w.fixed_view_mut::<3, 1>(3, i).copy_from(&m);
     }
-    Ok(w)
+    Ok(())
 }
 
 /// The wrench w the cables must produce at P so that `W f = w` balances gravity acting at the
@@ -236,7 +259,8 @@ mod tests {
                 0.2 * (0.3 * t).cos(),
                 0.5 * (0.5 * t).sin(),
             );
-            let batched = pulley_wrench_matrix(&robot, &pose);
+            let mut w = WrenchMatrix::zeros(8);
+            let batched = pulley_wrench_matrix(&robot, &pose, &mut w).map(|()| w);
             let rotation = pose.orientation.to_rotation_matrix();
             let mut expected = Ok(WrenchMatrix::zeros(8));
             for i in 0..8 {
@@ -270,6 +294,35 @@ mod tests {
             }
         }
         assert!(compared > 300, "{compared} poses compared");
+    }
+
+    /// `wrench_matrix_into` over a matrix of another pose, of garbage, or of another size
+    /// gives `wrench_matrix`'s bits, and its error where the pose is refused.
+    #[test]
+    fn wrench_matrix_into_overwrites_whatever_it_is_given() {
+        let robot = scaled_cogiro();
+        let mut w = WrenchMatrix::from_element(3, f64::NAN);
+        for k in 0..50 {
+            let t = k as f64;
+            let pose = Pose::from_rpy(
+                Vector3::new(4.0 * (0.3 * t).sin(), 1.5 * (0.7 * t).cos(), 1.2),
+                0.1 * (0.2 * t).sin(),
+                0.0,
+                0.3 * (0.5 * t).cos(),
+            );
+            if k % 10 == 3 {
+                w.fill(f64::INFINITY);
+            }
+            wrench_matrix_into(&robot, &pose, &mut w).unwrap();
+            let fresh = wrench_matrix(&robot, &pose).unwrap();
+            assert_eq!(w.shape(), fresh.shape());
+            assert!(w
+                .iter()
+                .zip(fresh.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+        let refused = Pose::from_rpy(Vector3::new(f64::NAN, 0.0, 1.0), 0.0, 0.0, 0.0);
+        assert!(wrench_matrix_into(&robot, &refused, &mut w).is_err());
     }
 
     #[test]

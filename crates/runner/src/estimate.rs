@@ -217,11 +217,19 @@ fn timed_sample(
     let cables = r.robot.cable_count();
     let count = plan.methods.len();
     let mut solved = Vec::new();
+    let mut slot = None;
     let mut pass = |rows: &mut Rows, poses: &[usize]| {
         let started = Instant::now();
         for &k in poses {
             let motion = set_motions(set).map(|m| &m[k]);
-            solver.solve(&set.poses.get(k), motion, None, rows, &mut solved);
+            solver.solve(
+                &set.poses.get(k),
+                motion,
+                None,
+                rows,
+                &mut solved,
+                &mut slot,
+            );
         }
         started.elapsed()
     };

@@ -5,8 +5,8 @@ use crate::progress::Progress;
 use cablebench_experiment::{Plan, PoseSet, Shard};
 use cablebench_model::interference::InterferenceModel;
 use cablebench_model::{
-    dynamic_required_wrench, required_wrench, wrench_matrix, CablePhysics, Motion, Pose,
-    PoseDynamics, Robot,
+    dynamic_required_wrench, required_wrench, wrench_matrix, wrench_matrix_into, CablePhysics,
+    Motion, Pose, PoseDynamics, Robot,
 };
 use cablebench_tda::clock;
 use cablebench_tda::{FamilyRole, OutputInfo, PoseData, Problem, Solution, Status, WrenchSet};
@@ -298,7 +298,8 @@ impl<'a> PoseSolver<'a> {
     }
 
     /// Solves every method at `pose` and appends its rows to `out`; `solved` is scratch space
-    /// reused across poses. With `warm`, each warm-starting method also solves from its
+    /// reused across poses, and so is `slot`, the problem (rebuilt in place per pose, so its
+    /// storage is allocated once). With `warm`, each warm-starting method also solves from its
     /// previous warm answer (updated here).
     pub(crate) fn solve(
         &self,
@@ -307,21 +308,41 @@ impl<'a> PoseSolver<'a> {
         warm: Option<&mut [Option<DVector<f64>>]>,
         out: &mut Rows,
         solved: &mut Vec<(Solution, u64)>,
+        slot: &mut Option<Problem>,
     ) {
-        let prepared = self.prepare(pose, motion);
-        self.solve_prepared(&prepared, warm, out, solved, &mut []);
+        match (self.prepare_into(pose, motion, slot), slot.as_ref()) {
+            (Ok(physics), Some(problem)) => {
+                self.solve_problem(physics.as_ref(), problem, warm, out, solved, &mut [])
+            }
+            (Ok(_), None) => self.empty_rows(RowStatus::InvalidPose, out),
+            (Err(status), _) => self.empty_rows(status, out),
+        }
     }
 
     /// The pose's cables and problem, or the status of its rows when there is no problem.
     fn prepare(&self, pose: &Pose, motion: Option<&Motion>) -> Prepared {
+        let mut slot = None;
+        let physics = self.prepare_into(pose, motion, &mut slot)?;
+        slot.map(|problem| (physics, problem))
+            .ok_or(RowStatus::InvalidPose)
+    }
+
+    /// The pose's cables, its problem put in `slot` ([`PoseSolver::build_problem`]), or the
+    /// status of its rows when there is no problem (`slot` then holds none).
+    fn prepare_into(
+        &self,
+        pose: &Pose,
+        motion: Option<&Motion>,
+        slot: &mut Option<Problem>,
+    ) -> Result<Option<CablePhysics>, RowStatus> {
         let Some((physics, floor)) = self.cables_at(pose) else {
             // No tension within the limits meets the cables' bounds: nothing can be solved.
             return Err(RowStatus::Solver(Status::Infeasible));
         };
-        match self.problem(pose, motion, floor.as_deref()) {
-            Some(problem) => Ok((physics, problem)),
-            None => Err(RowStatus::InvalidPose),
+        if !self.build_problem(pose, motion, floor.as_deref(), slot) {
+            return Err(RowStatus::InvalidPose);
         }
+        Ok(physics)
     }
 
     /// [`PoseSolver::solve`] of a prepared pose; `answered` holds, per method, an answer
@@ -334,13 +355,24 @@ impl<'a> PoseSolver<'a> {
         solved: &mut Vec<(Solution, u64)>,
         answered: &mut [Option<(Solution, u64)>],
     ) {
-        let (physics, problem) = match prepared {
-            Ok((physics, problem)) => (physics, problem),
-            Err(status) => {
-                self.empty_rows(*status, out);
-                return;
+        match prepared {
+            Ok((physics, problem)) => {
+                self.solve_problem(physics.as_ref(), problem, warm, out, solved, answered)
             }
-        };
+            Err(status) => self.empty_rows(*status, out),
+        }
+    }
+
+    /// Every method's rows at the pose of `problem` (its cables `physics`, when modelled).
+    fn solve_problem(
+        &self,
+        physics: Option<&CablePhysics>,
+        problem: &Problem,
+        warm: Option<&mut [Option<DVector<f64>>]>,
+        out: &mut Rows,
+        solved: &mut Vec<(Solution, u64)>,
+        answered: &mut [Option<(Solution, u64)>],
+    ) {
         self.cold_solves(problem, solved, answered);
         // Warm solves after all cold ones (so no cold time includes them).
         let warm_rows = warm.map(|previous| self.warm_solves(problem, solved, previous));
@@ -362,7 +394,11 @@ impl<'a> PoseSolver<'a> {
         let Some((_, floor)) = self.cables_at(pose) else {
             return false;
         };
-        let Some(problem) = self.problem(pose, None, floor.as_deref()) else {
+        let mut slot = None;
+        if !self.build_problem(pose, None, floor.as_deref(), &mut slot) {
+            return false;
+        }
+        let Some(problem) = slot else {
             return false;
         };
         let mut s = self.plan.methods[k].solve(&problem);
@@ -501,13 +537,16 @@ impl<'a> PoseSolver<'a> {
             })
     }
 
-    /// The problem at `pose`: `None` when W cannot be built (an invalid pose).
-    fn problem(
+    /// The problem at `pose` put in `slot`: the problem there rebuilt in place (its storage
+    /// reused), or a new one. False when W cannot be built (an invalid pose); `slot` then holds
+    /// none.
+    fn build_problem(
         &self,
         pose: &Pose,
         motion: Option<&Motion>,
         tension_min: Option<&[f64]>,
-    ) -> Option<Problem> {
+        slot: &mut Option<Problem>,
+    ) -> bool {
         let robot = self.robot;
         // Along a trajectory with dynamics, the Newton–Euler wrench of the motion is part of
         // what the cables must produce (zero for a robot without inertia data).
@@ -515,16 +554,29 @@ impl<'a> PoseSolver<'a> {
             Some(motion) => dynamic_required_wrench(robot, pose, motion),
             None => required_wrench(robot, pose),
         };
-        let w = wrench_matrix(robot, pose).ok()?;
-        let mut problem = Problem::with_settings(
-            w,
-            required,
+        let (lo, hi) = (
             tension_min.unwrap_or(robot.tension_min()),
             robot.tension_max(),
-            self.plan.tolerance,
-            self.plan.settings,
-        )
-        .ok()?;
+        );
+        let (tolerance, settings) = (self.plan.tolerance, self.plan.settings);
+        let built = match slot {
+            Some(problem) => {
+                wrench_matrix_into(robot, pose, &mut problem.w).is_ok()
+                    && problem
+                        .rebuild(required, lo, hi, tolerance, settings)
+                        .is_ok()
+            }
+            None => {
+                *slot = wrench_matrix(robot, pose).ok().and_then(|w| {
+                    Problem::with_settings(w, required, lo, hi, tolerance, settings).ok()
+                });
+                slot.is_some()
+            }
+        };
+        let Some(problem) = slot.as_mut().filter(|_| built) else {
+            *slot = None;
+            return false;
+        };
         problem.share_results();
         // Per-pose data only some methods read (none of it, and no clock reading, otherwise),
         // timed so that each such method counts it. Set in place: a problem is large enough
@@ -546,7 +598,7 @@ impl<'a> PoseSolver<'a> {
             let gravity = required + robot.spec().external_wrench;
             problem.set_wrench_set(set.reflected(&gravity));
         }
-        Some(problem)
+        true
     }
 
     /// Every method's cold solve, with its time, into `solved`; a method answered in a batch
@@ -781,6 +833,7 @@ impl PoseSolver<'_> {
             self.layout.len(),
         );
         let mut solved = Vec::with_capacity(count);
+        let mut slot = None;
         let motions = set_motions(set);
         if !self.batched.is_empty() {
             let prepared: Vec<Prepared> = poses
@@ -808,6 +861,7 @@ impl PoseSolver<'_> {
                 warm.as_deref_mut(),
                 &mut rows,
                 &mut solved,
+                &mut slot,
             );
             progress.tick();
         }

@@ -70,29 +70,9 @@ impl Problem {
         tolerance: f64,
         settings: Settings,
     ) -> Result<Problem, ProblemError> {
-        let n = w.ncols();
-        for len in [f_min.len(), f_max.len()] {
-            if len != n {
-                return Err(ProblemError::LimitLength {
-                    got: len,
-                    expected: n,
-                });
-            }
-        }
-        if !all_finite(w.as_slice()) {
-            return Err(ProblemError::NotFinite("the wrench matrix"));
-        }
-        if !all_finite(wrench.as_slice()) {
-            return Err(ProblemError::NotFinite("the required wrench"));
-        }
-        if !(all_finite(f_min) && all_finite(f_max)) {
-            return Err(ProblemError::NotFinite("the tension limits"));
-        }
-        if !(tolerance.is_finite() && tolerance >= 0.0) {
-            return Err(ProblemError::BadTolerance(tolerance));
-        }
+        validate(&w, &wrench, f_min, f_max, tolerance)?;
         let (nullspace, planar, segment) =
-            factorized(&w, &wrench, f_min, f_max, settings.rank_tolerance);
+            factorized(&w, &wrench, f_min, f_max, settings.rank_tolerance, None);
         Ok(Problem {
             w,
             wrench,
@@ -109,6 +89,47 @@ impl Problem {
             segment,
             shared: SharedResults::default(),
         })
+    }
+
+    /// This problem made again, in place, for another pose: what [`Problem::with_settings`]
+    /// builds from `self.w` as it is now (the caller has overwritten it, as
+    /// `wrench_matrix_into` does), `wrench` and the limits, keeping this problem's heap storage
+    /// (W, the limits, the 8-cable arrays, the shared results' entries) instead of allocating
+    /// it again per pose. The wrench set, interference and dynamics are cleared; sharing of
+    /// sub-results stays on or off as it was, emptied. On an error the problem holds no
+    /// factorization and is not to be solved: rebuild it for a valid pose, or drop it.
+    pub fn rebuild(
+        &mut self,
+        wrench: Vector6<f64>,
+        f_min: &[f64],
+        f_max: &[f64],
+        tolerance: f64,
+        settings: Settings,
+    ) -> Result<(), ProblemError> {
+        self.wrench_set = None;
+        self.interference = None;
+        self.dynamics = None;
+        self.nullspace_ns.set(0);
+        self.shared.clear();
+        // No factorization until the new one is made: a failed rebuild is rank-deficient.
+        let storage = self.planar.take();
+        self.nullspace = OnceCell::from(None);
+        self.segment = None;
+        validate(&self.w, &wrench, f_min, f_max, tolerance)?;
+        self.wrench = wrench;
+        self.tolerance = tolerance;
+        self.settings = settings;
+        copy_into(&mut self.f_min, f_min);
+        copy_into(&mut self.f_max, f_max);
+        (self.nullspace, self.planar, self.segment) = factorized(
+            &self.w,
+            &wrench,
+            f_min,
+            f_max,
+            settings.rank_tolerance,
+            storage,
+        );
+        Ok(())
     }
 
     /// Number of cables n.
@@ -233,8 +254,11 @@ impl Problem {
     }
 
     /// [`Problem::with_shared_results`] in place (a problem is large: a move is a copy).
+    /// Already sharing, it keeps its entries (and their storage): they are this pose's.
     pub fn share_results(&mut self) {
-        self.shared = SharedResults::enabled();
+        if !self.shared.is_enabled() {
+            self.shared = SharedResults::enabled();
+        }
     }
 
     /// Sub-results the methods of this pose share (see [`crate::shared`]).
@@ -328,6 +352,47 @@ impl Problem {
     }
 }
 
+/// The checks [`Problem::with_settings`] makes of its inputs.
+fn validate(
+    w: &WrenchMatrix,
+    wrench: &Vector6<f64>,
+    f_min: &[f64],
+    f_max: &[f64],
+    tolerance: f64,
+) -> Result<(), ProblemError> {
+    let n = w.ncols();
+    for len in [f_min.len(), f_max.len()] {
+        if len != n {
+            return Err(ProblemError::LimitLength {
+                got: len,
+                expected: n,
+            });
+        }
+    }
+    if !all_finite(w.as_slice()) {
+        return Err(ProblemError::NotFinite("the wrench matrix"));
+    }
+    if !all_finite(wrench.as_slice()) {
+        return Err(ProblemError::NotFinite("the required wrench"));
+    }
+    if !(all_finite(f_min) && all_finite(f_max)) {
+        return Err(ProblemError::NotFinite("the tension limits"));
+    }
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(ProblemError::BadTolerance(tolerance));
+    }
+    Ok(())
+}
+
+/// `values` into `vector`, reusing its storage when the lengths match.
+fn copy_into(vector: &mut DVector<f64>, values: &[f64]) {
+    if vector.len() == values.len() {
+        vector.as_mut_slice().copy_from_slice(values);
+    } else {
+        *vector = DVector::from_column_slice(values);
+    }
+}
+
 /// Whether every value is finite, without a branch per value: `v · 0` is ±0 for a finite `v`
 /// and NaN for ±∞ and NaN, so the sum of those products is NaN exactly when some value is not
 /// finite. Four partial sums let the loop run on vector registers; a problem checks its 70-odd
@@ -345,8 +410,8 @@ fn all_finite(values: &[f64]) -> bool {
 }
 
 /// The factorization in the forms a problem keeps: for 8 cables only the arrays
-/// ([`householder::factorize`] into [`Planar`]), otherwise the [`Nullspace`] and, for 7, its
-/// arrays.
+/// ([`householder::factorize`] into [`Planar`], in `storage` when given), otherwise the
+/// [`Nullspace`] and, for 7, its arrays.
 #[allow(clippy::type_complexity)]
 fn factorized(
     w: &WrenchMatrix,
@@ -354,6 +419,7 @@ fn factorized(
     f_min: &[f64],
     f_max: &[f64],
     rank_tolerance: f64,
+    storage: Option<Box<Planar>>,
 ) -> (
     OnceCell<Option<Nullspace>>,
     Option<Box<Planar>>,
@@ -361,7 +427,7 @@ fn factorized(
 ) {
     if w.ncols() == CABLES {
         let planar = householder::factorize(w, wrench, rank_tolerance)
-            .map(|m| Planar::boxed(&m.particular, &m.basis, w, wrench, f_min, f_max));
+            .map(|m| Planar::boxed(storage, &m.particular, &m.basis, w, wrench, f_min, f_max));
         return (OnceCell::new(), planar, None);
     }
     let nullspace = factorize(w, wrench, rank_tolerance);

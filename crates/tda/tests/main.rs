@@ -14,6 +14,7 @@ mod paper_poses;
 mod pnorm_weights;
 mod polytope;
 mod pose_workspaces;
+mod rebuild;
 mod relaxation;
 mod static_workspace;
 mod warm_start;

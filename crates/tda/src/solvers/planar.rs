@@ -68,13 +68,14 @@ impl Planar {
     ) -> Box<Planar> {
         let particular = std::array::from_fn(|i| ns.particular[i]);
         let basis = std::array::from_fn(|i| [ns.basis[(i, 0)], ns.basis[(i, 1)]]);
-        Planar::boxed(&particular, &basis, w, wrench, f_min, f_max)
+        Planar::boxed(None, &particular, &basis, w, wrench, f_min, f_max)
     }
 
     /// An 8-cable problem's arrays from its factorization's (`particular`, `basis`: rows of N),
-    /// filled in place on the heap: built on the stack and then boxed, the 816 bytes were
-    /// copied twice per pose.
+    /// filled in place on the heap (in `storage`, an earlier pose's, when given): built on the
+    /// stack and then boxed, the 816 bytes were copied twice per pose.
     pub(crate) fn boxed(
+        storage: Option<Box<Planar>>,
         particular: &[f64; CABLES],
         basis: &[[f64; 2]; CABLES],
         w: &WrenchMatrix,
@@ -82,7 +83,7 @@ impl Planar {
         f_min: &[f64],
         f_max: &[f64],
     ) -> Box<Planar> {
-        let mut pl = Box::new(Planar::ZERO);
+        let mut pl = storage.unwrap_or_else(|| Box::new(Planar::ZERO));
         pl.particular = *particular;
         pl.basis = *basis;
         pl.wrench.copy_from_slice(wrench.as_slice());
