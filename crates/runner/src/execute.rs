@@ -9,8 +9,10 @@ use cablebench_model::{
     Motion, Pose, PoseDynamics, Robot,
 };
 use cablebench_tda::clock;
-use cablebench_tda::{FamilyRole, OutputInfo, PoseData, Problem, Solution, Status, WrenchSet};
-use nalgebra::DVector;
+use cablebench_tda::{
+    FamilyRole, OutputInfo, PoseData, PoseInputs, Problem, Solution, Status, WrenchSet, LANES,
+};
+use nalgebra::{DVector, Vector6};
 use rayon::prelude::*;
 use std::borrow::Cow;
 
@@ -230,6 +232,10 @@ pub(crate) struct PoseSolver<'a> {
     chunk_poses: usize,
 }
 
+/// A pose's cables as [`PoseSolver::cables_at`] finds them: their geometry and physics (robots
+/// with cable properties only) and the lower tension limits they raise, if any.
+type Cables = (Option<CablePhysics>, Option<Vec<f64>>);
+
 /// A pose ready to solve (its cables, when the robot models them, and its problem), or the
 /// status of its rows when there is no problem to solve.
 type Prepared = Result<(Option<CablePhysics>, Problem), RowStatus>;
@@ -408,7 +414,7 @@ impl<'a> PoseSolver<'a> {
     /// The cables as they are at `pose` (robots with cable properties only): the pose's
     /// geometry for every method's stiffness and sag, and the lower limits its cables impose;
     /// `None` when no tension within the upper limits meets those lower ones.
-    fn cables_at(&self, pose: &Pose) -> Option<(Option<CablePhysics>, Option<Vec<f64>>)> {
+    fn cables_at(&self, pose: &Pose) -> Option<Cables> {
         let physics = match self.robot.cables() {
             Some(_) => CablePhysics::at(self.robot, pose).ok().flatten(),
             None => None,
@@ -548,12 +554,7 @@ impl<'a> PoseSolver<'a> {
         slot: &mut Option<Problem>,
     ) -> bool {
         let robot = self.robot;
-        // Along a trajectory with dynamics, the Newton–Euler wrench of the motion is part of
-        // what the cables must produce (zero for a robot without inertia data).
-        let required = match motion {
-            Some(motion) => dynamic_required_wrench(robot, pose, motion),
-            None => required_wrench(robot, pose),
-        };
+        let required = self.required_at(pose, motion);
         let (lo, hi) = (
             tension_min.unwrap_or(robot.tension_min()),
             robot.tension_max(),
@@ -577,10 +578,26 @@ impl<'a> PoseSolver<'a> {
             *slot = None;
             return false;
         };
+        self.add_pose_data(problem, pose, required);
+        true
+    }
+
+    /// The wrench the cables must produce at `pose`: along a trajectory with dynamics, the
+    /// Newton–Euler wrench of the motion is part of it (zero for a robot without inertia data).
+    fn required_at(&self, pose: &Pose, motion: Option<&Motion>) -> Vector6<f64> {
+        match motion {
+            Some(motion) => dynamic_required_wrench(self.robot, pose, motion),
+            None => required_wrench(self.robot, pose),
+        }
+    }
+
+    /// What a built problem gets besides W and its factorization: sharing of sub-results, and
+    /// the per-pose data only some methods read (none of it, and no clock reading, otherwise),
+    /// timed so that each such method counts it. Set in place: a problem is large enough that
+    /// every move shows in a pose's cost.
+    fn add_pose_data(&self, problem: &mut Problem, pose: &Pose, required: Vector6<f64>) {
+        let robot = self.robot;
         problem.share_results();
-        // Per-pose data only some methods read (none of it, and no clock reading, otherwise),
-        // timed so that each such method counts it. Set in place: a problem is large enough
-        // that every move shows in a pose's cost.
         if let Some(model) = &self.interference {
             let start = clock::now();
             if let Ok(measures) = model.at(robot, pose) {
@@ -598,7 +615,6 @@ impl<'a> PoseSolver<'a> {
             let gravity = required + robot.spec().external_wrench;
             problem.set_wrench_set(set.reflected(&gravity));
         }
-        true
     }
 
     /// Every method's cold solve, with its time, into `solved`; a method answered in a batch
@@ -833,7 +849,7 @@ impl PoseSolver<'_> {
             self.layout.len(),
         );
         let mut solved = Vec::with_capacity(count);
-        let mut slot = None;
+        let mut slots: [Option<Problem>; LANES] = Default::default();
         let motions = set_motions(set);
         if !self.batched.is_empty() {
             let prepared: Vec<Prepared> = poses
@@ -854,18 +870,104 @@ impl PoseSolver<'_> {
             }
             return rows;
         }
-        for (i, pose) in poses.iter().enumerate() {
-            self.solve(
-                pose,
-                motions.map(|m| &m[first + i]),
+        for (g, group) in poses.chunks(LANES).enumerate() {
+            let start = g * LANES;
+            let motions = motions.map(|m| &m[first + start..first + start + group.len()]);
+            self.solve_group(
+                group,
+                motions,
                 warm.as_deref_mut(),
                 &mut rows,
                 &mut solved,
-                &mut slot,
+                &mut slots,
             );
-            progress.tick();
+            for _ in group {
+                progress.tick();
+            }
         }
         rows
+    }
+
+    /// [`PoseSolver::solve`] of up to [`LANES`] consecutive poses (their `motions`, if any),
+    /// in order, `slots[l]` the problem of pose `l`: a full group whose slots all hold a
+    /// problem is built side by side ([`Problem::rebuild_lanes`]: the 8-cable factorizations
+    /// share vector registers), any other one pose by pose.
+    fn solve_group(
+        &self,
+        group: &[Pose],
+        motions: Option<&[Motion]>,
+        mut warm: Option<&mut [Option<DVector<f64>>]>,
+        out: &mut Rows,
+        solved: &mut Vec<(Solution, u64)>,
+        slots: &mut [Option<Problem>; LANES],
+    ) {
+        let motion = |l: usize| motions.map(|m| &m[l]);
+        let full = group.len() == LANES;
+        let (true, [Some(p0), Some(p1), Some(p2), Some(p3)]) =
+            (full, slots.each_mut().map(Option::as_mut))
+        else {
+            for (l, pose) in group.iter().enumerate() {
+                self.solve(
+                    pose,
+                    motion(l),
+                    warm.as_deref_mut(),
+                    out,
+                    solved,
+                    &mut slots[l],
+                );
+            }
+            return;
+        };
+        let mut problems = [p0, p1, p2, p3];
+        let robot = self.robot;
+        // Per pose: its cables (or the status of its rows), its required wrench, W in place.
+        let mut cables: [Result<Cables, RowStatus>; LANES] =
+            std::array::from_fn(|_| Err(RowStatus::InvalidPose));
+        let mut required = [Vector6::zeros(); LANES];
+        for (l, pose) in group.iter().enumerate() {
+            required[l] = self.required_at(pose, motion(l));
+            cables[l] = match self.cables_at(pose) {
+                None => Err(RowStatus::Solver(Status::Infeasible)),
+                Some(_) if wrench_matrix_into(robot, pose, &mut problems[l].w).is_err() => {
+                    Err(RowStatus::InvalidPose)
+                }
+                Some(found) => Ok(found),
+            };
+        }
+        let inputs: [PoseInputs; LANES] = std::array::from_fn(|l| PoseInputs {
+            wrench: required[l],
+            f_min: match &cables[l] {
+                Ok((_, Some(floor))) => floor,
+                _ => robot.tension_min(),
+            },
+            f_max: robot.tension_max(),
+        });
+        let built = Problem::rebuild_lanes(
+            problems.each_mut().map(|p| &mut **p),
+            inputs,
+            self.plan.tolerance,
+            self.plan.settings,
+        );
+        // A pose without cables or W was rebuilt from whatever its slot held: its answer is
+        // dropped here, and the next rebuild starts afresh.
+        for (l, pose) in group.iter().enumerate() {
+            match (&cables[l], &built[l]) {
+                (Ok((physics, _)), Ok(())) => {
+                    self.add_pose_data(problems[l], pose, required[l]);
+                    let physics = physics.as_ref();
+                    self.solve_problem(
+                        physics,
+                        problems[l],
+                        warm.as_deref_mut(),
+                        out,
+                        solved,
+                        &mut [],
+                    );
+                }
+                (Ok(_), Err(_)) => self.empty_rows(RowStatus::InvalidPose, out),
+                (Err(status), _) => self.empty_rows(*status, out),
+            }
+        }
     }
 
     /// Per pose of `prepared` (poses `first..` of their set), the answers of the methods that

@@ -8,6 +8,7 @@ mod estimate;
 mod external;
 mod hostile_documents;
 mod hull;
+mod neighbours;
 mod pose_workspaces;
 mod pulleys;
 mod shards;

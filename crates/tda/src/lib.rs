@@ -36,8 +36,9 @@ pub use method::{
     Params, PoseData, Reference, TensionDistribution,
 };
 pub use outcome::{Solution, Status};
-pub use problem::Problem;
+pub use problem::{PoseInputs, Problem};
 pub use registry::{always_run, build_method, family, runs_always, REGISTRY};
 pub use settings::{SettingInfo, SettingKind, Settings, SettingsError};
+pub use solvers::householder::LANES;
 pub use static_workspace::{static_workspace, FeasibilityPath, FeasibilityResult};
 pub use wrench_set::WrenchSet;

@@ -7,7 +7,7 @@ pub use crate::factorization::{Nullspace, ProblemError};
 pub use crate::outcome::{Solution, Status};
 use crate::settings::Settings;
 use crate::shared::SharedResults;
-use crate::solvers::householder;
+use crate::solvers::householder::{self, LANES};
 use crate::solvers::planar::{Planar, CABLES};
 use crate::solvers::segment::{self, Segment};
 use crate::wrench_set::WrenchSet;
@@ -15,6 +15,18 @@ use cablebench_model::interference::PoseInterference;
 use cablebench_model::{PoseDynamics, Vector6, WrenchMatrix};
 use nalgebra::{DMatrix, DVector};
 use std::cell::{Cell, OnceCell};
+
+/// One pose's inputs to [`Problem::rebuild_lanes`] besides W (which the caller has written
+/// into the problem): the required wrench and the tension limits.
+#[derive(Debug, Clone, Copy)]
+pub struct PoseInputs<'a> {
+    /// The required wrench.
+    pub wrench: Vector6<f64>,
+    /// Lower tension limits.
+    pub f_min: &'a [f64],
+    /// Upper tension limits.
+    pub f_max: &'a [f64],
+}
 
 /// One pose: `W f = w` with `f_min ≤ f ≤ f_max` as limits (which ones a method enforces is its
 /// own declaration). Build once per pose; every method reads the same factorization.
@@ -106,21 +118,15 @@ impl Problem {
         tolerance: f64,
         settings: Settings,
     ) -> Result<(), ProblemError> {
-        self.wrench_set = None;
-        self.interference = None;
-        self.dynamics = None;
-        self.nullspace_ns.set(0);
-        self.shared.clear();
-        // No factorization until the new one is made: a failed rebuild is rank-deficient.
-        let storage = self.planar.take();
-        self.nullspace = OnceCell::from(None);
-        self.segment = None;
-        validate(&self.w, &wrench, f_min, f_max, tolerance)?;
-        self.wrench = wrench;
-        self.tolerance = tolerance;
-        self.settings = settings;
-        copy_into(&mut self.f_min, f_min);
-        copy_into(&mut self.f_max, f_max);
+        let storage = self.reset_for(
+            &PoseInputs {
+                wrench,
+                f_min,
+                f_max,
+            },
+            tolerance,
+            settings,
+        )?;
         (self.nullspace, self.planar, self.segment) = factorized(
             &self.w,
             &wrench,
@@ -130,6 +136,107 @@ impl Problem {
             storage,
         );
         Ok(())
+    }
+
+    /// [`Problem::rebuild`] of [`LANES`] problems at once, `inputs[l]` for `problems[l]`: the
+    /// 8-cable ones are factorized side by side ([`householder::factorize_lanes`], the same
+    /// bits as one by one), the others one by one.
+    pub fn rebuild_lanes(
+        problems: [&mut Problem; LANES],
+        inputs: [PoseInputs; LANES],
+        tolerance: f64,
+        settings: Settings,
+    ) -> [Result<(), ProblemError>; LANES] {
+        let mut storage: [Option<Box<Planar>>; LANES] = Default::default();
+        let mut results: [Result<(), ProblemError>; LANES] = std::array::from_fn(|_| Ok(()));
+        for l in 0..LANES {
+            match problems[l].reset_for(&inputs[l], tolerance, settings) {
+                Ok(planar) => storage[l] = planar,
+                Err(error) => results[l] = Err(error),
+            }
+        }
+        let eight: [bool; LANES] =
+            std::array::from_fn(|l| results[l].is_ok() && problems[l].w.ncols() == CABLES);
+        // Lanes without an 8-cable pose repeat one that has one (their answers are dropped).
+        let filler = (0..LANES).find(|&l| eight[l]);
+        let manifolds = filler.map(|f| {
+            let lane = |l: usize| if eight[l] { l } else { f };
+            householder::factorize_lanes(
+                std::array::from_fn(|l| &problems[lane(l)].w),
+                std::array::from_fn(|l| &inputs[lane(l)].wrench),
+                settings.rank_tolerance,
+            )
+        });
+        for (l, problem) in problems.into_iter().enumerate() {
+            if results[l].is_err() {
+                continue;
+            }
+            let PoseInputs {
+                wrench,
+                f_min,
+                f_max,
+            } = inputs[l];
+            let storage = storage[l].take();
+            match manifolds.as_ref().filter(|_| eight[l]) {
+                Some(manifolds) => {
+                    problem.planar = manifolds[l].map(|m| {
+                        Planar::boxed(
+                            storage,
+                            &m.particular,
+                            &m.basis,
+                            &problem.w,
+                            &wrench,
+                            f_min,
+                            f_max,
+                        )
+                    });
+                    problem.nullspace = OnceCell::new();
+                }
+                None => {
+                    (problem.nullspace, problem.planar, problem.segment) = factorized(
+                        &problem.w,
+                        &wrench,
+                        f_min,
+                        f_max,
+                        settings.rank_tolerance,
+                        storage,
+                    )
+                }
+            }
+        }
+        results
+    }
+
+    /// The first half of [`Problem::rebuild`]: the per-pose data cleared, the inputs checked
+    /// and taken, and no factorization yet (so a problem whose inputs are refused has none).
+    /// Returns the 8-cable arrays' storage for the factorization to fill.
+    fn reset_for(
+        &mut self,
+        inputs: &PoseInputs,
+        tolerance: f64,
+        settings: Settings,
+    ) -> Result<Option<Box<Planar>>, ProblemError> {
+        self.wrench_set = None;
+        self.interference = None;
+        self.dynamics = None;
+        self.nullspace_ns.set(0);
+        self.shared.clear();
+        let storage = self.planar.take();
+        self.nullspace = OnceCell::from(None);
+        self.segment = None;
+        validate(
+            &self.w,
+            &inputs.wrench,
+            inputs.f_min,
+            inputs.f_max,
+            tolerance,
+        )?;
+        self.wrench = inputs.wrench;
+        self.tolerance = tolerance;
+        self.settings = settings;
+        copy_into(&mut self.f_min, inputs.f_min);
+        copy_into(&mut self.f_max, inputs.f_max);
+        Ok(storage)
     }
 
     /// Number of cables n.

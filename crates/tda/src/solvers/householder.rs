@@ -180,6 +180,157 @@ fn reflect<const FROM: usize>(v: &[f64; CABLES], beta: f64, y: &mut [f64; CABLES
     }
 }
 
+/// Poses [`factorize_lanes`] factorizes side by side: one 4-wide register holds one entry of
+/// each.
+pub const LANES: usize = 4;
+
+/// [`factorize`] of `LANES` poses at once, each lane with the operations of `factorize` in the
+/// same order (so the same bits; a test holds this): the six Householder steps of one pose are
+/// a chain of dependent dot products, and four independent chains side by side fill the
+/// vector units that one leaves idle. Entry `l` is `factorize(ws[l], wrenches[l], ...)`.
+pub fn factorize_lanes(
+    ws: [&WrenchMatrix; LANES],
+    wrenches: [&Vector6<f64>; LANES],
+    rank_tolerance: f64,
+) -> [Option<Manifold8>; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
+        return unsafe { factorize_lanes_avx2(ws, wrenches, rank_tolerance) };
+    }
+    factorize_lanes_in_registers(ws, wrenches, rank_tolerance)
+}
+
+/// [`factorize_lanes`] compiled for AVX2 (no FMA, as [`factorize`]'s AVX2 build).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn factorize_lanes_avx2(
+    ws: [&WrenchMatrix; LANES],
+    wrenches: [&Vector6<f64>; LANES],
+    rank_tolerance: f64,
+) -> [Option<Manifold8>; LANES] {
+    factorize_lanes_in_registers(ws, wrenches, rank_tolerance)
+}
+
+/// One value per lane.
+type Lanes = [f64; LANES];
+
+/// The body of [`factorize_lanes`]: [`factorize_in_registers`] with every scalar a [`Lanes`].
+#[inline(always)]
+fn factorize_lanes_in_registers(
+    ws: [&WrenchMatrix; LANES],
+    wrenches: [&Vector6<f64>; LANES],
+    rank_tolerance: f64,
+) -> [Option<Manifold8>; LANES] {
+    let mut a = [[[0.0; LANES]; CABLES]; 6];
+    for (l, w) in ws.iter().enumerate() {
+        debug_assert_eq!(w.ncols(), CABLES);
+        for (i, cable) in w.as_slice().chunks_exact(6).enumerate() {
+            for k in 0..6 {
+                a[k][i][l] = cable[k];
+            }
+        }
+    }
+    let mut diag = [[0.0; LANES]; 6];
+    let mut beta = [[0.0; LANES]; 6];
+    // A lane with a zero column has rank below 6: `factorize` stops reflecting there and
+    // answers `None`; here its lane goes on (on values no other lane reads) and is dropped.
+    let mut zero_column = [false; LANES];
+    column_step_lanes::<0>(&mut a, &mut diag, &mut beta, &mut zero_column);
+    column_step_lanes::<1>(&mut a, &mut diag, &mut beta, &mut zero_column);
+    column_step_lanes::<2>(&mut a, &mut diag, &mut beta, &mut zero_column);
+    column_step_lanes::<3>(&mut a, &mut diag, &mut beta, &mut zero_column);
+    column_step_lanes::<4>(&mut a, &mut diag, &mut beta, &mut zero_column);
+    column_step_lanes::<5>(&mut a, &mut diag, &mut beta, &mut zero_column);
+    let full_rank: [bool; LANES] =
+        std::array::from_fn(|l| !zero_column[l] && has_full_rank(|k| diag[k][l], rank_tolerance));
+    // Rᵀ z = w lane by lane, with `factorize`'s sum (it is 15 products of 48 flops).
+    let mut z = [[0.0; LANES]; CABLES];
+    for l in 0..LANES {
+        for k in 0..6 {
+            let above: f64 = (0..k).map(|i| a[k][i][l] * z[i][l]).sum();
+            z[k][l] = (wrenches[l][k] - above) / diag[k][l];
+        }
+    }
+    let mut kernel = [[[0.0; LANES]; CABLES]; 2];
+    kernel[0][6] = [1.0; LANES];
+    kernel[1][7] = [1.0; LANES];
+    apply_step_lanes::<5>(&a, &beta, &mut z, &mut kernel);
+    apply_step_lanes::<4>(&a, &beta, &mut z, &mut kernel);
+    apply_step_lanes::<3>(&a, &beta, &mut z, &mut kernel);
+    apply_step_lanes::<2>(&a, &beta, &mut z, &mut kernel);
+    apply_step_lanes::<1>(&a, &beta, &mut z, &mut kernel);
+    apply_step_lanes::<0>(&a, &beta, &mut z, &mut kernel);
+    std::array::from_fn(|l| {
+        full_rank[l].then(|| Manifold8 {
+            particular: std::array::from_fn(|i| z[i][l]),
+            basis: std::array::from_fn(|i| [kernel[0][i][l], kernel[1][i][l]]),
+        })
+    })
+}
+
+/// [`column_step`] on every lane; a lane whose column K is zero is marked in `zero_column`.
+#[inline(always)]
+fn column_step_lanes<const K: usize>(
+    a: &mut [[Lanes; CABLES]; 6],
+    diag: &mut [Lanes; 6],
+    beta: &mut [Lanes; 6],
+    zero_column: &mut [bool; LANES],
+) {
+    let (done, rest) = a.split_at_mut(K + 1);
+    let v = &mut done[K];
+    let squared = dot_lanes::<K>(v, v);
+    for l in 0..LANES {
+        let norm = squared[l].sqrt();
+        zero_column[l] |= norm == 0.0;
+        let alpha = -norm.copysign(v[K][l]);
+        diag[K][l] = alpha;
+        v[K][l] -= alpha;
+        beta[K][l] = 1.0 / (norm * v[K][l].abs());
+    }
+    for column in rest.iter_mut() {
+        reflect_lanes::<K>(v, &beta[K], column);
+    }
+}
+
+/// [`apply_step`] on every lane.
+#[inline(always)]
+fn apply_step_lanes<const K: usize>(
+    a: &[[Lanes; CABLES]; 6],
+    beta: &[Lanes; 6],
+    z: &mut [Lanes; CABLES],
+    kernel: &mut [[Lanes; CABLES]; 2],
+) {
+    reflect_lanes::<K>(&a[K], &beta[K], z);
+    reflect_lanes::<K>(&a[K], &beta[K], &mut kernel[0]);
+    reflect_lanes::<K>(&a[K], &beta[K], &mut kernel[1]);
+}
+
+/// [`dot`] on every lane (the same four partial sums, in the same order).
+#[inline(always)]
+fn dot_lanes<const FROM: usize>(x: &[Lanes; CABLES], y: &[Lanes; CABLES]) -> Lanes {
+    let mut part = [[0.0; LANES]; 4];
+    for i in FROM..CABLES {
+        for l in 0..LANES {
+            part[i % 4][l] += x[i][l] * y[i][l];
+        }
+    }
+    std::array::from_fn(|l| (part[0][l] + part[1][l]) + (part[2][l] + part[3][l]))
+}
+
+/// [`reflect`] on every lane.
+#[inline(always)]
+fn reflect_lanes<const FROM: usize>(v: &[Lanes; CABLES], beta: &Lanes, y: &mut [Lanes; CABLES]) {
+    let d = dot_lanes::<FROM>(v, y);
+    let s: Lanes = std::array::from_fn(|l| beta[l] * d[l]);
+    for i in FROM..CABLES {
+        for l in 0..LANES {
+            y[i][l] -= s[l] * v[i][l];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     //! Held against the normal equations (a different algorithm: an LU of W Wᵀ):
@@ -264,6 +415,44 @@ mod tests {
                 bits(factorize_portable(&w, &wrench, 1e-12)),
                 "trial {trial}"
             );
+        }
+    }
+
+    #[test]
+    fn the_lanes_give_each_poses_bits() {
+        // `factorize_lanes` against `factorize` lane by lane, to the bit, with rank-deficient
+        // and zero-column lanes among full-rank ones (a lane must not leak into another).
+        let mut state = 23;
+        for trial in 0..1000 {
+            let mut ws: Vec<WrenchMatrix> = (0..LANES).map(|_| random_w(&mut state)).collect();
+            if trial % 3 == 0 {
+                ws[trial % LANES].column_mut(trial % CABLES).fill(0.0);
+            }
+            if trial % 5 == 0 {
+                let w = &mut ws[(trial / 5) % LANES];
+                for i in 0..CABLES {
+                    w[(3, i)] = w[(1, i)] - 0.5 * w[(0, i)];
+                }
+            }
+            let wrenches: Vec<Vector6<f64>> = (0..LANES)
+                .map(|_| Vector6::from_fn(|_, _| 100.0 * uniform(&mut state)))
+                .collect();
+            let lanes = factorize_lanes(
+                std::array::from_fn(|l| &ws[l]),
+                std::array::from_fn(|l| &wrenches[l]),
+                1e-12,
+            );
+            for l in 0..LANES {
+                let one = factorize_portable(&ws[l], &wrenches[l], 1e-12);
+                let bits = |m: &Option<Manifold8>| {
+                    m.map(|m| {
+                        let mut all: Vec<u64> = m.particular.iter().map(|x| x.to_bits()).collect();
+                        all.extend(m.basis.iter().flatten().map(|x| x.to_bits()));
+                        all
+                    })
+                };
+                assert_eq!(bits(&lanes[l]), bits(&one), "trial {trial}, lane {l}");
+            }
         }
     }
 
