@@ -1,11 +1,12 @@
-//! `Problem::rebuild` against a problem made fresh: one problem rebuilt in place for a sequence
-//! of poses answers every method exactly as `Problem::with_settings` at each pose does (the
-//! runner reuses one problem per thread, so a stale cache would leak one pose into the next).
+//! `Problem::rebuild` and `Problem::rebuild_lanes` against problems made fresh: problems rebuilt
+//! in place for a sequence of poses answer every method exactly as `Problem::with_settings` at
+//! each pose does (the runner reuses its problems from pose to pose and rebuilds four at once,
+//! so a stale cache or a crossed lane would leak one pose into another).
 
 use cablebench_model::{Vector6, WrenchMatrix};
 use cablebench_tda::{
-    build_method, static_workspace, FeasibilityPath, ParamMap, ParamValue, Problem, Settings,
-    TensionDistribution,
+    build_method, static_workspace, FeasibilityPath, ParamMap, ParamValue, PoseInputs, Problem,
+    Settings, TensionDistribution, LANES,
 };
 
 fn uniform(state: &mut u64) -> f64 {
@@ -153,4 +154,79 @@ fn a_problem_rebuilt_in_place_answers_as_a_fresh_one() {
         compared += 1;
     }
     assert!(compared > 100, "{compared} poses compared");
+}
+
+/// `Problem::rebuild_lanes` against a fresh problem per lane: four problems rebuilt at once,
+/// with lanes of 7, 8 and 12 cables mixed, rank-deficient lanes and a refused lane (a NaN
+/// limit) among them, answer every method as fresh ones do, lane by lane.
+#[test]
+fn problems_rebuilt_side_by_side_answer_as_fresh_ones() {
+    let methods = methods();
+    let settings = Settings::default();
+    let mut state = 17;
+    let patterns: [[usize; LANES]; 4] = [[8, 8, 8, 8], [8, 7, 8, 12], [7, 7, 7, 7], [12, 8, 7, 8]];
+    let mut slots: Vec<Problem> = (0..LANES)
+        .map(|_| {
+            let p = inputs(8, &mut state);
+            Problem::with_settings(p.w, p.wrench, &p.f_min, &p.f_max, 1e-6, settings)
+                .unwrap()
+                .with_shared_results()
+        })
+        .collect();
+    let mut compared = 0;
+    for round in 0..40 {
+        let counts = patterns[round % patterns.len()];
+        let mut poses: Vec<Inputs> = counts.iter().map(|&n| inputs(n, &mut state)).collect();
+        if round % 3 == 1 {
+            let w = &mut poses[round % LANES].w;
+            for i in 0..w.ncols() {
+                w[(5, i)] = w[(2, i)] + w[(4, i)];
+            }
+        }
+        let refused = (round % 5 == 2).then_some((round / 5) % LANES);
+        if let Some(l) = refused {
+            poses[l].f_max[0] = f64::NAN;
+        }
+        for (slot, pose) in slots.iter_mut().zip(&poses) {
+            slot.w = pose.w.clone();
+        }
+        let [a, b, c, d] = &mut slots[..] else {
+            unreachable!("LANES problems")
+        };
+        let results = Problem::rebuild_lanes(
+            [a, b, c, d],
+            std::array::from_fn(|l| PoseInputs {
+                wrench: poses[l].wrench,
+                f_min: &poses[l].f_min,
+                f_max: &poses[l].f_max,
+            }),
+            1e-6,
+            settings,
+        );
+        for (l, pose) in poses.iter().enumerate() {
+            if Some(l) == refused {
+                assert!(results[l].is_err(), "round {round}, lane {l}");
+                assert!(slots[l].planar().is_none() && slots[l].nullspace().is_none());
+                continue;
+            }
+            assert!(results[l].is_ok(), "round {round}, lane {l}");
+            let fresh = Problem::with_settings(
+                pose.w.clone(),
+                pose.wrench,
+                &pose.f_min,
+                &pose.f_max,
+                1e-6,
+                settings,
+            )
+            .unwrap()
+            .with_shared_results();
+            assert_eq!(
+                answers(&slots[l], &methods),
+                answers(&fresh, &methods),
+                "round {round}, lane {l}"
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 140, "{compared} lanes compared");
 }
