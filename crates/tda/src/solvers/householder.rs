@@ -99,10 +99,14 @@ fn factorize_in_registers(
     if !has_full_rank(|k| diag[k], rank_tolerance) {
         return None;
     }
-    // Rᵀ z = w: R's row i, column k (i < k) is a[k][i].
+    // Rᵀ z = w: R's row i, column k (i < k) is a[k][i]. The sum is written out (from −0, as
+    // the standard library's float sum starts) so that the lanes can repeat it exactly.
     let mut z = [0.0; CABLES];
     for k in 0..6 {
-        let above: f64 = (0..k).map(|i| a[k][i] * z[i]).sum();
+        let mut above = -0.0;
+        for i in 0..k {
+            above += a[k][i] * z[i];
+        }
         z[k] = (wrench[k] - above) / diag[k];
     }
     let mut kernel = [[0.0; CABLES]; 2];
@@ -245,12 +249,17 @@ fn factorize_lanes_in_registers(
     column_step_lanes::<5>(&mut a, &mut diag, &mut beta, &mut zero_column);
     let full_rank: [bool; LANES] =
         std::array::from_fn(|l| !zero_column[l] && has_full_rank(|k| diag[k][l], rank_tolerance));
-    // Rᵀ z = w lane by lane, with `factorize`'s sum (it is 15 products of 48 flops).
+    // Rᵀ z = w, every lane at once (one vector division per row instead of one per lane).
     let mut z = [[0.0; LANES]; CABLES];
-    for l in 0..LANES {
-        for k in 0..6 {
-            let above: f64 = (0..k).map(|i| a[k][i][l] * z[i][l]).sum();
-            z[k][l] = (wrenches[l][k] - above) / diag[k][l];
+    for k in 0..6 {
+        let mut above = [-0.0; LANES];
+        for i in 0..k {
+            for l in 0..LANES {
+                above[l] += a[k][i][l] * z[i][l];
+            }
+        }
+        for l in 0..LANES {
+            z[k][l] = (wrenches[l][k] - above[l]) / diag[k][l];
         }
     }
     let mut kernel = [[[0.0; LANES]; CABLES]; 2];
