@@ -502,18 +502,18 @@ fn copy_into(vector: &mut DVector<f64>, values: &[f64]) {
 
 /// Whether every value is finite, without a branch per value: `v · 0` is ±0 for a finite `v`
 /// and NaN for ±∞ and NaN, so the sum of those products is NaN exactly when some value is not
-/// finite. Four partial sums let the loop run on vector registers; a problem checks its 70-odd
-/// inputs once per pose, and the early-exit loop of `Iterator::all` took most of that time.
+/// finite. Two partial sums are one vector register (four took shuffles and more
+/// instructions); a problem checks its 70-odd inputs once per pose, and the early-exit loop of
+/// `Iterator::all` took most of that time.
 fn all_finite(values: &[f64]) -> bool {
-    let mut parts = [0.0f64; 4];
-    let chunks = values.chunks_exact(4);
+    let mut parts = [0.0f64; 2];
+    let chunks = values.chunks_exact(2);
     let rest: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
     for chunk in chunks {
-        for k in 0..4 {
-            parts[k] += chunk[k] * 0.0;
-        }
+        parts[0] += chunk[0] * 0.0;
+        parts[1] += chunk[1] * 0.0;
     }
-    !((parts[0] + parts[1]) + (parts[2] + parts[3]) + rest).is_nan()
+    !(parts[0] + parts[1] + rest).is_nan()
 }
 
 /// The factorization in the forms a problem keeps: for 8 cables only the arrays
