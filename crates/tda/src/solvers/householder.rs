@@ -1,6 +1,7 @@
 //! The factorization every 8-cable pose pays before any method runs, on stack arrays: the
 //! Householder QR of Wᵀ (8 × 6), its rank test, the minimum-norm particular solution and an
-//! orthonormal basis of ker W.
+//! orthonormal basis of ker W, for one pose ([`factorize`]) or four side by side in vector
+//! lanes ([`factorize_lanes`], the same bits).
 //!
 //! With `Wᵀ = Q R` (Q = H₀ H₁ … H₅, each `H_k = I − β_k v_k v_kᵀ` zeroing column k below the
 //! diagonal, R upper triangular 6 × 6):
