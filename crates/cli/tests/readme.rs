@@ -423,6 +423,15 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
             "both count the same {} admissible poses",
             numpy["admissible_numpy"].as_u64().unwrap()
         ),
+        format!(
+            "Medians of {} rounds (record:",
+            numpy["cablebench_rounds_seconds"].as_array().unwrap().len()
+        ),
+        format!(
+            "Medians of {} rounds: `{}`",
+            old["rounds"].as_array().unwrap().len(),
+            old["old_commit"].as_str().unwrap()
+        ),
     ] {
         assert!(readme.contains(&want), "README lacks `{want}`");
     }
