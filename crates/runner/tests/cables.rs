@@ -9,9 +9,9 @@
 //! where every distribution method is admissible (found here by grouping rows by pose), so
 //! every method's count of them is the same. Without cable properties no cable column exists.
 
+use crate::common::run_and_read_poses;
 use cablebench_model::stiffness::stiffness_matrix;
 use cablebench_model::{CablePhysics, Pose, Vector3};
-use cablebench_runner::{run, RunOptions};
 use polars::prelude::*;
 use polars_io::prelude::*;
 use std::path::{Path, PathBuf};
@@ -48,22 +48,7 @@ methods:
 
 fn run_to(file: &Path, out: &Path) -> (cablebench_experiment::Plan, DataFrame) {
     let plan = cablebench_experiment::load(file).unwrap();
-    run(
-        &plan,
-        &RunOptions {
-            out_dir: out.to_path_buf(),
-            threads: 2,
-            force: true,
-            progress: false,
-            batch_poses: 50,
-            cancel: None,
-            shard: None,
-        },
-    )
-    .unwrap();
-    let df = ParquetReader::new(std::fs::File::open(out.join("poses.parquet")).unwrap())
-        .finish()
-        .unwrap();
+    let df = run_and_read_poses(&plan, out, 50);
     (plan, df)
 }
 

@@ -4,6 +4,7 @@
 
 mod batches;
 mod cables;
+mod common;
 mod estimate;
 mod external;
 mod hostile_documents;

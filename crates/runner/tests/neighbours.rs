@@ -7,9 +7,8 @@
 //! outside the workspace and poses outside the pulley model among them. Every column but the
 //! timings and the pose's place in its set must be the same for each pose in every order.
 
-use cablebench_runner::{run, RunOptions};
+use crate::common::run_and_read_poses;
 use polars::prelude::*;
-use polars_io::prelude::*;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -73,22 +72,7 @@ fn a_poses_rows_do_not_depend_on_its_neighbours() {
     std::fs::write(&file, text).unwrap();
     let plan = cablebench_experiment::load(&file).unwrap();
     let out = tmp.path().join("out");
-    run(
-        &plan,
-        &RunOptions {
-            out_dir: out.clone(),
-            threads: 2,
-            force: false,
-            progress: false,
-            batch_poses: 64,
-            cancel: None,
-            shard: None,
-        },
-    )
-    .unwrap();
-    let df = ParquetReader::new(std::fs::File::open(out.join("poses.parquet")).unwrap())
-        .finish()
-        .unwrap();
+    let df = run_and_read_poses(&plan, &out, 64);
     let compared: Vec<&Column> = df
         .get_column_names()
         .into_iter()

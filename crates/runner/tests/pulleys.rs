@@ -4,10 +4,9 @@
 //! required wrench with that W, within the tolerance), and the poses outside the pulley model
 //! are `invalid-pose` for every method alike.
 
+use crate::common::run_and_read_poses;
 use cablebench_model::{required_wrench, wrench_matrix, Pose, UnitQuaternion, Vector3};
-use cablebench_runner::{run, RunOptions};
 use polars::prelude::*;
-use polars_io::prelude::*;
 use std::path::Path;
 
 #[test]
@@ -49,22 +48,7 @@ methods:
         plan.methods.iter().map(|m| m.meta().family.name).collect();
     assert_eq!(families.len(), cablebench_tda::REGISTRY.len());
     let out = tmp.path().join("out");
-    run(
-        &plan,
-        &RunOptions {
-            out_dir: out.clone(),
-            threads: 2,
-            force: false,
-            progress: false,
-            batch_poses: 64,
-            cancel: None,
-            shard: None,
-        },
-    )
-    .unwrap();
-    let df = ParquetReader::new(std::fs::File::open(out.join("poses.parquet")).unwrap())
-        .finish()
-        .unwrap();
+    let df = run_and_read_poses(&plan, &out, 64);
     let robot = &plan.robots[0].robot;
     let n = robot.cable_count();
     let col = |name: &str| df.column(name).unwrap().clone();

@@ -33,6 +33,20 @@ fn inputs(n: usize, state: &mut u64) -> Inputs {
     }
 }
 
+/// The problem `Problem::with_settings` makes of `pose`, sharing sub-results (as the runner's).
+fn fresh(pose: &Inputs, settings: Settings) -> Problem {
+    Problem::with_settings(
+        pose.w.clone(),
+        pose.wrench,
+        &pose.f_min,
+        &pose.f_max,
+        1e-6,
+        settings,
+    )
+    .unwrap()
+    .with_shared_results()
+}
+
 fn methods() -> Vec<Box<dyn TensionDistribution>> {
     let text = |v: &str| ParamValue::Text(v.into());
     let pnorm = |p: f64, constraint: &str, reference: &str| {
@@ -126,16 +140,7 @@ fn a_problem_rebuilt_in_place_answers_as_a_fresh_one() {
             assert!(reused.planar().is_none() && reused.nullspace().is_none());
             continue;
         }
-        let fresh = Problem::with_settings(
-            pose.w.clone(),
-            pose.wrench,
-            &pose.f_min,
-            &pose.f_max,
-            1e-6,
-            settings,
-        )
-        .unwrap()
-        .with_shared_results();
+        let fresh = fresh(&pose, settings);
         if reused.w.ncols() == n {
             reused.w.copy_from(&pose.w);
         } else {
@@ -210,16 +215,7 @@ fn problems_rebuilt_side_by_side_answer_as_fresh_ones() {
                 continue;
             }
             assert!(results[l].is_ok(), "round {round}, lane {l}");
-            let fresh = Problem::with_settings(
-                pose.w.clone(),
-                pose.wrench,
-                &pose.f_min,
-                &pose.f_max,
-                1e-6,
-                settings,
-            )
-            .unwrap()
-            .with_shared_results();
+            let fresh = fresh(pose, settings);
             assert_eq!(
                 answers(&slots[l], &methods),
                 answers(&fresh, &methods),
