@@ -85,10 +85,11 @@ pub struct Rows {
     /// [`OutputLayout::names`]`.len()` declared outputs per row (NaN where a row has none).
     pub outputs: Vec<f64>,
     /// Along a trajectory with warm starts: the wall time of the row's warm solve (0 where
-    /// none was made).
+    /// none was made). Empty when no row has one (every run without warm starts: a batch's
+    /// rows then carry no two columns of zeros and NaNs through the fold).
     pub warm_ns: Vec<u64>,
     /// The largest `|f_warm − f_cold|` of that solve (NaN where none was made or neither has
-    /// tensions; infinite where only one has).
+    /// tensions; infinite where only one has); empty exactly when `warm_ns` is.
     pub warm_gap: Vec<f64>,
 }
 
@@ -155,8 +156,27 @@ impl Rows {
             time_ns: Vec::with_capacity(rows),
             tensions: Vec::with_capacity(rows * cables),
             outputs: Vec::with_capacity(rows * outputs),
-            warm_ns: Vec::with_capacity(rows),
-            warm_gap: Vec::with_capacity(rows),
+            warm_ns: Vec::new(),
+            warm_gap: Vec::new(),
+        }
+    }
+
+    /// Records the warm solve of the last row (its time and gap), the rows before it without
+    /// one given `(0, NaN)`.
+    fn set_last_warm(&mut self, ns: u64, gap: f64) {
+        let before = self.len() - 1;
+        self.warm_ns.resize(before, 0);
+        self.warm_gap.resize(before, f64::NAN);
+        self.warm_ns.push(ns);
+        self.warm_gap.push(gap);
+    }
+
+    /// Gives the rows after the last warm solve `(0, NaN)`, so the warm columns are empty or
+    /// one entry per row.
+    fn pad_warm(&mut self) {
+        if !self.warm_ns.is_empty() {
+            self.warm_ns.resize(self.len(), 0);
+            self.warm_gap.resize(self.len(), f64::NAN);
         }
     }
 
@@ -179,8 +199,15 @@ impl Rows {
         self.time_ns.extend_from_slice(&other.time_ns);
         self.tensions.extend_from_slice(&other.tensions);
         self.outputs.extend_from_slice(&other.outputs);
-        self.warm_ns.extend_from_slice(&other.warm_ns);
-        self.warm_gap.extend_from_slice(&other.warm_gap);
+        if !(self.warm_ns.is_empty() && other.warm_ns.is_empty()) {
+            // Rows without warm columns get `(0, NaN)`, so both keep one entry per row.
+            let before = self.len() - other.len();
+            self.warm_ns.resize(before, 0);
+            self.warm_gap.resize(before, f64::NAN);
+            self.warm_ns.extend_from_slice(&other.warm_ns);
+            self.warm_gap.extend_from_slice(&other.warm_gap);
+            self.pad_warm();
+        }
     }
 
     fn push(
@@ -198,8 +225,6 @@ impl Rows {
         self.residual.push(residual);
         self.iterations.push(iterations);
         self.time_ns.push(time_ns);
-        self.warm_ns.push(0);
-        self.warm_gap.push(f64::NAN);
     }
 }
 
@@ -713,9 +738,7 @@ impl<'a> PoseSolver<'a> {
             time_ns,
         );
         if let Some((ns, gap)) = warm {
-            let last = out.warm_ns.len() - 1;
-            out.warm_ns[last] = ns;
-            out.warm_gap[last] = gap;
+            out.set_last_warm(ns, gap);
         }
         if s.tensions.len() == n {
             out.tensions.extend_from_slice(s.tensions.as_slice());
@@ -868,6 +891,7 @@ impl PoseSolver<'_> {
                 );
                 progress.tick();
             }
+            rows.pad_warm();
             return rows;
         }
         for (g, group) in poses.chunks(LANES).enumerate() {
@@ -885,6 +909,7 @@ impl PoseSolver<'_> {
                 progress.tick();
             }
         }
+        rows.pad_warm();
         rows
     }
 
@@ -1025,5 +1050,66 @@ impl PoseSolver<'_> {
             rows.append(chunk);
         }
         rows
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `rows` rows without warm solves.
+    fn cold_rows(rows: usize) -> Rows {
+        let mut out = Rows::with_capacity(rows, 0, 0);
+        for _ in 0..rows {
+            out.push(RowStatus::InvalidPose, false, f64::NAN, f64::NAN, 0, 1);
+        }
+        out
+    }
+
+    /// The warm columns as `(ns, gap bits)` per row.
+    fn warm_of(rows: &Rows) -> Vec<(u64, u64)> {
+        rows.warm_ns
+            .iter()
+            .zip(&rows.warm_gap)
+            .map(|(&ns, gap)| (ns, gap.to_bits()))
+            .collect()
+    }
+
+    #[test]
+    fn warm_columns_are_empty_or_one_entry_per_row_in_row_order() {
+        let none = (0, f64::NAN.to_bits());
+        // Rows without a warm solve carry no warm columns, even appended to each other.
+        let mut cold = cold_rows(3);
+        cold.pad_warm();
+        cold.append(cold_rows(2));
+        assert!(cold.warm_ns.is_empty() && cold.warm_gap.is_empty());
+        // A warm solve after rows without one (an invalid pose along a trajectory): those
+        // rows get (0, NaN), and so do the rows after the last warm solve.
+        let mut warm = cold_rows(2);
+        warm.push(RowStatus::InvalidPose, false, f64::NAN, f64::NAN, 0, 1);
+        warm.set_last_warm(7, 0.5);
+        warm.append(cold_rows(1));
+        warm.push(RowStatus::InvalidPose, false, f64::NAN, f64::NAN, 0, 1);
+        warm.set_last_warm(9, 0.25);
+        warm.push(RowStatus::InvalidPose, false, f64::NAN, f64::NAN, 0, 1);
+        warm.pad_warm();
+        let expected = vec![
+            none,
+            none,
+            (7, 0.5f64.to_bits()),
+            none,
+            (9, 0.25f64.to_bits()),
+            none,
+        ];
+        assert_eq!(warm_of(&warm), expected);
+        // Cold rows before warm ones and after them, by append.
+        let mut joined = cold_rows(2);
+        joined.append(warm);
+        joined.append(cold_rows(1));
+        let mut expected_joined = vec![none, none];
+        expected_joined.extend(expected);
+        expected_joined.push(none);
+        assert_eq!(joined.len(), 9);
+        assert_eq!(warm_of(&joined), expected_joined);
     }
 }
