@@ -1027,7 +1027,8 @@ impl PoseSolver<'_> {
     }
 
     /// The rows of `poses` (poses `first..` of `set`), solved in chunks on the current pool
-    /// and concatenated in pose order.
+    /// and concatenated in pose order (on one thread, or for one chunk's poses, as one chunk:
+    /// nothing to balance, so no rows are copied into the batch's).
     fn solve_parallel(
         &self,
         poses: &[Pose],
@@ -1036,6 +1037,9 @@ impl PoseSolver<'_> {
         progress: &Progress,
     ) -> Rows {
         let chunk_poses = self.chunk_poses;
+        if rayon::current_num_threads() == 1 || poses.len() <= chunk_poses {
+            return self.solve_run(poses, set, first, None, progress);
+        }
         let chunks: Vec<Rows> = poses
             .par_chunks(chunk_poses)
             .enumerate()

@@ -59,6 +59,50 @@ fn batch_size_and_thread_count_do_not_change_the_results() {
     assert_eq!(ids.max(), Some(44));
 }
 
+/// A batch solved on one thread is one chunk, on two it is chunks of a few hundred poses
+/// concatenated: 2,541 poses (ten chunks) give the same poses.parquet and summary either way
+/// (timing aside).
+#[test]
+fn one_chunk_and_many_concatenated_give_the_same_rows() {
+    let tmp = tempfile::tempdir().unwrap();
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments");
+    let text = std::fs::read_to_string(TINY)
+        .unwrap()
+        .replace("step: 0.5", "step: 0.1")
+        .replace("../../../experiments", robots.to_str().unwrap());
+    let file = tmp.path().join("chunks.yaml");
+    std::fs::write(&file, text).unwrap();
+    let plan = cablebench_experiment::load(&file).unwrap();
+    let poses = plan.pose_count();
+    assert_eq!(poses, 21 * 11 * 11);
+    let outputs: Vec<_> = [1, 2]
+        .into_iter()
+        .map(|threads| {
+            let out_dir = tmp.path().join(format!("threads-{threads}"));
+            let options = RunOptions {
+                out_dir: out_dir.clone(),
+                threads,
+                force: false,
+                progress: false,
+                batch_poses: DEFAULT_BATCH_POSES,
+                cancel: None,
+                shard: None,
+            };
+            run(&plan, &options).unwrap();
+            (
+                read(&out_dir.join("poses.parquet")),
+                read(&out_dir.join("summary.parquet")),
+            )
+        })
+        .collect();
+    let strip = |df: &DataFrame, cols: &[&str]| df.drop_many(cols.iter().copied());
+    let ((poses_one, summary_one), (poses_two, summary_two)) = (&outputs[0], &outputs[1]);
+    assert_eq!(poses_one.height(), poses * plan.methods.len());
+    assert!(strip(poses_one, &["time_ns"]).equals_missing(&strip(poses_two, &["time_ns"])));
+    let timing = ["median_ns", "p95_ns", "p99_ns", "max_ns"];
+    assert!(strip(summary_one, &timing).equals_missing(&strip(summary_two, &timing)));
+}
+
 /// The file holds what the solvers computed: its schema is `poses_schema`, and every row's
 /// pose, method, status, iterations, tensions and declared outputs equal an independent solve
 /// of that method on a fresh problem of that pose (bit for bit: sharing sub-results between
