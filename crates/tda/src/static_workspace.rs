@@ -4,8 +4,8 @@
 //! The limits are relaxed by the problem's tolerance, matching the admissibility test of
 //! [`crate::is_admissible`], so that "admissible with some method" implies "inside W_S".
 //! The fast path intersects the limits' intervals on the line of solutions (redundancy 1),
-//! clips the 2-D polygon of the nullspace (redundancy 2, on the stack) or runs the exact
-//! simplex (other redundancy); the general path is a Clarabel LP.
+//! runs Seidel's incremental test on the nullspace's 2-D limits (redundancy 2, on the stack)
+//! or the exact simplex (other redundancy); the general path is a Clarabel LP.
 
 use crate::solvers::{general, nullspace, planar, segment};
 use crate::{Problem, Status};
@@ -13,7 +13,7 @@ use crate::{Problem, Status};
 /// Which implementation decides feasibility.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FeasibilityPath {
-    /// Nullspace polygon or simplex when W has rank 6, Clarabel otherwise.
+    /// Nullspace interval, 2-D test or simplex when W has rank 6, Clarabel otherwise.
     Auto,
     /// Always the Clarabel LP.
     General,
@@ -24,7 +24,7 @@ pub enum FeasibilityPath {
 pub struct FeasibilityResult {
     /// `Solved` (feasible), `Infeasible`, or a failure status.
     pub status: Status,
-    /// Half-planes clipped, pivots or interior-point iterations.
+    /// Limits tested (redundancy 1 and 2), pivots or interior-point iterations.
     pub iterations: u32,
 }
 

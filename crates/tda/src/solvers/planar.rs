@@ -581,16 +581,88 @@ pub fn polygon(limits: &PlanarLimits, a: &[f64; CABLES], box_factor: f64) -> Opt
 }
 
 /// Whether some λ satisfies `limits`, and the number of half-planes tested.
+///
+/// Seidel's incremental test (R. Seidel, "Small-dimensional linear programming and convex
+/// hulls made easy", Discrete Comput. Geom. 6, 1991, §2) with feasibility as its only question:
+/// a point `p` satisfying the rows taken so far is kept; a new row `p` violates can only be
+/// met, together with the earlier ones, on its own boundary line (the segment from `p` to any
+/// point satisfying them all crosses that line inside the earlier rows), so a 1-D interval
+/// over the earlier rows decides it, and an empty interval proves the whole set empty. `p`
+/// starts at λ = 0, which satisfies every row with `h ≥ 0`; those are taken first, so only
+/// the violated rows run an interval, each over at most 15 rows (no polygon is built).
 pub fn feasible(limits: &PlanarLimits) -> (bool, u32) {
     let tested = limits.len as u32;
-    // λ = 0 (the minimum-norm solution itself) satisfies every limit iff every h ≥ 0: the
-    // same verdict as the polygon's, with no clipping, at most poses of a workspace.
-    if limits.h[..limits.len].iter().all(|&h| h >= 0.0) {
+    let (g, h) = (&limits.g[..limits.len], &limits.h[..limits.len]);
+    // λ = 0 (the minimum-norm solution itself) satisfies every limit iff every h ≥ 0: most
+    // poses of a workspace end here.
+    if h.iter().all(|&v| v >= 0.0) {
         return (true, tested);
     }
-    // A box-limited λ satisfies ‖λ‖ = ‖f − f_p‖ ≤ √m · max|h|: the square contains it.
-    let factor = 2.0 * (limits.len as f64).sqrt();
-    (polygon(limits, &[0.0; CABLES], factor).is_some(), tested)
+    // Rows with no direction (|g|₁ below 1e-14, as `polygon` treats them) hold for every λ
+    // or for none.
+    let flat = |i: usize| g[i][0].abs() + g[i][1].abs() < 1e-14;
+    let mut order = [0u8; MAX_LIMITS];
+    let mut taken = 0;
+    for i in (0..limits.len).filter(|&i| h[i] >= 0.0 && !flat(i)) {
+        order[taken] = i as u8;
+        taken += 1;
+    }
+    let mut p = [0.0f64; 2];
+    for i in (0..limits.len).filter(|&i| h[i] < 0.0) {
+        if flat(i) {
+            return (false, tested);
+        }
+        let violation = g[i][0] * p[0] + g[i][1] * p[1] - h[i];
+        if violation > 0.0 {
+            match on_line(g, h, &order[..taken], i, p, violation) {
+                Some(q) => p = q,
+                None => return (false, tested),
+            }
+        }
+        order[taken] = i as u8;
+        taken += 1;
+    }
+    (true, tested)
+}
+
+/// A point of row `i`'s boundary line `g_i · λ = h_i` satisfying every row of `earlier` (the
+/// one nearest the foot of `p`, which violates row `i` by `violation`), or `None` when none
+/// does.
+fn on_line(
+    g: &[[f64; 2]],
+    h: &[f64],
+    earlier: &[u8],
+    i: usize,
+    p: [f64; 2],
+    violation: f64,
+) -> Option<[f64; 2]> {
+    let gi = g[i];
+    let norm2 = gi[0] * gi[0] + gi[1] * gi[1];
+    // The foot of p on the line, and the line's direction: λ(t) = foot + t d.
+    let foot = [
+        p[0] - violation * gi[0] / norm2,
+        p[1] - violation * gi[1] / norm2,
+    ];
+    let d = [-gi[1], gi[0]];
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for &j in earlier {
+        let gj = g[j as usize];
+        let slope = gj[0] * d[0] + gj[1] * d[1];
+        let room = h[j as usize] - (gj[0] * foot[0] + gj[1] * foot[1]);
+        if slope > 0.0 {
+            hi = hi.min(room / slope);
+        } else if slope < 0.0 {
+            lo = lo.max(room / slope);
+        } else if room < 0.0 {
+            // Parallel to the line (a cable's other limit) and violated all along it.
+            return None;
+        }
+    }
+    if lo > hi {
+        return None;
+    }
+    let t = 0.0f64.max(lo).min(hi);
+    Some([foot[0] + t * d[0], foot[1] + t * d[1]])
 }
 
 /// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, over the polygon `limits`, given `free`, the
@@ -999,6 +1071,54 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 20, "only {checked} poses had the 8-cable form");
+    }
+
+    /// Seidel's test against the polygon clipping of the same rows (a second algorithm): the
+    /// verdicts agree on random strips (a lower and an upper row per direction, as a pose's
+    /// limits are) and on random single rows, within a box, feasible and not, with no
+    /// tolerance: the draws
+    /// are continuous, so a case within rounding of the boundary (where the two may differ)
+    /// has a chance of order 1e-13.
+    #[test]
+    fn seidel_agrees_with_the_clipped_polygon() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        };
+        let (mut feasible_cases, mut infeasible_cases) = (0, 0);
+        for case in 0..20_000 {
+            let mut limits = PlanarLimits::default();
+            let strips = case % 2 == 0;
+            let rows = if strips { 2 + case % 5 } else { 3 + case % 10 };
+            for _ in 0..rows {
+                let g = [uniform(), uniform()];
+                if strips {
+                    let (a, b) = (uniform(), uniform());
+                    limits.push([-g[0], -g[1]], -a.min(b));
+                    limits.push(g, a.max(b) - 0.3);
+                } else {
+                    limits.push(g, 0.5 * uniform());
+                }
+            }
+            // |λ_k| ≤ 50 as rows, so both decide the same bounded set (the polygon's square
+            // is far larger).
+            for g in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
+                limits.push(g, 50.0);
+            }
+            let (verdict, tested) = feasible(&limits);
+            let clipped = polygon(&limits, &[0.0; CABLES], 1e3).is_some();
+            assert_eq!(verdict, clipped, "case {case}: {limits:?}");
+            assert_eq!(tested as usize, limits.len());
+            if verdict {
+                feasible_cases += 1;
+            } else {
+                infeasible_cases += 1;
+            }
+        }
+        assert!(feasible_cases > 2_000 && infeasible_cases > 2_000);
     }
 
     #[test]
