@@ -63,7 +63,8 @@ pub(crate) fn feasible_within(
             return decided(feasible, segment::CABLES as u32);
         }
         if let Some(pl) = problem.planar() {
-            let (feasible, iterations) = planar::feasible(&pl.limits(true, tol));
+            let (feasible, iterations) =
+                planar::strips_feasible(&pl.strips_about(&pl.particular, tol));
             return decided(feasible, iterations);
         }
         if let Some(ns) = problem.nullspace() {

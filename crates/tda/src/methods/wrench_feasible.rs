@@ -87,7 +87,7 @@ fn fast(
     if let Some(pl) = problem.planar() {
         let mut p = [0.0; planar::CABLES];
         p.copy_from_slice(particular.as_slice());
-        return Some(planar::feasible(&pl.limits_about(&p, true, tol)));
+        return Some(planar::strips_feasible(&pl.strips_about(&p, tol)));
     }
     let mut limits = nullspace::Limits::default();
     limits.push_lower(&particular, &ns.basis, &problem.f_min, tol);

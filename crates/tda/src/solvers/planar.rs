@@ -215,6 +215,16 @@ impl Planar {
         limits
     }
 
+    /// [`Planar::limits_about`]`(particular, true, slack)` as one strip per cable (the same
+    /// operations, so the same bits), without the rows.
+    pub(crate) fn strips_about(&self, particular: &[f64; CABLES], slack: f64) -> Strips {
+        Strips {
+            n: self.basis,
+            lo: std::array::from_fn(|i| -(particular[i] - self.f_min[i] + slack)),
+            hi: std::array::from_fn(|i| self.f_max[i] - particular[i] + slack),
+        }
+    }
+
     /// The 2-norm minimizer of `‖a + N λ‖` (N is orthonormal): `λ = −Nᵀ a`.
     pub(crate) fn least_squares(&self, a: &[f64; CABLES]) -> [f64; 2] {
         least_squares(a, &self.basis)
@@ -589,40 +599,170 @@ pub fn polygon(limits: &PlanarLimits, a: &[f64; CABLES], box_factor: f64) -> Opt
 /// point satisfying them all crosses that line inside the earlier rows), so a 1-D interval
 /// over the earlier rows decides it, and an empty interval proves the whole set empty. `p`
 /// starts at λ = 0, which satisfies every row with `h ≥ 0`; those are taken first, so only
-/// the violated rows run an interval, each over at most 15 rows (no polygon is built).
+/// the violated rows run an interval (no polygon is built). A pose's limits (a lower and an
+/// upper row per cable, [`Planar::limits`]) are taken a cable's strip at a time
+/// ([`strips_feasible`]).
 pub fn feasible(limits: &PlanarLimits) -> (bool, u32) {
     let tested = limits.len as u32;
-    let (g, h) = (&limits.g[..limits.len], &limits.h[..limits.len]);
+    let h = &limits.h[..limits.len];
     // λ = 0 (the minimum-norm solution itself) satisfies every limit iff every h ≥ 0: most
     // poses of a workspace end here.
     if h.iter().all(|&v| v >= 0.0) {
         return (true, tested);
     }
+    if let Some(strips) = Strips::of(limits) {
+        return strips_feasible(&strips);
+    }
+    (seidel(limits), tested)
+}
+
+/// [`feasible`]'s verdict row by row, for limits of any shape.
+fn seidel(limits: &PlanarLimits) -> bool {
+    let (g, h) = (&limits.g[..limits.len], &limits.h[..limits.len]);
     // Rows with no direction (|g|₁ below 1e-14, as `polygon` treats them) hold for every λ
     // or for none.
-    let flat = |i: usize| g[i][0].abs() + g[i][1].abs() < 1e-14;
     let mut order = [0u8; MAX_LIMITS];
     let mut taken = 0;
-    for i in (0..limits.len).filter(|&i| h[i] >= 0.0 && !flat(i)) {
+    for i in (0..limits.len).filter(|&i| h[i] >= 0.0 && !flat(g[i])) {
         order[taken] = i as u8;
         taken += 1;
     }
     let mut p = [0.0f64; 2];
     for i in (0..limits.len).filter(|&i| h[i] < 0.0) {
-        if flat(i) {
-            return (false, tested);
+        if flat(g[i]) {
+            return false;
         }
         let violation = g[i][0] * p[0] + g[i][1] * p[1] - h[i];
         if violation > 0.0 {
             match on_line(g, h, &order[..taken], i, p, violation) {
                 Some(q) => p = q,
-                None => return (false, tested),
+                None => return false,
             }
         }
         order[taken] = i as u8;
         taken += 1;
     }
-    (true, tested)
+    true
+}
+
+/// Whether a row's direction is too small to clip by (as `polygon` treats it).
+fn flat(g: [f64; 2]) -> bool {
+    g[0].abs() + g[1].abs() < 1e-14
+}
+
+/// A pose's limits as one strip per cable, `lo_i ≤ n_i · λ ≤ hi_i` ([`Planar::strips_about`]).
+pub(crate) struct Strips {
+    n: [[f64; 2]; CABLES],
+    lo: [f64; CABLES],
+    hi: [f64; CABLES],
+}
+
+impl Strips {
+    /// The strips of `limits` laid out as [`Planar::limits_about`] writes them (8 lower rows
+    /// `−n_i · λ ≤ h_i`, then the 8 upper rows `n_i · λ ≤ h_{i+8}`), or `None` for another
+    /// shape.
+    fn of(limits: &PlanarLimits) -> Option<Strips> {
+        if limits.len != 2 * CABLES {
+            return None;
+        }
+        let (g, h) = (&limits.g, &limits.h);
+        let paired =
+            (0..CABLES).all(|i| g[i][0] == -g[i + CABLES][0] && g[i][1] == -g[i + CABLES][1]);
+        paired.then(|| Strips {
+            n: std::array::from_fn(|i| g[i + CABLES]),
+            lo: std::array::from_fn(|i| -h[i]),
+            hi: std::array::from_fn(|i| h[i + CABLES]),
+        })
+    }
+}
+
+/// [`feasible`] of a pose's strips, and the number of half-planes tested (two per strip).
+pub(crate) fn strips_feasible(s: &Strips) -> (bool, u32) {
+    let tested = 2 * CABLES as u32;
+    if (0..CABLES).all(|i| s.lo[i] <= 0.0 && 0.0 <= s.hi[i]) {
+        return (true, tested);
+    }
+    (seidel_strips(s), tested)
+}
+
+/// [`seidel`] a strip at a time: the strips `p = 0` lies in are taken first; a strip it does
+/// not is violated on one side only (its other side holds at `p` and along the violated
+/// boundary, once `lo ≤ hi` is checked), so one interval on that boundary over the strips
+/// taken, two bounds per strip, decides it.
+fn seidel_strips(s: &Strips) -> bool {
+    let mut order = [0u8; CABLES];
+    let mut taken = 0;
+    for i in 0..CABLES {
+        let inside = s.lo[i] <= 0.0 && 0.0 <= s.hi[i];
+        if s.lo[i] > s.hi[i] || (flat(s.n[i]) && !inside) {
+            return false;
+        }
+        if inside && !flat(s.n[i]) {
+            order[taken] = i as u8;
+            taken += 1;
+        }
+    }
+    let mut p = [0.0f64; 2];
+    for i in 0..CABLES {
+        if (s.lo[i] <= 0.0 && 0.0 <= s.hi[i]) || flat(s.n[i]) {
+            continue;
+        }
+        let n = s.n[i];
+        let along = n[0] * p[0] + n[1] * p[1];
+        let target = if along < s.lo[i] {
+            Some(s.lo[i])
+        } else if along > s.hi[i] {
+            Some(s.hi[i])
+        } else {
+            None
+        };
+        if let Some(target) = target {
+            match on_strip_boundary(s, &order[..taken], n, target - along, p) {
+                Some(q) => p = q,
+                None => return false,
+            }
+        }
+        order[taken] = i as u8;
+        taken += 1;
+    }
+    true
+}
+
+/// A point of the line `n · λ = n · p + shift` inside every strip of `earlier` (the one
+/// nearest the foot of `p`), or `None` when there is none.
+fn on_strip_boundary(
+    s: &Strips,
+    earlier: &[u8],
+    n: [f64; 2],
+    shift: f64,
+    p: [f64; 2],
+) -> Option<[f64; 2]> {
+    let norm2 = n[0] * n[0] + n[1] * n[1];
+    let foot = [p[0] + shift * n[0] / norm2, p[1] + shift * n[1] / norm2];
+    let d = [-n[1], n[0]];
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for &j in earlier {
+        let j = j as usize;
+        let nj = s.n[j];
+        let slope = nj[0] * d[0] + nj[1] * d[1];
+        let at = nj[0] * foot[0] + nj[1] * foot[1];
+        let (below, above) = (s.lo[j] - at, s.hi[j] - at);
+        if slope > 0.0 {
+            lo = lo.max(below / slope);
+            hi = hi.min(above / slope);
+        } else if slope < 0.0 {
+            lo = lo.max(above / slope);
+            hi = hi.min(below / slope);
+        } else if below > 0.0 || above < 0.0 {
+            // Parallel to the line and missing it.
+            return None;
+        }
+    }
+    if lo > hi {
+        return None;
+    }
+    let t = 0.0f64.max(lo).min(hi);
+    Some([foot[0] + t * d[0], foot[1] + t * d[1]])
 }
 
 /// A point of row `i`'s boundary line `g_i · λ = h_i` satisfying every row of `earlier` (the
@@ -1073,21 +1213,23 @@ mod tests {
         assert!(checked > 20, "only {checked} poses had the 8-cable form");
     }
 
-    /// Seidel's test against the polygon clipping of the same rows (a second algorithm): the
-    /// verdicts agree on random strips (a lower and an upper row per direction, as a pose's
-    /// limits are) and on random single rows, within a box, feasible and not, with no
-    /// tolerance: the draws
-    /// are continuous, so a case within rounding of the boundary (where the two may differ)
-    /// has a chance of order 1e-13.
-    #[test]
-    fn seidel_agrees_with_the_clipped_polygon() {
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut uniform = move || {
+    /// A xorshift generator of uniform draws in [−1, 1) (continuous, so a case within
+    /// rounding of a boundary has a chance of order 1e-13).
+    fn uniform_draws(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
             (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        };
+        }
+    }
+
+    /// Seidel's test against the polygon clipping of the same rows (a second algorithm): the
+    /// verdicts agree on random strips (a lower and an upper row per direction, interleaved)
+    /// and on random single rows, within a box, feasible and not, with no tolerance.
+    #[test]
+    fn seidel_agrees_with_the_clipped_polygon() {
+        let mut uniform = uniform_draws(0x2545_f491_4f6c_dd1d);
         let (mut feasible_cases, mut infeasible_cases) = (0, 0);
         for case in 0..20_000 {
             let mut limits = PlanarLimits::default();
@@ -1108,6 +1250,7 @@ mod tests {
             for g in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
                 limits.push(g, 50.0);
             }
+            assert!(Strips::of(&limits).is_none());
             let (verdict, tested) = feasible(&limits);
             let clipped = polygon(&limits, &[0.0; CABLES], 1e3).is_some();
             assert_eq!(verdict, clipped, "case {case}: {limits:?}");
@@ -1119,6 +1262,80 @@ mod tests {
             }
         }
         assert!(feasible_cases > 2_000 && infeasible_cases > 2_000);
+    }
+
+    /// The strip-at-a-time path against the row-by-row one and the polygon, on a pose's
+    /// layout of limits (8 lower rows, then 8 upper): 8 strips with directions spread over a
+    /// half-turn (so the set is bounded well inside the polygon's square), random widths and
+    /// offsets, a strip of no direction now and then; the three verdicts agree with no
+    /// tolerance, feasible (with λ = 0 outside) and not.
+    #[test]
+    fn the_strip_path_agrees_with_the_row_path_and_the_polygon() {
+        let mut uniform = uniform_draws(0x9e37_79b9_7f4a_7c15);
+        let (mut feasible_cases, mut infeasible_cases, mut flat_cases) = (0, 0, 0);
+        for case in 0..20_000 {
+            let mut n = [[0.0; 2]; CABLES];
+            let (mut lo, mut hi) = ([0.0; CABLES], [0.0; CABLES]);
+            for i in 0..CABLES {
+                let angle = (i as f64 + 0.4 * uniform()) * std::f64::consts::PI / 8.0;
+                let length = 0.6 + 0.4 * uniform();
+                n[i] = [length * angle.cos(), length * angle.sin()];
+                // Half-widths from −0.05 (an empty strip now and then) to 0.95.
+                let (centre, half_width) = (0.6 * uniform(), 0.45 + 0.5 * uniform());
+                lo[i] = centre - half_width;
+                hi[i] = centre + half_width;
+            }
+            if case % 50 == 7 {
+                n[case % CABLES] = [0.0, 0.0];
+                flat_cases += 1;
+            }
+            let mut limits = PlanarLimits::default();
+            for i in 0..CABLES {
+                limits.push([-n[i][0], -n[i][1]], -lo[i]);
+            }
+            for i in 0..CABLES {
+                limits.push(n[i], hi[i]);
+            }
+            assert!(Strips::of(&limits).is_some());
+            let (verdict, tested) = feasible(&limits);
+            let at_zero = limits.h.iter().all(|&v| v >= 0.0);
+            let by_rows = at_zero || seidel(&limits);
+            let clipped = polygon(&limits, &[0.0; CABLES], 1e3).is_some();
+            assert_eq!(verdict, by_rows, "case {case}: {limits:?}");
+            assert_eq!(verdict, clipped, "case {case}: {limits:?}");
+            assert_eq!(tested, 16);
+            if verdict && !at_zero {
+                feasible_cases += 1;
+            } else {
+                infeasible_cases += 1;
+            }
+        }
+        assert!(
+            feasible_cases > 1_000 && infeasible_cases > 1_000,
+            "{feasible_cases} {infeasible_cases}"
+        );
+        assert_eq!(flat_cases, 400);
+    }
+
+    /// A pose's strips are its rows paired, bit for bit, on the paper's poses and on
+    /// another wrench's particular solution.
+    #[test]
+    fn a_poses_strips_are_its_limit_rows_paired() {
+        let mut checked = 0;
+        for problem in paper_problems(&paper_poses(4, 3, 3)) {
+            let Some(pl) = problem.planar() else { continue };
+            let other: [f64; CABLES] = std::array::from_fn(|i| 3.0 * i as f64 - 7.5);
+            for particular in [pl.particular, other] {
+                let of_rows = Strips::of(&pl.limits_about(&particular, true, 1e-6)).unwrap();
+                let direct = pl.strips_about(&particular, 1e-6);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&of_rows.lo), bits(&direct.lo));
+                assert_eq!(bits(&of_rows.hi), bits(&direct.hi));
+                assert_eq!(of_rows.n, direct.n);
+            }
+            checked += 1;
+        }
+        assert!(checked > 20);
     }
 
     #[test]
