@@ -164,9 +164,7 @@ impl Rows {
     /// Records the warm solve of the last row (its time and gap), the rows before it without
     /// one given `(0, NaN)`.
     fn set_last_warm(&mut self, ns: u64, gap: f64) {
-        let before = self.len() - 1;
-        self.warm_ns.resize(before, 0);
-        self.warm_gap.resize(before, f64::NAN);
+        self.warm_to(self.len() - 1);
         self.warm_ns.push(ns);
         self.warm_gap.push(gap);
     }
@@ -175,9 +173,14 @@ impl Rows {
     /// one entry per row.
     fn pad_warm(&mut self) {
         if !self.warm_ns.is_empty() {
-            self.warm_ns.resize(self.len(), 0);
-            self.warm_gap.resize(self.len(), f64::NAN);
+            self.warm_to(self.len());
         }
+    }
+
+    /// The warm columns cut or padded with `(0, NaN)` to `rows` entries.
+    fn warm_to(&mut self, rows: usize) {
+        self.warm_ns.resize(rows, 0);
+        self.warm_gap.resize(rows, f64::NAN);
     }
 
     /// Number of rows.
@@ -201,9 +204,7 @@ impl Rows {
         self.outputs.extend_from_slice(&other.outputs);
         if !(self.warm_ns.is_empty() && other.warm_ns.is_empty()) {
             // Rows without warm columns get `(0, NaN)`, so both keep one entry per row.
-            let before = self.len() - other.len();
-            self.warm_ns.resize(before, 0);
-            self.warm_gap.resize(before, f64::NAN);
+            self.warm_to(self.len() - other.len());
             self.warm_ns.extend_from_slice(&other.warm_ns);
             self.warm_gap.extend_from_slice(&other.warm_gap);
             self.pad_warm();

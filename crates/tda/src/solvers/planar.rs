@@ -599,9 +599,8 @@ pub fn polygon(limits: &PlanarLimits, a: &[f64; CABLES], box_factor: f64) -> Opt
 /// point satisfying them all crosses that line inside the earlier rows), so a 1-D interval
 /// over the earlier rows decides it, and an empty interval proves the whole set empty. `p`
 /// starts at λ = 0, which satisfies every row with `h ≥ 0`; those are taken first, so only
-/// the violated rows run an interval (no polygon is built). A pose's limits (a lower and an
-/// upper row per cable, [`Planar::limits`]) are taken a cable's strip at a time
-/// ([`strips_feasible`]).
+/// the violated rows run an interval (no polygon is built). A pose's static test takes its
+/// limits a cable's strip at a time instead ([`strips_feasible`]).
 pub fn feasible(limits: &PlanarLimits) -> (bool, u32) {
     let tested = limits.len as u32;
     let h = &limits.h[..limits.len];
@@ -609,9 +608,6 @@ pub fn feasible(limits: &PlanarLimits) -> (bool, u32) {
     // poses of a workspace end here.
     if h.iter().all(|&v| v >= 0.0) {
         return (true, tested);
-    }
-    if let Some(strips) = Strips::of(limits) {
-        return strips_feasible(&strips);
     }
     (seidel(limits), tested)
 }
@@ -661,6 +657,7 @@ impl Strips {
     /// The strips of `limits` laid out as [`Planar::limits_about`] writes them (8 lower rows
     /// `−n_i · λ ≤ h_i`, then the 8 upper rows `n_i · λ ≤ h_{i+8}`), or `None` for another
     /// shape.
+    #[cfg(test)]
     fn of(limits: &PlanarLimits) -> Option<Strips> {
         if limits.len != 2 * CABLES {
             return None;
@@ -758,11 +755,7 @@ fn on_strip_boundary(
             return None;
         }
     }
-    if lo > hi {
-        return None;
-    }
-    let t = 0.0f64.max(lo).min(hi);
-    Some([foot[0] + t * d[0], foot[1] + t * d[1]])
+    point_within(foot, d, lo, hi)
 }
 
 /// A point of row `i`'s boundary line `g_i · λ = h_i` satisfying every row of `earlier` (the
@@ -798,6 +791,12 @@ fn on_line(
             return None;
         }
     }
+    point_within(foot, d, lo, hi)
+}
+
+/// The point `foot + t d` with `t ∈ [lo, hi]` nearest `foot` (t = 0 clamped), or `None` when
+/// the interval is empty.
+fn point_within(foot: [f64; 2], d: [f64; 2], lo: f64, hi: f64) -> Option<[f64; 2]> {
     if lo > hi {
         return None;
     }
@@ -1296,8 +1295,7 @@ mod tests {
             for i in 0..CABLES {
                 limits.push(n[i], hi[i]);
             }
-            assert!(Strips::of(&limits).is_some());
-            let (verdict, tested) = feasible(&limits);
+            let (verdict, tested) = strips_feasible(&Strips::of(&limits).unwrap());
             let at_zero = limits.h.iter().all(|&v| v >= 0.0);
             let by_rows = at_zero || seidel(&limits);
             let clipped = polygon(&limits, &[0.0; CABLES], 1e3).is_some();
