@@ -34,7 +34,8 @@ pub use pose::Pose;
 pub use pulley::Pulley;
 pub use robot::{Robot, RobotSpec, MAX_MAGNITUDE, MIN_RELATIVE_LOAD};
 pub use statics::{
-    cable_lengths, required_wrench, wrench_matrix, wrench_matrix_into, WrenchMatrix,
+    cable_lengths, required_wrench, wrench_matrix, wrench_matrix_into, wrench_matrix_lanes,
+    WrenchMatrix,
 };
 
 /// Re-exported so that downstream crates name the same vector types.

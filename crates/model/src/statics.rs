@@ -80,6 +80,195 @@ fn cable_by_cable_wrench_matrix(
     Ok(())
 }
 
+/// Poses [`wrench_matrix_lanes`] builds side by side.
+pub const LANES: usize = 4;
+
+/// [`wrench_matrix_into`] of four poses at once: entry `l` is `wrench_matrix_into(robot,
+/// poses[l], ws[l])`, the same bits and the same errors. With fixed exit points, each cable's
+/// column is computed for the four poses side by side (its square root and division in one
+/// vector register each, instead of four chains waiting on one another); a robot with a pulley
+/// takes the poses one by one.
+pub fn wrench_matrix_lanes(
+    robot: &Robot,
+    poses: [&Pose; LANES],
+    ws: [&mut WrenchMatrix; LANES],
+) -> [Result<(), ModelError>; LANES] {
+    let spec = robot.spec();
+    let n = robot.cable_count();
+    if spec.pulleys.iter().any(Option::is_some) {
+        let mut ws = ws;
+        return std::array::from_fn(|l| wrench_matrix_into(robot, poses[l], ws[l]));
+    }
+    let mut results: [Result<(), ModelError>; LANES] = poses.map(check_pose);
+    let mut ws = ws;
+    for w in ws.iter_mut() {
+        if w.ncols() != n {
+            **w = WrenchMatrix::zeros(n);
+        }
+    }
+    let degenerate = fixed_exit_lanes(robot, poses, ws);
+    for (result, first) in results.iter_mut().zip(degenerate) {
+        if let (Ok(()), Some(i)) = (&result, first) {
+            *result = Err(ModelError::DegenerateCable { cable: i + 1 });
+        }
+    }
+    results
+}
+
+/// The columns of [`wrench_matrix_lanes`] for fixed exit points, in AVX2 registers where the
+/// CPU has them (no FMA: [`cable_by_cable_wrench_matrix`] rounds every product); per lane, the
+/// first cable too short to have a direction.
+fn fixed_exit_lanes(
+    robot: &Robot,
+    poses: [&Pose; LANES],
+    ws: [&mut WrenchMatrix; LANES],
+) -> [Option<usize>; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
+        return unsafe { fixed_exit_lanes_avx2(robot, poses, ws) };
+    }
+    fixed_exit_lanes_in_registers(robot, poses, ws)
+}
+
+/// [`fixed_exit_lanes`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn fixed_exit_lanes_avx2(
+    robot: &Robot,
+    poses: [&Pose; LANES],
+    ws: [&mut WrenchMatrix; LANES],
+) -> [Option<usize>; LANES] {
+    fixed_exit_lanes_in_registers(robot, poses, ws)
+}
+
+/// The body of [`fixed_exit_lanes`]: [`cable_by_cable_wrench_matrix`]'s operations in its
+/// order (nalgebra's: `R a` as `(R₀ a₀ + R₁ a₁) + R₂ a₂` by columns, `‖c‖` as
+/// `√((c₀² + c₁²) + c₂²)`, then `c / ‖c‖` and `arm × e`), every scalar a value per lane.
+#[inline(always)]
+fn fixed_exit_lanes_in_registers(
+    robot: &Robot,
+    poses: [&Pose; LANES],
+    ws: [&mut WrenchMatrix; LANES],
+) -> [Option<usize>; LANES] {
+    let spec = robot.spec();
+    let mut position = [[0.0; LANES]; 3];
+    let mut r = [[[0.0; LANES]; 3]; 3];
+    for (l, pose) in poses.iter().enumerate() {
+        let rotation = pose.orientation.to_rotation_matrix();
+        for k in 0..3 {
+            position[k][l] = pose.position[k];
+            for c in 0..3 {
+                r[k][c][l] = rotation[(k, c)];
+            }
+        }
+    }
+    let n = robot.cable_count();
+    let mut degenerate = [None; LANES];
+    // Four cables at a time, computed before any is stored (stores into the matrices would
+    // otherwise order every later load after them, one lane at a time); a last block short of
+    // four repeats its last cable, and the repeats are dropped.
+    for block in (0..n).step_by(4) {
+        // Explicit calls, not closures: a closure is compiled without AVX2 unless inlined.
+        let column = |j: usize| {
+            let i = (block + j).min(n - 1);
+            (&spec.attachments[i], &spec.anchors[i])
+        };
+        let (c0, c1, c2, c3) = (column(0), column(1), column(2), column(3));
+        let columns = [
+            cable_column(&r, &position, c0.0, c0.1),
+            cable_column(&r, &position, c1.0, c1.1),
+            cable_column(&r, &position, c2.0, c2.1),
+            cable_column(&r, &position, c3.0, c3.1),
+        ];
+        for (j, (values, length)) in columns.iter().enumerate().take(n - block) {
+            let i = block + j;
+            for l in 0..LANES {
+                if !(length[l] > MIN_CABLE_LENGTH) && degenerate[l].is_none() {
+                    degenerate[l] = Some(i);
+                }
+                let stored = &mut ws[l].as_mut_slice()[6 * i..6 * i + 6];
+                for k in 0..6 {
+                    stored[k] = values[k][l];
+                }
+            }
+        }
+    }
+    degenerate
+}
+
+/// One value per lane.
+type Lanes = [f64; LANES];
+
+/// The column of W and the length of the cable from attachment `a` to anchor `g`, in every
+/// lane (the lanes' rotations `r` by rows and columns, their positions).
+#[inline(always)]
+fn cable_column(
+    r: &[[Lanes; 3]; 3],
+    position: &[Lanes; 3],
+    a: &Vector3<f64>,
+    g: &Vector3<f64>,
+) -> ([Lanes; 6], Lanes) {
+    let mut arm = [[0.0; LANES]; 3];
+    let mut cable = [[0.0; LANES]; 3];
+    for k in 0..3 {
+        arm[k] = add(
+            add(scale(r[k][0], a[0]), scale(r[k][1], a[1])),
+            scale(r[k][2], a[2]),
+        );
+        cable[k] = sub([g[k]; LANES], add(position[k], arm[k]));
+    }
+    let squared = add(
+        add(mul(cable[0], cable[0]), mul(cable[1], cable[1])),
+        mul(cable[2], cable[2]),
+    );
+    let length = [
+        squared[0].sqrt(),
+        squared[1].sqrt(),
+        squared[2].sqrt(),
+        squared[3].sqrt(),
+    ];
+    let e = [
+        div(cable[0], length),
+        div(cable[1], length),
+        div(cable[2], length),
+    ];
+    let cross = |p: usize, q: usize| sub(mul(arm[p], e[q]), mul(arm[q], e[p]));
+    let m = [cross(1, 2), cross(2, 0), cross(0, 1)];
+    ([e[0], e[1], e[2], m[0], m[1], m[2]], length)
+}
+
+/// Lane-wise `x + y`, written out so that the compiler sees one vector operation.
+#[inline(always)]
+fn add(x: Lanes, y: Lanes) -> Lanes {
+    [x[0] + y[0], x[1] + y[1], x[2] + y[2], x[3] + y[3]]
+}
+
+/// Lane-wise `x − y`.
+#[inline(always)]
+fn sub(x: Lanes, y: Lanes) -> Lanes {
+    [x[0] - y[0], x[1] - y[1], x[2] - y[2], x[3] - y[3]]
+}
+
+/// Lane-wise `x · y`.
+#[inline(always)]
+fn mul(x: Lanes, y: Lanes) -> Lanes {
+    [x[0] * y[0], x[1] * y[1], x[2] * y[2], x[3] * y[3]]
+}
+
+/// Lane-wise `x · c`.
+#[inline(always)]
+fn scale(x: Lanes, c: f64) -> Lanes {
+    mul(x, [c; LANES])
+}
+
+/// Lane-wise `x / y`.
+#[inline(always)]
+fn div(x: Lanes, y: Lanes) -> Lanes {
+    [x[0] / y[0], x[1] / y[1], x[2] / y[2], x[3] / y[3]]
+}
+
 /// Most cables [`pulley_wrench_matrix`] takes (stack arrays of this length).
 const BATCH_CABLES: usize = 16;
 
@@ -294,6 +483,83 @@ mod tests {
             }
         }
         assert!(compared > 300, "{compared} poses compared");
+    }
+
+    /// The four-pose build gives each pose's `wrench_matrix_into` bits and error (the
+    /// independent path: nalgebra's operators, one pose and one cable at a time), on robots of
+    /// 7, 8 and 12 fixed exit points and one with pulleys, over rotated poses with a cable of
+    /// zero length, non-finite poses and matrices of another size among them.
+    #[test]
+    fn the_four_pose_build_equals_one_pose_at_a_time_bit_for_bit() {
+        let paper = scaled_cogiro();
+        let mut robots = vec![paper.clone()];
+        for n in [7, 12] {
+            let mut spec = paper.spec().clone();
+            let (anchors, attachments) = (spec.anchors.clone(), spec.attachments.clone());
+            spec.anchors = (0..n)
+                .map(|i| anchors[i % 8] * (1.0 + 0.01 * i as f64))
+                .collect();
+            spec.attachments = (0..n).map(|i| attachments[(i * 3) % 8]).collect();
+            spec.tension_min = vec![0.0; n];
+            spec.tension_max = vec![200.0; n];
+            spec.pulleys = vec![None; n];
+            robots.push(Robot::new(spec).expect("a valid robot"));
+        }
+        let mut spec = paper.spec().clone();
+        spec.pulleys = vec![None; 8];
+        spec.pulleys[2] = Some(Pulley {
+            radius: 0.1,
+            axis: Vector3::z(),
+        });
+        robots.push(Robot::new(spec).expect("a valid robot"));
+        let mut compared = 0;
+        for robot in &robots {
+            let spec = robot.spec();
+            let pose = |k: usize| {
+                let t = k as f64;
+                let mut pose = Pose::from_rpy(
+                    Vector3::new(4.5 * (0.37 * t).sin(), 1.7 * (0.23 * t).cos(), 1.3),
+                    0.3 * (0.7 * t).sin(),
+                    0.2 * (0.3 * t).cos(),
+                    0.9 * (0.5 * t).sin(),
+                );
+                match k % 23 {
+                    // Attachment 1 at anchor 1: a cable of zero length.
+                    5 => pose = Pose::at(spec.anchors[0] - spec.attachments[0]),
+                    11 => pose.position.x = f64::NAN,
+                    17 => pose.position.z = f64::INFINITY,
+                    _ => {}
+                }
+                pose
+            };
+            for g in 0..60 {
+                let poses: [Pose; LANES] = std::array::from_fn(|l| pose(LANES * g + l));
+                let mut ws: [WrenchMatrix; LANES] =
+                    std::array::from_fn(|l| WrenchMatrix::from_element(3 + l, f64::NAN));
+                let results =
+                    wrench_matrix_lanes(robot, std::array::from_fn(|l| &poses[l]), ws.each_mut());
+                for l in 0..LANES {
+                    match (&results[l], wrench_matrix(robot, &poses[l])) {
+                        (Ok(()), Ok(expected)) => {
+                            assert_eq!(ws[l].ncols(), expected.ncols());
+                            assert!(
+                                ws[l]
+                                    .iter()
+                                    .zip(expected.iter())
+                                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                                "{} cables, pose {}",
+                                robot.cable_count(),
+                                LANES * g + l
+                            );
+                            compared += 1;
+                        }
+                        (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                        (a, b) => panic!("pose {}: {a:?} against {b:?}", LANES * g + l),
+                    }
+                }
+            }
+        }
+        assert!(compared > 800, "{compared} poses compared");
     }
 
     /// `wrench_matrix_into` over a matrix of another pose, of garbage, or of another size

@@ -5,8 +5,8 @@ use crate::progress::Progress;
 use cablebench_experiment::{Plan, PoseSet, Shard};
 use cablebench_model::interference::InterferenceModel;
 use cablebench_model::{
-    dynamic_required_wrench, required_wrench, wrench_matrix, wrench_matrix_into, CablePhysics,
-    Motion, Pose, PoseDynamics, Robot,
+    dynamic_required_wrench, required_wrench, wrench_matrix, wrench_matrix_into,
+    wrench_matrix_lanes, CablePhysics, Motion, Pose, PoseDynamics, Robot,
 };
 use cablebench_tda::clock;
 use cablebench_tda::{
@@ -946,7 +946,10 @@ impl PoseSolver<'_> {
         };
         let mut problems = [p0, p1, p2, p3];
         let robot = self.robot;
-        // Per pose: its cables (or the status of its rows), its required wrench, W in place.
+        // Per pose: W in place (the four side by side), its cables (or the status of its
+        // rows), its required wrench.
+        let poses: [&Pose; LANES] = std::array::from_fn(|l| &group[l]);
+        let built_w = wrench_matrix_lanes(robot, poses, problems.each_mut().map(|p| &mut p.w));
         let mut cables: [Result<Cables, RowStatus>; LANES] =
             std::array::from_fn(|_| Err(RowStatus::InvalidPose));
         let mut required = [Vector6::zeros(); LANES];
@@ -954,9 +957,7 @@ impl PoseSolver<'_> {
             required[l] = self.required_at(pose, motion(l));
             cables[l] = match self.cables_at(pose) {
                 None => Err(RowStatus::Solver(Status::Infeasible)),
-                Some(_) if wrench_matrix_into(robot, pose, &mut problems[l].w).is_err() => {
-                    Err(RowStatus::InvalidPose)
-                }
+                Some(_) if built_w[l].is_err() => Err(RowStatus::InvalidPose),
                 Some(found) => Ok(found),
             };
         }

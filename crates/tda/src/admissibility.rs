@@ -50,21 +50,41 @@ pub fn assess(problem: &Problem, solution: &Solution) -> Assessment {
 fn measured(problem: &Problem, f: &DVector<f64>) -> Option<Assessment> {
     let tol = problem.tolerance;
     let (lo, hi) = (problem.f_min.as_slice(), problem.f_max.as_slice());
+    // 8 cables (most rows): the same pass on arrays, unrolled without bounds checks.
+    if let (Some(pl), Ok(f), Ok(lo), Ok(hi)) = (
+        problem.planar(),
+        <&[f64; planar::CABLES]>::try_from(f.as_slice()),
+        <&[f64; planar::CABLES]>::try_from(lo),
+        <&[f64; planar::CABLES]>::try_from(hi),
+    ) {
+        let (finite, within, mu) = limits_pass(f, lo, hi, tol);
+        return finite.then(|| assessment(within, pl.residual(f), mu, tol));
+    }
+    let (finite, within, mu) = limits_pass(f.as_slice(), lo, hi, tol);
+    finite.then(|| assessment(within, residual(problem, f), mu, tol))
+}
+
+/// One pass over the cables: whether every tension is finite, whether every one lies within
+/// its limits (to `tol`), and μ. The maximum is order-free (its value is one of its inputs),
+/// so the unrolled form gives the same bits.
+#[inline(always)]
+fn limits_pass<T: AsRef<[f64]> + ?Sized>(f: &T, lo: &T, hi: &T, tol: f64) -> (bool, bool, f64) {
     let (mut finite, mut within, mut mu) = (true, true, 0.0f64);
-    for ((&fi, &lo), &hi) in f.as_slice().iter().zip(lo).zip(hi) {
+    for ((&fi, &lo), &hi) in f.as_ref().iter().zip(lo.as_ref()).zip(hi.as_ref()) {
         finite &= fi.is_finite();
         within &= fi >= lo - tol && fi <= hi + tol;
         mu = mu.max((fi - 0.5 * (lo + hi)).abs());
     }
-    if !finite {
-        return None;
-    }
-    let residual = residual(problem, f);
-    Some(Assessment {
+    (finite, within, mu)
+}
+
+/// The assessment of finite tensions from their pass and residual.
+fn assessment(within: bool, residual: f64, mu: f64, tol: f64) -> Assessment {
+    Assessment {
         admissible: within && residual <= tol,
         residual,
         mu,
-    })
+    }
 }
 
 /// The status a row is stored with: `solved` is a claim that the tensions meet the method's

@@ -35,6 +35,7 @@ enum Source {
 
 static SOURCE: OnceLock<Source> = OnceLock::new();
 
+#[inline]
 fn source() -> Source {
     *SOURCE.get_or_init(detect)
 }

@@ -107,6 +107,12 @@ impl Solution {
         }
     }
 
+    /// [`Solution::solved`] of tensions held in an array (one allocation, one copy: nalgebra's
+    /// `from_row_slice` grows its buffer value by value, a third of a closed-form solve).
+    pub fn solved_from(tensions: &[f64], iterations: u32) -> Solution {
+        Solution::solved(DVector::from_vec(tensions.to_vec()), iterations)
+    }
+
     /// A failed answer with NaN tensions.
     pub fn failed(n: usize, status: Status, iterations: u32) -> Solution {
         Solution {

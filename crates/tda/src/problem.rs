@@ -500,20 +500,15 @@ fn copy_into(vector: &mut DVector<f64>, values: &[f64]) {
     }
 }
 
-/// Whether every value is finite, without a branch per value: `v · 0` is ±0 for a finite `v`
-/// and NaN for ±∞ and NaN, so the sum of those products is NaN exactly when some value is not
-/// finite. Two partial sums are one vector register (four took shuffles and more
-/// instructions); a problem checks its 70-odd inputs once per pose, and the early-exit loop of
-/// `Iterator::all` took most of that time.
+/// Whether every value is finite, without a branch per value: `v − v` is +0 (all bits zero)
+/// for a finite `v` and NaN for ±∞ and NaN, so the bitwise or of those differences is zero
+/// exactly when every value is finite. An integer or is associative, so the loop runs in
+/// vector registers with independent accumulators (a floating-point sum of `v · 0` is one
+/// chain of dependent additions, which took most of the check's time); a problem checks its
+/// 70-odd inputs once per pose.
+#[allow(clippy::eq_op)] // `v − v` is the point: zero exactly for finite `v`.
 fn all_finite(values: &[f64]) -> bool {
-    let mut parts = [0.0f64; 2];
-    let chunks = values.chunks_exact(2);
-    let rest: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
-    for chunk in chunks {
-        parts[0] += chunk[0] * 0.0;
-        parts[1] += chunk[1] * 0.0;
-    }
-    !(parts[0] + parts[1] + rest).is_nan()
+    values.iter().fold(0u64, |bits, v| bits | (v - v).to_bits()) == 0
 }
 
 /// The factorization in the forms a problem keeps: for 8 cables only the arrays

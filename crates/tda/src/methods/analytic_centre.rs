@@ -289,7 +289,7 @@ impl AnalyticCentre {
         }
         match segment::analytic_centre(seg) {
             Some((lambda, evaluations)) => {
-                Solution::solved(DVector::from_row_slice(&seg.tensions(lambda)), evaluations)
+                Solution::solved_from(&seg.tensions(lambda), evaluations)
             }
             None => Solution::failed(n, Status::NoInterior, 0),
         }

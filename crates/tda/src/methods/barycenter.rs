@@ -192,8 +192,7 @@ impl TensionDistribution for Barycenter {
                     s
                 }
                 Some((lo, hi)) => {
-                    let tensions = DVector::from_row_slice(&seg.tensions(0.5 * (lo + hi)));
-                    let mut s = Solution::solved(tensions, n as u32);
+                    let mut s = Solution::solved_from(&seg.tensions(0.5 * (lo + hi)), n as u32);
                     let vertices = if hi > lo { 2.0 } else { 1.0 };
                     s.outputs = vec![vertices, hi - lo];
                     s
@@ -232,8 +231,7 @@ impl TensionDistribution for Barycenter {
                 } else {
                     poly.centroid().unwrap_or_else(mean)
                 };
-                let tensions = DVector::from_row_slice(&pl.tensions(centre));
-                let mut s = Solution::solved(tensions, clipped);
+                let mut s = Solution::solved_from(&pl.tensions(centre), clipped);
                 s.outputs = vec![vertices.len() as f64, shoelace_area(vertices)];
                 s
             }),

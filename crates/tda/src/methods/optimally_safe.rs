@@ -154,8 +154,7 @@ impl TensionDistribution for OptimallySafe {
         if !self.general {
             if let Some(seg) = problem.segment() {
                 if let Some((lambda, s)) = segment::max_margin(seg, self.alpha) {
-                    let tensions = DVector::from_row_slice(&seg.tensions(lambda));
-                    let mut solution = Solution::solved(tensions, 0);
+                    let mut solution = Solution::solved_from(&seg.tensions(lambda), 0);
                     solution.outputs = vec![s];
                     return solution;
                 }
@@ -164,8 +163,7 @@ impl TensionDistribution for OptimallySafe {
                 if let Some((lambda, s, steps)) =
                     planar::max_margin(pl, self.alpha, problem.settings())
                 {
-                    let tensions = DVector::from_row_slice(&pl.tensions(lambda));
-                    let mut solution = Solution::solved(tensions, steps);
+                    let mut solution = Solution::solved_from(&pl.tensions(lambda), steps);
                     solution.outputs = vec![s];
                     return solution;
                 }

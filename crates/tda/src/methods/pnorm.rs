@@ -436,10 +436,7 @@ impl PNorm {
             return None;
         };
         let mut solution = if outcome.status == Status::Solved {
-            Solution::solved(
-                DVector::from_row_slice(&pl.tensions(outcome.lambda)),
-                outcome.iterations,
-            )
+            Solution::solved_from(&pl.tensions(outcome.lambda), outcome.iterations)
         } else {
             Solution::failed(planar::CABLES, outcome.status, outcome.iterations)
         };
@@ -474,7 +471,7 @@ impl PNorm {
             Some((lo, hi)) => {
                 // The minimizer of a convex function of λ on [lo, hi].
                 let lambda = free.max(lo).min(hi);
-                Solution::solved(DVector::from_row_slice(&seg.tensions(lambda)), iterations)
+                Solution::solved_from(&seg.tensions(lambda), iterations)
             }
         }
     }
