@@ -354,10 +354,15 @@ impl PNorm {
             Reference::Zero => None,
             Reference::Mid => Some(&pl.f_mid),
         });
+        // `None` without limits: the unconstrained variants clear no 16-row table, and the
+        // table is borrowed, never moved.
+        let table;
         let limits = match self.constraint {
-            Constraint::None => PlanarLimits::default(),
-            Constraint::Lower => pl.limits(false, 0.0),
-            Constraint::Box => pl.limits(true, 0.0),
+            Constraint::None => None,
+            Constraint::Lower | Constraint::Box => {
+                table = pl.limits(self.constraint == Constraint::Box, 0.0);
+                Some(&table).filter(|l| !l.is_empty())
+            }
         };
         let p = self.p;
         let reference = self.reference;
@@ -370,16 +375,16 @@ impl PNorm {
                 )
             })
         };
-        let (outcome, reused_ns) = if p == 2.0 && limits.is_empty() {
+        let (outcome, reused_ns) = if p == 2.0 && limits.is_none() {
             let lambda = pl.least_squares(&a);
             (PlanarOutcome::solved(lambda, 0), 0)
         } else if p.is_infinite() {
-            if limits.is_empty() {
-                free_inf()
-            } else if self.constraint == Constraint::Box {
-                (planar::inf_norm_box(pl, &a, &limits, settings), 0)
-            } else {
-                (planar::inf_norm(&a, &pl.basis, &limits, settings), 0)
+            match limits {
+                None => free_inf(),
+                Some(limits) if self.constraint == Constraint::Box => {
+                    (planar::inf_norm_box(pl, &a, limits, settings), 0)
+                }
+                Some(limits) => (planar::inf_norm(&a, &pl.basis, limits, settings), 0),
             }
         } else if let Some(power) = &self.power {
             let key = SharedKey::FreePNorm {
@@ -415,22 +420,21 @@ impl PNorm {
                 },
                 None => cold(),
             };
-            if limits.is_empty() {
-                (free, reused_ns)
-            } else {
+            if let Some(limits) = limits {
                 let mut polygon_ns = 0;
                 let key = PolygonKey {
                     constraint: self.constraint,
                     reference,
                 };
-                let outcome = planar::pnorm_polygon(&a, &pl.basis, power, &limits, free, || {
-                    let (polygon, reused_ns) = shared.polygon(key, || {
-                        planar::polygon(&limits, &a, planar::EDGE_SEARCH_BOX)
-                    });
+                let outcome = planar::pnorm_polygon(&a, &pl.basis, power, limits, free, || {
+                    let (polygon, reused_ns) = shared
+                        .polygon(key, || planar::polygon(limits, &a, planar::EDGE_SEARCH_BOX));
                     polygon_ns = reused_ns;
                     polygon
                 });
                 (outcome, reused_ns + polygon_ns)
+            } else {
+                (free, reused_ns)
             }
         } else {
             return None;
