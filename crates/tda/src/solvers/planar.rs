@@ -1302,10 +1302,11 @@ mod tests {
             assert_eq!(verdict, by_rows, "case {case}: {limits:?}");
             assert_eq!(verdict, clipped, "case {case}: {limits:?}");
             assert_eq!(tested, 16);
-            if verdict && !at_zero {
-                feasible_cases += 1;
-            } else {
-                infeasible_cases += 1;
+            // Feasible only through λ = 0 exercises none of the strips: counted in neither.
+            match (verdict, at_zero) {
+                (true, false) => feasible_cases += 1,
+                (false, _) => infeasible_cases += 1,
+                (true, true) => {}
             }
         }
         assert!(
