@@ -109,7 +109,8 @@ impl Solution {
 
     /// [`Solution::solved`] of tensions held in an array (one allocation, one copy: nalgebra's
     /// `from_row_slice` grows its buffer value by value, a third of a closed-form solve).
-    pub fn solved_from(tensions: &[f64], iterations: u32) -> Solution {
+    pub fn solved_from<const N: usize>(tensions: &[f64; N], iterations: u32) -> Solution {
+        // Of a known length, the copy is a few vector moves rather than a call to `memcpy`.
         Solution::solved(DVector::from_vec(tensions.to_vec()), iterations)
     }
 
