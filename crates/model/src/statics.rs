@@ -91,16 +91,14 @@ pub const LANES: usize = 4;
 pub fn wrench_matrix_lanes(
     robot: &Robot,
     poses: [&Pose; LANES],
-    ws: [&mut WrenchMatrix; LANES],
+    mut ws: [&mut WrenchMatrix; LANES],
 ) -> [Result<(), ModelError>; LANES] {
     let spec = robot.spec();
     let n = robot.cable_count();
     if spec.pulleys.iter().any(Option::is_some) {
-        let mut ws = ws;
         return std::array::from_fn(|l| wrench_matrix_into(robot, poses[l], ws[l]));
     }
     let mut results: [Result<(), ModelError>; LANES] = poses.map(check_pose);
-    let mut ws = ws;
     for w in ws.iter_mut() {
         if w.ncols() != n {
             **w = WrenchMatrix::zeros(n);

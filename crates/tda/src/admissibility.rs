@@ -65,8 +65,9 @@ fn measured(problem: &Problem, f: &DVector<f64>) -> Option<Assessment> {
 }
 
 /// One pass over the cables: whether every tension is finite, whether every one lies within
-/// its limits (to `tol`), and μ. The maximum is order-free (its value is one of its inputs),
-/// so the unrolled form gives the same bits.
+/// its limits (to `tol`), and μ. Generic so that the 8-cable call takes arrays (its loop
+/// unrolled, without bounds checks) and any other count slices; the same operations in the
+/// same order either way.
 #[inline(always)]
 fn limits_pass<T: AsRef<[f64]> + ?Sized>(f: &T, lo: &T, hi: &T, tol: f64) -> (bool, bool, f64) {
     let (mut finite, mut within, mut mu) = (true, true, 0.0f64);
