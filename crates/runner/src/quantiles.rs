@@ -247,7 +247,7 @@ impl Quantiles {
                 self.values = Vec::new();
                 match theirs {
                     Some(t) => mine.merge(t),
-                    None => mine.merge(&sketch_of(&other.values)),
+                    None => other.values.iter().for_each(|&v| mine.add(v)),
                 }
             }
         }

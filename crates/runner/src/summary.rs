@@ -359,6 +359,13 @@ impl Tally {
         if self.continuity.is_some() || other.continuity.is_some() {
             return Err("a trajectory's samples in two shards".into());
         }
+        self.absorb(other);
+        Ok(())
+    }
+
+    /// [`Tally::merge`] of a tally known to fit: the same output columns and z levels, no
+    /// trajectory on either side.
+    fn absorb(&mut self, other: &Tally) {
         self.poses += other.poses;
         self.admissible += other.admissible;
         self.in_reference = self
@@ -395,7 +402,22 @@ impl Tally {
         self.warm_times.merge(&other.warm_times);
         self.warm_max_ns = self.warm_max_ns.max(other.warm_max_ns);
         self.warm_gap_max = self.warm_gap_max.max(other.warm_gap_max);
-        Ok(())
+    }
+
+    /// The tally of no row yet, for `outputs` output columns, `levels` z levels and, along a
+    /// trajectory, its sample `rate`.
+    fn empty(outputs: usize, levels: usize, rate: Option<f64>) -> Tally {
+        Tally {
+            outputs: vec![Quantiles::default(); outputs],
+            output_sums: vec![ExactSum::default(); outputs],
+            levels: vec![[0, 0]; levels],
+            continuity: rate.map(|rate| Continuity {
+                rate,
+                ..Continuity::default()
+            }),
+            in_reference: Some(0),
+            ..Tally::default()
+        }
     }
 }
 
@@ -407,6 +429,73 @@ const PARALLEL_FOLD_ROWS: usize = 4096;
 /// twelve tasks, so that the workers finish a batch's fold together (with four tasks of twelve
 /// methods, the last one often ran alone while the other core had nothing to do).
 const FOLD_GROUP: usize = 4;
+
+/// Folds a batch's rows into `tallies` method by method, each tally through every pose in
+/// order (a trajectory's steps follow its samples); `parallel`: as a few tasks of
+/// [`FOLD_GROUP`] methods on the current pool. Returns the time taken, summed over the tasks.
+fn fold_methods(
+    context: &RowContext<'_>,
+    roles: &[Role],
+    tallies: &mut [Tally],
+    parallel: bool,
+) -> Duration {
+    let fold = |(chunk, group): (usize, &mut [Tally])| {
+        let started = Instant::now();
+        let first = chunk * FOLD_GROUP;
+        for pose in 0..context.rows.len() / context.count {
+            for (j, t) in group.iter_mut().enumerate() {
+                let k = first + j;
+                t.add_row(context, (pose, k), roles[k] == Role::Distribution);
+            }
+        }
+        started.elapsed()
+    };
+    if parallel {
+        tallies.par_chunks_mut(FOLD_GROUP).enumerate().map(fold).sum()
+    } else {
+        tallies.chunks_mut(FOLD_GROUP).enumerate().map(fold).sum()
+    }
+}
+
+/// Folds a batch's rows into `tallies` (none along a trajectory) as parallel tasks of
+/// [`FOLD_POSES`] consecutive poses, each reading its rows in memory order into tallies of its
+/// own, absorbed into `tallies` in pose order: every field merges exactly, and the kept values
+/// of a quantity concatenate in pose order, so the result is the one loop's. Returns the time
+/// taken, summed over the tasks.
+fn fold_poses(context: &RowContext<'_>, roles: &[Role], tallies: &mut [Tally]) -> Duration {
+    let poses = context.rows.len() / context.count;
+    let fresh: Vec<Tally> = tallies
+        .iter()
+        .map(|t| Tally::empty(t.outputs.len(), t.levels.len(), None))
+        .collect();
+    let distribution: Vec<bool> = roles.iter().map(|&r| r == Role::Distribution).collect();
+    let parts: Vec<(Vec<Tally>, Duration)> = (0..poses.div_ceil(FOLD_POSES))
+        .into_par_iter()
+        .map(|part| {
+            let started = Instant::now();
+            let mut own = fresh.clone();
+            for pose in part * FOLD_POSES..((part + 1) * FOLD_POSES).min(poses) {
+                for (k, t) in own.iter_mut().enumerate() {
+                    t.add_row(context, (pose, k), distribution[k]);
+                }
+            }
+            (own, started.elapsed())
+        })
+        .collect();
+    let started = Instant::now();
+    let mut busy = Duration::ZERO;
+    for (own, took) in parts {
+        for (t, part) in tallies.iter_mut().zip(&own) {
+            t.absorb(part);
+        }
+        busy += took;
+    }
+    busy + started.elapsed()
+}
+
+/// Poses per task of [`fold_poses`]: a 4,096-pose batch makes eight tasks, few enough that
+/// absorbing their tallies costs little beside folding them.
+const FOLD_POSES: usize = 512;
 
 /// What every row of one batch is folded with.
 struct RowContext<'a> {
@@ -771,30 +860,13 @@ impl SummaryBuilder {
             limits,
             warm: batch.rows.warm_ns.iter().any(|&ns| ns > 0),
         };
-        let roles = &self.roles;
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
-        // The tallies are independent: they fold as a few parallel tasks on the current pool,
-        // each taking a run of methods through every pose in order (so memory is read almost
-        // in sequence), with the same result as one loop over the rows.
-        let fold = |(chunk, group): (usize, &mut [Tally])| {
-            let started = Instant::now();
-            let first = chunk * FOLD_GROUP;
-            for pose in 0..context.rows.len() / count {
-                for (j, t) in group.iter_mut().enumerate() {
-                    let k = first + j;
-                    t.add_row(&context, (pose, k), roles[k] == Role::Distribution);
-                }
-            }
-            started.elapsed()
-        };
-        let busy: Duration = if batch.rows.len() >= PARALLEL_FOLD_ROWS {
-            tallies
-                .par_chunks_mut(FOLD_GROUP)
-                .enumerate()
-                .map(fold)
-                .sum()
+        let busy = if batch.rows.len() < PARALLEL_FOLD_ROWS {
+            fold_methods(&context, &self.roles, tallies, false)
+        } else if tallies.iter().any(|t| t.continuity.is_some()) {
+            fold_methods(&context, &self.roles, tallies, true)
         } else {
-            tallies.chunks_mut(FOLD_GROUP).enumerate().map(fold).sum()
+            fold_poses(&context, &self.roles, tallies)
         };
         busy + prepared
     }
@@ -816,20 +888,7 @@ impl SummaryBuilder {
             self.blocks.push((
                 batch.robot.to_string(),
                 batch.pose_set.to_string(),
-                vec![
-                    Tally {
-                        outputs: vec![Quantiles::default(); self.outputs.len()],
-                        output_sums: vec![ExactSum::default(); self.outputs.len()],
-                        levels: vec![[0, 0]; levels],
-                        continuity: rate.map(|rate| Continuity {
-                            rate,
-                            ..Continuity::default()
-                        }),
-                        in_reference: Some(0),
-                        ..Tally::default()
-                    };
-                    count
-                ],
+                vec![Tally::empty(self.outputs.len(), levels, rate); count],
             ));
         }
     }
