@@ -457,24 +457,39 @@ fn fold_methods(
     }
 }
 
-/// Folds a batch's rows into `tallies` (none along a trajectory) as parallel tasks of
-/// [`FOLD_POSES`] consecutive poses, each reading its rows in memory order into tallies of its
-/// own, absorbed into `tallies` in pose order: every field merges exactly, and the kept values
-/// of a quantity concatenate in pose order, so the result is the one loop's. Returns the time
-/// taken, summed over the tasks.
-fn fold_poses(context: &RowContext<'_>, roles: &[Role], tallies: &mut [Tally]) -> Duration {
+/// How a batch's rows are folded.
+#[derive(Debug, Clone, Copy)]
+enum Fold {
+    /// Method by method ([`fold_methods`]), as parallel tasks or not.
+    Methods { parallel: bool },
+    /// In parallel runs of this many poses ([`fold_poses`]).
+    Poses(usize),
+}
+
+/// Folds a batch's rows into `tallies` (none along a trajectory) as parallel tasks of `span`
+/// consecutive poses, each reading its rows in memory order into tallies of its own, absorbed
+/// into `tallies` in pose order: every field merges exactly, and the kept values of a quantity
+/// concatenate in pose order, so the result is the one loop's. Returns the time taken, summed
+/// over the tasks.
+fn fold_poses(
+    context: &RowContext<'_>,
+    roles: &[Role],
+    tallies: &mut [Tally],
+    span: usize,
+) -> Duration {
+    let span = span.max(1);
     let poses = context.rows.len() / context.count;
     let fresh: Vec<Tally> = tallies
         .iter()
         .map(|t| Tally::empty(t.outputs.len(), t.levels.len(), None))
         .collect();
     let distribution: Vec<bool> = roles.iter().map(|&r| r == Role::Distribution).collect();
-    let parts: Vec<(Vec<Tally>, Duration)> = (0..poses.div_ceil(FOLD_POSES))
+    let parts: Vec<(Vec<Tally>, Duration)> = (0..poses.div_ceil(span))
         .into_par_iter()
         .map(|part| {
             let started = Instant::now();
             let mut own = fresh.clone();
-            for pose in part * FOLD_POSES..((part + 1) * FOLD_POSES).min(poses) {
+            for pose in part * span..((part + 1) * span).min(poses) {
                 for (k, t) in own.iter_mut().enumerate() {
                     t.add_row(context, (pose, k), distribution[k]);
                 }
@@ -811,8 +826,19 @@ impl SummaryBuilder {
     }
 
     /// Folds one solved batch in; returns the time it took, summed over the tasks that did it
-    /// (each method's tally is folded as a task of the current rayon pool).
+    /// (the fold runs as tasks of the current rayon pool).
     pub fn add(&mut self, batch: &Batch<'_>) -> Duration {
+        let fold = if batch.rows.len() < PARALLEL_FOLD_ROWS {
+            Fold::Methods { parallel: false }
+        } else {
+            Fold::Poses(FOLD_POSES)
+        };
+        self.add_with(batch, fold)
+    }
+
+    /// [`SummaryBuilder::add`], folding the rows as `fold` says (along a trajectory always
+    /// method by method).
+    fn add_with(&mut self, batch: &Batch<'_>, fold: Fold) -> Duration {
         let started = Instant::now();
         let count = self.ids.len();
         // The z axis of a grid pose set: each pose's level is a binary search of it.
@@ -861,12 +887,11 @@ impl SummaryBuilder {
             warm: batch.rows.warm_ns.iter().any(|&ns| ns > 0),
         };
         let tallies = &mut self.blocks.last_mut().expect("pushed above").2;
-        let busy = if batch.rows.len() < PARALLEL_FOLD_ROWS {
-            fold_methods(&context, &self.roles, tallies, false)
-        } else if tallies.iter().any(|t| t.continuity.is_some()) {
-            fold_methods(&context, &self.roles, tallies, true)
-        } else {
-            fold_poses(&context, &self.roles, tallies)
+        let trajectory = tallies.iter().any(|t| t.continuity.is_some());
+        let busy = match fold {
+            Fold::Poses(_) if trajectory => fold_methods(&context, &self.roles, tallies, true),
+            Fold::Poses(poses) => fold_poses(&context, &self.roles, tallies, poses),
+            Fold::Methods { parallel } => fold_methods(&context, &self.roles, tallies, parallel),
         };
         busy + prepared
     }
@@ -1144,7 +1169,7 @@ impl SummaryBuilder {
 
 #[cfg(test)]
 mod tests {
-    use super::{balance_of, CableLimits, LogHistogram, SummaryBuilder, SummaryState};
+    use super::{balance_of, CableLimits, ExactSum, Fold, LogHistogram, SummaryBuilder, SummaryState};
 
     /// The one-pass balance against its definition, cable by cable, on tensions at, inside and
     /// beyond their limits: the uniform path (min and max only) and the per-cable path give
@@ -1260,6 +1285,63 @@ mod tests {
         let mut b = SummaryBuilder::new(&plan);
         b.add(&batches[first_trajectory]);
         assert!(a.merge(b.state()).unwrap_err().contains("trajectory"));
+    }
+
+    /// The tallies with each exact sum replaced by its value: two exact sums of the same terms
+    /// have the same value, not always the same partials.
+    fn comparable(state: &SummaryState) -> SummaryState {
+        let mut state = state.clone();
+        let exact = |s: &ExactSum| {
+            let mut one = ExactSum::default();
+            one.add(s.value());
+            one
+        };
+        for t in state.blocks.iter_mut().flat_map(|b| &mut b.tallies) {
+            t.mu_sum = exact(&t.mu_sum);
+            t.output_sums = t.output_sums.iter().map(exact).collect();
+        }
+        state
+    }
+
+    /// Folding runs of poses into tallies of their own and absorbing them in order gives the
+    /// state of one loop over the rows, method by method (runs of 1, 5 and 16 poses, the last
+    /// run short; the kept values in the same order), on every pose set but the trajectory,
+    /// which folds method by method whatever is asked.
+    #[test]
+    fn folding_runs_of_poses_gives_the_state_of_one_loop() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/fixtures/good/sharded.yaml"
+        );
+        let plan = cablebench_experiment::load(std::path::Path::new(path)).unwrap();
+        let pool = crate::thread_pool(2).unwrap();
+        let mut batches = Vec::new();
+        let done: Result<(), ()> = crate::execute_batches(&plan, &pool, false, 100, |b| {
+            batches.push(b);
+            Ok(())
+        });
+        done.unwrap();
+        assert!(batches.iter().any(|b| b.poses.len() > 48), "a batch of several runs");
+        let mut one = SummaryBuilder::new(&plan);
+        batches.iter().for_each(|b| {
+            one.add_with(b, Fold::Methods { parallel: false });
+        });
+        let one_state = one.state();
+        assert!(one_state.blocks.iter().flat_map(|b| &b.tallies).any(|t| t.admissible > 16));
+        for span in [1, 5, 16] {
+            let mut runs = SummaryBuilder::new(&plan);
+            pool.install(|| {
+                batches.iter().for_each(|b| {
+                    runs.add_with(b, Fold::Poses(span));
+                })
+            });
+            assert_eq!(comparable(&runs.state()), comparable(&one_state), "runs of {span}");
+            let (a, b) = (one.histograms().unwrap(), runs.histograms().unwrap());
+            assert_eq!(a.is_some(), b.is_some());
+            if let (Some(a), Some(b)) = (a, b) {
+                assert!(a.equals_missing(&b), "histograms, runs of {span}");
+            }
+        }
     }
 
     #[test]
