@@ -47,12 +47,17 @@ fn every_bad_fixture_fails_with_its_stated_message_and_location() {
             "{rel}: expected `{expect}` in\n{stderr}"
         );
         // file:line:column: message
-        let located = stderr
+        let line = stderr
             .split(".yaml:")
             .nth(1)
             .and_then(|rest| rest.split(':').next())
-            .is_some_and(|l| l.parse::<usize>().is_ok());
-        assert!(located, "{rel}: no line number in {stderr}");
+            .and_then(|l| l.parse::<usize>().ok());
+        assert!(line.is_some(), "{rel}: no line number in {stderr}");
+        // A fixture may state the line of the wrong value itself (`# line: N`, second line).
+        let stated = text.lines().nth(1).and_then(|l| l.strip_prefix("# line: "));
+        if let Some(stated) = stated {
+            assert_eq!(line, stated.parse().ok(), "{rel}: located at the wrong line in {stderr}");
+        }
         assert!(!stderr.contains("panicked"), "{rel}: {stderr}");
         count += 1;
     }

@@ -17,21 +17,43 @@ use std::fmt;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Finite(pub f64);
 
-/// Reads a number and keeps it only if `ok`, so the YAML parser reports the value's position.
+/// Reads a number and keeps it only if `ok`. The check runs inside the number's own visitor,
+/// so the YAML parser reports the number's line and path (`mass`, `anchors[2][1]`); checked
+/// after the number was read, the error took the position of the enclosing mapping (a robot
+/// file's first line).
 fn checked_number<'de, D: Deserializer<'de>>(
     d: D,
     ok: fn(f64) -> bool,
-    expected: &str,
+    expected: &'static str,
 ) -> Result<f64, D::Error> {
-    let v = f64::deserialize(d)?;
-    if ok(v) {
-        Ok(v)
-    } else {
-        Err(de::Error::custom(format!(
-            "expected {expected}, found {}",
-            shown(v)
-        )))
+    struct Checked {
+        ok: fn(f64) -> bool,
+        expected: &'static str,
     }
+    impl<'de> Visitor<'de> for Checked {
+        type Value = f64;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str(self.expected)
+        }
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<f64, E> {
+            if (self.ok)(v) {
+                Ok(v)
+            } else {
+                Err(E::custom(format!(
+                    "expected {}, found {}",
+                    self.expected,
+                    shown(v)
+                )))
+            }
+        }
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<f64, E> {
+            self.visit_f64(v as f64)
+        }
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<f64, E> {
+            self.visit_f64(v as f64)
+        }
+    }
+    d.deserialize_f64(Checked { ok, expected })
 }
 
 impl<'de> Deserialize<'de> for Finite {
