@@ -56,7 +56,11 @@ fn every_bad_fixture_fails_with_its_stated_message_and_location() {
         // A fixture may state the line of the wrong value itself (`# line: N`, second line).
         let stated = text.lines().nth(1).and_then(|l| l.strip_prefix("# line: "));
         if let Some(stated) = stated {
-            assert_eq!(line, stated.parse().ok(), "{rel}: located at the wrong line in {stderr}");
+            assert_eq!(
+                line,
+                stated.parse().ok(),
+                "{rel}: located at the wrong line in {stderr}"
+            );
         }
         assert!(!stderr.contains("panicked"), "{rel}: {stderr}");
         count += 1;

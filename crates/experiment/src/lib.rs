@@ -10,6 +10,7 @@ mod error;
 mod grid;
 pub mod hull;
 mod plan;
+mod pose_set_fields;
 mod poses;
 mod schema;
 mod shard;

@@ -260,9 +260,17 @@ fn pulleys(spec: Option<&crate::schema::PulleysSpec>, n: usize) -> Vec<Option<Pu
     }
 }
 
+/// The whole document's YAML syntax, checked before any value is read: values are read as
+/// the document streams, so a wrong value ahead of a syntax error (an unclosed `{` makes the
+/// next line part of a number) would otherwise be reported instead of it.
+fn well_formed(text: &str) -> Result<(), serde_yaml::Error> {
+    serde_yaml::from_str::<serde::de::IgnoredAny>(text).map(|_| ())
+}
+
 /// Reads, validates and expands an experiment file.
 pub fn load(path: &Path) -> Result<Plan, ExperimentError> {
     let text = read(path, path, None)?;
+    well_formed(&text).map_err(|e| ExperimentError::from_yaml(path, &e))?;
     let file: ExperimentFile =
         serde_yaml::from_str(&text).map_err(|e| ExperimentError::from_yaml(path, &e))?;
     let base = path.parent().unwrap_or(Path::new("."));
@@ -914,6 +922,7 @@ fn robot_file(
         (Some(f), None) => {
             let p = base.join(f);
             let t = read(&p, path, Some(&(text.to_string(), f.clone())))?;
+            well_formed(&t).map_err(|e| ExperimentError::from_yaml_document(&p, &t, &e))?;
             let parsed: RobotFile =
                 crate::schema::read_robot(serde_yaml::Deserializer::from_str(&t))
                     .map_err(|e| ExperimentError::from_yaml_document(&p, &t, &e))?;

@@ -736,8 +736,9 @@ pub struct PoseEntry {
     pub quaternion: Option<[Finite; 4]>,
 }
 
-/// A set of poses.
-#[derive(Debug, Clone, Deserialize, JsonSchema)]
+/// A set of poses. Read by `pose_set_fields` (each value where it is written); the `serde`
+/// attributes describe it to the JSON schema.
+#[derive(Debug, Clone, JsonSchema)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum PoseSetSpec {
     /// A 3-D grid over a box at a fixed orientation (the Cartesian workspace C).

@@ -451,7 +451,11 @@ fn fold_methods(
         started.elapsed()
     };
     if parallel {
-        tallies.par_chunks_mut(FOLD_GROUP).enumerate().map(fold).sum()
+        tallies
+            .par_chunks_mut(FOLD_GROUP)
+            .enumerate()
+            .map(fold)
+            .sum()
     } else {
         tallies.chunks_mut(FOLD_GROUP).enumerate().map(fold).sum()
     }
@@ -1169,7 +1173,9 @@ impl SummaryBuilder {
 
 #[cfg(test)]
 mod tests {
-    use super::{balance_of, CableLimits, ExactSum, Fold, LogHistogram, SummaryBuilder, SummaryState};
+    use super::{
+        balance_of, CableLimits, ExactSum, Fold, LogHistogram, SummaryBuilder, SummaryState,
+    };
 
     /// The one-pass balance against its definition, cable by cable, on tensions at, inside and
     /// beyond their limits: the uniform path (min and max only) and the per-cable path give
@@ -1321,13 +1327,20 @@ mod tests {
             Ok(())
         });
         done.unwrap();
-        assert!(batches.iter().any(|b| b.poses.len() > 48), "a batch of several runs");
+        assert!(
+            batches.iter().any(|b| b.poses.len() > 48),
+            "a batch of several runs"
+        );
         let mut one = SummaryBuilder::new(&plan);
         batches.iter().for_each(|b| {
             one.add_with(b, Fold::Methods { parallel: false });
         });
         let one_state = one.state();
-        assert!(one_state.blocks.iter().flat_map(|b| &b.tallies).any(|t| t.admissible > 16));
+        assert!(one_state
+            .blocks
+            .iter()
+            .flat_map(|b| &b.tallies)
+            .any(|t| t.admissible > 16));
         for span in [1, 5, 16] {
             let mut runs = SummaryBuilder::new(&plan);
             pool.install(|| {
@@ -1335,7 +1348,11 @@ mod tests {
                     runs.add_with(b, Fold::Poses(span));
                 })
             });
-            assert_eq!(comparable(&runs.state()), comparable(&one_state), "runs of {span}");
+            assert_eq!(
+                comparable(&runs.state()),
+                comparable(&one_state),
+                "runs of {span}"
+            );
             let (a, b) = (one.histograms().unwrap(), runs.histograms().unwrap());
             assert_eq!(a.is_some(), b.is_some());
             if let (Some(a), Some(b)) = (a, b) {
