@@ -1003,16 +1003,28 @@ pub struct MethodEntry {
     pub variants: Vec<ParamMap>,
 }
 
-fn scalar<E: de::Error>(v: &serde_yaml::Value) -> Result<ParamValue, E> {
+/// One scalar parameter value; the error names the parameter (`what`) and what was found (a
+/// method's parameters are read before its family is known, so the error is located at the
+/// method entry, not at the value).
+fn scalar<E: de::Error>(what: &str, v: &serde_yaml::Value) -> Result<ParamValue, E> {
+    let found = || {
+        serde_yaml::to_string(v)
+            .unwrap_or_default()
+            .trim()
+            .to_string()
+    };
     match v {
         serde_yaml::Value::Number(n) => n
             .as_f64()
             .filter(|x| !x.is_nan())
             .map(ParamValue::Number)
-            .ok_or_else(|| E::custom("expected a number")),
+            .ok_or_else(|| E::custom(format!("{what}: expected a number, found `{}`", found()))),
         serde_yaml::Value::String(s) => Ok(ParamValue::Text(s.clone())),
         serde_yaml::Value::Bool(b) => Ok(ParamValue::Text(b.to_string())),
-        _ => Err(E::custom("expected a number, a word or a list of them")),
+        _ => Err(E::custom(format!(
+            "{what}: expected a number, a word or a list of them, found `{}`",
+            found()
+        ))),
     }
 }
 
@@ -1056,8 +1068,11 @@ fn param_values<E: de::Error>(
                 ))),
             })
             .collect(),
-        serde_yaml::Value::Sequence(items) => items.iter().map(scalar).collect(),
-        other => Ok(vec![scalar(other)?]),
+        serde_yaml::Value::Sequence(items) => {
+            let what = format!("parameter `{key}`");
+            items.iter().map(|v| scalar(&what, v)).collect()
+        }
+        other => Ok(vec![scalar(&format!("parameter `{key}`"), other)?]),
     }
 }
 
@@ -1178,7 +1193,7 @@ pub struct ScalarParam(pub ParamValue);
 impl<'de> Deserialize<'de> for ScalarParam {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let v = serde_yaml::Value::deserialize(d)?;
-        scalar(&v).map(ScalarParam)
+        scalar("a series' parameter", &v).map(ScalarParam)
     }
 }
 
