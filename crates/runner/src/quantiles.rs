@@ -253,12 +253,21 @@ impl Quantiles {
         }
     }
 
-    #[inline]
+    /// Sketches the values once they are more than the exact form keeps. The test is inlined
+    /// into every exact `add` (a call per value was ~1 % of a paper run); the sketching, once
+    /// per quantity, is not.
+    #[inline(always)]
     fn sketch_if_full(&mut self) {
         if self.values.len() > EXACT_QUANTILE_LIMIT {
-            self.sketch = Some(sketch_of(&self.values));
-            self.values = Vec::new();
+            self.sketch_values();
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn sketch_values(&mut self) {
+        self.sketch = Some(sketch_of(&self.values));
+        self.values = Vec::new();
     }
 
     /// Checks a state read from a file: the count equal to the values kept or to the sketch's
