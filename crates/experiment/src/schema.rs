@@ -994,6 +994,49 @@ pub struct WaypointSpec {
     pub quaternion: Option<[Finite; 4]>,
 }
 
+/// A method parameter's value as written: a number (not NaN), a word, a boolean, or a list of
+/// them (lists nest, for parameters that take a list of numbers), refused where it is written
+/// otherwise.
+struct ParamText(serde_yaml::Value);
+
+impl<'de> Deserialize<'de> for ParamText {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = ParamText;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number, a word or a list of them")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<ParamText, E> {
+                if v.is_nan() {
+                    return Err(E::custom("expected a number, found NaN"));
+                }
+                Ok(ParamText(serde_yaml::Value::Number(v.into())))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<ParamText, E> {
+                Ok(ParamText(serde_yaml::Value::Number(v.into())))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<ParamText, E> {
+                Ok(ParamText(serde_yaml::Value::Number(v.into())))
+            }
+            fn visit_bool<E: de::Error>(self, v: bool) -> Result<ParamText, E> {
+                Ok(ParamText(serde_yaml::Value::Bool(v)))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<ParamText, E> {
+                Ok(ParamText(serde_yaml::Value::String(v.to_string())))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<ParamText, A::Error> {
+                let mut items = Vec::new();
+                while let Some(ParamText(item)) = seq.next_element()? {
+                    items.push(item);
+                }
+                Ok(ParamText(serde_yaml::Value::Sequence(items)))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// A method family with parameters; list values expand to a cartesian product.
 #[derive(Debug, Clone)]
 pub struct MethodEntry {
@@ -1088,7 +1131,12 @@ impl<'de> Deserialize<'de> for MethodEntry {
                 let mut family: Option<String> = None;
                 let mut raw: Vec<(String, serde_yaml::Value)> = Vec::new();
                 while let Some(key) = map.next_key::<String>()? {
-                    let value: serde_yaml::Value = map.next_value()?;
+                    // A parameter's value is checked as it is read (so a NaN or a mapping is
+                    // reported at its own line); its type comes from the family, later.
+                    let value = match key.as_str() {
+                        "family" => map.next_value::<serde_yaml::Value>()?,
+                        _ => map.next_value::<ParamText>()?.0,
+                    };
                     if (key == "family" && family.is_some()) || raw.iter().any(|(k, _)| *k == key) {
                         return Err(de::Error::custom(format!(
                             "duplicate key `{key}` in a method entry"
