@@ -1240,7 +1240,8 @@ pub struct ScalarParam(pub ParamValue);
 
 impl<'de> Deserialize<'de> for ScalarParam {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let v = serde_yaml::Value::deserialize(d)?;
+        // Checked as it is read (a NaN or a mapping reported where it is written).
+        let v = ParamText::deserialize(d)?.0;
         scalar("a series' parameter", &v).map(ScalarParam)
     }
 }
