@@ -135,7 +135,7 @@ impl<'de> Deserialize<'de> for Height {
 /// Every key a pose set of any kind may have, each read where it is written.
 #[derive(Default)]
 struct Fields {
-    /// The keys present, in order.
+    /// The keys read, in order (`kind` included).
     present: Vec<&'static str>,
     /// The first key that no kind has.
     unknown: Option<String>,
@@ -169,16 +169,19 @@ struct Fields {
     depth: Option<u32>,
 }
 
-/// Reads the value of `key` into `slot`, refusing a key given twice.
+/// Reads the value of `key` into `slot` (`null` leaves it unset, as the derived reader did for
+/// optional fields), refusing a key given twice (`present`: the keys read so far).
 fn read<'de, A: MapAccess<'de>, T: Deserialize<'de>>(
     map: &mut A,
+    present: &mut Vec<&'static str>,
     slot: &mut Option<T>,
     key: &'static str,
 ) -> Result<(), A::Error> {
-    if slot.is_some() {
+    if present.contains(&key) {
         return Err(de::Error::duplicate_field(key));
     }
-    *slot = Some(map.next_value()?);
+    present.push(key);
+    *slot = map.next_value()?;
     Ok(())
 }
 
@@ -188,10 +191,9 @@ impl Fields {
         macro_rules! keys {
             ($($field:ident),*) => {
                 match key {
-                    "kind" => return read(map, &mut self.kind, "kind"),
+                    "kind" => return read(map, &mut self.present, &mut self.kind, "kind"),
                     $(stringify!($field) => {
-                        self.present.push(stringify!($field));
-                        return read(map, &mut self.$field, stringify!($field));
+                        return read(map, &mut self.present, &mut self.$field, stringify!($field));
                     })*
                     _ => {}
                 }
@@ -240,7 +242,7 @@ impl Fields {
         let stray = self.unknown.clone().or_else(|| {
             self.present
                 .iter()
-                .find(|k| !fields.contains(k))
+                .find(|&&k| k != "kind" && !fields.contains(&k))
                 .map(|k| k.to_string())
         });
         if let Some(key) = stray {
@@ -390,6 +392,49 @@ impl<'de> Deserialize<'de> for PoseSetSpec {
 #[cfg(test)]
 mod tests {
     use super::{kind_fields, KINDS};
+    use crate::schema::PoseSetSpec;
+
+    fn read(yaml: &str) -> Result<PoseSetSpec, String> {
+        serde_yaml::from_str(yaml).map_err(|e| e.to_string())
+    }
+
+    /// What the derived reader accepted and refused, this one does too: an optional field
+    /// given as `null` is unset, a key given twice or not of the kind is refused, a wrong
+    /// value is reported at its own line, and `z` takes the shape of its kind.
+    #[test]
+    fn pose_sets_read_as_the_derived_reader_did_with_errors_where_written() {
+        let grid = "name: g\nkind: box\nx: {min: 0, max: 1}\ny: {min: 0, max: 1}\n";
+        let with = |more: &str| format!("{grid}{more}");
+        let spec = read(&with("z: {min: 0, max: 1}\nstep: 0.5\norientation: null\n")).unwrap();
+        assert!(matches!(
+            spec,
+            PoseSetSpec::Box {
+                orientation: None,
+                ..
+            }
+        ));
+        let twice = read(&with("z: {min: 0, max: 1}\nstep: 0.5\nstep: 0.4\n")).unwrap_err();
+        assert!(twice.contains("duplicate field `step`"), "{twice}");
+        let stray = read(&with("z: {min: 0, max: 1}\nrate: 10\n")).unwrap_err();
+        assert!(
+            stray.contains("unknown field `rate`, expected one of `name`, `x`"),
+            "{stray}"
+        );
+        let level = read(&with("z: 1.0\n")).unwrap_err();
+        assert!(level.contains("a box's z is a range"), "{level}");
+        let slice = read(&with("z: 1.0\n").replace("box", "slice")).unwrap();
+        assert!(matches!(slice, PoseSetSpec::Slice { .. }));
+        // The NaN is on line 5, column 10 (`.nan` after `z: {min: `): its own position, not the set's.
+        let nan = read(&with("z: {min: .nan, max: 1}\n")).unwrap_err();
+        assert!(
+            nan.contains("z.min") && nan.contains("line 5 column 10"),
+            "{nan}"
+        );
+        let missing = read("name: g\nkind: list\n").unwrap_err();
+        assert!(missing.contains("missing field `poses`"), "{missing}");
+        let kind = read("name: g\nkind: cube\n").unwrap_err();
+        assert!(kind.contains("unknown variant `cube`"), "{kind}");
+    }
 
     /// The keys each kind accepts here are the properties of its variant in the experiment's
     /// JSON schema (generated from the enum): the reader and the schema cannot drift apart.
