@@ -47,7 +47,9 @@ pub trait NewtonObjective {
 /// [`NewtonObjective::decrement_scale`] or after three full steps inside the quadratic region
 /// (`newton_quadratic_region` of the same scale), where the objective can no longer show a
 /// decrease above rounding. A full step that passes the Armijo
-/// test reuses its evaluation for the next iterate.
+/// test reuses its evaluation for the next iterate. Inlined, so that a caller compiled for
+/// wider registers (`planar::pnorm_free`) runs the loop and its objective in them.
+#[inline(always)]
 pub(crate) fn damped_newton<O: NewtonObjective>(
     objective: &O,
     start: O::Point,
@@ -129,7 +131,7 @@ impl Power {
     }
 
     /// `|u|^(p−2)` of `au = |u|`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn pm2(&self, au: f64) -> f64 {
         match self.integer {
             Some(0) => 1.0,
@@ -142,7 +144,7 @@ impl Power {
     /// [`Power::pm2`] of `N` values at once, branch-free per value so that the compiler
     /// vectorizes it. Bases below the cutoff are raised as the cutoff (and the result then set
     /// to 0), so no product ever falls into the slow subnormal range.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn pm2_all<const N: usize>(&self, au: &[f64; N]) -> [f64; N] {
         match self.integer {
             Some(0) => [1.0; N],

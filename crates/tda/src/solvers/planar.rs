@@ -310,16 +310,18 @@ impl PlanarOutcome {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn point(a: &[f64; CABLES], n: &[[f64; 2]; CABLES], l: [f64; 2], i: usize) -> f64 {
     a[i] + n[i][0] * l[0] + n[i][1] * l[1]
 }
 
+#[inline(always)]
 fn max_abs(a: &[f64; CABLES], n: &[[f64; 2]; CABLES], l: [f64; 2]) -> f64 {
     (0..CABLES).fold(0.0f64, |acc, i| acc.max(point(a, n, l, i).abs()))
 }
 
 /// Σ|u_i|^p with u = (a + N λ)/s.
+#[inline(always)]
 fn objective(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
@@ -340,7 +342,7 @@ fn objective(
 }
 
 /// Σ|u_i|^p, its gradient and its Hessian (h00, h01, h11) in λ, with u = (a + N λ)/s.
-#[inline]
+#[inline(always)]
 fn derivatives(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
@@ -383,7 +385,7 @@ struct PlanarObjective<'a> {
 impl NewtonObjective for PlanarObjective<'_> {
     type Point = [f64; 2];
 
-    #[inline]
+    #[inline(always)]
     fn evaluate(&self, l: &[f64; 2]) -> Evaluation<[f64; 2]> {
         let (value, g, h) = derivatives(self.a, self.n, *l, self.power, self.inv_s);
         let det = h[0] * h[2] - h[1] * h[1];
@@ -405,18 +407,68 @@ impl NewtonObjective for PlanarObjective<'_> {
         }
     }
 
+    #[inline(always)]
     fn value(&self, l: &[f64; 2]) -> f64 {
         objective(self.a, self.n, *l, self.power, self.inv_s)
     }
 
-    #[inline]
+    #[inline(always)]
     fn moved(&self, l: &[f64; 2], step: &[f64; 2], t: f64) -> [f64; 2] {
         [l[0] + t * step[0], l[1] + t * step[1]]
     }
 }
 
 /// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton.
+///
+/// The hottest loop of a p-norm study: on a CPU with AVX2 the same operations are compiled
+/// for its 4-wide registers (the eight cables' points, powers and products two registers
+/// each). No fused multiply-adds and every sum in its written order, so the answer is the
+/// same bits as the portable build's (a test holds this).
 pub(crate) fn pnorm_free(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    power: &Power,
+    start: [f64; 2],
+    settings: &Settings,
+) -> PlanarOutcome {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
+        return unsafe { pnorm_free_avx2(a, n, power, start, settings) };
+    }
+    pnorm_free_portable(a, n, power, start, settings)
+}
+
+/// [`pnorm_free`] compiled for AVX2 (no FMA: a fused multiply-add rounds once where the
+/// portable build rounds twice).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn pnorm_free_avx2(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    power: &Power,
+    start: [f64; 2],
+    settings: &Settings,
+) -> PlanarOutcome {
+    pnorm_free_body(a, n, power, start, settings)
+}
+
+/// [`pnorm_free`] for any CPU.
+fn pnorm_free_portable(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    power: &Power,
+    start: [f64; 2],
+    settings: &Settings,
+) -> PlanarOutcome {
+    pnorm_free_body(a, n, power, start, settings)
+}
+
+/// The body of [`pnorm_free`], inlined (with the Newton loop and the objective) into each
+/// build of it.
+#[inline(always)]
+fn pnorm_free_body(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
     power: &Power,
@@ -1168,6 +1220,39 @@ fn simplex_inf_norm(
 mod tests {
     use super::*;
     use crate::workloads::{paper_poses, paper_problems};
+
+    /// The AVX2 build of the p-norm Newton runs the portable build's operations in the same
+    /// order, without fused multiply-adds: the same bits (iterate, status and step count) at
+    /// every pose, for integer and fractional orders, small and large, from both the paper's
+    /// 2-norm start and a far one. Skipped on a CPU without AVX2, where only one build runs.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_avx2_newton_gives_the_portable_bits() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let settings = Settings::default();
+        let mut compared = 0;
+        for problem in paper_problems(&paper_poses(6, 4, 4)) {
+            let Some(pl) = problem.planar() else { continue };
+            let a = pl.offset(None);
+            for p in [3.0, 4.0, 7.0, 10.0, 2.5, 13.7, 1000.0] {
+                let power = Power::new(p);
+                for start in [pl.least_squares(&a), [40.0, -25.0]] {
+                    let portable = pnorm_free_portable(&a, &pl.basis, &power, start, &settings);
+                    #[allow(unsafe_code)]
+                    // SAFETY: AVX2 is detected above.
+                    let avx2 = unsafe { pnorm_free_avx2(&a, &pl.basis, &power, start, &settings) };
+                    assert_eq!(portable.status, avx2.status, "p = {p}");
+                    assert_eq!(portable.iterations, avx2.iterations, "p = {p}");
+                    let bits = |l: [f64; 2]| l.map(f64::to_bits);
+                    assert_eq!(bits(portable.lambda), bits(avx2.lambda), "p = {p}");
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 500, "{compared} solves compared");
+    }
 
     /// The scaled pose against the equations that define it, not against how it is built: for
     /// `g = D f`, `W D⁻¹ N' = 0` with N' orthonormal, `W D⁻¹ g_p = w` with `g_p ⊥ N'`, and the
