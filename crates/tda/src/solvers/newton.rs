@@ -200,6 +200,7 @@ fn integer_power(mut x: f64, mut k: u32) -> f64 {
 
 /// Minimizes a convex φ on t ∈ [0, 1] from `derivs(t) = (φ′(t), φ″(t))`: an end where φ′ does
 /// not change sign, else [`minimize_on_bracket`]; returns t and the derivative evaluations.
+#[inline(always)]
 pub(crate) fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (f64, u32) {
     let (g0, _) = derivs(0.0);
     if g0 >= 0.0 {
@@ -218,6 +219,7 @@ pub(crate) fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (
 /// step, bisection otherwise (so the bracket shrinks at least geometrically even where Newton
 /// crawls, as it does on the nearly piecewise-linear φ of p = 1000). Stops when the step is at
 /// rounding level of the bracket; returns λ and the evaluations.
+#[inline(always)]
 pub(crate) fn minimize_on_bracket(
     derivs: impl Fn(f64) -> (f64, f64),
     mut lo: f64,

@@ -896,7 +896,7 @@ pub(crate) fn pnorm_polygon(
             }
             let p0 = poly.vertices[e];
             let p1 = poly.vertices[(e + 1) % k];
-            let (t, steps) = minimize_on_segment(a, n, pw, s, p0, p1);
+            let (t, steps) = minimize_on_segment(a, n, pw, s, [p0, p1]);
             iterations += steps;
             let pt = lerp(p0, p1, t);
             let value = objective(a, n, pt, pw, 1.0 / s);
@@ -948,13 +948,44 @@ fn snap_two(l: &mut [f64; 2], limits: &PlanarLimits, i: usize, j: usize) {
 }
 
 /// Minimizes the convex φ(t) = Σ|u(t)|^p on t ∈ [0, 1] along p0 → p1 (safeguarded Newton).
+/// Compiled for AVX2 where the CPU has it, as [`pnorm_free`] is (the same bits).
 fn minimize_on_segment(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
     pw: &Power,
     s: f64,
-    p0: [f64; 2],
-    p1: [f64; 2],
+    segment: [[f64; 2]; 2],
+) -> (f64, u32) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
+        return unsafe { minimize_on_segment_avx2(a, n, pw, s, segment) };
+    }
+    minimize_on_segment_body(a, n, pw, s, segment)
+}
+
+/// [`minimize_on_segment`] compiled for AVX2 (no FMA).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn minimize_on_segment_avx2(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    pw: &Power,
+    s: f64,
+    segment: [[f64; 2]; 2],
+) -> (f64, u32) {
+    minimize_on_segment_body(a, n, pw, s, segment)
+}
+
+/// The body of [`minimize_on_segment`], inlined into each build of it.
+#[inline(always)]
+fn minimize_on_segment_body(
+    a: &[f64; CABLES],
+    n: &[[f64; 2]; CABLES],
+    pw: &Power,
+    s: f64,
+    [p0, p1]: [[f64; 2]; 2],
 ) -> (f64, u32) {
     let p = pw.p;
     let d = [p1[0] - p0[0], p1[1] - p0[1]];
@@ -1221,10 +1252,11 @@ mod tests {
     use super::*;
     use crate::workloads::{paper_poses, paper_problems};
 
-    /// The AVX2 build of the p-norm Newton runs the portable build's operations in the same
-    /// order, without fused multiply-adds: the same bits (iterate, status and step count) at
-    /// every pose, for integer and fractional orders, small and large, from both the paper's
-    /// 2-norm start and a far one. Skipped on a CPU without AVX2, where only one build runs.
+    /// The AVX2 builds of the p-norm Newton and of the edge search run the portable build's
+    /// operations in the same order, without fused multiply-adds: the same bits (iterate,
+    /// status and step count) at every pose, for integer and fractional orders, small and
+    /// large, from both the paper's 2-norm start and a far one. Skipped on a CPU without AVX2,
+    /// where only one build runs.
     #[test]
     #[cfg(target_arch = "x86_64")]
     fn the_avx2_newton_gives_the_portable_bits() {
@@ -1249,6 +1281,17 @@ mod tests {
                     assert_eq!(bits(portable.lambda), bits(avx2.lambda), "p = {p}");
                     compared += 1;
                 }
+                // The constrained paths' 1-D search along a polygon edge.
+                let edge = [pl.least_squares(&a), [40.0, -25.0]];
+                let s = max_abs(&a, &pl.basis, edge[0]).max(TINY);
+                let portable = minimize_on_segment_body(&a, &pl.basis, &power, s, edge);
+                #[allow(unsafe_code)]
+                // SAFETY: AVX2 is detected above.
+                let avx2 = unsafe { minimize_on_segment_avx2(&a, &pl.basis, &power, s, edge) };
+                assert_eq!(
+                    (portable.0.to_bits(), portable.1),
+                    (avx2.0.to_bits(), avx2.1)
+                );
             }
         }
         assert!(compared > 500, "{compared} solves compared");
