@@ -198,15 +198,30 @@ fn integer_power(mut x: f64, mut k: u32) -> f64 {
     acc
 }
 
+/// The first two derivatives `(φ′(t), φ″(t))` of a function of one variable: a closure, or a
+/// type whose evaluation is inlined where the search is (a closure's body is a function of its
+/// own, compiled for the baseline CPU even where the search runs in wider registers).
+pub(crate) trait Derivatives {
+    /// `(φ′(t), φ″(t))`.
+    fn at(&self, t: f64) -> (f64, f64);
+}
+
+impl<F: Fn(f64) -> (f64, f64)> Derivatives for F {
+    #[inline(always)]
+    fn at(&self, t: f64) -> (f64, f64) {
+        self(t)
+    }
+}
+
 /// Minimizes a convex φ on t ∈ [0, 1] from `derivs(t) = (φ′(t), φ″(t))`: an end where φ′ does
 /// not change sign, else [`minimize_on_bracket`]; returns t and the derivative evaluations.
 #[inline(always)]
-pub(crate) fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (f64, u32) {
-    let (g0, _) = derivs(0.0);
+pub(crate) fn minimize_on_unit_interval(derivs: impl Derivatives) -> (f64, u32) {
+    let (g0, _) = derivs.at(0.0);
     if g0 >= 0.0 {
         return (0.0, 1);
     }
-    let (g1, _) = derivs(1.0);
+    let (g1, _) = derivs.at(1.0);
     if g1 <= 0.0 {
         return (1.0, 2);
     }
@@ -221,14 +236,14 @@ pub(crate) fn minimize_on_unit_interval(derivs: impl Fn(f64) -> (f64, f64)) -> (
 /// rounding level of the bracket; returns λ and the evaluations.
 #[inline(always)]
 pub(crate) fn minimize_on_bracket(
-    derivs: impl Fn(f64) -> (f64, f64),
+    derivs: impl Derivatives,
     mut lo: f64,
     mut hi: f64,
 ) -> (f64, u32) {
     let mut t = 0.5 * (lo + hi);
     let (mut step, mut previous_step) = (hi - lo, hi - lo);
     for evaluations in 1..=300u32 {
-        let (g, h) = derivs(t);
+        let (g, h) = derivs.at(t);
         if g == 0.0 {
             return (t, evaluations);
         }

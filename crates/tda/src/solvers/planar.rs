@@ -11,7 +11,9 @@
 use super::lp::{self, LpStatus};
 pub use super::newton::Power;
 use super::newton::TINY;
-use super::newton::{damped_newton, minimize_on_unit_interval, Evaluation, NewtonObjective};
+use super::newton::{
+    damped_newton, minimize_on_unit_interval, Derivatives, Evaluation, NewtonObjective,
+};
 use crate::factorization::Nullspace;
 use crate::outcome::Status;
 use crate::settings::Settings;
@@ -995,20 +997,34 @@ fn minimize_on_segment_body(
         y0[i] = point(a, n, p0, i) / s;
         dy[i] = (n[i][0] * d[0] + n[i][1] * d[1]) / s;
     }
-    let derivs = |t: f64| -> (f64, f64) {
+    minimize_on_unit_interval(EdgeDerivatives { y0, dy, pw, p })
+}
+
+/// φ′ and φ″ of φ(t) = Σ|y0 + t dy|^p (a type, not a closure, so that its evaluation is
+/// inlined into [`minimize_on_segment`]'s AVX2 build).
+struct EdgeDerivatives<'a> {
+    y0: [f64; CABLES],
+    dy: [f64; CABLES],
+    pw: &'a Power,
+    p: f64,
+}
+
+impl Derivatives for EdgeDerivatives<'_> {
+    #[inline(always)]
+    fn at(&self, t: f64) -> (f64, f64) {
+        let (y0, dy, p) = (&self.y0, &self.dy, self.p);
         let mut u = [0.0; CABLES];
         for i in 0..CABLES {
             u[i] = y0[i] + t * dy[i];
         }
-        let pm2 = pw.pm2_all(&u.map(f64::abs));
+        let pm2 = self.pw.pm2_all(&u.map(f64::abs));
         let (mut d1, mut d2) = (0.0, 0.0);
         for i in 0..CABLES {
             d1 += pm2[i] * u[i] * dy[i];
             d2 += (p - 1.0) * pm2[i] * dy[i] * dy[i];
         }
         (d1, d2)
-    };
-    minimize_on_unit_interval(derivs)
+    }
 }
 
 /// Minimizes ‖a + N λ‖_∞ subject to `limits`, as the LP `min τ s.t. |a + Nλ| ≤ τ, limits`:
