@@ -1,6 +1,6 @@
 //! Admissibility of a tension vector and the force-distribution value μ (paper Eq. 14).
 
-use crate::solvers::planar;
+use crate::solvers::planar::{self, Planar};
 use crate::{Problem, Solution};
 use nalgebra::DVector;
 
@@ -57,11 +57,56 @@ fn measured(problem: &Problem, f: &DVector<f64>) -> Option<Assessment> {
         <&[f64; planar::CABLES]>::try_from(lo),
         <&[f64; planar::CABLES]>::try_from(hi),
     ) {
-        let (finite, within, mu) = limits_pass(f, lo, hi, tol);
-        return finite.then(|| assessment(within, pl.residual(f), mu, tol));
+        return measured_8(pl, f, lo, hi, tol);
     }
     let (finite, within, mu) = limits_pass(f.as_slice(), lo, hi, tol);
     finite.then(|| assessment(within, residual(problem, f), mu, tol))
+}
+
+/// [`measured`] of 8 tensions on the factorization's arrays: a pass over the cables and the
+/// residual on the columns of W. It runs once per solve, so on a CPU with AVX2 it is compiled
+/// for its 4-wide registers: the same operations in the same order, no fused multiply-adds,
+/// so the same bits as the portable build (a test holds this).
+fn measured_8(
+    pl: &Planar,
+    f: &[f64; planar::CABLES],
+    lo: &[f64; planar::CABLES],
+    hi: &[f64; planar::CABLES],
+    tol: f64,
+) -> Option<Assessment> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
+        return unsafe { measured_8_avx2(pl, f, lo, hi, tol) };
+    }
+    measured_8_body(pl, f, lo, hi, tol)
+}
+
+/// [`measured_8`] compiled for AVX2 (no FMA).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn measured_8_avx2(
+    pl: &Planar,
+    f: &[f64; planar::CABLES],
+    lo: &[f64; planar::CABLES],
+    hi: &[f64; planar::CABLES],
+    tol: f64,
+) -> Option<Assessment> {
+    measured_8_body(pl, f, lo, hi, tol)
+}
+
+/// The body of [`measured_8`], inlined into each build of it.
+#[inline(always)]
+fn measured_8_body(
+    pl: &Planar,
+    f: &[f64; planar::CABLES],
+    lo: &[f64; planar::CABLES],
+    hi: &[f64; planar::CABLES],
+    tol: f64,
+) -> Option<Assessment> {
+    let (finite, within, mu) = limits_pass(f, lo, hi, tol);
+    finite.then(|| assessment(within, pl.residual(f), mu, tol))
 }
 
 /// One pass over the cables: whether every tension is finite, whether every one lies within
@@ -80,6 +125,7 @@ fn limits_pass<T: AsRef<[f64]> + ?Sized>(f: &T, lo: &T, hi: &T, tol: f64) -> (bo
 }
 
 /// The assessment of finite tensions from their pass and residual.
+#[inline(always)]
 fn assessment(within: bool, residual: f64, mu: f64, tol: f64) -> Assessment {
     Assessment {
         admissible: within && residual <= tol,
@@ -198,4 +244,46 @@ pub fn judge(
         &quality,
     );
     quality
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::workloads::{paper_poses, paper_problems};
+
+    /// The AVX2 build of the 8-cable assessment gives the portable build's bits (residual, μ,
+    /// admissibility) on tensions inside the limits, outside them, far from `W f = w` and not
+    /// finite. Skipped on a CPU without AVX2, where only one build runs.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_avx2_assessment_gives_the_portable_bits() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut compared = 0;
+        for problem in paper_problems(&paper_poses(6, 4, 4)) {
+            let Some(pl) = problem.planar() else { continue };
+            let lo: [f64; planar::CABLES] = problem.f_min.as_slice().try_into().unwrap();
+            let hi: [f64; planar::CABLES] = problem.f_max.as_slice().try_into().unwrap();
+            let fp = pl.particular;
+            let candidates = [
+                fp,
+                std::array::from_fn(|i| fp[i] + 30.0 * pl.basis[i][0] - 7.0 * pl.basis[i][1]),
+                std::array::from_fn(|i| fp[i] + 1.0 + i as f64),
+                std::array::from_fn(|i| if i == 3 { f64::NAN } else { fp[i] }),
+            ];
+            for f in candidates {
+                let portable = measured_8_body(pl, &f, &lo, &hi, problem.tolerance);
+                #[allow(unsafe_code)]
+                // SAFETY: AVX2 is detected above.
+                let avx2 = unsafe { measured_8_avx2(pl, &f, &lo, &hi, problem.tolerance) };
+                let bits = |a: Option<Assessment>| {
+                    a.map(|a| (a.admissible, a.residual.to_bits(), a.mu.to_bits()))
+                };
+                assert_eq!(bits(portable), bits(avx2), "tensions {f:?}");
+                compared += 1;
+            }
+        }
+        assert!(compared > 300, "{compared} assessments compared");
+    }
 }

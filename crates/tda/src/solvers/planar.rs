@@ -164,7 +164,9 @@ impl Planar {
         f
     }
 
-    /// ‖W f − w‖ for 8 tensions.
+    /// ‖W f − w‖ for 8 tensions (inlined, so that a caller compiled for AVX2 runs it in its
+    /// registers).
+    #[inline(always)]
     pub fn residual(&self, f: &[f64]) -> f64 {
         let mut r = [0.0; 6];
         for k in 0..6 {
