@@ -1228,24 +1228,38 @@ mod tests {
         assert!(balance_of(&[], CableLimits::of(&[], &[])).is_none());
     }
 
+    /// The plan of the sharded fixture (`tests/fixtures/good/sharded.yaml`).
+    fn sharded_plan() -> cablebench_experiment::Plan {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/fixtures/good/sharded.yaml"
+        );
+        cablebench_experiment::load(std::path::Path::new(path)).unwrap()
+    }
+
+    /// Every batch of `plan` solved on two threads, `batch_poses` poses a batch, in plan order.
+    fn solved_batches(
+        plan: &cablebench_experiment::Plan,
+        batch_poses: usize,
+    ) -> Vec<crate::Batch<'_>> {
+        let pool = crate::thread_pool(2).unwrap();
+        let mut batches = Vec::new();
+        let done: Result<(), ()> = crate::execute_batches(plan, &pool, false, batch_poses, |b| {
+            batches.push(b);
+            Ok(())
+        });
+        done.unwrap();
+        batches
+    }
+
     /// One run's batches folded by one builder, and the same batches folded by three builders
     /// (split inside pose sets, never inside a trajectory) whose states go through JSON and are
     /// merged: the same summary table, timing quantiles, maxima and output medians included,
     /// to the bit.
     #[test]
     fn merged_states_give_the_summary_of_one_builder_exactly() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../tests/fixtures/good/sharded.yaml"
-        );
-        let plan = cablebench_experiment::load(std::path::Path::new(path)).unwrap();
-        let pool = crate::thread_pool(2).unwrap();
-        let mut batches = Vec::new();
-        let done: Result<(), ()> = crate::execute_batches(&plan, &pool, false, 9, |b| {
-            batches.push(b);
-            Ok(())
-        });
-        done.unwrap();
+        let plan = sharded_plan();
+        let batches = solved_batches(&plan, 9);
         let mut one = SummaryBuilder::new(&plan);
         batches.iter().for_each(|b| {
             one.add(b);
@@ -1315,18 +1329,9 @@ mod tests {
     /// which folds method by method whatever is asked.
     #[test]
     fn folding_runs_of_poses_gives_the_state_of_one_loop() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../tests/fixtures/good/sharded.yaml"
-        );
-        let plan = cablebench_experiment::load(std::path::Path::new(path)).unwrap();
+        let plan = sharded_plan();
+        let batches = solved_batches(&plan, 100);
         let pool = crate::thread_pool(2).unwrap();
-        let mut batches = Vec::new();
-        let done: Result<(), ()> = crate::execute_batches(&plan, &pool, false, 100, |b| {
-            batches.push(b);
-            Ok(())
-        });
-        done.unwrap();
         assert!(
             batches.iter().any(|b| b.poses.len() > 48),
             "a batch of several runs"

@@ -441,7 +441,7 @@ pub(crate) fn pnorm_free(
         // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
         return unsafe { pnorm_free_avx2(a, n, power, start, settings) };
     }
-    pnorm_free_portable(a, n, power, start, settings)
+    pnorm_free_body(a, n, power, start, settings)
 }
 
 /// [`pnorm_free`] compiled for AVX2 (no FMA: a fused multiply-add rounds once where the
@@ -449,17 +449,6 @@ pub(crate) fn pnorm_free(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn pnorm_free_avx2(
-    a: &[f64; CABLES],
-    n: &[[f64; 2]; CABLES],
-    power: &Power,
-    start: [f64; 2],
-    settings: &Settings,
-) -> PlanarOutcome {
-    pnorm_free_body(a, n, power, start, settings)
-}
-
-/// [`pnorm_free`] for any CPU.
-fn pnorm_free_portable(
     a: &[f64; CABLES],
     n: &[[f64; 2]; CABLES],
     power: &Power,
@@ -1289,7 +1278,7 @@ mod tests {
             for p in [3.0, 4.0, 7.0, 10.0, 2.5, 13.7, 1000.0] {
                 let power = Power::new(p);
                 for start in [pl.least_squares(&a), [40.0, -25.0]] {
-                    let portable = pnorm_free_portable(&a, &pl.basis, &power, start, &settings);
+                    let portable = pnorm_free_body(&a, &pl.basis, &power, start, &settings);
                     #[allow(unsafe_code)]
                     // SAFETY: AVX2 is detected above.
                     let avx2 = unsafe { pnorm_free_avx2(&a, &pl.basis, &power, start, &settings) };
