@@ -21,7 +21,8 @@
 //! nullspace for 2 ≤ p < ∞ (with limits when the redundancy is 2); the exact simplex in the
 //! nullspace for p = 1 and p = ∞ with limits; for p = 2 with limits and a redundancy other
 //! than 2, the nearest point of the feasible polytope by a dual active-set method
-//! (`solvers::nearest`). For 7 cables (redundancy 1) every variant has an exact
+//! (`solvers::nearest`); for 2 < p ≤ 20 with limits and a redundancy above 2, the log-barrier
+//! method (`solvers::barrier`, to a relative suboptimality below 1e-13). For 7 cables (redundancy 1) every variant has an exact
 //! one-dimensional path on arrays instead (`solvers::segment`: the free minimizer along the
 //! line of solutions clamped to the limits' interval). Anything else, and any rank-deficient
 //! pose, falls back to the general Clarabel path, which `solver: general` forces.
@@ -37,7 +38,7 @@ use crate::shared::{PolygonKey, SharedKey, SharedResults};
 use crate::solvers::nullspace::{self, Limits};
 use crate::solvers::planar::{self, Planar, PlanarLimits, PlanarOutcome, Power};
 use crate::solvers::segment::{self, Segment};
-use crate::solvers::{cadzow, general};
+use crate::solvers::{barrier, cadzow, general};
 use crate::{Constraint, Problem, Reference, Settings, Solution, Status, TensionDistribution};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
@@ -540,12 +541,16 @@ impl PNorm {
             // The nearest point of the feasible polytope, any r.
             nullspace::two_norm(&a, &ns.basis, &limits, settings)
         } else {
-            // Limits with 2 < p < ∞ have an exact path for r = 2 only (the planar edge search,
-            // tried before this); other r go to Clarabel.
-            return None;
+            // Limits with 2 < p < ∞: the planar edge search (r = 2) and the segment (r = 1) were
+            // tried before this; other r take the barrier method, and what it does not decide
+            // (large p, a polytope without interior) goes to Clarabel.
+            barrier::pnorm_limited(&a, &ns.basis, p, &limits, settings)?
         };
-        Some(if outcome.status == Status::Solved {
-            Solution::solved(ns.tensions(&outcome.lambda), outcome.iterations)
+        Some(if outcome.status.has_tensions() {
+            Solution {
+                status: outcome.status,
+                ..Solution::solved(ns.tensions(&outcome.lambda), outcome.iterations)
+            }
         } else {
             Solution::failed(n, outcome.status, outcome.iterations)
         })

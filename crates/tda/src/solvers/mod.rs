@@ -5,9 +5,10 @@
 //! allocation-free forms for redundancy 1 (`segment`: one λ) and 2 (`planar`, with the
 //! feasible polygon), the Cadzow minimum-effort algorithm, the explicit feasible polytope of
 //! any redundancy up to 6 (`polytope`: vertices, volume, centroid), the nearest point of a
-//! polytope (`nearest`: the 2-norm with limits for any redundancy), and the Clarabel general
-//! path.
+//! polytope (`nearest`: the 2-norm with limits for any redundancy), the log-barrier method for
+//! the other finite p-norms with limits (`barrier`), and the Clarabel general path.
 
+pub mod barrier;
 pub mod cadzow;
 pub mod general;
 pub mod householder;

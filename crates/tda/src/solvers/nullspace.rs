@@ -68,7 +68,8 @@ impl Limits {
         }
     }
 
-    fn row(&self, i: usize, r: usize) -> &[f64] {
+    /// Row `i` of G, for `r` columns.
+    pub(crate) fn row(&self, i: usize, r: usize) -> &[f64] {
         &self.g[i * r..(i + 1) * r]
     }
 }
@@ -85,7 +86,8 @@ pub struct LambdaOutcome {
 }
 
 impl LambdaOutcome {
-    fn failed(r: usize, status: Status, iterations: u32) -> Self {
+    /// No minimizer, with `status`.
+    pub(crate) fn failed(r: usize, status: Status, iterations: u32) -> Self {
         LambdaOutcome {
             lambda: DVector::from_element(r, f64::NAN),
             status,
@@ -108,17 +110,35 @@ pub fn pnorm(y: &DVector<f64>, p: f64) -> f64 {
 }
 
 /// Σ|u_i|^p with u = (a + N λ)/s, as a [`NewtonObjective`] in λ ∈ R^r.
-struct PNormObjective<'a> {
+pub(crate) struct PNormObjective<'a> {
     a: &'a DVector<f64>,
     n: &'a DMatrix<f64>,
     power: Power,
     inv_s: f64,
 }
 
-impl NewtonObjective for PNormObjective<'_> {
-    type Point = DVector<f64>;
+impl<'a> PNormObjective<'a> {
+    /// The objective of order `p` scaled by s = max |a + N start| (so that no power of a value
+    /// at `start` overflows), `None` when that is 0 (`start` is then a minimizer).
+    pub(crate) fn new(
+        a: &'a DVector<f64>,
+        n: &'a DMatrix<f64>,
+        p: f64,
+        start: &DVector<f64>,
+    ) -> Option<Self> {
+        let s = (a + n * start)
+            .iter()
+            .fold(0.0f64, |acc, v| acc.max(v.abs()));
+        (s != 0.0).then(|| PNormObjective {
+            a,
+            n,
+            power: Power::new(p),
+            inv_s: 1.0 / s,
+        })
+    }
 
-    fn evaluate(&self, lambda: &DVector<f64>) -> Evaluation<DVector<f64>> {
+    /// Value, gradient and Hessian at λ.
+    pub(crate) fn derivatives(&self, lambda: &DVector<f64>) -> (f64, DVector<f64>, DMatrix<f64>) {
         let (n, p, inv_s) = (self.n, self.power.p, self.inv_s);
         let y = self.a + n * lambda;
         let r = n.ncols();
@@ -147,6 +167,15 @@ impl NewtonObjective for PNormObjective<'_> {
                 hess[(j, k)] = hess[(k, j)];
             }
         }
+        (value, grad, hess)
+    }
+}
+
+impl NewtonObjective for PNormObjective<'_> {
+    type Point = DVector<f64>;
+
+    fn evaluate(&self, lambda: &DVector<f64>) -> Evaluation<DVector<f64>> {
+        let (value, grad, hess) = self.derivatives(lambda);
         let step = hess.cholesky().map(|chol| -chol.solve(&grad));
         let decrement = step.as_ref().map_or(0.0, |s| -grad.dot(s));
         Evaluation {
@@ -180,21 +209,12 @@ pub(crate) fn pnorm_unconstrained(
     settings: &Settings,
 ) -> LambdaOutcome {
     let r = n.ncols();
-    let s = (a + n * start)
-        .iter()
-        .fold(0.0f64, |acc, v| acc.max(v.abs()));
-    if s == 0.0 {
+    let Some(objective) = PNormObjective::new(a, n, p, start) else {
         return LambdaOutcome {
             lambda: start.clone(),
             status: Status::Solved,
             iterations: 0,
         };
-    }
-    let objective = PNormObjective {
-        a,
-        n,
-        power: Power::new(p),
-        inv_s: 1.0 / s,
     };
     match damped_newton(&objective, start.clone(), settings) {
         (lambda, Status::Solved, iterations) => LambdaOutcome {
