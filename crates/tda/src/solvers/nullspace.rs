@@ -12,7 +12,8 @@
 //!
 //! With limits and 2 < p < ∞ an exact path exists for r = 2 only, the feasible polygon's edge
 //! search; it lives in [`super::planar`], since r = 2 is exactly the 8-cable case, which always
-//! has the array form.
+//! has the array form. Other r take the log-barrier method of [`super::barrier`], built on the
+//! objective here.
 
 use super::lp::{self, LpOutcome};
 use super::newton::{damped_newton, Evaluation, NewtonObjective, Power};
