@@ -358,11 +358,29 @@ fn relative_infinity_norm_is_admissible_exactly_inside_the_static_workspace() {
 #[test]
 fn cadzow_and_the_linear_programs_give_the_same_optimal_value() {
     for (_, problems) in suite(30) {
+        // The suite's limits, and 25 times them (0 to 5,000, as a robot modelled in newtons:
+        // relative to f_mid = 2,500, Cadzow's dual walk left W f off w by up to 1e-4 N there
+        // before its primal was corrected on the whole optimal structure).
+        let scaled = problems.iter().map(|p| {
+            let f_max: Vec<f64> = p.f_max.iter().map(|v| 25.0 * v).collect();
+            Problem::new(
+                p.w.clone(),
+                p.wrench,
+                p.f_min.as_slice(),
+                &f_max,
+                p.tolerance,
+            )
+            .unwrap()
+        });
+        let problems: Vec<Problem> = problems.iter().cloned().chain(scaled).collect();
         for reference in ["zero", "mid"] {
             let cadzow = method("inf", "none", reference);
             for problem in &problems {
                 let a = cadzow.solve(problem);
                 assert_eq!(a.status, Status::Solved);
+                // Equilibrium to 1e-9 N on tensions up to 5,000 N (rounding is ~1e-12).
+                let r = residual(problem, &a.tensions);
+                assert!(r <= 1e-9, "Cadzow's residual {r}");
                 let c = if reference == "mid" {
                     problem.f_mid()
                 } else {

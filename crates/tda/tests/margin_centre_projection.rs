@@ -224,6 +224,44 @@ fn dykstra_computes_the_projection_and_alternating_projection_does_not() {
 }
 
 #[test]
+fn projection_answers_meet_the_limits_to_the_problems_tolerance_at_any_force_scale() {
+    // The suite scaled by 70 (limits up to 14,000, as the CableRobot Simulator's in newtons):
+    // the methods' own tolerance is relative to the largest limit (1e-10 of it, 1.4e-6 here),
+    // but a solved answer must be within the limits to the problem's absolute tolerance
+    // (1e-6), as the run's assessment checks; before the stop test took the smaller of the
+    // two, answers 1.4e-6 outside were stored as almost-solved.
+    let mut solved = 0;
+    for family in ["dykstra", "alternating-projection"] {
+        for reference in ["zero", "mid"] {
+            let method = build_method(family, &params(&[("reference", text(reference))])).unwrap();
+            for (_, problems) in suite(30) {
+                for p in &problems {
+                    let f_max: Vec<f64> = p.f_max.iter().map(|v| 70.0 * v).collect();
+                    let scaled = Problem::new(
+                        p.w.clone(),
+                        p.wrench * 70.0,
+                        p.f_min.as_slice(),
+                        &f_max,
+                        p.tolerance,
+                    )
+                    .unwrap();
+                    let s = method.solve(&scaled);
+                    if s.status == Status::Solved {
+                        assert!(
+                            inside_limits(&scaled, &s.tensions, scaled.tolerance),
+                            "{family} {reference}: outside the limits by more than {}",
+                            scaled.tolerance
+                        );
+                        solved += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(solved > 100, "{solved} solved");
+}
+
+#[test]
 fn the_barycenters_are_admissible_exactly_on_the_static_workspace_and_centred() {
     // For 7, 8, 10 and 12 cables the feasible set P is a segment, a polygon or a polytope of
     // dimension 4 or 6; both variants return a point of P whenever P is non-empty, which the

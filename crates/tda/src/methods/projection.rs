@@ -21,8 +21,9 @@
 //! `distance_to_projection` says how far (a diagnostic whose cost is not counted in its time).
 //!
 //! Stopping: both iterates move by at most `tolerance` (relative to the largest tension limit)
-//! and `P_A(x)` is within it of the box; the answer is `P_A(x)`, which satisfies `W f = w` to
-//! rounding and the limits to the tolerance. The pose is first tested exactly (the
+//! and `P_A(x)` is within it of the box, and within the problem's admissibility tolerance when
+//! that is smaller; the answer is `P_A(x)`, which satisfies `W f = w` to rounding and the
+//! limits to both tolerances. The pose is first tested exactly (the
 //! static-workspace test without its slack), so poses where the two sets do not meet are
 //! `infeasible` at once rather than after the iteration limit. Iterative, unique (Dykstra), not
 //! continuous in the pose to better than the tolerance.
@@ -265,6 +266,14 @@ impl Projection {
             .fold(0.0f64, |acc, v| acc.max(v.abs()))
             .max(f64::MIN_POSITIVE);
         let tol = self.tolerance * scale;
+        // Near the box to the run's admissibility tolerance too, when that is smaller (limits
+        // in newtons, 14,000 N: 1e-10 of them is 1.4e-6 N), so that a solved answer holds the
+        // limits the method guarantees as the assessment measures them.
+        let box_tol = if problem.tolerance > 0.0 {
+            tol.min(problem.tolerance)
+        } else {
+            tol
+        };
         x.copy_from_slice(self.reference.vector(problem).as_slice());
         y_previous.fill(f64::INFINITY);
         for it in 1..=self.max_iterations {
@@ -290,7 +299,7 @@ impl Projection {
                 let outside = (0..n)
                     .map(|i| (f_min[i] - next[i]).max(next[i] - f_max[i]))
                     .fold(0.0f64, f64::max);
-                if outside <= tol {
+                if outside <= box_tol {
                     return Iterated {
                         tensions: DVector::from_column_slice(next),
                         status: Status::Solved,

@@ -205,14 +205,28 @@ fn recover_primal(
         theta[k] = -edge_slope(a, s, zero_set, &edge);
     }
     let mut x = theta / g;
-    // One least-squares correction of the interior components removes rounding drift.
+    // Rounding in the dual walk leaves A x off b by up to 1e-8 of ‖b‖ (1e-4 N on tensions of
+    // 2,500 N). The optimum's structure is known here: the components off the zero set at
+    // ±t, those on it free, and A x = b is m equations in those |Z| + 1 = m unknowns (t and
+    // x_Z). One least-squares correction of all of them, the level t included, puts x back on
+    // A x = b (correcting x_Z alone leaves the part of the residual along the saturated
+    // components' column).
     let r = b - a * &x;
-    if !zero_set.is_empty() {
-        let az = DMatrix::from_fn(a.nrows(), zero_set.len(), |i, j| a[(i, zero_set[j])]);
-        if let Ok(dx) = az.svd(true, true).solve(&r, 1e-14) {
-            for (j, &k) in zero_set.iter().enumerate() {
-                x[k] += dx[j];
-            }
+    let mut columns = DMatrix::zeros(a.nrows(), zero_set.len() + 1);
+    for i in (0..n).filter(|i| !zero_set.contains(i)) {
+        for row in 0..a.nrows() {
+            columns[(row, 0)] += a[(row, i)] * s[i].signum();
+        }
+    }
+    for (j, &k) in zero_set.iter().enumerate() {
+        columns.set_column(j + 1, &a.column(k));
+    }
+    if let Ok(dx) = columns.svd(true, true).solve(&r, 1e-14) {
+        for i in (0..n).filter(|i| !zero_set.contains(i)) {
+            x[i] += dx[0] * s[i].signum();
+        }
+        for (j, &k) in zero_set.iter().enumerate() {
+            x[k] += dx[j + 1];
         }
     }
     x
