@@ -210,6 +210,61 @@ fn every_registered_variant_passes_the_common_checks() {
     assert!(checked > 5000, "checked {checked} solves");
 }
 
+/// The suite's problems with limits and wrench scaled by `factor` (a robot modelled in
+/// newtons instead of kilograms-force), the tolerance unchanged.
+fn scaled(problem: &Problem, factor: f64) -> Problem {
+    let f_min: Vec<f64> = problem.f_min.iter().map(|v| factor * v).collect();
+    let f_max: Vec<f64> = problem.f_max.iter().map(|v| factor * v).collect();
+    Problem::new(
+        problem.w.clone(),
+        problem.wrench * factor,
+        &f_min,
+        &f_max,
+        problem.tolerance,
+    )
+    .unwrap()
+}
+
+#[test]
+fn every_registered_variant_keeps_its_claims_at_the_force_scales_of_newtons() {
+    // Published robots come in newtons (limits of 5,000 and 14,000 N, f_mid 2,500 and 7,500)
+    // with the run's absolute tolerance of 1e-6: a method whose own stopping rule is relative
+    // to the limits, or whose answer drifts with the size of f_mid, claims `solved` on
+    // tensions the assessment finds off W f = w or outside its limits by more than that, and
+    // the row becomes `almost-solved` (two such defects were found this way on SEGESTA and the
+    // CableRobot Simulator). Here every solved answer of every variant, at 25 and 70 times the
+    // suite's scale, must keep its claim as the run judges it.
+    let variants = all_variants();
+    let mut solved = 0usize;
+    for (robot, problems) in suite(4) {
+        for factor in [25.0, 70.0] {
+            let problems: Vec<Problem> = problems.iter().map(|p| scaled(p, factor)).collect();
+            for method in &variants {
+                if method.supports(robot.cable_count()).is_err() {
+                    continue;
+                }
+                for (k, problem) in problems.iter().enumerate() {
+                    let mut s = method.solve(problem);
+                    if s.status != Status::Solved {
+                        continue;
+                    }
+                    cablebench_tda::judge(method.as_ref(), problem, &mut s);
+                    assert_eq!(
+                        s.status,
+                        Status::Solved,
+                        "{} on {} pose {k} at {factor}x: residual {}",
+                        method.id(),
+                        robot.name(),
+                        residual(problem, &s.tensions)
+                    );
+                    solved += 1;
+                }
+            }
+        }
+    }
+    assert!(solved > 2000, "{solved} solved");
+}
+
 #[test]
 fn unconstrained_pnorm_solutions_satisfy_kkt() {
     // Stationarity in the nullspace: Nᵀ ∇‖y‖_p = 0, with ∇ = sign(y)(|y|/‖y‖_p)^(p−1), a
