@@ -322,6 +322,13 @@ pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
             &[("p", "2"), ("constraint", "box"), ("reference", "mid")],
         )),
     ),
+    (
+        "polytope-p4-lower",
+        Some((
+            "pnorm",
+            &[("p", "4"), ("constraint", "lower"), ("reference", "mid")],
+        )),
+    ),
 ];
 
 /// The paper robot with a 100 mm swivel pulley at every anchor, axes vertical, the cables
