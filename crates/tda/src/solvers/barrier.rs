@@ -10,8 +10,9 @@
 //! stops once that bound is below [`RELATIVE_GAP`] of φ: every answer is strictly inside the
 //! limits, satisfies `W f = w` through the nullspace, and is within that relative gap of the
 //! optimum. The start is the point of largest margin to the limits (an LP by the exact
-//! simplex); a polytope without interior (margin not above [`MIN_MARGIN`] of the tensions'
-//! scale) is not this method's to decide and goes to the general path, as before.
+//! simplex): a largest margin below −[`INFEASIBLE_MARGIN`] of the tensions' scale makes the
+//! pose infeasible, and a polytope without interior (margin between that and [`MIN_MARGIN`])
+//! is not this method's to decide and goes to the general path, as before.
 //!
 //! This is the path for limits with 2 < p < ∞ on robots whose redundancy is not 1 or 2 (those
 //! have exact paths on arrays): before it, Clarabel's power cones took them and stopped on
@@ -55,6 +56,10 @@ const INWARD: f64 = 0.1;
 /// The margin sought for the deepest point, relative to the tensions' scale: a larger one
 /// moves it (a vertex of the limits shifted by that margin) far out along one-sided limits.
 const DEPTH_CAP: f64 = 0.01;
+
+/// A largest margin below minus this fraction of the tensions' scale makes the pose
+/// infeasible; between it and [`MIN_MARGIN`], the general path decides.
+pub const INFEASIBLE_MARGIN: f64 = 1e-6;
 
 /// Most centerings: t starts at m/φ(λ₀) and needs about 13 decades beyond.
 const MAX_CENTERINGS: u32 = 40;
@@ -187,6 +192,11 @@ pub(crate) fn pnorm_limited(
         .chain(a.iter())
         .fold(1.0f64, |acc, v| acc.max(v.abs()));
     let (deepest, margin) = deepest_point(limits, r, DEPTH_CAP * scale, settings)?;
+    if margin < -INFEASIBLE_MARGIN * scale {
+        // Every λ violates some limit by more than a millionth of the scale: far beyond the
+        // simplex's rounding, so no answer exists (Clarabel would certify the same by an LP).
+        return Some(LambdaOutcome::failed(r, Status::Infeasible, 0));
+    }
     if !(margin > MIN_MARGIN * scale) {
         return None;
     }
@@ -291,14 +301,27 @@ mod tests {
             .then(|| ns.tensions(&outcome.lambda))
     }
 
+    /// Whether the barrier declares the pose infeasible.
+    fn barrier_infeasible(
+        problem: &Problem,
+        p: f64,
+        constraint: Constraint,
+        reference: Reference,
+    ) -> bool {
+        let ns = problem.nullspace().unwrap();
+        let (a, limits) = setup(problem, constraint, reference);
+        pnorm_limited(&a, &ns.basis, p, &limits, problem.settings())
+            .is_some_and(|o| o.status == Status::Infeasible)
+    }
+
     /// On 8 cables the exact polygon edge search (an active-set walk on the feasible polygon,
     /// sharing no code with this method) solves the same problems: the tensions agree to
-    /// 1e-6 kg wherever it finds a solution, and where it finds none the barrier finds no
-    /// interior to start from.
+    /// 1e-6 kg wherever it finds a solution; where it finds none the barrier gives none, and
+    /// says infeasible on most of those poses.
     #[test]
     fn agrees_with_the_polygon_edge_search_on_eight_cables() {
         let problems = paper_problems(&paper_poses(9, 5, 6));
-        let mut compared = 0;
+        let (mut compared, mut infeasible, mut decided) = (0, 0, 0);
         for p in ORDERS {
             for constraint in [Constraint::Lower, Constraint::Box] {
                 for reference in Reference::ALL {
@@ -319,14 +342,31 @@ mod tests {
                             (false, Some(_)) => {
                                 panic!("{} pose {k}: an answer where there is none", exact.id())
                             }
+                            (true, None) => assert!(
+                                !barrier_infeasible(problem, p, constraint, reference),
+                                "{} pose {k}: infeasible, but the edge search solved it",
+                                exact.id()
+                            ),
                             // Thin polygons (margin below 1e-9 of the scale) go to Clarabel.
-                            (true, None) | (false, None) => {}
+                            (false, None) => {
+                                if edge.status == Status::Infeasible {
+                                    infeasible += 1;
+                                    decided += usize::from(barrier_infeasible(
+                                        problem, p, constraint, reference,
+                                    ));
+                                }
+                            }
                         }
                     }
                 }
             }
         }
         assert!(compared > 1500, "compared {compared}");
+        // Infeasible poses are decided here (Clarabel only takes the thin margins' few).
+        assert!(
+            infeasible > 50 && decided * 10 >= infeasible * 9,
+            "{decided} of {infeasible} infeasible poses decided"
+        );
     }
 
     /// KKT conditions of `min Σ|f − c|^p s.t. W f = w, limits` at `f`, computed from the
