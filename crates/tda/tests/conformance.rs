@@ -211,9 +211,15 @@ fn every_registered_variant_passes_the_common_checks() {
 }
 
 /// The suite's problems with limits and wrench scaled by `factor` (a robot modelled in
-/// newtons instead of kilograms-force), the tolerance unchanged.
-fn scaled(problem: &Problem, factor: f64) -> Problem {
-    let f_min: Vec<f64> = problem.f_min.iter().map(|v| factor * v).collect();
+/// newtons instead of kilograms-force), the lower limits raised by `pretension` of the range
+/// (the CableRobot Simulator's 1,000 of 14,000 N), the tolerance unchanged.
+fn scaled(problem: &Problem, factor: f64, pretension: f64) -> Problem {
+    let f_min: Vec<f64> = problem
+        .f_min
+        .iter()
+        .zip(problem.f_max.iter())
+        .map(|(lo, hi)| factor * (lo + pretension * (hi - lo)))
+        .collect();
     let f_max: Vec<f64> = problem.f_max.iter().map(|v| factor * v).collect();
     Problem::new(
         problem.w.clone(),
@@ -233,12 +239,16 @@ fn every_registered_variant_keeps_its_claims_at_the_force_scales_of_newtons() {
     // tensions the assessment finds off W f = w or outside its limits by more than that, and
     // the row becomes `almost-solved` (two such defects were found this way on SEGESTA and the
     // CableRobot Simulator). Here every solved answer of every variant, at 25 and 70 times the
-    // suite's scale, must keep its claim as the run judges it.
+    // suite's scale (and at 70 with the Simulator's pretension), must keep its claim as the
+    // run judges it.
     let variants = all_variants();
     let mut solved = 0usize;
     for (robot, problems) in suite(4) {
-        for factor in [25.0, 70.0] {
-            let problems: Vec<Problem> = problems.iter().map(|p| scaled(p, factor)).collect();
+        for (factor, pretension) in [(25.0, 0.0), (70.0, 0.0), (70.0, 1.0 / 14.0)] {
+            let problems: Vec<Problem> = problems
+                .iter()
+                .map(|p| scaled(p, factor, pretension))
+                .collect();
             for method in &variants {
                 if method.supports(robot.cable_count()).is_err() {
                     continue;
