@@ -63,37 +63,17 @@ fn measured(problem: &Problem, f: &DVector<f64>) -> Option<Assessment> {
     finite.then(|| assessment(within, residual(problem, f), mu, tol))
 }
 
-/// [`measured`] of 8 tensions on the factorization's arrays: a pass over the cables and the
-/// residual on the columns of W. It runs once per solve, so on a CPU with AVX2 it is compiled
-/// for its 4-wide registers: the same operations in the same order, no fused multiply-adds,
-/// so the same bits as the portable build (a test holds this).
-fn measured_8(
-    pl: &Planar,
-    f: &[f64; planar::CABLES],
-    lo: &[f64; planar::CABLES],
-    hi: &[f64; planar::CABLES],
-    tol: f64,
-) -> Option<Assessment> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
-        return unsafe { measured_8_avx2(pl, f, lo, hi, tol) };
-    }
-    measured_8_body(pl, f, lo, hi, tol)
-}
-
-/// [`measured_8`] compiled for AVX2 (no FMA).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn measured_8_avx2(
-    pl: &Planar,
-    f: &[f64; planar::CABLES],
-    lo: &[f64; planar::CABLES],
-    hi: &[f64; planar::CABLES],
-    tol: f64,
-) -> Option<Assessment> {
-    measured_8_body(pl, f, lo, hi, tol)
+crate::solvers::avx2_dispatch! {
+    /// [`measured`] of 8 tensions on the factorization's arrays: a pass over the cables and
+    /// the residual on the columns of W. It runs once per solve, so it has an AVX2 build
+    /// (the same bits; a test holds this).
+    fn measured_8(
+        pl: &Planar,
+        f: &[f64; planar::CABLES],
+        lo: &[f64; planar::CABLES],
+        hi: &[f64; planar::CABLES],
+        tol: f64,
+    ) -> Option<Assessment> = measured_8_avx2 => measured_8_body;
 }
 
 /// The body of [`measured_8`], inlined into each build of it.

@@ -112,11 +112,7 @@ impl NewtonObjective for Barrier<'_> {
         let mut hess = DMatrix::zeros(r, r);
         for (i, g, h) in self.gaps(lambda) {
             if !(g > 0.0 && h > 0.0) {
-                return Evaluation {
-                    value: f64::INFINITY,
-                    step: None,
-                    decrement: 0.0,
-                };
+                return Evaluation::outside();
             }
             value -= g.ln() + h.ln();
             let d1 = 1.0 / h - 1.0 / g;
@@ -129,13 +125,7 @@ impl NewtonObjective for Barrier<'_> {
                 }
             }
         }
-        let step = hess.cholesky().map(|chol| -chol.solve(&grad));
-        let decrement = step.as_ref().map_or(0.0, |s| -grad.dot(s));
-        Evaluation {
-            value,
-            step,
-            decrement,
-        }
+        Evaluation::from_derivatives(value, &grad, hess)
     }
 
     fn value(&self, lambda: &DVector<f64>) -> f64 {

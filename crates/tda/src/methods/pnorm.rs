@@ -22,7 +22,8 @@
 //! nullspace for p = 1 and p = ∞ with limits; for p = 2 with limits and a redundancy other
 //! than 2, the nearest point of the feasible polytope by a dual active-set method
 //! (`solvers::nearest`); for 2 < p ≤ 20 with limits and a redundancy above 2, the log-barrier
-//! method (`solvers::barrier`, to a relative suboptimality below 1e-13). For 7 cables (redundancy 1) every variant has an exact
+//! method (`solvers::barrier`, to a relative suboptimality below 1e-12). For 7 cables
+//! (redundancy 1) every variant has an exact
 //! one-dimensional path on arrays instead (`solvers::segment`: the free minimizer along the
 //! line of solutions clamped to the limits' interval). Anything else, and any rank-deficient
 //! pose, falls back to the general Clarabel path, which `solver: general` forces.

@@ -9,7 +9,8 @@
 //! dual point, `φ(λ*(t)) − φ* ≤ m/t` (m limit rows, Boyd & Vandenberghe Eq. 11.10). The method
 //! stops once that bound is below [`RELATIVE_GAP`] of φ: every answer is strictly inside the
 //! limits, satisfies `W f = w` through the nullspace, and is within that relative gap of the
-//! optimum. The start is the point of largest margin to the limits (an LP by the exact
+//! optimum. The start is the 2-norm minimizer within the limits ([`nullspace::two_norm`])
+//! moved a tenth of the way toward the point of largest margin to them (an LP by the exact
 //! simplex): a largest margin below −[`INFEASIBLE_MARGIN`] of the tensions' scale makes the
 //! pose infeasible, and a polytope without interior (margin between that and [`MIN_MARGIN`])
 //! is not this method's to decide and goes to the general path, as before.
@@ -90,11 +91,7 @@ impl NewtonObjective for Centering<'_> {
 
     fn evaluate(&self, lambda: &DVector<f64>) -> Evaluation<DVector<f64>> {
         let Some(slacks) = self.slacks(lambda) else {
-            return Evaluation {
-                value: f64::INFINITY,
-                step: None,
-                decrement: 0.0,
-            };
+            return Evaluation::outside();
         };
         let r = lambda.len();
         let (value, grad, hess) = self.pnorm.derivatives(lambda);
@@ -111,13 +108,7 @@ impl NewtonObjective for Centering<'_> {
                 }
             }
         }
-        let step = hess.cholesky().map(|chol| -chol.solve(&grad));
-        let decrement = step.as_ref().map_or(0.0, |s| -grad.dot(s));
-        Evaluation {
-            value: self.t * value + barrier,
-            step,
-            decrement,
-        }
+        Evaluation::from_derivatives(self.t * value + barrier, &grad, hess)
     }
 
     fn value(&self, lambda: &DVector<f64>) -> f64 {
@@ -234,15 +225,14 @@ pub(crate) fn pnorm_limited(
             // Rounding stopped the centering: the last centre stands if its bound is near
             // the target (an almost-solved answer), else the general path decides.
             let gap = m as f64 / (t / GROWTH);
-            let status = if gap <= ALMOST_GAP * pnorm.value(&lambda) {
-                Status::AlmostSolved
+            return Some(if gap <= ALMOST_GAP * pnorm.value(&lambda) {
+                LambdaOutcome {
+                    lambda,
+                    status: Status::AlmostSolved,
+                    iterations: steps,
+                }
             } else {
-                return Some(LambdaOutcome::failed(r, status, steps));
-            };
-            return Some(LambdaOutcome {
-                lambda,
-                status,
-                iterations: steps,
+                LambdaOutcome::failed(r, status, steps)
             });
         }
         lambda = centre;

@@ -212,17 +212,16 @@ fn recover_primal(
     // A x = b (correcting x_Z alone leaves the part of the residual along the saturated
     // components' column).
     let r = b - a * &x;
+    let saturated: Vec<usize> = (0..n).filter(|i| !zero_set.contains(i)).collect();
     let mut columns = DMatrix::zeros(a.nrows(), zero_set.len() + 1);
-    for i in (0..n).filter(|i| !zero_set.contains(i)) {
-        for row in 0..a.nrows() {
-            columns[(row, 0)] += a[(row, i)] * s[i].signum();
-        }
+    for &i in &saturated {
+        columns.set_column(0, &(columns.column(0) + a.column(i) * s[i].signum()));
     }
     for (j, &k) in zero_set.iter().enumerate() {
         columns.set_column(j + 1, &a.column(k));
     }
     if let Ok(dx) = columns.svd(true, true).solve(&r, 1e-14) {
-        for i in (0..n).filter(|i| !zero_set.contains(i)) {
+        for &i in &saturated {
             x[i] += dx[0] * s[i].signum();
         }
         for (j, &k) in zero_set.iter().enumerate() {

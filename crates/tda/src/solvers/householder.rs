@@ -31,46 +31,19 @@ pub struct Manifold8 {
     pub basis: [[f64; 2]; CABLES],
 }
 
-/// The QR of Wᵀ, `W` 6 × 8, and from it [`Manifold8`]; `None` when W has rank below 6 by
-/// [`has_full_rank`] with `rank_tolerance` (relative to the largest diagonal entry of R).
-///
-/// On a CPU with AVX2 the same operations are compiled for its 4-wide registers (the 8-entry
-/// columns are two of them, and each dot's four partial sums one): without fused
-/// multiply-adds and with the order of every sum written out, the answer is the same bits as
-/// the portable build's (a test holds this), in about a quarter fewer instructions.
-pub fn factorize(
-    w: &WrenchMatrix,
-    wrench: &Vector6<f64>,
-    rank_tolerance: f64,
-) -> Option<Manifold8> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
-        return unsafe { factorize_avx2(w, wrench, rank_tolerance) };
-    }
-    factorize_portable(w, wrench, rank_tolerance)
-}
-
-/// [`factorize`] compiled for AVX2 (no FMA: a fused multiply-add rounds once where the
-/// portable build rounds twice).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn factorize_avx2(
-    w: &WrenchMatrix,
-    wrench: &Vector6<f64>,
-    rank_tolerance: f64,
-) -> Option<Manifold8> {
-    factorize_in_registers(w, wrench, rank_tolerance)
-}
-
-/// [`factorize`] for any x86-64 CPU (or another architecture).
-fn factorize_portable(
-    w: &WrenchMatrix,
-    wrench: &Vector6<f64>,
-    rank_tolerance: f64,
-) -> Option<Manifold8> {
-    factorize_in_registers(w, wrench, rank_tolerance)
+super::avx2_dispatch! {
+    /// The QR of Wᵀ, `W` 6 × 8, and from it [`Manifold8`]; `None` when W has rank below 6 by
+    /// [`has_full_rank`] with `rank_tolerance` (relative to the largest diagonal entry of R).
+    ///
+    /// On a CPU with AVX2 the same operations are compiled for its 4-wide registers (the 8-entry
+    /// columns are two of them, and each dot's four partial sums one): without fused
+    /// multiply-adds and with the order of every sum written out, the answer is the same bits as
+    /// the portable build's (a test holds this), in about a quarter fewer instructions.
+    pub fn factorize(
+        w: &WrenchMatrix,
+        wrench: &Vector6<f64>,
+        rank_tolerance: f64,
+    ) -> Option<Manifold8> = factorize_avx2 => factorize_in_registers;
 }
 
 /// The body of [`factorize`], inlined into each build of it.
@@ -189,33 +162,16 @@ fn reflect<const FROM: usize>(v: &[f64; CABLES], beta: f64, y: &mut [f64; CABLES
 /// each.
 pub const LANES: usize = 4;
 
-/// [`factorize`] of `LANES` poses at once, each lane with the operations of `factorize` in the
-/// same order (so the same bits; a test holds this): the six Householder steps of one pose are
-/// a chain of dependent dot products, and four independent chains side by side fill the
-/// vector units that one leaves idle. Entry `l` is `factorize(ws[l], wrenches[l], ...)`.
-pub fn factorize_lanes(
-    ws: [&WrenchMatrix; LANES],
-    wrenches: [&Vector6<f64>; LANES],
-    rank_tolerance: f64,
-) -> [Option<Manifold8>; LANES] {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
-        return unsafe { factorize_lanes_avx2(ws, wrenches, rank_tolerance) };
-    }
-    factorize_lanes_in_registers(ws, wrenches, rank_tolerance)
-}
-
-/// [`factorize_lanes`] compiled for AVX2 (no FMA, as [`factorize`]'s AVX2 build).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn factorize_lanes_avx2(
-    ws: [&WrenchMatrix; LANES],
-    wrenches: [&Vector6<f64>; LANES],
-    rank_tolerance: f64,
-) -> [Option<Manifold8>; LANES] {
-    factorize_lanes_in_registers(ws, wrenches, rank_tolerance)
+super::avx2_dispatch! {
+    /// [`factorize`] of `LANES` poses at once, each lane with the operations of `factorize` in the
+    /// same order (so the same bits; a test holds this): the six Householder steps of one pose are
+    /// a chain of dependent dot products, and four independent chains side by side fill the
+    /// vector units that one leaves idle. Entry `l` is `factorize(ws[l], wrenches[l], ...)`.
+    pub fn factorize_lanes(
+        ws: [&WrenchMatrix; LANES],
+        wrenches: [&Vector6<f64>; LANES],
+        rank_tolerance: f64,
+    ) -> [Option<Manifold8>; LANES] = factorize_lanes_avx2 => factorize_lanes_in_registers;
 }
 
 /// One value per lane.
@@ -422,7 +378,7 @@ mod tests {
             };
             assert_eq!(
                 bits(factorize(&w, &wrench, 1e-12)),
-                bits(factorize_portable(&w, &wrench, 1e-12)),
+                bits(factorize_in_registers(&w, &wrench, 1e-12)),
                 "trial {trial}"
             );
         }
@@ -453,7 +409,7 @@ mod tests {
                 1e-12,
             );
             for l in 0..LANES {
-                let one = factorize_portable(&ws[l], &wrenches[l], 1e-12);
+                let one = factorize_in_registers(&ws[l], &wrenches[l], 1e-12);
                 let bits = |m: &Option<Manifold8>| {
                     m.map(|m| {
                         let mut all: Vec<u64> = m.particular.iter().map(|x| x.to_bits()).collect();

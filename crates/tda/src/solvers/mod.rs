@@ -8,6 +8,39 @@
 //! polytope (`nearest`: the 2-norm with limits for any redundancy), the log-barrier method for
 //! the other finite p-norms with limits (`barrier`), and the Clarabel general path.
 
+/// Defines `$name`, which runs the `#[inline(always)]` function `$body` compiled for AVX2 (as
+/// `$avx2`) on a CPU that has it, chosen at run time, and its portable build elsewhere. The
+/// AVX2 build enables no FMA (a fused multiply-add rounds once where the portable build
+/// rounds twice) and the body fixes the order of every sum, so both give the same bits; each
+/// use has a test that holds this. For the hottest kernels: the binary targets baseline
+/// x86-64, whose registers are two doubles wide.
+macro_rules! avx2_dispatch {
+    (
+        $(#[$attr:meta])*
+        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty = $avx2:ident => $body:ident;
+    ) => {
+        $(#[$attr])*
+        $vis fn $name($($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                #[allow(unsafe_code)]
+                // SAFETY: the CPU has AVX2, detected just above (the only requirement of the
+                // call).
+                return unsafe { $avx2($($arg),*) };
+            }
+            $body($($arg),*)
+        }
+
+        #[doc = concat!("[`", stringify!($name), "`] compiled for AVX2 (no FMA).")]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        fn $avx2($($arg: $ty),*) -> $ret {
+            $body($($arg),*)
+        }
+    };
+}
+pub(crate) use avx2_dispatch;
+
 pub mod barrier;
 pub mod cadzow;
 pub mod general;

@@ -4,6 +4,7 @@
 
 use crate::settings::Settings;
 use crate::Status;
+use nalgebra::{DMatrix, DVector};
 
 /// Powers and objective values below this are flushed to zero: they are under 1e-300 of the
 /// largest term and cannot change an answer, and would otherwise fall into the slow subnormal
@@ -20,6 +21,29 @@ pub struct Evaluation<P> {
     pub step: Option<P>,
     /// `−gᵀ step` (0 when there is no step).
     pub decrement: f64,
+}
+
+impl Evaluation<DVector<f64>> {
+    /// The evaluation of a heap-vector objective from its value, gradient and Hessian: the
+    /// Newton step by Cholesky, `None` when the Hessian is not positive definite.
+    pub fn from_derivatives(value: f64, grad: &DVector<f64>, hess: DMatrix<f64>) -> Self {
+        let step = hess.cholesky().map(|chol| -chol.solve(grad));
+        let decrement = step.as_ref().map_or(0.0, |s| -grad.dot(s));
+        Evaluation {
+            value,
+            step,
+            decrement,
+        }
+    }
+
+    /// The evaluation outside the objective's domain: an infinite value and no step.
+    pub fn outside() -> Self {
+        Evaluation {
+            value: f64::INFINITY,
+            step: None,
+            decrement: 0.0,
+        }
+    }
 }
 
 /// A smooth convex objective Newton can minimize.

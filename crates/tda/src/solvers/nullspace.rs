@@ -177,13 +177,7 @@ impl NewtonObjective for PNormObjective<'_> {
 
     fn evaluate(&self, lambda: &DVector<f64>) -> Evaluation<DVector<f64>> {
         let (value, grad, hess) = self.derivatives(lambda);
-        let step = hess.cholesky().map(|chol| -chol.solve(&grad));
-        let decrement = step.as_ref().map_or(0.0, |s| -grad.dot(s));
-        Evaluation {
-            value,
-            step,
-            decrement,
-        }
+        Evaluation::from_derivatives(value, &grad, hess)
     }
 
     fn value(&self, lambda: &DVector<f64>) -> f64 {

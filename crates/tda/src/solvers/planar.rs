@@ -422,40 +422,20 @@ impl NewtonObjective for PlanarObjective<'_> {
     }
 }
 
-/// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton.
-///
-/// The hottest loop of a p-norm study: on a CPU with AVX2 the same operations are compiled
-/// for its 4-wide registers (the eight cables' points, powers and products two registers
-/// each). No fused multiply-adds and every sum in its written order, so the answer is the
-/// same bits as the portable build's (a test holds this).
-pub(crate) fn pnorm_free(
-    a: &[f64; CABLES],
-    n: &[[f64; 2]; CABLES],
-    power: &Power,
-    start: [f64; 2],
-    settings: &Settings,
-) -> PlanarOutcome {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
-        return unsafe { pnorm_free_avx2(a, n, power, start, settings) };
-    }
-    pnorm_free_body(a, n, power, start, settings)
-}
-
-/// [`pnorm_free`] compiled for AVX2 (no FMA: a fused multiply-add rounds once where the
-/// portable build rounds twice).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn pnorm_free_avx2(
-    a: &[f64; CABLES],
-    n: &[[f64; 2]; CABLES],
-    power: &Power,
-    start: [f64; 2],
-    settings: &Settings,
-) -> PlanarOutcome {
-    pnorm_free_body(a, n, power, start, settings)
+super::avx2_dispatch! {
+    /// Minimizes ‖a + N λ‖_p, 2 ≤ p < ∞, from `start` by damped Newton.
+    ///
+    /// The hottest loop of a p-norm study: on a CPU with AVX2 the same operations are compiled
+    /// for its 4-wide registers (the eight cables' points, powers and products two registers
+    /// each). No fused multiply-adds and every sum in its written order, so the answer is the
+    /// same bits as the portable build's (a test holds this).
+    pub(crate) fn pnorm_free(
+        a: &[f64; CABLES],
+        n: &[[f64; 2]; CABLES],
+        power: &Power,
+        start: [f64; 2],
+        settings: &Settings,
+    ) -> PlanarOutcome = pnorm_free_avx2 => pnorm_free_body;
 }
 
 /// The body of [`pnorm_free`], inlined (with the Newton loop and the objective) into each
@@ -940,35 +920,16 @@ fn snap_two(l: &mut [f64; 2], limits: &PlanarLimits, i: usize, j: usize) {
     }
 }
 
-/// Minimizes the convex φ(t) = Σ|u(t)|^p on t ∈ [0, 1] along p0 → p1 (safeguarded Newton).
-/// Compiled for AVX2 where the CPU has it, as [`pnorm_free`] is (the same bits).
-fn minimize_on_segment(
-    a: &[f64; CABLES],
-    n: &[[f64; 2]; CABLES],
-    pw: &Power,
-    s: f64,
-    segment: [[f64; 2]; 2],
-) -> (f64, u32) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
-        return unsafe { minimize_on_segment_avx2(a, n, pw, s, segment) };
-    }
-    minimize_on_segment_body(a, n, pw, s, segment)
-}
-
-/// [`minimize_on_segment`] compiled for AVX2 (no FMA).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn minimize_on_segment_avx2(
-    a: &[f64; CABLES],
-    n: &[[f64; 2]; CABLES],
-    pw: &Power,
-    s: f64,
-    segment: [[f64; 2]; 2],
-) -> (f64, u32) {
-    minimize_on_segment_body(a, n, pw, s, segment)
+super::avx2_dispatch! {
+    /// Minimizes the convex φ(t) = Σ|u(t)|^p on t ∈ [0, 1] along p0 → p1 (safeguarded Newton).
+    /// Compiled for AVX2 where the CPU has it, as [`pnorm_free`] is (the same bits).
+    fn minimize_on_segment(
+        a: &[f64; CABLES],
+        n: &[[f64; 2]; CABLES],
+        pw: &Power,
+        s: f64,
+        segment: [[f64; 2]; 2],
+    ) -> (f64, u32) = minimize_on_segment_avx2 => minimize_on_segment_body;
 }
 
 /// The body of [`minimize_on_segment`], inlined into each build of it.
