@@ -937,7 +937,7 @@ fn threads_text(threads: usize) -> String {
 fn stages_text(s: &cablebench_results::StageSeconds) -> String {
     format!(
         "thread time beside solving: summary fold {:.2} s, encoding {:.2} s, writing {:.2} s \
-         (of which SHA-256 {:.2} s), summary files {:.2} s",
+         (of which hashing {:.2} s), summary files {:.2} s",
         s.summary_fold, s.encode, s.write, s.hash, s.summary_files
     )
 }

@@ -270,7 +270,8 @@ fn a_folder_in_use_is_refused_and_mixed_files_are_not_reported() {
     drop(lock);
     let (code, _, stderr) = cablebench(&["run", "tests/fixtures/good/tiny.yaml", "--out", out_s]);
     assert_eq!(code, 0, "{stderr}");
-    // The manifest vouches for the exact files: sizes and SHA-256.
+    // The manifest vouches for the exact files: sizes and BLAKE3 digests (computed here by the
+    // reference crate over the whole file, not by the runner's streaming hasher).
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     let files = manifest["files"].as_array().unwrap();
@@ -287,7 +288,11 @@ fn a_folder_in_use_is_refused_and_mixed_files_are_not_reported() {
     for f in files {
         let path = out.join(f["name"].as_str().unwrap());
         assert_eq!(f["bytes"], std::fs::metadata(&path).unwrap().len());
-        assert_eq!(f["sha256"].as_str().unwrap().len(), 64);
+        let digest = blake3::hash(&std::fs::read(&path).unwrap())
+            .to_hex()
+            .to_string();
+        assert_eq!(f["blake3"].as_str(), Some(digest.as_str()), "{path:?}");
+        assert!(f.get("sha256").is_none());
     }
     let report = tmp.path().join("report");
     let report_s = report.to_str().unwrap();

@@ -9,7 +9,6 @@ use cablebench_results::{
 };
 use polars::prelude::*;
 use polars_io::prelude::*;
-use sha2::{Digest, Sha256};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
@@ -1247,7 +1246,7 @@ fn verify_files(dir: &Path, manifest: &Manifest, with_poses: bool) -> Result<(),
             path: path.clone(),
             message: e.to_string(),
         })?;
-        let mut hasher = Sha256::new();
+        let mut hasher = record.digest.hasher();
         let mut buffer = vec![0u8; 1 << 20];
         loop {
             let n = std::io::Read::read(&mut file, &mut buffer).map_err(|e| ReportError::Read {
@@ -1259,13 +1258,11 @@ fn verify_files(dir: &Path, manifest: &Manifest, with_poses: bool) -> Result<(),
             }
             hasher.update(&buffer[..n]);
         }
-        let digest: String = hasher
-            .finalize()
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect();
-        if digest != record.sha256 {
-            return Err(mismatch("its SHA-256 differs".into()));
+        if hasher.finalize() != record.digest {
+            return Err(mismatch(format!(
+                "its {} differs",
+                record.digest.algorithm()
+            )));
         }
     }
     Ok(())

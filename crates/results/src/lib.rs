@@ -40,6 +40,7 @@
 
 pub mod bench;
 pub mod columns;
+pub mod digest;
 pub mod files;
 #[cfg(feature = "frame")]
 pub mod frame;
@@ -53,6 +54,7 @@ pub mod profile;
 pub mod summary;
 
 pub use bench::{median, BenchRecord};
+pub use digest::{FileDigest, FileHasher};
 pub use files::{
     is_safe_name, parse_shard_folder_name, shard_folder_name, ADMISSIBILITY_FILE, BENCH_FOLDER,
     HISTOGRAM_FILE, HULL_FILE, LOCK_FILE, MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SHARDS_FOLDER,

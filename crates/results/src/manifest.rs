@@ -1,5 +1,6 @@
 //! `manifest.json`: the typed provenance and description of a run, and the records it holds.
 
+use crate::digest::FileDigest;
 use crate::files::{ADMISSIBILITY_FILE, SHARDS_FOLDER};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -271,8 +272,10 @@ pub struct FileRecord {
     pub name: String,
     /// Size in bytes.
     pub bytes: u64,
-    /// SHA-256 of its bytes, lower-case hex.
-    pub sha256: String,
+    /// The digest of its bytes, under the key of its algorithm (`blake3`; `sha256` in
+    /// manifests written before).
+    #[serde(flatten)]
+    pub digest: FileDigest,
 }
 
 /// The busy time of each stage of a run besides solving, seconds. The stages run on their own
@@ -287,7 +290,7 @@ pub struct StageSeconds {
     pub encode: f64,
     /// Writing the encoded row groups to the per-pose files, hashing included.
     pub write: f64,
-    /// Of `write`: computing the per-pose files' SHA-256.
+    /// Of `write`: computing the per-pose files' digests (BLAKE3; SHA-256 in older manifests).
     pub hash: f64,
     /// Building and writing the summary, profile and histogram files after the last batch
     /// (their hashing included).

@@ -3,6 +3,7 @@
 use crate::execute::RowStatus;
 use cablebench_experiment::{Plan, PoseSetKind, Poses};
 use cablebench_model::Pose;
+use cablebench_results::FileHasher;
 use cablebench_results::{
     CableGeometry, CablePropertiesRecord, FamilyRecord, FileRecord, MethodRecord, OutputRecord,
     ParamRecord, ParamSpecRecord, PoseSetInfo, PublishedInfo, PulleyGeometry, RobotGeometry,
@@ -290,7 +291,7 @@ pub(crate) fn published_record(plan: &Plan) -> Option<PublishedInfo> {
 /// second read of a 0.5 GB file).
 pub(crate) struct HashingWriter<W> {
     inner: W,
-    hasher: Sha256,
+    hasher: FileHasher,
     bytes: u64,
     error: IoErrorSlot,
     /// Time spent hashing (a clock read per write: the writes are pages and their headers).
@@ -323,7 +324,7 @@ impl<W: std::io::Write> HashingWriter<W> {
     pub(crate) fn new(inner: W) -> Self {
         HashingWriter {
             inner,
-            hasher: Sha256::new(),
+            hasher: FileHasher::new(),
             bytes: 0,
             error: IoErrorSlot::default(),
             hashing: std::time::Duration::ZERO,
@@ -346,12 +347,7 @@ impl<W: std::io::Write> HashingWriter<W> {
         Ok(FileRecord {
             name: name.to_string(),
             bytes: self.bytes,
-            sha256: self
-                .hasher
-                .finalize()
-                .iter()
-                .map(|b| format!("{b:02x}"))
-                .collect(),
+            digest: self.hasher.finalize(),
         })
     }
 }

@@ -39,15 +39,14 @@ fn shard_folders(dir: &Path) -> Result<Vec<(usize, usize, PathBuf)>, RunnerError
     Ok(found)
 }
 
-/// Reads `path`, returning its bytes and its record as `name`.
-fn read_with_record(path: &Path, name: &str) -> Result<(Vec<u8>, FileRecord), String> {
+/// Reads `path`, and whether it is the file `expected` vouches for: its size, and its digest by
+/// the record's own algorithm (so a shard of any age is checked as it was written).
+fn read_vouched(path: &Path, expected: Option<&FileRecord>) -> Result<(Vec<u8>, bool), String> {
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let record = FileRecord {
-        name: name.to_string(),
-        bytes: bytes.len() as u64,
-        sha256: sha256_hex(&bytes),
-    };
-    Ok((bytes, record))
+    let vouched = expected.is_some_and(|record| {
+        record.bytes == bytes.len() as u64 && record.digest.of_like(&bytes) == record.digest
+    });
+    Ok((bytes, vouched))
 }
 
 /// The (robot, pose set, poses) blocks a run of `shard` of `plan` (every pose for `None`)
@@ -149,8 +148,8 @@ fn merged_hulls(
             folder.display()
         ));
     };
-    let (bytes, record) = read_with_record(&folder.join(HULL_FILE), HULL_FILE)?;
-    if record.sha256 != expected.sha256 {
+    let (bytes, vouched) = read_vouched(&folder.join(HULL_FILE), Some(expected))?;
+    if !vouched {
         return Err(format!(
             "{} does not match its shard's manifest (changed after the run)",
             folder.join(HULL_FILE).display()
@@ -280,8 +279,9 @@ fn merge_tallies(
 ) -> Result<(), String> {
     let name = shard.folder_name();
     let tallies_path = folder.join(TALLIES_FILE);
-    let (bytes, tallies) = read_with_record(&tallies_path, TALLIES_FILE)?;
-    if m.files.iter().find(|f| f.name == TALLIES_FILE) != Some(&tallies) {
+    let expected = m.files.iter().find(|f| f.name == TALLIES_FILE);
+    let (bytes, vouched) = read_vouched(&tallies_path, expected)?;
+    if !vouched {
         return Err(format!(
             "{} does not match its manifest: the shard folder holds files of different runs; rerun shard {name} with --force",
             tallies_path.display()

@@ -10,8 +10,8 @@ use crate::summary::SummaryBuilder;
 use crate::RunnerError;
 use cablebench_experiment::{Plan, Shard};
 use cablebench_results::{
-    FileRecord, LockError, Manifest, ShardRecord, StageSeconds, ADMISSIBILITY_FILE, HISTOGRAM_FILE,
-    HULL_FILE, MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE, TALLIES_FILE,
+    FileDigest, FileRecord, LockError, Manifest, ShardRecord, StageSeconds, ADMISSIBILITY_FILE,
+    HISTOGRAM_FILE, HULL_FILE, MANIFEST_FILE, POSES_FILE, PROFILE_FILE, SUMMARY_FILE, TALLIES_FILE,
 };
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
@@ -676,7 +676,7 @@ pub(crate) fn write_bytes(path: &Path, bytes: &[u8]) -> Result<FileRecord, Runne
     Ok(FileRecord {
         name,
         bytes: bytes.len() as u64,
-        sha256: manifest::sha256_hex(bytes),
+        digest: FileDigest::of(bytes),
     })
 }
 

@@ -215,23 +215,19 @@ fn merged_compact_shards_equal_the_one_machine_run() {
     assert!(compact.equals_missing(&single));
 }
 
-/// Writes `value` as the shard's `tallies.json` and recomputes the size and SHA-256 its
+/// Writes `value` as the shard's `tallies.json` and recomputes the size and digest its
 /// manifest vouches for, as an editor covering their tracks would.
 fn forge_tallies(shard: &Path, value: &serde_json::Value) {
-    use sha2::Digest;
     let bytes = serde_json::to_vec(value).unwrap();
     std::fs::write(shard.join("tallies.json"), &bytes).unwrap();
     let manifest_path = shard.join("manifest.json");
     let mut manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&manifest_path).unwrap()).unwrap();
-    let hex: String = sha2::Sha256::digest(&bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect();
+    let digest = cablebench_results::FileDigest::of(&bytes);
     for file in manifest["files"].as_array_mut().unwrap() {
         if file["name"] == "tallies.json" {
             file["bytes"] = serde_json::json!(bytes.len());
-            file["sha256"] = serde_json::json!(hex);
+            file["blake3"] = serde_json::json!(digest.hex());
         }
     }
     std::fs::write(&manifest_path, serde_json::to_vec(&manifest).unwrap()).unwrap();
