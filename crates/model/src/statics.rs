@@ -81,14 +81,24 @@ fn cable_by_cable_wrench_matrix(
 }
 
 /// Poses [`wrench_matrix_lanes`] builds side by side.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
-/// [`wrench_matrix_into`] of four poses at once: entry `l` is `wrench_matrix_into(robot,
+/// [`wrench_matrix_into`] of [`LANES`] poses at once: entry `l` is `wrench_matrix_into(robot,
 /// poses[l], ws[l])`, the same bits and the same errors. With fixed exit points, each cable's
-/// column is computed for the four poses side by side (its square root and division in one
-/// vector register each, instead of four chains waiting on one another); a robot with a pulley
-/// takes the poses one by one.
+/// column is computed for the eight poses side by side (its square root and division in one
+/// vector register, or two, instead of eight chains waiting on one another); a robot with a
+/// pulley takes the poses one by one.
 pub fn wrench_matrix_lanes(
+    robot: &Robot,
+    poses: [&Pose; LANES],
+    ws: [&mut WrenchMatrix; LANES],
+) -> [Result<(), ModelError>; LANES] {
+    wrench_matrix_lanes_as(LaneBuild::widest(), robot, poses, ws)
+}
+
+/// [`wrench_matrix_lanes`] by a given build of its kernel.
+fn wrench_matrix_lanes_as(
+    build: LaneBuild,
     robot: &Robot,
     poses: [&Pose; LANES],
     mut ws: [&mut WrenchMatrix; LANES],
@@ -104,7 +114,7 @@ pub fn wrench_matrix_lanes(
             **w = WrenchMatrix::zeros(n);
         }
     }
-    let degenerate = fixed_exit_lanes(robot, poses, ws);
+    let degenerate = fixed_exit_lanes(build, robot, poses, ws);
     for (result, first) in results.iter_mut().zip(degenerate) {
         if let (Ok(()), Some(i)) = (&result, first) {
             *result = Err(ModelError::DegenerateCable { cable: i + 1 });
@@ -113,20 +123,70 @@ pub fn wrench_matrix_lanes(
     results
 }
 
-/// The columns of [`wrench_matrix_lanes`] for fixed exit points, in AVX2 registers where the
-/// CPU has them (no FMA: [`cable_by_cable_wrench_matrix`] rounds every product); per lane, the
-/// first cable too short to have a direction.
+/// The builds of [`fixed_exit_lanes`]. A value is only made by [`LaneBuild::widest`] or
+/// [`LaneBuild::available`], from what the CPU has: so a build named is a build the CPU runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LaneBuild {
+    /// Baseline x86-64 (or another architecture).
+    Portable,
+    /// AVX2: one lane array in two registers.
+    Avx2,
+    /// AVX-512F: one lane array in one register.
+    Avx512,
+}
+
+impl LaneBuild {
+    /// The widest build this CPU runs.
+    fn widest() -> LaneBuild {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return LaneBuild::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return LaneBuild::Avx2;
+            }
+        }
+        LaneBuild::Portable
+    }
+
+    /// Every build this CPU runs, the portable one first.
+    #[cfg(test)]
+    fn available() -> Vec<LaneBuild> {
+        let mut builds = vec![LaneBuild::Portable];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                builds.push(LaneBuild::Avx2);
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                builds.push(LaneBuild::Avx512);
+            }
+        }
+        builds
+    }
+}
+
+/// The columns of [`wrench_matrix_lanes`] for fixed exit points, by `build` (in AVX2 or
+/// AVX-512 registers where the CPU has them; no FMA: [`cable_by_cable_wrench_matrix`] rounds
+/// every product, and LLVM fuses no multiply-add Rust does not ask for); per lane, the first
+/// cable too short to have a direction.
 fn fixed_exit_lanes(
+    build: LaneBuild,
     robot: &Robot,
     poses: [&Pose; LANES],
     ws: [&mut WrenchMatrix; LANES],
 ) -> [Option<usize>; LANES] {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2, detected just above (the only requirement of the call).
-        return unsafe { fixed_exit_lanes_avx2(robot, poses, ws) };
+    #[allow(unsafe_code)]
+    match build {
+        // SAFETY: a `LaneBuild` names only a build the CPU has (its constructors detect it),
+        // the only requirement of these calls.
+        LaneBuild::Avx512 => return unsafe { fixed_exit_lanes_avx512(robot, poses, ws) },
+        LaneBuild::Avx2 => return unsafe { fixed_exit_lanes_avx2(robot, poses, ws) },
+        LaneBuild::Portable => {}
     }
+    let _ = build;
     fixed_exit_lanes_in_registers(robot, poses, ws)
 }
 
@@ -134,6 +194,17 @@ fn fixed_exit_lanes(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn fixed_exit_lanes_avx2(
+    robot: &Robot,
+    poses: [&Pose; LANES],
+    ws: [&mut WrenchMatrix; LANES],
+) -> [Option<usize>; LANES] {
+    fixed_exit_lanes_in_registers(robot, poses, ws)
+}
+
+/// [`fixed_exit_lanes`] compiled for AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn fixed_exit_lanes_avx512(
     robot: &Robot,
     poses: [&Pose; LANES],
     ws: [&mut WrenchMatrix; LANES],
@@ -221,12 +292,7 @@ fn cable_column(
         add(mul(cable[0], cable[0]), mul(cable[1], cable[1])),
         mul(cable[2], cable[2]),
     );
-    let length = [
-        squared[0].sqrt(),
-        squared[1].sqrt(),
-        squared[2].sqrt(),
-        squared[3].sqrt(),
-    ];
+    let length = std::array::from_fn(|l| squared[l].sqrt());
     let e = [
         div(cable[0], length),
         div(cable[1], length),
@@ -240,19 +306,19 @@ fn cable_column(
 /// Lane-wise `x + y`, written out so that the compiler sees one vector operation.
 #[inline(always)]
 fn add(x: Lanes, y: Lanes) -> Lanes {
-    [x[0] + y[0], x[1] + y[1], x[2] + y[2], x[3] + y[3]]
+    std::array::from_fn(|l| x[l] + y[l])
 }
 
 /// Lane-wise `x − y`.
 #[inline(always)]
 fn sub(x: Lanes, y: Lanes) -> Lanes {
-    [x[0] - y[0], x[1] - y[1], x[2] - y[2], x[3] - y[3]]
+    std::array::from_fn(|l| x[l] - y[l])
 }
 
 /// Lane-wise `x · y`.
 #[inline(always)]
 fn mul(x: Lanes, y: Lanes) -> Lanes {
-    [x[0] * y[0], x[1] * y[1], x[2] * y[2], x[3] * y[3]]
+    std::array::from_fn(|l| x[l] * y[l])
 }
 
 /// Lane-wise `x · c`.
@@ -264,7 +330,7 @@ fn scale(x: Lanes, c: f64) -> Lanes {
 /// Lane-wise `x / y`.
 #[inline(always)]
 fn div(x: Lanes, y: Lanes) -> Lanes {
-    [x[0] / y[0], x[1] / y[1], x[2] / y[2], x[3] / y[3]]
+    std::array::from_fn(|l| x[l] / y[l])
 }
 
 /// Most cables [`pulley_wrench_matrix`] takes (stack arrays of this length).
@@ -488,7 +554,7 @@ mod tests {
     /// 7, 8 and 12 fixed exit points and one with pulleys, over rotated poses with a cable of
     /// zero length, non-finite poses and matrices of another size among them.
     #[test]
-    fn the_four_pose_build_equals_one_pose_at_a_time_bit_for_bit() {
+    fn every_build_of_the_lanes_equals_one_pose_at_a_time_bit_for_bit() {
         let paper = scaled_cogiro();
         let mut robots = vec![paper.clone()];
         for n in [7, 12] {
@@ -532,27 +598,34 @@ mod tests {
             };
             for g in 0..60 {
                 let poses: [Pose; LANES] = std::array::from_fn(|l| pose(LANES * g + l));
-                let mut ws: [WrenchMatrix; LANES] =
-                    std::array::from_fn(|l| WrenchMatrix::from_element(3 + l, f64::NAN));
-                let results =
-                    wrench_matrix_lanes(robot, std::array::from_fn(|l| &poses[l]), ws.each_mut());
-                for l in 0..LANES {
-                    match (&results[l], wrench_matrix(robot, &poses[l])) {
-                        (Ok(()), Ok(expected)) => {
-                            assert_eq!(ws[l].ncols(), expected.ncols());
-                            assert!(
-                                ws[l]
-                                    .iter()
-                                    .zip(expected.iter())
-                                    .all(|(a, b)| a.to_bits() == b.to_bits()),
-                                "{} cables, pose {}",
-                                robot.cable_count(),
-                                LANES * g + l
-                            );
-                            compared += 1;
+                for build in LaneBuild::available() {
+                    // Garbage of the wrong sizes in every lane, for every build.
+                    let mut ws: [WrenchMatrix; LANES] =
+                        std::array::from_fn(|l| WrenchMatrix::from_element(3 + l, f64::NAN));
+                    let results = wrench_matrix_lanes_as(
+                        build,
+                        robot,
+                        std::array::from_fn(|l| &poses[l]),
+                        ws.each_mut(),
+                    );
+                    for l in 0..LANES {
+                        match (&results[l], wrench_matrix(robot, &poses[l])) {
+                            (Ok(()), Ok(expected)) => {
+                                assert_eq!(ws[l].ncols(), expected.ncols());
+                                assert!(
+                                    ws[l]
+                                        .iter()
+                                        .zip(expected.iter())
+                                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                                    "{} cables, pose {}, {build:?}",
+                                    robot.cable_count(),
+                                    LANES * g + l
+                                );
+                                compared += 1;
+                            }
+                            (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                            (a, b) => panic!("pose {}: {a:?} against {b:?}", LANES * g + l),
                         }
-                        (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
-                        (a, b) => panic!("pose {}: {a:?} against {b:?}", LANES * g + l),
                     }
                 }
             }

@@ -929,9 +929,8 @@ impl PoseSolver<'_> {
     ) {
         let motion = |l: usize| motions.map(|m| &m[l]);
         let full = group.len() == LANES;
-        let (true, [Some(p0), Some(p1), Some(p2), Some(p3)]) =
-            (full, slots.each_mut().map(Option::as_mut))
-        else {
+        let all_built = slots.iter().all(Option::is_some);
+        if !(full && all_built) {
             for (l, pose) in group.iter().enumerate() {
                 self.solve(
                     pose,
@@ -943,10 +942,12 @@ impl PoseSolver<'_> {
                 );
             }
             return;
-        };
-        let mut problems = [p0, p1, p2, p3];
+        }
+        let mut problems = slots
+            .each_mut()
+            .map(|slot| slot.as_mut().expect("every slot holds a problem"));
         let robot = self.robot;
-        // Per pose: W in place (the four side by side), its cables (or the status of its
+        // Per pose: W in place (the eight side by side), its cables (or the status of its
         // rows), its required wrench.
         let poses: [&Pose; LANES] = std::array::from_fn(|l| &group[l]);
         let built_w = wrench_matrix_lanes(robot, poses, problems.each_mut().map(|p| &mut p.w));

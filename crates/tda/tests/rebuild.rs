@@ -161,7 +161,7 @@ fn a_problem_rebuilt_in_place_answers_as_a_fresh_one() {
     assert!(compared > 100, "{compared} poses compared");
 }
 
-/// `Problem::rebuild_lanes` against a fresh problem per lane: four problems rebuilt at once,
+/// `Problem::rebuild_lanes` against a fresh problem per lane: eight problems rebuilt at once,
 /// with lanes of 7, 8 and 12 cables mixed, rank-deficient lanes and a refused lane (a NaN
 /// limit) among them, answer every method as fresh ones do, lane by lane.
 #[test]
@@ -169,7 +169,12 @@ fn problems_rebuilt_side_by_side_answer_as_fresh_ones() {
     let methods = methods();
     let settings = Settings::default();
     let mut state = 17;
-    let patterns: [[usize; LANES]; 4] = [[8, 8, 8, 8], [8, 7, 8, 12], [7, 7, 7, 7], [12, 8, 7, 8]];
+    let patterns: [[usize; LANES]; 4] = [
+        [8, 8, 8, 8, 8, 8, 8, 8],
+        [8, 7, 8, 12, 8, 8, 12, 7],
+        [7, 7, 7, 7, 7, 7, 7, 7],
+        [12, 8, 7, 8, 8, 8, 8, 10],
+    ];
     let mut slots: Vec<Problem> = (0..LANES)
         .map(|_| {
             let p = inputs(8, &mut state);
@@ -195,11 +200,11 @@ fn problems_rebuilt_side_by_side_answer_as_fresh_ones() {
         for (slot, pose) in slots.iter_mut().zip(&poses) {
             slot.w = pose.w.clone();
         }
-        let [a, b, c, d] = &mut slots[..] else {
+        let Ok(lanes) = <&mut [Problem; LANES]>::try_from(&mut slots[..]) else {
             unreachable!("LANES problems")
         };
         let results = Problem::rebuild_lanes(
-            [a, b, c, d],
+            lanes.each_mut(),
             std::array::from_fn(|l| PoseInputs {
                 wrench: poses[l].wrench,
                 f_min: &poses[l].f_min,
@@ -224,5 +229,5 @@ fn problems_rebuilt_side_by_side_answer_as_fresh_ones() {
             compared += 1;
         }
     }
-    assert!(compared > 140, "{compared} lanes compared");
+    assert!(compared > 280, "{compared} lanes compared");
 }

@@ -1,6 +1,6 @@
 //! The factorization every 8-cable pose pays before any method runs, on stack arrays: the
 //! Householder QR of Wᵀ (8 × 6), its rank test, the minimum-norm particular solution and an
-//! orthonormal basis of ker W, for one pose ([`factorize`]) or four side by side in vector
+//! orthonormal basis of ker W, for one pose ([`factorize`]) or eight side by side in vector
 //! lanes ([`factorize_lanes`], the same bits).
 //!
 //! With `Wᵀ = Q R` (Q = H₀ H₁ … H₅, each `H_k = I − β_k v_k v_kᵀ` zeroing column k below the
@@ -158,20 +158,21 @@ fn reflect<const FROM: usize>(v: &[f64; CABLES], beta: f64, y: &mut [f64; CABLES
     }
 }
 
-/// Poses [`factorize_lanes`] factorizes side by side: one 4-wide register holds one entry of
-/// each.
-pub const LANES: usize = 4;
+/// Poses [`factorize_lanes`] factorizes side by side: one entry of each fills one AVX-512
+/// register, or two AVX2 registers (two independent chains of operations, which overlap).
+pub const LANES: usize = 8;
 
 super::avx2_dispatch! {
     /// [`factorize`] of `LANES` poses at once, each lane with the operations of `factorize` in the
     /// same order (so the same bits; a test holds this): the six Householder steps of one pose are
-    /// a chain of dependent dot products, and four independent chains side by side fill the
+    /// a chain of dependent dot products, and eight independent chains side by side fill the
     /// vector units that one leaves idle. Entry `l` is `factorize(ws[l], wrenches[l], ...)`.
     pub fn factorize_lanes(
         ws: [&WrenchMatrix; LANES],
         wrenches: [&Vector6<f64>; LANES],
         rank_tolerance: f64,
-    ) -> [Option<Manifold8>; LANES] = factorize_lanes_avx2 => factorize_lanes_in_registers;
+    ) -> [Option<Manifold8>; LANES]
+        = factorize_lanes_avx512, factorize_lanes_avx2 => factorize_lanes_in_registers;
 }
 
 /// One value per lane.
@@ -386,8 +387,9 @@ mod tests {
 
     #[test]
     fn the_lanes_give_each_poses_bits() {
-        // `factorize_lanes` against `factorize` lane by lane, to the bit, with rank-deficient
-        // and zero-column lanes among full-rank ones (a lane must not leak into another).
+        // `factorize_lanes` (each build: portable, AVX2, AVX-512) against `factorize` lane by
+        // lane, to the bit, with rank-deficient and zero-column lanes among full-rank ones (a
+        // lane must not leak into another).
         let mut state = 23;
         for trial in 0..1000 {
             let mut ws: Vec<WrenchMatrix> = (0..LANES).map(|_| random_w(&mut state)).collect();
@@ -403,13 +405,27 @@ mod tests {
             let wrenches: Vec<Vector6<f64>> = (0..LANES)
                 .map(|_| Vector6::from_fn(|_, _| 100.0 * uniform(&mut state)))
                 .collect();
-            let lanes = factorize_lanes(
-                std::array::from_fn(|l| &ws[l]),
-                std::array::from_fn(|l| &wrenches[l]),
-                1e-12,
-            );
-            for l in 0..LANES {
-                let one = factorize_in_registers(&ws[l], &wrenches[l], 1e-12);
+            let ws = std::array::from_fn(|l| &ws[l]);
+            let wrenches_of = std::array::from_fn(|l| &wrenches[l]);
+            // Every build this CPU can run, and the dispatching entry.
+            let mut builds = vec![
+                factorize_lanes(ws, wrenches_of, 1e-12),
+                factorize_lanes_in_registers(ws, wrenches_of, 1e-12),
+            ];
+            #[cfg(target_arch = "x86_64")]
+            #[allow(unsafe_code)]
+            {
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has AVX2, detected just above.
+                    builds.push(unsafe { factorize_lanes_avx2(ws, wrenches_of, 1e-12) });
+                }
+                if std::arch::is_x86_feature_detected!("avx512f") {
+                    // SAFETY: the CPU has AVX-512F, detected just above.
+                    builds.push(unsafe { factorize_lanes_avx512(ws, wrenches_of, 1e-12) });
+                }
+            }
+            for (l, lanes) in (0..LANES).flat_map(|l| builds.iter().map(move |b| (l, b))) {
+                let one = factorize_in_registers(ws[l], &wrenches[l], 1e-12);
                 let bits = |m: &Option<Manifold8>| {
                     m.map(|m| {
                         let mut all: Vec<u64> = m.particular.iter().map(|x| x.to_bits()).collect();
