@@ -407,7 +407,7 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
             }
         },
         format!(
-            "summary fold {:.2} s, encoding {:.2} s, writing {:.2} s (of which SHA-256 {:.2} s), \
+            "summary fold {:.2} s, encoding {:.2} s, writing {:.2} s (of which hashing {:.2} s), \
              summary files {:.2} s",
             stage("summary_fold"),
             stage("encode"),
