@@ -53,6 +53,10 @@ def main(cli, experiment, rounds, scratch, record):
     a, b = statistics.median(ours), statistics.median(theirs)
     print(f"median of {rounds} rounds: cablebench {a:.3f} s, NumPy {b:.3f} s: "
           f"cablebench {b / a:.2f}x faster (NumPy {numpy['numpy']})")
+    # A round's two programs run back to back, so they share the machine's load: the median of
+    # the rounds' own ratios is less moved by the other tenants than the ratio of the medians.
+    paired = statistics.median(t / o for o, t in zip(ours, theirs))
+    print(f"median of the rounds' own ratios: {paired:.2f}x")
     if record:
         commit = subprocess.run(["git", "rev-parse", "--short=7", "HEAD"], check=True,
                                 capture_output=True, text=True).stdout.strip()

@@ -416,9 +416,28 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
             stage("summary_files")
         ),
         format!(
-            "cablebench {ours:.3} s, NumPy {theirs:.3} s ({:.2}× faster)",
+            "cablebench {ours:.3} s, NumPy {theirs:.3} s ({:.2}× faster",
             theirs / ours
         ),
+        {
+            // The median of the rounds' own ratios (each round's two runs back to back).
+            let rounds = |key: &str| -> Vec<f64> {
+                numpy[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect()
+            };
+            let mut ratios: Vec<f64> = rounds("numpy_rounds_seconds")
+                .iter()
+                .zip(rounds("cablebench_rounds_seconds"))
+                .map(|(t, o)| t / o)
+                .collect();
+            ratios.sort_by(f64::total_cmp);
+            let n = ratios.len();
+            let median = if n % 2 == 1 {
+                ratios[n / 2]
+            } else {
+                0.5 * (ratios[n / 2 - 1] + ratios[n / 2])
+            };
+            format!("the median of the rounds' own ratios {median:.2}×")
+        },
         format!(
             "both count the same {} admissible poses",
             numpy["admissible_numpy"].as_u64().unwrap()
