@@ -422,7 +422,12 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
         {
             // The median of the rounds' own ratios (each round's two runs back to back).
             let rounds = |key: &str| -> Vec<f64> {
-                numpy[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect()
+                numpy[key]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+                    .collect()
             };
             let mut ratios: Vec<f64> = rounds("numpy_rounds_seconds")
                 .iter()
