@@ -122,7 +122,7 @@ mod tests {
     fn streaming_equals_one_call_whatever_the_pieces() {
         // Pieces below, at and above BLAKE3's 1 KiB chunk and 64-byte block.
         let bytes: Vec<u8> = (0..50_000u32)
-            .map(|i| (i * 2_654_435_761 >> 13) as u8)
+            .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
             .collect();
         for like in [
             FileDigest::Blake3(String::new()),
