@@ -369,7 +369,7 @@ pub struct Manifest {
     /// `continuity`); empty for the default, and in manifests written before it.
     #[serde(default)]
     pub recommend: Vec<String>,
-    /// The result files of this run, with their sizes and SHA-256.
+    /// The result files of this run, with their sizes and digests.
     #[serde(default)]
     pub files: Vec<FileRecord>,
     /// In a shard's folder: which slice of the experiment's poses it holds. Such a folder is

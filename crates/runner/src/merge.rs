@@ -5,7 +5,7 @@
 //! exact μ sums, timing histograms, output values), never from their finished summaries, so
 //! it equals the summary of the same experiment run on one machine (timings aside, which are
 //! measured). `poses.parquet` stays in the shards' folders; the merged manifest vouches for
-//! each of them by size and SHA-256, in pose order.
+//! each of them by size and digest (as its shard recorded it), in pose order.
 
 use crate::manifest::{self, sha256_hex};
 use crate::summary::{SummaryBuilder, SummaryState};
