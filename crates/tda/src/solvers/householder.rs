@@ -172,7 +172,7 @@ super::avx2_dispatch! {
         wrenches: [&Vector6<f64>; LANES],
         rank_tolerance: f64,
     ) -> [Option<Manifold8>; LANES]
-        = factorize_lanes_avx512, factorize_lanes_avx2 => factorize_lanes_in_registers;
+        = factorize_lanes_avx2 | factorize_lanes_avx512 => factorize_lanes_in_registers;
 }
 
 /// One value per lane.

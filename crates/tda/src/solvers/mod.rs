@@ -14,67 +14,62 @@
 /// rounds twice) and the body fixes the order of every sum, so both give the same bits; each
 /// use has a test that holds this. For the hottest kernels: the binary targets baseline
 /// x86-64, whose registers are two doubles wide.
+///
+/// With `= $avx2 | $avx512 => $body`, a third build for AVX-512F (no FMA either: LLVM fuses no
+/// multiply-add Rust does not ask for) is tried first: for the lane kernels, whose arrays of
+/// eight doubles fill one AVX-512 register.
 macro_rules! avx2_dispatch {
     (
         $(#[$attr:meta])*
-        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty = $avx2:ident => $body:ident;
+        $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty
+            = $avx2:ident => $body:ident;
     ) => {
         $(#[$attr])*
         $vis fn $name($($arg: $ty),*) -> $ret {
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
-                #[allow(unsafe_code)]
-                // SAFETY: the CPU has AVX2, detected just above (the only requirement of the
-                // call).
-                return unsafe { $avx2($($arg),*) };
-            }
+            $crate::solvers::avx2_dispatch!(@try "avx2", $avx2($($arg),*));
             $body($($arg),*)
         }
-
-        #[doc = concat!("[`", stringify!($name), "`] compiled for AVX2 (no FMA).")]
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2")]
-        fn $avx2($($arg: $ty),*) -> $ret {
-            $body($($arg),*)
-        }
+        $crate::solvers::avx2_dispatch!(
+            @build "avx2", "AVX2", $name, $avx2($($arg: $ty),*) -> $ret = $body
+        );
     };
-    // The lane kernels, whose arrays of eight doubles fill one AVX-512 register: a third
-    // build for AVX-512 (no FMA either: LLVM fuses no multiply-add Rust does not ask for), tried
-    // first.
     (
         $(#[$attr:meta])*
         $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty
-            = $avx512:ident, $avx2:ident => $body:ident;
+            = $avx2:ident | $avx512:ident => $body:ident;
     ) => {
         $(#[$attr])*
         $vis fn $name($($arg: $ty),*) -> $ret {
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                #[allow(unsafe_code)]
-                // SAFETY: the CPU has AVX-512F, detected just above (the only requirement of
-                // the call).
-                return unsafe { $avx512($($arg),*) };
-            }
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
-                #[allow(unsafe_code)]
-                // SAFETY: the CPU has AVX2, detected just above.
-                return unsafe { $avx2($($arg),*) };
-            }
+            $crate::solvers::avx2_dispatch!(@try "avx512f", $avx512($($arg),*));
+            $crate::solvers::avx2_dispatch!(@try "avx2", $avx2($($arg),*));
             $body($($arg),*)
         }
-
-        #[doc = concat!("[`", stringify!($name), "`] compiled for AVX2 (no FMA).")]
+        $crate::solvers::avx2_dispatch!(
+            @build "avx2", "AVX2", $name, $avx2($($arg: $ty),*) -> $ret = $body
+        );
+        $crate::solvers::avx2_dispatch!(
+            @build "avx512f", "AVX-512F", $name, $avx512($($arg: $ty),*) -> $ret = $body
+        );
+    };
+    // The call of one build where the CPU has its feature.
+    (@try $feature:tt, $build:ident($($arg:ident),*)) => {
         #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2")]
-        fn $avx2($($arg: $ty),*) -> $ret {
-            $body($($arg),*)
+        if std::arch::is_x86_feature_detected!($feature) {
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has the build's feature, detected just above (the only
+            // requirement of the call).
+            return unsafe { $build($($arg),*) };
         }
-
-        #[doc = concat!("[`", stringify!($name), "`] compiled for AVX-512F (no FMA).")]
+    };
+    // One build: the body compiled with a target feature.
+    (
+        @build $feature:tt, $label:tt, $name:ident,
+        $build:ident($($arg:ident: $ty:ty),*) -> $ret:ty = $body:ident
+    ) => {
+        #[doc = concat!("[`", stringify!($name), "`] compiled for ", $label, " (no FMA).")]
         #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx512f")]
-        fn $avx512($($arg: $ty),*) -> $ret {
+        #[target_feature(enable = $feature)]
+        fn $build($($arg: $ty),*) -> $ret {
             $body($($arg),*)
         }
     };
