@@ -1,16 +1,18 @@
 //! Fixed, deterministic workloads per method family, shared by the criterion benches and the
 //! instruction-count gate (`examples/workload.rs`, `.ci/perf-gate`): on the paper robot, and for
 //! the paths of other redundancies on the paper robot without cable 8 (`segment-*`, 7 cables)
-//! and with four floor cables added (`polytope-*`, 12 cables), on the same pose lattice.
+//! and with four floor cables added (`polytope-*`, 12 cables), on the same pose lattice; and
+//! what every 8-cable pose of a run pays around its methods, stage by stage ([`fixed_cost`]).
 
 use crate::methods::pnorm::PNorm;
 use crate::{
-    build_method, static_workspace, Constraint, FeasibilityPath, ParamMap, ParamValue, Problem,
-    Reference, TensionDistribution, WrenchSet, DEFAULT_TOLERANCE,
+    build_method, judge, static_workspace, Constraint, FeasibilityPath, ParamMap, ParamValue,
+    PoseInputs, Problem, Reference, Settings, TensionDistribution, WrenchSet, DEFAULT_TOLERANCE,
+    LANES,
 };
 use cablebench_model::{
     presets::{scaled_cogiro, SCALED_COGIRO_ANCHORS, SCALED_COGIRO_ATTACHMENTS},
-    required_wrench, wrench_matrix, Pose, Robot, RobotSpec, Vector3, Vector6,
+    required_wrench, wrench_matrix, wrench_matrix_lanes, Pose, Robot, RobotSpec, Vector3, Vector6,
 };
 
 /// A deterministic lattice of `nx × ny × nz` poses over the paper's box (inside C, edges
@@ -121,14 +123,102 @@ pub fn problems_of(robot: &Robot, poses: &[Pose]) -> Vec<Problem> {
 /// parse as numbers are numbers).
 pub type MethodParams = (&'static str, &'static [(&'static str, &'static str)]);
 
+/// How far through a pose's fixed cost [`fixed_cost`] goes; each stage includes the ones
+/// before it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum FixedCostStage {
+    /// W of each group of [`LANES`] poses side by side (`wrench_matrix_lanes`).
+    WrenchMatrix,
+    /// The group's problems rebuilt: the inputs checked, the factorization side by side, the
+    /// 8-cable arrays.
+    Rebuilt,
+    /// The static-workspace test, which every run runs at every pose.
+    StaticTest,
+    /// The unconstrained 2-norm, the cheapest method.
+    TwoNorm,
+    /// Both rows judged as the runner stores them ([`judge`]).
+    Judged,
+}
+
+impl FixedCostStage {
+    /// Every stage, in order.
+    pub const ALL: [FixedCostStage; 5] = [
+        FixedCostStage::WrenchMatrix,
+        FixedCostStage::Rebuilt,
+        FixedCostStage::StaticTest,
+        FixedCostStage::TwoNorm,
+        FixedCostStage::Judged,
+    ];
+}
+
+/// What every 8-cable pose of a run pays before and around its methods, through `stage`, as
+/// the runner pays it: `poses` (the paper robot's) in groups of [`LANES`] (a last partial
+/// group is left out), each group rebuilt into the same [`LANES`] problems, the runner's
+/// slots, so that their storage is reused and stays in cache as in a run. Returns a checksum
+/// of every stage run.
+pub fn fixed_cost(poses: &[Pose], stage: FixedCostStage) -> u64 {
+    let robot = scaled_cogiro();
+    let (lo, hi) = (robot.tension_min(), robot.tension_max());
+    let static_test = build_method("static-workspace", &ParamMap::new())
+        .expect("the static-workspace family is registered");
+    let two_norm = PNorm::new(2.0, Constraint::None, Reference::Zero, false);
+    let Some(first) = poses.get(..LANES) else {
+        return 0;
+    };
+    let mut slots = paper_problems(first);
+    let Ok(slots) = <&mut [Problem; LANES]>::try_from(slots.as_mut_slice()) else {
+        return 0;
+    };
+    let mut checksum = 0u64;
+    for group in poses.chunks_exact(LANES) {
+        let group: [&Pose; LANES] = std::array::from_fn(|l| &group[l]);
+        let built = wrench_matrix_lanes(&robot, group, slots.each_mut().map(|p| &mut p.w));
+        checksum += built.iter().filter(|b| b.is_ok()).count() as u64;
+        if stage == FixedCostStage::WrenchMatrix {
+            continue;
+        }
+        let wrenches: [Vector6<f64>; LANES] = group.map(|pose| required_wrench(&robot, pose));
+        let inputs: [PoseInputs; LANES] = std::array::from_fn(|l| PoseInputs {
+            wrench: wrenches[l],
+            f_min: lo,
+            f_max: hi,
+        });
+        let rebuilt = Problem::rebuild_lanes(slots.each_mut(), inputs, 1e-6, Settings::default());
+        checksum += rebuilt.iter().filter(|b| b.is_ok()).count() as u64;
+        if stage == FixedCostStage::Rebuilt {
+            continue;
+        }
+        for problem in slots.iter_mut() {
+            problem.share_results();
+            let mut inside = static_test.solve(problem);
+            checksum += u64::from(inside.iterations);
+            if stage >= FixedCostStage::TwoNorm {
+                let mut f = two_norm.solve(problem);
+                checksum += u64::from(f.iterations) + u64::from(f.tensions[0] > 0.0);
+                if stage >= FixedCostStage::Judged {
+                    let inside = judge(static_test.as_ref(), problem, &mut inside);
+                    let quality = judge(&two_norm, problem, &mut f);
+                    checksum += u64::from(inside.admissible) + u64::from(quality.admissible);
+                }
+            }
+        }
+    }
+    checksum
+}
+
 /// The named workloads: (name, the method variant), plus `factorize`, `static-workspace` and
 /// `paper-pose` (all 44 p-norm variants of the paper at each pose, in the paper experiment's
 /// order, sharing sub-results as a run does), `wrench-feasible-box` and `capacity-margin-box`
-/// (the two analyses of a 64-vertex box of wrenches), which are not single methods, and
-/// `segment-static-workspace` (the test on 7 cables). Only `paper-pose` shares sub-results
-/// between methods. The problems of each come from [`workload_problems`].
+/// (the two analyses of a 64-vertex box of wrenches), which are not single methods,
+/// `segment-static-workspace` (the test on 7 cables), and `pose-rebuild` and `pose-fixed-cost`
+/// ([`fixed_cost`] through [`FixedCostStage::Rebuilt`] and [`FixedCostStage::Judged`]: the
+/// side-by-side path a run's 8-cable poses take, built from the poses, not from the problems).
+/// Only `paper-pose` shares sub-results between methods. The problems of each come from
+/// [`workload_problems`].
 pub const WORKLOADS: &[(&str, Option<MethodParams>)] = &[
     ("factorize", None),
+    ("pose-rebuild", None),
+    ("pose-fixed-cost", None),
     ("wrench-matrix-fixed", None),
     ("wrench-matrix-pulleys", None),
     ("cable-stiffness", None),
@@ -484,6 +574,8 @@ pub fn run(name: &str, poses: &[Pose], problems: &[Problem]) -> Option<u64> {
             .iter()
             .map(|p| p.nullspace().is_some() as u64)
             .sum(),
+        None if name == "pose-rebuild" => fixed_cost(poses, FixedCostStage::Rebuilt),
+        None if name == "pose-fixed-cost" => fixed_cost(poses, FixedCostStage::Judged),
         None if name == "wrench-matrix-fixed" => geometry_checksum(&scaled_cogiro(), poses),
         None if name == "wrench-matrix-pulleys" => {
             geometry_checksum(&paper_robot_with_pulleys(), poses)
@@ -573,4 +665,60 @@ pub fn paper_methods() -> Vec<Box<dyn TensionDistribution>> {
 /// the 12-cable vertex enumeration.
 pub fn is_general(name: &str) -> bool {
     name.starts_with("general") || name.starts_with("polytope-")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`fixed_cost`] through every stage counts what the one-by-one path computes: each
+    /// pose's W and problem built (`paper_problems`: one factorization at a time, on new
+    /// storage), its static test's and 2-norm's iterations, the sign of the 2-norm's first
+    /// tension, and both rows' admissibility as judged; on 360 poses, edges of the box included,
+    /// so some are outside the static workspace and some 2-norm answers inadmissible.
+    #[test]
+    fn the_fixed_cost_counts_what_the_one_by_one_path_computes() {
+        let poses = paper_poses(12, 6, 5);
+        let problems = paper_problems(&poses);
+        assert_eq!(
+            problems.len(),
+            poses.len(),
+            "every lattice pose has a problem"
+        );
+        let static_test = build_method("static-workspace", &ParamMap::new()).unwrap();
+        let two_norm = PNorm::new(2.0, Constraint::None, Reference::Zero, false);
+        let (mut iterations, mut positive, mut admissible) = (0u64, 0u64, [0u64; 2]);
+        for problem in &problems {
+            let mut inside = static_test.solve(problem);
+            let mut f = two_norm.solve(problem);
+            iterations += u64::from(inside.iterations) + u64::from(f.iterations);
+            positive += u64::from(f.tensions[0] > 0.0);
+            admissible[0] +=
+                u64::from(judge(static_test.as_ref(), problem, &mut inside).admissible);
+            admissible[1] += u64::from(judge(&two_norm, problem, &mut f).admissible);
+        }
+        assert!(
+            admissible[0] > 0 && admissible[0] < poses.len() as u64,
+            "{admissible:?}"
+        );
+        assert!(
+            admissible[1] > 0 && admissible[1] < admissible[0],
+            "{admissible:?}"
+        );
+        let n = poses.len() as u64;
+        let static_iterations: u64 = problems
+            .iter()
+            .map(|p| u64::from(static_test.solve(p).iterations))
+            .sum();
+        let expected = [
+            n,
+            2 * n,
+            2 * n + static_iterations,
+            2 * n + iterations + positive,
+            2 * n + iterations + positive + admissible[0] + admissible[1],
+        ];
+        for (stage, expected) in FixedCostStage::ALL.into_iter().zip(expected) {
+            assert_eq!(fixed_cost(&poses, stage), expected, "{stage:?}");
+        }
+    }
 }
