@@ -154,8 +154,9 @@ impl FixedCostStage {
 /// What every 8-cable pose of a run pays before and around its methods, through `stage`, as
 /// the runner pays it: `poses` (the paper robot's) in groups of [`LANES`] (a last partial
 /// group is left out), each group rebuilt into the same [`LANES`] problems, the runner's
-/// slots, so that their storage is reused and stays in cache as in a run. Returns a checksum
-/// of every stage run.
+/// slots, so that their storage is reused and stays in cache as in a run (made from the first
+/// group's problems). Returns a checksum of every stage run, 0 when the first [`LANES`] poses
+/// do not all have a problem.
 pub fn fixed_cost(poses: &[Pose], stage: FixedCostStage) -> u64 {
     let robot = scaled_cogiro();
     let (lo, hi) = (robot.tension_min(), robot.tension_max());
@@ -183,7 +184,8 @@ pub fn fixed_cost(poses: &[Pose], stage: FixedCostStage) -> u64 {
             f_min: lo,
             f_max: hi,
         });
-        let rebuilt = Problem::rebuild_lanes(slots.each_mut(), inputs, 1e-6, Settings::default());
+        let settings = Settings::default();
+        let rebuilt = Problem::rebuild_lanes(slots.each_mut(), inputs, DEFAULT_TOLERANCE, settings);
         checksum += rebuilt.iter().filter(|b| b.is_ok()).count() as u64;
         if stage == FixedCostStage::Rebuilt {
             continue;
