@@ -429,18 +429,12 @@ fn the_readme_quotes_the_committed_side_by_side_records() {
                     .map(|v| v.as_f64().unwrap())
                     .collect()
             };
-            let mut ratios: Vec<f64> = rounds("numpy_rounds_seconds")
+            let ratios: Vec<f64> = rounds("numpy_rounds_seconds")
                 .iter()
                 .zip(rounds("cablebench_rounds_seconds"))
                 .map(|(t, o)| t / o)
                 .collect();
-            ratios.sort_by(f64::total_cmp);
-            let n = ratios.len();
-            let median = if n % 2 == 1 {
-                ratios[n / 2]
-            } else {
-                0.5 * (ratios[n / 2 - 1] + ratios[n / 2])
-            };
+            let median = cablebench_results::median(&ratios);
             format!("the median of the rounds' own ratios {median:.2}×")
         },
         format!(

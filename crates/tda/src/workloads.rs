@@ -178,9 +178,8 @@ pub fn fixed_cost(poses: &[Pose], stage: FixedCostStage) -> u64 {
         if stage == FixedCostStage::WrenchMatrix {
             continue;
         }
-        let wrenches: [Vector6<f64>; LANES] = group.map(|pose| required_wrench(&robot, pose));
         let inputs: [PoseInputs; LANES] = std::array::from_fn(|l| PoseInputs {
-            wrench: wrenches[l],
+            wrench: required_wrench(&robot, group[l]),
             f_min: lo,
             f_max: hi,
         });
@@ -689,10 +688,12 @@ mod tests {
         );
         let static_test = build_method("static-workspace", &ParamMap::new()).unwrap();
         let two_norm = PNorm::new(2.0, Constraint::None, Reference::Zero, false);
-        let (mut iterations, mut positive, mut admissible) = (0u64, 0u64, [0u64; 2]);
+        let (mut static_iterations, mut iterations) = (0u64, 0u64);
+        let (mut positive, mut admissible) = (0u64, [0u64; 2]);
         for problem in &problems {
             let mut inside = static_test.solve(problem);
             let mut f = two_norm.solve(problem);
+            static_iterations += u64::from(inside.iterations);
             iterations += u64::from(inside.iterations) + u64::from(f.iterations);
             positive += u64::from(f.tensions[0] > 0.0);
             admissible[0] +=
@@ -708,10 +709,6 @@ mod tests {
             "{admissible:?}"
         );
         let n = poses.len() as u64;
-        let static_iterations: u64 = problems
-            .iter()
-            .map(|p| u64::from(static_test.solve(p).iterations))
-            .sum();
         let expected = [
             n,
             2 * n,
